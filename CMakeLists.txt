@@ -1,0 +1,45 @@
+# sea-toolchain: from a bench SEA to robust ISMC+DOB force control.
+# One library per layer of ARCHITECTURE.md (src/sea/<layer>), one executable per tool (apps/<tool>).
+cmake_minimum_required(VERSION 3.25)
+project(sea_toolchain VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 23)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SEA_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI turns this on)" OFF)
+option(SEA_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(SEA_BUILD_BENCHMARKS "Build the benchmarks under tests/bench" ON)
+option(SEA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+include(GNUInstallDirs)
+include(cmake/SeaTargets.cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Version and tool metadata shared by every executable (--version, CSV headers).
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/sea/version.hpp @ONLY)
+
+add_subdirectory(src)
+add_subdirectory(apps)
+
+if(SEA_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+
+install(DIRECTORY src/sea DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+install(FILES ${PROJECT_BINARY_DIR}/generated/sea/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sea)
+install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/sea-toolchain/configs)
+install(EXPORT sea_toolchain_targets NAMESPACE sea:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sea_toolchain)

@@ -1,0 +1,12 @@
+# One executable per tool; a tool joins the build once its folder has sources.
+set(sea_tool_deps_sea-sim sea::sim sea::io CLI11::CLI11)
+set(sea_tool_deps_sea-chirp sea::link sea::io CLI11::CLI11)
+set(sea_tool_deps_sea-identify sea::identify sea::io CLI11::CLI11)
+set(sea_tool_deps_sea-design sea::design sea::io CLI11::CLI11)
+set(sea_tool_deps_sea-run sea::link sea::design sea::io CLI11::CLI11)
+foreach(tool sea-sim sea-chirp sea-identify sea-design sea-run)
+  file(GLOB tool_sources ${CMAKE_CURRENT_SOURCE_DIR}/${tool}/*.cpp)
+  if(tool_sources)
+    add_subdirectory(${tool})
+  endif()
+endforeach()

@@ -1,0 +1,1 @@
+sea_add_tool(sea-design DEPS ${sea_tool_deps_sea-design})

@@ -1,0 +1,76 @@
+# Helpers that keep every layer's CMakeLists.txt to a few lines.
+
+# Warnings for all project code, as an INTERFACE target (linked PRIVATE by every target).
+add_library(sea_warnings INTERFACE)
+add_library(sea::warnings ALIAS sea_warnings)
+target_compile_options(sea_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
+  -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+if(SEA_WARNINGS_AS_ERRORS)
+  target_compile_options(sea_warnings INTERFACE -Werror)
+endif()
+if(SEA_SANITIZE)
+  target_compile_options(sea_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+  target_link_options(sea_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+install(TARGETS sea_warnings EXPORT sea_toolchain_targets)
+
+# sea_add_layer(<layer> [DEPS targets...]): library sea_<layer> (alias sea::<layer>) from the .cpp files in
+# src/sea/<layer>/, public include root src/ (so code includes "sea/<layer>/<concept>.hpp").
+function(sea_add_layer layer)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  add_library(sea_${layer} STATIC ${sources})
+  add_library(sea::${layer} ALIAS sea_${layer})
+  target_include_directories(sea_${layer} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(sea_${layer} PUBLIC ${ARG_DEPS} PRIVATE sea::warnings)
+  set_target_properties(sea_${layer} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  install(TARGETS sea_${layer} EXPORT sea_toolchain_targets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endfunction()
+
+# sea_add_tool(<name> [DEPS targets...]): executable from the .cpp files in apps/<name>/, installed to bin/.
+function(sea_add_tool name)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} sea::warnings)
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endfunction()
+
+# sea_add_test_dir(<layer> [DEPS targets...]): in tests/<layer>/, every *_test.cpp that is not *_e2e_test.cpp
+# goes into one executable sea_<layer>_tests (CTest label "unit"); every *_e2e_test.cpp into
+# sea_<layer>_e2e_tests (label "e2e", the slower whole-loop tests). Tests run from the source root so they can
+# read data/ and configs/; SEA_BINARY_DIR points them at the built tools.
+function(sea_add_test_dir layer)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  file(GLOB all_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+  file(GLOB e2e_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_e2e_test.cpp)
+  set(unit_tests ${all_tests})
+  if(e2e_tests)
+    list(REMOVE_ITEM unit_tests ${e2e_tests})
+  endif()
+  file(GLOB support CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_support.cpp)
+  foreach(kind unit e2e)
+    if(kind STREQUAL "unit")
+      set(files ${unit_tests})
+      set(exe sea_${layer}_tests)
+    else()
+      set(files ${e2e_tests})
+      set(exe sea_${layer}_e2e_tests)
+    endif()
+    if(NOT files)
+      continue()
+    endif()
+    add_executable(${exe} ${files} ${support})
+    target_link_libraries(${exe} PRIVATE ${ARG_DEPS} GTest::gtest_main GTest::gmock sea::warnings)
+    target_compile_definitions(${exe} PRIVATE
+      SEA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEA_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    gtest_discover_tests(${exe} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+      PROPERTIES LABELS ${kind} DISCOVERY_TIMEOUT 60)
+  endforeach()
+endfunction()

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# The test command: installs what is missing, configures and builds with warnings as errors, cross-builds the
+# device core for a Cortex-M4F, and runs every CTest suite. Exits non-zero on any failure.
+#   scripts/test.sh            all tests (unit + e2e)
+#   SEA_PRESET=debug scripts/test.sh   the same under ASan + UBSan
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/deps.sh
+preset=${SEA_PRESET:-ci}
+jobs=${SEA_JOBS:-$(nproc)}
+cmake --preset "$preset" >/dev/null
+cmake --build --preset "$preset" -j "$jobs"
+bash scripts/cross-build-device.sh
+ctest --preset "$preset" -j "$jobs" --timeout 300

@@ -1,0 +1,1 @@
+sea_add_layer(identify DEPS sea::lti Ceres::ceres NLopt::nlopt)

@@ -1,0 +1,1 @@
+sea_add_layer(link DEPS sea::device sea::sim Threads::Threads)

@@ -1,0 +1,1 @@
+sea_add_layer(lti DEPS Eigen3::Eigen)

@@ -1,0 +1,1 @@
+sea_add_layer(plant DEPS sea::lti)
