@@ -1,0 +1,31 @@
+// Errors of the io layer: reading and writing the files a person can open (CSV logs, model.json,
+// controller.json, configs). Every message is one line that names the file, and where it applies the line or
+// the JSON field, and what was expected; apps print it as is and exit 3 (bad input file or config; also for kIo, a file that cannot be written).
+#pragma once
+
+#include <expected>
+#include <string>
+
+namespace sea::io {
+
+enum class ErrorCode {
+  kFileNotFound,  // the path does not exist or cannot be opened for reading
+  kParse,         // the file is not valid CSV / JSON, or a cell is not a number
+  kInvalid,       // the file parses but a value is missing, of the wrong type, or out of range
+  kIo,            // a write, flush or rename failed
+};
+
+struct Error {
+  ErrorCode code;
+  std::string message;
+};
+
+template <class T>
+using Result = std::expected<T, Error>;
+
+// Shorthand for `return fail(ErrorCode::kInvalid, path + ": ...")`.
+inline std::unexpected<Error> fail(ErrorCode code, std::string message) {
+  return std::unexpected<Error>(Error{code, std::move(message)});
+}
+
+}  // namespace sea::io
