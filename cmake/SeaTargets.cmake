@@ -16,6 +16,19 @@ if(SEA_SANITIZE)
 endif()
 install(TARGETS sea_warnings EXPORT sea_toolchain_targets)
 
+# sea_existing_deps(<out> deps...): the deps without the sea:: layers that are not built yet (a layer joins the
+# build once its folder has sources), so the tree configures while layers are still being written.
+function(sea_existing_deps out)
+  set(result)
+  foreach(dep ${ARGN})
+    if(dep MATCHES "^sea::" AND NOT TARGET ${dep})
+      continue()
+    endif()
+    list(APPEND result ${dep})
+  endforeach()
+  set(${out} ${result} PARENT_SCOPE)
+endfunction()
+
 # sea_add_layer(<layer> [DEPS targets...]): library sea_<layer> (alias sea::<layer>) from the .cpp files in
 # src/sea/<layer>/, public include root src/ (so code includes "sea/<layer>/<concept>.hpp").
 function(sea_add_layer layer)
@@ -27,7 +40,8 @@ function(sea_add_layer layer)
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
     $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_link_libraries(sea_${layer} PUBLIC ${ARG_DEPS} PRIVATE sea::warnings)
+  sea_existing_deps(deps ${ARG_DEPS})
+  target_link_libraries(sea_${layer} PUBLIC ${deps} PRIVATE sea::warnings)
   set_target_properties(sea_${layer} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   install(TARGETS sea_${layer} EXPORT sea_toolchain_targets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
@@ -38,7 +52,8 @@ function(sea_add_tool name)
   cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   add_executable(${name} ${sources})
-  target_link_libraries(${name} PRIVATE ${ARG_DEPS} sea::warnings)
+  sea_existing_deps(deps ${ARG_DEPS})
+  target_link_libraries(${name} PRIVATE ${deps} sea::warnings)
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
 
@@ -67,7 +82,8 @@ function(sea_add_test_dir layer)
       continue()
     endif()
     add_executable(${exe} ${files} ${support})
-    target_link_libraries(${exe} PRIVATE ${ARG_DEPS} GTest::gtest_main GTest::gmock sea::warnings)
+    sea_existing_deps(deps ${ARG_DEPS})
+    target_link_libraries(${exe} PRIVATE ${deps} GTest::gtest_main GTest::gmock sea::warnings)
     target_compile_definitions(${exe} PRIVATE
       SEA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEA_BINARY_DIR="${PROJECT_BINARY_DIR}")
     gtest_discover_tests(${exe} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
