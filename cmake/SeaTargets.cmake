@@ -5,7 +5,9 @@ add_library(sea_warnings INTERFACE)
 add_library(sea::warnings ALIAS sea_warnings)
 target_compile_options(sea_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
-  -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+  -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough
+  # GCC 12 reports std::string concatenation at -O3 as overlapping memcpy (GCC bug 105651): a false positive.
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 if(SEA_WARNINGS_AS_ERRORS)
   target_compile_options(sea_warnings INTERFACE -Werror)
 endif()
