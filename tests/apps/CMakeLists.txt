@@ -1,1 +1,12 @@
+# Whole-tool tests: they run the built executables (SEA_BINARY_DIR/apps/<tool>/<tool>) as a user would.
 sea_add_test_dir(apps DEPS ${sea_test_deps_apps})
+# The tests run the tools, so the tools must be built first.
+foreach(exe sea_apps_tests sea_apps_e2e_tests)
+  if(TARGET ${exe})
+    foreach(tool sea-sim sea-chirp sea-identify sea-design sea-run)
+      if(TARGET ${tool})
+        add_dependencies(${exe} ${tool})
+      endif()
+    endforeach()
+  endif()
+endforeach()
