@@ -1,0 +1,33 @@
+// Errors of the identify layer: checking the data, fitting a model to it, judging the fit. Every message is
+// one line that names what was wrong (the column, the sample index, the option) and what was expected; the
+// sea-identify app prints it as is and exits 3 (bad input file) or 2 (bad options, kInvalidOptions).
+#pragma once
+
+#include <expected>
+#include <string>
+
+namespace sea::identify {
+
+enum class ErrorCode {
+  kBadData,          // a non-finite sample, time not increasing or not uniform, a sequence gap, u/y lengths differ
+  kTooFewSamples,    // fewer samples than the model structure needs (or than the checks ask for)
+  kNotExcited,       // the input is constant or does not excite enough to identify the structure asked for
+  kInvalidOptions,   // an option is out of range (poles, zeros, delay range, iterations, ...)
+  kDidNotConverge,   // no stable model could be fitted (every start failed or the solver gave up)
+  kNumerical,        // a linear system was singular / a computation produced a non-finite number
+};
+
+struct Error {
+  ErrorCode code;
+  std::string message;
+};
+
+template <class T>
+using Result = std::expected<T, Error>;
+
+// Shorthand for `return fail(ErrorCode::kBadData, "column y, sample 17: NaN")`.
+inline std::unexpected<Error> fail(ErrorCode code, std::string message) {
+  return std::unexpected<Error>(Error{code, std::move(message)});
+}
+
+}  // namespace sea::identify
