@@ -1,0 +1,73 @@
+// Reading a signal log CSV: optional `#` comment lines (those of the form `# key: value` are kept as
+// metadata), one header row of column names, then rows of numbers separated by commas. This is the format
+// sea-chirp and sea-run write (csv_writer.hpp), and what most recorders can export.
+//
+// Use read_csv() for the whole table, or read_log() to pick the time/input/output columns by name (defaults
+// t, u, y; a `seq` column is taken too when present). Every error is one line that names the file, the line
+// and what was wrong, so an app can print it as is and exit 3.
+//
+// What it does not do: quoting, other delimiters, text cells. Cells must be numbers; NaN and infinities are
+// refused (a log with a hole in it should be fixed or trimmed on purpose, not silently patched). Time checks
+// (increasing, uniform) belong to sea::identify::preprocess, which gets the line of each row from here.
+#pragma once
+
+#include <cstddef>
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "sea/io/error.hpp"
+
+namespace sea::io {
+
+// A parsed log, stored by column.
+struct CsvTable {
+  std::string path;                               // as given; used in messages
+  std::map<std::string, std::string> metadata;    // from `# key: value` lines
+  std::vector<std::string> header;                // column names, trimmed
+  std::vector<std::vector<double>> columns;       // columns[c][row], all the same length
+  std::vector<int> lines;                         // 1-based file line of each row
+  int header_line = 0;                            // 1-based file line of the header row
+
+  std::size_t rows() const { return lines.size(); }
+  // Index of the column called `name`, or -1.
+  int find(std::string_view name) const;
+  // The column called `name`. Errors: kInvalid naming the file, the header line and the columns found.
+  Result<const std::vector<double>*> column(std::string_view name) const;
+};
+
+// Parses `text` as a log. `path` is only used in messages. Errors (each message names path and line):
+// kParse for an empty file, no header row, a header without data rows, a cell that is not a number, a row
+// with a different number of cells than the header, binary content (a NUL byte or invalid UTF-8 in the
+// first KB); kInvalid for NaN or infinite cells and duplicate or empty column names.
+Result<CsvTable> parse_csv(std::string_view text, const std::string& path);
+
+// Reads and parses the file at `path` (read in one go). Errors: those of parse_csv, kFileNotFound, kIo.
+Result<CsvTable> read_csv(const std::string& path);
+
+// Column names to pick from a log.
+struct LogColumns {
+  std::string time = "t";
+  std::string input = "u";
+  std::string output = "y";
+  std::string seq = "seq";  // optional: used when the header has it
+};
+
+// The signals of one input/output log.
+struct LogSignals {
+  std::string path;
+  std::map<std::string, std::string> metadata;
+  std::vector<double> t, u, y;
+  std::vector<double> seq;  // empty when the log has no seq column
+  std::vector<int> lines;   // 1-based file line of each sample
+};
+
+// Reads `path` and picks the columns. Errors: those of read_csv, and kInvalid for a missing column (the
+// message lists the columns the header has).
+Result<LogSignals> read_log(const std::string& path, const LogColumns& names = {});
+
+// Same, from an already parsed table.
+Result<LogSignals> select_log(const CsvTable& table, const LogColumns& names = {});
+
+}  // namespace sea::io

@@ -1,0 +1,114 @@
+// model.json: the identified plant model that sea-identify writes and sea-design reads.
+//
+// A ModelDocument holds the continuous-time transfer function G(s) = num(s)/den(s) (descending powers of s,
+// den[0] = 1), the input delay, the sample time of the data it came from, the fitted parameters with their
+// standard deviations and covariance, the noise level, the fit metrics and residual tests, what data and
+// preprocessing were used, and how the fit went. write_model() writes it whole or not at all
+// (write_file_atomic); read_model() checks everything a later step relies on and names the file and the
+// field when something is off. Example:
+//
+//   {"format": "sea-model", "version": 1, "tool_version": "0.1.0",
+//    "num": [0.6945], "den": [1, 21.57, 49.95], "input_delay_s": 0, "sample_time_s": 0.001,
+//    "parameters": [{"name": "b0", "value": 0.6945, "std": 0.001}, ...], "covariance": [[...], ...],
+//    "noise_std": 0.0004, "metrics": {"fit_percent": 97.1, "mse": ..., "fpe": ..., "aic": ..., "aicc": ...,
+//    "bic": ..., "residuals": {...}}, "data": {"file": "log.csv", "samples": 60000, "preprocessing": {...}},
+//    "method": {"name": "srivc+oe", "iterations": 7, "converged": true}}
+//
+// Required on read: format, version, num, den. Everything else has the defaults below when absent, so a
+// model written by hand (e.g. copied from MATLAB's tf) is accepted; present fields are always validated.
+// What it does not do: convert to lti::TransferFunction (do it with make_transfer_function(num, den)).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sea/io/error.hpp"
+
+namespace sea::io {
+
+inline constexpr const char* kModelFormat = "sea-model";
+inline constexpr int kModelVersion = 1;
+
+struct ModelParameter {
+  std::string name;  // "b0", "a1", ... (coefficients of num: b_m..b_0, of den: a_{n-1}..a_0)
+  double value = 0.0;
+  double std = 0.0;  // one standard deviation
+};
+
+// Residual tests (see sea/identify/residual_tests.hpp): the largest |normalized correlation| over the
+// lags against the confidence bound.
+struct ModelResidualTests {
+  int max_lag = 25;
+  double confidence = 0.99;
+  double bound = 0.0;              // 2.58 / sqrt(N)
+  double autocorrelation_max = 0.0;  // max |r_ee(k)|, k = 1..max_lag
+  bool autocorrelation_pass = true;
+  double cross_correlation_max = 0.0;  // max |r_eu(k)|, k = -max_lag..max_lag
+  bool cross_correlation_pass = true;
+};
+
+struct ModelMetrics {
+  double fit_percent = 0.0;  // 100 (1 - ||y - yhat|| / ||y - mean y||), on the estimation data
+  double mse = 0.0;
+  double fpe = 0.0;
+  double aic = 0.0;
+  double aicc = 0.0;
+  double bic = 0.0;
+  ModelResidualTests residuals;
+  // On the validation log when one was given.
+  std::optional<std::string> validation_file;
+  std::optional<double> validation_fit_percent;
+  std::optional<double> validation_mse;
+};
+
+struct ModelPreprocessing {
+  std::string offset = "none";  // "mean", "initial" or "none"
+  double u_offset = 0.0;        // subtracted from u before the fit (u units)
+  double y_offset = 0.0;        // subtracted from y (y units)
+  double trim_s = 0.0;          // seconds dropped from the start of the log
+};
+
+struct ModelData {
+  std::string file;
+  std::int64_t samples = 0;
+  ModelPreprocessing preprocessing;
+};
+
+struct ModelMethod {
+  std::string name;  // e.g. "srivc+oe"
+  int iterations = 0;
+  bool converged = false;
+};
+
+struct ModelDocument {
+  std::vector<double> num;  // descending powers of s
+  std::vector<double> den;  // descending powers of s, den[0] = 1
+  double input_delay_s = 0.0;
+  double sample_time_s = 0.0;  // of the identification data; 0 = unknown (hand-written model)
+  std::vector<ModelParameter> parameters;
+  std::vector<std::vector<double>> covariance;  // parameters.size() square, same order; may be empty
+  double noise_std = 0.0;  // std of the output error (y units)
+  ModelMetrics metrics;
+  ModelData data;
+  ModelMethod method;
+  std::string tool_version;
+};
+
+// The document as JSON text (2-space indent).
+std::string to_json_text(const ModelDocument& model);
+
+// Parses and validates. `path` only names the source in messages. Errors: kParse (not JSON), kInvalid
+// (message names path and field: wrong format or version, missing num/den, non-finite numbers, den[0] != 1,
+// an improper model (num longer than den), negative delay or std, covariance not square of the parameter
+// count or not symmetric).
+Result<ModelDocument> parse_model(const std::string& text, const std::string& path);
+
+// Reads path. Errors: those of parse_model, kFileNotFound, kIo.
+Result<ModelDocument> read_model(const std::string& path);
+
+// Validates (as parse_model would) and writes atomically. Errors: kInvalid, kIo.
+Result<void> write_model(const ModelDocument& model, const std::string& path);
+
+}  // namespace sea::io

@@ -1,0 +1,151 @@
+#include "sea/io/csv_reader.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace sea::io {
+namespace {
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+TEST(CsvReader, ReadsMetadataHeaderAndRows) {
+  const std::string text =
+      "# tool: sea-chirp 0.1.0\n# sample_rate_hz: 1000\n# a free comment without key\n"
+      "seq,t,u,y\n0,0.000,1.5,0.0\n1,0.001,-2e-1,+3.25\r\n\n2,0.002,0,1\n";
+  auto table = parse_csv(text, "log.csv");
+  ASSERT_TRUE(table) << table.error().message;
+  EXPECT_EQ(table->metadata.at("tool"), "sea-chirp 0.1.0");
+  EXPECT_EQ(table->metadata.at("sample_rate_hz"), "1000");
+  EXPECT_EQ(table->metadata.size(), 2U);
+  ASSERT_EQ(table->header.size(), 4U);
+  EXPECT_EQ(table->header_line, 4);
+  ASSERT_EQ(table->rows(), 3U);
+  EXPECT_DOUBLE_EQ(table->columns[2][1], -0.2);
+  EXPECT_DOUBLE_EQ(table->columns[3][1], 3.25);
+  EXPECT_EQ(table->lines[2], 8);
+}
+
+TEST(CsvReader, SelectsColumnsByNameAndTakesSeqWhenPresent) {
+  auto table = parse_csv("time,force,cmd,seq\n0,1,2,0\n0.5,3,4,1\n", "x.csv");
+  ASSERT_TRUE(table);
+  auto log = select_log(*table, LogColumns{"time", "cmd", "force", "seq"});
+  ASSERT_TRUE(log) << log.error().message;
+  EXPECT_EQ(log->u, (std::vector<double>{2, 4}));
+  EXPECT_EQ(log->y, (std::vector<double>{1, 3}));
+  EXPECT_EQ(log->seq, (std::vector<double>{0, 1}));
+  auto noseq = parse_csv("t,u,y\n0,1,2\n", "x.csv");
+  ASSERT_TRUE(noseq);
+  auto log2 = select_log(*noseq);
+  ASSERT_TRUE(log2);
+  EXPECT_TRUE(log2->seq.empty());
+}
+
+TEST(CsvReader, MissingColumnNamesTheColumnsFound) {
+  auto table = parse_csv("# x: 1\nt,u,force\n0,1,2\n", "log.csv");
+  ASSERT_TRUE(table);
+  auto log = select_log(*table);
+  ASSERT_FALSE(log);
+  EXPECT_EQ(log.error().code, ErrorCode::kInvalid);
+  EXPECT_EQ(log.error().message,
+            "log.csv line 2: no column 'y' in the header (columns found: t, u, force)");
+}
+
+TEST(CsvReader, RejectsEmptyFile) {
+  auto r = parse_csv("", "e.csv");
+  ASSERT_FALSE(r);
+  EXPECT_TRUE(contains(r.error().message, "e.csv line 1: empty file")) << r.error().message;
+  EXPECT_FALSE(parse_csv(" \n\n", "e.csv"));
+}
+
+TEST(CsvReader, RejectsHeaderOnly) {
+  auto r = parse_csv("# a: b\nt,u,y\n", "h.csv");
+  ASSERT_FALSE(r);
+  EXPECT_TRUE(contains(r.error().message, "h.csv line 2: header only")) << r.error().message;
+}
+
+TEST(CsvReader, RejectsCommentsOnly) {
+  auto r = parse_csv("# a: b\n# c: d\n", "c.csv");
+  ASSERT_FALSE(r);
+  EXPECT_TRUE(contains(r.error().message, "no header row")) << r.error().message;
+}
+
+TEST(CsvReader, RejectsANonNumberCellNamingLineAndColumn) {
+  auto r = parse_csv("t,u,y\n0,1,2\n0.001,abc,2\n", "n.csv");
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kParse);
+  EXPECT_EQ(r.error().message, "n.csv line 3: column 'u': 'abc' is not a number");
+  auto trailing = parse_csv("t,u,y\n0,1x,2\n", "n.csv");
+  ASSERT_FALSE(trailing);
+  auto empty_cell = parse_csv("t,u,y\n0,,2\n", "n.csv");
+  ASSERT_FALSE(empty_cell);
+  EXPECT_TRUE(contains(empty_cell.error().message, "line 2: column 'u'"));
+}
+
+TEST(CsvReader, RejectsNaNAndInfinity) {
+  auto r = parse_csv("t,u,y\n0,1,2\n0.001,1,nan\n", "nan.csv");
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kInvalid);
+  EXPECT_TRUE(contains(r.error().message, "nan.csv line 3: column 'y'")) << r.error().message;
+  EXPECT_TRUE(contains(r.error().message, "NaN")) << r.error().message;
+  EXPECT_FALSE(parse_csv("t,u,y\n0,inf,2\n", "i.csv"));
+}
+
+TEST(CsvReader, RejectsRaggedRows) {
+  auto shorter = parse_csv("t,u,y\n0,1,2\n1,2\n", "r.csv");
+  ASSERT_FALSE(shorter);
+  EXPECT_EQ(shorter.error().message, "r.csv line 3: 2 cells, expected 3 as in the header");
+  auto longer = parse_csv("t,u,y\n0,1,2,3\n", "r.csv");
+  ASSERT_FALSE(longer);
+  EXPECT_TRUE(contains(longer.error().message, "r.csv line 2: more cells"));
+}
+
+TEST(CsvReader, RejectsBinaryContent) {
+  std::string png = "\x89PNG\r\n\x1a\n";
+  png.push_back('\0');
+  png += "rest";
+  auto r = parse_csv(png, "plot.png");
+  ASSERT_FALSE(r);
+  EXPECT_TRUE(contains(r.error().message, "plot.png line 1: binary data")) << r.error().message;
+  std::string nul = "t,u,y\n0,1,2\n";
+  nul.push_back('\0');
+  auto r2 = parse_csv(nul, "z.csv");
+  ASSERT_FALSE(r2);
+  EXPECT_TRUE(contains(r2.error().message, "z.csv line 3: binary data")) << r2.error().message;
+}
+
+TEST(CsvReader, AcceptsUtf8Comments) {
+  auto r = parse_csv("# operator: J\xc3\xbcrgen \xe2\x80\x94 lab 2\nt,u,y\n0,1,2\n", "u.csv");
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(r->metadata.at("operator"), "J\xc3\xbcrgen \xe2\x80\x94 lab 2");
+}
+
+TEST(CsvReader, RejectsANumericHeaderAndDuplicateNames) {
+  EXPECT_FALSE(parse_csv("0,1,2\n0,1,2\n", "n.csv"));
+  auto dup = parse_csv("t,u,t\n0,1,2\n", "d.csv");
+  ASSERT_FALSE(dup);
+  EXPECT_TRUE(contains(dup.error().message, "appears twice"));
+}
+
+TEST(CsvReader, ReadsAFileAndReportsAMissingOne) {
+  const auto path = std::filesystem::temp_directory_path() / "sea_csv_reader_test.csv";
+  {
+    std::ofstream f(path);
+    f << "t,u,y\n";
+    for (int i = 0; i < 1000; ++i) f << i * 0.001 << "," << (i % 7) << "," << i * 2 << "\n";
+  }
+  auto log = read_log(path.string());
+  ASSERT_TRUE(log) << log.error().message;
+  EXPECT_EQ(log->t.size(), 1000U);
+  EXPECT_DOUBLE_EQ(log->y[999], 1998.0);
+  std::filesystem::remove(path);
+  auto missing = read_log("/nonexistent/dir/log.csv");
+  ASSERT_FALSE(missing);
+  EXPECT_EQ(missing.error().code, ErrorCode::kFileNotFound);
+  EXPECT_TRUE(contains(missing.error().message, "/nonexistent/dir/log.csv"));
+}
+
+}  // namespace
+}  // namespace sea::io
