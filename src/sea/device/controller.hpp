@@ -1,0 +1,168 @@
+// The discrete ISMC + DOB controller of the actuator: one call per sample period.
+//
+// Use: fill ControllerParams (sea-design does it and ships them as a blob: encode()/decode()), check
+// them with validate(), call controller_reset() when the loop is enabled (it preloads every filter for the
+// current y and the last applied u, so enabling causes no transient), then controller_step() once per sample
+// with the reference r and the measured output y. The step is bounded in time and allocates nothing.
+//
+// Signal conventions (the paper's, stated once here and relied on everywhere):
+//   - states are the paper's: x1 = y / c[0] for a plant without zeros, x2 = x1', ...; B = [0 ... 0 1]'.
+//   - nominal input   u0  = K x + N r            (plus sign: the paper's u0 = K x, K = [29.95, 12.57]).
+//   - sliding variable S = X - Z, Z(0) = X(0), kept incrementally:
+//                     S_k = S_{k-1} + X_k - A_d X_{k-1} - B_d u0_{k-1}   (the discrete Z' = A X + B u0).
+//   - s2 = s_weight . S (s_weight = e_n, i.e. the paper's s2, for B = [0 ... 1]').
+//   - switching input u_d = -D sign(s2)                 (kSign, the paper's -D_max sign(s2)),
+//                     u_d = -D sat(s2 / boundary_layer) (kSaturation),
+//                     u_d = -clamp(s2 / (s_weight . B_d), -D, D)  (kImplicit: the projection that makes the
+//                     next s2 zero whenever |needed u_d| <= D; no chattering in sliding).
+//   - D = d_max (DmaxPolicy::kFixed) or max(dob_ratio * |d_e|, d_floor) (DmaxPolicy::kDobRatio).
+//   - DOB estimate of the INPUT disturbance d (plant input is u + d):
+//                     d_e_k = [Q_d/P_d](y)_k - [Q_d](u)_k, Q_d strictly proper, so it uses u up to k-1.
+//     Q_d = q_u filter times one sample delay (q_u is fed the applied u of the previous sample).
+//   - u = u0 + u_d - d_e, then clamped to |u| <= u_max; the APPLIED (clamped) u feeds the DOB, the observer
+//     and S at the next sample.
+//
+// It does not: check |y| <= y_max (the device state machine does, y_max travels with the params for it), talk
+// to hardware, or design anything (that is sea::design on the host).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+namespace sea::device {
+
+inline constexpr int kMaxOrder = 4;
+// A filter of up to 4th order: two second-order sections.
+inline constexpr int kMaxSections = 2;
+// Version of the parameter blob layout; decode() refuses any other.
+inline constexpr uint16_t kParamSchemaVersion = 1;
+
+enum class Switching : uint8_t { kSign = 0, kSaturation = 1, kImplicit = 2 };
+enum class DmaxPolicy : uint8_t { kFixed = 0, kDobRatio = 1 };
+// How the state X is obtained. kFullState is for host simulation only (the paper's simulation measures the
+// whole state): validate() refuses it, because a device measures y alone; use controller_step_full_state().
+enum class Estimator : uint8_t { kObserver = 0, kFilteredDerivative = 1, kFullState = 2 };
+
+// One biquad, Direct Form II transposed: H(z) = (b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2).
+struct SecondOrderSection {
+  float b0 = 1.0f, b1 = 0.0f, b2 = 0.0f, a1 = 0.0f, a2 = 0.0f;
+};
+
+struct SosFilter {
+  uint8_t n_sections = 0;  // 0: the filter is off (output 0)
+  std::array<SecondOrderSection, kMaxSections> sections{};
+};
+
+struct ControllerParams {
+  uint8_t order = 2;  // plant order n, 1..kMaxOrder
+  uint32_t sample_rate_hz = 1000;
+  // Nominal model discretized (ZOH) at the sample rate, paper's states: x+ = a_d x + b_d u, y = c x.
+  // Entries beyond n are ignored (encode writes them, validate does not look at them).
+  std::array<std::array<float, kMaxOrder>, kMaxOrder> a_d{};
+  std::array<float, kMaxOrder> b_d{};
+  std::array<float, kMaxOrder> c{};
+  // u0 = k . x + feedforward * r.
+  std::array<float, kMaxOrder> k{};
+  float feedforward = 0.0f;
+  // State estimate.
+  Estimator estimator = Estimator::kObserver;
+  // Current estimator: xbar = a_d xhat + b_d u_prev; xhat = xbar + observer_l (y - c xbar).
+  std::array<float, kMaxOrder> observer_l{};
+  // Filtered derivative (n = 2 only): x1 = y / c[0]; x2 = derivative of x1 through a first-order low-pass
+  // with pole deriv_pole (0 <= pole < 1 in z; 0 = plain backward difference).
+  float deriv_pole = 0.0f;
+  // ISMC.
+  bool ismc_enabled = false;
+  Switching switching = Switching::kSign;
+  std::array<float, kMaxOrder> s_weight{};
+  float boundary_layer = 0.0f;  // s2 units, kSaturation only (> 0 then)
+  DmaxPolicy dmax_policy = DmaxPolicy::kFixed;
+  float d_max = 0.0f;      // kFixed: D (input units)
+  float dob_ratio = 0.0f;  // kDobRatio: D = max(dob_ratio |d_e|, d_floor)
+  float d_floor = 0.0f;
+  // DOB (d_e = q_over_pn(y) - q_u(u_prev)); off: d_e = 0.
+  bool dob_enabled = false;
+  SosFilter q_u{};        // z Q_d(z): proper; fed with the applied u of the previous sample
+  SosFilter q_over_pn{};  // Q_d(z) / P_d(z): proper; fed with y
+  // Limits: |u| <= u_max in the step; |y| <= y_max is the device's fault check.
+  float u_max = 0.0f;
+  float y_max = 0.0f;
+};
+
+enum class ParamError : uint8_t {
+  kOk = 0,
+  kBadLength,        // decode: blob size is not kParamBytes
+  kBadMagic,         // decode: not a controller blob
+  kBadVersion,       // decode: schema version != kParamSchemaVersion
+  kBadEnum,          // an enum field or bool out of range
+  kNonFinite,        // a NaN or infinity
+  kBadOrder,         // order outside 1..kMaxOrder
+  kUnsupportedRate,  // sample rate outside [kMinSampleRateHz, kMaxSampleRateHz]
+  kUnstableLoop,     // eigenvalues of a_d + b_d k not strictly inside the unit circle
+  kUnstableObserver, // (I - l c) a_d not strictly inside the unit circle
+  kBadFilter,        // a DOB section unstable or n_sections > kMaxSections, or DOB on without filters
+  kBadGain,          // negative or zero where a positive value is needed (d_max, ratio, boundary layer...)
+  kBadLimits,        // u_max or y_max not positive
+  kNotMeasurable,    // Estimator::kFullState (host simulation only) or a derivative for n != 2
+};
+
+inline constexpr uint32_t kMinSampleRateHz = 50;
+inline constexpr uint32_t kMaxSampleRateHz = 50000;
+
+// Blob layout: magic "SC" (2 bytes), schema version u16, then every field above in order, little-endian,
+// floats as IEEE-754 binary32, arrays at their full fixed size. Always exactly kParamBytes long.
+inline constexpr size_t kParamBytes = 4 /*magic, version*/ + 1 /*order*/ + 4 /*rate*/ +
+                                      4 * (kMaxOrder * kMaxOrder + 5 * kMaxOrder) /*a_d b_d c k l w*/ +
+                                      4 /*feedforward*/ + 1 + 4 /*estimator, deriv_pole*/ +
+                                      1 + 1 + 4 /*ismc, switching, boundary*/ + 1 + 3 * 4 /*D policy*/ +
+                                      1 + 2 * (1 + kMaxSections * 5 * 4) /*DOB*/ + 2 * 4 /*limits*/;
+inline constexpr size_t kMaxParamBytes = 512;
+static_assert(kParamBytes <= kMaxParamBytes);
+
+const char* to_string(ParamError e);
+
+ParamError validate(const ControllerParams& p);
+// Returns the bytes written (kParamBytes), or 0 if cap < kParamBytes.
+size_t encode(const ControllerParams& p, uint8_t* buf, size_t cap);
+// Decodes and checks layout (length, magic, version, enums); call validate() for the content.
+ParamError decode(const uint8_t* buf, size_t n, ControllerParams* out);
+
+// Direct Form II transposed memory of one SosFilter.
+struct SosState {
+  std::array<std::array<float, 2>, kMaxSections> z{};
+};
+
+struct ControllerState {
+  std::array<float, kMaxOrder> x{};       // state estimate X_k (after the step)
+  std::array<float, kMaxOrder> s{};       // sliding variable S_k
+  float u0 = 0.0f;                        // nominal input of the last step
+  float u = 0.0f;                         // applied input of the last step (after saturation)
+  float d_e = 0.0f;                       // last disturbance estimate
+  float y = 0.0f;                         // last measured y (filtered derivative)
+  float deriv = 0.0f;                     // filtered derivative memory
+  SosState q_u{};
+  SosState q_over_pn{};
+  bool started = false;                   // false until the first step after reset (Z(0) = X(0))
+};
+
+struct ControllerOutput {
+  float u = 0.0f;    // command after saturation (what the actuator should get)
+  float u0 = 0.0f;   // nominal (state feedback + feedforward)
+  float u_d = 0.0f;  // switching part
+  float d_e = 0.0f;  // DOB estimate of the input disturbance (subtracted: u = u0 + u_d - d_e)
+  float s2 = 0.0f;   // s_weight . S
+  bool saturated = false;
+};
+
+// Enable: the plant is assumed at rest at output y with u_prev applied; filters, estimate and S start there.
+void controller_reset(const ControllerParams& p, ControllerState* st, float y, float u_prev);
+ControllerOutput controller_step(const ControllerParams& p, ControllerState* st, float r, float y);
+// Host simulation of the paper's case: the whole state x (n entries) is measured; everything else identical.
+ControllerOutput controller_step_full_state(const ControllerParams& p, ControllerState* st, float r, float y,
+                                            const float* x);
+// If something downstream limited the command further (the device's own u_max), tell the controller what was
+// really applied, so the DOB, the observer and S see the truth at the next sample.
+void controller_set_applied(ControllerState* st, float u_applied);
+
+}  // namespace sea::device
