@@ -1,0 +1,149 @@
+// The device state machine: what runs on the actuator's microcontroller (and, unchanged, in the virtual SEA).
+//
+// Use: construct one Device with a Hal and a DeviceConfig (it owns no memory outside itself, touches no heap
+// and does not call the Hal from its constructor, so it may be a member of the object implementing the Hal);
+// feed it the bytes received from the host with receive() in any split, and call tick() once per sample period
+// from the sample timer (or the simulated clock) at sample_rate_hz(). Call both from the same execution
+// context (or with the timer interrupt masked around receive()): the Device is not reentrant.
+//
+// States: kIdle (u = 0), kExciting (the chirp of CHIRP_START), kRunning (the controller with the committed
+// parameter set, RUN_START), kFault (u = 0, latched until CLEAR_FAULT). Each tick reads y, checks it, computes
+// u, clamps |u| <= u_max, writes the actuator and emits at most one telemetry frame (and one FAULT frame on a
+// fault): bounded time. The watchdog stops an activity when no valid host frame arrived for watchdog_ms.
+// Every command is answered (ACK/NACK, INFO, PARAM_DATA) from receive(). The wire spec is README.md.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "sea/device/chirp.hpp"
+#include "sea/device/controller.hpp"
+#include "sea/device/frame.hpp"
+#include "sea/device/hal.hpp"
+#include "sea/device/protocol.hpp"
+#include "sea/device/reference.hpp"
+
+namespace sea::device {
+
+// Firmware version reported in INFO (kept equal to the toolchain's version by hand: the device core cannot see
+// the host's generated version header when it is cross-built).
+inline constexpr uint8_t kFirmwareVersionMajor = 0;
+inline constexpr uint8_t kFirmwareVersionMinor = 1;
+inline constexpr uint8_t kFirmwareVersionPatch = 0;
+
+// SET_LIMITS accepts watchdog periods in this range.
+inline constexpr uint16_t kMinWatchdogMs = 10;
+inline constexpr uint16_t kMaxWatchdogMs = 10000;
+
+struct DeviceConfig {
+  char name[16] = {};                   // reported in INFO, zero padded
+  uint32_t max_sample_rate_hz = 10000;  // CHIRP_START / the parameter set may not ask for more
+  float u_max = 1.0f;                   // hardware actuator limit (SET_LIMITS may lower it, never raise it)
+  float y_max = 1.0f;                   // hardware output limit (same rule)
+  uint16_t watchdog_ms = 100;
+  uint32_t default_sample_rate_hz = 1000;  // the Hal's sample timer starts at this rate
+};
+
+// Counters for link quality and diagnostics (never reset while the device runs).
+struct DeviceStats {
+  uint32_t frames_received = 0;  // good frames (CRC ok)
+  uint32_t frames_rejected = 0;  // bad COBS, bad CRC, too short or oversize
+  uint32_t replays = 0;          // repeated (id, seq) answered from the reply cache
+  uint32_t frames_sent = 0;
+  uint32_t frames_dropped = 0;  // transmit() did not accept the whole frame
+  uint32_t ticks = 0;
+  uint32_t saturated_samples = 0;
+};
+
+class Device {
+ public:
+  Device(Hal* hal, const DeviceConfig& cfg);
+
+  // Bytes from the host, any split; every complete frame is handled (and answered) before this returns.
+  void receive(const uint8_t* data, size_t n);
+  // One sample period.
+  void tick();
+
+  uint32_t sample_rate_hz() const { return sample_rate_hz_; }
+  State state() const { return state_; }
+  Fault fault() const { return fault_; }
+  const DeviceStats& stats() const { return stats_; }
+  float u_max() const { return u_max_; }
+  float y_max() const { return y_max_; }
+  uint16_t watchdog_ms() const { return watchdog_ms_; }
+  bool has_verified_params() const { return has_params_; }
+  uint32_t param_hash() const { return param_hash_; }  // 0 when there is no committed set
+
+ private:
+  void handle(const Frame& f);
+  void handle_hello(const Frame& f);
+  void handle_ping(const Frame& f);
+  void handle_stop(const Frame& f);
+  void handle_clear_fault(const Frame& f);
+  void handle_set_limits(const Frame& f);
+  void handle_chirp_start(const Frame& f);
+  void handle_param_write(const Frame& f);
+  void handle_param_commit(const Frame& f);
+  void handle_param_read(const Frame& f);
+  void handle_ref_point(const Frame& f);
+  void handle_run_start(const Frame& f);
+
+  void tick_exciting(uint32_t now_us, float y);
+  void tick_running(uint32_t now_us, float y);
+  // Returns the fault the sample y (or the watchdog) calls for, kNone if none.
+  Fault check(uint32_t now_us, float y, float y_max) const;
+  void enter_fault(Fault code, uint32_t now_us);
+  void begin_activity(State s);
+  void end_activity();
+
+  void ack(const Frame& f, uint32_t value);
+  void nack(const Frame& f, Nack reason, uint8_t detail = 0);
+  void send_reply(const Frame& f, const uint8_t* wire, size_t n);
+  bool send(const uint8_t* wire, size_t n);
+  template <class M>
+  bool send_message(const M& m, uint8_t seq);
+
+  Hal* hal_;
+  DeviceConfig cfg_;
+  State state_ = State::kIdle;
+  Fault fault_ = Fault::kNone;
+  float u_max_;
+  float y_max_;
+  uint16_t watchdog_ms_;
+  uint32_t sample_rate_hz_;
+  DeviceStats stats_{};
+  FrameReader reader_{};
+
+  // Reply cache: the last non-read-only command and the bytes of its reply (see README: retries).
+  bool cache_valid_ = false;
+  MsgId cache_id_{};
+  uint8_t cache_seq_ = 0;
+  uint8_t cache_size_ = 0;
+  std::array<uint8_t, kMaxWireFrame> cache_frame_{};
+
+  // The current activity (exciting or running).
+  bool activity_started_ = false;  // false until its first tick, which is sample 0 at t_us = 0
+  uint32_t activity_start_us_ = 0;
+  uint32_t last_rx_us_ = 0;     // arrival of the last valid host frame
+  uint32_t sample_index_ = 0;   // next sample
+  uint32_t sample_count_ = 0;   // samples in the activity; 0 = until STOP
+  uint16_t decimate_ = 1;
+  ChirpGenerator chirp_{};
+
+  // Parameter upload: staged bytes, then the committed (verified) set.
+  std::array<uint8_t, kMaxParamBytes> staging_{};
+  std::array<uint8_t, kMaxParamBytes> committed_{};
+  uint16_t committed_size_ = 0;
+  bool has_params_ = false;
+  uint32_t param_hash_ = 0;
+  ControllerParams params_{};
+  ControllerState controller_{};
+
+  // Run reference.
+  ReferenceParams reference_{};
+  ReferenceTable table_{};
+  uint64_t table_received_ = 0;  // bit i: point i received since the table's count last changed
+};
+
+}  // namespace sea::device
