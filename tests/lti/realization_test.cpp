@@ -1,0 +1,79 @@
+#include "sea/lti/realization.hpp"
+
+#include <gtest/gtest.h>
+
+namespace sea::lti {
+namespace {
+
+TEST(ControllableCanonical, MatchesThePapersEquation13) {
+  const TransferFunction g = *make_transfer_function({0.6945}, {1.0, 21.57, 49.95});
+  const StateSpace ss = controllable_canonical(g);
+  ASSERT_EQ(ss.order(), 2);
+  EXPECT_DOUBLE_EQ(ss.A(0, 0), 0.0);
+  EXPECT_DOUBLE_EQ(ss.A(0, 1), 1.0);
+  EXPECT_DOUBLE_EQ(ss.A(1, 0), -49.95);
+  EXPECT_DOUBLE_EQ(ss.A(1, 1), -21.57);
+  EXPECT_DOUBLE_EQ(ss.B(0, 0), 0.0);
+  EXPECT_DOUBLE_EQ(ss.B(1, 0), 1.0);
+  EXPECT_DOUBLE_EQ(ss.C(0, 0), 0.6945);
+  EXPECT_DOUBLE_EQ(ss.C(0, 1), 0.0);
+  EXPECT_DOUBLE_EQ(ss.D(0, 0), 0.0);
+}
+
+TEST(ControllableCanonical, PutsNumeratorCoefficientsInAscendingPowersInC) {
+  // (3 s + 2) / (2 s^2 + 4 s + 6) -> normalized (1.5 s + 1) / (s^2 + 2 s + 3): C = [1 1.5].
+  const TransferFunction g = *make_transfer_function({3.0, 2.0}, {2.0, 4.0, 6.0});
+  const StateSpace ss = controllable_canonical(g);
+  EXPECT_DOUBLE_EQ(ss.C(0, 0), 1.0);
+  EXPECT_DOUBLE_EQ(ss.C(0, 1), 1.5);
+  EXPECT_DOUBLE_EQ(ss.A(1, 0), -3.0);
+  EXPECT_DOUBLE_EQ(ss.A(1, 1), -2.0);
+}
+
+TEST(ControllableCanonical, SplitsABiproperModelIntoDirectFeedthrough) {
+  // (s + 3) / (s + 1) = 1 + 2 / (s + 1)
+  const TransferFunction g = *make_transfer_function({1.0, 3.0}, {1.0, 1.0});
+  const StateSpace ss = controllable_canonical(g);
+  EXPECT_DOUBLE_EQ(ss.D(0, 0), 1.0);
+  EXPECT_DOUBLE_EQ(ss.C(0, 0), 2.0);
+  EXPECT_DOUBLE_EQ(ss.A(0, 0), -1.0);
+}
+
+void expect_same_tf(const TransferFunction& a, const TransferFunction& b, double tol) {
+  const TransferFunction x = a.normalized();
+  const TransferFunction y = b.normalized();
+  ASSERT_EQ(x.den.size(), y.den.size());
+  ASSERT_EQ(x.num.size(), y.num.size());
+  for (Eigen::Index i = 0; i < x.den.size(); ++i) EXPECT_NEAR(x.den(i), y.den(i), tol) << "den " << i;
+  for (Eigen::Index i = 0; i < x.num.size(); ++i) EXPECT_NEAR(x.num(i), y.num(i), tol) << "num " << i;
+}
+
+TEST(ToTransferFunction, RoundTripsThePapersPlant) {
+  const TransferFunction g = *make_transfer_function({0.6945}, {1.0, 21.57, 49.95});
+  expect_same_tf(to_transfer_function(controllable_canonical(g)), g, 1e-12);
+}
+
+TEST(ToTransferFunction, RoundTripsAFourthOrderModelWithZeros) {
+  const TransferFunction g =
+      *make_transfer_function({2.0, 5.0, 3.0}, {1.0, 40.0, 900.0, 5000.0, 12000.0});
+  expect_same_tf(to_transfer_function(controllable_canonical(g)), g, 1e-8);
+}
+
+TEST(ToTransferFunction, RoundTripsABiproperModel) {
+  const TransferFunction g = *make_transfer_function({2.0, 1.0, 7.0}, {1.0, 3.0, 4.0});
+  expect_same_tf(to_transfer_function(controllable_canonical(g)), g, 1e-12);
+}
+
+TEST(ToTransferFunction, HandlesANonCanonicalRealization) {
+  // Physical coordinates of a mass-spring-damper: x' = v, m v' = -k x - b v + f, y = x.
+  const double m = 2.0, b = 3.0, k = 8.0;
+  StateSpace ss;
+  ss.A = (Eigen::MatrixXd(2, 2) << 0.0, 1.0, -k / m, -b / m).finished();
+  ss.B = (Eigen::MatrixXd(2, 1) << 0.0, 1.0 / m).finished();
+  ss.C = (Eigen::MatrixXd(1, 2) << 1.0, 0.0).finished();
+  ss.D = Eigen::MatrixXd::Zero(1, 1);
+  expect_same_tf(to_transfer_function(ss), *make_transfer_function({1.0}, {m, b, k}), 1e-12);
+}
+
+}  // namespace
+}  // namespace sea::lti
