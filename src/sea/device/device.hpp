@@ -95,14 +95,16 @@ class Device {
   Fault check(uint32_t now_us, float y, float y_max) const;
   void enter_fault(Fault code, uint32_t now_us);
   void begin_activity(State s);
-  void end_activity();
 
   void ack(const Frame& f, uint32_t value);
   void nack(const Frame& f, Nack reason, uint8_t detail = 0);
-  void send_reply(const Frame& f, const uint8_t* wire, size_t n);
-  bool send(const uint8_t* wire, size_t n);
+  // Sends the answer to command f (same seq) and keeps it in the reply cache if f is a cached command.
   template <class M>
-  bool send_message(const M& m, uint8_t seq);
+  void reply(const Frame& f, const M& m);
+  // Device-originated frames (telemetry, FAULT) use seq 0.
+  template <class M>
+  void send_message(const M& m, uint8_t seq);
+  bool send(const uint8_t* wire, size_t n);
 
   Hal* hal_;
   DeviceConfig cfg_;

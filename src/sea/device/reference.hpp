@@ -50,7 +50,8 @@ enum class ReferenceError : uint8_t {
   kBadStart,      // start_s < 0
   kBadDuration,   // duration_s < 0 or the run would exceed 2^31 samples
   kBadTable,      // table kind with no points, points missing, or t_s not strictly increasing
-  kBadSampleRate,
+  kBadSampleRate,  // the parameter set's sample rate is zero
+  kBadDecimate,    // RUN_START decimate == 0
 };
 
 const char* to_string(ReferenceError e);

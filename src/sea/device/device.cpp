@@ -1,0 +1,537 @@
+#include "sea/device/device.hpp"
+
+#include <cassert>
+#include <cmath>
+
+#include "sea/device/crc.hpp"
+
+namespace sea::device {
+namespace {
+
+bool is_command(MsgId id) {
+  switch (id) {
+    case MsgId::kHello:
+    case MsgId::kPing:
+    case MsgId::kStop:
+    case MsgId::kClearFault:
+    case MsgId::kSetLimits:
+    case MsgId::kChirpStart:
+    case MsgId::kParamWrite:
+    case MsgId::kParamCommit:
+    case MsgId::kParamRead:
+    case MsgId::kRefPoint:
+    case MsgId::kRunStart: return true;
+    default: return false;
+  }
+}
+
+// Commands whose reply is cached so that a retry (same id and seq) is answered without applying it twice.
+// HELLO, PING and PARAM_READ change nothing and are always executed afresh (and do not disturb the cache, so a
+// heartbeat between a command and its retry is harmless).
+bool is_cached(MsgId id) {
+  return is_command(id) && id != MsgId::kHello && id != MsgId::kPing && id != MsgId::kParamRead;
+}
+
+bool is_active(State s) { return s == State::kExciting || s == State::kRunning; }
+
+template <class E>
+uint8_t code(E e) {
+  return static_cast<uint8_t>(e);
+}
+
+}  // namespace
+
+Device::Device(Hal* hal, const DeviceConfig& cfg)
+    : hal_(hal),
+      cfg_(cfg),
+      u_max_(cfg.u_max),
+      y_max_(cfg.y_max),
+      watchdog_ms_(cfg.watchdog_ms),
+      sample_rate_hz_(cfg.default_sample_rate_hz) {
+  assert(hal != nullptr);
+}
+
+// ---- receive --------------------------------------------------------------------------------------------------
+void Device::receive(const uint8_t* data, size_t n) {
+  for (size_t i = 0; i < n; ++i) {
+    if (!reader_.push(data[i])) continue;
+    ++stats_.frames_received;
+    last_rx_us_ = hal_->now_us();  // any valid frame from the host feeds the watchdog
+    handle(reader_.frame());
+  }
+  stats_.frames_rejected = reader_.bad_frames();
+}
+
+void Device::handle(const Frame& f) {
+  if (is_cached(f.id) && cache_valid_ && cache_id_ == f.id && cache_seq_ == f.seq) {
+    ++stats_.replays;
+    send(cache_frame_.data(), cache_size_);
+    return;
+  }
+  switch (f.id) {
+    case MsgId::kHello: handle_hello(f); return;
+    case MsgId::kPing: handle_ping(f); return;
+    case MsgId::kStop: handle_stop(f); return;
+    case MsgId::kClearFault: handle_clear_fault(f); return;
+    case MsgId::kSetLimits: handle_set_limits(f); return;
+    case MsgId::kChirpStart: handle_chirp_start(f); return;
+    case MsgId::kParamWrite: handle_param_write(f); return;
+    case MsgId::kParamCommit: handle_param_commit(f); return;
+    case MsgId::kParamRead: handle_param_read(f); return;
+    case MsgId::kRefPoint: handle_ref_point(f); return;
+    case MsgId::kRunStart: handle_run_start(f); return;
+    default: nack(f, Nack::kUnknownMsg); return;
+  }
+}
+
+void Device::handle_hello(const Frame& f) {
+  HelloCmd m;
+  if (!decode(f.payload.data(), f.size, &m)) {
+    nack(f, Nack::kBadLength);
+    return;
+  }
+  cache_valid_ = false;  // a new session starts with HELLO: its sequence numbers start afresh
+  InfoMsg info;
+  for (size_t i = 0; i < kDeviceNameSize; ++i) info.name[i] = cfg_.name[i];
+  info.fw_major = kFirmwareVersionMajor;
+  info.fw_minor = kFirmwareVersionMinor;
+  info.fw_patch = kFirmwareVersionPatch;
+  info.protocol_version = kProtocolVersion;
+  info.schema_hash = kSchemaHash;
+  info.max_sample_rate_hz = cfg_.max_sample_rate_hz;
+  info.u_max = u_max_;
+  info.y_max = y_max_;
+  info.watchdog_ms = watchdog_ms_;
+  info.state = state_;
+  info.fault = fault_;
+  info.sample_rate_hz = sample_rate_hz_;
+  reply(f, info);
+}
+
+void Device::handle_ping(const Frame& f) {
+  PingCmd m;
+  if (!decode(f.payload.data(), f.size, &m)) {
+    nack(f, Nack::kBadLength);
+    return;
+  }
+  ack(f, static_cast<uint32_t>(code(state_)) | (static_cast<uint32_t>(code(fault_)) << 8));
+}
+
+void Device::handle_stop(const Frame& f) {
+  StopCmd m;
+  if (!decode(f.payload.data(), f.size, &m)) {
+    nack(f, Nack::kBadLength);
+    return;
+  }
+  if (is_active(state_)) state_ = State::kIdle;
+  hal_->write_actuator(0.0f);  // at once, not at the next tick
+  ack(f, 0);
+}
+
+void Device::handle_clear_fault(const Frame& f) {
+  ClearFaultCmd m;
+  if (!decode(f.payload.data(), f.size, &m)) {
+    nack(f, Nack::kBadLength);
+    return;
+  }
+  if (state_ == State::kFault) {
+    state_ = State::kIdle;
+    fault_ = Fault::kNone;
+  }
+  ack(f, 0);
+}
+
+void Device::handle_set_limits(const Frame& f) {
+  SetLimitsCmd m;
+  if (!decode(f.payload.data(), f.size, &m)) {
+    nack(f, Nack::kBadLength);
+    return;
+  }
+  if (is_active(state_)) {
+    nack(f, Nack::kWrongState);
+    return;
+  }
+  LimitsError e = LimitsError::kOk;
+  if (!std::isfinite(m.u_max) || !std::isfinite(m.y_max)) {
+    e = LimitsError::kNonFinite;
+  } else if (!(m.u_max > 0.0f) || m.u_max > cfg_.u_max) {
+    e = LimitsError::kUMax;
+  } else if (!(m.y_max > 0.0f) || m.y_max > cfg_.y_max) {
+    e = LimitsError::kYMax;
+  } else if (m.watchdog_ms < kMinWatchdogMs || m.watchdog_ms > kMaxWatchdogMs) {
+    e = LimitsError::kWatchdog;
+  }
+  if (e != LimitsError::kOk) {
+    nack(f, Nack::kInvalidParam, code(e));
+    return;
+  }
+  u_max_ = m.u_max;
+  y_max_ = m.y_max;
+  watchdog_ms_ = m.watchdog_ms;
+  ack(f, 0);
+}
+
+void Device::handle_chirp_start(const Frame& f) {
+  ChirpStartCmd m;
+  if (!decode(f.payload.data(), f.size, &m)) {
+    nack(f, Nack::kBadLength);
+    return;
+  }
+  if (state_ == State::kFault) {
+    nack(f, Nack::kFaultLatched, code(fault_));
+    return;
+  }
+  if (is_active(state_)) {
+    nack(f, Nack::kWrongState);
+    return;
+  }
+  ChirpError e = validate(m.chirp);
+  if (e == ChirpError::kOk && m.chirp.sample_rate_hz > cfg_.max_sample_rate_hz) {
+    e = ChirpError::kBadSampleRate;
+  }
+  if (e == ChirpError::kOk && !hal_->set_sample_rate_hz(m.chirp.sample_rate_hz)) {
+    e = ChirpError::kBadSampleRate;
+  }
+  if (e != ChirpError::kOk) {
+    nack(f, Nack::kInvalidParam, code(e));
+    return;
+  }
+  sample_rate_hz_ = m.chirp.sample_rate_hz;
+  chirp_ = ChirpGenerator(m.chirp);
+  sample_count_ = chirp_.sample_count();
+  decimate_ = m.chirp.decimate;
+  begin_activity(State::kExciting);
+  ack(f, sample_count_);
+}
+
+void Device::handle_param_write(const Frame& f) {
+  ParamWriteCmd m;
+  if (!decode(f.payload.data(), f.size, &m)) {
+    nack(f, Nack::kBadLength);
+    return;
+  }
+  if (is_active(state_)) {
+    nack(f, Nack::kWrongState);
+    return;
+  }
+  if (static_cast<size_t>(m.offset) + m.n > kMaxParamBytes) {
+    nack(f, Nack::kInvalidParam, code(ParamError::kBadLength));
+    return;
+  }
+  for (size_t i = 0; i < m.n; ++i) staging_[m.offset + i] = m.bytes[i];
+  ack(f, static_cast<uint32_t>(m.offset) + m.n);
+}
+
+void Device::handle_param_commit(const Frame& f) {
+  ParamCommitCmd m;
+  if (!decode(f.payload.data(), f.size, &m)) {
+    nack(f, Nack::kBadLength);
+    return;
+  }
+  if (is_active(state_)) {
+    nack(f, Nack::kWrongState);
+    return;
+  }
+  // Any commit attempt retires the previous set: after a failed upload nothing stale can be run.
+  has_params_ = false;
+  param_hash_ = 0;
+  committed_size_ = 0;
+  if (m.total_length == 0 || m.total_length > kMaxParamBytes) {
+    nack(f, Nack::kInvalidParam, code(ParamError::kBadLength));
+    return;
+  }
+  const uint32_t hash = crc32_ieee(staging_.data(), m.total_length);
+  if (hash != m.expected_hash) {
+    nack(f, Nack::kHashMismatch);
+    return;
+  }
+  ParamError e = decode(staging_.data(), m.total_length, &params_);
+  if (e == ParamError::kOk) e = validate(params_);
+  if (e == ParamError::kOk && params_.sample_rate_hz > cfg_.max_sample_rate_hz) {
+    e = ParamError::kUnsupportedRate;
+  }
+  if (e != ParamError::kOk) {
+    nack(f, Nack::kInvalidParam, code(e));
+    return;
+  }
+  for (size_t i = 0; i < m.total_length; ++i) committed_[i] = staging_[i];
+  committed_size_ = m.total_length;
+  param_hash_ = hash;
+  has_params_ = true;
+  ack(f, hash);
+}
+
+void Device::handle_param_read(const Frame& f) {
+  ParamReadCmd m;
+  if (!decode(f.payload.data(), f.size, &m)) {
+    nack(f, Nack::kBadLength);
+    return;
+  }
+  if (!has_params_) {
+    nack(f, Nack::kNoVerifiedParams);
+    return;
+  }
+  if (m.n > kMaxParamChunk || static_cast<size_t>(m.offset) + m.n > committed_size_) {
+    nack(f, Nack::kInvalidParam, code(ParamError::kBadLength));
+    return;
+  }
+  ParamDataMsg d;
+  d.offset = m.offset;
+  d.n = m.n;
+  for (size_t i = 0; i < m.n; ++i) d.bytes[i] = committed_[m.offset + i];
+  reply(f, d);
+}
+
+void Device::handle_ref_point(const Frame& f) {
+  RefPointCmd m;
+  if (!decode(f.payload.data(), f.size, &m)) {
+    nack(f, Nack::kBadLength);
+    return;
+  }
+  if (is_active(state_)) {
+    nack(f, Nack::kWrongState);
+    return;
+  }
+  if (m.count == 0 || m.count > kMaxReferencePoints || m.index >= m.count) {
+    nack(f, Nack::kInvalidParam, code(ReferenceError::kBadTable));
+    return;
+  }
+  if (!std::isfinite(m.t_s) || !std::isfinite(m.r)) {
+    nack(f, Nack::kInvalidParam, code(ReferenceError::kNonFinite));
+    return;
+  }
+  if (m.count != table_.count) {  // a new table: forget which points arrived
+    table_.count = m.count;
+    table_received_ = 0;
+  }
+  table_.points[m.index] = ReferencePoint{m.t_s, m.r};
+  table_received_ |= uint64_t{1} << m.index;
+  ack(f, 0);
+}
+
+void Device::handle_run_start(const Frame& f) {
+  RunStartCmd m;
+  if (!decode(f.payload.data(), f.size, &m)) {
+    nack(f, Nack::kBadLength);
+    return;
+  }
+  if (state_ == State::kFault) {
+    nack(f, Nack::kFaultLatched, code(fault_));
+    return;
+  }
+  if (is_active(state_)) {
+    nack(f, Nack::kWrongState);
+    return;
+  }
+  if (!has_params_) {
+    nack(f, Nack::kNoVerifiedParams);
+    return;
+  }
+  if (m.param_hash != param_hash_) {
+    nack(f, Nack::kHashMismatch);
+    return;
+  }
+  const uint32_t rate_hz = params_.sample_rate_hz;
+  ReferenceError e = validate(m.reference, table_, rate_hz);
+  if (e == ReferenceError::kOk && m.decimate == 0) e = ReferenceError::kBadDecimate;
+  if (e == ReferenceError::kOk && m.reference.kind == ReferenceKind::kTable) {
+    const uint64_t all =
+        table_.count >= 64 ? ~uint64_t{0} : (uint64_t{1} << table_.count) - uint64_t{1};
+    if (table_received_ != all) e = ReferenceError::kBadTable;
+  }
+  if (e == ReferenceError::kOk &&
+      (rate_hz > cfg_.max_sample_rate_hz || !hal_->set_sample_rate_hz(rate_hz))) {
+    e = ReferenceError::kBadSampleRate;
+  }
+  if (e != ReferenceError::kOk) {
+    nack(f, Nack::kInvalidParam, code(e));
+    return;
+  }
+  sample_rate_hz_ = rate_hz;
+  reference_ = m.reference;
+  decimate_ = m.decimate;
+  sample_count_ = reference_sample_count(m.reference, rate_hz);
+  begin_activity(State::kRunning);
+  ack(f, param_hash_);
+}
+
+// ---- tick -----------------------------------------------------------------------------------------------------
+void Device::tick() {
+  const uint32_t now_us = hal_->now_us();
+  const float y = hal_->read_sensor();
+  ++stats_.ticks;
+  switch (state_) {
+    case State::kIdle: {
+      hal_->write_actuator(0.0f);
+      const Fault f = check(now_us, y, y_max_);
+      if (f != Fault::kNone) enter_fault(f, now_us);
+      return;
+    }
+    case State::kFault: hal_->write_actuator(0.0f); return;
+    case State::kExciting: tick_exciting(now_us, y); return;
+    case State::kRunning: tick_running(now_us, y); return;
+  }
+}
+
+Fault Device::check(uint32_t now_us, float y, float y_max) const {
+  // Unsigned difference: correct across the 2^32 us wrap of the clock.
+  if (is_active(state_) &&
+      now_us - last_rx_us_ > static_cast<uint32_t>(watchdog_ms_) * uint32_t{1000}) {
+    return Fault::kWatchdog;
+  }
+  if (!std::isfinite(y)) return Fault::kSensor;
+  if (std::fabs(y) > y_max) return Fault::kYLimit;
+  return Fault::kNone;
+}
+
+void Device::tick_exciting(uint32_t now_us, float y) {
+  if (!activity_started_) {
+    activity_started_ = true;
+    activity_start_us_ = now_us;
+  }
+  TelemetryChirpMsg m;
+  m.seq = sample_index_;
+  m.t_us = now_us - activity_start_us_;
+  m.y = y;
+  const Fault f = check(now_us, y, y_max_);
+  if (f != Fault::kNone) {
+    hal_->write_actuator(0.0f);
+    m.u = 0.0f;
+    m.flags = kFlagFault;
+    send_message(m, 0);
+    enter_fault(f, now_us);
+    return;
+  }
+  float u = chirp_.value(sample_index_);
+  if (u > u_max_ || u < -u_max_) {
+    u = u > 0.0f ? u_max_ : -u_max_;
+    m.flags |= kFlagSaturated;
+    ++stats_.saturated_samples;
+  }
+  hal_->write_actuator(u);
+  m.u = u;
+  const bool last = sample_index_ + 1 >= sample_count_;
+  if (last) m.flags |= kFlagLast;
+  if (last || sample_index_ % decimate_ == 0) send_message(m, 0);
+  ++sample_index_;
+  if (last) state_ = State::kIdle;  // u is held for this period; the next (idle) tick writes 0
+}
+
+void Device::tick_running(uint32_t now_us, float y) {
+  if (!activity_started_) {
+    activity_started_ = true;
+    activity_start_us_ = now_us;
+  }
+  TelemetryRunMsg m;
+  m.seq = sample_index_;
+  m.t_us = now_us - activity_start_us_;
+  m.y = y;
+  m.param_hash = param_hash_;
+  // The tighter of the device's limit and the parameter set's own.
+  const float y_max = params_.y_max < y_max_ ? params_.y_max : y_max_;
+  Fault f = check(now_us, y, y_max);
+  ControllerOutput out;
+  if (f == Fault::kNone) {
+    if (sample_index_ == 0) controller_reset(params_, &controller_, y, 0.0f);  // idle held u = 0
+    m.r = reference_value(reference_, table_,
+                          static_cast<double>(sample_index_) / static_cast<double>(sample_rate_hz_));
+    out = controller_step(params_, &controller_, m.r, y);
+    if (!std::isfinite(out.u)) f = Fault::kInternal;
+  }
+  if (f != Fault::kNone) {
+    hal_->write_actuator(0.0f);
+    m.u = 0.0f;
+    m.flags = kFlagFault;
+    send_message(m, 0);
+    enter_fault(f, now_us);
+    return;
+  }
+  float u = out.u;
+  bool saturated = out.saturated;
+  if (u > u_max_ || u < -u_max_) {
+    u = u > 0.0f ? u_max_ : -u_max_;
+    saturated = true;
+    controller_set_applied(&controller_, u);  // the DOB and observer must see what was really applied
+  }
+  if (saturated) {
+    m.flags |= kFlagSaturated;
+    ++stats_.saturated_samples;
+  }
+  hal_->write_actuator(u);
+  m.u = u;
+  m.u0 = out.u0;
+  m.u_d = out.u_d;
+  m.d_e = out.d_e;
+  m.s2 = out.s2;
+  const bool last = sample_count_ != 0 && sample_index_ + 1 >= sample_count_;
+  if (last) m.flags |= kFlagLast;
+  if (last || sample_index_ % decimate_ == 0) send_message(m, 0);
+  ++sample_index_;
+  if (last) state_ = State::kIdle;
+}
+
+void Device::enter_fault(Fault fault_code, uint32_t now_us) {
+  hal_->write_actuator(0.0f);
+  state_ = State::kFault;
+  fault_ = fault_code;
+  FaultMsg m;
+  m.code = fault_code;
+  m.t_us = now_us - activity_start_us_;
+  send_message(m, 0);
+}
+
+void Device::begin_activity(State s) {
+  state_ = s;
+  activity_started_ = false;
+  sample_index_ = 0;
+}
+
+// ---- replies --------------------------------------------------------------------------------------------------
+void Device::ack(const Frame& f, uint32_t value) {
+  AckMsg m;
+  m.msg_id = f.id;
+  m.value = value;
+  reply(f, m);
+}
+
+void Device::nack(const Frame& f, Nack reason, uint8_t detail) {
+  NackMsg m;
+  m.msg_id = f.id;
+  m.reason = reason;
+  m.detail = detail;
+  reply(f, m);
+}
+
+template <class M>
+void Device::reply(const Frame& f, const M& m) {
+  std::array<uint8_t, kMaxWireFrame> wire{};
+  const size_t n = encode_message(m, f.seq, wire.data(), wire.size());
+  assert(n > 0);
+  send(wire.data(), n);
+  if (is_cached(f.id)) {
+    cache_valid_ = true;
+    cache_id_ = f.id;
+    cache_seq_ = f.seq;
+    cache_size_ = static_cast<uint8_t>(n);
+    for (size_t i = 0; i < n; ++i) cache_frame_[i] = wire[i];
+  }
+}
+
+template <class M>
+void Device::send_message(const M& m, uint8_t seq) {
+  std::array<uint8_t, kMaxWireFrame> wire{};
+  const size_t n = encode_message(m, seq, wire.data(), wire.size());
+  assert(n > 0);
+  send(wire.data(), n);
+}
+
+bool Device::send(const uint8_t* wire, size_t n) {
+  if (hal_->transmit(wire, n) == n) {
+    ++stats_.frames_sent;
+    return true;
+  }
+  ++stats_.frames_dropped;
+  return false;
+}
+
+}  // namespace sea::device
