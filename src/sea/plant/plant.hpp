@@ -8,9 +8,9 @@
 // discrete matrices exp([[A B];[0 0]] dt) are computed once per distinct dt and cached. The disturbance d is
 // evaluated at the START of each advance() and held over it (so a step at 1 s acts from the advance that
 // starts at t >= 1 s - 1 ns); it adds to u at the input: x' = A x + B (u + d). With Coulomb friction on,
-// advance() sub-steps at friction_substep_s and uses a stick-slip model: the screw sticks (v = 0) while the
-// other forces are within +-coulomb_friction_n, and a velocity sign change inside a sub-step ends in
-// sticking rather than chattering.
+// advance() sub-steps at friction_substep_s and uses a stick-slip model (Karnopp): the screw sticks (v = 0)
+// while the other forces are within +-coulomb_friction_n and its speed is below what friction removes in
+// one sub-step; a velocity sign change inside a sub-step ends in sticking rather than chattering.
 //
 // State (state()): [x deflection m, v velocity m/s] and, with the fast mode, [f actuator force N, f' N/s].
 // Not thread-safe; one owner drives it. Not a model of backlash, hysteresis or temperature.
@@ -50,7 +50,7 @@ class Plant {
   bool saturated() const { return saturated_; }
   // d at time_s() (u units).
   double disturbance();
-  Eigen::VectorXd state() const { return x_; }
+  const Eigen::VectorXd& state() const { return x_; }
   // The state in the paper's controllable-canonical coordinates of the ideal 2nd-order G:
   // [x1 = y_true / b0, x2 = x1'] (the fast mode, if any, is not part of it).
   Eigen::Vector2d canonical_state() const;
@@ -85,6 +85,7 @@ class Plant {
   Eigen::MatrixXd b_;  // continuous B (u, force)
   std::vector<Discrete> cache_;
   Eigen::VectorXd x_;
+  Eigen::VectorXd x_next_;  // scratch, so a step allocates nothing
   double time_s_ = 0.0;
   double commanded_u_ = 0.0;
   double applied_u_ = 0.0;
