@@ -1,0 +1,220 @@
+#include "sea/identify/preprocess.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <numbers>
+#include <vector>
+
+#include "sea/identify/frf.hpp"
+
+namespace sea::identify {
+namespace {
+
+// A single sine leaves ~all of its power in the main lobe of the Hann window. A chirp or noise spreads it:
+// a 60 s 0.1-20 Hz chirp puts well under 5 % in any main lobe, a 1 s chirp over 1-15 Hz under 40 %.
+constexpr double kSingleFrequencyFraction = 0.9;
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+// "log.csv line 57" or "log.csv sample 55".
+std::string at(const Signals& s, std::size_t i) {
+  std::string prefix = s.source.empty() ? std::string("data") : s.source;
+  if (i < s.lines.size()) return prefix + " line " + std::to_string(s.lines[i]);
+  return prefix + " sample " + std::to_string(i);
+}
+
+}  // namespace
+
+const char* offset_name(OffsetRemoval offset) {
+  switch (offset) {
+    case OffsetRemoval::kMean:
+      return "mean";
+    case OffsetRemoval::kInitial:
+      return "initial";
+    case OffsetRemoval::kNone:
+      return "none";
+  }
+  return "none";
+}
+
+std::optional<std::string> PreprocessOptions::validate() const {
+  if (!std::isfinite(trim_s) || trim_s < 0.0) return "trim: must be >= 0 s, got " + num(trim_s);
+  if (!(time_tolerance > 0.0 && time_tolerance < 0.5)) {
+    return "time tolerance: must be in (0, 0.5), got " + num(time_tolerance);
+  }
+  if (min_samples < 16) return "min samples: must be >= 16, got " + std::to_string(min_samples);
+  return std::nullopt;
+}
+
+Excitation excitation(const Eigen::VectorXd& u, double sample_time_s) {
+  Excitation e;
+  if (u.size() < 32) return e;
+  // One Hann-windowed periodogram of the whole record, zero padded to a power of two: the finest
+  // resolution the data allows (fs / N), so a chirp spreads over many bins even in a short record while
+  // a sine stays in the window's main lobe. Welch averaging would trade that resolution for variance,
+  // which a share-of-power test does not need.
+  std::size_t len = 1;
+  while (len < static_cast<std::size_t>(u.size())) len <<= 1;
+  const double mean = u.mean();
+  std::vector<std::complex<double>> buf(len, {0.0, 0.0});
+  const double n = static_cast<double>(u.size());
+  for (Eigen::Index k = 0; k < u.size(); ++k) {
+    const double w = 0.5 * (1.0 - std::cos(2.0 * std::numbers::pi * static_cast<double>(k) / n));
+    buf[static_cast<std::size_t>(k)] = {(u(k) - mean) * w, 0.0};
+  }
+  fft_radix2(&buf);
+  // Bin 0 (DC) is left out; bins 1..len/2.
+  const std::size_t bins = len / 2;
+  Eigen::VectorXd ac(static_cast<Eigen::Index>(bins));
+  for (std::size_t k = 1; k <= bins; ++k) ac(static_cast<Eigen::Index>(k - 1)) = std::norm(buf[k]);
+  const double total = ac.sum();
+  if (!(total > 0.0)) return e;
+  const double df = 1.0 / (sample_time_s * static_cast<double>(len));
+  // The Hann main lobe is +-2 bins of fs / N wide; zero padding to len >= N widens it in bins by len / N.
+  const Eigen::Index lobe = static_cast<Eigen::Index>(std::ceil(2.0 * static_cast<double>(len) / n)) + 1;
+  Eigen::Index peak = 0;
+  ac.maxCoeff(&peak);
+  const Eigen::Index lo = std::max<Eigen::Index>(0, peak - lobe);
+  const Eigen::Index hi = std::min<Eigen::Index>(ac.size() - 1, peak + lobe);
+  e.peak_fraction = ac.segment(lo, hi - lo + 1).sum() / total;
+  e.peak_hz = static_cast<double>(peak + 1) * df;
+  double cum = 0.0;
+  bool have_lo = false;
+  for (Eigen::Index k = 0; k < ac.size(); ++k) {
+    cum += ac(k);
+    if (!have_lo && cum >= 0.05 * total) {
+      e.band_lo_hz = static_cast<double>(k + 1) * df;
+      have_lo = true;
+    }
+    if (cum >= 0.95 * total) {
+      e.band_hi_hz = static_cast<double>(k + 1) * df;
+      break;
+    }
+  }
+  return e;
+}
+
+Result<PreprocessResult> preprocess(const Signals& s, const PreprocessOptions& options) {
+  if (auto bad = options.validate()) return fail(ErrorCode::kInvalidOptions, *bad);
+  const std::string src = s.source.empty() ? std::string("data") : s.source;
+  const std::size_t n = s.t.size();
+  if (s.u.size() != n || s.y.size() != n || (!s.seq.empty() && s.seq.size() != n)) {
+    return fail(ErrorCode::kBadData, src + ": t, u, y (and seq) must have the same length; got " +
+                                         std::to_string(n) + ", " + std::to_string(s.u.size()) + ", " +
+                                         std::to_string(s.y.size()));
+  }
+  if (n < 2) {
+    return fail(ErrorCode::kTooFewSamples, src + ": " + std::to_string(n) + " samples; at least " +
+                                               std::to_string(options.min_samples) + " are needed");
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const double vals[] = {s.t[i], s.u[i], s.y[i]};
+    const char* names[] = {"t", "u", "y"};
+    for (int c = 0; c < 3; ++c) {
+      if (!std::isfinite(vals[c])) {
+        return fail(ErrorCode::kBadData, at(s, i) + ": " + names[c] + " is not a finite number");
+      }
+    }
+  }
+  // 1. Time strictly increasing.
+  for (std::size_t i = 1; i < n; ++i) {
+    if (!(s.t[i] > s.t[i - 1])) {
+      return fail(ErrorCode::kBadData, at(s, i) + ": time " + (s.t[i] == s.t[i - 1] ? "repeats" : "goes backwards") +
+                                           " (t = " + num(s.t[i]) + " after " + num(s.t[i - 1]) + ")");
+    }
+  }
+  // 2. Sequence gaps before uniformity: a lost sample also breaks uniform time, and "3 samples lost" says
+  // more than "time step 4 ms".
+  if (!s.seq.empty()) {
+    const double step = s.seq[1] - s.seq[0];
+    if (!(step >= 1.0)) {
+      return fail(ErrorCode::kBadData, at(s, 1) + ": seq does not increase (" + num(s.seq[1]) + " after " +
+                                           num(s.seq[0]) + ")");
+    }
+    for (std::size_t i = 1; i < n; ++i) {
+      const double d = s.seq[i] - s.seq[i - 1];
+      if (d != step) {
+        if (d > step) {
+          return fail(ErrorCode::kBadData,
+                      at(s, i) + ": sequence gap, seq jumps from " + num(s.seq[i - 1]) + " to " +
+                          num(s.seq[i]) + " (" + num(d / step - 1.0) + " samples lost)");
+        }
+        return fail(ErrorCode::kBadData, at(s, i) + ": seq out of order (" + num(s.seq[i]) + " after " +
+                                             num(s.seq[i - 1]) + ")");
+      }
+    }
+  }
+  // 3. Uniform time.
+  const double dt = (s.t[n - 1] - s.t[0]) / static_cast<double>(n - 1);
+  for (std::size_t i = 1; i < n; ++i) {
+    const double step = s.t[i] - s.t[i - 1];
+    if (std::abs(step - dt) > options.time_tolerance * dt) {
+      return fail(ErrorCode::kBadData, at(s, i) + ": non-uniform time step " + num(step) + " s (mean step " +
+                                           num(dt) + " s, tolerance " + num(100.0 * options.time_tolerance) +
+                                           " %)");
+    }
+  }
+  // 4. Trim, then enough samples.
+  std::size_t first = 0;
+  while (first < n && s.t[first] - s.t[0] < options.trim_s - 0.5 * dt) ++first;
+  const std::size_t kept = n - first;
+  if (kept < static_cast<std::size_t>(options.min_samples)) {
+    return fail(ErrorCode::kTooFewSamples,
+                src + ": " + std::to_string(kept) + " samples" +
+                    (first > 0 ? " after trimming " + num(options.trim_s) + " s" : std::string()) +
+                    "; at least " + std::to_string(options.min_samples) + " are needed");
+  }
+  PreprocessResult out;
+  out.first_sample = static_cast<int>(first);
+  out.trimmed_samples = static_cast<int>(first);
+  Dataset& d = out.data;
+  d.sample_time_s = dt;
+  d.t0_s = s.t[first];
+  d.u = Eigen::Map<const Eigen::VectorXd>(s.u.data() + first, static_cast<Eigen::Index>(kept));
+  d.y = Eigen::Map<const Eigen::VectorXd>(s.y.data() + first, static_cast<Eigen::Index>(kept));
+  // 5. Excitation.
+  const double umax = d.u.maxCoeff();
+  const double umin = d.u.minCoeff();
+  if (umax - umin <= 1e-12 * std::max(1.0, std::abs(umax))) {
+    return fail(ErrorCode::kNotExcited, at(s, first) + ": input u is constant (" + num(umin) +
+                                            ") over the whole record; nothing to identify");
+  }
+  out.excitation = excitation(d.u, dt);
+  if (out.excitation.peak_fraction > kSingleFrequencyFraction) {
+    return fail(ErrorCode::kNotExcited,
+                src + ": input u has " + num(std::round(100.0 * out.excitation.peak_fraction)) +
+                    " % of its power near " + num(out.excitation.peak_hz) +
+                    " Hz; a single frequency cannot identify a transfer function (use a chirp or noise)");
+  }
+  // Offsets.
+  switch (options.offset) {
+    case OffsetRemoval::kMean:
+      out.u_offset = d.u.mean();
+      out.y_offset = d.y.mean();
+      break;
+    case OffsetRemoval::kInitial: {
+      out.u_offset = d.u(0);
+      Eigen::Index rest = 1;
+      while (rest < d.size() && d.u(rest) == d.u(0)) ++rest;
+      out.y_offset = d.y.head(rest).mean();
+      if (rest == 1) {
+        out.warnings.push_back("offset 'initial': the input changes at the first sample, so the output "
+                               "offset is y[0] alone (noisy); a settle period before the excitation helps");
+      }
+      break;
+    }
+    case OffsetRemoval::kNone:
+      break;
+  }
+  d.u.array() -= out.u_offset;
+  d.y.array() -= out.y_offset;
+  return out;
+}
+
+}  // namespace sea::identify

@@ -1,0 +1,83 @@
+// Data checks and preprocessing: raw logged signals in, a checked Dataset (dataset.hpp) out.
+//
+// preprocess() checks, in this order, and stops at the first problem with a one-line message that names
+// the source (the file), the line of the offending sample when lines are given, and what was expected:
+//   1. u, y, t (and seq when given) have the same length, and every value is finite;
+//   2. time strictly increases, and is uniform: every step within `time_tolerance` (relative) of the mean
+//      step (t_last - t_first) / (N - 1);
+//   3. when seq is given: it increases by the same step every sample (the logger's decimation), so a jump
+//      means lost samples;
+//   4. after trimming the first `trim_s` seconds, at least `min_samples` samples remain;
+//   5. the input excites: it is not constant, and its power is not all at one frequency (a single sine
+//      determines only two parameters of a transfer function);
+// then removes the offsets (mean | initial | none) from u and y. It does not filter, resample, or fill gaps:
+// a log with a hole is an error, not something to patch silently.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sea/identify/dataset.hpp"
+#include "sea/identify/error.hpp"
+
+namespace sea::identify {
+
+// The signals of one log, as read (sea::io::LogSignals carries the same fields).
+struct Signals {
+  std::vector<double> t, u, y;
+  std::vector<double> seq;   // empty: no sequence column
+  std::vector<int> lines;    // file line of each sample (empty: messages give the sample index instead)
+  std::string source;        // file name for messages
+};
+
+enum class OffsetRemoval {
+  kMean,     // subtract the mean of u and of y
+  kInitial,  // subtract u[0], and the mean of y over the samples before u first changes (the rest level)
+  kNone,
+};
+
+struct PreprocessOptions {
+  OffsetRemoval offset = OffsetRemoval::kInitial;
+  double trim_s = 0.0;  // seconds dropped from the start (e.g. a settle period with a transient)
+  // Relative time-step tolerance. 1 %: a device clock is exact to far better than that, and timestamps
+  // printed with 6 decimals at 1 kHz are exact; a lost sample (a 100 % step) or a host-side timestamp
+  // with scheduler jitter is caught.
+  double time_tolerance = 0.01;
+  // Minimum samples after trimming. 100: below that the noise level and the residual tests over 25 lags
+  // say little (the 99 % band 2.58/sqrt(N) would be 0.26); the fit itself may ask for more.
+  int min_samples = 100;
+
+  // nullopt when usable, else a one-line message naming the bad option.
+  std::optional<std::string> validate() const;
+};
+
+// Power spread of a signal (see excitation()).
+struct Excitation {
+  double band_lo_hz = 0.0;  // 5 % of the input power (DC excluded) lies below this frequency
+  double band_hi_hz = 0.0;  // 95 % lies below this one
+  double peak_fraction = 0.0;  // share of the power in the window's main lobe at the strongest frequency
+  double peak_hz = 0.0;
+};
+
+struct PreprocessResult {
+  Dataset data;
+  double u_offset = 0.0;       // subtracted from u
+  double y_offset = 0.0;       // subtracted from y
+  int trimmed_samples = 0;     // dropped by trim_s
+  int first_sample = 0;        // index into the raw signals of data sample 0
+  Excitation excitation;
+  std::vector<std::string> warnings;
+};
+
+// Errors: kBadData (lengths, non-finite value, time not increasing or not uniform, seq gap), kTooFewSamples,
+// kNotExcited, kInvalidOptions.
+Result<PreprocessResult> preprocess(const Signals& signals, const PreprocessOptions& options);
+
+// Where the power of u (mean removed) lies, from a Hann periodogram of the whole record.
+Excitation excitation(const Eigen::VectorXd& u, double sample_time_s);
+
+// "mean" / "initial" / "none".
+const char* offset_name(OffsetRemoval offset);
+
+}  // namespace sea::identify

@@ -1,0 +1,83 @@
+#include "sea/identify/residual_tests.hpp"
+
+#include <cassert>
+#include <cmath>
+#include <cstdio>
+
+namespace sea::identify {
+namespace {
+
+// Upper 99 % point of chi^2(k) by the Wilson-Hilferty cube approximation (within 0.1 % for k >= 10).
+double chi2_99(int k) {
+  const double z = 2.3263;  // one-sided 99 % normal quantile
+  const double a = 2.0 / (9.0 * k);
+  const double c = 1.0 - a + z * std::sqrt(a);
+  return k * c * c * c;
+}
+
+// sum_t a(t) b(t - k) over the overlap, for k >= 0 or < 0.
+double lagged_dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b, int k) {
+  const Eigen::Index n = a.size();
+  const Eigen::Index len = n - std::abs(k);
+  if (k >= 0) return a.segment(k, len).dot(b.head(len));
+  return a.head(len).dot(b.segment(-k, len));
+}
+
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+}  // namespace
+
+ResidualTestResult test_residuals(const Eigen::VectorXd& e_in, const Eigen::VectorXd& u_in,
+                                  const ResidualTestOptions& options) {
+  assert(e_in.size() == u_in.size() && e_in.size() > 2 * options.max_lag);
+  const Eigen::VectorXd e = e_in.array() - e_in.mean();
+  const Eigen::VectorXd u = u_in.array() - u_in.mean();
+  ResidualTestResult r;
+  const int lags = options.max_lag;
+  r.max_lag = lags;
+  r.bound = options.z / std::sqrt(static_cast<double>(e.size()));
+  const double ee = e.squaredNorm();
+  const double uu = u.squaredNorm();
+  r.autocorrelation = Eigen::VectorXd::Zero(lags + 1);
+  r.cross_correlation = Eigen::VectorXd::Zero(2 * lags + 1);
+  if (ee > 0.0) {
+    for (int k = 0; k <= lags; ++k) r.autocorrelation(k) = lagged_dot(e, e, k) / ee;
+  }
+  if (ee > 0.0 && uu > 0.0) {
+    const double norm = std::sqrt(ee * uu);
+    for (int k = -lags; k <= lags; ++k) r.cross_correlation(k + lags) = lagged_dot(e, u, k) / norm;
+  }
+  for (int k = 1; k <= lags; ++k) {
+    const double a = std::abs(r.autocorrelation(k));
+    r.autocorrelation_max = std::max(r.autocorrelation_max, a);
+    if (a > r.bound) ++r.autocorrelation_outside;
+  }
+  for (int k = 0; k < 2 * lags + 1; ++k) {
+    const double a = std::abs(r.cross_correlation(k));
+    r.cross_correlation_max = std::max(r.cross_correlation_max, a);
+    if (a > r.bound) ++r.cross_correlation_outside;
+  }
+  r.portmanteau_q = static_cast<double>(e.size()) * r.autocorrelation.tail(lags).squaredNorm();
+  r.portmanteau_limit = chi2_99(lags);
+  r.autocorrelation_pass = r.autocorrelation_outside <= 1 && r.portmanteau_q <= r.portmanteau_limit;
+  r.cross_correlation_pass = r.cross_correlation_outside <= (2 * lags + 1) / 25;
+  return r;
+}
+
+std::string ResidualTestResult::verdict() const {
+  std::string s = "residuals (lags " + std::to_string(max_lag) + ", 99 % band +-" + fmt(bound) + "): ";
+  s += autocorrelation_pass ? "white" : "NOT white";
+  s += " (max |r_ee| " + fmt(autocorrelation_max) + ", " + std::to_string(autocorrelation_outside) +
+       " lags outside, Q " + fmt(portmanteau_q) + " vs " + fmt(portmanteau_limit) + "), ";
+  s += cross_correlation_pass ? "independent of u" : "CORRELATED with u";
+  s += " (max |r_eu| " + fmt(cross_correlation_max) + ", " + std::to_string(cross_correlation_outside) +
+       " lags outside): ";
+  s += pass() ? "PASS" : "FAIL";
+  return s;
+}
+
+}  // namespace sea::identify

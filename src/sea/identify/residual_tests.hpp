@@ -1,0 +1,53 @@
+// Residual tests, as MATLAB's resid: is what the model leaves unexplained white noise that is independent of
+// the input? With e = y - yhat and u (both mean removed), N samples:
+//   autocorrelation  r_ee(k) = sum_t e(t) e(t-k) / sum_t e(t)^2,                          k = 0 .. max_lag
+//   cross-correlation r_eu(k) = sum_t e(t) u(t-k) / sqrt(sum e^2 sum u^2),          k = -max_lag .. max_lag
+// For white e independent of u each normalized value is ~ N(0, 1/N) (for r_eu whatever the colour of u),
+// so the 99 % band is +-2.58 / sqrt(N) (drawn on the plots). Pass/fail:
+//   whiteness: at most one of the 25 lags outside the band AND the portmanteau statistic
+//     Q = N sum_{k=1..L} r_ee(k)^2 below the 99 % point of chi^2(L). With 25 lags each at 99 % one excursion
+//     is expected by chance in 22 % of perfect models (two in 3 %); Q catches residuals whose colour shows
+//     at one strong lag only (an MA(1) error has a single big r_ee(1)).
+//   independence: at most (2L+1)/25 lags (2 of 51) outside the band. No chi^2 here: for a smooth input such
+//     as a chirp the r_eu(k) of neighbouring lags are strongly correlated, so their squares do not add up
+//     to a chi^2; a model that misses input dynamics puts a run of lags outside, not one or two.
+// A failed whiteness test says the noise is coloured or the model misses dynamics; a failed independence
+// test says the model misses input-to-output dynamics (wrong order, wrong delay).
+// r_ee(0) = 1 is not tested.
+#pragma once
+
+#include <string>
+
+#include <Eigen/Dense>
+
+namespace sea::identify {
+
+struct ResidualTestOptions {
+  int max_lag = 25;
+  double z = 2.58;  // two-sided 99 % point of the standard normal
+};
+
+struct ResidualTestResult {
+  int max_lag = 25;
+  double bound = 0.0;                // z / sqrt(N)
+  Eigen::VectorXd autocorrelation;   // r_ee(k), k = 0 .. max_lag
+  Eigen::VectorXd cross_correlation; // r_eu(k), k = -max_lag .. max_lag (index k + max_lag)
+  double autocorrelation_max = 0.0;  // max |r_ee(k)|, k >= 1
+  double cross_correlation_max = 0.0;
+  int autocorrelation_outside = 0;   // lags outside the band
+  int cross_correlation_outside = 0;
+  double portmanteau_q = 0.0;        // N sum r_ee(k)^2, k = 1..max_lag
+  double portmanteau_limit = 0.0;    // 99 % point of chi^2(max_lag)
+  bool autocorrelation_pass = true;
+  bool cross_correlation_pass = true;
+
+  bool pass() const { return autocorrelation_pass && cross_correlation_pass; }
+  // One line, e.g. "residuals: white (max |r_ee| 0.008 < 0.0105), independent of u (max |r_eu| 0.006)".
+  std::string verdict() const;
+};
+
+// e and u have the same length N > 2 max_lag (asserted).
+ResidualTestResult test_residuals(const Eigen::VectorXd& e, const Eigen::VectorXd& u,
+                                  const ResidualTestOptions& options = {});
+
+}  // namespace sea::identify

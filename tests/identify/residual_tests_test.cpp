@@ -1,0 +1,52 @@
+#include "sea/identify/residual_tests.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace sea::identify {
+namespace {
+
+Eigen::VectorXd white(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  Eigen::VectorXd x(n);
+  for (int k = 0; k < n; ++k) x(k) = g(rng);
+  return x;
+}
+
+TEST(ResidualTests, WhiteIndependentResidualsPass) {
+  const Eigen::VectorXd e = white(20000, 1), u = white(20000, 2);
+  const ResidualTestResult r = test_residuals(e, u);
+  EXPECT_NEAR(r.bound, 2.58 / std::sqrt(20000.0), 1e-12);
+  EXPECT_DOUBLE_EQ(r.autocorrelation(0), 1.0);
+  EXPECT_EQ(r.autocorrelation.size(), 26);
+  EXPECT_EQ(r.cross_correlation.size(), 51);
+  EXPECT_TRUE(r.pass()) << r.verdict();
+  EXPECT_TRUE(r.verdict().find("PASS") != std::string::npos);
+}
+
+TEST(ResidualTests, ColouredResidualsFailWhiteness) {
+  Eigen::VectorXd e = white(20000, 3);
+  for (Eigen::Index k = e.size() - 1; k > 0; --k) e(k) += 0.8 * e(k - 1);  // MA(1)
+  const ResidualTestResult r = test_residuals(e, white(20000, 4));
+  EXPECT_FALSE(r.autocorrelation_pass);
+  EXPECT_TRUE(r.cross_correlation_pass);
+  EXPECT_NEAR(r.autocorrelation(1), 0.8 / 1.64, 0.02);
+  EXPECT_TRUE(r.verdict().find("NOT white") != std::string::npos);
+}
+
+TEST(ResidualTests, UnmodelledInputDynamicsFailTheCrossTestAtTheRightLag) {
+  const Eigen::VectorXd u = white(20000, 5);
+  Eigen::VectorXd e = white(20000, 6);
+  for (Eigen::Index k = 3; k < e.size(); ++k) e(k) += 0.3 * u(k - 3);  // a missed 3-sample path
+  const ResidualTestResult r = test_residuals(e, u);
+  EXPECT_FALSE(r.cross_correlation_pass);
+  Eigen::Index at = 0;
+  r.cross_correlation.cwiseAbs().maxCoeff(&at);
+  EXPECT_EQ(at - r.max_lag, 3);  // r_eu(k) = sum e(t) u(t - k)
+}
+
+}  // namespace
+}  // namespace sea::identify
