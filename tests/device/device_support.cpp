@@ -1,0 +1,96 @@
+#include "device_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+namespace sea::device::testing {
+
+size_t FakeHal::transmit(const uint8_t* data, size_t n) {
+  const size_t k = n < accept_bytes ? n : accept_bytes;
+  tx.insert(tx.end(), data, data + k);
+  return k;
+}
+
+bool FakeHal::set_sample_rate_hz(uint32_t hz) {
+  if (!accept_rates) return false;
+  rate_hz = hz;
+  return true;
+}
+
+std::vector<Frame> Host::take() {
+  std::vector<Frame> out;
+  const uint32_t bad_before = reader_.bad_frames();
+  for (; read_pos_ < hal_->tx.size(); ++read_pos_) {
+    if (reader_.push(hal_->tx[read_pos_])) out.push_back(reader_.frame());
+  }
+  EXPECT_EQ(reader_.bad_frames(), bad_before) << "the device sent a frame the host cannot decode";
+  return out;
+}
+
+void Host::run(Device& dev, FakeHal& hal, uint32_t n) {
+  for (uint32_t i = 0; i < n; ++i) {
+    dev.tick();
+    hal.now += 1000000u / dev.sample_rate_hz();
+  }
+}
+
+template <class M>
+std::vector<M> messages(const std::vector<Frame>& frames) {
+  std::vector<M> out;
+  for (const Frame& f : frames) {
+    if (f.id != M::kId) continue;
+    M m;
+    EXPECT_TRUE(decode(f.payload.data(), f.size, &m)) << "undecodable " << to_string(f.id);
+    out.push_back(m);
+  }
+  return out;
+}
+
+template std::vector<InfoMsg> messages<InfoMsg>(const std::vector<Frame>&);
+template std::vector<AckMsg> messages<AckMsg>(const std::vector<Frame>&);
+template std::vector<NackMsg> messages<NackMsg>(const std::vector<Frame>&);
+template std::vector<FaultMsg> messages<FaultMsg>(const std::vector<Frame>&);
+template std::vector<ParamDataMsg> messages<ParamDataMsg>(const std::vector<Frame>&);
+template std::vector<TelemetryChirpMsg> messages<TelemetryChirpMsg>(const std::vector<Frame>&);
+template std::vector<TelemetryRunMsg> messages<TelemetryRunMsg>(const std::vector<Frame>&);
+
+std::optional<AckMsg> find_ack(const std::vector<Frame>& frames) {
+  const auto v = messages<AckMsg>(frames);
+  if (v.empty()) return std::nullopt;
+  return v.front();
+}
+
+std::optional<NackMsg> find_nack(const std::vector<Frame>& frames) {
+  const auto v = messages<NackMsg>(frames);
+  if (v.empty()) return std::nullopt;
+  return v.front();
+}
+
+DeviceConfig test_config() {
+  DeviceConfig cfg;
+  std::strncpy(cfg.name, "test-sea", sizeof cfg.name);
+  cfg.max_sample_rate_hz = 5000;
+  cfg.u_max = 10.0f;
+  cfg.y_max = 5.0f;
+  cfg.watchdog_ms = 100;
+  cfg.default_sample_rate_hz = 1000;
+  return cfg;
+}
+
+ChirpParams short_chirp() {
+  ChirpParams p;
+  p.f0_hz = 1.0f;
+  p.f1_hz = 50.0f;
+  p.duration_s = 0.1f;
+  p.amplitude = 2.0f;
+  p.offset = 0.5f;
+  p.fade_s = 0.0f;
+  p.settle_s = 0.0f;
+  p.sample_rate_hz = 1000;
+  p.decimate = 1;
+  p.repeat = 1;
+  return p;
+}
+
+}  // namespace sea::device::testing

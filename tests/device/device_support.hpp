@@ -1,0 +1,85 @@
+// Test doubles for the device core: a scripted fake HAL that records what the device did, and a host-side
+// helper that encodes commands and decodes the device's replies (the libfranka MockServer idea, inverted).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include "sea/device/device.hpp"
+#include "sea/device/frame.hpp"
+#include "sea/device/protocol.hpp"
+
+namespace sea::device::testing {
+
+// Records actuator writes and transmitted bytes; the test sets y and the clock.
+class FakeHal final : public Hal {
+ public:
+  float read_sensor() override { return y; }
+  void write_actuator(float u) override { actuator.push_back(u); }
+  uint32_t now_us() override { return now; }
+  size_t transmit(const uint8_t* data, size_t n) override;
+  bool set_sample_rate_hz(uint32_t hz) override;
+
+  float y = 0.0f;
+  uint32_t now = 0;
+  bool accept_rates = true;
+  uint32_t rate_hz = 0;                                   // last accepted set_sample_rate_hz
+  size_t accept_bytes = std::numeric_limits<size_t>::max();  // transmit accepts at most this many bytes
+  std::vector<float> actuator;
+  std::vector<uint8_t> tx;
+};
+
+// The host's side of the wire: numbered commands out, decoded frames in.
+class Host {
+ public:
+  explicit Host(FakeHal* hal) : hal_(hal) {}
+
+  // Wire bytes of m with a fresh sequence number (remembered as last_seq()).
+  template <class M>
+  std::vector<uint8_t> command(const M& m) {
+    return bytes(m, ++seq_);
+  }
+  // Wire bytes of m with the given sequence number (for retries).
+  template <class M>
+  std::vector<uint8_t> bytes(const M& m, uint8_t seq) {
+    std::vector<uint8_t> out(kMaxWireFrame);
+    out.resize(encode_message(m, seq, out.data(), out.size()));
+    return out;
+  }
+  uint8_t last_seq() const { return seq_; }
+
+  // Sends m to the device with a fresh seq and returns every frame the device sent in reply.
+  template <class M>
+  std::vector<Frame> send(Device& dev, const M& m) {
+    const std::vector<uint8_t> b = command(m);
+    dev.receive(b.data(), b.size());
+    return take();
+  }
+
+  // Frames transmitted since the last take(), in order (undecodable bytes fail the calling test).
+  std::vector<Frame> take();
+
+  // Ticks the device n times, advancing the fake clock by one sample period after each tick.
+  static void run(Device& dev, FakeHal& hal, uint32_t n);
+
+ private:
+  FakeHal* hal_;
+  FrameReader reader_;
+  size_t read_pos_ = 0;
+  uint8_t seq_ = 0;
+};
+
+// The messages of type M among frames (decoded; a frame of M's id that does not decode fails the test).
+template <class M>
+std::vector<M> messages(const std::vector<Frame>& frames);
+
+std::optional<AckMsg> find_ack(const std::vector<Frame>& frames);
+std::optional<NackMsg> find_nack(const std::vector<Frame>& frames);
+
+DeviceConfig test_config();
+ChirpParams short_chirp();  // 1 kHz, 0.1 s sweep, valid
+
+}  // namespace sea::device::testing
