@@ -1,0 +1,132 @@
+#include "sea/io/csv_writer.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <array>
+#include <cassert>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+
+namespace sea::io {
+
+namespace {
+
+std::string system_reason() { return std::strerror(errno); }
+
+void append_number(std::string& out, double v, CsvColumn::Kind kind) {
+  std::array<char, 64> buf{};
+  std::to_chars_result r{};
+  if (kind == CsvColumn::kInteger && std::isfinite(v)) {
+    r = std::to_chars(buf.data(), buf.data() + buf.size(), static_cast<long long>(std::llround(v)));
+  } else if (kind == CsvColumn::kFloat32) {
+    r = std::to_chars(buf.data(), buf.data() + buf.size(), static_cast<float>(v));
+  } else {
+    r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  }
+  out.append(buf.data(), r.ptr);
+}
+
+}  // namespace
+
+void CsvWriter::FileCloser::operator()(std::FILE* f) const {
+  if (f != nullptr) std::fclose(f);
+}
+
+CsvWriter::CsvWriter(std::string path, std::FILE* file, bool flush_each_row)
+    : path_(std::move(path)), file_(file), flush_each_row_(flush_each_row) {}
+
+CsvWriter::~CsvWriter() = default;
+
+Result<CsvWriter> CsvWriter::create(const std::string& path, const CsvWriterOptions& options) {
+  // O_EXCL makes "do not overwrite" race-free: the check and the creation are one system call.
+  int flags = O_WRONLY | O_CREAT | O_CLOEXEC | (options.overwrite ? O_TRUNC : O_EXCL);
+  int fd = ::open(path.c_str(), flags, 0644);
+  if (fd < 0) {
+    if (errno == EEXIST) {
+      return fail(ErrorCode::kInvalid, path + ": file exists (use --force to overwrite it)");
+    }
+    return fail(ErrorCode::kIo, path + ": cannot create: " + system_reason());
+  }
+  std::FILE* f = ::fdopen(fd, "w");
+  if (f == nullptr) {
+    ::close(fd);
+    return fail(ErrorCode::kIo, path + ": cannot open: " + system_reason());
+  }
+  return CsvWriter(path, f, options.flush_each_row);
+}
+
+Result<void> CsvWriter::put(std::string_view text) {
+  if (!file_) return fail(ErrorCode::kIo, path_ + ": write after close");
+  if (std::fwrite(text.data(), 1, text.size(), file_.get()) != text.size()) {
+    return fail(ErrorCode::kIo, path_ + ": write failed: " + system_reason());
+  }
+  return {};
+}
+
+Result<void> CsvWriter::meta(std::string_view key, std::string_view value) {
+  assert(!header_written_);
+  std::string line = "# ";
+  line.append(key);
+  line += ": ";
+  for (char c : value) line += (c == '\n' || c == '\r') ? ' ' : c;
+  line += '\n';
+  return put(line);
+}
+
+Result<void> CsvWriter::comment(std::string_view text) {
+  std::string line = "# ";
+  for (char c : text) line += (c == '\n' || c == '\r') ? ' ' : c;
+  line += '\n';
+  if (auto r = put(line); !r) return r;
+  return flush();
+}
+
+Result<void> CsvWriter::header(std::vector<CsvColumn> columns) {
+  assert(!header_written_ && !columns.empty());
+  columns_ = std::move(columns);
+  std::string line;
+  for (std::size_t i = 0; i < columns_.size(); ++i) {
+    if (i > 0) line += ',';
+    line += columns_[i].name;
+  }
+  line += '\n';
+  header_written_ = true;
+  if (auto r = put(line); !r) return r;
+  return flush();
+}
+
+Result<void> CsvWriter::row(std::span<const double> values) {
+  assert(header_written_ && values.size() == columns_.size());
+  line_.clear();
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i > 0) line_ += ',';
+    append_number(line_, values[i], columns_[i].kind);
+  }
+  line_ += '\n';
+  if (auto r = put(line_); !r) return r;
+  ++rows_;
+  if (flush_each_row_) return flush();
+  return {};
+}
+
+Result<void> CsvWriter::flush() {
+  if (!file_) return fail(ErrorCode::kIo, path_ + ": flush after close");
+  if (std::fflush(file_.get()) != 0) {
+    return fail(ErrorCode::kIo, path_ + ": write failed: " + system_reason());
+  }
+  return {};
+}
+
+Result<void> CsvWriter::close() {
+  if (!file_) return fail(ErrorCode::kIo, path_ + ": already closed");
+  std::FILE* f = file_.release();
+  if (std::fclose(f) != 0) {
+    return fail(ErrorCode::kIo, path_ + ": close failed: " + system_reason());
+  }
+  return {};
+}
+
+}  // namespace sea::io

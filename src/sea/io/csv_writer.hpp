@@ -1,0 +1,82 @@
+// Writing a signal log CSV as it is recorded: `# key: value` metadata lines, one header row, then one row
+// per sample, each row flushed to the file as soon as it is written, so an interrupted run (Ctrl-C, a lost
+// link, a crash) leaves a valid CSV of everything recorded so far. This is the format csv_reader.hpp reads.
+//
+// Use: `auto w = CsvWriter::create(path, {.overwrite = force});` then `w->meta("tool", "sea-chirp")` any
+// number of times, `w->header({{"seq", kInteger}, {"t", kFloat64}, ...})` once, `w->row({...})` per sample.
+// Numbers are written in the shortest form that reads back to the same value (std::to_chars), float32
+// columns as float so a device's float reads back bit-exact.
+//
+// What it does not do: quoting (names and metadata values must not contain newlines; commas are fine in
+// metadata), atomic replacement (a log grows in place; documents use atomic_file.hpp).
+#pragma once
+
+#include <cstdio>
+#include <initializer_list>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "sea/io/error.hpp"
+
+namespace sea::io {
+
+struct CsvColumn {
+  enum Kind { kInteger, kFloat32, kFloat64 };
+  std::string name;
+  Kind kind = kFloat64;
+};
+
+struct CsvWriterOptions {
+  bool overwrite = false;      // false: an existing file is an error (kInvalid), never clobbered
+  bool flush_each_row = true;  // false: rows are flushed by flush() / close() only (benchmarks)
+};
+
+class CsvWriter {
+ public:
+  // Creates `path` (kIo if it cannot be created; kInvalid naming the path if it exists and
+  // !options.overwrite).
+  static Result<CsvWriter> create(const std::string& path, const CsvWriterOptions& options = {});
+
+  CsvWriter(CsvWriter&&) noexcept = default;
+  CsvWriter& operator=(CsvWriter&&) noexcept = default;
+  ~CsvWriter();
+
+  // A `# key: value` line; only before header(). Newlines in the value are replaced by spaces.
+  Result<void> meta(std::string_view key, std::string_view value);
+  // A free comment line `# text` (e.g. a closing summary appended after the rows).
+  Result<void> comment(std::string_view text);
+  // The header row; once.
+  Result<void> header(std::vector<CsvColumn> columns);
+  // One data row: exactly as many values as header columns (asserted). Integers are written without
+  // a fraction (the value is rounded), float32 columns in float precision.
+  Result<void> row(std::span<const double> values);
+  Result<void> row(std::initializer_list<double> values) {
+    return row(std::span<const double>(values.begin(), values.size()));
+  }
+  Result<void> flush();
+  // Flushes and closes; further calls are errors. The destructor closes too, ignoring errors.
+  Result<void> close();
+
+  const std::string& path() const { return path_; }
+  std::size_t rows_written() const { return rows_; }
+
+ private:
+  struct FileCloser {
+    void operator()(std::FILE* f) const;
+  };
+  CsvWriter(std::string path, std::FILE* file, bool flush_each_row);
+  Result<void> put(std::string_view text);
+
+  std::string path_;
+  std::unique_ptr<std::FILE, FileCloser> file_;
+  std::vector<CsvColumn> columns_;
+  bool flush_each_row_ = true;
+  bool header_written_ = false;
+  std::size_t rows_ = 0;
+  std::string line_;  // reused row buffer
+};
+
+}  // namespace sea::io

@@ -1,0 +1,128 @@
+#include "sea/sim/virtual_sea.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+
+#include "sea/device/cobs.hpp"
+#include "sea/device/frame.hpp"
+#include "sea/device/protocol.hpp"
+
+namespace sea::sim {
+
+device::DeviceConfig default_device_config() {
+  device::DeviceConfig cfg;
+  std::memcpy(cfg.name, "virtual-sea", sizeof "virtual-sea");
+  cfg.max_sample_rate_hz = 10000;
+  // Large enough for the paper's disturbance test (d = 200, D_max = 250 in the paper's force units).
+  cfg.u_max = 1000.0f;
+  cfg.y_max = 100.0f;
+  cfg.watchdog_ms = 100;
+  cfg.default_sample_rate_hz = 1000;
+  return cfg;
+}
+
+device::DeviceConfig default_device_config(const plant::PlantConfig& plant) {
+  device::DeviceConfig cfg = default_device_config();
+  if (plant.u_max > 0.0) cfg.u_max = static_cast<float>(plant.u_max);
+  if (plant.adc_bits > 0 && plant.adc_range > 0.0) cfg.y_max = static_cast<float>(plant.adc_range / 2.0);
+  return cfg;
+}
+
+VirtualSea::VirtualSea(const plant::PlantConfig& plant, const device::DeviceConfig& device,
+                       uint64_t seed)
+    : plant_config_(plant),
+      plant_(plant, seed),
+      board_(this),
+      device_(&board_, device),
+      max_rate_hz_(device.max_sample_rate_hz),
+      sample_rate_hz_(device.default_sample_rate_hz) {}
+
+uint64_t VirtualSea::now_us64() const {
+  // Rounded to the microsecond from the sample count, so sample k at 1 kHz is exactly 1000 k us.
+  return base_us_ + (ticks_at_rate_ * 1000000u + sample_rate_hz_ / 2) / sample_rate_hz_;
+}
+
+bool VirtualSea::active() const {
+  const device::State s = device_.state();
+  return s == device::State::kExciting || s == device::State::kRunning;
+}
+
+void VirtualSea::host_write(const uint8_t* data, size_t n) { device_.receive(data, n); }
+
+size_t VirtualSea::host_read(uint8_t* out, size_t cap) {
+  const size_t n = std::min(cap, tx_pending());
+  std::memcpy(out, tx_.data() + tx_head_, n);
+  tx_head_ += n;
+  if (tx_head_ == tx_.size()) {
+    tx_.clear();
+    tx_head_ = 0;
+  } else if (tx_head_ > 65536) {
+    tx_.erase(tx_.begin(), tx_.begin() + static_cast<std::ptrdiff_t>(tx_head_));
+    tx_head_ = 0;
+  }
+  return n;
+}
+
+void VirtualSea::step_sample() {
+  const bool now_active = active();
+  if (now_active && !was_active_) plant_.set_disturbance(plant_config_.disturbance);
+  was_active_ = now_active;
+  const double period_s = sample_period_s();
+  device_.tick();
+  plant_.advance(period_s);
+  ++ticks_at_rate_;
+  was_active_ = active();
+}
+
+size_t VirtualSea::queue(const uint8_t* data, size_t n) {
+  if (tx_capacity_ > 0 && tx_pending() + n > tx_capacity_) {
+    ++dropped_frames_;
+    return 0;
+  }
+  tx_.insert(tx_.end(), data, data + n);
+  return n;
+}
+
+size_t VirtualSea::queue_rewritten_info(const uint8_t* data, size_t n) {
+  // Decode the frame the device built, change the version, re-encode: only the test hook comes here.
+  std::array<uint8_t, device::kMaxWireFrame> raw{};
+  size_t raw_n = 0;
+  if (n < 2 || data[n - 1] != 0 ||
+      device::cobs_decode(data, n - 1, raw.data(), raw.size(), &raw_n) != device::CobsError::kOk) {
+    return queue(data, n);
+  }
+  device::Frame f;
+  if (device::parse_frame(raw.data(), raw_n, &f) != device::FrameError::kOk ||
+      f.id != device::MsgId::kInfo) {
+    return queue(data, n);
+  }
+  device::InfoMsg info;
+  if (!device::decode(f.payload.data(), f.size, &info)) return queue(data, n);
+  info.protocol_version = *reported_protocol_;
+  std::array<uint8_t, device::kMaxWireFrame> wire{};
+  const size_t m = device::encode_message(info, f.seq, wire.data(), wire.size());
+  return queue(wire.data(), m) == m ? n : 0;
+}
+
+float VirtualSea::Board::read_sensor() { return static_cast<float>(sea_->plant_.measure()); }
+
+void VirtualSea::Board::write_actuator(float u) { sea_->plant_.apply(static_cast<double>(u)); }
+
+uint32_t VirtualSea::Board::now_us() { return static_cast<uint32_t>(sea_->now_us64()); }
+
+size_t VirtualSea::Board::transmit(const uint8_t* data, size_t n) {
+  if (sea_->reported_protocol_ && n > 2) return sea_->queue_rewritten_info(data, n);
+  return sea_->queue(data, n);
+}
+
+bool VirtualSea::Board::set_sample_rate_hz(uint32_t hz) {
+  if (hz == 0 || hz > sea_->max_rate_hz_) return false;
+  if (hz == sea_->sample_rate_hz_) return true;
+  sea_->base_us_ = sea_->now_us64();
+  sea_->ticks_at_rate_ = 0;
+  sea_->sample_rate_hz_ = hz;
+  return true;
+}
+
+}  // namespace sea::sim
