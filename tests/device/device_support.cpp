@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cstring>
+
+#include "sea/device/crc.hpp"
 
 namespace sea::device::testing {
 
@@ -91,6 +95,46 @@ ChirpParams short_chirp() {
   p.decimate = 1;
   p.repeat = 1;
   return p;
+}
+
+ControllerParams test_controller() {
+  ControllerParams p;
+  p.order = 1;
+  p.sample_rate_hz = 1000;
+  p.a_d[0][0] = 0.9f;
+  p.b_d[0] = 0.1f;
+  p.c[0] = 1.0f;
+  p.k[0] = -1.0f;
+  p.feedforward = 2.0f;
+  p.estimator = Estimator::kObserver;
+  p.observer_l[0] = 0.5f;
+  p.ismc_enabled = false;
+  p.dob_enabled = false;
+  p.u_max = 10.0f;
+  p.y_max = 5.0f;
+  return p;
+}
+
+std::vector<uint8_t> test_controller_blob() {
+  std::vector<uint8_t> blob(kMaxParamBytes);
+  blob.resize(encode(test_controller(), blob.data(), blob.size()));
+  EXPECT_GT(blob.size(), 0u);
+  return blob;
+}
+
+std::vector<Frame> upload(Host& host, Device& dev, const std::vector<uint8_t>& blob) {
+  for (size_t off = 0; off < blob.size(); off += kMaxParamChunk) {
+    ParamWriteCmd w;
+    w.offset = static_cast<uint16_t>(off);
+    w.n = static_cast<uint8_t>(std::min(kMaxParamChunk, blob.size() - off));
+    std::copy_n(blob.begin() + static_cast<std::ptrdiff_t>(off), w.n, w.bytes.begin());
+    const auto reply = host.send(dev, w);
+    EXPECT_TRUE(find_ack(reply).has_value()) << "PARAM_WRITE at " << off;
+  }
+  ParamCommitCmd c;
+  c.total_length = static_cast<uint16_t>(blob.size());
+  c.expected_hash = crc32_ieee(blob.data(), blob.size());
+  return host.send(dev, c);
 }
 
 }  // namespace sea::device::testing

@@ -79,7 +79,14 @@ std::vector<M> messages(const std::vector<Frame>& frames);
 std::optional<AckMsg> find_ack(const std::vector<Frame>& frames);
 std::optional<NackMsg> find_nack(const std::vector<Frame>& frames);
 
-DeviceConfig test_config();
-ChirpParams short_chirp();  // 1 kHz, 0.1 s sweep, valid
+DeviceConfig test_config();  // "test-sea", u_max 10, y_max 5, watchdog 100 ms, 1 kHz, max 5 kHz
+ChirpParams short_chirp();   // 1 kHz, 0.1 s sweep (100 samples), amplitude 2, offset 0.5: valid
+// A small valid controller: first-order plant x+ = 0.9 x + 0.1 u, y = x, u0 = -x + 2 r (unit DC gain),
+// observer gain 0.5, ISMC and DOB off, u_max 10, y_max 5, 1 kHz.
+ControllerParams test_controller();
+// Its parameter blob (ControllerParams encode()).
+std::vector<uint8_t> test_controller_blob();
+// Uploads a blob in PARAM_WRITE chunks and commits it; returns the frames of the commit's reply.
+std::vector<Frame> upload(Host& host, Device& dev, const std::vector<uint8_t>& blob);
 
 }  // namespace sea::device::testing
