@@ -48,8 +48,11 @@ Vec estimate(const ControllerParams& p, ControllerState* st, float y, int n) {
     if (n > 1) x[1] = st->deriv;
     return x;
   }
-  // Current estimator: predict with the applied input, then correct with this sample's y.
-  const Vec xbar = st->started ? predict(p, st->x, st->u, n) : st->x;
+  // Current estimator: predict with the input the plant really gets, the applied u plus (with the DOB) the
+  // estimated input disturbance (without it, a constant d biases the estimate by a full step response), then
+  // correct with this sample's y.
+  const float u_plant = p.dob_enabled ? st->u + st->d_e : st->u;
+  const Vec xbar = st->started ? predict(p, st->x, u_plant, n) : st->x;
   const float innovation = y - dot(p.c, xbar, n);
   for (int i = 0; i < n; ++i) {
     x[static_cast<size_t>(i)] =

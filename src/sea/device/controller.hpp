@@ -67,7 +67,8 @@ struct ControllerParams {
   float feedforward = 0.0f;
   // State estimate.
   Estimator estimator = Estimator::kObserver;
-  // Current estimator: xbar = a_d xhat + b_d u_prev; xhat = xbar + observer_l (y - c xbar).
+  // Current estimator: xbar = a_d xhat + b_d (u_prev + d_e_prev); xhat = xbar + observer_l (y - c xbar)
+  // (d_e_prev = 0 without the DOB: then a constant input disturbance biases the estimate).
   std::array<float, kMaxOrder> observer_l{};
   // Filtered derivative (n = 2 only): x1 = y / c[0]; x2 = derivative of x1 through a first-order low-pass
   // with pole deriv_pole (0 <= pole < 1 in z; 0 = plain backward difference).

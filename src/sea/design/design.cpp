@@ -1,0 +1,225 @@
+#include "sea/design/design.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sea/design/observer.hpp"
+#include "sea/design/text.hpp"
+#include "sea/lti/discretize.hpp"
+
+namespace sea::design {
+namespace {
+
+double auto_boundary_layer(const DesignOptions& o, device::DmaxPolicy policy, double t) {
+  const double d_ref =
+      policy == device::DmaxPolicy::kFixed ? o.d_max : std::max(o.d_floor, o.dob_ratio * o.d_max);
+  // s2 moves by T D per sample under full switching: a layer of two such steps keeps the discrete
+  // saturation law from overshooting (gain T D / layer = 0.5 < 1).
+  return 2.0 * t * std::max(d_ref, 1e-6);
+}
+
+}  // namespace
+
+const char* to_string(device::Switching s) {
+  switch (s) {
+    case device::Switching::kSign: return "sign";
+    case device::Switching::kSaturation: return "saturation";
+    case device::Switching::kImplicit: return "implicit";
+  }
+  return "?";
+}
+
+const char* to_string(device::DmaxPolicy p) {
+  return p == device::DmaxPolicy::kFixed ? "fixed" : "dob-ratio";
+}
+
+const char* to_string(device::Estimator e) {
+  switch (e) {
+    case device::Estimator::kObserver: return "observer";
+    case device::Estimator::kFilteredDerivative: return "derivative";
+    case device::Estimator::kFullState: return "full-state";
+  }
+  return "?";
+}
+
+Result<Design> design_controller(const lti::TransferFunction& g, const DesignOptions& o) {
+  if (!(o.sample_rate_hz >= static_cast<double>(device::kMinSampleRateHz)) ||
+      !(o.sample_rate_hz <= static_cast<double>(device::kMaxSampleRateHz)) ||
+      o.sample_rate_hz != std::round(o.sample_rate_hz)) {
+    return fail(ErrorCode::kInvalidOption,
+                strf("rate_hz: %g Hz is not a whole number in [%u, %u] Hz", o.sample_rate_hz,
+                            device::kMinSampleRateHz, device::kMaxSampleRateHz));
+  }
+  if (o.d_max < 0.0 || !std::isfinite(o.d_max)) {
+    return fail(ErrorCode::kInvalidOption, strf("d_max: %g must be >= 0", o.d_max));
+  }
+  if (o.dob_ratio < 0.0 || !std::isfinite(o.dob_ratio)) {
+    return fail(ErrorCode::kInvalidOption, strf("dob_ratio: %g must be >= 0", o.dob_ratio));
+  }
+  if (o.d_floor < 0.0 || !std::isfinite(o.d_floor)) {
+    return fail(ErrorCode::kInvalidOption, strf("d_floor: %g must be >= 0", o.d_floor));
+  }
+  if (o.boundary_layer < 0.0 || !std::isfinite(o.boundary_layer)) {
+    return fail(ErrorCode::kInvalidOption, strf("boundary_layer: %g must be >= 0", o.boundary_layer));
+  }
+  if (!(o.u_max > 0.0) || !(o.y_max > 0.0)) {
+    return fail(ErrorCode::kInvalidOption, "limits: u_max and y_max must be > 0");
+  }
+  const double t = 1.0 / o.sample_rate_hz;
+  const int n_guess = g.normalized().order();
+  if (n_guess > device::kMaxOrder) {
+    return fail(ErrorCode::kInvalidModel,
+                strf("model: order %d exceeds the device's maximum %d", n_guess, device::kMaxOrder));
+  }
+  auto nominal = design_nominal(g, o.poles.empty() ? default_poles(n_guess) : o.poles);
+  if (!nominal) return std::unexpected(nominal.error());
+
+  Design d;
+  d.options = o;
+  d.nominal = *nominal;
+  const int n = d.nominal.plant.order();
+  d.plant_d = lti::c2d_zoh(d.nominal.realization, t);
+  const Eigen::MatrixXd acl = d.plant_d.A + d.plant_d.B * d.nominal.k;
+  d.discrete_loop_eigs = acl.eigenvalues();
+  for (Eigen::Index i = 0; i < d.discrete_loop_eigs.size(); ++i) {
+    if (!(std::abs(d.discrete_loop_eigs(i)) < 1.0)) {
+      return fail(ErrorCode::kUnstableDesign,
+                  strf("design: discrete loop eigenvalue %.6g%+.6gi is outside the unit circle at "
+                              "%g Hz (poles too fast for the rate)",
+                              d.discrete_loop_eigs(i).real(), d.discrete_loop_eigs(i).imag(), o.sample_rate_hz));
+    }
+  }
+  const Eigen::MatrixXd eye = Eigen::MatrixXd::Identity(n, n);
+  const double dc = (d.plant_d.C * (eye - acl).fullPivLu().solve(d.plant_d.B))(0, 0);
+  d.feedforward_d = 1.0 / dc;  // y_ss = C (I - Acl)^-1 B_d N r = r
+
+  // State estimate.
+  d.observer_poles =
+      o.observer_poles.empty() ? default_observer_poles(d.nominal.poles, o.observer_pole_factor) : o.observer_poles;
+  auto l = observer_gain(d.plant_d, d.observer_poles);
+  if (!l) return std::unexpected(l.error());
+  d.observer_l = *l;
+  if (o.estimator == device::Estimator::kFilteredDerivative && n != 2) {
+    return fail(ErrorCode::kInvalidOption, "observer: the filtered derivative needs a 2nd-order model");
+  }
+  d.derivative_pole = derivative_pole(o.derivative_cutoff_hz, t);
+
+  // DOB.
+  const int rel = d.nominal.plant.relative_degree();
+  d.q_order = o.q_order > 0 ? o.q_order : std::max(1, rel);
+  if (d.q_order < rel) {
+    return fail(ErrorCode::kInvalidOption,
+                strf("dob: Q order %d is below the plant's relative degree %d (Q/Pn would be improper)",
+                            d.q_order, rel));
+  }
+  d.uncertainty.plants = perturbed_plants(d.nominal.plant, o.sigmas, o.k_sigma);
+  d.uncertainty.delay_s = 0.5 * t + o.computation_delay_s + o.extra_delay_s;
+  d.uncertainty.extra_dynamics = o.extra_dynamics;
+  QRequirements req;
+  req.required_margin = o.required_margin;
+  req.noise_std = o.noise_std;
+  req.noise_budget = o.noise_budget;
+  req.sample_time_s = t;
+  const double max_cutoff_hz = o.force ? 0.45 * o.sample_rate_hz : 0.1 * o.sample_rate_hz;
+  if (o.q_auto) {
+    auto m = auto_q_cutoff(d.nominal.plant, d.q_order, d.uncertainty, req, o.auto_q_min_hz,
+                           0.999 * max_cutoff_hz);
+    if (!m) return std::unexpected(m.error());
+    d.q_margins = *m;
+  } else {
+    if (!(o.q_cutoff_hz > 0.0)) {
+      return fail(ErrorCode::kInvalidOption, strf("q_cutoff_hz: %g must be > 0", o.q_cutoff_hz));
+    }
+    if (o.q_cutoff_hz >= 0.1 * o.sample_rate_hz && !o.force) {
+      return fail(ErrorCode::kInvalidOption,
+                  strf("q_cutoff_hz: %g Hz is at or above a tenth of the sample rate (%g Hz); use "
+                              "--force to accept it",
+                              o.q_cutoff_hz, 0.1 * o.sample_rate_hz));
+    }
+    d.q_margins = evaluate_q(d.nominal.plant, d.q_order, o.q_cutoff_hz, d.uncertainty, req);
+    if (!d.q_margins.robust_ok) {
+      d.warnings.push_back(strf("Q at %g Hz: peak |Delta Q| = %.3f exceeds 1 - margin = %.3f",
+                                       o.q_cutoff_hz, d.q_margins.peak_delta_q, 1.0 - o.required_margin));
+    }
+    if (!d.q_margins.noise_ok) {
+      d.warnings.push_back(strf("Q at %g Hz: noise on d_e %.3g exceeds the budget %.3g",
+                                       o.q_cutoff_hz, d.q_margins.noise_d_e, o.noise_budget));
+    }
+  }
+  d.q = butterworth_q(d.q_order, d.q_margins.cutoff_hz);
+  auto dob = discretize_dob(d.nominal.plant, d.q_order, d.q_margins.cutoff_hz, t);
+  if (!dob) return std::unexpected(dob.error());
+  d.dob = *dob;
+
+  if (o.ismc && o.dmax_policy == device::DmaxPolicy::kDobRatio && !o.dob) {
+    return fail(ErrorCode::kInvalidOption, "d_max: the DOB-scaled D_max needs the DOB (dob.enabled)");
+  }
+  d.boundary_layer = o.boundary_layer > 0.0 ? o.boundary_layer : auto_boundary_layer(o, o.dmax_policy, t);
+
+  VariantSpec selected{"selected", o.ismc, o.dob, o.switching, o.dmax_policy};
+  d.params = variant_params(d, selected);
+  const device::ParamError pe = device::validate(d.params);
+  if (pe != device::ParamError::kOk) {
+    return fail(ErrorCode::kUnstableDesign,
+                strf("design: the device refuses the parameters: %s", device::to_string(pe)));
+  }
+  if (o.ismc && o.dmax_policy == device::DmaxPolicy::kDobRatio && o.d_floor == 0.0) {
+    d.warnings.push_back(
+        "D_max = ratio * |d_e| without a floor: sliding is lost while the DOB estimate is still rising");
+  }
+  return d;
+}
+
+std::vector<VariantSpec> comparison_variants() {
+  using device::DmaxPolicy;
+  using device::Switching;
+  return {
+      {"state feedback", false, false, Switching::kSign, DmaxPolicy::kFixed},
+      {"ISMC sign", true, false, Switching::kSign, DmaxPolicy::kFixed},
+      {"ISMC saturation", true, false, Switching::kSaturation, DmaxPolicy::kFixed},
+      {"ISMC implicit", true, false, Switching::kImplicit, DmaxPolicy::kFixed},
+      {"DOB", false, true, Switching::kSign, DmaxPolicy::kFixed},
+      {"ISMC+DOB sign", true, true, Switching::kSign, DmaxPolicy::kDobRatio},
+      {"ISMC+DOB saturation", true, true, Switching::kSaturation, DmaxPolicy::kDobRatio},
+      {"ISMC+DOB implicit", true, true, Switching::kImplicit, DmaxPolicy::kDobRatio},
+  };
+}
+
+device::ControllerParams variant_params(const Design& d, const VariantSpec& v) {
+  const DesignOptions& o = d.options;
+  const int n = d.nominal.plant.order();
+  device::ControllerParams p;
+  p.order = static_cast<uint8_t>(n);
+  p.sample_rate_hz = static_cast<uint32_t>(std::lround(o.sample_rate_hz));
+  for (int i = 0; i < n; ++i) {
+    const size_t ii = static_cast<size_t>(i);
+    for (int j = 0; j < n; ++j) p.a_d[ii][static_cast<size_t>(j)] = static_cast<float>(d.plant_d.A(i, j));
+    p.b_d[ii] = static_cast<float>(d.plant_d.B(i, 0));
+    p.c[ii] = static_cast<float>(d.plant_d.C(0, i));
+    p.k[ii] = static_cast<float>(d.nominal.k(i));
+    p.observer_l[ii] = static_cast<float>(d.observer_l(i));
+  }
+  p.s_weight[static_cast<size_t>(n - 1)] = 1.0f;  // s2 = the last component (B = [0 ... 1]')
+  p.feedforward = static_cast<float>(d.feedforward_d);
+  p.estimator = o.estimator;
+  p.deriv_pole = static_cast<float>(d.derivative_pole);
+  p.ismc_enabled = v.ismc;
+  p.switching = v.switching;
+  p.dmax_policy = v.dmax_policy;
+  p.d_max = static_cast<float>(o.d_max);
+  p.dob_ratio = static_cast<float>(o.dob_ratio);
+  p.d_floor = static_cast<float>(o.d_floor);
+  const double layer = v.switching == device::Switching::kSaturation && v.name != "selected"
+                           ? (o.boundary_layer > 0.0 ? o.boundary_layer
+                                                     : auto_boundary_layer(o, v.dmax_policy, 1.0 / o.sample_rate_hz))
+                           : d.boundary_layer;
+  p.boundary_layer = static_cast<float>(layer);
+  p.dob_enabled = v.dob;
+  p.q_u = d.dob.q_u;
+  p.q_over_pn = d.dob.q_over_pn;
+  p.u_max = static_cast<float>(o.u_max);
+  p.y_max = static_cast<float>(o.y_max);
+  return p;
+}
+
+}  // namespace sea::design

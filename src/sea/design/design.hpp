@@ -1,0 +1,107 @@
+// The whole controller design: from G(s) and DesignOptions to the device's ControllerParams.
+//
+// design_controller() runs the steps of the issue in order: nominal state feedback (nominal_design.hpp),
+// discretization at the device rate (exact ZOH of the paper's realization, discrete feedforward for unit DC
+// gain, eigenvalues of A_d + B_d K checked), the state estimate (observer or filtered derivative), the ISMC
+// (switching law, D_max policy, boundary layer), the DOB (Butterworth Q of order >= the plant's relative degree,
+// fixed or automatic cutoff with robust-stability and noise margins, discrete filters) and fills the selected
+// ControllerParams, which device::validate() must accept. variant_params() derives the other controllers of the
+// comparison table (state feedback alone, ISMC per law, DOB alone, ISMC+DOB per law) from the same design.
+// It does not simulate (prediction.hpp) or read files (apps do).
+#pragma once
+
+#include <complex>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "sea/design/dob_filter.hpp"
+#include "sea/design/error.hpp"
+#include "sea/design/nominal_design.hpp"
+#include "sea/design/robust_q.hpp"
+#include "sea/device/controller.hpp"
+#include "sea/lti/state_space.hpp"
+
+namespace sea::design {
+
+struct DesignOptions {
+  std::vector<std::complex<double>> poles;  // rad/s; empty: default_poles(n) (the paper's -4, -5)
+  double sample_rate_hz = 1000.0;
+  // State estimate on the device (the prediction can also measure the full state, see Scenario).
+  device::Estimator estimator = device::Estimator::kObserver;
+  std::vector<std::complex<double>> observer_poles;  // rad/s; empty: poles * observer_pole_factor
+  double observer_pole_factor = 10.0;
+  double derivative_cutoff_hz = 50.0;
+  // ISMC.
+  bool ismc = true;
+  device::Switching switching = device::Switching::kSign;  // the paper's
+  double boundary_layer = 0.0;  // s2 units; 0: automatic, 2 T D
+  device::DmaxPolicy dmax_policy = device::DmaxPolicy::kDobRatio;  // the paper's ISMC+DOB: 0.15 |d_e|
+  double d_max = 250.0;      // fixed D (the paper's 250 for a disturbance bound of 200)
+  double dob_ratio = 0.15;   // the paper's eq. 15
+  double d_floor = 0.0;      // lower bound on the DOB-scaled D
+  // DOB.
+  bool dob = true;
+  bool q_auto = false;
+  double q_cutoff_hz = 5.0;  // the paper's
+  int q_order = 0;           // 0: the plant's relative degree (the paper: 2)
+  bool force = false;        // allow a cutoff at or above a tenth of the sample rate
+  // Robust stability for auto Q and the report.
+  std::vector<ParameterSigma> sigmas;
+  double k_sigma = 3.0;
+  double computation_delay_s = 0.0;
+  double extra_delay_s = 0.0;
+  lti::TransferFunction extra_dynamics;  // empty: none
+  double required_margin = 0.3;
+  double noise_std = 0.0;    // y units (model.json's noise_std)
+  double noise_budget = 10.0;
+  double auto_q_min_hz = 0.2;
+  // Limits that travel with the parameters.
+  double u_max = 1000.0;
+  double y_max = 100.0;
+};
+
+struct Design {
+  DesignOptions options;
+  NominalDesign nominal;
+  lti::DiscreteStateSpace plant_d;     // ZOH of the realization
+  Eigen::VectorXcd discrete_loop_eigs; // eig(A_d + B_d K)
+  double feedforward_d = 0.0;          // discrete N (unit DC gain at the samples)
+  std::vector<std::complex<double>> observer_poles;
+  Eigen::VectorXd observer_l;
+  double derivative_pole = 0.0;
+  int q_order = 0;
+  lti::TransferFunction q;             // continuous Q(s)
+  QMargins q_margins;
+  Uncertainty uncertainty;
+  DiscreteDob dob;
+  double boundary_layer = 0.0;
+  device::ControllerParams params;     // the selected controller
+  std::vector<std::string> warnings;
+};
+
+// Errors: those of design_nominal, observer_gain, discretize_dob, auto_q_cutoff; kInvalidOption (rate,
+// negative D_max / ratio / floor / boundary layer, cutoff >= rate / 10 without force); kUnstableDesign (discrete
+// loop not stable, device::validate refuses the parameters: message names the ParamError).
+Result<Design> design_controller(const lti::TransferFunction& g, const DesignOptions& options);
+
+// One controller of the comparison table.
+struct VariantSpec {
+  std::string name;
+  bool ismc = false;
+  bool dob = false;
+  device::Switching switching = device::Switching::kSign;
+  device::DmaxPolicy dmax_policy = device::DmaxPolicy::kFixed;
+};
+
+// State feedback, ISMC (fixed D) sign / saturation / implicit, DOB alone, ISMC+DOB (ratio policy) per law.
+std::vector<VariantSpec> comparison_variants();
+
+device::ControllerParams variant_params(const Design& d, const VariantSpec& v);
+
+const char* to_string(device::Switching s);
+const char* to_string(device::DmaxPolicy p);
+const char* to_string(device::Estimator e);
+
+}  // namespace sea::design

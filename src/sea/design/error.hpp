@@ -1,0 +1,31 @@
+// Errors of the design layer: a model or a design request that cannot give a working controller.
+// Every message is one line naming the offending input (pole, cutoff, model) and what was expected; apps print
+// it and exit 3 (bad input file or config).
+#pragma once
+
+#include <expected>
+#include <string>
+
+namespace sea::design {
+
+enum class ErrorCode {
+  kInvalidModel,    // non-finite, unstable, zero gain, improper, uncontrollable (pole-zero cancellation)
+  kInvalidPoles,    // wrong count, not in the open left half plane, complex without its conjugate
+  kInvalidOption,   // an option out of range (negative D_max, cutoff too high without force, ...)
+  kUnstableDesign,  // the discrete loop, observer or filters are not stable
+  kNumerical,       // a computation failed (singular matrix, optimizer error)
+};
+
+struct Error {
+  ErrorCode code;
+  std::string message;
+};
+
+template <class T>
+using Result = std::expected<T, Error>;
+
+inline std::unexpected<Error> fail(ErrorCode code, std::string message) {
+  return std::unexpected<Error>(Error{code, std::move(message)});
+}
+
+}  // namespace sea::design

@@ -1,0 +1,53 @@
+// Closed-loop metrics of a run, computed the same way for sea-design's prediction and sea-run's log.
+//
+// Input: equally spaced samples (sample_time_s) of the tracking error e (whatever the caller defines: the
+// prediction uses e1 = x1 minus the nominal closed-loop x1; sea-run uses r-model minus y or its own), the applied
+// u, s2 and the saturation flag. Definitions (all over the whole record unless said otherwise):
+//   max_abs_e         max |e|
+//   rms_e             sqrt(mean e^2)
+//   steady_state_e    mean of e over the last steady_fraction of the record (default 10 %)
+//   tv_u_per_s        sum |u_k - u_{k-1}| / duration   (total variation of u per second)
+//   hf_rms_u          RMS of u above hf_cutoff_hz (20 Hz): u through a 2nd-order Butterworth high-pass run
+//                     forward and backward (zero phase, 4th-order magnitude), then RMS over the record
+//   p2p_u             max u - min u
+//   s2_band           max s2 - min s2 over the last half of the record (the sliding band once settled)
+//   saturation_time_s number of saturated samples times sample_time_s
+// Empty inputs give zeros. It does not compute e itself.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace sea::design {
+
+struct Metrics {
+  double max_abs_e = 0.0;
+  double rms_e = 0.0;
+  double steady_state_e = 0.0;
+  double tv_u_per_s = 0.0;
+  double hf_rms_u = 0.0;
+  double p2p_u = 0.0;
+  double s2_band = 0.0;
+  double saturation_time_s = 0.0;
+};
+
+struct MetricsOptions {
+  double hf_cutoff_hz = 20.0;
+  double steady_fraction = 0.1;
+};
+
+// e, u, s2 and saturated of equal length (s2 and saturated (0 or 1) may be empty: their metrics are then 0).
+Metrics compute_metrics(std::span<const double> e, std::span<const double> u, std::span<const double> s2,
+                        std::span<const uint8_t> saturated, double sample_time_s,
+                        const MetricsOptions& options = {});
+
+// The high-pass used for hf_rms_u (exposed for tests and plots).
+std::vector<double> zero_phase_highpass(std::span<const double> x, double cutoff_hz, double sample_time_s);
+
+// Names of the fields in table order, and their values in the same order (for reports and JSON).
+std::vector<std::string> metric_names();
+std::vector<double> metric_values(const Metrics& m);
+
+}  // namespace sea::design

@@ -1,0 +1,126 @@
+#include "sea/design/prediction.hpp"
+
+#include <cmath>
+
+#include "sea/plant/plant.hpp"
+
+namespace sea::design {
+
+Scenario paper_scenario() { return Scenario{}; }
+
+std::optional<plant::PlantConfig> plant_from_model(const lti::TransferFunction& g_in) {
+  const lti::TransferFunction g = g_in.normalized();
+  if (g.order() != 2 || g.num.size() != 1) return std::nullopt;
+  return plant::PlantConfig::from_transfer_function(g.num(0), g.den(1), g.den(2));
+}
+
+Trace simulate_loop(const device::ControllerParams& params, const plant::PlantConfig& plant_config,
+                    const Scenario& scenario) {
+  plant::PlantConfig cfg = plant_config;
+  cfg.disturbance = scenario.disturbance;
+  if (scenario.noise_std > 0.0) cfg.noise_std = scenario.noise_std;
+  plant::Plant plant(cfg, scenario.seed);
+  const double t_s = 1.0 / static_cast<double>(params.sample_rate_hz);
+  const auto steps = static_cast<size_t>(std::llround(scenario.duration_s / t_s));
+  Trace tr;
+  tr.sample_time_s = t_s;
+  for (auto* v : {&tr.t, &tr.r, &tr.y, &tr.u, &tr.u0, &tr.u_d, &tr.d_e, &tr.s2, &tr.d, &tr.x1, &tr.x2,
+                  &tr.x1_nominal, &tr.e1, &tr.e2}) {
+    v->reserve(steps);
+  }
+  tr.saturated.reserve(steps);
+
+  // Nominal loop in double from the device's own (float) model and gains.
+  const int n = params.order;
+  std::array<double, device::kMaxOrder> xn{};
+  auto nominal_step = [&](double r) {
+    double u0 = static_cast<double>(params.feedforward) * r;
+    for (int j = 0; j < n; ++j) u0 += static_cast<double>(params.k[static_cast<size_t>(j)]) * xn[static_cast<size_t>(j)];
+    std::array<double, device::kMaxOrder> next{};
+    for (int i = 0; i < n; ++i) {
+      double acc = static_cast<double>(params.b_d[static_cast<size_t>(i)]) * u0;
+      for (int j = 0; j < n; ++j) {
+        acc += static_cast<double>(params.a_d[static_cast<size_t>(i)][static_cast<size_t>(j)]) *
+               xn[static_cast<size_t>(j)];
+      }
+      next[static_cast<size_t>(i)] = acc;
+    }
+    xn = next;
+  };
+
+  device::ControllerState st;
+  bool first = true;
+  for (size_t k = 0; k < steps; ++k) {
+    const double time = static_cast<double>(k) * t_s;
+    const double r = time >= scenario.reference_start_s - 1e-12 ? scenario.reference_amplitude : 0.0;
+    const double y = plant.measure();
+    const Eigen::Vector2d x = plant.canonical_state();
+    if (first) {
+      controller_reset(params, &st, static_cast<float>(y), 0.0f);
+      xn[0] = x(0);
+      xn[1] = x(1);
+      first = false;
+    }
+    device::ControllerOutput out;
+    if (scenario.full_state) {
+      const float xf[2] = {static_cast<float>(x(0)), static_cast<float>(x(1))};
+      out = controller_step_full_state(params, &st, static_cast<float>(r), static_cast<float>(y), xf);
+    } else {
+      out = controller_step(params, &st, static_cast<float>(r), static_cast<float>(y));
+    }
+    tr.t.push_back(time);
+    tr.r.push_back(r);
+    tr.y.push_back(y);
+    tr.u.push_back(static_cast<double>(out.u));
+    tr.u0.push_back(static_cast<double>(out.u0));
+    tr.u_d.push_back(static_cast<double>(out.u_d));
+    tr.d_e.push_back(static_cast<double>(out.d_e));
+    tr.s2.push_back(static_cast<double>(out.s2));
+    tr.saturated.push_back(out.saturated ? 1 : 0);
+    tr.d.push_back(plant.disturbance());
+    tr.x1.push_back(x(0));
+    tr.x2.push_back(x(1));
+    tr.x1_nominal.push_back(xn[0]);
+    tr.e1.push_back(x(0) - xn[0]);
+    tr.e2.push_back(x(1) - xn[1]);
+    plant.apply(static_cast<double>(out.u));
+    plant.advance(t_s);
+    nominal_step(r);
+  }
+  return tr;
+}
+
+Metrics trace_metrics(const Trace& trace) {
+  return compute_metrics(trace.e1, trace.u, trace.s2, trace.saturated, trace.sample_time_s);
+}
+
+std::vector<PlantCase> prediction_plants(const Design& d) {
+  std::vector<PlantCase> out;
+  const auto nominal = plant_from_model(d.nominal.plant);
+  if (!nominal) return out;
+  out.push_back({"nominal", *nominal});
+  for (const auto& [name, g] : corner_plants(d.nominal.plant, d.options.sigmas, d.options.k_sigma)) {
+    const auto cfg = plant_from_model(g);
+    if (cfg) out.push_back({name, *cfg});
+  }
+  plant::PlantConfig delayed = *nominal;
+  delayed.one_sample_delay = true;
+  out.push_back({"+1 sample delay", delayed});
+  return out;
+}
+
+std::vector<PredictionRow> prediction_table(const Design& d, const std::vector<PlantCase>& plants,
+                                            const Scenario& scenario) {
+  std::vector<PredictionRow> rows;
+  std::vector<std::pair<std::string, device::ControllerParams>> controllers;
+  for (const auto& v : comparison_variants()) controllers.emplace_back(v.name, variant_params(d, v));
+  controllers.emplace_back("selected", d.params);
+  for (const auto& pc : plants) {
+    for (const auto& [name, params] : controllers) {
+      rows.push_back({pc.name, name, trace_metrics(simulate_loop(params, pc.config, scenario))});
+    }
+  }
+  return rows;
+}
+
+}  // namespace sea::design
