@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <string>
 #include <vector>
 
 namespace sea::device {
@@ -223,6 +225,26 @@ TEST(Protocol, EncodeMessageBuildsAFrameTheReaderAccepts) {
   ASSERT_TRUE(decode(r.frame().payload.data(), r.frame().size, &a));
   EXPECT_EQ(a.msg_id, MsgId::kStop);
   EXPECT_EQ(a.value, 77u);
+}
+
+}  // namespace
+}  // namespace sea::device
+
+namespace sea::device {
+namespace {
+
+TEST(Protocol, TheWireSpecQuotesTheCurrentSchemaHashAndVersion) {
+  std::FILE* f = std::fopen(SEA_SOURCE_DIR "/src/sea/device/README.md", "r");
+  ASSERT_NE(f, nullptr);
+  std::string text;
+  char buf[4096];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, n);
+  std::fclose(f);
+  char hash[16];
+  std::snprintf(hash, sizeof hash, "0x%08X", kSchemaHash);
+  EXPECT_NE(text.find(hash), std::string::npos) << "README.md must quote kSchemaHash " << hash;
+  EXPECT_NE(text.find("`kProtocolVersion` (u16, now " + std::to_string(kProtocolVersion) + ")"),
+            std::string::npos);
 }
 
 }  // namespace
