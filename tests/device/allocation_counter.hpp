@@ -1,7 +1,7 @@
-// Counts calls to the global operator new in this test binary (allocation_counter_support.cpp replaces it),
+// Counts heap allocations (malloc calls, which every operator new makes) in this test binary
 // so a test can prove that a code path allocates nothing:
 //   const uint64_t before = allocation_count();  step();  EXPECT_EQ(allocation_count(), before);
-// Only one file per binary may replace operator new: use this one rather than another replacement.
+// The mechanism (a wrapped malloc, weak operator new replacements) is in allocation_counter_support.cpp.
 #pragma once
 
 #include <cstdint>
