@@ -1,0 +1,239 @@
+// Upload, verify and run against the in-process virtual SEA (the real device core), with a link that can
+// damage chosen frames to show that a corrupted upload and a readback mismatch are refused.
+#include "sea/link/controller_upload.hpp"
+
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <memory>
+
+#include "sea/device/crc.hpp"
+#include "sea/device/frame.hpp"
+#include "sea/device/protocol.hpp"
+#include "sea/link/session.hpp"
+#include "sea/link/sim_transport.hpp"
+#include "sea/plant/plant_config.hpp"
+#include "sea/sim/virtual_sea.hpp"
+
+namespace sea::link {
+namespace {
+
+// A valid parameter set for the paper's plant: state feedback from the observer, no ISMC/DOB. The numbers
+// are the ZOH of 0.6945/(s^2+21.57s+49.95) at 1 kHz in the paper's states and the paper's K; the device
+// checks the discrete loop's stability itself.
+device::ControllerParams paper_state_feedback() {
+  device::ControllerParams p;
+  p.order = 2;
+  p.sample_rate_hz = 1000;
+  const float t = 0.001f;
+  p.a_d[0] = {1.0f - 0.5f * 49.95f * t * t, t - 0.5f * 21.57f * t * t, 0.0f, 0.0f};
+  p.a_d[1] = {-49.95f * t, 1.0f - 21.57f * t, 0.0f, 0.0f};
+  p.b_d = {0.5f * t * t, t, 0.0f, 0.0f};
+  p.c = {0.6945f, 0.0f, 0.0f, 0.0f};
+  p.k = {29.95f, 12.57f, 0.0f, 0.0f};
+  p.feedforward = 20.0f / 0.6945f;  // (49.95 - 29.95) / b0: unit DC gain
+  p.estimator = device::Estimator::kObserver;
+  p.observer_l = {0.05f / 0.6945f, 1.0f, 0.0f, 0.0f};
+  p.u_max = 1000.0f;
+  p.y_max = 100.0f;
+  return p;
+}
+
+// Passes bytes between the session and a VirtualSea, re-framing every frame so a test can change it (the
+// CRC is recomputed: the damage is one the frame checks cannot see, the worst case for verification).
+class TamperingTransport final : public Transport {
+ public:
+  using Hook = std::function<void(device::Frame&)>;
+  TamperingTransport() : inner_(plant::PlantConfig::paper(), sim::default_device_config(), 1) {}
+
+  Hook to_device;    // frames the host sends
+  Hook from_device;  // frames the device sends
+
+  Result<std::size_t> write(std::span<const std::uint8_t> data) override {
+    std::vector<uint8_t> out;
+    for (const uint8_t b : data) {
+      if (!host_reader_.push(b)) continue;
+      device::Frame f = host_reader_.frame();
+      if (to_device) to_device(f);
+      append(f, &out);
+    }
+    if (!out.empty()) {
+      auto w = inner_.write(out);
+      if (!w) return w;
+    }
+    return data.size();
+  }
+
+  Result<std::size_t> read(std::span<std::uint8_t> buffer, double timeout_s) override {
+    while (pending_.empty()) {
+      std::array<uint8_t, 512> raw{};
+      auto r = inner_.read(raw, timeout_s);
+      if (!r) return r;
+      if (*r == 0) return std::size_t{0};
+      for (size_t i = 0; i < *r; ++i) {
+        if (!device_reader_.push(raw[i])) continue;
+        device::Frame f = device_reader_.frame();
+        if (from_device) from_device(f);
+        append(f, &pending_);
+      }
+    }
+    const size_t n = std::min(buffer.size(), pending_.size());
+    std::copy_n(pending_.begin(), n, buffer.begin());
+    pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(n));
+    return n;
+  }
+
+  std::string describe() const override { return "tampering-sim"; }
+  double now_s() const override { return inner_.now_s(); }
+  sim::VirtualSea& sea() { return inner_.sea(); }
+
+ private:
+  static void append(const device::Frame& f, std::vector<uint8_t>* out) {
+    std::array<uint8_t, device::kMaxWireFrame> wire{};
+    const size_t n = device::encode_frame(f.id, f.seq, f.payload.data(), f.size, wire.data(), wire.size());
+    out->insert(out->end(), wire.begin(), wire.begin() + static_cast<std::ptrdiff_t>(n));
+  }
+
+  SimTransport inner_;
+  device::FrameReader host_reader_;
+  device::FrameReader device_reader_;
+  std::vector<uint8_t> pending_;
+};
+
+struct Rig {
+  TamperingTransport* link = nullptr;
+  std::unique_ptr<Session> session;
+};
+
+Rig make_rig() {
+  auto t = std::make_unique<TamperingTransport>();
+  Rig rig;
+  rig.link = t.get();
+  rig.session = std::make_unique<Session>(std::move(t));
+  EXPECT_TRUE(rig.session->handshake().has_value());
+  return rig;
+}
+
+TEST(ControllerUpload, VerifiesAValidSetAndTheDeviceCarriesItsHash) {
+  Rig rig = make_rig();
+  const auto params = paper_state_feedback();
+  auto set = upload_controller(*rig.session, params);
+  ASSERT_TRUE(set.has_value()) << set.error().message;
+  const auto blob = encode_params(params);
+  EXPECT_EQ(set->blob(), blob);
+  EXPECT_EQ(set->hash(), device::crc32_ieee(blob.data(), blob.size()));
+  EXPECT_EQ(set->attempts(), 1);
+  EXPECT_EQ(set->chunks(), (blob.size() + device::kMaxParamChunk - 1) / device::kMaxParamChunk);
+  EXPECT_TRUE(rig.link->sea().device().has_verified_params());
+  EXPECT_EQ(rig.link->sea().device().param_hash(), set->hash());
+}
+
+TEST(ControllerUpload, RunsWithTheVerifiedSetAndTelemetryNamesIt) {
+  Rig rig = make_rig();
+  auto set = upload_controller(*rig.session, paper_state_feedback());
+  ASSERT_TRUE(set.has_value()) << set.error().message;
+  std::vector<device::TelemetryRunMsg> frames;
+  rig.session->on_run([&](const device::TelemetryRunMsg& m) { frames.push_back(m); });
+  RunRequest req;
+  req.reference.kind = device::ReferenceKind::kStep;
+  req.reference.amplitude = 1.0f;
+  req.reference.duration_s = 0.2f;
+  ASSERT_TRUE(start_run(*rig.session, *set, req).has_value());
+  while (frames.empty() || (frames.back().flags & device::kFlagLast) == 0) {
+    ASSERT_TRUE(rig.session->poll(0.05).has_value());
+  }
+  ASSERT_EQ(frames.size(), 200u);
+  for (const auto& f : frames) EXPECT_EQ(f.param_hash, set->hash());
+  EXPECT_GT(frames.back().y, 0.1f);  // it moved towards r = 1
+}
+
+TEST(ControllerUpload, RefusesAnUploadCorruptedOnTheWay) {
+  Rig rig = make_rig();
+  int writes = 0;
+  rig.link->to_device = [&](device::Frame& f) {
+    if (f.id == device::MsgId::kParamWrite && ++writes % 3 == 2) f.payload[3 + 5] ^= 0x10;  // a data byte
+  };
+  auto set = upload_controller(*rig.session, paper_state_feedback());
+  ASSERT_FALSE(set.has_value());
+  EXPECT_EQ(set.error().code, ErrorCode::kProtocol);
+  EXPECT_NE(set.error().message.find("corrupted"), std::string::npos) << set.error().message;
+  EXPECT_FALSE(rig.link->sea().device().has_verified_params());
+}
+
+TEST(ControllerUpload, RetriesOnceAfterACorruptedChunk) {
+  Rig rig = make_rig();
+  int writes = 0;
+  rig.link->to_device = [&](device::Frame& f) {
+    if (f.id == device::MsgId::kParamWrite && ++writes == 2) f.payload[3] ^= 0x01;
+  };
+  auto set = upload_controller(*rig.session, paper_state_feedback());
+  ASSERT_TRUE(set.has_value()) << set.error().message;
+  EXPECT_EQ(set->attempts(), 2);
+}
+
+TEST(ControllerUpload, RefusesAReadbackThatDiffersByOneByteAndRetiresTheSet) {
+  Rig rig = make_rig();
+  int reads = 0;
+  rig.link->from_device = [&](device::Frame& f) {
+    if (f.id == device::MsgId::kParamData && ++reads == 3) f.payload[3 + 7] ^= 0x80;
+  };
+  auto set = upload_controller(*rig.session, paper_state_feedback());
+  ASSERT_FALSE(set.has_value());
+  EXPECT_EQ(set.error().code, ErrorCode::kFault);
+  EXPECT_EQ(set.error().message.rfind("readback mismatch", 0), 0u) << set.error().message;
+  EXPECT_NE(set.error().message.find("byte " + std::to_string(2 * device::kMaxParamChunk + 7)),
+            std::string::npos)
+      << set.error().message;
+  // Nothing is left on the device that could be run.
+  EXPECT_FALSE(rig.link->sea().device().has_verified_params());
+}
+
+TEST(ControllerUpload, ReportsInvalidParametersByName) {
+  Rig rig = make_rig();
+  auto p = paper_state_feedback();
+  p.k = {100.0f, 50.0f, 0.0f, 0.0f};  // u0 = +K x: A + B K has poles in the right half plane
+  auto set = upload_controller(*rig.session, p);
+  ASSERT_FALSE(set.has_value());
+  EXPECT_EQ(set.error().code, ErrorCode::kFault);
+  EXPECT_EQ(set.error().message.rfind("invalid parameters", 0), 0u) << set.error().message;
+  EXPECT_FALSE(rig.link->sea().device().has_verified_params());
+}
+
+TEST(ControllerUpload, TheDeviceRefusesARunWithoutAVerifiedSet) {
+  Rig rig = make_rig();
+  device::RunStartCmd cmd;
+  cmd.param_hash = 0x12345678u;
+  auto r = rig.session->command(cmd);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.error().code, ErrorCode::kNack);
+  EXPECT_NE(r.error().message.find(device::to_string(device::Nack::kNoVerifiedParams)), std::string::npos)
+      << r.error().message;
+  EXPECT_EQ(rig.link->sea().device().state(), device::State::kIdle);
+}
+
+TEST(ControllerUpload, SendsAReferenceTableTheRunFollows) {
+  Rig rig = make_rig();
+  auto set = upload_controller(*rig.session, paper_state_feedback());
+  ASSERT_TRUE(set.has_value());
+  device::ReferenceTable table;
+  table.count = 3;
+  table.points[0] = {0.0f, 0.0f};
+  table.points[1] = {0.05f, 0.5f};
+  table.points[2] = {0.1f, 0.5f};
+  ASSERT_TRUE(upload_reference_table(*rig.session, table).has_value());
+  std::vector<device::TelemetryRunMsg> frames;
+  rig.session->on_run([&](const device::TelemetryRunMsg& m) { frames.push_back(m); });
+  RunRequest req;
+  req.reference.kind = device::ReferenceKind::kTable;
+  req.reference.duration_s = 0.1f;
+  ASSERT_TRUE(start_run(*rig.session, *set, req).has_value());
+  while (frames.empty() || (frames.back().flags & device::kFlagLast) == 0) {
+    ASSERT_TRUE(rig.session->poll(0.05).has_value());
+  }
+  ASSERT_EQ(frames.size(), 100u);
+  EXPECT_NEAR(frames[25].r, 0.25f, 1e-4f);
+  EXPECT_NEAR(frames[75].r, 0.5f, 1e-6f);
+}
+
+}  // namespace
+}  // namespace sea::link
