@@ -54,7 +54,10 @@ struct FitResult {
   double cost = 0.0;                 // SSR / 2 (Ceres convention)
   int iterations = 0;                // Ceres iterations of the refinement that produced the result
   bool converged = false;            // Ceres reported convergence (not a hit iteration limit)
-  std::string method;                // "srivc+oe(ceres)" or "nlopt-global+oe(ceres)"
+  std::string method;                // "srivc+oe(ceres)" or "nlopt-global+oe(ceres)": the winning path
+  bool global_ran = false;           // the NLopt stage ran (it may have lost to the local path)
+  std::string global_reason;         // why it ran ("lightly damped poles (zeta 0.12)", ...), else empty
+  double fit_percent = 0.0;          // 100 (1 - |y - y_sim| / |y - mean(y)|), as MATLAB's compare
   std::vector<std::string> warnings; // e.g. delay at the search edge, start stabilized, singular covariance
 };
 

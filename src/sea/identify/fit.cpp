@@ -1,0 +1,270 @@
+#include "sea/identify/fit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+
+#include "sea/identify/covariance.hpp"
+#include "sea/identify/global.hpp"
+#include "sea/identify/oe_fit.hpp"
+#include "sea/identify/oe_model.hpp"
+#include "sea/identify/srivc.hpp"
+#include "sea/lti/polynomial.hpp"
+
+namespace sea::identify {
+namespace {
+
+// Below this fit % (or with poles this lightly damped) the local path alone is not trusted and the global
+// stage runs too. 90 % is what a clean chirp experiment reaches easily (the paper plant at 5 % noise gives
+// ~95 %); a resonance with zeta < 0.3 is where SRIVC's start most often lands in a neighbouring minimum.
+constexpr double kGlobalFitPercent = 90.0;
+constexpr double kResonantDamping = 0.3;
+
+double fit_percent(const Eigen::VectorXd& y, const Eigen::VectorXd& y_sim) {
+  const double spread = (y.array() - y.mean()).matrix().norm();
+  if (!(spread > 0.0)) return 0.0;
+  return 100.0 * (1.0 - (y - y_sim).norm() / spread);
+}
+
+// The smallest damping ratio among complex pole pairs (1 when there are none).
+double min_damping(const Eigen::VectorXd& den) {
+  const Eigen::VectorXcd r = lti::poly_roots(den);
+  double zmin = 1.0;
+  for (Eigen::Index i = 0; i < r.size(); ++i) {
+    if (std::abs(r(i).imag()) > 1e-9 * std::abs(r(i))) {
+      zmin = std::min(zmin, -r(i).real() / std::abs(r(i)));
+    }
+  }
+  return zmin;
+}
+
+std::string format_g(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+struct Candidate {
+  OeFitResult fit;
+  OeStructure structure;
+  std::string method;
+  bool global_ran = false;
+  std::string global_reason;
+  std::vector<std::string> warnings;
+};
+
+class Fitter {
+ public:
+  Fitter(const Dataset& data, const FitOptions& options) : data_(data), options_(options) {
+    oe_options_.max_iterations = options.max_iterations;
+  }
+
+  OeStructure structure(int delay) const {
+    return OeStructure{options_.poles, options_.zeros, delay, options_.estimate_initial_state};
+  }
+
+  // Only the output-error refinement, from a warm start (theta of the same structure at another delay).
+  Result<Candidate> refit(int delay, const Eigen::VectorXd& theta0) const {
+    const OeStructure st = structure(delay);
+    const OeSimulator sim(st, data_.u, data_.sample_time_s);
+    auto fit = fit_output_error(sim, data_.y, theta0, oe_options_);
+    if (!fit) return std::unexpected(fit.error());
+    return Candidate{std::move(*fit), st, "srivc+oe(ceres)", false, {}, {}};
+  }
+
+  // The full path at one delay: SRIVC start, OE refinement, the global stage when needed.
+  Result<Candidate> full(int delay) const {
+    const OeStructure st = structure(delay);
+    const OeSimulator sim(st, data_.u, data_.sample_time_s);
+    std::vector<std::string> warnings;
+    std::optional<OeFitResult> local;
+    std::string local_error;
+    auto start = srivc(data_, st.poles, st.zeros, delay);
+    if (start) {
+      if (start->stabilized) {
+        warnings.push_back("the instrumental-variable start had unstable poles; they were mirrored "
+                           "into the left half plane before the output-error fit");
+      }
+      auto fit = fit_output_error(sim, data_.y, tf_to_theta(st, start->tf), oe_options_);
+      if (fit) local = std::move(*fit);
+      else local_error = fit.error().message;
+    } else if (start.error().code == ErrorCode::kTooFewSamples ||
+               start.error().code == ErrorCode::kNotExcited) {
+      return std::unexpected(start.error());
+    } else {
+      local_error = start.error().message;
+    }
+
+    std::string reason;
+    if (!local) {
+      reason = "the local path failed (" + local_error + ")";
+    } else if (!local->converged) {
+      reason = "the local fit did not converge";
+    } else {
+      const double fp = fit_percent(data_.y, local->y_sim);
+      const double zeta = min_damping(theta_to_tf(st, local->theta).den);
+      if (zeta < kResonantDamping) reason = "lightly damped poles (zeta " + format_g(zeta) + ")";
+      else if (fp < kGlobalFitPercent) reason = "a poor local fit (" + format_g(fp) + " %)";
+    }
+    if (reason.empty() || !options_.allow_global) {
+      if (!local) {
+        return fail(ErrorCode::kDidNotConverge, "no stable model found: " + local_error);
+      }
+      return Candidate{std::move(*local), st, "srivc+oe(ceres)", false, {}, std::move(warnings)};
+    }
+
+    OeStructure st0 = st;
+    st0.estimate_initial_state = false;
+    const OeSimulator sim0(st0, data_.u, data_.sample_time_s);
+    auto g = global_pole_search(sim0, data_.y);
+    std::optional<OeFitResult> global;
+    if (g) {
+      Eigen::VectorXd theta0 = Eigen::VectorXd::Zero(st.num_parameters());
+      theta0.head(g->theta.size()) = g->theta;
+      auto fit = fit_output_error(sim, data_.y, theta0, oe_options_);
+      if (fit) global = std::move(*fit);
+    }
+    if (!local && !global) {
+      return fail(ErrorCode::kDidNotConverge,
+                  "no stable model found by the local path (" + local_error +
+                      ") nor by the global search");
+    }
+    const bool global_wins = global && (!local || global->cost < local->cost * (1.0 - 1e-9));
+    if (global_wins && local) {
+      warnings.push_back("the local start converged to a worse optimum (cost " +
+                         format_g(local->cost) + " vs " + format_g(global->cost) +
+                         "); the global search result is kept");
+    }
+    Candidate c{global_wins ? std::move(*global) : std::move(*local), st,
+                global_wins ? "nlopt-global+oe(ceres)" : "srivc+oe(ceres)", true, reason,
+                std::move(warnings)};
+    return c;
+  }
+
+ private:
+  const Dataset& data_;
+  const FitOptions& options_;
+  OeFitOptions oe_options_;
+};
+
+}  // namespace
+
+std::optional<std::string> FitOptions::validate() const {
+  if (poles < 1 || poles > kMaxPoles) {
+    return "poles must be 1.." + std::to_string(kMaxPoles) + ", got " + std::to_string(poles);
+  }
+  if (zeros < 0 || zeros >= poles) {
+    return "zeros must be 0.." + std::to_string(poles - 1) + " (strictly proper), got " +
+           std::to_string(zeros);
+  }
+  if (delay_samples && *delay_samples < 0) {
+    return "delay_samples must be >= 0, got " + std::to_string(*delay_samples);
+  }
+  if (!delay_samples && max_delay_samples < 0) {
+    return "max_delay_samples must be >= 0, got " + std::to_string(max_delay_samples);
+  }
+  if (max_iterations < 1) {
+    return "max_iterations must be >= 1, got " + std::to_string(max_iterations);
+  }
+  return std::nullopt;
+}
+
+Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& options) {
+  if (auto msg = options.validate()) return fail(ErrorCode::kInvalidOptions, *msg);
+  if (data.u.size() != data.y.size() || !(data.sample_time_s > 0.0)) {
+    return fail(ErrorCode::kBadData, "fit: u and y differ in length or the sample time is not > 0");
+  }
+  if (!data.u.allFinite() || !data.y.allFinite()) {
+    return fail(ErrorCode::kBadData, "fit: the data hold a non-finite value");
+  }
+  const OeStructure probe{options.poles, options.zeros, 0, options.estimate_initial_state};
+  const int p = probe.num_parameters();
+  const int max_delay = options.delay_samples ? *options.delay_samples : options.max_delay_samples;
+  const Eigen::Index need = 10 * static_cast<Eigen::Index>(p) + max_delay;
+  if (data.size() < need) {
+    return fail(ErrorCode::kTooFewSamples,
+                "fit: " + std::to_string(data.size()) + " samples, need at least " +
+                    std::to_string(need) + " (10 per parameter plus the delay range)");
+  }
+  if (data.u.maxCoeff() == data.u.minCoeff()) {
+    return fail(ErrorCode::kNotExcited, "fit: the input is constant, nothing to identify");
+  }
+
+  const Fitter fitter(data, options);
+  std::vector<std::string> warnings;
+  Result<Candidate> best = std::unexpected(Error{ErrorCode::kDidNotConverge, ""});
+  if (options.delay_samples) {
+    best = fitter.full(*options.delay_samples);
+  } else {
+    int d0 = 0;
+    if (options.max_delay_samples > 0) {
+      auto d = estimate_delay_svf(data, options.poles, options.zeros, options.max_delay_samples);
+      if (!d) return std::unexpected(d.error());
+      d0 = *d;
+    }
+    best = fitter.full(d0);
+    if (!best) return std::unexpected(best.error());
+    // Walk from the candidate towards smaller output-error cost, one sample at a time, warm-started.
+    for (const int dir : {-1, +1}) {
+      bool moved = false;
+      for (int d = best->structure.delay_samples + dir; d >= 0 && d <= options.max_delay_samples;
+           d += dir) {
+        auto c = fitter.refit(d, best->fit.theta);
+        if (!c || !(c->fit.cost < best->fit.cost)) break;
+        c->method = best->method;
+        c->global_ran = best->global_ran;
+        c->global_reason = best->global_reason;
+        c->warnings = best->warnings;
+        best = std::move(c);
+        moved = true;
+      }
+      if (moved) break;
+    }
+    if (best->structure.delay_samples == options.max_delay_samples && options.max_delay_samples > 0) {
+      warnings.push_back("the delay is at the edge of the search range (" +
+                         std::to_string(options.max_delay_samples) +
+                         " samples): the true delay may be longer; widen max_delay_samples");
+    }
+  }
+  if (!best) return std::unexpected(best.error());
+
+  Candidate& c = *best;
+  FitResult r;
+  r.tf = theta_to_tf(c.structure, c.fit.theta);
+  r.delay_samples = c.structure.delay_samples;
+  r.input_delay_s = r.delay_samples * data.sample_time_s;
+  r.names = parameter_names(c.structure);
+  r.theta = c.fit.theta;
+  r.y_sim = c.fit.y_sim;
+  r.cost = c.fit.cost;
+  r.iterations = c.fit.iterations;
+  r.converged = c.fit.converged;
+  r.method = c.method;
+  r.global_ran = c.global_ran;
+  r.global_reason = c.global_reason;
+  r.fit_percent = fit_percent(data.y, c.fit.y_sim);
+  r.warnings = c.warnings;
+  r.warnings.insert(r.warnings.end(), warnings.begin(), warnings.end());
+  if (!r.converged) {
+    r.warnings.push_back("the output-error fit stopped at the iteration limit (" +
+                         std::to_string(options.max_iterations) + ") before converging");
+  }
+  auto cov = parameter_covariance(c.fit.jtj, c.fit.ssr, data.size());
+  if (cov) {
+    r.covariance = cov->covariance;
+    r.std = cov->std;
+    r.noise_std = cov->noise_std;
+  } else {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    r.covariance = Eigen::MatrixXd::Constant(p, p, nan);
+    r.std = Eigen::VectorXd::Constant(p, nan);
+    r.noise_std = std::sqrt(c.fit.ssr / static_cast<double>(std::max<Eigen::Index>(data.size() - p, 1)));
+    r.warnings.push_back(cov.error().message);
+  }
+  return r;
+}
+
+}  // namespace sea::identify

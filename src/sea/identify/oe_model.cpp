@@ -1,0 +1,380 @@
+#include "sea/identify/oe_model.hpp"
+
+#include <array>
+#include <cassert>
+#include <cmath>
+#include <complex>
+
+#include "sea/lti/discretize.hpp"
+#include "sea/lti/polynomial.hpp"
+
+namespace sea::identify {
+namespace {
+
+// Exact ZOH discretization of the canonical state (and optionally its sensitivities to a_0..a_{n-1}).
+// Layout of the continuous system z = [x; S_0; ...; S_{n-1}], S_i = dx/da_i:
+//   x'   = A x + B u,   S_i' = A S_i + (dA/da_i) x   with dA/da_i = -e_{n-1} e_i^T (B does not depend on a).
+struct Discretization {
+  Eigen::MatrixXd ad;             // n x n
+  Eigen::VectorXd bd;             // n
+  std::vector<Eigen::MatrixXd> f; // dAd/da_i, n x n each (only with sensitivities)
+  std::vector<Eigen::VectorXd> g; // dBd/da_i
+};
+
+Eigen::MatrixXd companion(const double* a_ascending, int n) {
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i + 1 < n; ++i) a(i, i + 1) = 1.0;
+  for (int i = 0; i < n; ++i) a(n - 1, i) = -a_ascending[i];
+  return a;
+}
+
+Discretization discretize(const double* a_ascending, int n, double t_s, bool sensitivities) {
+  const int nz = sensitivities ? n + n * n : n;
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(nz + 1, nz + 1);
+  const Eigen::MatrixXd a = companion(a_ascending, n);
+  m.block(0, 0, n, n) = a;
+  m(n - 1, nz) = 1.0;
+  if (sensitivities) {
+    for (int i = 0; i < n; ++i) {
+      const int r = n + i * n;
+      m.block(r, r, n, n) = a;
+      m(r + n - 1, i) = -1.0;
+    }
+  }
+  const Eigen::MatrixXd e = lti::expm(m * t_s);
+  Discretization d;
+  d.ad = e.block(0, 0, n, n);
+  d.bd = e.block(0, nz, n, 1);
+  if (sensitivities) {
+    for (int i = 0; i < n; ++i) {
+      const int r = n + i * n;
+      d.f.push_back(e.block(r, 0, n, n));
+      d.g.push_back(e.block(r, nz, n, 1));
+    }
+  }
+  return d;
+}
+
+// The simulation loop for a compile-time order N. b holds b_0..b_m (ascending), nb = m + 1. For every
+// sample it hands sink(k, y_sim[k], row) the simulated output and, when with_jac, the Jacobian row
+// d y_sim[k] / d theta (row is nullptr otherwise).
+template <int N, class Sink>
+bool run(const Discretization& disc, const double* b, int nb, const double* x0,
+         const Eigen::VectorXd& u, int delay, bool with_jac, Sink&& sink) {
+  using Vec = std::array<double, N>;
+  using Mat = std::array<double, N * N>;  // row-major
+  Mat ad{};
+  Vec bd{};
+  for (int r = 0; r < N; ++r) {
+    bd[r] = disc.bd(r);
+    for (int c = 0; c < N; ++c) ad[r * N + c] = disc.ad(r, c);
+  }
+  Vec x{};
+  if (x0 != nullptr) {
+    for (int r = 0; r < N; ++r) x[r] = x0[r];
+  }
+  const Eigen::Index len = u.size();
+  const int m = nb - 1;
+  double check = 0.0;
+
+  if (!with_jac) {
+    for (Eigen::Index k = 0; k < len; ++k) {
+      double yk = 0.0;
+      for (int j = 0; j < nb; ++j) yk += b[j] * x[j];
+      sink(k, yk, nullptr);
+      const double uk = k >= delay ? u[k - delay] : 0.0;
+      Vec xn;
+      for (int r = 0; r < N; ++r) {
+        double s = bd[r] * uk;
+        for (int c = 0; c < N; ++c) s += ad[r * N + c] * x[c];
+        xn[r] = s;
+      }
+      x = xn;
+    }
+    for (int r = 0; r < N; ++r) check += x[r];
+    return std::isfinite(check);
+  }
+
+  std::array<Mat, N> f{};
+  std::array<Vec, N> g{};
+  for (int i = 0; i < N; ++i) {
+    for (int r = 0; r < N; ++r) {
+      g[i][r] = disc.g[static_cast<size_t>(i)](r);
+      for (int c = 0; c < N; ++c) f[i][r * N + c] = disc.f[static_cast<size_t>(i)](r, c);
+    }
+  }
+  std::array<Vec, N> sens{};  // sens[i] = dx/da_i
+  const bool with_x0 = x0 != nullptr;
+  Mat w{};  // Ad^k, column j = dx/dx0_j
+  for (int r = 0; r < N; ++r) w[r * N + r] = 1.0;
+  std::array<double, 3 * N> row{};
+
+  for (Eigen::Index k = 0; k < len; ++k) {
+    double yk = 0.0;
+    for (int j = 0; j < nb; ++j) yk += b[j] * x[j];
+    for (int j = 0; j <= m; ++j) row[j] = x[m - j];
+    for (int j = 0; j < N; ++j) {
+      const Vec& s = sens[N - 1 - j];
+      double v = 0.0;
+      for (int r = 0; r < nb; ++r) v += b[r] * s[r];
+      row[m + 1 + j] = v;
+    }
+    if (with_x0) {
+      for (int j = 0; j < N; ++j) {
+        double v = 0.0;
+        for (int r = 0; r < nb; ++r) v += b[r] * w[r * N + j];
+        row[m + 1 + N + j] = v;
+      }
+    }
+    sink(k, yk, row.data());
+    const double uk = k >= delay ? u[k - delay] : 0.0;
+    for (int i = 0; i < N; ++i) {
+      Vec sn;
+      for (int r = 0; r < N; ++r) {
+        double s = g[i][r] * uk;
+        for (int c = 0; c < N; ++c) s += ad[r * N + c] * sens[i][c] + f[i][r * N + c] * x[c];
+        sn[r] = s;
+      }
+      sens[i] = sn;
+    }
+    Vec xn;
+    for (int r = 0; r < N; ++r) {
+      double s = bd[r] * uk;
+      for (int c = 0; c < N; ++c) s += ad[r * N + c] * x[c];
+      xn[r] = s;
+    }
+    x = xn;
+    if (with_x0) {
+      Mat wn;
+      for (int r = 0; r < N; ++r) {
+        for (int c = 0; c < N; ++c) {
+          double s = 0.0;
+          for (int q = 0; q < N; ++q) s += ad[r * N + q] * w[q * N + c];
+          wn[r * N + c] = s;
+        }
+      }
+      w = wn;
+    }
+  }
+  for (int r = 0; r < N; ++r) check += x[r];
+  for (int i = 0; i < N; ++i) {
+    for (int r = 0; r < N; ++r) check += sens[i][r];
+  }
+  return std::isfinite(check);
+}
+
+// Dispatch on the order with a sink; see run().
+template <class Sink>
+bool run_any(int n, const Discretization& disc, const double* b, int nb, const double* x0,
+             const Eigen::VectorXd& u, int delay, bool with_jac, Sink&& sink) {
+  switch (n) {
+    case 1: return run<1>(disc, b, nb, x0, u, delay, with_jac, sink);
+    case 2: return run<2>(disc, b, nb, x0, u, delay, with_jac, sink);
+    case 3: return run<3>(disc, b, nb, x0, u, delay, with_jac, sink);
+    default: return run<4>(disc, b, nb, x0, u, delay, with_jac, sink);
+  }
+}
+
+template <int N>
+void run_states(const Discretization& disc, const Eigen::VectorXd& u, int delay, Eigen::MatrixXd* out) {
+  std::array<double, N * N> ad{};
+  std::array<double, N> bd{};
+  for (int r = 0; r < N; ++r) {
+    bd[r] = disc.bd(r);
+    for (int c = 0; c < N; ++c) ad[r * N + c] = disc.ad(r, c);
+  }
+  std::array<double, N> x{};
+  const Eigen::Index len = u.size();
+  out->resize(len, N);
+  for (Eigen::Index k = 0; k < len; ++k) {
+    for (int r = 0; r < N; ++r) (*out)(k, r) = x[r];
+    const double uk = k >= delay ? u[k - delay] : 0.0;
+    std::array<double, N> xn;
+    for (int r = 0; r < N; ++r) {
+      double s = bd[r] * uk;
+      for (int c = 0; c < N; ++c) s += ad[r * N + c] * x[c];
+      xn[r] = s;
+    }
+    x = xn;
+  }
+}
+
+// Routh-Hurwitz for a monic den[0..n] = [1 a_{n-1} ... a_0], n <= 4.
+bool hurwitz(const double* den, int n) {
+  for (int i = 1; i <= n; ++i) {
+    if (!(den[i] > 0.0)) return false;  // also rejects NaN
+  }
+  if (n <= 2) return true;
+  if (n == 3) return den[1] * den[2] > den[3];
+  const double a3 = den[1], a2 = den[2], a1 = den[3], a0 = den[4];
+  return a3 * a2 > a1 && a3 * a2 * a1 > a1 * a1 + a3 * a3 * a0;
+}
+
+}  // namespace
+
+std::vector<std::string> parameter_names(const OeStructure& s) {
+  std::vector<std::string> names;
+  for (int j = s.zeros; j >= 0; --j) names.push_back("b" + std::to_string(j));
+  for (int j = s.poles - 1; j >= 0; --j) names.push_back("a" + std::to_string(j));
+  for (int j = 1; j <= s.num_x0(); ++j) names.push_back("x0_" + std::to_string(j));
+  return names;
+}
+
+lti::TransferFunction theta_to_tf(const OeStructure& s, const Eigen::VectorXd& theta) {
+  assert(theta.size() >= s.num_b() + s.num_a());
+  lti::TransferFunction g;
+  g.num = theta.head(s.num_b());
+  g.den.resize(s.poles + 1);
+  g.den(0) = 1.0;
+  g.den.tail(s.poles) = theta.segment(s.num_b(), s.num_a());
+  return g;
+}
+
+Eigen::VectorXd tf_to_theta(const OeStructure& s, const lti::TransferFunction& g,
+                            const Eigen::VectorXd& x0) {
+  assert(g.den.size() == s.poles + 1 && g.den(0) != 0.0);
+  Eigen::VectorXd theta = Eigen::VectorXd::Zero(s.num_parameters());
+  const double lead = g.den(0);
+  // Align num at its constant term: theta's b block holds b_m..b_0.
+  const Eigen::Index nb = s.num_b();
+  for (Eigen::Index j = 0; j < nb && j < g.num.size(); ++j) {
+    theta(nb - 1 - j) = g.num(g.num.size() - 1 - j) / lead;
+  }
+  theta.segment(nb, s.poles) = g.den.tail(s.poles) / lead;
+  if (s.estimate_initial_state && x0.size() == s.poles) theta.tail(s.poles) = x0;
+  return theta;
+}
+
+bool is_stable(const Eigen::VectorXd& den) {
+  const Eigen::Index n = den.size() - 1;
+  if (n <= 4) return hurwitz(den.data(), static_cast<int>(n));
+  const Eigen::VectorXcd r = lti::poly_roots(den);
+  for (Eigen::Index i = 0; i < r.size(); ++i) {
+    if (!(r(i).real() < 0.0)) return false;
+  }
+  return true;
+}
+
+Eigen::VectorXd stabilize(const Eigen::VectorXd& den, double min_rate_rad_s) {
+  Eigen::VectorXcd r = lti::poly_roots(den);
+  for (Eigen::Index i = 0; i < r.size(); ++i) {
+    double re = -std::abs(r(i).real());
+    if (re > -min_rate_rad_s) re = -min_rate_rad_s;
+    r(i) = std::complex<double>(re, r(i).imag());
+  }
+  return lti::poly_from_roots(r);
+}
+
+OeSimulator::OeSimulator(const OeStructure& structure, Eigen::VectorXd u, double sample_time_s)
+    : structure_(structure), u_(std::move(u)), sample_time_s_(sample_time_s) {
+  assert(structure_.poles >= 1 && structure_.poles <= 4);
+  assert(structure_.zeros >= 0 && structure_.zeros < structure_.poles);
+  assert(sample_time_s_ > 0.0);
+}
+
+// Everything one evaluation needs from theta: stability, b ascending, x0, the discretization.
+struct OeSimulator::Prepared {
+  std::array<double, 4> b_asc{};
+  const double* x0 = nullptr;
+  Discretization disc;
+};
+
+bool OeSimulator::prepare(const double* theta, bool with_jac, Prepared* prep) const {
+  const int n = structure_.poles;
+  const int nb = structure_.num_b();
+  std::array<double, 5> den{};
+  den[0] = 1.0;
+  for (int j = 0; j < n; ++j) den[static_cast<size_t>(1 + j)] = theta[nb + j];
+  if (!hurwitz(den.data(), n)) return false;
+  std::array<double, 4> a_asc{};
+  for (int i = 0; i < n; ++i) a_asc[static_cast<size_t>(i)] = den[static_cast<size_t>(n - i)];
+  for (int j = 0; j < nb; ++j) prep->b_asc[static_cast<size_t>(j)] = theta[nb - 1 - j];
+  prep->x0 = structure_.estimate_initial_state ? theta + nb + n : nullptr;
+  prep->disc = discretize(a_asc.data(), n, sample_time_s_, with_jac);
+  return prep->disc.ad.allFinite() && prep->disc.bd.allFinite();
+}
+
+bool OeSimulator::simulate(const double* theta, double* y_sim, double* jacobian) const {
+  Prepared prep;
+  if (!prepare(theta, jacobian != nullptr, &prep)) return false;
+  const int p = structure_.num_parameters();
+  auto sink = [&](Eigen::Index k, double yk, const double* row) {
+    y_sim[k] = yk;
+    if (row != nullptr) {
+      double* dst = jacobian + k * p;
+      for (int j = 0; j < p; ++j) dst[j] = row[j];
+    }
+  };
+  return run_any(structure_.poles, prep.disc, prep.b_asc.data(), structure_.num_b(), prep.x0, u_,
+                 structure_.delay_samples, jacobian != nullptr, sink);
+}
+
+bool OeSimulator::accumulate(const double* theta, const Eigen::VectorXd& y, double* ssr,
+                             Eigen::MatrixXd* jtj, Eigen::VectorXd* jtr) const {
+  assert(y.size() == u_.size());
+  Prepared prep;
+  const bool with_jac = jtj != nullptr && jtr != nullptr;
+  if (!prepare(theta, with_jac, &prep)) return false;
+  const int p = structure_.num_parameters();
+  double sum = 0.0;
+  // Upper triangle of J^T J accumulated in a fixed array (p <= 12), mirrored at the end.
+  std::array<double, 144> h{};
+  std::array<double, 12> gr{};
+  const double* yy = y.data();
+  auto sink = [&](Eigen::Index k, double yk, const double* row) {
+    const double r = yk - yy[k];
+    sum += r * r;
+    if (row != nullptr) {
+      for (int i = 0; i < p; ++i) {
+        const double ri = row[i];
+        gr[static_cast<size_t>(i)] += ri * r;
+        for (int j = i; j < p; ++j) h[static_cast<size_t>(i * 12 + j)] += ri * row[j];
+      }
+    }
+  };
+  if (!run_any(structure_.poles, prep.disc, prep.b_asc.data(), structure_.num_b(), prep.x0, u_,
+               structure_.delay_samples, with_jac, sink)) {
+    return false;
+  }
+  if (!std::isfinite(sum)) return false;
+  *ssr = sum;
+  if (with_jac) {
+    jtj->resize(p, p);
+    jtr->resize(p);
+    for (int i = 0; i < p; ++i) {
+      (*jtr)(i) = gr[static_cast<size_t>(i)];
+      for (int j = i; j < p; ++j) {
+        (*jtj)(i, j) = h[static_cast<size_t>(i * 12 + j)];
+        (*jtj)(j, i) = h[static_cast<size_t>(i * 12 + j)];
+      }
+    }
+    if (!jtj->allFinite() || !jtr->allFinite()) return false;
+  }
+  return true;
+}
+
+Eigen::VectorXd OeSimulator::simulate(const Eigen::VectorXd& theta) const {
+  assert(theta.size() == structure_.num_parameters());
+  Eigen::VectorXd y(u_.size());
+  if (!simulate(theta.data(), y.data(), nullptr)) return {};
+  return y;
+}
+
+Eigen::MatrixXd OeSimulator::basis(const Eigen::VectorXd& den) const {
+  const int n = structure_.poles;
+  assert(den.size() == n + 1);
+  std::array<double, 4> a_asc{};
+  for (int i = 0; i < n; ++i) a_asc[static_cast<size_t>(i)] = den(n - i) / den(0);
+  const Discretization disc = discretize(a_asc.data(), n, sample_time_s_, false);
+  Eigen::MatrixXd out;
+  const int d = structure_.delay_samples;
+  switch (n) {
+    case 1: run_states<1>(disc, u_, d, &out); break;
+    case 2: run_states<2>(disc, u_, d, &out); break;
+    case 3: run_states<3>(disc, u_, d, &out); break;
+    default: run_states<4>(disc, u_, d, &out); break;
+  }
+  return out;
+}
+
+}  // namespace sea::identify

@@ -1,0 +1,88 @@
+// The output-error model of the fit and its exact sampled simulation with derivatives.
+// OeStructure says what is fitted: n poles, m zeros, an integer input delay d and whether the initial state
+// is a parameter. theta = [b_m ... b_0, a_{n-1} ... a_0, (x0_1 ... x0_n)] for
+// G(s) = (b_m s^m + ... + b_0) / (s^n + a_{n-1} s^{n-1} + ... + a_0), realized in the controllable canonical
+// form of lti::controllable_canonical (A companion with last row -a, B = e_n, C = [b_0 ... b_m 0 ...]).
+// OeSimulator computes y_sim[k] = C x[k], x[k+1] = Ad x[k] + Bd u[k-d] (u = 0 before the record) with
+// (Ad, Bd) the EXACT zero-order-hold discretization, and, when asked, the exact Jacobian d y_sim / d theta:
+// the sensitivities dx/da_i obey a continuous linear system driven by the same held input, so discretizing
+// the state together with its sensitivities by one matrix exponential gives the derivative of the sampled
+// simulation itself (not an approximation of it). The loop is templated on n (1..4) and keeps everything
+// in fixed-size arrays. What it is not: no noise model, no MIMO, no biproper models (m < n).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "sea/lti/transfer_function.hpp"
+
+namespace sea::identify {
+
+struct OeStructure {
+  int poles = 2;
+  int zeros = 0;
+  int delay_samples = 0;
+  bool estimate_initial_state = false;
+
+  int num_b() const { return zeros + 1; }
+  int num_a() const { return poles; }
+  int num_x0() const { return estimate_initial_state ? poles : 0; }
+  int num_parameters() const { return num_b() + num_a() + num_x0(); }
+};
+
+// "b1", "b0", "a1", "a0", "x0_1", "x0_2" in theta order.
+std::vector<std::string> parameter_names(const OeStructure& s);
+
+// The transfer function of theta (den monic [1 a_{n-1} ... a_0], num [b_m ... b_0]).
+lti::TransferFunction theta_to_tf(const OeStructure& s, const Eigen::VectorXd& theta);
+
+// theta from a transfer function (normalized to a monic den first; num padded/trimmed to m+1 coefficients)
+// and an initial state (zeros when x0 is empty and the structure estimates it).
+Eigen::VectorXd tf_to_theta(const OeStructure& s, const lti::TransferFunction& g,
+                            const Eigen::VectorXd& x0 = {});
+
+// Monic den [1 a_{n-1} ... a_0]: true when every root has a negative real part.
+bool is_stable(const Eigen::VectorXd& den_monic);
+
+// The same polynomial with every root in the closed right half plane mirrored to the left
+// (real part -> -|real part|, an exact zero root moved to -min_rate_rad_s).
+Eigen::VectorXd stabilize(const Eigen::VectorXd& den_monic, double min_rate_rad_s);
+
+class OeSimulator {
+ public:
+  // u is copied; sample_time_s > 0; 1 <= poles <= 4, 0 <= zeros < poles (asserted).
+  OeSimulator(const OeStructure& structure, Eigen::VectorXd u, double sample_time_s);
+
+  // Writes y_sim (N values) and, when jacobian != nullptr, the Jacobian d y_sim / d theta as a ROW-MAJOR
+  // N x p array (Ceres' layout). Returns false (outputs unspecified) when theta's den is not stable or a
+  // value is not finite: the caller treats that point as infeasible.
+  bool simulate(const double* theta, double* y_sim, double* jacobian) const;
+
+  // The same pass without storing anything of size N: ssr = sum (y_sim - y)^2 and, when jtj and jtr are
+  // not null, J^T J and J^T r with r = y_sim - y (J = d y_sim / d theta). False as simulate().
+  bool accumulate(const double* theta, const Eigen::VectorXd& y, double* ssr, Eigen::MatrixXd* jtj,
+                  Eigen::VectorXd* jtr) const;
+
+  // Convenience: y_sim as a vector; empty when simulate() returned false.
+  Eigen::VectorXd simulate(const Eigen::VectorXd& theta) const;
+
+  // The states of 1/A(s) (so column j is s^j/A(s) u_delayed, j = 0..n-1) for a stable monic den, N x n.
+  // The output of B(s)/A(s) with zero initial state is states * [b_0 ... b_m]: global.cpp's linear step.
+  Eigen::MatrixXd basis(const Eigen::VectorXd& den_monic) const;
+
+  const OeStructure& structure() const { return structure_; }
+  Eigen::Index num_samples() const { return u_.size(); }
+  double sample_time_s() const { return sample_time_s_; }
+
+ private:
+  struct Prepared;  // per-evaluation data (discretization, b, x0), defined in the .cpp
+  bool prepare(const double* theta, bool with_jac, Prepared* prep) const;
+
+  OeStructure structure_;
+  Eigen::VectorXd u_;
+  double sample_time_s_;
+};
+
+}  // namespace sea::identify

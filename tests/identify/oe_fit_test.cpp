@@ -1,0 +1,138 @@
+// The output-error model and fit: exact ZOH simulation, exact derivatives, stability by rejection.
+#include "sea/identify/oe_fit.hpp"
+
+#include <gtest/gtest.h>
+
+#include "sea/identify/oe_model.hpp"
+#include "sea/lti/simulate.hpp"
+#include "zoh_test_data.hpp"
+
+namespace sea::identify {
+namespace {
+
+using testing::linear_chirp;
+using testing::make_data;
+using testing::paper_plant;
+using testing::tf;
+
+TEST(OeSimulator, ReproducesTheExactZohSimulationOfLti) {
+  const Eigen::VectorXd u = linear_chirp(3000, 1e-3, 0.1, 20.0, 1.0);
+  const auto g = tf({2.0, 30.0}, {1.0, 6.0, 400.0});  // a zero and a resonance
+  const OeStructure st{2, 1, 4, false};
+  const OeSimulator sim(st, u, 1e-3);
+  const Eigen::VectorXd y = sim.simulate(tf_to_theta(st, g));
+  const Eigen::VectorXd ref = lti::simulate_zoh(g, u, 1e-3, 4);
+  ASSERT_EQ(y.size(), ref.size());
+  EXPECT_LT((y - ref).cwiseAbs().maxCoeff(), 1e-10 * ref.cwiseAbs().maxCoeff());
+}
+
+// The analytic Jacobian against central differences, for every parameter kind at once: numerator,
+// denominator and initial state, third order with a zero and an input delay.
+TEST(OeSimulator, JacobianMatchesCentralFiniteDifferences) {
+  const Eigen::Index n = 1500;
+  const Eigen::VectorXd u = linear_chirp(n, 1e-3, 0.5, 30.0, 1.0);
+  const OeStructure st{3, 1, 2, true};
+  const OeSimulator sim(st, u, 1e-3);
+  const auto g = tf({3.0, 200.0}, {1.0, 30.0, 900.0, 4000.0});
+  Eigen::VectorXd x0(3);
+  x0 << 0.01, -0.2, 1.5;
+  const Eigen::VectorXd theta = tf_to_theta(st, g, x0);
+  const int p = st.num_parameters();
+  ASSERT_EQ(p, 8);
+  Eigen::VectorXd y(n);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jac(n, p);
+  ASSERT_TRUE(sim.simulate(theta.data(), y.data(), jac.data()));
+  for (int j = 0; j < p; ++j) {
+    // Fourth-order central difference (truncation O(h^4)), so h can be large enough for round-off to
+    // stay far below the tolerance.
+    const double h = 1e-4 * std::max(1.0, std::abs(theta(j)));
+    auto at = [&](double dx) {
+      Eigen::VectorXd t = theta;
+      t(j) += dx;
+      return sim.simulate(t);
+    };
+    const Eigen::VectorXd fd = (at(-2 * h) - 8.0 * at(-h) + 8.0 * at(h) - at(2 * h)) / (12.0 * h);
+    const double scale = std::max(fd.cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((jac.col(j) - fd).cwiseAbs().maxCoeff() / scale, 1e-6) << "parameter " << j;
+  }
+  // accumulate() gives J^T J and J^T r of the same Jacobian without storing it.
+  const Eigen::VectorXd ymeas = y + Eigen::VectorXd::Constant(n, 0.1);
+  double ssr = 0.0;
+  Eigen::MatrixXd jtj;
+  Eigen::VectorXd jtr;
+  ASSERT_TRUE(sim.accumulate(theta.data(), ymeas, &ssr, &jtj, &jtr));
+  EXPECT_NEAR(ssr, 0.01 * static_cast<double>(n), 1e-9);
+  const Eigen::MatrixXd ref = jac.transpose() * jac;
+  EXPECT_LT((jtj - ref).norm(), 1e-10 * ref.norm());
+  EXPECT_LT((jtr - jac.transpose() * (y - ymeas)).norm(), 1e-10 * jtr.norm());
+}
+
+TEST(OeSimulator, RefusesUnstablePoles) {
+  const OeStructure st{2, 0, 0, false};
+  const OeSimulator sim(st, Eigen::VectorXd::Ones(100), 1e-3);
+  Eigen::VectorXd theta(3);
+  theta << 1.0, -2.0, 50.0;  // s^2 - 2 s + 50: poles at 1 +- 7j
+  EXPECT_EQ(sim.simulate(theta).size(), 0);
+  theta << 1.0, 2.0, -50.0;  // a real pole in the right half plane
+  EXPECT_EQ(sim.simulate(theta).size(), 0);
+}
+
+TEST(Stabilize, MirrorsUnstablePolesIntoTheLeftHalfPlane) {
+  Eigen::VectorXd den(3);
+  den << 1.0, -2.0, 50.0;
+  const Eigen::VectorXd s = stabilize(den, 0.01);
+  EXPECT_TRUE(is_stable(s));
+  EXPECT_NEAR(s(1), 2.0, 1e-12);
+  EXPECT_NEAR(s(2), 50.0, 1e-12);
+}
+
+TEST(OeFit, ConvergesToThePaperPlantFromAPerturbedStart) {
+  const Eigen::VectorXd u = linear_chirp(10000, 1e-3, 0.1, 20.0, 100.0);
+  const Dataset d = make_data(paper_plant(), u, 1e-3, 0, 0.0, 1);
+  const OeStructure st{2, 0, 0, false};
+  const Eigen::VectorXd start = tf_to_theta(st, tf({0.4}, {1.0, 35.0, 20.0}));
+  const auto r = fit_output_error(d, st, start);
+  ASSERT_TRUE(r.has_value()) << r.error().message;
+  EXPECT_TRUE(r->converged);
+  EXPECT_NEAR(r->theta(0), 0.6945, 1e-6);
+  EXPECT_NEAR(r->theta(1), 21.57, 1e-5);
+  EXPECT_NEAR(r->theta(2), 49.95, 1e-5);
+  EXPECT_LT(r->ssr, 1e-16);
+}
+
+// The stable region is enforced by rejecting steps: a fit whose unconstrained optimum is unstable
+// (data from an unstable plant) still ends at a stable model.
+TEST(OeFit, StaysStableWhenTheDataPullTowardsUnstablePoles) {
+  const Eigen::VectorXd u = linear_chirp(2000, 1e-3, 0.5, 10.0, 1.0);
+  const Dataset d = make_data(tf({1.0}, {1.0, -0.5, 30.0}), u, 1e-3, 0, 0.0, 1);
+  const OeStructure st{2, 0, 0, false};
+  const auto r = fit_output_error(d, st, tf_to_theta(st, tf({1.0}, {1.0, 2.0, 30.0})));
+  ASSERT_TRUE(r.has_value()) << r.error().message;
+  EXPECT_TRUE(is_stable(theta_to_tf(st, r->theta).den));
+}
+
+TEST(OeFit, RefusesAnUnstableStart) {
+  const Eigen::VectorXd u = linear_chirp(500, 1e-3, 0.5, 10.0, 1.0);
+  const Dataset d = make_data(paper_plant(), u, 1e-3, 0, 0.0, 1);
+  const OeStructure st{2, 0, 0, false};
+  const auto r = fit_output_error(d, st, tf_to_theta(st, tf({1.0}, {1.0, -3.0, 30.0})));
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.error().code, ErrorCode::kDidNotConverge);
+}
+
+TEST(OeFit, EstimatesTheInitialState) {
+  const Eigen::VectorXd u = linear_chirp(4000, 1e-3, 0.1, 20.0, 100.0);
+  const auto g = paper_plant();
+  const OeStructure st{2, 0, 0, true};
+  Eigen::VectorXd x0(2);
+  x0 << 0.5, -3.0;
+  const Eigen::VectorXd truth = tf_to_theta(st, g, x0);
+  const OeSimulator sim(st, u, 1e-3);
+  const Dataset d{u, sim.simulate(truth), 1e-3};
+  const auto r = fit_output_error(d, st, tf_to_theta(st, tf({0.6}, {1.0, 25.0, 45.0})));
+  ASSERT_TRUE(r.has_value()) << r.error().message;
+  EXPECT_LT((r->theta - truth).cwiseAbs().maxCoeff(), 1e-5);
+}
+
+}  // namespace
+}  // namespace sea::identify
