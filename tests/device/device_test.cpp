@@ -4,7 +4,9 @@
 
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <limits>
+#include <random>
 
 #include "device_support.hpp"
 #include "sea/device/crc.hpp"
@@ -568,6 +570,134 @@ TEST_F(DeviceTest, UploadIsAllowedWhileAFaultIsLatched) {
   RunStartCmd r;
   r.param_hash = dev.param_hash();
   EXPECT_EQ(find_nack(host.send(dev, r))->reason, Nack::kFaultLatched);
+}
+
+}  // namespace
+}  // namespace sea::device
+
+namespace sea::device {
+namespace {
+
+using testing::FakeHal;
+using testing::find_ack;
+using testing::find_nack;
+using testing::Host;
+using testing::messages;
+
+TEST(DeviceRobustness, RandomBytesNeverCrashItAndTheNextGoodFrameIsAnswered) {
+  FakeHal hal;
+  Device dev(&hal, testing::test_config());
+  Host host(&hal);
+  std::mt19937 rng(99);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<uint8_t> junk(std::uniform_int_distribution<size_t>(0, 400)(rng));
+    for (auto& b : junk) b = static_cast<uint8_t>(std::uniform_int_distribution<unsigned>(0, 255)(rng));
+    dev.receive(junk.data(), junk.size());
+    dev.tick();
+    const uint8_t flush = 0;
+    dev.receive(&flush, 1);
+    host.take();  // whatever junk happened to form a valid frame was answered; ignore it
+    const auto info = messages<InfoMsg>(host.send(dev, HelloCmd{}));
+    ASSERT_EQ(info.size(), 1u) << "trial " << trial;
+  }
+}
+
+TEST(DeviceRobustness, FramesWithAValidCrcButRandomContentAreAnsweredOrRefusedNeverMisapplied) {
+  FakeHal hal;
+  Device dev(&hal, testing::test_config());
+  Host host(&hal);
+  std::mt19937 rng(5);
+  const MsgId ids[] = {MsgId::kHello, MsgId::kPing, MsgId::kSetLimits, MsgId::kChirpStart,
+                       MsgId::kParamWrite, MsgId::kParamCommit, MsgId::kParamRead, MsgId::kRefPoint,
+                       MsgId::kRunStart, static_cast<MsgId>(0x55)};
+  for (int trial = 0; trial < 3000; ++trial) {
+    const MsgId id = ids[std::uniform_int_distribution<size_t>(0, std::size(ids) - 1)(rng)];
+    std::vector<uint8_t> payload(std::uniform_int_distribution<size_t>(0, kMaxPayload)(rng));
+    for (auto& b : payload) b = static_cast<uint8_t>(std::uniform_int_distribution<unsigned>(0, 255)(rng));
+    std::vector<uint8_t> w(kMaxWireFrame);
+    w.resize(encode_frame(id, static_cast<uint8_t>(trial), payload.data(), payload.size(), w.data(),
+                          w.size()));
+    dev.receive(w.data(), w.size());
+    const auto frames = host.take();
+    ASSERT_EQ(frames.size(), 1u) << "every command gets exactly one reply";
+    Host::run(dev, hal, 1);
+    host.take();
+    for (const float u : hal.actuator) ASSERT_LE(std::fabs(u), 10.0f);
+    if (dev.state() == State::kExciting) host.send(dev, StopCmd{});
+    if (dev.state() == State::kFault) host.send(dev, ClearFaultCmd{});
+  }
+}
+
+TEST(DeviceClock, TheWatchdogAndTimestampsWorkAcrossTheClockWrap) {
+  FakeHal hal;
+  hal.now = 0xFFFFFFFFu - 50000u;  // 50 ms before the 32-bit microsecond clock wraps
+  Device dev(&hal, testing::test_config());
+  Host host(&hal);
+  ChirpStartCmd c;
+  c.chirp = testing::short_chirp();
+  c.chirp.duration_s = 1.0f;
+  ASSERT_TRUE(find_ack(host.send(dev, c)));
+  std::vector<TelemetryChirpMsg> tel;
+  for (int i = 0; i < 200; ++i) {
+    if (i % 50 == 49) host.send(dev, PingCmd{});
+    Host::run(dev, hal, 1);
+    const auto t = messages<TelemetryChirpMsg>(host.take());
+    tel.insert(tel.end(), t.begin(), t.end());
+  }
+  EXPECT_EQ(dev.state(), State::kExciting) << "the wrap must not look like a long silence";
+  ASSERT_EQ(tel.size(), 200u);
+  for (uint32_t k = 0; k < 200; ++k) EXPECT_EQ(tel[k].t_us, 1000u * k);
+  const auto faults = [&] {
+    Host::run(dev, hal, 150);
+    return messages<FaultMsg>(host.take());
+  }();
+  ASSERT_EQ(faults.size(), 1u);
+  EXPECT_EQ(faults[0].code, Fault::kWatchdog);
+}
+
+TEST(DeviceCommands, StopInTheFaultStateKeepsTheFault) {
+  FakeHal hal;
+  Device dev(&hal, testing::test_config());
+  Host host(&hal);
+  hal.y = 9.0f;
+  Host::run(dev, hal, 1);
+  ASSERT_EQ(dev.state(), State::kFault);
+  EXPECT_TRUE(find_ack(host.send(dev, StopCmd{})));
+  EXPECT_EQ(dev.state(), State::kFault);
+  EXPECT_EQ(dev.fault(), Fault::kYLimit);
+  EXPECT_EQ(hal.actuator.back(), 0.0f);
+}
+
+TEST(DeviceCommands, ParamWriteOutsideTheBufferIsRefused) {
+  FakeHal hal;
+  Device dev(&hal, testing::test_config());
+  Host host(&hal);
+  ParamWriteCmd w;
+  w.offset = static_cast<uint16_t>(kMaxParamBytes - 4);
+  w.n = 8;
+  const auto nack = find_nack(host.send(dev, w));
+  ASSERT_TRUE(nack);
+  EXPECT_EQ(nack->reason, Nack::kInvalidParam);
+  EXPECT_EQ(nack->detail, static_cast<uint8_t>(ParamError::kBadLength));
+  w.n = 4;
+  EXPECT_TRUE(find_ack(host.send(dev, w)));
+  EXPECT_EQ(find_nack(host.send(dev, ParamCommitCmd{0, 0}))->reason, Nack::kInvalidParam);
+  EXPECT_EQ(find_nack(host.send(dev, ParamCommitCmd{static_cast<uint16_t>(kMaxParamBytes + 1), 0}))
+                ->reason,
+            Nack::kInvalidParam);
+}
+
+TEST(DeviceCommands, HelloStartsANewSessionSoAnOldSeqIsANewCommand) {
+  FakeHal hal;
+  Device dev(&hal, testing::test_config());
+  Host host(&hal);
+  const std::vector<uint8_t> stop = host.bytes(StopCmd{}, 1);
+  dev.receive(stop.data(), stop.size());
+  EXPECT_EQ(messages<AckMsg>(host.take()).size(), 1u);
+  host.send(dev, HelloCmd{});
+  dev.receive(stop.data(), stop.size());
+  EXPECT_EQ(messages<AckMsg>(host.take()).size(), 1u);
+  EXPECT_EQ(dev.stats().replays, 0u);
 }
 
 }  // namespace

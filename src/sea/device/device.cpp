@@ -504,7 +504,7 @@ void Device::nack(const Frame& f, Nack reason, uint8_t detail) {
 
 template <class M>
 void Device::reply(const Frame& f, const M& m) {
-  std::array<uint8_t, kMaxWireFrame> wire{};
+  std::array<uint8_t, kMaxWireFrame> wire;  // encode_message fills what is sent
   const size_t n = encode_message(m, f.seq, wire.data(), wire.size());
   assert(n > 0);
   send(wire.data(), n);
@@ -519,7 +519,7 @@ void Device::reply(const Frame& f, const M& m) {
 
 template <class M>
 void Device::send_message(const M& m, uint8_t seq) {
-  std::array<uint8_t, kMaxWireFrame> wire{};
+  std::array<uint8_t, kMaxWireFrame> wire;  // encode_message fills what is sent
   const size_t n = encode_message(m, seq, wire.data(), wire.size());
   assert(n > 0);
   send(wire.data(), n);

@@ -6,7 +6,7 @@ namespace sea::device {
 
 size_t encode_frame(MsgId id, uint8_t seq, const uint8_t* payload, size_t n, uint8_t* out, size_t cap) {
   if (n > kMaxPayload) return 0;
-  std::array<uint8_t, kMaxRawFrame> raw{};
+  std::array<uint8_t, kMaxRawFrame> raw;  // filled below up to n + 4
   raw[0] = static_cast<uint8_t>(id);
   raw[1] = seq;
   for (size_t i = 0; i < n; ++i) raw[2 + i] = payload[i];

@@ -243,7 +243,7 @@ SEA_DEVICE_MESSAGE_CODEC(TelemetryRunMsg)
 // A whole wire frame for message m with sequence number seq (COBS + delimiter); 0 if cap is too small.
 template <class M>
 size_t encode_message(const M& m, uint8_t seq, uint8_t* out, size_t cap) {
-  std::array<uint8_t, kMaxPayload> payload{};
+  std::array<uint8_t, kMaxPayload> payload;  // no zero fill: encode() writes what is sent
   const size_t n = encode(m, payload.data(), payload.size());  // cannot fail: every message fits kMaxPayload
   return encode_frame(M::kId, seq, payload.data(), n, out, cap);
 }
