@@ -1,0 +1,79 @@
+#include "sea/design/design.hpp"
+
+#include <gtest/gtest.h>
+
+#include "design_test_support.hpp"
+
+namespace sea::design {
+namespace {
+
+TEST(Design, PaperDefaultsGiveParametersTheDeviceAccepts) {
+  auto d = design_controller(testing::paper_plant(), {});
+  ASSERT_TRUE(d) << d.error().message;
+  EXPECT_EQ(device::validate(d->params), device::ParamError::kOk);
+  EXPECT_EQ(d->params.sample_rate_hz, 1000u);
+  EXPECT_FLOAT_EQ(d->params.k[0], 29.95f);
+  EXPECT_FLOAT_EQ(d->params.k[1], 12.57f);
+  EXPECT_EQ(d->params.switching, device::Switching::kSign);
+  EXPECT_EQ(d->params.dmax_policy, device::DmaxPolicy::kDobRatio);
+  EXPECT_FLOAT_EQ(d->params.dob_ratio, 0.15f);
+  EXPECT_DOUBLE_EQ(d->q_margins.cutoff_hz, 5.0);
+  EXPECT_EQ(d->q_order, 2);
+  for (Eigen::Index i = 0; i < d->discrete_loop_eigs.size(); ++i) {
+    EXPECT_LT(std::abs(d->discrete_loop_eigs(i)), 1.0);
+  }
+  // Discrete feedforward: unit DC gain at the samples (= the continuous 20 / 0.6945 for ZOH).
+  EXPECT_NEAR(d->feedforward_d, 20.0 / 0.6945, 1e-6);
+}
+
+TEST(Design, EveryComparisonVariantValidatesOnTheDevice) {
+  auto d = design_controller(testing::paper_plant(), {});
+  ASSERT_TRUE(d);
+  for (const auto& v : comparison_variants()) {
+    EXPECT_EQ(device::validate(variant_params(*d, v)), device::ParamError::kOk) << v.name;
+  }
+}
+
+TEST(Design, RefusesACutoffAtATenthOfTheRateWithoutForce) {
+  DesignOptions o;
+  o.q_cutoff_hz = 100.0;
+  auto d = design_controller(testing::paper_plant(), o);
+  ASSERT_FALSE(d);
+  EXPECT_NE(d.error().message.find("--force"), std::string::npos);
+  o.force = true;
+  EXPECT_TRUE(design_controller(testing::paper_plant(), o));
+}
+
+TEST(Design, RefusesNegativeDmax) {
+  DesignOptions o;
+  o.d_max = -1.0;
+  auto d = design_controller(testing::paper_plant(), o);
+  ASSERT_FALSE(d);
+  EXPECT_EQ(d.error().code, ErrorCode::kInvalidOption);
+}
+
+TEST(Design, RefusesPolesTooFastForTheRate) {
+  DesignOptions o;
+  o.sample_rate_hz = 100.0;
+  o.poles = {{-400.0, 0.0}, {-500.0, 0.0}};
+  o.observer_pole_factor = 1.0;
+  auto d = design_controller(testing::paper_plant(), o);
+  ASSERT_FALSE(d);
+  EXPECT_EQ(d.error().code, ErrorCode::kUnstableDesign);
+}
+
+TEST(Design, AutomaticQReportsItsMargins) {
+  DesignOptions o;
+  o.q_auto = true;
+  o.sigmas = {{"b0", 0.01}, {"a1", 0.2}, {"a0", 0.5}};
+  o.noise_std = 0.0004;
+  auto d = design_controller(testing::paper_plant(), o);
+  ASSERT_TRUE(d) << d.error().message;
+  EXPECT_GT(d->q_margins.cutoff_hz, 5.0);
+  EXPECT_LT(d->q_margins.cutoff_hz, 100.0);
+  EXPECT_GE(d->q_margins.robust_margin, o.required_margin);
+  EXPECT_LE(d->q_margins.noise_d_e, o.noise_budget);
+}
+
+}  // namespace
+}  // namespace sea::design
