@@ -35,6 +35,10 @@ struct DisturbanceConfig {
   double duration_s = 0.0;    // 0 = until the end
   double frequency_hz = 0.0;  // kSine only
   double hold_s = 0.01;       // kRandom only: time each random value is held
+  // For the virtual SEA (sea::sim), which starts the profile when a device activity begins: false = only
+  // controller runs see it (the paper's test), so a chirp identifies the undisturbed plant; true = chirps
+  // too (to test identification under a load disturbance). The Plant itself ignores this flag.
+  bool during_chirp = false;
 };
 
 struct PlantConfig {
