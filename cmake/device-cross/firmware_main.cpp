@@ -1,7 +1,8 @@
-// A minimal "firmware" for the size check of scripts/cross-build-device.sh: one static Device behind a HAL of
-// memory-mapped stand-ins. It is linked (with --gc-sections, newlib-nano, no OS) only to measure what the device
-// core costs in flash and RAM on a Cortex-M4F and to prove that nothing in it needs the heap, exceptions or
-// RTTI; it is not a board port (no clocks, vectors or drivers).
+// A minimal "firmware" for the size check of scripts/cross-build-device.sh: one static Device
+// behind a HAL of memory-mapped stand-ins. It is linked (with --gc-sections, newlib-nano, no OS)
+// only to measure what the device core costs in flash and RAM on a Cortex-M4F and to prove that
+// nothing in it needs the heap, exceptions or RTTI; it is not a board port (no clocks, vectors or
+// drivers).
 #include <cstddef>
 #include <cstdint>
 

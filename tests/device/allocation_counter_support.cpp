@@ -1,11 +1,12 @@
 // Counts heap allocations in the test binary (see allocation_counter.hpp).
 //
-// The count is taken at malloc: the binary is linked with -Wl,--wrap=malloc (tests/device/CMakeLists.txt), so
-// every malloc call from the binary's own objects goes through __wrap_malloc below. The global operator new is
-// replaced here by WEAK definitions that call malloc (libstdc++'s own operator new calls malloc from inside the
-// shared library, where the wrap does not reach). Weak, so that another test file in this binary may replace
-// operator new too (tests/device/controller_test.cpp does) without a duplicate-symbol error: whichever
-// replacement wins, it allocates through a wrapped malloc call and is counted.
+// The count is taken at malloc: the binary is linked with -Wl,--wrap=malloc
+// (tests/device/CMakeLists.txt), so every malloc call from the binary's own objects goes through
+// __wrap_malloc below. The global operator new is replaced here by WEAK definitions that call
+// malloc (libstdc++'s own operator new calls malloc from inside the shared library, where the wrap
+// does not reach). Weak, so that another test file in this binary may replace operator new too
+// (tests/device/controller_test.cpp does) without a duplicate-symbol error: whichever replacement
+// wins, it allocates through a wrapped malloc call and is counted.
 #include <atomic>
 #include <cstdlib>
 #include <new>

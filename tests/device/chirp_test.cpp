@@ -14,7 +14,8 @@ constexpr double kPi = 3.14159265358979323846;
 double reference_chirp(const ChirpParams& p, double t) {
   const double f0 = p.f0_hz, f1 = p.f1_hz, T = p.duration_s;
   return static_cast<double>(p.offset) +
-         static_cast<double>(p.amplitude) * std::sin(2.0 * kPi * (f0 * t + (f1 - f0) * t * t / (2.0 * T)));
+         static_cast<double>(p.amplitude) *
+             std::sin(2.0 * kPi * (f0 * t + (f1 - f0) * t * t / (2.0 * T)));
 }
 
 ChirpParams sweep(float f0, float f1, float duration_s, uint32_t rate_hz) {
@@ -40,7 +41,8 @@ TEST(Chirp, MatchesTheFormulaInDoublePrecisionOverA60SecondSweepAt1kHz) {
     const double t = static_cast<double>(k) / 1000.0;
     worst = std::max(worst, std::fabs(static_cast<double>(gen.value(k)) - reference_chirp(p, t)));
   }
-  // float sine of a phase reduced to one cycle: a few float ulps of the amplitude, at the end as at the start.
+  // float sine of a phase reduced to one cycle: a few float ulps of the amplitude, at the end as at
+  // the start.
   EXPECT_LT(worst, 2.5 * 2e-6);
 }
 
@@ -63,9 +65,11 @@ TEST(Chirp, FadesInAndOutWithARaisedCosine) {
   p.fade_s = 0.5f;
   ASSERT_EQ(validate(p), ChirpError::kOk);
   EXPECT_EQ(chirp_value(p, 0.0), 0.0f);
-  // Quarter way into the fade the window is 0.5 (1 - cos(pi/2)) = 0.5; at t = 0.25 s, sin(2 pi 5 0.25) = 1.
+  // Half way into the fade the window is 0.5 (1 - cos(pi / 2)) = 0.5, and at t = 0.25 s
+  // sin(2 pi 5 0.25) = 1.
   EXPECT_NEAR(chirp_value(p, 0.25), 0.5, 1e-5);
-  EXPECT_NEAR(chirp_value(p, 1.05), std::sin(2.0 * kPi * 5.0 * 1.05), 1e-5);  // full amplitude in the middle
+  // Full amplitude in the middle.
+  EXPECT_NEAR(chirp_value(p, 1.05), std::sin(2.0 * kPi * 5.0 * 1.05), 1e-5);
   EXPECT_NEAR(chirp_value(p, 1.75), 0.5 * std::sin(2.0 * kPi * 5.0 * 1.75), 1e-5);
 }
 

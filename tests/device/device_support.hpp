@@ -1,5 +1,6 @@
-// Test doubles for the device core: a scripted fake HAL that records what the device did, and a host-side
-// helper that encodes commands and decodes the device's replies (the libfranka MockServer idea, inverted).
+// Test doubles for the device core: a scripted fake HAL that records what the device did, and a
+// host-side helper that encodes commands and decodes the device's replies (the libfranka MockServer
+// idea, inverted).
 #pragma once
 
 #include <cstddef>
@@ -26,8 +27,9 @@ class FakeHal final : public Hal {
   float y = 0.0f;
   uint32_t now = 0;
   bool accept_rates = true;
-  uint32_t rate_hz = 0;                                   // last accepted set_sample_rate_hz
-  size_t accept_bytes = std::numeric_limits<size_t>::max();  // transmit accepts at most this many bytes
+  uint32_t rate_hz = 0;  // last accepted set_sample_rate_hz
+  // transmit() accepts at most this many bytes.
+  size_t accept_bytes = std::numeric_limits<size_t>::max();
   std::vector<float> actuator;
   std::vector<uint8_t> tx;
 };
@@ -72,7 +74,8 @@ class Host {
   uint8_t seq_ = 0;
 };
 
-// The messages of type M among frames (decoded; a frame of M's id that does not decode fails the test).
+// The messages of type M among frames (decoded; a frame of M's id that does not decode fails the
+// test).
 template <class M>
 std::vector<M> messages(const std::vector<Frame>& frames);
 
@@ -81,8 +84,8 @@ std::optional<NackMsg> find_nack(const std::vector<Frame>& frames);
 
 DeviceConfig test_config();  // "test-sea", u_max 10, y_max 5, watchdog 100 ms, 1 kHz, max 5 kHz
 ChirpParams short_chirp();   // 1 kHz, 0.1 s sweep (100 samples), amplitude 2, offset 0.5: valid
-// A small valid controller: first-order plant x+ = 0.9 x + 0.1 u, y = x, u0 = -x + 2 r (unit DC gain),
-// observer gain 0.5, ISMC and DOB off, u_max 10, y_max 5, 1 kHz.
+// A small valid controller: first-order plant x+ = 0.9 x + 0.1 u, y = x, u0 = -x + 2 r (unit DC
+// gain), observer gain 0.5, ISMC and DOB off, u_max 10, y_max 5, 1 kHz.
 ControllerParams test_controller();
 // Its parameter blob (ControllerParams encode()).
 std::vector<uint8_t> test_controller_blob();

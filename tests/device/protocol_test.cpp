@@ -173,8 +173,8 @@ TEST(Protocol, ParamDataRoundTrips) {
 }
 
 TEST(Protocol, TelemetryRoundTripsIncludingNaN) {
-  const TelemetryChirpMsg c =
-      round_trip(TelemetryChirpMsg{4000000000u, 5u, -1.5f, NAN, kFlagLast}, TelemetryChirpMsg::kSize);
+  const TelemetryChirpMsg c = round_trip(TelemetryChirpMsg{4000000000u, 5u, -1.5f, NAN, kFlagLast},
+                                         TelemetryChirpMsg::kSize);
   EXPECT_EQ(c.seq, 4000000000u);
   EXPECT_EQ(c.t_us, 5u);
   EXPECT_EQ(c.u, -1.5f);
@@ -200,7 +200,8 @@ TEST(Protocol, EveryMessageFitsOne64BytePacket) {
   EXPECT_LE(wire_frame_size(InfoMsg::kSize), 64u);
   EXPECT_LE(wire_frame_size(TelemetryRunMsg::kSize), 64u);
   EXPECT_LE(wire_frame_size(ParamWriteCmd::kMaxSize), 64u);
-  EXPECT_EQ(wire_frame_size(TelemetryChirpMsg::kSize), 23u);  // the figure the baud-rate budget uses
+  EXPECT_EQ(wire_frame_size(TelemetryChirpMsg::kSize),
+            23u);  // the figure the baud-rate budget uses
 }
 
 TEST(Protocol, SchemaHashIsFnv1aOfTheSchemaText) {

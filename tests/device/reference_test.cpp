@@ -11,7 +11,8 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 const ReferenceTable kNoTable{};
 
-ReferenceParams params(ReferenceKind kind, float amplitude, float f_hz, float start_s, float offset) {
+ReferenceParams params(ReferenceKind kind, float amplitude, float f_hz, float start_s,
+                       float offset) {
   return ReferenceParams{kind, amplitude, f_hz, start_s, offset, 0.0f};
 }
 

@@ -7,7 +7,8 @@ namespace {
 
 constexpr float kTwoPi = 6.28318530717958647692f;
 constexpr float kPi = 3.14159265358979323846f;
-// Keeps the sample index and t_us (microseconds) far from 32-bit overflow trouble in the arithmetic.
+// Keeps the sample index and t_us (microseconds) far from 32-bit overflow trouble in the
+// arithmetic.
 constexpr double kMaxSamples = 2147483647.0;
 
 double total_time_s(const ChirpParams& p) {
@@ -29,23 +30,35 @@ float fade_weight(const ChirpParams& p, float tau_s) {
 
 const char* to_string(ChirpError e) {
   switch (e) {
-    case ChirpError::kOk: return "ok";
-    case ChirpError::kNonFinite: return "a parameter is not a finite number";
-    case ChirpError::kBadSampleRate: return "sample rate is zero or above the device's maximum";
-    case ChirpError::kBadFrequency: return "frequencies must be >= 0 and below Nyquist (sample rate / 2)";
-    case ChirpError::kBadDuration: return "duration must be positive and at least two samples";
-    case ChirpError::kBadAmplitude: return "amplitude must be >= 0";
-    case ChirpError::kBadFade: return "fade must be >= 0 and at most half the duration";
-    case ChirpError::kBadSettle: return "settle time must be >= 0";
-    case ChirpError::kBadDecimate: return "decimate must be >= 1";
-    case ChirpError::kBadRepeat: return "repeat must be >= 1";
-    case ChirpError::kTooLong: return "the excitation exceeds 2^31 samples";
+    case ChirpError::kOk:
+      return "ok";
+    case ChirpError::kNonFinite:
+      return "a parameter is not a finite number";
+    case ChirpError::kBadSampleRate:
+      return "sample rate is zero or above the device's maximum";
+    case ChirpError::kBadFrequency:
+      return "frequencies must be >= 0 and below Nyquist (sample rate / 2)";
+    case ChirpError::kBadDuration:
+      return "duration must be positive and at least two samples";
+    case ChirpError::kBadAmplitude:
+      return "amplitude must be >= 0";
+    case ChirpError::kBadFade:
+      return "fade must be >= 0 and at most half the duration";
+    case ChirpError::kBadSettle:
+      return "settle time must be >= 0";
+    case ChirpError::kBadDecimate:
+      return "decimate must be >= 1";
+    case ChirpError::kBadRepeat:
+      return "repeat must be >= 1";
+    case ChirpError::kTooLong:
+      return "the excitation exceeds 2^31 samples";
   }
   return "unknown chirp error";
 }
 
 ChirpError validate(const ChirpParams& p) {
-  const float floats[] = {p.f0_hz, p.f1_hz, p.duration_s, p.amplitude, p.offset, p.fade_s, p.settle_s};
+  const float floats[] = {p.f0_hz,  p.f1_hz,  p.duration_s, p.amplitude,
+                          p.offset, p.fade_s, p.settle_s};
   for (const float v : floats) {
     if (!std::isfinite(v)) return ChirpError::kNonFinite;
   }
@@ -64,7 +77,8 @@ ChirpError validate(const ChirpParams& p) {
   if (p.settle_s < 0.0f) return ChirpError::kBadSettle;
   if (p.decimate == 0) return ChirpError::kBadDecimate;
   if (p.repeat == 0) return ChirpError::kBadRepeat;
-  if (total_time_s(p) * static_cast<double>(p.sample_rate_hz) > kMaxSamples) return ChirpError::kTooLong;
+  if (total_time_s(p) * static_cast<double>(p.sample_rate_hz) > kMaxSamples)
+    return ChirpError::kTooLong;
   return ChirpError::kOk;
 }
 
@@ -76,9 +90,9 @@ float chirp_value(const ChirpParams& p, double t_s) {
   if (tau_s >= static_cast<double>(p.repeat) * period_s) return p.offset;
   tau_s -= std::floor(tau_s / period_s) * period_s;  // time within the current sweep
   if (tau_s < 0.0) tau_s = 0.0;
-  // Phase in cycles, in double, reduced to [0, 1) before the float sine: no drift and no loss of resolution
-  // however long the sweep (at 60 s and 100 Hz the phase reaches ~3000 cycles; a float would keep ~1e-4 of a
-  // cycle there, and an accumulated float phase would be worse).
+  // Phase in cycles, in double, reduced to [0, 1) before the float sine: no drift and no loss of
+  // resolution however long the sweep (at 60 s and 100 Hz the phase reaches ~3000 cycles; a float
+  // would keep ~1e-4 of a cycle there, and an accumulated float phase would be worse).
   const double f0_hz = static_cast<double>(p.f0_hz);
   const double rate_hz_per_s = (static_cast<double>(p.f1_hz) - f0_hz) / period_s;
   double cycles = tau_s * (f0_hz + 0.5 * rate_hz_per_s * tau_s);
@@ -88,7 +102,8 @@ float chirp_value(const ChirpParams& p, double t_s) {
 }
 
 uint32_t chirp_sample_count(const ChirpParams& p) {
-  return static_cast<uint32_t>(std::llround(total_time_s(p) * static_cast<double>(p.sample_rate_hz)));
+  return static_cast<uint32_t>(
+      std::llround(total_time_s(p) * static_cast<double>(p.sample_rate_hz)));
 }
 
 ChirpGenerator::ChirpGenerator(const ChirpParams& p) : p_(p), count_(chirp_sample_count(p)) {}

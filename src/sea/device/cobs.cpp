@@ -3,8 +3,9 @@
 namespace sea::device {
 
 size_t cobs_encode(const uint8_t* in, size_t n, uint8_t* out, size_t cap) {
-  // Each group is a code byte (1 + the number of non-zero bytes that follow it, at most 255) and those bytes;
-  // a group of code < 255 stands for its bytes plus one zero, except for the last group of the block.
+  // Each group is a code byte (1 + the number of non-zero bytes that follow it, at most 255) and
+  // those bytes; a group of code < 255 stands for its bytes plus one zero, except for the last
+  // group of the block.
   if (cap == 0) return 0;
   size_t code_pos = 0;
   size_t w = 1;
@@ -72,7 +73,8 @@ bool FrameDecoder::push(uint8_t byte) {
   encoded_size_ = 0;
   overflow_ = false;
   decoded_size_ = 0;
-  if (n == 0 && !overflow) return false;  // repeated delimiter (an idle line, or a sender's leading zero)
+  if (n == 0 && !overflow)
+    return false;  // repeated delimiter (an idle line, or a sender's leading zero)
   if (overflow) {
     ++dropped_;
     return false;

@@ -20,14 +20,16 @@ bool is_command(MsgId id) {
     case MsgId::kParamCommit:
     case MsgId::kParamRead:
     case MsgId::kRefPoint:
-    case MsgId::kRunStart: return true;
-    default: return false;
+    case MsgId::kRunStart:
+      return true;
+    default:
+      return false;
   }
 }
 
-// Commands whose reply is cached so that a retry (same id and seq) is answered without applying it twice.
-// HELLO, PING and PARAM_READ change nothing and are always executed afresh (and do not disturb the cache, so a
-// heartbeat between a command and its retry is harmless).
+// Commands whose reply is cached so that a retry (same id and seq) is answered without applying it
+// twice. HELLO, PING and PARAM_READ change nothing and are always executed afresh (and do not
+// disturb the cache, so a heartbeat between a command and its retry is harmless).
 bool is_cached(MsgId id) {
   return is_command(id) && id != MsgId::kHello && id != MsgId::kPing && id != MsgId::kParamRead;
 }
@@ -51,7 +53,7 @@ Device::Device(Hal* hal, const DeviceConfig& cfg)
   assert(hal != nullptr);
 }
 
-// ---- receive --------------------------------------------------------------------------------------------------
+// ---- receive ------------------------------------------------------------------------------------
 void Device::receive(const uint8_t* data, size_t n) {
   for (size_t i = 0; i < n; ++i) {
     if (!reader_.push(data[i])) continue;
@@ -69,18 +71,42 @@ void Device::handle(const Frame& f) {
     return;
   }
   switch (f.id) {
-    case MsgId::kHello: handle_hello(f); return;
-    case MsgId::kPing: handle_ping(f); return;
-    case MsgId::kStop: handle_stop(f); return;
-    case MsgId::kClearFault: handle_clear_fault(f); return;
-    case MsgId::kSetLimits: handle_set_limits(f); return;
-    case MsgId::kChirpStart: handle_chirp_start(f); return;
-    case MsgId::kParamWrite: handle_param_write(f); return;
-    case MsgId::kParamCommit: handle_param_commit(f); return;
-    case MsgId::kParamRead: handle_param_read(f); return;
-    case MsgId::kRefPoint: handle_ref_point(f); return;
-    case MsgId::kRunStart: handle_run_start(f); return;
-    default: nack(f, Nack::kUnknownMsg); return;
+    case MsgId::kHello:
+      handle_hello(f);
+      return;
+    case MsgId::kPing:
+      handle_ping(f);
+      return;
+    case MsgId::kStop:
+      handle_stop(f);
+      return;
+    case MsgId::kClearFault:
+      handle_clear_fault(f);
+      return;
+    case MsgId::kSetLimits:
+      handle_set_limits(f);
+      return;
+    case MsgId::kChirpStart:
+      handle_chirp_start(f);
+      return;
+    case MsgId::kParamWrite:
+      handle_param_write(f);
+      return;
+    case MsgId::kParamCommit:
+      handle_param_commit(f);
+      return;
+    case MsgId::kParamRead:
+      handle_param_read(f);
+      return;
+    case MsgId::kRefPoint:
+      handle_ref_point(f);
+      return;
+    case MsgId::kRunStart:
+      handle_run_start(f);
+      return;
+    default:
+      nack(f, Nack::kUnknownMsg);
+      return;
   }
 }
 
@@ -355,7 +381,7 @@ void Device::handle_run_start(const Frame& f) {
   ack(f, param_hash_);
 }
 
-// ---- tick -----------------------------------------------------------------------------------------------------
+// ---- tick ---------------------------------------------------------------------------------------
 void Device::tick() {
   const uint32_t now_us = hal_->now_us();
   const float y = hal_->read_sensor();
@@ -367,9 +393,15 @@ void Device::tick() {
       if (f != Fault::kNone) enter_fault(f, now_us);
       return;
     }
-    case State::kFault: hal_->write_actuator(0.0f); return;
-    case State::kExciting: tick_exciting(now_us, y); return;
-    case State::kRunning: tick_running(now_us, y); return;
+    case State::kFault:
+      hal_->write_actuator(0.0f);
+      return;
+    case State::kExciting:
+      tick_exciting(now_us, y);
+      return;
+    case State::kRunning:
+      tick_running(now_us, y);
+      return;
   }
 }
 
@@ -433,8 +465,9 @@ void Device::tick_running(uint32_t now_us, float y) {
   ControllerOutput out;
   if (f == Fault::kNone) {
     if (sample_index_ == 0) controller_reset(params_, &controller_, y, 0.0f);  // idle held u = 0
-    m.r = reference_value(reference_, table_,
-                          static_cast<double>(sample_index_) / static_cast<double>(sample_rate_hz_));
+    m.r =
+        reference_value(reference_, table_,
+                        static_cast<double>(sample_index_) / static_cast<double>(sample_rate_hz_));
     out = controller_step(params_, &controller_, m.r, y);
     if (!std::isfinite(out.u)) f = Fault::kInternal;
   }
@@ -451,7 +484,8 @@ void Device::tick_running(uint32_t now_us, float y) {
   if (u > u_max_ || u < -u_max_) {
     u = u > 0.0f ? u_max_ : -u_max_;
     saturated = true;
-    controller_set_applied(&controller_, u);  // the DOB and observer must see what was really applied
+    // The DOB and the observer must see what was really applied.
+    controller_set_applied(&controller_, u);
   }
   if (saturated) {
     m.flags |= kFlagSaturated;
@@ -486,7 +520,7 @@ void Device::begin_activity(State s) {
   sample_index_ = 0;
 }
 
-// ---- replies --------------------------------------------------------------------------------------------------
+// ---- replies ------------------------------------------------------------------------------------
 void Device::ack(const Frame& f, uint32_t value) {
   AckMsg m;
   m.msg_id = f.id;

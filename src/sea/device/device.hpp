@@ -1,16 +1,19 @@
-// The device state machine: what runs on the actuator's microcontroller (and, unchanged, in the virtual SEA).
+// The device state machine: what runs on the actuator's microcontroller (and, unchanged, in the
+// virtual SEA).
 //
-// Use: construct one Device with a Hal and a DeviceConfig (it owns no memory outside itself, touches no heap
-// and does not call the Hal from its constructor, so it may be a member of the object implementing the Hal);
-// feed it the bytes received from the host with receive() in any split, and call tick() once per sample period
-// from the sample timer (or the simulated clock) at sample_rate_hz(). Call both from the same execution
-// context (or with the timer interrupt masked around receive()): the Device is not reentrant.
+// Use: construct one Device with a Hal and a DeviceConfig (it owns no memory outside itself,
+// touches no heap and does not call the Hal from its constructor, so it may be a member of the
+// object implementing the Hal); feed it the bytes received from the host with receive() in any
+// split, and call tick() once per sample period from the sample timer (or the simulated clock) at
+// sample_rate_hz(). Call both from the same execution context (or with the timer interrupt masked
+// around receive()): the Device is not reentrant.
 //
-// States: kIdle (u = 0), kExciting (the chirp of CHIRP_START), kRunning (the controller with the committed
-// parameter set, RUN_START), kFault (u = 0, latched until CLEAR_FAULT). Each tick reads y, checks it, computes
-// u, clamps |u| <= u_max, writes the actuator and emits at most one telemetry frame (and one FAULT frame on a
-// fault): bounded time. The watchdog stops an activity when no valid host frame arrived for watchdog_ms.
-// Every command is answered (ACK/NACK, INFO, PARAM_DATA) from receive(). The wire spec is README.md.
+// States: kIdle (u = 0), kExciting (the chirp of CHIRP_START), kRunning (the controller with the
+// committed parameter set, RUN_START), kFault (u = 0, latched until CLEAR_FAULT). Each tick reads
+// y, checks it, computes u, clamps |u| <= u_max, writes the actuator and emits at most one
+// telemetry frame (and one FAULT frame on a fault): bounded time. The watchdog stops an activity
+// when no valid host frame arrived for watchdog_ms. Every command is answered (ACK/NACK, INFO,
+// PARAM_DATA) from receive(). The wire spec is README.md.
 #pragma once
 
 #include <array>
@@ -26,8 +29,8 @@
 
 namespace sea::device {
 
-// Firmware version reported in INFO (kept equal to the toolchain's version by hand: the device core cannot see
-// the host's generated version header when it is cross-built).
+// Firmware version reported in INFO (kept equal to the toolchain's version by hand: the device core
+// cannot see the host's generated version header when it is cross-built).
 inline constexpr uint8_t kFirmwareVersionMajor = 0;
 inline constexpr uint8_t kFirmwareVersionMinor = 1;
 inline constexpr uint8_t kFirmwareVersionPatch = 0;
@@ -39,8 +42,8 @@ inline constexpr uint16_t kMaxWatchdogMs = 10000;
 struct DeviceConfig {
   char name[16] = {};                   // reported in INFO, zero padded
   uint32_t max_sample_rate_hz = 10000;  // CHIRP_START / the parameter set may not ask for more
-  float u_max = 1.0f;                   // hardware actuator limit (SET_LIMITS may lower it, never raise it)
-  float y_max = 1.0f;                   // hardware output limit (same rule)
+  float u_max = 1.0f;  // hardware actuator limit (SET_LIMITS may lower it, never raise it)
+  float y_max = 1.0f;  // hardware output limit (same rule)
   uint16_t watchdog_ms = 100;
   uint32_t default_sample_rate_hz = 1000;  // the Hal's sample timer starts at this rate
 };
@@ -60,7 +63,8 @@ class Device {
  public:
   Device(Hal* hal, const DeviceConfig& cfg);
 
-  // Bytes from the host, any split; every complete frame is handled (and answered) before this returns.
+  // Bytes from the host, any split; every complete frame is handled (and answered) before this
+  // returns.
   void receive(const uint8_t* data, size_t n);
   // One sample period.
   void tick();
@@ -98,7 +102,8 @@ class Device {
 
   void ack(const Frame& f, uint32_t value);
   void nack(const Frame& f, Nack reason, uint8_t detail = 0);
-  // Sends the answer to command f (same seq) and keeps it in the reply cache if f is a cached command.
+  // Sends the answer to command f (same seq) and keeps it in the reply cache if f is a cached
+  // command.
   template <class M>
   void reply(const Frame& f, const M& m);
   // Device-originated frames (telemetry, FAULT) use seq 0.
@@ -127,9 +132,9 @@ class Device {
   // The current activity (exciting or running).
   bool activity_started_ = false;  // false until its first tick, which is sample 0 at t_us = 0
   uint32_t activity_start_us_ = 0;
-  uint32_t last_rx_us_ = 0;     // arrival of the last valid host frame
-  uint32_t sample_index_ = 0;   // next sample
-  uint32_t sample_count_ = 0;   // samples in the activity; 0 = until STOP
+  uint32_t last_rx_us_ = 0;    // arrival of the last valid host frame
+  uint32_t sample_index_ = 0;  // next sample
+  uint32_t sample_count_ = 0;  // samples in the activity; 0 = until STOP
   uint16_t decimate_ = 1;
   ChirpGenerator chirp_{};
 

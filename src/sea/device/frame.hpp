@@ -1,9 +1,11 @@
-// One frame of the wire protocol: [msg_id u8][seq u8][payload 0..56][crc16 LE], COBS encoded, then 0x00.
+// One frame of the wire protocol: [msg_id u8][seq u8][payload 0..56][crc16 LE], COBS encoded, then
+// 0x00.
 //
-// encode_frame() builds the bytes to transmit (delimiter included); FrameReader is the receiver: push the
-// bytes of the stream in any split, and it returns each frame whose COBS and CRC-16/CCITT-FALSE (over id, seq
-// and payload) check out. Corrupt, truncated or oversize frames are dropped and counted; the next delimiter
-// resynchronises. The message layer (protocol.hpp) gives meaning to id and payload; this file does not.
+// encode_frame() builds the bytes to transmit (delimiter included); FrameReader is the receiver:
+// push the bytes of the stream in any split, and it returns each frame whose COBS and
+// CRC-16/CCITT-FALSE (over id, seq and payload) check out. Corrupt, truncated or oversize frames
+// are dropped and counted; the next delimiter resynchronises. The message layer (protocol.hpp)
+// gives meaning to id and payload; this file does not.
 #pragma once
 
 #include <array>
@@ -17,7 +19,7 @@ namespace sea::device {
 enum class MsgId : uint8_t;
 
 inline constexpr size_t kMaxPayload = 56;
-inline constexpr size_t kFrameOverhead = 4;                        // id, seq, crc16
+inline constexpr size_t kFrameOverhead = 4;                           // id, seq, crc16
 inline constexpr size_t kMaxRawFrame = kMaxPayload + kFrameOverhead;  // 60 bytes before COBS
 // Largest frame on the wire: COBS of 60 bytes plus the delimiter.
 inline constexpr size_t kMaxWireFrame = cobs_max_encoded_size(kMaxRawFrame) + 1;
@@ -38,11 +40,13 @@ struct Frame {
 
 enum class FrameError : uint8_t { kOk = 0, kTooShort, kTooLong, kBadCrc };
 
-// Builds the wire bytes of one frame into out (cap >= kMaxWireFrame always suffices). Returns the number of
-// bytes including the trailing 0x00, or 0 if n > kMaxPayload or cap is too small.
-size_t encode_frame(MsgId id, uint8_t seq, const uint8_t* payload, size_t n, uint8_t* out, size_t cap);
+// Builds the wire bytes of one frame into out (cap >= kMaxWireFrame always suffices). Returns the
+// number of bytes including the trailing 0x00, or 0 if n > kMaxPayload or cap is too small.
+size_t encode_frame(MsgId id, uint8_t seq, const uint8_t* payload, size_t n, uint8_t* out,
+                    size_t cap);
 
-// Checks and splits a COBS-decoded frame (no delimiter): length, CRC, then id/seq/payload into *out.
+// Checks and splits a COBS-decoded frame (no delimiter): length, CRC, then id/seq/payload into
+// *out.
 FrameError parse_frame(const uint8_t* raw, size_t n, Frame* out);
 
 // Streaming receiver: COBS + CRC. Counters let a host or the device report link quality.

@@ -1,16 +1,18 @@
-// The wire protocol's messages, shared by the device and the host (the full spec is README.md beside this file).
+// The wire protocol's messages, shared by the device and the host (the full spec is README.md
+// beside this file).
 //
-// Every message is a plain struct with its id (kId) and payload size (kSize, or kMinSize/kMaxSize when it
-// carries a byte run), and a pair of free functions:
-//   size_t encode(const M&, uint8_t* out, size_t cap)   // payload bytes written; 0 if cap is too small
-//   bool   decode(const uint8_t* in, size_t n, M* out)   // false if n is not a valid length for M
-// Fields are little-endian and written byte by byte (wire_bytes.hpp); enum fields are carried as their u8
-// value and decoded without checking their range (the receiver validates). encode_message() wraps a message
-// into a complete wire frame (frame.hpp).
+// Every message is a plain struct with its id (kId) and payload size (kSize, or kMinSize/kMaxSize
+// when it carries a byte run), and a pair of free functions:
+//   size_t encode(const M&, uint8_t* out, size_t cap)  // payload bytes; 0 if cap is too small
+//   bool decode(const uint8_t* in, size_t n, M* out)    // false if n is not a valid length for M
+// Fields are little-endian and written byte by byte (wire_bytes.hpp); enum fields are carried as
+// their u8 value and decoded without checking their range (the receiver validates).
+// encode_message() wraps a message into a complete wire frame (frame.hpp).
 //
-// kSchema lists every message's fields in order; kSchemaHash (FNV-1a of kSchema) is sent in INFO and must
-// match the host's. The static_asserts below check that each struct's kSize equals the size kSchema gives, so
-// the hash changes whenever a layout does. Change kProtocolVersion for any incompatible change.
+// kSchema lists every message's fields in order; kSchemaHash (FNV-1a of kSchema) is sent in INFO
+// and must match the host's. The static_asserts below check that each struct's kSize equals the
+// size kSchema gives, so the hash changes whenever a layout does. Change kProtocolVersion for any
+// incompatible change.
 #pragma once
 
 #include <array>
@@ -51,11 +53,11 @@ enum class MsgId : uint8_t {
 
 enum class Nack : uint8_t {
   kOk = 0,
-  kBadFrame,          // reserved: corrupt frames are dropped without a reply (their id/seq cannot be trusted)
-  kUnknownMsg,        // id not a host->device command
-  kBadLength,         // payload length wrong for the id
-  kInvalidParam,      // values refused; detail = ChirpError / ParamError / ReferenceError / LimitsError
-  kWrongState,        // command not allowed in the current state
+  kBadFrame,      // reserved: corrupt frames are dropped unanswered (id/seq cannot be trusted)
+  kUnknownMsg,    // id not a host->device command
+  kBadLength,     // payload length wrong for the id
+  kInvalidParam,  // values refused; detail = ChirpError / ParamError / ReferenceError / LimitsError
+  kWrongState,    // command not allowed in the current state
   kNoVerifiedParams,  // RUN_START / PARAM_READ without a committed parameter set
   kHashMismatch,      // hash differs from the staged blob's / the committed set's
   kFaultLatched,      // a fault is latched: CLEAR_FAULT first
@@ -82,7 +84,7 @@ inline constexpr uint8_t kFlagFault = 0x04;
 inline constexpr size_t kMaxParamChunk = 48;
 inline constexpr size_t kDeviceNameSize = 16;
 
-// ---- host -> device -------------------------------------------------------------------------------------------
+// ---- host -> device -----------------------------------------------------------------------------
 struct HelloCmd {
   static constexpr MsgId kId = MsgId::kHello;
   static constexpr size_t kSize = 0;
@@ -143,11 +145,12 @@ struct RunStartCmd {
   static constexpr MsgId kId = MsgId::kRunStart;
   static constexpr size_t kSize = 27;
   uint32_t param_hash = 0;
-  ReferenceParams reference{};  // wire order: kind u8, amplitude, frequency_hz, start_s, offset, duration_s
+  // Wire order: kind u8, amplitude, frequency_hz, start_s, offset, duration_s.
+  ReferenceParams reference{};
   uint16_t decimate = 1;
 };
 
-// ---- device -> host -------------------------------------------------------------------------------------------
+// ---- device -> host -----------------------------------------------------------------------------
 struct InfoMsg {
   static constexpr MsgId kId = MsgId::kInfo;
   static constexpr size_t kSize = 45;
@@ -163,7 +166,7 @@ struct InfoMsg {
   uint16_t watchdog_ms = 0;
   State state = State::kIdle;
   Fault fault = Fault::kNone;
-  uint32_t sample_rate_hz = 0;  // current sample rate (added to the contract: the host needs it for t)
+  uint32_t sample_rate_hz = 0;  // current sample rate (an addition to the contract's INFO)
 };
 struct AckMsg {
   static constexpr MsgId kId = MsgId::kAck;
@@ -217,8 +220,8 @@ struct TelemetryRunMsg {
   uint32_t param_hash = 0;
 };
 
-#define SEA_DEVICE_MESSAGE_CODEC(M)                           \
-  size_t encode(const M& m, uint8_t* out, size_t cap);        \
+#define SEA_DEVICE_MESSAGE_CODEC(M)                    \
+  size_t encode(const M& m, uint8_t* out, size_t cap); \
   bool decode(const uint8_t* in, size_t n, M* out);
 SEA_DEVICE_MESSAGE_CODEC(HelloCmd)
 SEA_DEVICE_MESSAGE_CODEC(PingCmd)
@@ -240,33 +243,38 @@ SEA_DEVICE_MESSAGE_CODEC(TelemetryChirpMsg)
 SEA_DEVICE_MESSAGE_CODEC(TelemetryRunMsg)
 #undef SEA_DEVICE_MESSAGE_CODEC
 
-// A whole wire frame for message m with sequence number seq (COBS + delimiter); 0 if cap is too small.
+// A whole wire frame for message m with sequence number seq (COBS + delimiter); 0 if cap is too
+// small.
 template <class M>
 size_t encode_message(const M& m, uint8_t seq, uint8_t* out, size_t cap) {
   std::array<uint8_t, kMaxPayload> payload;  // no zero fill: encode() writes what is sent
-  const size_t n = encode(m, payload.data(), payload.size());  // cannot fail: every message fits kMaxPayload
+  // Cannot fail: every message fits kMaxPayload.
+  const size_t n = encode(m, payload.data(), payload.size());
   return encode_frame(M::kId, seq, payload.data(), n, out, cap);
 }
 
-// ---- schema ---------------------------------------------------------------------------------------------------
-// One entry per message, "NAME field:type ...;", in wire order. Types: u8 u16 u32 f32 char16, and u8[n] for a
-// byte run of variable length (counted as 0 in the fixed size).
+// ---- schema -------------------------------------------------------------------------------------
+// One entry per message, "NAME field:type ...;", in wire order. Types: u8 u16 u32 f32 char16, and
+// u8[n] for a byte run of variable length (counted as 0 in the fixed size).
 inline constexpr std::string_view kSchema =
     "HELLO;"
     "PING;"
     "STOP;"
     "CLEAR_FAULT;"
     "SET_LIMITS u_max:f32 y_max:f32 watchdog_ms:u16;"
-    "CHIRP_START f0_hz:f32 f1_hz:f32 duration_s:f32 amplitude:f32 offset:f32 fade_s:f32 settle_s:f32 "
+    "CHIRP_START f0_hz:f32 f1_hz:f32 duration_s:f32 amplitude:f32 offset:f32 fade_s:f32 "
+    "settle_s:f32 "
     "sample_rate_hz:u32 decimate:u16 repeat:u16;"
     "PARAM_WRITE offset:u16 n:u8 bytes:u8[n];"
     "PARAM_COMMIT total_length:u16 expected_hash:u32;"
     "PARAM_READ offset:u16 n:u8;"
     "REF_POINT index:u8 count:u8 t_s:f32 r:f32;"
-    "RUN_START param_hash:u32 kind:u8 amplitude:f32 frequency_hz:f32 start_s:f32 offset:f32 duration_s:f32 "
+    "RUN_START param_hash:u32 kind:u8 amplitude:f32 frequency_hz:f32 start_s:f32 offset:f32 "
+    "duration_s:f32 "
     "decimate:u16;"
     "INFO name:char16 fw_major:u8 fw_minor:u8 fw_patch:u8 protocol_version:u16 schema_hash:u32 "
-    "max_sample_rate_hz:u32 u_max:f32 y_max:f32 watchdog_ms:u16 state:u8 fault:u8 sample_rate_hz:u32;"
+    "max_sample_rate_hz:u32 u_max:f32 y_max:f32 watchdog_ms:u16 state:u8 fault:u8 "
+    "sample_rate_hz:u32;"
     "ACK msg_id:u8 value:u32;"
     "NACK msg_id:u8 reason:u8 detail:u8;"
     "FAULT code:u8 t_us:u32;"

@@ -1,9 +1,11 @@
-// Little-endian field writer and reader for the wire protocol (and anything else the device serialises).
+// Little-endian field writer and reader for the wire protocol (and anything else the device
+// serialises).
 //
-// WireWriter appends fields to a caller-owned buffer byte by byte; WireReader reads them back. Floats travel as
-// their IEEE-754 binary32 bit pattern (std::bit_cast), so the encoding does not depend on the host's byte order
-// or struct layout, and no buffer is ever reinterpret_cast to a struct. Neither class checks bounds on its own:
-// callers check the total size first (every message has a fixed or computed length), and debug builds assert.
+// WireWriter appends fields to a caller-owned buffer byte by byte; WireReader reads them back.
+// Floats travel as their IEEE-754 binary32 bit pattern (std::bit_cast), so the encoding does not
+// depend on the host's byte order or struct layout, and no buffer is ever reinterpret_cast to a
+// struct. Neither class checks bounds on its own: callers check the total size first (every message
+// has a fixed or computed length), and debug builds assert.
 #pragma once
 
 #include <bit>
