@@ -49,16 +49,16 @@ double objective(const std::vector<double>& v, std::vector<double>& /*grad*/, vo
   const int nb = st.num_b();
   const Eigen::VectorXd den = den_from(v, n);
   if (!den.allFinite() || !is_stable(den)) return std::numeric_limits<double>::max();
-  const Eigen::MatrixXd x = s->sim->basis(den);
-  const auto xb = x.leftCols(nb);
-  Eigen::MatrixXd g = xb.transpose() * xb;
-  Eigen::VectorXd c = xb.transpose() * *s->y;
+  Eigen::MatrixXd g;
+  Eigen::VectorXd c;
+  if (!s->sim->basis_normal_equations(den, *s->y, &g, &c)) return std::numeric_limits<double>::max();
   Eigen::VectorXd scale = g.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
   const Eigen::MatrixXd gs = scale.asDiagonal() * g * scale.asDiagonal();
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(gs);
   if (ldlt.info() != Eigen::Success) return std::numeric_limits<double>::max();
   const Eigen::VectorXd b_asc = scale.asDiagonal() * ldlt.solve(scale.asDiagonal() * c);
-  const double ssr = (xb * b_asc - *s->y).squaredNorm();
+  // |X b - y|^2 = y^T y - 2 b^T X^T y + b^T X^T X b.
+  const double ssr = std::max(0.0, s->yty - 2.0 * b_asc.dot(c) + b_asc.dot(g * b_asc));
   if (!std::isfinite(ssr)) return std::numeric_limits<double>::max();
   if (ssr < s->best_ssr) {
     s->best_ssr = ssr;
@@ -113,7 +113,7 @@ Result<GlobalResult> global_pole_search(const OeSimulator& sim, const Eigen::Vec
       local.set_upper_bounds(ub);
       local.set_min_objective(objective, &search);
       local.set_maxeval(options.polish_evaluations);
-      local.set_xtol_rel(1e-8);
+      local.set_xtol_rel(1e-6);
       local.optimize(v, f);
     } catch (const std::exception&) {
     }

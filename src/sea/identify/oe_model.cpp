@@ -175,8 +175,9 @@ bool run_any(int n, const Discretization& disc, const double* b, int nb, const d
   }
 }
 
-template <int N>
-void run_states(const Discretization& disc, const Eigen::VectorXd& u, int delay, Eigen::MatrixXd* out) {
+// States of 1/A(s) under ZOH for a compile-time order N; sink(k, x) gets the state at every sample.
+template <int N, class Sink>
+void run_states(const Discretization& disc, const Eigen::VectorXd& u, int delay, Sink&& sink) {
   std::array<double, N * N> ad{};
   std::array<double, N> bd{};
   for (int r = 0; r < N; ++r) {
@@ -185,9 +186,8 @@ void run_states(const Discretization& disc, const Eigen::VectorXd& u, int delay,
   }
   std::array<double, N> x{};
   const Eigen::Index len = u.size();
-  out->resize(len, N);
   for (Eigen::Index k = 0; k < len; ++k) {
-    for (int r = 0; r < N; ++r) (*out)(k, r) = x[r];
+    sink(k, x.data());
     const double uk = k >= delay ? u[k - delay] : 0.0;
     std::array<double, N> xn;
     for (int r = 0; r < N; ++r) {
@@ -196,6 +196,17 @@ void run_states(const Discretization& disc, const Eigen::VectorXd& u, int delay,
       xn[r] = s;
     }
     x = xn;
+  }
+}
+
+template <class Sink>
+void run_states_any(int n, const Discretization& disc, const Eigen::VectorXd& u, int delay,
+                    Sink&& sink) {
+  switch (n) {
+    case 1: run_states<1>(disc, u, delay, sink); break;
+    case 2: run_states<2>(disc, u, delay, sink); break;
+    case 3: run_states<3>(disc, u, delay, sink); break;
+    default: run_states<4>(disc, u, delay, sink); break;
   }
 }
 
@@ -360,21 +371,52 @@ Eigen::VectorXd OeSimulator::simulate(const Eigen::VectorXd& theta) const {
   return y;
 }
 
+namespace {
+Discretization discretize_den(const Eigen::VectorXd& den, double t_s) {
+  const int n = static_cast<int>(den.size()) - 1;
+  std::array<double, 4> a_asc{};
+  for (int i = 0; i < n; ++i) a_asc[static_cast<size_t>(i)] = den(n - i) / den(0);
+  return discretize(a_asc.data(), n, t_s, false);
+}
+}  // namespace
+
 Eigen::MatrixXd OeSimulator::basis(const Eigen::VectorXd& den) const {
   const int n = structure_.poles;
   assert(den.size() == n + 1);
-  std::array<double, 4> a_asc{};
-  for (int i = 0; i < n; ++i) a_asc[static_cast<size_t>(i)] = den(n - i) / den(0);
-  const Discretization disc = discretize(a_asc.data(), n, sample_time_s_, false);
-  Eigen::MatrixXd out;
-  const int d = structure_.delay_samples;
-  switch (n) {
-    case 1: run_states<1>(disc, u_, d, &out); break;
-    case 2: run_states<2>(disc, u_, d, &out); break;
-    case 3: run_states<3>(disc, u_, d, &out); break;
-    default: run_states<4>(disc, u_, d, &out); break;
-  }
+  const Discretization disc = discretize_den(den, sample_time_s_);
+  Eigen::MatrixXd out(u_.size(), n);
+  run_states_any(n, disc, u_, structure_.delay_samples, [&](Eigen::Index k, const double* x) {
+    for (int r = 0; r < n; ++r) out(k, r) = x[r];
+  });
   return out;
+}
+
+bool OeSimulator::basis_normal_equations(const Eigen::VectorXd& den, const Eigen::VectorXd& y,
+                                         Eigen::MatrixXd* xtx, Eigen::VectorXd* xty) const {
+  const int n = structure_.poles;
+  const int nb = structure_.num_b();
+  assert(den.size() == n + 1 && y.size() == u_.size());
+  const Discretization disc = discretize_den(den, sample_time_s_);
+  if (!disc.ad.allFinite() || !disc.bd.allFinite()) return false;
+  std::array<double, 16> h{};
+  std::array<double, 4> g{};
+  const double* yy = y.data();
+  run_states_any(n, disc, u_, structure_.delay_samples, [&](Eigen::Index k, const double* x) {
+    for (int i = 0; i < nb; ++i) {
+      g[static_cast<size_t>(i)] += x[i] * yy[k];
+      for (int j = i; j < nb; ++j) h[static_cast<size_t>(i * 4 + j)] += x[i] * x[j];
+    }
+  });
+  xtx->resize(nb, nb);
+  xty->resize(nb);
+  for (int i = 0; i < nb; ++i) {
+    (*xty)(i) = g[static_cast<size_t>(i)];
+    for (int j = i; j < nb; ++j) {
+      (*xtx)(i, j) = h[static_cast<size_t>(i * 4 + j)];
+      (*xtx)(j, i) = h[static_cast<size_t>(i * 4 + j)];
+    }
+  }
+  return xtx->allFinite() && xty->allFinite();
 }
 
 }  // namespace sea::identify

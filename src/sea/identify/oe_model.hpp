@@ -72,6 +72,11 @@ class OeSimulator {
   // The output of B(s)/A(s) with zero initial state is states * [b_0 ... b_m]: global.cpp's linear step.
   Eigen::MatrixXd basis(const Eigen::VectorXd& den_monic) const;
 
+  // The same without storing the basis: X^T X and X^T y for the first m + 1 columns of basis(den), so
+  // the least-squares numerator is b_ascending = (X^T X)^-1 X^T y. False when not finite.
+  bool basis_normal_equations(const Eigen::VectorXd& den_monic, const Eigen::VectorXd& y,
+                              Eigen::MatrixXd* xtx, Eigen::VectorXd* xty) const;
+
   const OeStructure& structure() const { return structure_; }
   Eigen::Index num_samples() const { return u_.size(); }
   double sample_time_s() const { return sample_time_s_; }
