@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "sea/device/device.hpp"
 #include "sea/link/transport.hpp"
 #include "sea/plant/plant_config.hpp"
 
@@ -17,6 +18,9 @@ struct PortOptions {
   uint32_t baud = 921600;  // serial ports only (a PTY and USB CDC ignore it)
   plant::PlantConfig sim_plant = plant::PlantConfig::paper();  // "sim" only
   uint64_t sim_seed = 1;
+  // "sim" only: the device limits (sim::device_config_with_limits of the sim config's "device" block);
+  // unset = sim::default_device_config(sim_plant).
+  std::optional<device::DeviceConfig> sim_device;
   // "sim" only, a test hook: the virtual device reports this protocol version in INFO.
   std::optional<uint16_t> sim_protocol_version;
 };

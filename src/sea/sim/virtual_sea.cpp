@@ -29,6 +29,17 @@ device::DeviceConfig default_device_config(const plant::PlantConfig& plant) {
   return cfg;
 }
 
+device::DeviceConfig device_config_with_limits(const plant::PlantConfig& plant, double u_max,
+                                               double y_max, int watchdog_ms,
+                                               int max_sample_rate_hz) {
+  device::DeviceConfig cfg = default_device_config(plant);
+  if (u_max > 0.0) cfg.u_max = static_cast<float>(u_max);
+  if (y_max > 0.0) cfg.y_max = static_cast<float>(y_max);
+  if (watchdog_ms > 0) cfg.watchdog_ms = static_cast<uint16_t>(std::min(watchdog_ms, 65535));
+  if (max_sample_rate_hz > 0) cfg.max_sample_rate_hz = static_cast<uint32_t>(max_sample_rate_hz);
+  return cfg;
+}
+
 VirtualSea::VirtualSea(const plant::PlantConfig& plant, const device::DeviceConfig& device,
                        uint64_t seed)
     : plant_config_(plant),
@@ -36,7 +47,23 @@ VirtualSea::VirtualSea(const plant::PlantConfig& plant, const device::DeviceConf
       board_(this),
       device_(&board_, device),
       max_rate_hz_(device.max_sample_rate_hz),
-      sample_rate_hz_(device.default_sample_rate_hz) {}
+      sample_rate_hz_(device.default_sample_rate_hz) {
+  // The profile belongs to activities (see step_sample), not to the idle device.
+  plant_.set_disturbance(plant::DisturbanceConfig{});
+}
+
+void VirtualSea::update_disturbance() {
+  const device::State s = device_.state();
+  if (s == last_state_) return;
+  const bool run = s == device::State::kRunning;
+  const bool chirp = s == device::State::kExciting;
+  if (run || (chirp && plant_config_.disturbance.during_chirp)) {
+    plant_.set_disturbance(plant_config_.disturbance);  // its start_s counts from the activity's start
+  } else if (last_state_ == device::State::kRunning || last_state_ == device::State::kExciting) {
+    plant_.set_disturbance(plant::DisturbanceConfig{});
+  }
+  last_state_ = s;
+}
 
 uint64_t VirtualSea::now_us64() const {
   // Rounded to the microsecond from the sample count, so sample k at 1 kHz is exactly 1000 k us.
@@ -65,14 +92,12 @@ size_t VirtualSea::host_read(uint8_t* out, size_t cap) {
 }
 
 void VirtualSea::step_sample() {
-  const bool now_active = active();
-  if (now_active && !was_active_) plant_.set_disturbance(plant_config_.disturbance);
-  was_active_ = now_active;
+  update_disturbance();
   const double period_s = sample_period_s();
   device_.tick();
+  update_disturbance();
   plant_.advance(period_s);
   ++ticks_at_rate_;
-  was_active_ = active();
 }
 
 size_t VirtualSea::queue(const uint8_t* data, size_t n) {

@@ -13,8 +13,9 @@
 // rate and the PTY are the callers' business (sim_clock.hpp, pty_server.hpp, link/sim_transport.hpp).
 //
 // Simulated time is the sample count over the sample rate (exact: t_us of sample k at 1 kHz is 1000 k), the
-// device's now_us() reads it. The plant's disturbance profile restarts whenever an activity (chirp, run)
-// begins, so "a step of 200 at 1 s" means 1 s into the run. A test hook rewrites the protocol version in
+// device's now_us() reads it. The plant's disturbance profile acts only during activities: it starts with
+// each controller run (and each chirp when disturbance.during_chirp), so "a step of 200 at 1 s" means 1 s
+// into the run, and it is removed when the activity ends (an idle device is not pushed into its y limit). A test hook rewrites the protocol version in
 // INFO replies so hosts can be tested against an incompatible device.
 #pragma once
 
@@ -34,6 +35,12 @@ namespace sea::sim {
 // u_max 1000 (or the plant's u_max when it saturates) and y_max 100 (or half the ADC span when quantized).
 device::DeviceConfig default_device_config(const plant::PlantConfig& plant);
 device::DeviceConfig default_device_config();
+
+// The device limits of a sim config file's "device" block (io::SimDeviceLimits) over the defaults above:
+// each value <= 0 keeps the default. Shared by sea-sim, --port sim in sea-chirp and sea-run.
+device::DeviceConfig device_config_with_limits(const plant::PlantConfig& plant, double u_max,
+                                               double y_max, int watchdog_ms,
+                                               int max_sample_rate_hz);
 
 class VirtualSea {
  public:
@@ -87,6 +94,7 @@ class VirtualSea {
   uint64_t now_us64() const;
   size_t queue(const uint8_t* data, size_t n);
   size_t queue_rewritten_info(const uint8_t* data, size_t n);
+  void update_disturbance();
 
   plant::PlantConfig plant_config_;
   plant::Plant plant_;
@@ -100,7 +108,7 @@ class VirtualSea {
   size_t tx_head_ = 0;
   size_t tx_capacity_ = 0;
   uint64_t dropped_frames_ = 0;
-  bool was_active_ = false;
+  device::State last_state_ = device::State::kIdle;
   std::optional<uint16_t> reported_protocol_;
 };
 

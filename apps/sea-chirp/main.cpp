@@ -1,0 +1,545 @@
+// sea-chirp: excite the actuator with a linear chirp and log its response.
+//
+//   sea-chirp --port /dev/ttyACM0 -o log.csv            (a board)
+//   sea-chirp --port $(sea-sim | head -1) -o log.csv   (the virtual SEA on a PTY)
+//   sea-chirp --port sim -o log.csv                     (the virtual SEA in-process)
+//
+// The device generates the chirp on its own clock from the parameters; this tool only configures it, keeps
+// it alive (heartbeat), logs the telemetry (flushed row by row) and checks the logged u against the same
+// chirp formula (sea::device::chirp_value). Exit codes: 0 ok, 2 bad usage (also: output exists without
+// --force), 3 bad config or chirp parameters (refused before anything moves; with --strict: saturation),
+// 4 link or device failure (with --strict: missing samples), 5 the device stopped on a fault, 130 Ctrl-C.
+#include <signal.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+
+#include "chirp_recorder.hpp"
+#include "sea/device/chirp.hpp"
+#include "sea/device/protocol.hpp"
+#include "sea/io/chirp_config_json.hpp"
+#include "sea/io/csv_writer.hpp"
+#include "sea/io/plant_config_json.hpp"
+#include "sea/link/open_port.hpp"
+#include "sea/link/port_list.hpp"
+#include "sea/link/session.hpp"
+#include "sea/sim/virtual_sea.hpp"
+#include "sea/version.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitUsage = 2;
+constexpr int kExitConfig = 3;
+constexpr int kExitLink = 4;
+constexpr int kExitFault = 5;
+constexpr int kExitInterrupted = 130;
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_sigint(int) { g_interrupted.store(true); }
+
+int fail_line(const std::string& message, int code) {
+  std::cerr << "sea-chirp: error: " << message << "\n";
+  return code;
+}
+
+double wall_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string fmt(double v, int precision = 4) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+  return buf;
+}
+
+// Shortest text that reads back as the same float (the device's parameters are float32).
+std::string fmt_f(float v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::string hex32(uint32_t v) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "0x%08x", v);
+  return buf;
+}
+
+std::string device_name(const sea::device::InfoMsg& info) {
+  std::string s;
+  for (char c : info.name) {
+    if (c == '\0') break;
+    s += c;
+  }
+  return s;
+}
+
+// What a user should read for a refused chirp, in the config's words.
+std::string chirp_problem(const sea::device::ChirpParams& p, sea::device::ChirpError e) {
+  using sea::device::ChirpError;
+  const std::string nyquist = fmt(p.sample_rate_hz / 2.0);
+  switch (e) {
+    case ChirpError::kOk: return "ok";
+    case ChirpError::kNonFinite: return "a chirp parameter is not a finite number";
+    case ChirpError::kBadSampleRate: return "rate_hz must be positive";
+    case ChirpError::kBadFrequency:
+      return "f0_hz " + fmt(p.f0_hz) + " and f1_hz " + fmt(p.f1_hz) +
+             " must be >= 0 and below Nyquist (rate_hz / 2 = " + nyquist + " Hz)";
+    case ChirpError::kBadDuration: return "duration_s " + fmt(p.duration_s) + " must be positive";
+    case ChirpError::kBadAmplitude: return "amplitude " + fmt(p.amplitude) + " must be >= 0";
+    case ChirpError::kBadFade:
+      return "fade_s " + fmt(p.fade_s) + " must be between 0 and duration_s / 2";
+    case ChirpError::kBadSettle: return "settle_s " + fmt(p.settle_s) + " must be >= 0";
+    case ChirpError::kBadDecimate: return "decimate must be >= 1";
+    case ChirpError::kBadRepeat: return "repeat must be >= 1";
+    case ChirpError::kTooLong: return "the excitation is too long (more than 2^31 samples)";
+  }
+  return sea::device::to_string(e);
+}
+
+void write_chirp_meta(sea::io::CsvWriter& w, const sea::io::ChirpConfig& cfg) {
+  const auto& p = cfg.chirp;
+  (void)w.meta("chirp_f0_hz", fmt_f(p.f0_hz));
+  (void)w.meta("chirp_f1_hz", fmt_f(p.f1_hz));
+  (void)w.meta("chirp_duration_s", fmt_f(p.duration_s));
+  (void)w.meta("chirp_amplitude", fmt_f(p.amplitude));
+  (void)w.meta("chirp_offset", fmt_f(p.offset));
+  (void)w.meta("chirp_fade_s", fmt_f(p.fade_s));
+  (void)w.meta("chirp_settle_s", fmt_f(p.settle_s));
+  (void)w.meta("chirp_repeat", std::to_string(p.repeat));
+  (void)w.meta("sample_rate_hz", std::to_string(p.sample_rate_hz));
+  (void)w.meta("decimate", std::to_string(p.decimate));
+  (void)w.meta("u_name", cfg.u_name);
+  (void)w.meta("u_unit", cfg.u_unit);
+  (void)w.meta("y_name", cfg.y_name);
+  (void)w.meta("y_unit", cfg.y_unit);
+}
+
+// Draws u and y over t with gnuplot. Returns an error message, empty on success.
+std::string plot(const std::string& csv, const std::string& png, const sea::io::ChirpConfig& cfg,
+                 bool dry_run) {
+  const std::string script_path = png + ".gp.tmp";
+  {
+    std::FILE* f = std::fopen(script_path.c_str(), "w");
+    if (f == nullptr) return "cannot write " + script_path;
+    auto label = [](const std::string& name, const std::string& unit) {
+      return unit.empty() ? name : name + " [" + unit + "]";
+    };
+    std::string s;
+    s += "set terminal pngcairo size 1200,800\n";
+    s += "set output '" + png + "'\n";
+    s += "set datafile separator ','\nset key autotitle columnhead\nset grid\n";
+    s += dry_run ? "set multiplot layout 1,1 title 'planned chirp'\n"
+                 : "set multiplot layout 2,1 title 'sea-chirp log'\n";
+    s += "set ylabel '" + label(cfg.u_name, cfg.u_unit) + "'\n";
+    if (dry_run) {
+      s += "set xlabel 't [s]'\nplot '" + csv + "' using 1:2 with lines lw 1 title 'u planned'\n";
+    } else {
+      s += "plot '" + csv + "' using 2:3 with lines lw 1 title 'u'\n";
+      s += "set xlabel 't [s]'\nset ylabel '" + label(cfg.y_name, cfg.y_unit) + "'\n";
+      s += "plot '" + csv + "' using 2:4 with lines lw 1 lc rgb '#c03030' title 'y'\n";
+    }
+    s += "unset multiplot\n";
+    std::fputs(s.c_str(), f);
+    std::fclose(f);
+  }
+  const std::string cmd = "gnuplot '" + script_path + "' 2>&1";
+  std::FILE* p = ::popen(cmd.c_str(), "r");
+  std::string out;
+  if (p != nullptr) {
+    char buf[256];
+    while (std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
+  }
+  const int rc = p == nullptr ? -1 : ::pclose(p);
+  std::remove(script_path.c_str());
+  if (rc != 0) {
+    while (!out.empty() && out.back() == '\n') out.pop_back();
+    const auto nl = out.rfind('\n');
+    return "gnuplot failed" + (out.empty() ? std::string(" (is it installed?)")
+                                           : ": " + out.substr(nl == std::string::npos ? 0 : nl + 1));
+  }
+  return {};
+}
+
+class Progress {
+ public:
+  Progress(bool enabled, uint64_t total, double rate_hz)
+      : enabled_(enabled), total_(total), rate_hz_(rate_hz), start_(wall_s()) {}
+  void update(const sea::chirp_app::RecorderStats& s, uint64_t seq) {
+    if (!enabled_) return;
+    const double now = wall_s();
+    if (now - last_ < 0.1) return;
+    last_ = now;
+    const double frac = total_ > 0 ? std::min(1.0, static_cast<double>(seq + 1) / static_cast<double>(total_)) : 0.0;
+    const int width = 30;
+    const int fill = static_cast<int>(frac * width);
+    const double elapsed = now - start_;
+    const double remaining = frac > 0.01 ? elapsed * (1.0 - frac) / frac : 0.0;
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "\r[%.*s%*s] %3d%%  t %.1f/%.1f s  elapsed %.0f s  remaining %.0f s  y [%.3g, %.3g] ",
+                  fill, "##############################", width - fill, "",
+                  static_cast<int>(frac * 100), static_cast<double>(seq) / rate_hz_,
+                  static_cast<double>(total_) / rate_hz_, elapsed, remaining, s.y_min, s.y_max);
+    std::cerr << buf << std::flush;
+    shown_ = true;
+  }
+  void finish() {
+    if (shown_) std::cerr << "\n";
+    shown_ = false;
+  }
+
+ private:
+  bool enabled_;
+  uint64_t total_;
+  double rate_hz_;
+  double start_;
+  double last_ = 0.0;
+  bool shown_ = false;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Excite the actuator with a linear chirp (generated by the device on its own clock) and log "
+               "seq,t,u,y to a CSV."};
+  std::string port;
+  std::string config_path;
+  std::string output;
+  std::string sim_config = "configs/sim.json";
+  std::string plot_path;
+  bool force = false, list_ports = false, dry_run = false, quiet = false, strict = false;
+  bool version = false, clear_fault = false;
+  uint64_t sim_seed = 1;
+  std::optional<double> f0, f1, duration, amplitude, offset, fade, settle;
+  std::optional<uint32_t> rate, baud;
+  std::optional<uint16_t> repeat, decimate;
+  int retries = 3;
+  double reply_timeout_s = 0.1;
+  int sim_protocol_version = -1;
+  app.add_option("--port", port, "serial port (/dev/ttyACM0), a sea-sim PTY, or 'sim' (in-process)");
+  app.add_option("--config", config_path,
+                 "chirp config (default configs/chirp.json if present, else built-in defaults)");
+  app.add_option("-o,--output", output, "log file to write (CSV)");
+  app.add_flag("--force", force, "overwrite an existing output file");
+  app.add_flag("--list-ports", list_ports, "list serial ports (USB vendor/product/serial) and exit");
+  app.add_flag("--dry-run", dry_run, "write the planned excitation t,u to the output; no device");
+  app.add_option("--f0-hz", f0, "start frequency (Hz)");
+  app.add_option("--f1-hz", f1, "end frequency (Hz, below rate/2)");
+  app.add_option("--duration-s", duration, "length of one sweep (s)");
+  app.add_option("--amplitude", amplitude, "chirp amplitude (u units)");
+  app.add_option("--offset", offset, "constant added to u (u units)");
+  app.add_option("--rate-hz", rate, "device sample rate (Hz)");
+  app.add_option("--fade-s", fade, "raised-cosine fade at both ends of each sweep (s)");
+  app.add_option("--settle-s", settle, "time at offset before the sweep (s)");
+  app.add_option("--repeat", repeat, "number of sweeps");
+  app.add_option("--decimate", decimate, "log every N-th sample (slow links)");
+  app.add_option("--baud", baud, "serial baud rate (default from the config, 921600)");
+  app.add_option("--sim-config", sim_config, "virtual SEA config for --port sim")
+      ->capture_default_str();
+  app.add_option("--seed", sim_seed, "noise seed for --port sim")->capture_default_str();
+  app.add_option("--retries", retries, "command retries on timeout")->capture_default_str();
+  app.add_option("--reply-timeout-s", reply_timeout_s, "wait per command attempt (s)")
+      ->capture_default_str();
+  app.add_flag("--clear-fault", clear_fault,
+               "clear a latched device fault other than a watchdog stop before starting");
+  app.add_flag("-q,--quiet", quiet, "no progress bar");
+  app.add_flag("--strict", strict, "exit non-zero when samples are missing (4) or saturated (3)");
+  app.add_option("--plot", plot_path, "also draw u and y over t into this PNG (gnuplot)");
+  app.add_option("--sim-protocol-version", sim_protocol_version, "test hook")->group("");
+  app.add_flag("--version", version, "print the version and exit");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : kExitUsage;
+  }
+  if (version) {
+    std::cout << "sea-chirp " << sea::kVersion << "\n";
+    return kExitOk;
+  }
+  if (list_ports) {
+    const auto ports = sea::link::list_ports();
+    if (ports.empty()) {
+      std::cout << "no serial ports found (a sea-sim PTY is not listed: use the path it prints)\n";
+    }
+    for (const auto& p : ports) std::cout << p.describe() << "\n";
+    return kExitOk;
+  }
+
+  // ---- configuration: file, then flags ----------------------------------------------------------------
+  sea::io::ChirpConfig cfg;
+  if (config_path.empty() && std::filesystem::exists("configs/chirp.json")) {
+    config_path = "configs/chirp.json";
+  }
+  if (!config_path.empty()) {
+    auto c = sea::io::read_chirp_config(config_path);
+    if (!c) return fail_line(c.error().message, kExitConfig);
+    cfg = *c;
+  }
+  auto& p = cfg.chirp;
+  if (f0) p.f0_hz = static_cast<float>(*f0);
+  if (f1) p.f1_hz = static_cast<float>(*f1);
+  if (duration) p.duration_s = static_cast<float>(*duration);
+  if (amplitude) p.amplitude = static_cast<float>(*amplitude);
+  if (offset) p.offset = static_cast<float>(*offset);
+  if (fade) p.fade_s = static_cast<float>(*fade);
+  if (settle) p.settle_s = static_cast<float>(*settle);
+  if (rate) p.sample_rate_hz = *rate;
+  if (repeat) p.repeat = *repeat;
+  if (decimate) p.decimate = *decimate;
+  if (baud) cfg.baud = *baud;
+  if (const auto e = sea::device::validate(p); e != sea::device::ChirpError::kOk) {
+    return fail_line("invalid chirp: " + chirp_problem(p, e) + " (nothing was sent)", kExitConfig);
+  }
+  if (output.empty()) return fail_line("no output file: give -o LOG.csv", kExitUsage);
+  if (!force && std::filesystem::exists(output)) {
+    return fail_line(output + " exists (use --force to overwrite it)", kExitUsage);
+  }
+  const uint64_t planned = sea::device::chirp_sample_count(p);
+
+  // ---- dry run: the planned excitation, no device ----------------------------------------------------
+  if (dry_run) {
+    auto w = sea::io::CsvWriter::create(output, {.overwrite = force, .flush_each_row = false});
+    if (!w) return fail_line(w.error().message, kExitConfig);
+    (void)w->meta("tool", std::string("sea-chirp ") + sea::kVersion + " --dry-run");
+    (void)w->meta("start_time_utc", utc_now());
+    write_chirp_meta(*w, cfg);
+    (void)w->header({{"t", sea::io::CsvColumn::kFloat64}, {"u", sea::io::CsvColumn::kFloat32}});
+    for (uint64_t k = 0; k < planned; ++k) {
+      const double t = static_cast<double>(k) / p.sample_rate_hz;
+      if (auto r = w->row({t, static_cast<double>(sea::device::chirp_value(p, t))}); !r) {
+        return fail_line(r.error().message, kExitConfig);
+      }
+    }
+    if (auto r = w->close(); !r) return fail_line(r.error().message, kExitConfig);
+    if (!quiet) {
+      std::cerr << "sea-chirp: planned " << planned << " samples (" << fmt(static_cast<double>(planned) / p.sample_rate_hz)
+                << " s at " << p.sample_rate_hz << " Hz, |u| <= "
+                << fmt(std::abs(p.offset) + p.amplitude) << ") written to " << output << "\n";
+    }
+    if (!plot_path.empty()) {
+      if (auto e = plot(output, plot_path, cfg, true); !e.empty()) {
+        std::cerr << "sea-chirp: warning: " << e << "\n";
+      }
+    }
+    return kExitOk;
+  }
+  if (port.empty()) return fail_line("no port: give --port PATH (or --port sim, or --list-ports)", kExitUsage);
+
+  // ---- link ------------------------------------------------------------------------------------------
+  sea::link::PortOptions port_options;
+  port_options.baud = cfg.baud;
+  port_options.sim_seed = sim_seed;
+  if (sim_protocol_version >= 0) {
+    port_options.sim_protocol_version = static_cast<uint16_t>(sim_protocol_version);
+  }
+  if (port == "sim") {
+    auto sim = sea::io::read_sim_config(sim_config);
+    if (!sim) return fail_line(sim.error().message, kExitConfig);
+    port_options.sim_plant = sim->plant;
+    port_options.sim_device = sea::sim::device_config_with_limits(
+        sim->plant, sim->device.u_max, sim->device.y_max, sim->device.watchdog_ms,
+        sim->device.max_sample_rate_hz);
+  }
+  auto transport = sea::link::open_port(port, port_options);
+  if (!transport) {
+    const int code = transport.error().code == sea::link::ErrorCode::kInvalid ? kExitUsage : kExitLink;
+    return fail_line(transport.error().message, code);
+  }
+  sea::link::SessionOptions session_options;
+  session_options.retries = retries;
+  session_options.reply_timeout_s = reply_timeout_s;
+  sea::link::Session session(std::move(*transport), session_options);
+
+  struct sigaction sa {};
+  sa.sa_handler = on_sigint;  // no SA_RESTART: a blocking poll returns at once
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+
+  auto info = session.handshake();
+  if (!info) return fail_line(info.error().message, kExitLink);
+  if (info->state == sea::device::State::kExciting || info->state == sea::device::State::kRunning) {
+    if (auto r = session.stop(); !r) return fail_line(r.error().message, kExitLink);
+  }
+  if (info->fault != sea::device::Fault::kNone) {
+    if (info->fault != sea::device::Fault::kWatchdog && !clear_fault) {
+      return fail_line(std::string("the device has a latched fault (") +
+                           sea::device::to_string(info->fault) +
+                           "): check the actuator, then rerun with --clear-fault",
+                       kExitFault);
+    }
+    if (!quiet) {
+      std::cerr << "sea-chirp: clearing a latched " << sea::device::to_string(info->fault)
+                << " fault from before\n";
+    }
+    if (auto r = session.command(sea::device::ClearFaultCmd{}); !r) {
+      return fail_line(r.error().message, kExitLink);
+    }
+  }
+  if (p.sample_rate_hz > info->max_sample_rate_hz) {
+    return fail_line("rate_hz " + std::to_string(p.sample_rate_hz) + " is above the device's maximum " +
+                         std::to_string(info->max_sample_rate_hz) + " Hz (nothing was sent)",
+                     kExitConfig);
+  }
+  if (std::abs(p.offset) + p.amplitude > info->u_max) {
+    std::cerr << "sea-chirp: warning: |offset| + amplitude = " << fmt(std::abs(p.offset) + p.amplitude)
+              << " exceeds the device's u_max " << fmt(info->u_max)
+              << ": the peaks will saturate (lower --amplitude)\n";
+  }
+
+  // ---- the log ----------------------------------------------------------------------------------------
+  auto writer = sea::io::CsvWriter::create(output, {.overwrite = force});
+  if (!writer) return fail_line(writer.error().message, writer.error().code == sea::io::ErrorCode::kInvalid
+                                                            ? kExitUsage
+                                                            : kExitConfig);
+  (void)writer->meta("tool", std::string("sea-chirp ") + sea::kVersion);
+  (void)writer->meta("start_time_utc", utc_now());
+  (void)writer->meta("port", session.port());
+  (void)writer->meta("device", device_name(*info));
+  (void)writer->meta("firmware", std::to_string(info->fw_major) + "." + std::to_string(info->fw_minor) +
+                                     "." + std::to_string(info->fw_patch));
+  (void)writer->meta("protocol_version", std::to_string(info->protocol_version));
+  (void)writer->meta("schema_hash", hex32(info->schema_hash));
+  (void)writer->meta("device_u_max", fmt_f(info->u_max));
+  (void)writer->meta("device_y_max", fmt_f(info->y_max));
+  if (port == "sim") {
+    (void)writer->meta("sim_config", sim_config);
+    (void)writer->meta("sim_seed", std::to_string(sim_seed));
+  }
+  write_chirp_meta(*writer, cfg);
+  (void)writer->meta("columns", "seq: sample index; t: device time (s); u: applied input after "
+                                "saturation; y: measured output");
+  if (auto r = writer->header({{"seq", sea::io::CsvColumn::kInteger},
+                               {"t", sea::io::CsvColumn::kFloat64},
+                               {"u", sea::io::CsvColumn::kFloat32},
+                               {"y", sea::io::CsvColumn::kFloat32}});
+      !r) {
+    return fail_line(r.error().message, kExitConfig);
+  }
+
+  sea::chirp_app::ChirpRecorder recorder(&*writer, p);
+  Progress progress(!quiet && ::isatty(STDERR_FILENO), planned, p.sample_rate_hz);
+  std::optional<sea::io::Error> write_error;
+  uint64_t last_seq = 0;
+  session.on_chirp([&](const sea::device::TelemetryChirpMsg& m) {
+    if (write_error) return;
+    if (auto r = recorder.add(m); !r) write_error = r.error();
+    last_seq = m.seq;
+  });
+  const auto kept = [&]() {
+    return " (log kept: " + std::to_string(recorder.stats().samples) + " samples in " + output + ")";
+  };
+
+  session.begin_activity(p.decimate);
+  if (auto r = session.command(sea::device::ChirpStartCmd{.chirp = p}); !r) {
+    const bool refused = r.error().code == sea::link::ErrorCode::kNack;
+    return fail_line(r.error().message + (refused ? " (nothing moved)" : ""),
+                     refused ? kExitConfig : kExitLink);
+  }
+  const double start_wall = wall_s();
+  double last_data_wall = start_wall;
+  uint64_t last_count = 0;
+  int exit_code = kExitOk;
+  while (!recorder.stats().done) {
+    if (g_interrupted.load()) {
+      progress.finish();
+      auto r = session.stop();
+      (void)writer->close();
+      if (!r) {
+        std::cerr << "sea-chirp: error: interrupted, and STOP was not acknowledged: " << r.error().message
+                  << kept() << "\n";
+      } else {
+        std::cerr << "sea-chirp: interrupted: device stopped" << kept() << "\n";
+      }
+      return kExitInterrupted;
+    }
+    auto r = session.poll(0.05);
+    if (write_error) {
+      progress.finish();
+      (void)session.stop();
+      return fail_line(write_error->message, kExitConfig);
+    }
+    if (!r) {
+      progress.finish();
+      (void)writer->close();
+      const bool fault = r.error().code == sea::link::ErrorCode::kFault;
+      return fail_line(r.error().message + kept(), fault ? kExitFault : kExitLink);
+    }
+    const double now = wall_s();
+    if (recorder.stats().samples != last_count) {
+      last_count = recorder.stats().samples;
+      last_data_wall = now;
+    } else if (now - last_data_wall > 2.0) {
+      progress.finish();
+      (void)session.stop();
+      (void)writer->close();
+      return fail_line("no telemetry from the device on " + session.port() + " for 2 s" + kept(),
+                       kExitLink);
+    }
+    progress.update(recorder.stats(), last_seq);
+  }
+  session.end_activity();
+  progress.finish();
+  const double wall_elapsed = wall_s() - start_wall;
+  if (auto r = writer->close(); !r) return fail_line(r.error().message, kExitConfig);
+
+  // ---- summary ----------------------------------------------------------------------------------------
+  const auto& s = recorder.stats();
+  const uint64_t missing = session.stats().missing_samples;
+  std::ostringstream out;
+  out << "sea-chirp: logged " << s.samples << " samples to " << output << " in " << fmt(wall_elapsed, 3)
+      << " s (" << missing << " missing";
+  if (p.decimate > 1) out << ", every " << p.decimate << "th of " << planned;
+  out << "), achieved rate " << fmt(recorder.achieved_rate_hz(), 6) << " Hz\n";
+  out << "sea-chirp: u in [" << fmt(s.u_min) << ", " << fmt(s.u_max) << "], y in [" << fmt(s.y_min) << ", "
+      << fmt(s.y_max) << "], " << s.saturated << " samples in saturation\n";
+  out << "sea-chirp: largest deviation of u from the planned chirp: " << fmt(s.max_u_deviation, 3);
+  if (s.max_u_deviation > 0) out << " (at t = " << fmt(s.max_u_deviation_t_s, 6) << " s)";
+  out << "; device clock vs sample index: " << fmt(s.max_t_error_s * 1e6, 3) << " us at most\n";
+  if (!quiet) std::cerr << out.str();
+  if (missing > 0) {
+    std::cerr << "sea-chirp: warning: " << missing
+              << " samples missing (sequence gaps): the link is too slow or noisy for this rate; use "
+                 "--decimate "
+              << (p.decimate * 2) << ", a higher --baud, a lower --rate-hz, or a shorter cable\n";
+    if (strict) exit_code = kExitLink;
+  }
+  if (s.saturated > 0) {
+    std::cerr << "sea-chirp: warning: " << s.saturated << " samples saturated at |u| = "
+              << fmt(info->u_max) << ": the log is not linear there; lower --amplitude or --offset so "
+                                     "|offset| + amplitude < u_max\n";
+    if (strict && exit_code == kExitOk) exit_code = kExitConfig;
+  }
+  if (!plot_path.empty()) {
+    if (auto e = plot(output, plot_path, cfg, false); !e.empty()) {
+      std::cerr << "sea-chirp: warning: " << e << "\n";
+    } else if (!quiet) {
+      std::cerr << "sea-chirp: plot written to " << plot_path << "\n";
+    }
+  }
+  return exit_code;
+}
