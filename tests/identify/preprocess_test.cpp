@@ -107,12 +107,12 @@ TEST(Preprocess, RejectsTooFewSamplesStatingTheMinimum) {
   auto r = preprocess(chirp_log(50), {});
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().code, ErrorCode::kTooFewSamples);
-  EXPECT_EQ(r.error().message, "log.csv: 50 samples; at least 100 are needed");
+  EXPECT_EQ(r.error().message, "log.csv line 52: the log ends after 50 samples; at least 100 are needed");
   PreprocessOptions o;
   o.trim_s = 0.95;
   auto trimmed = preprocess(chirp_log(1000), o);
   ASSERT_FALSE(trimmed);
-  EXPECT_TRUE(contains(trimmed.error().message, "after trimming 0.95 s")) << trimmed.error().message;
+  EXPECT_TRUE(contains(trimmed.error().message, "(after trimming 0.95 s)")) << trimmed.error().message;
 }
 
 TEST(Preprocess, RejectsAConstantInput) {

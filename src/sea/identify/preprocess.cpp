@@ -110,7 +110,8 @@ Result<PreprocessResult> preprocess(const Signals& s, const PreprocessOptions& o
                                          std::to_string(s.y.size()));
   }
   if (n < 2) {
-    return fail(ErrorCode::kTooFewSamples, src + ": " + std::to_string(n) + " samples; at least " +
+    return fail(ErrorCode::kTooFewSamples, (n == 1 ? at(s, 0) : src) + ": the log ends after " +
+                                               std::to_string(n) + " samples; at least " +
                                                std::to_string(options.min_samples) + " are needed");
   }
   for (std::size_t i = 0; i < n; ++i) {
@@ -166,8 +167,8 @@ Result<PreprocessResult> preprocess(const Signals& s, const PreprocessOptions& o
   const std::size_t kept = n - first;
   if (kept < static_cast<std::size_t>(options.min_samples)) {
     return fail(ErrorCode::kTooFewSamples,
-                src + ": " + std::to_string(kept) + " samples" +
-                    (first > 0 ? " after trimming " + num(options.trim_s) + " s" : std::string()) +
+                at(s, n - 1) + ": the log ends after " + std::to_string(kept) + " samples" +
+                    (first > 0 ? " (after trimming " + num(options.trim_s) + " s)" : std::string()) +
                     "; at least " + std::to_string(options.min_samples) + " are needed");
   }
   PreprocessResult out;
@@ -188,7 +189,7 @@ Result<PreprocessResult> preprocess(const Signals& s, const PreprocessOptions& o
   out.excitation = excitation(d.u, dt);
   if (out.excitation.peak_fraction > kSingleFrequencyFraction) {
     return fail(ErrorCode::kNotExcited,
-                src + ": input u has " + num(std::round(100.0 * out.excitation.peak_fraction)) +
+                at(s, first) + ": input u has " + num(std::round(100.0 * out.excitation.peak_fraction)) +
                     " % of its power near " + num(out.excitation.peak_hz) +
                     " Hz; a single frequency cannot identify a transfer function (use a chirp or noise)");
   }

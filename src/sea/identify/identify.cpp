@@ -1,0 +1,275 @@
+#include "sea/identify/identify.hpp"
+
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <numbers>
+
+#include "sea/lti/transfer_function.hpp"
+
+namespace sea::identify {
+namespace {
+
+// Coherence below this over a pole's octave-wide neighbourhood means the data says little there: an
+// H1 coherence of 0.5 is an output SNR of 1 in that band.
+constexpr double kMinCoherence = 0.5;
+// A fit below this share is reported: the model explains less than half of the output's spread.
+constexpr double kMinFitPercent = 50.0;
+
+// v with `digits` significant digits (%g) or `decimals` after the point (%f).
+std::string sig(int digits, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+std::string fixed(int decimals, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+std::string g(double v) { return sig(6, v); }
+
+std::string pole_text(std::complex<double> p) {
+  if (std::abs(p.imag()) < 1e-9 * std::max(1.0, std::abs(p))) return g(p.real());
+  return g(p.real()) + (p.imag() >= 0 ? " + " : " - ") + g(std::abs(p.imag())) + "j";
+}
+
+std::optional<PhysicalForm> physical_form(const FitResult& f) {
+  if (f.tf.order() != 2 || f.tf.num.size() != 1 || f.theta.size() < 3) return std::nullopt;
+  const double b0 = f.theta(0), a1 = f.theta(1), a0 = f.theta(2);
+  if (b0 == 0.0) return std::nullopt;
+  PhysicalForm p;
+  p.m = 1.0 / b0;
+  p.b = a1 / b0;
+  p.k = a0 / b0;
+  if (f.covariance.rows() >= 3) {
+    const Eigen::Matrix3d c = f.covariance.topLeftCorner(3, 3);
+    Eigen::Matrix3d j;  // d(m, b, k) / d(b0, a1, a0)
+    j << -1.0 / (b0 * b0), 0.0, 0.0, -a1 / (b0 * b0), 1.0 / b0, 0.0, -a0 / (b0 * b0), 0.0, 1.0 / b0;
+    const Eigen::Matrix3d cp = j * c * j.transpose();
+    p.m_std = std::sqrt(std::max(0.0, cp(0, 0)));
+    p.b_std = std::sqrt(std::max(0.0, cp(1, 1)));
+    p.k_std = std::sqrt(std::max(0.0, cp(2, 2)));
+  }
+  return p;
+}
+
+void judge(IdentifyResult* r, const IdentifyOptions& o) {
+  auto& w = r->warnings;
+  for (std::size_t i = 0; i < r->fit.names.size() && i < static_cast<std::size_t>(r->fit.std.size()); ++i) {
+    const double v = r->fit.theta(static_cast<Eigen::Index>(i));
+    const double s = r->fit.std(static_cast<Eigen::Index>(i));
+    if (r->fit.names[i].rfind("x0", 0) == 0) continue;  // initial states are nuisance parameters
+    if (std::abs(s) > o.max_relative_std * std::abs(v)) {
+      w.push_back("parameter " + r->fit.names[i] + " is poorly determined: " + g(v) + " +- " + g(s) + " (" +
+                  fixed(0, 100.0 * s / std::max(std::abs(v), 1e-300)) +
+                  " %); more excitation or fewer parameters");
+    }
+  }
+  if (r->metrics.fit_percent < kMinFitPercent) {
+    w.push_back("fit is only " + fixed(1, r->metrics.fit_percent) +
+                " %: the structure may be wrong, or the output is mostly noise or nonlinear");
+  }
+  if (r->validation_metrics && r->validation_metrics->fit_percent < r->metrics.fit_percent - 10.0) {
+    w.push_back("fit on the validation data (" + fixed(1, r->validation_metrics->fit_percent) +
+                " %) is much worse than on the estimation data: overfitting or a changed plant");
+  }
+  if (!r->residuals.autocorrelation_pass) {
+    w.push_back("residuals are not white: coloured noise, or dynamics the model misses");
+  }
+  if (!r->residuals.cross_correlation_pass) {
+    w.push_back("residuals correlate with the input: the model misses input-output dynamics (order, delay)");
+  }
+  if (r->frf) {
+    const auto& f = *r->frf;
+    const Eigen::VectorXcd p = lti::poles(r->fit.tf);
+    for (Eigen::Index i = 0; i < p.size(); ++i) {
+      if (p(i).imag() < -1e-12) continue;  // one line per conjugate pair
+      const double fc = std::abs(p(i)) / (2.0 * std::numbers::pi);
+      double sum = 0.0;
+      int count = 0;
+      for (Eigen::Index k = 0; k < f.f_hz.size(); ++k) {
+        if (f.f_hz(k) >= fc / 2.0 && f.f_hz(k) <= fc * 2.0) {
+          sum += f.coherence(k);
+          ++count;
+        }
+      }
+      if (count == 0) {
+        w.push_back("poorly excited band: pole " + pole_text(p(i)) + " rad/s (" + sig(3, fc) +
+                    " Hz) lies outside the frequency resolution of the data (" + sig(3, f.f_hz(0)) + "-" +
+                    sig(3, f.f_hz(f.f_hz.size() - 1)) + " Hz)");
+      } else if (sum / count < kMinCoherence) {
+        w.push_back("poorly excited band: coherence " + fixed(2, sum / count) + " around " +
+                    sig(3, fc) + " Hz (pole " + pole_text(p(i)) + " rad/s); that pole is uncertain");
+      }
+    }
+  }
+}
+
+}  // namespace
+
+std::optional<std::string> IdentifyOptions::validate() const {
+  if (auto e = preprocess.validate()) return e;
+  if (auto e = fit.validate()) return e;
+  if (orders && (orders->min_poles < 1 || orders->max_poles > kMaxPoles || orders->min_poles > orders->max_poles)) {
+    return "orders: expected a range within 1:" + std::to_string(kMaxPoles);
+  }
+  if (residuals.max_lag < 1) return "residual lags: must be >= 1";
+  return std::nullopt;
+}
+
+std::string polynomial_text(const Eigen::VectorXd& p, const char* var) {
+  std::string s;
+  const Eigen::Index n = p.size();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double c = p(i);
+    const Eigen::Index power = n - 1 - i;
+    if (c == 0.0 && n > 1) continue;
+    const double a = std::abs(c);
+    if (s.empty()) {
+      if (c < 0) s += "-";
+    } else {
+      s += c < 0 ? " - " : " + ";
+    }
+    const bool unit = a == 1.0 && power > 0;
+    if (!unit) s += g(a);
+    if (power > 0) {
+      s += (unit ? "" : " ") + std::string(var);
+      if (power > 1) s += "^" + std::to_string(power);
+    }
+  }
+  return s.empty() ? "0" : s;
+}
+
+Result<IdentifyResult> identify(const Signals& estimation, const Signals* validation,
+                                const IdentifyOptions& options) {
+  if (auto bad = options.validate()) return fail(ErrorCode::kInvalidOptions, *bad);
+  IdentifyResult r;
+  r.source = estimation.source;
+  auto est = preprocess(estimation, options.preprocess);
+  if (!est) return std::unexpected(est.error());
+  r.estimation = std::move(*est);
+  for (const auto& w : r.estimation.warnings) r.warnings.push_back(w);
+  if (validation) {
+    auto val = preprocess(*validation, options.preprocess);
+    if (!val) return std::unexpected(val.error());
+    r.validation = std::move(*val);
+    r.validation_source = validation->source;
+  }
+  const Dataset& data = r.estimation.data;
+  const Dataset* val_data = r.validation ? &r.validation->data : nullptr;
+  if (options.orders) {
+    auto sel = select_order(data, val_data, options.fit, *options.orders);
+    if (!sel) return std::unexpected(sel.error());
+    r.fit = sel->best().fit;
+    r.order_selection = std::move(*sel);
+  } else {
+    auto fit = fit_transfer_function(data, options.fit);
+    if (!fit) return std::unexpected(fit.error());
+    r.fit = std::move(*fit);
+  }
+  for (const auto& w : r.fit.warnings) r.warnings.push_back(w);
+  const int p = static_cast<int>(r.fit.theta.size());
+  r.metrics = compute_metrics(data.y, r.fit.y_sim, p);
+  r.residuals = test_residuals(data.y - r.fit.y_sim, data.u, options.residuals);
+  if (val_data) {
+    r.validation_y_sim = simulate_fit(r.fit, *val_data);
+    r.validation_metrics = compute_metrics(val_data->y, r.validation_y_sim, p);
+  }
+  auto frf = estimate_frf(data.u, data.y, data.sample_time_s, options.frf);
+  if (frf) r.frf = std::move(*frf);
+  r.physical = physical_form(r.fit);
+  judge(&r, options);
+  return r;
+}
+
+std::string IdentifyResult::report() const {
+  const Dataset& d = estimation.data;
+  std::string s;
+  s += "data:        " + (source.empty() ? std::string("(signals)") : source) + ", " +
+       std::to_string(d.size()) + " samples at " + g(1.0 / d.sample_time_s) + " Hz (" +
+       fixed(3, static_cast<double>(d.size()) * d.sample_time_s) + " s)";
+  if (estimation.trimmed_samples > 0) s += ", first " + std::to_string(estimation.trimmed_samples) + " trimmed";
+  s += "; offsets removed: u " + g(estimation.u_offset) + ", y " + g(estimation.y_offset) + "\n";
+  s += "model:       " + std::to_string(fit.tf.order()) + " poles, " + std::to_string(fit.tf.num.size() - 1) +
+       " zeros, input delay " + std::to_string(fit.delay_samples) + " samples (" +
+       g(fit.input_delay_s * 1e3) + " ms); " + fit.method + ", " + std::to_string(fit.iterations) +
+       " iterations, " + (fit.converged ? "converged" : "NOT converged") + "\n\n";
+  s += "  G(s) = (" + polynomial_text(fit.tf.num) + ") / (" + polynomial_text(fit.tf.den) + ")";
+  if (fit.delay_samples > 0) s += " * exp(-" + g(fit.input_delay_s) + " s)";
+  s += "\n\n";
+  char line[160];
+  std::snprintf(line, sizeof line, "  %-8s %14s %14s %9s\n", "param", "value", "+- 1 sigma", "rel");
+  s += line;
+  for (std::size_t i = 0; i < fit.names.size(); ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    const double v = fit.theta(k);
+    const double sd = k < fit.std.size() ? fit.std(k) : 0.0;
+    std::snprintf(line, sizeof line, "  %-8s %14.6g %14.3g %8.2f%%\n", fit.names[i].c_str(), v, sd,
+                  v != 0.0 ? 100.0 * sd / std::abs(v) : 0.0);
+    s += line;
+  }
+  s += "\n";
+  const Eigen::VectorXcd p = lti::poles(fit.tf);
+  s += "poles:       ";
+  for (Eigen::Index i = 0; i < p.size(); ++i) s += (i ? ", " : "") + pole_text(p(i));
+  s += " rad/s\n";
+  if (fit.tf.order() == 2) {
+    const double a1 = fit.tf.den(1) / fit.tf.den(0), a0 = fit.tf.den(2) / fit.tf.den(0);
+    const double wn = std::sqrt(std::max(a0, 0.0));
+    s += "natural frequency: " + g(wn) + " rad/s (" + g(wn / (2.0 * std::numbers::pi)) +
+         " Hz), damping ratio: " + g(a1 / (2.0 * wn)) + (a1 / (2.0 * wn) > 1.0 ? " (overdamped)" : "") + "\n";
+  } else {
+    for (Eigen::Index i = 0; i < p.size(); ++i) {
+      if (p(i).imag() < -1e-12) continue;
+      const double wn = std::abs(p(i));
+      s += "  pole " + pole_text(p(i)) + ": natural frequency " + g(wn) + " rad/s (" +
+           g(wn / (2.0 * std::numbers::pi)) + " Hz), damping ratio " + g(wn > 0 ? -p(i).real() / wn : 1.0) +
+           "\n";
+    }
+  }
+  s += "DC gain:     " + g(fit.tf.dc_gain()) + "\n";
+  if (physical) {
+    s += "physical:    G(s) = 1 / (m s^2 + b s + k), m = " + g(physical->m) + " +- " + sig(2, physical->m_std) +
+         ", b = " + g(physical->b) + " +- " + sig(2, physical->b_std) + ", k = " + g(physical->k) + " +- " +
+         sig(2, physical->k_std) + "\n             (input and sensor gains folded in: m, b, k per unit u)\n";
+  }
+  s += "fit:         " + fixed(2, metrics.fit_percent) + " % (estimation)";
+  if (validation_metrics) {
+    s += ", " + fixed(2, validation_metrics->fit_percent) + " % (validation: " + validation_source + ")";
+  }
+  s += "\n";
+  s += "metrics:     MSE " + sig(4, metrics.mse) + ", FPE " + sig(4, metrics.fpe) + ", AIC " +
+       fixed(1, metrics.aic) + ", AICc " + fixed(1, metrics.aicc) + ", BIC " + fixed(1, metrics.bic) +
+       " (N " + std::to_string(metrics.samples) + ", p " + std::to_string(metrics.parameters) + ")\n";
+  s += "noise std:   " + g(fit.noise_std) + "\n";
+  s += residuals.verdict() + "\n";
+  if (order_selection) {
+    s += "\norders (ranked by BIC on " + std::string(order_selection->on_validation ? "validation" : "estimation") +
+         " data):\n" + order_selection->table();
+  }
+  if (warnings.empty()) {
+    s += "warnings:    none\n";
+  } else {
+    s += "warnings:\n";
+    for (const auto& w : warnings) s += "  - " + w + "\n";
+  }
+  return s;
+}
+
+std::string IdentifyResult::brief_report() const {
+  std::string s = "Identified G(s) = (" + polynomial_text(fit.tf.num) + ") / (" + polynomial_text(fit.tf.den) +
+                  ")";
+  if (fit.delay_samples > 0) s += " with an input delay of " + g(fit.input_delay_s * 1e3) + " ms";
+  s += " from " + std::to_string(estimation.data.size()) + " samples" +
+       (source.empty() ? std::string() : " of " + source) + " by " + fit.method + " (" +
+       std::to_string(fit.iterations) + " iterations, " + (fit.converged ? "converged" : "not converged") +
+       "); fit " + fixed(1, metrics.fit_percent) + " %";
+  if (validation_metrics) s += " (" + fixed(1, validation_metrics->fit_percent) + " % on validation)";
+  s += ", residual tests " + std::string(residuals.pass() ? "passed" : "failed") + ", " +
+       std::to_string(warnings.size()) + (warnings.size() == 1 ? " warning." : " warnings.");
+  return s;
+}
+
+}  // namespace sea::identify

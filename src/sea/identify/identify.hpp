@@ -1,0 +1,77 @@
+// identify(): the whole of sea-identify as a library call, the Options + Summary way: fill IdentifyOptions,
+// hand it the logged signals (and optionally a validation log), get an IdentifyResult that holds every
+// intermediate a report, a plot or model.json needs, plus report() (the block sea-identify prints) and
+// brief_report() (one paragraph).
+//
+// Steps: preprocess (data checks, trim, offsets) -> fit_transfer_function (or, with `orders`, every
+// structure in the range, ranked by BIC: order_selection.hpp) -> metrics and residual tests on the
+// estimation data, metrics on the validation data when given (preprocessed with the same options, model
+// simulated from rest) -> the H1 frequency response estimate for the Bode comparison -> warnings.
+// It does not read files (sea::io does; the app converts io::LogSignals into Signals), print, or plot.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sea/identify/error.hpp"
+#include "sea/identify/fit.hpp"
+#include "sea/identify/frf.hpp"
+#include "sea/identify/metrics.hpp"
+#include "sea/identify/order_selection.hpp"
+#include "sea/identify/preprocess.hpp"
+#include "sea/identify/residual_tests.hpp"
+
+namespace sea::identify {
+
+struct IdentifyOptions {
+  PreprocessOptions preprocess;
+  FitOptions fit;                     // poles, zeros, delay; ignored structure-wise when `orders` is set
+  std::optional<OrderRange> orders;   // --orders 1:4
+  ResidualTestOptions residuals;
+  FrfOptions frf;
+  // A parameter whose 1-sigma is above this share of its value is reported as poorly determined.
+  double max_relative_std = 0.1;
+
+  std::optional<std::string> validate() const;
+};
+
+// The paper's form G(s) = 1 / (m s^2 + b s + k) for a 2-pole, no-zero model b0 / (s^2 + a1 s + a0):
+// m = 1 / b0, b = a1 / b0, k = a0 / b0. The actuator's input gain (force per unit u) and output gain
+// (y per metre) are folded into m, b, k: their units are u per (y s^-2), per (y s^-1) and per y.
+struct PhysicalForm {
+  double m = 0.0, b = 0.0, k = 0.0;
+  double m_std = 0.0, b_std = 0.0, k_std = 0.0;  // first-order propagation of the covariance
+};
+
+struct IdentifyResult {
+  std::string source;                       // estimation file
+  PreprocessResult estimation;
+  std::optional<PreprocessResult> validation;
+  std::string validation_source;
+  FitResult fit;
+  FitMetrics metrics;                       // on the estimation data
+  std::optional<FitMetrics> validation_metrics;
+  Eigen::VectorXd validation_y_sim;         // the model on the validation data (empty if none)
+  ResidualTestResult residuals;             // e = y - y_sim on the estimation data
+  std::optional<FrequencyResponseEstimate> frf;  // nullopt when the record is too short
+  std::optional<OrderSelectionResult> order_selection;
+  std::optional<PhysicalForm> physical;     // 2 poles, 0 zeros only
+  std::vector<std::string> warnings;        // preprocessing, fit and judgement warnings, one line each
+
+  // The stdout block: G(s) with each coefficient +- sigma, poles, natural frequency and damping, DC gain,
+  // physical form, fit %, metrics, residual verdict, warnings.
+  std::string report() const;
+  // One paragraph.
+  std::string brief_report() const;
+};
+
+// Errors: those of preprocess() (kBadData, kTooFewSamples, kNotExcited; messages name the file and line),
+// of fit_transfer_function() / select_order(), and kInvalidOptions.
+Result<IdentifyResult> identify(const Signals& estimation, const Signals* validation,
+                                const IdentifyOptions& options);
+
+// "0.6945 s + 1.2" style text of a polynomial in descending powers of s.
+std::string polynomial_text(const Eigen::VectorXd& p, const char* var = "s");
+
+}  // namespace sea::identify

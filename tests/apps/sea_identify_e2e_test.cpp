@@ -1,0 +1,272 @@
+// sea-identify as a user runs it: the built tool on generated logs. Every bad input of issue 4 must give
+// exit code 3 and one line on stderr naming the file and the line; a good chirp log must give a model.json
+// that read_model accepts, with the paper's G(s) inside the reported uncertainty.
+#include <sys/wait.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "../identify/chirp_data.hpp"
+#include "sea/io/model_json.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using sea::identify::testing::ChirpLog;
+using sea::identify::testing::make_chirp_log;
+using sea::identify::testing::paper_plant;
+using sea::identify::testing::write_log_csv;
+
+const std::string kTool = SEA_BINARY_DIR "/apps/sea-identify/sea-identify";
+
+struct ToolRun {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+class SeaIdentify : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("sea_identify_e2e_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  ToolRun run(const std::string& args) const {
+    const std::string cmd = "'" + kTool + "' " + args + " >'" + (dir_ / "stdout.txt").string() + "' 2>'" +
+                            (dir_ / "stderr.txt").string() + "'";
+    const int status = std::system(cmd.c_str());
+    ToolRun r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(dir_ / "stdout.txt");
+    r.err = slurp(dir_ / "stderr.txt");
+    return r;
+  }
+
+  std::string write(const std::string& name, const std::string& content) const {
+    const fs::path p = dir_ / name;
+    std::ofstream f(p, std::ios::binary);
+    f << content;
+    return p.string();
+  }
+
+  // A valid 1 kHz log of n rows with a chirp input, as text.
+  static std::string good_rows(int n, int first_line_seq = 0) {
+    std::string s;
+    char line[96];
+    for (int k = 0; k < n; ++k) {
+      const double t = k * 0.001;
+      const double u = std::sin(2.0 * 3.14159265358979 * (1.0 + 5.0 * t) * t);
+      std::snprintf(line, sizeof line, "%d,%.6f,%.6f,%.6f\n", first_line_seq + k, t, u, 0.5 * u);
+      s += line;
+    }
+    return s;
+  }
+
+  // Runs the tool on `content` and checks the bad-input contract: exit 3, one stderr line naming the
+  // file and `line_text` (e.g. "line 7"), containing `problem`.
+  void expect_bad_input(const std::string& name, const std::string& content, const std::string& line_text,
+                        const std::string& problem) {
+    const std::string path = write(name, content);
+    const ToolRun r = run("'" + path + "'");
+    EXPECT_EQ(r.code, 3) << r.err;
+    ASSERT_FALSE(r.err.empty());
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "more than one line: " << r.err;
+    EXPECT_EQ(r.err.rfind("sea-identify: error: ", 0), 0U) << r.err;
+    EXPECT_NE(r.err.find(path + " " + line_text), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(problem), std::string::npos) << r.err;
+  }
+
+  fs::path dir_;
+};
+
+const std::string kHeader = "# tool: test\nseq,t,u,y\n";  // header on line 2, data from line 3
+
+TEST_F(SeaIdentify, RejectsAnEmptyFile) { expect_bad_input("empty.csv", "", "line 1", "empty file"); }
+
+TEST_F(SeaIdentify, RejectsAHeaderOnly) {
+  expect_bad_input("header.csv", kHeader, "line 2", "header only");
+}
+
+TEST_F(SeaIdentify, RejectsAMissingColumn) {
+  expect_bad_input("nocol.csv", "seq,t,u,force\n0,0,1,2\n", "line 1", "no column 'y' in the header (columns "
+                                                                     "found: seq, t, u, force)");
+}
+
+TEST_F(SeaIdentify, RejectsANonNumberCell) {
+  std::string rows = good_rows(500);
+  rows.replace(rows.find("4,0.004000,"), 11, "4,abc,");
+  expect_bad_input("text.csv", kHeader + rows, "line 7", "'abc' is not a number");
+}
+
+TEST_F(SeaIdentify, RejectsNaN) {
+  std::string rows = good_rows(500);
+  const auto at = rows.find("\n", rows.find("10,0.010"));
+  rows.replace(rows.rfind(',', at) + 1, at - rows.rfind(',', at) - 1, "nan");
+  expect_bad_input("nan.csv", kHeader + rows, "line 13", "NaN");
+}
+
+TEST_F(SeaIdentify, RejectsTimeGoingBackwards) {
+  std::string rows = good_rows(500);
+  rows.replace(rows.find("100,0.100"), 9, "100,0.090");
+  expect_bad_input("back.csv", kHeader + rows, "line 103", "time goes backwards");
+}
+
+TEST_F(SeaIdentify, RejectsNonUniformTime) {
+  std::string rows = good_rows(500);
+  rows.replace(rows.find("200,0.200"), 9, "200,0.2004");
+  expect_bad_input("jitter.csv", kHeader + rows, "line 203", "non-uniform time step");
+}
+
+TEST_F(SeaIdentify, RejectsTooFewSamples) {
+  expect_bad_input("short.csv", kHeader + good_rows(20), "line 22", "at least 100 are needed");
+}
+
+TEST_F(SeaIdentify, RejectsAConstantInput) {
+  std::string rows;
+  for (int k = 0; k < 500; ++k) rows += std::to_string(k) + "," + std::to_string(k * 0.001) + ",1.5,0.3\n";
+  expect_bad_input("const.csv", kHeader + rows, "line 3", "input u is constant");
+}
+
+TEST_F(SeaIdentify, RejectsABinaryFile) {
+  std::string png = "\x89PNG\r\n\x1a\n";
+  png += std::string(4, '\0') + "IHDR";
+  expect_bad_input("plot.csv", png, "line 1", "binary data");
+}
+
+TEST_F(SeaIdentify, RejectsASequenceGap) {
+  std::string rows = good_rows(300) + good_rows(300, 303).substr(0);  // seq jumps 299 -> 303
+  // Time must stay uniform so that the gap, not the clock, is what is reported.
+  std::string fixed;
+  std::istringstream in(rows);
+  std::string line;
+  int k = 0;
+  while (std::getline(in, line)) {
+    const auto c1 = line.find(','), c2 = line.find(',', c1 + 1);
+    char t[32];
+    std::snprintf(t, sizeof t, "%.6f", k * 0.001);
+    fixed += line.substr(0, c1 + 1) + t + line.substr(c2) + "\n";
+    ++k;
+  }
+  expect_bad_input("gap.csv", kHeader + fixed, "line 303", "sequence gap");
+}
+
+TEST_F(SeaIdentify, BadUsageExitsWithTwo) {
+  const std::string path = write("ok.csv", kHeader + good_rows(500));
+  EXPECT_EQ(run("'" + path + "' --poles 7").code, 2);
+  EXPECT_EQ(run("'" + path + "' --delay soon").code, 2);
+  EXPECT_EQ(run("'" + path + "' --orders 4").code, 2);
+  EXPECT_EQ(run("--no-such-flag").code, 2);
+}
+
+TEST_F(SeaIdentify, PrintsItsVersion) {
+  const ToolRun r = run("--version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.out.rfind("sea-identify ", 0), 0U);
+}
+
+TEST_F(SeaIdentify, IdentifiesThePaperPlantAndWritesAModelThatReadModelAccepts) {
+  ChirpLog c;
+  c.duration_s = 30.0;
+  const std::string log = (dir_ / "chirp.csv").string();
+  write_log_csv(make_chirp_log(paper_plant(), c), log);
+  const std::string model = (dir_ / "model.json").string();
+  const ToolRun r = run("'" + log + "' -o '" + model + "' --export python --plot-dir '" + (dir_ / "plots").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("G(s) = "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("damping ratio"), std::string::npos);
+  EXPECT_NE(r.out.find("DC gain"), std::string::npos);
+  EXPECT_NE(r.out.find("1 / (m s^2 + b s + k)"), std::string::npos);
+  auto m = sea::io::read_model(model);
+  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_EQ(m->num.size(), 1U);
+  ASSERT_EQ(m->den.size(), 3U);
+  EXPECT_DOUBLE_EQ(m->den[0], 1.0);
+  EXPECT_NEAR(m->num[0], 0.6945, 0.01 * 0.6945);
+  EXPECT_NEAR(m->den[1], 21.57, 0.01 * 21.57);
+  EXPECT_NEAR(m->den[2], 49.95, 0.01 * 49.95);
+  ASSERT_EQ(m->parameters.size(), 3U);
+  const double truth[] = {0.6945, 21.57, 49.95};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LT(std::abs(m->parameters[static_cast<std::size_t>(i)].value - truth[i]),
+              4.0 * m->parameters[static_cast<std::size_t>(i)].std)
+        << m->parameters[static_cast<std::size_t>(i)].name;
+  }
+  EXPECT_DOUBLE_EQ(m->sample_time_s, 0.001);
+  EXPECT_EQ(m->data.samples, 30500);
+  EXPECT_GT(m->metrics.fit_percent, 90.0);
+  EXPECT_TRUE(fs::exists(dir_ / "model_tf.py"));
+  EXPECT_NE(slurp(dir_ / "model_tf.py").find("control.tf(["), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir_ / "plots" / "plots.gp"));
+  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+    EXPECT_TRUE(fs::exists(dir_ / "plots" / "bode.png"));
+    EXPECT_TRUE(fs::exists(dir_ / "plots" / "fit.png"));
+    EXPECT_TRUE(fs::exists(dir_ / "plots" / "residuals.png"));
+  }
+}
+
+TEST_F(SeaIdentify, FindsAnInputDelayAndValidatesOnASecondLog) {
+  ChirpLog c;
+  c.duration_s = 20.0;
+  c.delay_samples = 4;
+  c.u_offset = 2.0;
+  c.y_offset = -0.3;
+  const std::string log = (dir_ / "est.csv").string();
+  write_log_csv(make_chirp_log(paper_plant(), c), log);
+  c.seed = 7;
+  const std::string val = (dir_ / "val.csv").string();
+  write_log_csv(make_chirp_log(paper_plant(), c), val);
+  const std::string model = (dir_ / "m.json").string();
+  const ToolRun r = run("'" + log + "' -o '" + model + "' --validate '" + val + "' --export matlab");
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  auto m = sea::io::read_model(model);
+  ASSERT_TRUE(m) << m.error().message;
+  EXPECT_NEAR(m->input_delay_s, 0.004, 1e-12);
+  EXPECT_NEAR(m->den[2], 49.95, 0.02 * 49.95);
+  EXPECT_NEAR(m->data.preprocessing.u_offset, 2.0, 1e-9);
+  ASSERT_TRUE(m->metrics.validation_fit_percent.has_value());
+  EXPECT_GT(*m->metrics.validation_fit_percent, 90.0);
+  EXPECT_NE(slurp(dir_ / "m.m").find("'InputDelay', 0.004"), std::string::npos);
+}
+
+TEST_F(SeaIdentify, RanksOrdersAndKeepsTheTrueOne) {
+  ChirpLog c;
+  c.duration_s = 20.0;
+  const std::string log = (dir_ / "est.csv").string();
+  write_log_csv(make_chirp_log(paper_plant(), c), log);
+  const std::string model = (dir_ / "m.json").string();
+  const ToolRun r = run("'" + log + "' -o '" + model + "' --orders 1:3 --delay 0");
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("<- best (BIC)"), std::string::npos) << r.out;
+  auto m = sea::io::read_model(model);
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->den.size(), 3U) << r.out;
+  EXPECT_EQ(m->num.size(), 1U) << r.out;
+}
+
+TEST_F(SeaIdentify, PrintsTheExportWithoutAnOutputFile) {
+  ChirpLog c;
+  c.duration_s = 10.0;
+  const std::string log = (dir_ / "est.csv").string();
+  write_log_csv(make_chirp_log(paper_plant(), c), log);
+  const ToolRun r = run("'" + log + "' --export matlab --delay 0");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("G = tf(["), std::string::npos) << r.out;
+}
+
+}  // namespace
