@@ -92,6 +92,8 @@ TEST(Reference, CountsTheSamplesOfAFiniteRun) {
   EXPECT_EQ(reference_sample_count(p, 1000), 2500u);
   p.duration_s = 0.0f;
   EXPECT_EQ(reference_sample_count(p, 1000), 0u);
+  p.duration_s = 0.0001f;  // shorter than a sample: one sample, never "until STOP"
+  EXPECT_EQ(reference_sample_count(p, 1000), 1u);
 }
 
 }  // namespace

@@ -107,8 +107,11 @@ float reference_value(const ReferenceParams& p, const ReferenceTable& table, dou
 }
 
 uint32_t reference_sample_count(const ReferenceParams& p, uint32_t sample_rate_hz) {
-  return static_cast<uint32_t>(
-      std::llround(static_cast<double>(p.duration_s) * static_cast<double>(sample_rate_hz)));
+  if (!(p.duration_s > 0.0f)) return 0;
+  const long long n =
+      std::llround(static_cast<double>(p.duration_s) * static_cast<double>(sample_rate_hz));
+  // A positive duration shorter than half a sample is one sample, not "until STOP".
+  return n < 1 ? 1u : static_cast<uint32_t>(n);
 }
 
 }  // namespace sea::device

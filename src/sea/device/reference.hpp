@@ -65,8 +65,8 @@ ReferenceError validate(const ReferenceParams& p, const ReferenceTable& table,
 // r at t_s seconds since the start of the run. p and table must be valid.
 float reference_value(const ReferenceParams& p, const ReferenceTable& table, double t_s);
 
-// Samples in a run of duration_s at sample_rate_hz (round(duration_s * fs)); 0 when duration_s == 0
-// (no end).
+// Samples in a run of duration_s at sample_rate_hz: round(duration_s * fs), at least 1 for any
+// positive duration; 0 when duration_s == 0 (the run has no end).
 uint32_t reference_sample_count(const ReferenceParams& p, uint32_t sample_rate_hz);
 
 }  // namespace sea::device
