@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "sea/lti/discretize.hpp"
+
 namespace sea::lti {
 namespace {
 
@@ -73,6 +75,56 @@ TEST(ToTransferFunction, HandlesANonCanonicalRealization) {
   ss.C = (Eigen::MatrixXd(1, 2) << 1.0, 0.0).finished();
   ss.D = Eigen::MatrixXd::Zero(1, 1);
   expect_same_tf(to_transfer_function(ss), *make_transfer_function({1.0}, {m, b, k}), 1e-12);
+}
+
+}  // namespace
+}  // namespace sea::lti
+
+namespace sea::lti {
+namespace {
+
+std::complex<double> tf_at_z(const TransferFunction& g, double w, double t) {
+  return g.eval(std::polar(1.0, w * t));
+}
+
+std::complex<double> ss_at_z(const DiscreteStateSpace& d, double w) {
+  const std::complex<double> z = std::polar(1.0, w * d.sample_time_s);
+  const Eigen::Index n = d.A.rows();
+  const Eigen::MatrixXcd m = z * Eigen::MatrixXcd::Identity(n, n) - d.A.cast<std::complex<double>>();
+  const Eigen::VectorXcd x = m.partialPivLu().solve(d.B.col(0).cast<std::complex<double>>());
+  return (d.C.row(0).cast<std::complex<double>>() * x)(0) + d.D(0, 0);
+}
+
+TEST(ToTransferFunction, KeepsTheTinyNumeratorOfAFastSampledZohModel) {
+  const TransferFunction g = *make_transfer_function({0.6945}, {1.0, 21.57, 49.95});
+  for (double t : {1e-3, 1e-5}) {
+    const DiscreteStateSpace d = c2d_zoh(g, t);
+    const TransferFunction gz = to_transfer_function(d);
+    ASSERT_EQ(gz.num.size(), 2) << t;  // ZOH of a relative-degree-2 plant: one zero in z
+    ASSERT_EQ(gz.den.size(), 3);
+    // num ~ b0 T^2 / 2 (z + 1) for small T.
+    EXPECT_NEAR(gz.num(0) / (0.6945 * t * t / 2.0), 1.0, 30.0 * t) << t;
+    EXPECT_NEAR(gz.num(1) / (0.6945 * t * t / 2.0), 1.0, 30.0 * t) << t;
+    for (double w : {1.0, 60.0, 600.0}) {
+      const std::complex<double> a = tf_at_z(gz, w, t);
+      const std::complex<double> b = ss_at_z(d, w);
+      EXPECT_LT(std::abs(a - b) / std::abs(b), 1e-7) << "T " << t << " w " << w;
+    }
+  }
+}
+
+TEST(ToTransferFunction, OfAFourthOrderZohModelHasThreeZeros) {
+  // The paper's plant times a 60 Hz mode with damping 0.3 (wn = 377 rad/s).
+  const Eigen::VectorXd den = poly_mul((Eigen::VectorXd(3) << 1.0, 21.57, 49.95).finished(),
+                                       (Eigen::VectorXd(3) << 1.0, 226.2, 142122.0).finished());
+  const TransferFunction g{Eigen::VectorXd::Constant(1, 0.6945 * 142122.0), den};
+  const DiscreteStateSpace d = c2d_zoh(g, 1e-4);
+  const TransferFunction gz = to_transfer_function(d);
+  EXPECT_EQ(gz.num.size(), 4);
+  for (double w : {1.0, 100.0, 3000.0}) {
+    const std::complex<double> b = ss_at_z(d, w);
+    EXPECT_LT(std::abs(tf_at_z(gz, w, 1e-4) - b) / std::abs(b), 1e-6) << w;
+  }
 }
 
 }  // namespace

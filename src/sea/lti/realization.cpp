@@ -3,11 +3,17 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 namespace sea::lti {
 namespace {
 
-// num(s) of C (sI - A)^-1 B + D over den(s) = det(sI - A), for any A, B (n x 1), C (1 x n), D (1 x 1).
+// C (sI - A)^-1 B + D as num(s) / den(s) with den(s) = det(sI - A), for A n x n, B n x 1, C 1 x n.
+// den comes from the eigenvalues of A. num comes from the Markov parameters h_0 = D, h_k = C A^(k-1) B:
+// G(s) = sum_k h_k s^-k, so num = den * G gives num_j = sum_{i<=j} den_i h_{j-i}, j = 0..n. Unlike the
+// classic poly(A - B C) - poly(A) (MATLAB's ss2tf), this never subtracts two O(1) polynomials to get a
+// small one, so the tiny numerator of a fast-sampled ZOH model (~b0 T^2) keeps its relative accuracy.
 TransferFunction siso_transfer_function(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
                                         const Eigen::MatrixXd& c, const Eigen::MatrixXd& d) {
   assert(a.rows() == a.cols() && b.cols() == 1 && c.rows() == 1 && b.rows() == a.rows() &&
@@ -17,30 +23,41 @@ TransferFunction siso_transfer_function(const Eigen::MatrixXd& a, const Eigen::M
   if (n == 0) {
     return TransferFunction{Eigen::VectorXd::Constant(1, d0), Eigen::VectorXd::Ones(1)};
   }
-  Eigen::EigenSolver<Eigen::MatrixXd> eig_a(a, false);
-  Eigen::EigenSolver<Eigen::MatrixXd> eig_abc(a - b * c, false);
-  const Eigen::VectorXd den = poly_from_roots(eig_a.eigenvalues());
-  const Eigen::VectorXd p2 = poly_from_roots(eig_abc.eigenvalues());
-  // Matrix determinant lemma: det(sI - A + B C) = det(sI - A) (1 + C (sI - A)^-1 B).
-  Eigen::VectorXd strict = (p2 - den).tail(n);  // leading terms cancel exactly (both monic)
-  // Leading coefficients at the rounding level of the subtraction are zeros of an exact computation.
-  Eigen::Index lead = 0;
-  while (lead < n - 1) {
-    const Eigen::Index k = lead + 1;  // index into den / p2
-    const double scale = std::max({std::abs(den(k)), std::abs(p2(k)), 1e-300});
-    if (std::abs(strict(lead)) > 1e-10 * scale) {
-      break;
+  Eigen::EigenSolver<Eigen::MatrixXd> eig(a, false);
+  const Eigen::VectorXd den = poly_from_roots(eig.eigenvalues());
+  // std::vector, not Eigen: GCC 12 reports a false null dereference on freshly sized VectorXd here.
+  const auto len = static_cast<size_t>(n + 1);
+  std::vector<double> h;
+  h.reserve(len);
+  h.push_back(d0);
+  Eigen::VectorXd v = b.col(0);
+  for (size_t k = 1; k < len; ++k) {
+    h.push_back(c.row(0).dot(v));
+    v = a * v;
+  }
+  Eigen::VectorXd num(n + 1);
+  std::vector<double> scale;
+  scale.reserve(len);
+  for (size_t j = 0; j < len; ++j) {
+    double sum = 0.0;
+    double abs_sum = 0.0;
+    for (size_t i = 0; i <= j; ++i) {
+      const double term = den(static_cast<Eigen::Index>(i)) * h[j - i];
+      sum += term;
+      abs_sum += std::abs(term);
     }
+    num(static_cast<Eigen::Index>(j)) = sum;
+    scale.push_back(abs_sum);
+  }
+  // A leading coefficient at the rounding level of its own sum is a structural zero (the relative degree
+  // of a realization in non-canonical coordinates); 64 ulps of the summed magnitudes.
+  constexpr double kRoundingLevel = 64.0 * std::numeric_limits<double>::epsilon();
+  Eigen::Index lead = 0;
+  while (lead < n &&
+         std::abs(num(lead)) <= kRoundingLevel * scale[static_cast<size_t>(lead)]) {
     ++lead;
   }
-  Eigen::VectorXd num;
-  if (d0 != 0.0) {
-    num = d0 * den;
-    num.tail(n) += strict;
-  } else {
-    num = strict.tail(n - lead);
-  }
-  return TransferFunction{num, den};
+  return TransferFunction{num.tail(n + 1 - lead), den};
 }
 
 }  // namespace
