@@ -69,7 +69,8 @@ TEST(OeSimulator, JacobianMatchesCentralFiniteDifferences) {
 
 TEST(OeSimulator, RefusesUnstablePoles) {
   const OeStructure st{2, 0, 0, false};
-  const OeSimulator sim(st, Eigen::VectorXd::Ones(100), 1e-3);
+  const Eigen::VectorXd u = Eigen::VectorXd::Ones(100);
+  const OeSimulator sim(st, u, 1e-3);
   Eigen::VectorXd theta(3);
   theta << 1.0, -2.0, 50.0;  // s^2 - 2 s + 50: poles at 1 +- 7j
   EXPECT_EQ(sim.simulate(theta).size(), 0);

@@ -75,6 +75,20 @@ class Fitter {
     return Candidate{std::move(*fit), st, "srivc+oe(ceres)", false, {}, {}};
   }
 
+  // The smallest cost the Gauss-Newton model at theta predicts for another delay:
+  // cost - 1/2 g^T (J^T J)^-1 g. One pass over the data; a full refit is only worth it when this
+  // undercuts the best cost so far (a one-sample shift is a small perturbation, so the model is good).
+  std::optional<double> predicted_cost(int delay, const Eigen::VectorXd& theta) const {
+    const OeSimulator sim(structure(delay), data_.u, data_.sample_time_s);
+    double ssr = 0.0;
+    Eigen::MatrixXd jtj;
+    Eigen::VectorXd jtr;
+    if (!sim.accumulate(theta.data(), data_.y, &ssr, &jtj, &jtr)) return std::nullopt;
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(jtj);
+    if (ldlt.info() != Eigen::Success) return std::nullopt;
+    return 0.5 * (ssr - jtr.dot(ldlt.solve(jtr)));
+  }
+
   // The full path at one delay: SRIVC start, OE refinement, the global stage when needed.
   Result<Candidate> full(int delay) const {
     const OeStructure st = structure(delay);
@@ -207,11 +221,14 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
     }
     best = fitter.full(d0);
     if (!best) return std::unexpected(best.error());
-    // Walk from the candidate towards smaller output-error cost, one sample at a time, warm-started.
+    // Walk from the candidate towards smaller output-error cost, one sample at a time, warm-started;
+    // a neighbour is refitted only when the Gauss-Newton model predicts it can beat the best cost.
     for (const int dir : {-1, +1}) {
       bool moved = false;
       for (int d = best->structure.delay_samples + dir; d >= 0 && d <= options.max_delay_samples;
            d += dir) {
+        const auto predicted = fitter.predicted_cost(d, best->fit.theta);
+        if (!predicted || !(*predicted < best->fit.cost)) break;
         auto c = fitter.refit(d, best->fit.theta);
         if (!c || !(c->fit.cost < best->fit.cost)) break;
         c->method = best->method;

@@ -276,8 +276,8 @@ Eigen::VectorXd stabilize(const Eigen::VectorXd& den, double min_rate_rad_s) {
   return lti::poly_from_roots(r);
 }
 
-OeSimulator::OeSimulator(const OeStructure& structure, Eigen::VectorXd u, double sample_time_s)
-    : structure_(structure), u_(std::move(u)), sample_time_s_(sample_time_s) {
+OeSimulator::OeSimulator(const OeStructure& structure, const Eigen::VectorXd& u, double sample_time_s)
+    : structure_(structure), u_(&u), sample_time_s_(sample_time_s) {
   assert(structure_.poles >= 1 && structure_.poles <= 4);
   assert(structure_.zeros >= 0 && structure_.zeros < structure_.poles);
   assert(sample_time_s_ > 0.0);
@@ -316,13 +316,13 @@ bool OeSimulator::simulate(const double* theta, double* y_sim, double* jacobian)
       for (int j = 0; j < p; ++j) dst[j] = row[j];
     }
   };
-  return run_any(structure_.poles, prep.disc, prep.b_asc.data(), structure_.num_b(), prep.x0, u_,
+  return run_any(structure_.poles, prep.disc, prep.b_asc.data(), structure_.num_b(), prep.x0, *u_,
                  structure_.delay_samples, jacobian != nullptr, sink);
 }
 
 bool OeSimulator::accumulate(const double* theta, const Eigen::VectorXd& y, double* ssr,
                              Eigen::MatrixXd* jtj, Eigen::VectorXd* jtr) const {
-  assert(y.size() == u_.size());
+  assert(y.size() == u_->size());
   Prepared prep;
   const bool with_jac = jtj != nullptr && jtr != nullptr;
   if (!prepare(theta, with_jac, &prep)) return false;
@@ -343,7 +343,7 @@ bool OeSimulator::accumulate(const double* theta, const Eigen::VectorXd& y, doub
       }
     }
   };
-  if (!run_any(structure_.poles, prep.disc, prep.b_asc.data(), structure_.num_b(), prep.x0, u_,
+  if (!run_any(structure_.poles, prep.disc, prep.b_asc.data(), structure_.num_b(), prep.x0, *u_,
                structure_.delay_samples, with_jac, sink)) {
     return false;
   }
@@ -366,7 +366,7 @@ bool OeSimulator::accumulate(const double* theta, const Eigen::VectorXd& y, doub
 
 Eigen::VectorXd OeSimulator::simulate(const Eigen::VectorXd& theta) const {
   assert(theta.size() == structure_.num_parameters());
-  Eigen::VectorXd y(u_.size());
+  Eigen::VectorXd y(u_->size());
   if (!simulate(theta.data(), y.data(), nullptr)) return {};
   return y;
 }
@@ -384,8 +384,8 @@ Eigen::MatrixXd OeSimulator::basis(const Eigen::VectorXd& den) const {
   const int n = structure_.poles;
   assert(den.size() == n + 1);
   const Discretization disc = discretize_den(den, sample_time_s_);
-  Eigen::MatrixXd out(u_.size(), n);
-  run_states_any(n, disc, u_, structure_.delay_samples, [&](Eigen::Index k, const double* x) {
+  Eigen::MatrixXd out(u_->size(), n);
+  run_states_any(n, disc, *u_, structure_.delay_samples, [&](Eigen::Index k, const double* x) {
     for (int r = 0; r < n; ++r) out(k, r) = x[r];
   });
   return out;
@@ -395,13 +395,13 @@ bool OeSimulator::basis_normal_equations(const Eigen::VectorXd& den, const Eigen
                                          Eigen::MatrixXd* xtx, Eigen::VectorXd* xty) const {
   const int n = structure_.poles;
   const int nb = structure_.num_b();
-  assert(den.size() == n + 1 && y.size() == u_.size());
+  assert(den.size() == n + 1 && y.size() == u_->size());
   const Discretization disc = discretize_den(den, sample_time_s_);
   if (!disc.ad.allFinite() || !disc.bd.allFinite()) return false;
   std::array<double, 16> h{};
   std::array<double, 4> g{};
   const double* yy = y.data();
-  run_states_any(n, disc, u_, structure_.delay_samples, [&](Eigen::Index k, const double* x) {
+  run_states_any(n, disc, *u_, structure_.delay_samples, [&](Eigen::Index k, const double* x) {
     for (int i = 0; i < nb; ++i) {
       g[static_cast<size_t>(i)] += x[i] * yy[k];
       for (int j = i; j < nb; ++j) h[static_cast<size_t>(i * 4 + j)] += x[i] * x[j];

@@ -52,8 +52,10 @@ Eigen::VectorXd stabilize(const Eigen::VectorXd& den_monic, double min_rate_rad_
 
 class OeSimulator {
  public:
-  // u is copied; sample_time_s > 0; 1 <= poles <= 4, 0 <= zeros < poles (asserted).
-  OeSimulator(const OeStructure& structure, Eigen::VectorXd u, double sample_time_s);
+  // u is NOT copied (a 60 000-sample copy per simulator costs more than a fit): it must outlive the
+  // simulator. sample_time_s > 0; 1 <= poles <= 4, 0 <= zeros < poles (asserted).
+  OeSimulator(const OeStructure& structure, const Eigen::VectorXd& u, double sample_time_s);
+  OeSimulator(const OeStructure&, Eigen::VectorXd&&, double) = delete;  // no temporaries
 
   // Writes y_sim (N values) and, when jacobian != nullptr, the Jacobian d y_sim / d theta as a ROW-MAJOR
   // N x p array (Ceres' layout). Returns false (outputs unspecified) when theta's den is not stable or a
@@ -78,7 +80,7 @@ class OeSimulator {
                               Eigen::MatrixXd* xtx, Eigen::VectorXd* xty) const;
 
   const OeStructure& structure() const { return structure_; }
-  Eigen::Index num_samples() const { return u_.size(); }
+  Eigen::Index num_samples() const { return u_->size(); }
   double sample_time_s() const { return sample_time_s_; }
 
  private:
@@ -86,7 +88,7 @@ class OeSimulator {
   bool prepare(const double* theta, bool with_jac, Prepared* prep) const;
 
   OeStructure structure_;
-  Eigen::VectorXd u_;
+  const Eigen::VectorXd* u_;
   double sample_time_s_;
 };
 

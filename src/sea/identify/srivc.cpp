@@ -15,13 +15,6 @@
 namespace sea::identify {
 namespace {
 
-Eigen::VectorXd delayed(const Eigen::VectorXd& u, int delay) {
-  Eigen::VectorXd out = Eigen::VectorXd::Zero(u.size());
-  const Eigen::Index len = u.size() - delay;
-  if (len > 0) out.tail(len) = u.head(len);
-  return out;
-}
-
 // (s + lambda)^n, descending powers.
 Eigen::VectorXd binomial_den(int n, double lambda) {
   std::array<double, 5> c{1.0, 0.0, 0.0, 0.0, 0.0};
@@ -86,8 +79,8 @@ struct Normal {
 };
 
 template <int N>
-Normal accumulate(const FilterMatrices& f, const Eigen::VectorXd& y, const Eigen::VectorXd& ud, int m,
-                  const double* b_asc) {
+Normal accumulate(const FilterMatrices& f, const Eigen::VectorXd& y, const Eigen::VectorXd& u,
+                  int delay, int m, const double* b_asc) {
   const int p = N + m + 1;
   const bool iv = b_asc != nullptr;
   std::array<double, N> zy{}, zu{}, zx{}, xs{};
@@ -113,7 +106,7 @@ Normal accumulate(const FilterMatrices& f, const Eigen::VectorXd& y, const Eigen
       norm2(r) += phi[r] * phi[r];
       for (int c = 0; c < p; ++c) lhs(r, c) += z[r] * phi[c];
     }
-    const double uk = ud(k);
+    const double uk = k >= delay ? u(k - delay) : 0.0;
     const double dy = k + 1 < len ? y(k + 1) - yk : 0.0;
     step_filter<N>(f, &zy, yk, dy, false);
     step_filter<N>(f, &zu, uk, 0.0, true);
@@ -129,12 +122,12 @@ Normal accumulate(const FilterMatrices& f, const Eigen::VectorXd& y, const Eigen
 }
 
 Normal accumulate_n(int n, const FilterMatrices& f, const Eigen::VectorXd& y,
-                    const Eigen::VectorXd& ud, int m, const double* b_asc) {
+                    const Eigen::VectorXd& u, int delay, int m, const double* b_asc) {
   switch (n) {
-    case 1: return accumulate<1>(f, y, ud, m, b_asc);
-    case 2: return accumulate<2>(f, y, ud, m, b_asc);
-    case 3: return accumulate<3>(f, y, ud, m, b_asc);
-    default: return accumulate<4>(f, y, ud, m, b_asc);
+    case 1: return accumulate<1>(f, y, u, delay, m, b_asc);
+    case 2: return accumulate<2>(f, y, u, delay, m, b_asc);
+    case 3: return accumulate<3>(f, y, u, delay, m, b_asc);
+    default: return accumulate<4>(f, y, u, delay, m, b_asc);
   }
 }
 
@@ -264,12 +257,11 @@ Result<SrivcResult> srivc(const Dataset& data, int poles, int zeros, int delay_s
                                                            : default_filter_cutoff_rad_s(data);
   // The slowest pole the record can show: one cycle over the record. Mirrored poles keep at least this rate.
   const double min_rate = 2.0 * std::numbers::pi / (static_cast<double>(data.size()) * t) * 0.1;
-  const Eigen::VectorXd ud = delayed(data.u, delay_samples);
 
   SrivcResult result;
   result.filter_cutoff_rad_s = lambda;
-  auto ls = solve_normal(accumulate_n(n, filter_matrices(binomial_den(n, lambda), t), data.y, ud, m,
-                                      nullptr));
+  auto ls = solve_normal(accumulate_n(n, filter_matrices(binomial_den(n, lambda), t), data.y, data.u,
+                                      delay_samples, m, nullptr));
   if (!ls) return std::unexpected(ls.error());
   Eigen::VectorXd theta = *ls;
 
@@ -282,7 +274,8 @@ Result<SrivcResult> srivc(const Dataset& data, int poles, int zeros, int delay_s
     }
     std::array<double, 4> b_asc{};
     for (int j = 0; j <= m; ++j) b_asc[static_cast<size_t>(j)] = theta(m - j);
-    auto iv = solve_normal(accumulate_n(n, filter_matrices(den, t), data.y, ud, m, b_asc.data()));
+    auto iv = solve_normal(accumulate_n(n, filter_matrices(den, t), data.y, data.u,
+                                        delay_samples, m, b_asc.data()));
     if (!iv) break;  // keep the last good estimate
     const double change = (*iv - theta).norm() / std::max(theta.norm(), 1e-300);
     theta = *iv;
