@@ -90,7 +90,7 @@ Result<GlobalResult> global_pole_search(const OeSimulator& sim, const Eigen::Vec
   search.y = &y;
   search.yty = std::max(y.squaredNorm(), 1e-300);
   const int budget =
-      options.max_evaluations > 0 ? options.max_evaluations : std::max(200, 150 * n);
+      options.max_evaluations > 0 ? options.max_evaluations : std::max(200, 100 * n);
   std::vector<double> v(static_cast<size_t>(n));
   for (size_t q = 0; q < v.size(); ++q) v[q] = 0.5 * (lb[q] + ub[q]);
   double f = 0.0;

@@ -19,8 +19,8 @@
 namespace sea::identify {
 
 struct GlobalOptions {
-  int max_evaluations = 0;   // DIRECT-L budget; 0: 150 per searched dimension (poles), at least 200
-  int polish_evaluations = 200;
+  int max_evaluations = 0;   // DIRECT-L budget; 0: 100 per searched dimension (poles), at least 200
+  int polish_evaluations = 100;
   double min_damping = 0.005;
   double max_damping = 20.0;
 };
