@@ -1,0 +1,120 @@
+// controller.json: what sea-design writes and sea-run uploads. The device's own parameter set
+// (device::ControllerParams, every field by name, floats printed exactly) plus the design it came from, the
+// limits, and the predicted closed-loop metrics of the default scenario so sea-run can compare reality with the
+// prediction.
+//
+//   {"format": "sea-controller", "version": 1, "tool_version": "0.1.0",
+//    "model": {"file": "model.json", "fnv1a64": "9c1e...", "num": [0.6945], "den": [1, 21.57, 49.95]},
+//    "design": {"sample_rate_hz": 1000, "poles_rad_s": [[-4, 0], [-5, 0]], "k": [29.95, 12.57],
+//               "feedforward": 28.80, "discrete_loop_eigenvalues": [[0.996, 0], ...], "estimator": "observer",
+//               "observer_poles_rad_s": [...], "ismc": true, "switching": "sign", "dmax_policy": "dob-ratio",
+//               "d_max": 250, "dob_ratio": 0.15, "d_floor": 0, "boundary_layer": 0.06, "dob": true,
+//               "q": {"order": 2, "cutoff_hz": 5, "num": [...], "den": [...], "peak_delta_q": 0.01,
+//                     "peak_frequency_hz": 9.8, "robust_margin": 0.99, "noise_gain": 1444, "noise_d_e": 0.6}},
+//    "limits": {"u_max": 1000, "y_max": 10, "watchdog_ms": 100},
+//    "device_params": {"schema_version": 1, "order": 2, ... every ControllerParams field ...},
+//    "predicted": {"scenario": {...}, "plant": "nominal", "measurement": "observer",
+//                  "metrics": {"max_abs_e": ..., ...}, "full_state_metrics": {...}}}
+//
+// read_controller() checks the format and version, every device parameter (presence, type, range of enums) and
+// then device::validate(): a file it accepts is a set the device accepts. The design summary and predictions are
+// read when present (a hand-written file may have device_params and limits only). write_controller() is atomic.
+// Errors name the file and the dotted field ("controller.json: field 'device_params.k[1]': not finite").
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sea/design/design.hpp"
+#include "sea/design/metrics.hpp"
+#include "sea/device/controller.hpp"
+#include "sea/io/error.hpp"
+
+namespace sea::io {
+
+inline constexpr const char* kControllerFormat = "sea-controller";
+inline constexpr int kControllerVersion = 1;
+
+using ComplexPair = std::array<double, 2>;  // [re, im]
+
+struct ControllerDesignSummary {
+  double sample_rate_hz = 0.0;
+  std::vector<ComplexPair> poles_rad_s;
+  std::vector<double> k;
+  double feedforward = 0.0;
+  std::vector<ComplexPair> discrete_loop_eigenvalues;
+  std::string estimator;  // "observer" | "derivative"
+  std::vector<ComplexPair> observer_poles_rad_s;
+  bool ismc = false;
+  std::string switching;    // "sign" | "saturation" | "implicit"
+  std::string dmax_policy;  // "fixed" | "dob-ratio"
+  double d_max = 0.0;
+  double dob_ratio = 0.0;
+  double d_floor = 0.0;
+  double boundary_layer = 0.0;
+  bool dob = false;
+  int q_order = 0;
+  double q_cutoff_hz = 0.0;
+  std::vector<double> q_num;
+  std::vector<double> q_den;
+  double peak_delta_q = 0.0;
+  double peak_frequency_hz = 0.0;
+  double robust_margin = 0.0;
+  double noise_gain = 0.0;
+  double noise_d_e = 0.0;
+};
+
+struct ControllerLimits {
+  double u_max = 0.0;   // u units; equals params.u_max
+  double y_max = 0.0;   // y units; equals params.y_max (the device faults above it)
+  int watchdog_ms = 100;
+};
+
+struct PredictedRun {
+  std::string scenario = "paper";
+  double duration_s = 0.0;
+  std::string disturbance = "step";  // none | step | sine | random
+  double disturbance_amplitude = 0.0;
+  double disturbance_start_s = 0.0;
+  double disturbance_frequency_hz = 0.0;
+  double reference_amplitude = 0.0;
+  double reference_start_s = 0.0;
+  std::string plant = "nominal";
+  std::string measurement = "observer";  // what the device measures: y only, through its estimator
+  design::Metrics metrics;               // the selected controller, y measured
+  design::Metrics full_state_metrics;    // the same with the whole state measured (the paper's simulation)
+  double mean_d_e = 0.0;                 // mean DOB estimate over the whole run (y measured)
+  double mean_d_e_steady = 0.0;          // over the last 10 % (what the DOB settled on)
+};
+
+struct ControllerDocument {
+  std::string tool_version;
+  std::string model_file;
+  std::string model_fnv1a64;  // hex of the FNV-1a 64 hash of the model file's bytes ("" if none)
+  std::vector<double> model_num;
+  std::vector<double> model_den;
+  ControllerDesignSummary design;
+  ControllerLimits limits;
+  device::ControllerParams params;
+  bool has_prediction = false;
+  PredictedRun predicted;
+};
+
+// The document for a design: params, summary and limits filled; model file/hash, tool version and the
+// prediction are the caller's (sea-design fills them).
+ControllerDocument make_controller_document(const design::Design& d, int watchdog_ms = 100);
+
+// FNV-1a 64 of a byte string, as 16 lowercase hex digits.
+std::string fnv1a64_hex(const std::string& bytes);
+
+std::string to_json_text(const ControllerDocument& doc);
+// Errors: kParse (not JSON), kInvalid (field named; includes device::validate's refusal by name).
+Result<ControllerDocument> parse_controller(const std::string& text, const std::string& path);
+// Errors: those of parse_controller, kFileNotFound, kIo.
+Result<ControllerDocument> read_controller(const std::string& path);
+// Validates the params (device::validate) and writes atomically. Errors: kInvalid, kIo.
+Result<void> write_controller(const ControllerDocument& doc, const std::string& path);
+
+}  // namespace sea::io
