@@ -45,17 +45,30 @@ void fft_radix2(std::vector<std::complex<double>>* a) {
     j ^= bit;
     if (i < j) std::swap(v[i], v[j]);
   }
+  // Twiddles from one table (computed directly, no accumulated rotation error), and the butterflies in
+  // real arithmetic: std::complex's operator* checks for inf/NaN through a library call (C99 Annex G)
+  // unless -ffast-math, which made the Welch FRF of 60 000 samples five times slower.
+  std::vector<double> wr(n / 2), wi(n / 2);
+  for (std::size_t k = 0; k < n / 2; ++k) {
+    const double angle = -2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(n);
+    wr[k] = std::cos(angle);
+    wi[k] = std::sin(angle);
+  }
+  double* d = reinterpret_cast<double*>(v.data());  // std::complex<double> is layout-compatible with double[2]
   for (std::size_t len = 2; len <= n; len <<= 1) {
-    const double angle = -2.0 * std::numbers::pi / static_cast<double>(len);
-    const std::complex<double> wlen(std::cos(angle), std::sin(angle));
+    const std::size_t half = len / 2;
+    const std::size_t stride = n / len;
     for (std::size_t i = 0; i < n; i += len) {
-      std::complex<double> w(1.0, 0.0);
-      for (std::size_t k = 0; k < len / 2; ++k) {
-        const std::complex<double> even = v[i + k];
-        const std::complex<double> odd = v[i + k + len / 2] * w;
-        v[i + k] = even + odd;
-        v[i + k + len / 2] = even - odd;
-        w *= wlen;
+      for (std::size_t k = 0; k < half; ++k) {
+        const double c = wr[k * stride], s = wi[k * stride];
+        double* e = d + 2 * (i + k);
+        double* o = d + 2 * (i + k + half);
+        const double tr = o[0] * c - o[1] * s;
+        const double ti = o[0] * s + o[1] * c;
+        o[0] = e[0] - tr;
+        o[1] = e[1] - ti;
+        e[0] += tr;
+        e[1] += ti;
       }
     }
   }
@@ -124,7 +137,8 @@ Result<FrequencyResponseEstimate> estimate_frf(const Eigen::VectorXd& u, const E
       const auto& yk = by[static_cast<std::size_t>(k)];
       suu(k - 1) += std::norm(uk);
       syy(k - 1) += std::norm(yk);
-      syu(k - 1) += std::conj(uk) * yk;
+      syu(k - 1) += std::complex<double>(uk.real() * yk.real() + uk.imag() * yk.imag(),
+                                         uk.real() * yk.imag() - uk.imag() * yk.real());  // conj(u) y
     }
   }
   FrequencyResponseEstimate out;

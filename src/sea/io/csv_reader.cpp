@@ -1,11 +1,12 @@
 #include "sea/io/csv_reader.hpp"
 
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <system_error>
-
-#include "sea/io/atomic_file.hpp"
 
 namespace sea::io {
 namespace {
@@ -199,9 +200,22 @@ Result<CsvTable> parse_csv(std::string_view text, const std::string& path) {
 }
 
 Result<CsvTable> read_csv(const std::string& path) {
-  auto text = read_file(path);
-  if (!text) return std::unexpected(text.error());
-  return parse_csv(*text, path);
+  // One read into one buffer (a 60 000-row log is ~2 MB): no stream buffering or copies.
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return fail(ErrorCode::kFileNotFound, path + ": cannot open: " + std::strerror(errno));
+  std::string text;
+  char chunk[1 << 16];
+  std::size_t got = 0;
+  if (std::fseek(f, 0, SEEK_END) == 0) {
+    const long size = std::ftell(f);
+    if (size > 0) text.reserve(static_cast<std::size_t>(size));
+    std::rewind(f);
+  }
+  while ((got = std::fread(chunk, 1, sizeof chunk, f)) > 0) text.append(chunk, got);
+  const bool failed = std::ferror(f) != 0;
+  std::fclose(f);
+  if (failed) return fail(ErrorCode::kIo, path + ": read failed: " + std::strerror(errno));
+  return parse_csv(text, path);
 }
 
 Result<LogSignals> select_log(const CsvTable& table, const LogColumns& names) {
