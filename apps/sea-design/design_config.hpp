@@ -1,0 +1,37 @@
+// configs/design.json for sea-design: the design options and the prediction scenarios, as a file a person edits.
+//
+// Convention (as configs/sim.json): every object documents its keys in a "_doc" object beside them and may have an
+// "_about" string; keys starting with '_' are ignored; any other unknown key is an error; every key is optional
+// and a missing key keeps the default named in its _doc ({} is the paper's design). Units are in the key names.
+// Flags on the command line override the file. What it does not do: read the model (model.json is io's).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "sea/design/design.hpp"
+#include "sea/design/prediction.hpp"
+
+namespace sea::design_app {
+
+struct DesignConfig {
+  design::DesignOptions options;
+  std::vector<design::Scenario> scenarios;  // first = the default (stored in controller.json)
+  bool perturbed_plants = true;             // add the +-k sigma corners and the +1 sample delay plant
+  double default_relative_sigma = 0.0;      // sigma for every coefficient when the model has none (fraction)
+  int watchdog_ms = 100;
+  // --tune bounds.
+  double tune_q_min_hz = 1.0;
+  double tune_q_max_hz = 50.0;
+  double tune_floor_max = 100.0;
+  double tune_chatter_weight = 0.01;  // cost = sum over plants of max|e1| + weight * hf_rms_u (u units)
+};
+
+// The paper's design and the default scenarios (full state as in the paper's simulation, then y measured).
+DesignConfig default_design_config();
+
+// Errors: one line naming the file and the dotted key.
+std::expected<DesignConfig, std::string> read_design_config(const std::string& path);
+std::expected<DesignConfig, std::string> parse_design_config(const std::string& text, const std::string& origin);
+
+}  // namespace sea::design_app

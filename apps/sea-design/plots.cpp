@@ -1,0 +1,138 @@
+#include "plots.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "sea/design/dob_filter.hpp"
+
+namespace sea::design_app {
+namespace {
+
+std::string slug(const std::string& name) {
+  std::string s;
+  for (char c : name) {
+    if (std::isalnum(static_cast<unsigned char>(c))) {
+      s += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    } else if (c == '+') {
+      s += "_";
+    } else if (!s.empty() && s.back() != '_') {
+      s += "_";
+    }
+  }
+  while (!s.empty() && s.back() == '_') s.pop_back();
+  return s;
+}
+
+bool run_gnuplot(const std::string& script, std::string* message) {
+  const std::string cmd = "gnuplot '" + script + "' 2>/dev/null";
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) {
+    *message = "gnuplot failed on " + script + " (is gnuplot installed?)";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+PlotResult write_plots(const std::string& dir, const design::Design& d,
+                       const std::vector<std::pair<std::string, design::Trace>>& traces) {
+  PlotResult res;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return {false, dir + ": cannot create: " + ec.message(), {}};
+
+  for (const auto& [name, tr] : traces) {
+    const std::string base = dir + "/response_" + slug(name);
+    {
+      std::ofstream dat(base + ".dat");
+      dat << "# t x1 x2 x1_nominal e1 u u0 u_d d d_e s2\n";
+      for (size_t k = 0; k < tr.t.size(); ++k) {
+        dat << tr.t[k] << ' ' << tr.x1[k] << ' ' << tr.x2[k] << ' ' << tr.x1_nominal[k] << ' ' << tr.e1[k] << ' '
+            << tr.u[k] << ' ' << tr.u0[k] << ' ' << tr.u_d[k] << ' ' << tr.d[k] << ' ' << tr.d_e[k] << ' '
+            << tr.s2[k] << '\n';
+      }
+      if (!dat) return {false, base + ".dat: cannot write", res.files};
+    }
+    {
+      std::ofstream gp(base + ".gp");
+      gp << "set terminal pngcairo size 1000,1100\nset output '" << base << ".png'\n"
+         << "set multiplot layout 4,1 title '" << name << " (nominal plant)'\nset grid\nset xlabel 't (s)'\n"
+         << "plot '" << base << ".dat' u 1:2 w l t 'x1', '' u 1:3 w l t 'x2', '' u 1:4 w l dt 2 t 'x1 nominal'\n"
+         << "plot '" << base << ".dat' u 1:6 w l t 'u', '' u 1:7 w l t 'u0', '' u 1:8 w l t 'u_d'\n"
+         << "plot '" << base << ".dat' u 1:9 w l t 'd', '' u 1:10 w l t 'd_e'\n"
+         << "plot '" << base << ".dat' u 1:11 w l t 's2'\nunset multiplot\n";
+    }
+    if (!run_gnuplot(base + ".gp", &res.message)) {
+      res.ok = false;
+      return res;
+    }
+    res.files.push_back(base + ".png");
+  }
+
+  // |Delta Q| against frequency.
+  {
+    const std::string base = dir + "/delta_q";
+    std::ofstream dat(base + ".dat");
+    dat << "# f_hz |Q| |Delta| |Delta Q|\n";
+    const lti::TransferFunction pn = d.nominal.plant;
+    const double nyq = 0.5 * d.options.sample_rate_hz;
+    for (int i = 0; i < 300; ++i) {
+      const double f = 0.01 * std::pow(nyq / 0.01, i / 299.0);
+      const std::complex<double> s(0.0, 2.0 * std::numbers::pi * f);
+      std::complex<double> common = std::exp(-s * d.uncertainty.delay_s);
+      if (d.uncertainty.extra_dynamics.num.size() > 0) common *= d.uncertainty.extra_dynamics.eval(s);
+      double delta = std::abs(common - 1.0);
+      for (const auto& g : d.uncertainty.plants) delta = std::max(delta, std::abs(g.eval(s) * common / pn.eval(s) - 1.0));
+      const double q = std::abs(d.q.eval(s));
+      dat << f << ' ' << q << ' ' << delta << ' ' << delta * q << '\n';
+    }
+    dat.close();
+    std::ofstream gp(base + ".gp");
+    gp << "set terminal pngcairo size 900,600\nset output '" << base << ".png'\nset logscale xy\nset grid\n"
+       << "set xlabel 'f (Hz)'\nset title 'Robust stability: |Delta Q| < 1 (peak " << d.q_margins.peak_delta_q
+       << ")'\nplot '" << base << ".dat' u 1:2 w l t '|Q|', '' u 1:3 w l t '|Delta|', '' u 1:4 w l lw 2 t '|Delta Q|', "
+       << "1 w l dt 2 t 'limit'\n";
+    gp.close();
+    if (!run_gnuplot(base + ".gp", &res.message)) {
+      res.ok = false;
+      return res;
+    }
+    res.files.push_back(base + ".png");
+  }
+  // Pole map (z-plane): the discrete loop, the observer's error poles and Q_d's poles.
+  {
+    const std::string base = dir + "/poles";
+    std::ofstream dat(base + ".dat");
+    const double t = 1.0 / d.options.sample_rate_hz;
+    dat << "# re im kind(0 loop, 1 observer, 2 Q)\n";
+    for (Eigen::Index i = 0; i < d.discrete_loop_eigs.size(); ++i) {
+      dat << d.discrete_loop_eigs(i).real() << ' ' << d.discrete_loop_eigs(i).imag() << " 0\n";
+    }
+    for (const auto& p : d.observer_poles) {
+      const auto z = std::exp(p * t);
+      dat << z.real() << ' ' << z.imag() << " 1\n";
+    }
+    const Eigen::VectorXcd qp = lti::poles(d.dob.q_d);
+    for (Eigen::Index i = 0; i < qp.size(); ++i) dat << qp(i).real() << ' ' << qp(i).imag() << " 2\n";
+    dat.close();
+    std::ofstream gp(base + ".gp");
+    gp << "set terminal pngcairo size 700,700\nset output '" << base << ".png'\nset grid\nset size square\n"
+       << "set parametric\nset trange [0:2*pi]\nset title 'z-plane: loop (0), observer (1), Q_d (2)'\n"
+       << "plot cos(t),sin(t) w l dt 2 t 'unit circle', '" << base
+       << ".dat' u 1:2:3 w p pt 7 ps 1.5 lc variable t 'poles'\n";
+    gp.close();
+    if (!run_gnuplot(base + ".gp", &res.message)) {
+      res.ok = false;
+      return res;
+    }
+    res.files.push_back(base + ".png");
+  }
+  return res;
+}
+
+}  // namespace sea::design_app

@@ -1,0 +1,151 @@
+#include "report.hpp"
+
+#include <cstdio>
+#include <string>
+
+#include "sea/design/text.hpp"
+
+namespace sea::design_app {
+namespace {
+
+using design::strf;
+
+std::string complex_text(std::complex<double> c) {
+  char buf[96];
+  if (c.imag() == 0.0) {
+    std::snprintf(buf, sizeof buf, "%.6g", c.real());
+  } else {
+    std::snprintf(buf, sizeof buf, "%.6g%+.6gi", c.real(), c.imag());
+  }
+  return buf;
+}
+
+std::string vec_text(const Eigen::VectorXd& v, bool precise = false) {
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + (precise ? strf("%.9g", v(i)) : strf("%.6g", v(i)));
+  return s + "]";
+}
+
+std::string poly_text(const Eigen::VectorXd& p) {
+  std::string s;
+  const int n = static_cast<int>(p.size()) - 1;
+  for (int i = 0; i <= n; ++i) {
+    const double c = p(i);
+    if (c == 0.0) continue;
+    const int power = n - i;
+    std::string term = strf("%.6g", std::fabs(c));
+    if (power > 0 && std::fabs(c) == 1.0) term.clear();
+    if (power >= 1) term += (term.empty() ? "" : " ") + std::string("s");
+    if (power >= 2) term += "^" + std::to_string(power);
+    s += s.empty() ? (c < 0 ? "-" + term : term) : (c < 0 ? " - " : " + ") + term;
+  }
+  return s.empty() ? "0" : s;
+}
+
+std::string sections_text(const device::SosFilter& f) {
+  std::string s;
+  for (int i = 0; i < f.n_sections; ++i) {
+    const auto& x = f.sections[static_cast<size_t>(i)];
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%s[b %.9g %.9g %.9g | a 1 %.9g %.9g]", i ? " " : "",
+                  static_cast<double>(x.b0), static_cast<double>(x.b1), static_cast<double>(x.b2),
+                  static_cast<double>(x.a1), static_cast<double>(x.a2));
+    s += buf;
+  }
+  return s;
+}
+
+}  // namespace
+
+std::string design_report(const design::Design& d) {
+  const auto& n = d.nominal;
+  const auto& o = d.options;
+  const int order = n.plant.order();
+  std::string r;
+  r += "Model:      G(s) = (" + poly_text(n.plant.num) + ") / (" + poly_text(n.plant.den) + ")\n";
+  r += "Realization (paper's form, x1 = y / b0, x2 = x1', B = [0 ... 1]'):\n";
+  for (int i = 0; i < order; ++i) {
+    r += "            A[" + std::to_string(i) + "] = " + vec_text(n.realization.A.row(i).transpose()) + "\n";
+  }
+  r += "            C = " + vec_text(n.realization.C.row(0).transpose()) + "\n";
+  std::string poles;
+  for (Eigen::Index i = 0; i < n.poles.size(); ++i) poles += (i ? ", " : "") + complex_text(n.poles(i));
+  r += "Nominal:    u0 = K x + N r (plus sign, as the paper's u0 = K x); poles " + poles + " rad/s\n";
+  r += "            K = " + vec_text(n.k.transpose()) + ", N = " + strf("%.6g", d.feedforward_d) +
+       " (unit DC gain r -> y)\n";
+  r += "Discrete:   " + strf("%g", o.sample_rate_hz) + " Hz, exact ZOH: A_d rows";
+  for (int i = 0; i < order; ++i) r += " " + vec_text(d.plant_d.A.row(i).transpose(), true);
+  r += ", B_d = " + vec_text(d.plant_d.B.col(0), true) + "\n";
+  std::string eigs;
+  double max_mag = 0.0;
+  for (Eigen::Index i = 0; i < d.discrete_loop_eigs.size(); ++i) {
+    eigs += (i ? ", " : "") + complex_text(d.discrete_loop_eigs(i));
+    max_mag = std::max(max_mag, std::abs(d.discrete_loop_eigs(i)));
+  }
+  r += "            eig(A_d + B_d K) = " + eigs + " (max |z| = " + strf("%.6f", max_mag) + " < 1: stable)\n";
+  if (o.estimator == device::Estimator::kObserver) {
+    std::string op;
+    for (size_t i = 0; i < d.observer_poles.size(); ++i) op += (i ? ", " : "") + complex_text(d.observer_poles[i]);
+    r += "Estimator:  current observer (predicts with u + d_e), poles " + op + " rad/s, L = " +
+         vec_text(d.observer_l) + "\n";
+  } else {
+    r += "Estimator:  filtered derivative, pole z = " + strf("%.6g", d.derivative_pole) + " (" +
+         strf("%g", o.derivative_cutoff_hz) + " Hz)\n";
+  }
+  r += "ISMC:       " + std::string(o.ismc ? "on" : "off") + "; S = X - Z, Z' = A X + B u0, Z(0) = X(0); law " +
+       design::to_string(o.switching);
+  if (o.switching == device::Switching::kSaturation) r += ", boundary layer " + strf("%.4g", d.boundary_layer);
+  r += "\n";
+  if (o.dmax_policy == device::DmaxPolicy::kFixed) {
+    r += "D_max:      fixed " + strf("%g", o.d_max) + "\n";
+  } else {
+    r += "D_max:      " + strf("%g", o.dob_ratio) + " |d_e|, floor " + strf("%g", o.d_floor) +
+         " (fixed rows of the table: " + strf("%g", o.d_max) + ")\n";
+  }
+  r += "DOB:        " + std::string(o.dob ? "on" : "off") + "; d_e = Q/Pn y - Q u, u = u0 + u_d - d_e; Q(s) = (" +
+       poly_text(d.q.num) + ") / (" + poly_text(d.q.den) + ")\n";
+  r += "            order " + std::to_string(d.q_order) + ", cutoff " + strf("%.4g", d.q_margins.cutoff_hz) + " Hz" +
+       (o.q_auto ? " (auto)" : "") + "\n";
+  r += "            robust: peak |Delta Q| = " + strf("%.4f", d.q_margins.peak_delta_q) + " at " +
+       strf("%.3g", d.q_margins.peak_frequency_hz) + " Hz, margin " + strf("%.4f", d.q_margins.robust_margin) +
+       " (required " + strf("%g", o.required_margin) + "); Delta: " + std::to_string(d.uncertainty.plants.size()) +
+       " perturbed plants, delay " + strf("%.3g", d.uncertainty.delay_s * 1e3) + " ms\n";
+  r += "            noise on d_e: max |Q/Pn| " + strf("%.4g", d.q_margins.noise_gain) + " x noise std " +
+       strf("%.3g", o.noise_std) + " = " + strf("%.3g", d.q_margins.noise_d_e) + " (budget " +
+       strf("%g", o.noise_budget) + ")\n";
+  r += "            Q_d/P_d sections " + sections_text(d.params.q_over_pn) + "\n";
+  r += "            z Q_d sections   " + sections_text(d.params.q_u) + "\n";
+  r += "Limits:     u_max " + strf("%g", o.u_max) + ", y_max " + strf("%g", o.y_max) + "\n";
+  return r;
+}
+
+std::string scenario_title(const design::Scenario& s) {
+  std::string d = "no disturbance";
+  const auto& dc = s.disturbance;
+  if (dc.kind == plant::DisturbanceKind::kStep) d = "d = " + strf("%g", dc.amplitude) + " step at " + strf("%g", dc.start_s) + " s";
+  if (dc.kind == plant::DisturbanceKind::kSine) d = "d = " + strf("%g", dc.amplitude) + " sine " + strf("%g", dc.frequency_hz) + " Hz";
+  if (dc.kind == plant::DisturbanceKind::kRandom) d = "random d, std " + strf("%g", dc.amplitude);
+  std::string r = s.name + ": " + d + ", " + strf("%g", s.duration_s) + " s, " +
+                  (s.full_state ? "full state measured" : "y measured (estimator)");
+  if (s.reference_amplitude != 0.0) r += ", r step " + strf("%g", s.reference_amplitude);
+  if (s.noise_std > 0.0) r += ", noise " + strf("%g", s.noise_std);
+  return r;
+}
+
+std::string prediction_table_text(const std::vector<design::PredictionRow>& rows) {
+  std::string r;
+  char buf[300];
+  std::snprintf(buf, sizeof buf, "  %-16s %-20s %10s %10s %10s %10s %9s %8s %9s %7s\n", "plant", "controller",
+                "max|e1|", "rms e1", "ss e1", "TV u /s", "HF rms u", "p2p u", "s2 band", "sat s");
+  r += buf;
+  for (const auto& row : rows) {
+    const auto& m = row.metrics;
+    std::snprintf(buf, sizeof buf, "  %-16s %-20s %10.4g %10.4g %10.3g %10.4g %9.4g %8.4g %9.3g %7.3g\n",
+                  row.plant.c_str(), row.controller.c_str(), m.max_abs_e, m.rms_e, m.steady_state_e, m.tv_u_per_s,
+                  m.hf_rms_u, m.p2p_u, m.s2_band, m.saturation_time_s);
+    r += buf;
+  }
+  return r;
+}
+
+}  // namespace sea::design_app
