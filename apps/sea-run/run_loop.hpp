@@ -1,0 +1,52 @@
+// sea-run's watch loop: from RUN_START to the end of the run, every telemetry frame into run.csv (flushed
+// row by row), a live status line on a terminal, and the ending: the last sample, Ctrl-C, a device fault or
+// a lost link. Whatever the ending, the device is sent STOP (actuator to zero, ACK awaited) when the link
+// still works, and every sample received is in the log.
+#pragma once
+
+#include <csignal>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sea/device/protocol.hpp"
+#include "sea/io/csv_writer.hpp"
+#include "sea/link/session.hpp"
+
+namespace sea::run {
+
+struct RunSample {
+  uint32_t seq = 0;
+  double t_s = 0.0;
+  float r = 0.0f, y = 0.0f, u = 0.0f, u0 = 0.0f, u_d = 0.0f, d_e = 0.0f, s2 = 0.0f;
+  uint8_t flags = 0;
+};
+
+enum class RunEnd { kCompleted, kInterrupted, kFault, kLinkLost };
+
+struct RunOutcome {
+  RunEnd end = RunEnd::kCompleted;
+  std::string message;                      // one line: why it ended (fault name, link error)
+  device::Fault fault = device::Fault::kNone;
+  std::vector<RunSample> samples;
+  uint64_t missing_samples = 0;             // telemetry gaps counted by the session
+  uint32_t wrong_hash_frames = 0;           // frames stamped with another parameter hash than ours
+  bool stop_acked = false;                  // STOP sent and acknowledged at the end
+};
+
+struct RunLoopOptions {
+  double duration_s = 0.0;         // 0: until Ctrl-C
+  uint32_t sample_rate_hz = 1000;  // for the status line's dropped count and the silence limit
+  uint32_t param_hash = 0;         // the verified set's hash: every frame must carry it
+  bool status_line = false;        // draw the live line on stderr
+  double silence_limit_s = 1.0;    // no telemetry for this long (link clock) while running: link lost
+  const volatile std::sig_atomic_t* interrupted = nullptr;  // set by the SIGINT handler
+};
+
+// Runs until the end; writes rows to `log` as they arrive. The session's activity must be on (start_run()).
+RunOutcome watch_run(link::Session& session, io::CsvWriter& log, const RunLoopOptions& options);
+
+// The run log's columns: seq,t,r,y,u,u0,u_d,d_e,s2,flags.
+std::vector<io::CsvColumn> run_log_columns();
+
+}  // namespace sea::run

@@ -1,0 +1,102 @@
+#include "run_plots.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+namespace sea::run {
+namespace {
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (const char c : s) {
+    if (c == '\'') {
+      out += "'\\''";
+    } else {
+      out += c;
+    }
+  }
+  return out + "'";
+}
+
+constexpr const char* kScript = R"(# sea-run plots: gnuplot plots.gp (in this directory)
+if (strstrt(GPVAL_TERMINALS, "pngcairo") > 0) {
+  set terminal pngcairo size 1100,550 noenhanced
+} else {
+  set terminal png size 1100,550 noenhanced
+}
+set grid
+set key outside right
+set xlabel "t [s]"
+# columns of run.dat: t r y u u0 u_d d_e s2 y_nominal
+set output "run_tracking.png"
+set title "reference r and output y"
+set ylabel "y units"
+plot "run.dat" using 1:2 with lines lw 2 title "r", \
+     "run.dat" using 1:9 with lines lw 1 dt 2 title "y nominal", \
+     "run.dat" using 1:3 with lines lw 1 title "y"
+set output "run_input.png"
+set title "control input u = u0 + u_d - d_e (applied) and its parts"
+set ylabel "u units"
+plot "run.dat" using 1:4 with lines lw 1 title "u", \
+     "run.dat" using 1:5 with lines lw 1 title "u0", \
+     "run.dat" using 1:6 with lines lw 1 title "u_d", \
+     "run.dat" using 1:7 with lines lw 2 title "d_e"
+set output "run_sliding.png"
+set title "sliding variable s2"
+set ylabel "s2"
+plot "run.dat" using 1:8 with lines lw 1 title "s2"
+)";
+
+}  // namespace
+
+PlotResult write_run_plots(const std::vector<RunSample>& samples, const std::vector<double>& nominal_y,
+                           const std::string& dir) {
+  PlotResult res;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    res.message = "cannot create plot directory " + dir + ": " + ec.message();
+    return res;
+  }
+  const std::filesystem::path base(dir);
+  {
+    std::ofstream data(base / "run.dat");
+    if (!data) {
+      res.message = "cannot write " + (base / "run.dat").string();
+      return res;
+    }
+    char line[256];
+    for (size_t k = 0; k < samples.size(); ++k) {
+      const RunSample& s = samples[k];
+      const double yn = k < nominal_y.size() ? nominal_y[k] : 0.0;
+      std::snprintf(line, sizeof line, "%.6f %.7g %.7g %.7g %.7g %.7g %.7g %.7g %.7g\n", s.t_s,
+                    static_cast<double>(s.r), static_cast<double>(s.y), static_cast<double>(s.u),
+                    static_cast<double>(s.u0), static_cast<double>(s.u_d), static_cast<double>(s.d_e),
+                    static_cast<double>(s.s2), yn);
+      data << line;
+    }
+    std::ofstream script(base / "plots.gp");
+    script << kScript;
+    if (!data || !script) {
+      res.message = "cannot write the plot files in " + dir;
+      return res;
+    }
+  }
+  res.ok = true;
+  if (samples.empty()) {
+    res.message = "no samples to plot";
+    return res;
+  }
+  const std::string cmd = "cd " + shell_quote(dir) + " && gnuplot plots.gp > /dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) {
+    res.message = "gnuplot failed or is not installed; the data and plots.gp are in " + dir;
+    return res;
+  }
+  res.gnuplot_ran = true;
+  return res;
+}
+
+}  // namespace sea::run
