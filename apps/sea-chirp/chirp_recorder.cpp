@@ -8,7 +8,8 @@ namespace sea::chirp_app {
 io::Result<void> ChirpRecorder::add(const device::TelemetryChirpMsg& m) {
   if (stats_.samples > 0 && m.t_us < last_t_us_) ++wraps_;
   last_t_us_ = m.t_us;
-  const double t_s = (static_cast<double>(wraps_) * 4294967296.0 + m.t_us) * 1e-6;
+  // Divided, not multiplied by 1e-6: k * 1000 us / 1e6 is then the double nearest k / 1000 exactly.
+  const double t_s = (static_cast<double>(wraps_) * 4294967296.0 + m.t_us) / 1e6;
   const double u = m.u;
   const double y = m.y;
   if (stats_.samples == 0) stats_.t_first_s = t_s;

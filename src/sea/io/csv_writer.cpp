@@ -17,6 +17,7 @@ namespace {
 std::string system_reason() { return std::strerror(errno); }
 
 void append_number(std::string& out, double v, CsvColumn::Kind kind) {
+  if (v == 0.0) v = 0.0;  // no "-0" in a log (a sensor reading of negative zero is just zero)
   std::array<char, 64> buf{};
   std::to_chars_result r{};
   if (kind == CsvColumn::kInteger && std::isfinite(v)) {
