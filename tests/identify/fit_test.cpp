@@ -1,5 +1,5 @@
-// fit_transfer_function(): recovery on exact-ZOH data, the delay search, honest sigmas, the global stage,
-// refusals.
+// fit_transfer_function(): recovery on exact-ZOH data, the delay search, honest sigmas, the global
+// stage, refusals.
 #include "sea/identify/fit.hpp"
 
 #include <gtest/gtest.h>
@@ -85,8 +85,8 @@ TEST(FitTransferFunction, UsesAFixedDelayAsGiven) {
   EXPECT_NEAR(r->theta(2), 49.95, 1e-4);
 }
 
-// A lightly damped plant (zeta 0.15 at 8 Hz): the global stage runs, and it is recorded; the result is the
-// same optimum the local path finds (SRIVC's start is good here), to the reported precision.
+// A lightly damped plant (zeta 0.15 at 8 Hz): the global stage runs, and it is recorded; the result
+// is the same optimum the local path finds (SRIVC's start is good here), to the reported precision.
 TEST(FitTransferFunction, RunsTheGlobalStageForALightlyDampedResonanceAndSaysSo) {
   const double wn = 2.0 * std::numbers::pi * 8.0;
   const Eigen::VectorXd u = linear_chirp(8000, 1e-3, 0.1, 20.0, 1.0);
@@ -107,9 +107,9 @@ TEST(FitTransferFunction, RunsTheGlobalStageForALightlyDampedResonanceAndSaysSo)
   EXPECT_LE(r->cost, local->cost * (1.0 + 1e-9));
 }
 
-// Short noisy records (3 s, 10 % noise), 30 seeds: the truth lies within 3 reported sigma essentially
-// always, and the normalized errors have about unit spread (the sigmas are neither optimistic nor
-// inflated).
+// Short noisy records (3 s, 10 % noise), 30 seeds: the truth lies within 3 reported sigma
+// essentially always, and the normalized errors have about unit spread (the sigmas are neither
+// optimistic nor inflated).
 TEST(FitTransferFunction, ReportsSigmasThatCoverTheTruthOnShortNoisyRecords) {
   const Eigen::VectorXd u = linear_chirp(3000, 1e-3, 0.1, 20.0, 100.0);
   const Eigen::Vector3d truth(0.6945, 21.57, 49.95);

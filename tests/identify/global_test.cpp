@@ -1,6 +1,6 @@
-// The global pole search: where a local output-error fit from a poor start ends in a neighbouring minimum
-// of a lightly damped resonance, the search over pole locations (numerator by least squares) plus the
-// local refinement reaches the optimum.
+// The global pole search: where a local output-error fit from a poor start ends in a neighbouring
+// minimum of a lightly damped resonance, the search over pole locations (numerator by least
+// squares) plus the local refinement reaches the optimum.
 #include "sea/identify/global.hpp"
 
 #include <gtest/gtest.h>
@@ -20,10 +20,10 @@ double fit_percent(const Eigen::VectorXd& y, const Eigen::VectorXd& y_sim) {
   return 100.0 * (1.0 - (y - y_sim).norm() / (y.array() - y.mean()).matrix().norm());
 }
 
-// 5 Hz, zeta 0.1, 5 % noise, 10 s chirp 0.1-20 Hz at 1 kHz. The local fit started from a lightly damped
-// resonance at 1 Hz (below the band that matters) stalls at a model that explains nothing (fit ~0 %):
-// starts at 0.5-1 Hz with zeta <= 0.2, at 18 Hz with zeta 0.01 and at 60 Hz all fail this way, while
-// starts from 2 to 30 Hz reach the optimum. The global stage does not need a start.
+// 5 Hz, zeta 0.1, 5 % noise, 10 s chirp 0.1-20 Hz at 1 kHz. The local fit started from a lightly
+// damped resonance at 1 Hz (below the band that matters) stalls at a model that explains nothing
+// (fit ~0 %): starts at 0.5-1 Hz with zeta <= 0.2, at 18 Hz with zeta 0.01 and at 60 Hz all fail
+// this way, while starts from 2 to 30 Hz reach the optimum. The global stage does not need a start.
 TEST(GlobalPoleSearch, FindsTheResonanceWhereALocalFitFromAPoorStartFails) {
   const double wn = 2.0 * std::numbers::pi * 5.0;
   const auto g = resonant_plant(wn, 0.1);

@@ -43,8 +43,8 @@ TEST(OeSimulator, JacobianMatchesCentralFiniteDifferences) {
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jac(n, p);
   ASSERT_TRUE(sim.simulate(theta.data(), y.data(), jac.data()));
   for (int j = 0; j < p; ++j) {
-    // Fourth-order central difference (truncation O(h^4)), so h can be large enough for round-off to
-    // stay far below the tolerance.
+    // Fourth-order central difference (truncation O(h^4)), so h can be large enough for round-off
+    // to stay far below the tolerance.
     const double h = 1e-4 * std::max(1.0, std::abs(theta(j)));
     auto at = [&](double dx) {
       Eigen::VectorXd t = theta;

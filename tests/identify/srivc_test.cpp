@@ -1,4 +1,5 @@
-// The SRIVC start and the state-variable filter: exact filters, consistency under noise, the delay scan.
+// The SRIVC start and the state-variable filter: exact filters, consistency under noise, the delay
+// scan.
 #include "sea/identify/srivc.hpp"
 
 #include <gtest/gtest.h>
@@ -14,8 +15,8 @@ using testing::make_data;
 using testing::paper_plant;
 using testing::tf;
 
-// With a held input the filter is exact: its first column is the ZOH simulation of 1/A(s) and the next
-// ones are that signal's derivatives (s/A, s^2/A... simulated the same way).
+// With a held input the filter is exact: its first column is the ZOH simulation of 1/A(s) and the
+// next ones are that signal's derivatives (s/A, s^2/A... simulated the same way).
 TEST(StateVariableFilter, IsTheExactZohSimulationOfItsDerivativeFilters) {
   const Eigen::VectorXd w = linear_chirp(2000, 1e-3, 0.5, 15.0, 1.0);
   const auto a = tf({1.0}, {1.0, 30.0, 400.0});

@@ -1,12 +1,12 @@
-// Test data for the identification tests (H3a's srivc/oe_fit/global/fit tests): a linear chirp input and
-// the output of an exact ZOH plant (lti::simulate_zoh) plus white Gaussian noise with a fixed seed.
+// Test data for the identification tests (H3a's srivc/oe_fit/global/fit tests): a linear chirp
+// input and the output of an exact ZOH plant (lti::simulate_zoh) plus white Gaussian noise with a
+// fixed seed.
 #pragma once
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <numbers>
 #include <random>
-
-#include <Eigen/Dense>
 
 #include "sea/identify/dataset.hpp"
 #include "sea/lti/simulate.hpp"
@@ -20,13 +20,14 @@ inline Eigen::VectorXd linear_chirp(Eigen::Index n, double t_s, double f0_hz, do
   const double duration = static_cast<double>(n) * t_s;
   for (Eigen::Index k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * t_s;
-    u(k) = amplitude *
-           std::sin(2.0 * std::numbers::pi * (f0_hz * t + (f1_hz - f0_hz) * t * t / (2.0 * duration)));
+    u(k) = amplitude * std::sin(2.0 * std::numbers::pi *
+                                (f0_hz * t + (f1_hz - f0_hz) * t * t / (2.0 * duration)));
   }
   return u;
 }
 
-inline lti::TransferFunction tf(std::initializer_list<double> num, std::initializer_list<double> den) {
+inline lti::TransferFunction tf(std::initializer_list<double> num,
+                                std::initializer_list<double> den) {
   lti::TransferFunction g;
   g.num = Eigen::Map<const Eigen::VectorXd>(num.begin(), static_cast<Eigen::Index>(num.size()));
   g.den = Eigen::Map<const Eigen::VectorXd>(den.begin(), static_cast<Eigen::Index>(den.size()));

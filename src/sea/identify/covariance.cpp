@@ -34,9 +34,9 @@ Result<ParameterCovariance> parameter_covariance(const Eigen::MatrixXd& jtj, dou
   const double lmin = eig.eigenvalues().minCoeff();
   const double rcond = lmax > 0.0 ? lmin / lmax : 0.0;
   if (!(rcond > 1e-12)) {
-    return fail(ErrorCode::kNumerical,
-                "covariance: J^T J is singular (reciprocal condition " + std::to_string(rcond) +
-                    "): the data do not determine every parameter");
+    return fail(ErrorCode::kNumerical, "covariance: J^T J is singular (reciprocal condition " +
+                                           std::to_string(rcond) +
+                                           "): the data do not determine every parameter");
   }
   const Eigen::MatrixXd inv_scaled = eig.eigenvectors() *
                                      eig.eigenvalues().cwiseInverse().asDiagonal() *

@@ -1,6 +1,7 @@
-// Errors of the identify layer: checking the data, fitting a model to it, judging the fit. Every message is
-// one line that names what was wrong (the column, the sample index, the option) and what was expected; the
-// sea-identify app prints it as is and exits 3 (bad input file) or 2 (bad options, kInvalidOptions).
+// Errors of the identify layer: checking the data, fitting a model to it, judging the fit. Every
+// message is one line that names what was wrong (the column, the sample index, the option) and what
+// was expected; the sea-identify app prints it as is and exits 3 (bad input file) or 2 (bad
+// options, kInvalidOptions).
 #pragma once
 
 #include <expected>
@@ -9,12 +10,12 @@
 namespace sea::identify {
 
 enum class ErrorCode {
-  kBadData,          // a non-finite sample, time not increasing or not uniform, a sequence gap, u/y lengths differ
-  kTooFewSamples,    // fewer samples than the model structure needs (or than the checks ask for)
-  kNotExcited,       // the input is constant or does not excite enough to identify the structure asked for
-  kInvalidOptions,   // an option is out of range (poles, zeros, delay range, iterations, ...)
-  kDidNotConverge,   // no stable model could be fitted (every start failed or the solver gave up)
-  kNumerical,        // a linear system was singular / a computation produced a non-finite number
+  kBadData,         // non-finite sample, time not increasing/uniform, sequence gap, u/y lengths
+  kTooFewSamples,   // fewer samples than the model structure needs (or than the checks ask for)
+  kNotExcited,      // the input is constant or does not excite the structure asked for
+  kInvalidOptions,  // an option is out of range (poles, zeros, delay range, iterations, ...)
+  kDidNotConverge,  // no stable model could be fitted (every start failed or the solver gave up)
+  kNumerical,       // a linear system was singular / a computation produced a non-finite number
 };
 
 struct Error {

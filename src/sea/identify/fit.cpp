@@ -17,9 +17,10 @@
 namespace sea::identify {
 namespace {
 
-// Below this fit % (or with poles this lightly damped) the local path alone is not trusted and the global
-// stage runs too. 90 % is what a clean chirp experiment reaches easily (the paper plant at 5 % noise gives
-// ~95 %); a resonance with zeta < 0.3 is where SRIVC's start most often lands in a neighbouring minimum.
+// Below this fit % (or with poles this lightly damped) the local path alone is not trusted and the
+// global stage runs too. 90 % is what a clean chirp experiment reaches easily (the paper plant at 5
+// % noise gives ~95 %); a resonance with zeta < 0.3 is where SRIVC's start most often lands in a
+// neighbouring minimum.
 constexpr double kGlobalFitPercent = 90.0;
 constexpr double kResonantDamping = 0.3;
 
@@ -66,7 +67,8 @@ class Fitter {
     return OeStructure{options_.poles, options_.zeros, delay, options_.estimate_initial_state};
   }
 
-  // Only the output-error refinement, from a warm start (theta of the same structure at another delay).
+  // Only the output-error refinement, from a warm start (theta of the same structure at another
+  // delay).
   Result<Candidate> refit(int delay, const Eigen::VectorXd& theta0) const {
     const OeStructure st = structure(delay);
     const OeSimulator sim(st, data_.u, data_.sample_time_s);
@@ -77,7 +79,8 @@ class Fitter {
 
   // The smallest cost the Gauss-Newton model at theta predicts for another delay:
   // cost - 1/2 g^T (J^T J)^-1 g. One pass over the data; a full refit is only worth it when this
-  // undercuts the best cost so far (a one-sample shift is a small perturbation, so the model is good).
+  // undercuts the best cost so far (a one-sample shift is a small perturbation, so the model is
+  // good).
   std::optional<double> predicted_cost(int delay, const Eigen::VectorXd& theta) const {
     const OeSimulator sim(structure(delay), data_.u, data_.sample_time_s);
     double ssr = 0.0;
@@ -99,12 +102,15 @@ class Fitter {
     auto start = srivc(data_, st.poles, st.zeros, delay);
     if (start) {
       if (start->stabilized) {
-        warnings.push_back("the instrumental-variable start had unstable poles; they were mirrored "
-                           "into the left half plane before the output-error fit");
+        warnings.push_back(
+            "the instrumental-variable start had unstable poles; they were mirrored "
+            "into the left half plane before the output-error fit");
       }
       auto fit = fit_output_error(sim, data_.y, tf_to_theta(st, start->tf), oe_options_);
-      if (fit) local = std::move(*fit);
-      else local_error = fit.error().message;
+      if (fit)
+        local = std::move(*fit);
+      else
+        local_error = fit.error().message;
     } else if (start.error().code == ErrorCode::kTooFewSamples ||
                start.error().code == ErrorCode::kNotExcited) {
       return std::unexpected(start.error());
@@ -120,8 +126,10 @@ class Fitter {
     } else {
       const double fp = fit_percent(data_.y, local->y_sim);
       const double zeta = min_damping(theta_to_tf(st, local->theta).den);
-      if (zeta < kResonantDamping) reason = "lightly damped poles (zeta " + format_g(zeta) + ")";
-      else if (fp < kGlobalFitPercent) reason = "a poor local fit (" + format_g(fp) + " %)";
+      if (zeta < kResonantDamping)
+        reason = "lightly damped poles (zeta " + format_g(zeta) + ")";
+      else if (fp < kGlobalFitPercent)
+        reason = "a poor local fit (" + format_g(fp) + " %)";
     }
     if (reason.empty() || !options_.allow_global) {
       if (!local) {
@@ -142,9 +150,8 @@ class Fitter {
       if (fit) global = std::move(*fit);
     }
     if (!local && !global) {
-      return fail(ErrorCode::kDidNotConverge,
-                  "no stable model found by the local path (" + local_error +
-                      ") nor by the global search");
+      return fail(ErrorCode::kDidNotConverge, "no stable model found by the local path (" +
+                                                  local_error + ") nor by the global search");
     }
     const bool global_wins = global && (!local || global->cost < local->cost * (1.0 - 1e-9));
     if (global_wins && local) {
@@ -152,8 +159,11 @@ class Fitter {
                          format_g(local->cost) + " vs " + format_g(global->cost) +
                          "); the global search result is kept");
     }
-    Candidate c{global_wins ? std::move(*global) : std::move(*local), st,
-                global_wins ? "nlopt-global+oe(ceres)" : "srivc+oe(ceres)", true, reason,
+    Candidate c{global_wins ? std::move(*global) : std::move(*local),
+                st,
+                global_wins ? "nlopt-global+oe(ceres)" : "srivc+oe(ceres)",
+                true,
+                reason,
                 std::move(warnings)};
     return c;
   }
@@ -199,9 +209,9 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
   const int max_delay = options.delay_samples ? *options.delay_samples : options.max_delay_samples;
   const Eigen::Index need = 10 * static_cast<Eigen::Index>(p) + max_delay;
   if (data.size() < need) {
-    return fail(ErrorCode::kTooFewSamples,
-                "fit: " + std::to_string(data.size()) + " samples, need at least " +
-                    std::to_string(need) + " (10 per parameter plus the delay range)");
+    return fail(ErrorCode::kTooFewSamples, "fit: " + std::to_string(data.size()) +
+                                               " samples, need at least " + std::to_string(need) +
+                                               " (10 per parameter plus the delay range)");
   }
   if (data.u.maxCoeff() == data.u.minCoeff()) {
     return fail(ErrorCode::kNotExcited, "fit: the input is constant, nothing to identify");
@@ -221,8 +231,9 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
     }
     best = fitter.full(d0);
     if (!best) return std::unexpected(best.error());
-    // Walk from the candidate towards smaller output-error cost, one sample at a time, warm-started;
-    // a neighbour is refitted only when the Gauss-Newton model predicts it can beat the best cost.
+    // Walk from the candidate towards smaller output-error cost, one sample at a time,
+    // warm-started; a neighbour is refitted only when the Gauss-Newton model predicts it can beat
+    // the best cost.
     for (const int dir : {-1, +1}) {
       bool moved = false;
       for (int d = best->structure.delay_samples + dir; d >= 0 && d <= options.max_delay_samples;
@@ -240,7 +251,8 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
       }
       if (moved) break;
     }
-    if (best->structure.delay_samples == options.max_delay_samples && options.max_delay_samples > 0) {
+    if (best->structure.delay_samples == options.max_delay_samples &&
+        options.max_delay_samples > 0) {
       warnings.push_back("the delay is at the edge of the search range (" +
                          std::to_string(options.max_delay_samples) +
                          " samples): the true delay may be longer; widen max_delay_samples");
@@ -278,7 +290,8 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
     const double nan = std::numeric_limits<double>::quiet_NaN();
     r.covariance = Eigen::MatrixXd::Constant(p, p, nan);
     r.std = Eigen::VectorXd::Constant(p, nan);
-    r.noise_std = std::sqrt(c.fit.ssr / static_cast<double>(std::max<Eigen::Index>(data.size() - p, 1)));
+    r.noise_std =
+        std::sqrt(c.fit.ssr / static_cast<double>(std::max<Eigen::Index>(data.size() - p, 1)));
     r.warnings.push_back(cov.error().message);
   }
   return r;

@@ -1,24 +1,26 @@
-// fit_transfer_function(): the continuous-time model B(s)/A(s) of a sampled SISO system, the whole numerical
-// core of sea-identify in one call:
-//   1. a consistent start by SRIVC (simplified refined instrumental variable for continuous time, srivc.hpp),
-//   2. the output-error (simulation-error) fit with Ceres under an exact ZOH discretization (oe_fit.hpp),
-//   3. when the local path looks doubtful (lightly damped poles, a poor fit, no convergence) an NLopt global
-//      search over pole locations with the numerator by linear least squares, refined by Ceres (global.hpp);
-//      the better of the two is kept and `method` says which path produced it,
+// fit_transfer_function(): the continuous-time model B(s)/A(s) of a sampled SISO system, the whole
+// numerical core of sea-identify in one call:
+//   1. a consistent start by SRIVC (simplified refined instrumental variable for continuous time,
+//   srivc.hpp),
+//   2. the output-error (simulation-error) fit with Ceres under an exact ZOH discretization
+//   (oe_fit.hpp),
+//   3. when the local path looks doubtful (lightly damped poles, a poor fit, no convergence) an
+//   NLopt global
+//      search over pole locations with the numerator by linear least squares, refined by Ceres
+//      (global.hpp); the better of the two is kept and `method` says which path produced it,
 //   4. the parameter covariance sigma^2 (J^T J)^-1 with sigma^2 = SSR / (N - p) (covariance.hpp).
 // The input delay is an integer number of samples, fixed or searched over 0..max_delay_samples.
-// Model: G(s) = (b_m s^m + ... + b_0) / (s^n + a_{n-1} s^{n-1} + ... + a_0), den monic, m < n, n <= 4;
-// theta = [b_m ... b_0, a_{n-1} ... a_0] followed by the initial state x0 (n values, controllable canonical
-// coordinates of lti::controllable_canonical) when it is estimated. The result is always stable.
-// What it does not do: data checks, offsets, metrics beyond the cost, residual tests (see preprocess.hpp,
-// metrics.hpp, residual_tests.hpp); it never prints.
+// Model: G(s) = (b_m s^m + ... + b_0) / (s^n + a_{n-1} s^{n-1} + ... + a_0), den monic, m < n, n <=
+// 4; theta = [b_m ... b_0, a_{n-1} ... a_0] followed by the initial state x0 (n values,
+// controllable canonical coordinates of lti::controllable_canonical) when it is estimated. The
+// result is always stable. What it does not do: data checks, offsets, metrics beyond the cost,
+// residual tests (see preprocess.hpp, metrics.hpp, residual_tests.hpp); it never prints.
 #pragma once
 
+#include <Eigen/Dense>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "sea/identify/dataset.hpp"
 #include "sea/identify/error.hpp"
@@ -29,41 +31,43 @@ namespace sea::identify {
 inline constexpr int kMaxPoles = 4;
 
 struct FitOptions {
-  int poles = 2;                      // n, 1..kMaxPoles
-  int zeros = 0;                      // m, 0..poles-1 (strictly proper)
-  std::optional<int> delay_samples;   // nullopt: search 0..max_delay_samples and keep the best cost
-  int max_delay_samples = 50;         // >= 0, used when delay_samples is nullopt
+  int poles = 2;                     // n, 1..kMaxPoles
+  int zeros = 0;                     // m, 0..poles-1 (strictly proper)
+  std::optional<int> delay_samples;  // nullopt: search 0..max_delay_samples and keep the best cost
+  int max_delay_samples = 50;        // >= 0, used when delay_samples is nullopt
   bool estimate_initial_state = false;
-  bool allow_global = true;           // false: never run the NLopt global stage
-  int max_iterations = 100;           // Ceres iterations per refinement, >= 1
+  bool allow_global = true;  // false: never run the NLopt global stage
+  int max_iterations = 100;  // Ceres iterations per refinement, >= 1
 
   // nullopt when usable, else a one-line message naming the bad option.
   std::optional<std::string> validate() const;
 };
 
 struct FitResult {
-  lti::TransferFunction tf;          // den monic, num of length zeros+1
+  lti::TransferFunction tf;  // den monic, num of length zeros+1
   int delay_samples = 0;
-  double input_delay_s = 0.0;        // delay_samples * sample_time_s
-  std::vector<std::string> names;    // one per theta entry: "b1", "b0", "a1", "a0", "x0_1", ...
-  Eigen::VectorXd theta;             // [b_m..b_0, a_{n-1}..a_0, (x0)]
-  Eigen::VectorXd std;               // +-1 sigma per theta entry (sqrt of the covariance diagonal)
-  Eigen::MatrixXd covariance;        // sigma^2 (J^T J)^-1
-  double noise_std = 0.0;            // sigma = sqrt(SSR / (N - p))
-  Eigen::VectorXd y_sim;             // the model's simulated output on the data (same length as y)
-  double cost = 0.0;                 // SSR / 2 (Ceres convention)
-  int iterations = 0;                // Ceres iterations of the refinement that produced the result
-  bool converged = false;            // Ceres reported convergence (not a hit iteration limit)
-  std::string method;                // "srivc+oe(ceres)" or "nlopt-global+oe(ceres)": the winning path
-  bool global_ran = false;           // the NLopt stage ran (it may have lost to the local path)
-  std::string global_reason;         // why it ran ("lightly damped poles (zeta 0.12)", ...), else empty
-  double fit_percent = 0.0;          // 100 (1 - |y - y_sim| / |y - mean(y)|), as MATLAB's compare
-  std::vector<std::string> warnings; // e.g. delay at the search edge, start stabilized, singular covariance
+  double input_delay_s = 0.0;      // delay_samples * sample_time_s
+  std::vector<std::string> names;  // one per theta entry: "b1", "b0", "a1", "a0", "x0_1", ...
+  Eigen::VectorXd theta;           // [b_m..b_0, a_{n-1}..a_0, (x0)]
+  Eigen::VectorXd std;             // +-1 sigma per theta entry (sqrt of the covariance diagonal)
+  Eigen::MatrixXd covariance;      // sigma^2 (J^T J)^-1
+  double noise_std = 0.0;          // sigma = sqrt(SSR / (N - p))
+  Eigen::VectorXd y_sim;           // the model's simulated output on the data (same length as y)
+  double cost = 0.0;               // SSR / 2 (Ceres convention)
+  int iterations = 0;              // Ceres iterations of the refinement that produced the result
+  bool converged = false;          // Ceres reported convergence (not a hit iteration limit)
+  std::string method;         // "srivc+oe(ceres)" or "nlopt-global+oe(ceres)": the winning path
+  bool global_ran = false;    // the NLopt stage ran (it may have lost to the local path)
+  std::string global_reason;  // why it ran ("lightly damped poles (zeta 0.12)", ...), else empty
+  double fit_percent = 0.0;   // 100 (1 - |y - y_sim| / |y - mean(y)|), as MATLAB's compare
+  std::vector<std::string>
+      warnings;  // e.g. delay at the search edge, start stabilized, singular covariance
 };
 
-// Errors: kInvalidOptions (options.validate() failed), kTooFewSamples (N < 10 p or N <= p + delay range),
-// kNotExcited (u is zero or constant), kDidNotConverge (no stable model from any start), kNumerical.
-// The data must be a checked Dataset (finite, equal lengths, sample_time_s > 0; asserted).
+// Errors: kInvalidOptions (options.validate() failed), kTooFewSamples (N < 10 p or N <= p + delay
+// range), kNotExcited (u is zero or constant), kDidNotConverge (no stable model from any start),
+// kNumerical. The data must be a checked Dataset (finite, equal lengths, sample_time_s > 0;
+// asserted).
 Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& options);
 
 }  // namespace sea::identify

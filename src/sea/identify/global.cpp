@@ -3,10 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <nlopt.hpp>
 #include <numbers>
 #include <vector>
-
-#include <nlopt.hpp>
 
 #include "sea/lti/polynomial.hpp"
 
@@ -51,7 +50,8 @@ double objective(const std::vector<double>& v, std::vector<double>& /*grad*/, vo
   if (!den.allFinite() || !is_stable(den)) return std::numeric_limits<double>::max();
   Eigen::MatrixXd g;
   Eigen::VectorXd c;
-  if (!s->sim->basis_normal_equations(den, *s->y, &g, &c)) return std::numeric_limits<double>::max();
+  if (!s->sim->basis_normal_equations(den, *s->y, &g, &c))
+    return std::numeric_limits<double>::max();
   Eigen::VectorXd scale = g.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
   const Eigen::MatrixXd gs = scale.asDiagonal() * g * scale.asDiagonal();
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(gs);
@@ -89,8 +89,7 @@ Result<GlobalResult> global_pole_search(const OeSimulator& sim, const Eigen::Vec
   search.sim = &sim;
   search.y = &y;
   search.yty = std::max(y.squaredNorm(), 1e-300);
-  const int budget =
-      options.max_evaluations > 0 ? options.max_evaluations : std::max(200, 100 * n);
+  const int budget = options.max_evaluations > 0 ? options.max_evaluations : std::max(200, 100 * n);
   std::vector<double> v(static_cast<size_t>(n));
   for (size_t q = 0; q < v.size(); ++q) v[q] = 0.5 * (lb[q] + ub[q]);
   double f = 0.0;
@@ -102,7 +101,8 @@ Result<GlobalResult> global_pole_search(const OeSimulator& sim, const Eigen::Vec
     direct.set_maxeval(budget);
     direct.optimize(v, f);
   } catch (const std::exception&) {
-    // DIRECT stops by exception on some budgets/roundoff; the best point seen is still recorded below.
+    // DIRECT stops by exception on some budgets/roundoff; the best point seen is still recorded
+    // below.
   }
   // Polish the best DIRECT point locally (BOBYQA, derivative-free, inside the same bounds).
   if (search.best_theta.size() > 0 && options.polish_evaluations > 0) {

@@ -1,25 +1,25 @@
 #include "sea/identify/oe_fit.hpp"
 
+#include <ceres/ceres.h>
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
 
-#include <ceres/ceres.h>
-
 namespace sea::identify {
 namespace {
 
-// The output-error cost in its compressed, exactly equivalent form. The N residuals r = y_sim - y enter
-// Levenberg-Marquardt only through r^T r, J^T r and J^T J (cost, gradient, Gauss-Newton model), so the
-// cost function hands Ceres p + 1 residuals
+// The output-error cost in its compressed, exactly equivalent form. The N residuals r = y_sim - y
+// enter Levenberg-Marquardt only through r^T r, J^T r and J^T J (cost, gradient, Gauss-Newton
+// model), so the cost function hands Ceres p + 1 residuals
 //   r~ = [ R^-T J^T r ; sqrt(r^T r - |R^-T J^T r|^2) ],  J~ = [ R ; 0 ],  with R^T R = J^T J,
-// for which r~^T r~ = r^T r, J~^T r~ = J^T r and J~^T J~ = J^T J: every quantity Ceres computes (cost,
-// gradient, step, model decrease, Jacobi scaling) is the same as with the N raw residuals, but nothing of
-// size N is allocated, copied or factorized per iteration (measured: 60 000 samples, ~20 ms -> ~1 ms per
-// solve). One pass over the data (OeSimulator::accumulate) produces r^T r, J^T r, J^T J with exact
-// derivatives. Evaluations without a Jacobian only need the cost: r~ = [0 ... 0, |r|].
-// R is the symmetric square root Lambda^1/2 V^T D^-1 of the Jacobi-scaled J^T J = D^-1 V Lambda V^T D^-1
-// (eigenvalues floored at 1e-14 of the largest, for a nearly singular J^T J).
+// for which r~^T r~ = r^T r, J~^T r~ = J^T r and J~^T J~ = J^T J: every quantity Ceres computes
+// (cost, gradient, step, model decrease, Jacobi scaling) is the same as with the N raw residuals,
+// but nothing of size N is allocated, copied or factorized per iteration (measured: 60 000 samples,
+// ~20 ms -> ~1 ms per solve). One pass over the data (OeSimulator::accumulate) produces r^T r, J^T
+// r, J^T J with exact derivatives. Evaluations without a Jacobian only need the cost: r~ = [0 ...
+// 0, |r|]. R is the symmetric square root Lambda^1/2 V^T D^-1 of the Jacobi-scaled J^T J = D^-1 V
+// Lambda V^T D^-1 (eigenvalues floored at 1e-14 of the largest, for a nearly singular J^T J).
 class OutputErrorCost final : public ceres::CostFunction {
  public:
   OutputErrorCost(const OeSimulator* sim, const Eigen::VectorXd* y) : sim_(sim), y_(y) {
@@ -50,10 +50,10 @@ class OutputErrorCost final : public ceres::CostFunction {
     const Eigen::VectorXd lam = eig.eigenvalues().cwiseMax(floor);
     const Eigen::MatrixXd& v = eig.eigenvectors();
     // J~ = Lambda^1/2 V^T D^-1, r~_top = Lambda^-1/2 V^T D J^T r.
-    const Eigen::MatrixXd jt = lam.cwiseSqrt().asDiagonal() * v.transpose() *
-                               d.cwiseInverse().asDiagonal();
-    const Eigen::VectorXd rt = lam.cwiseSqrt().cwiseInverse().asDiagonal() * v.transpose() *
-                               (d.asDiagonal() * jtr);
+    const Eigen::MatrixXd jt =
+        lam.cwiseSqrt().asDiagonal() * v.transpose() * d.cwiseInverse().asDiagonal();
+    const Eigen::VectorXd rt =
+        lam.cwiseSqrt().cwiseInverse().asDiagonal() * v.transpose() * (d.asDiagonal() * jtr);
     for (int i = 0; i < p; ++i) residuals[i] = rt(i);
     residuals[p] = std::sqrt(std::max(0.0, ssr - rt.squaredNorm()));
     double* jac = jacobians[0];  // row-major (p + 1) x p

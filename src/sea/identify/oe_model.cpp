@@ -11,14 +11,15 @@
 namespace sea::identify {
 namespace {
 
-// Exact ZOH discretization of the canonical state (and optionally its sensitivities to a_0..a_{n-1}).
-// Layout of the continuous system z = [x; S_0; ...; S_{n-1}], S_i = dx/da_i:
-//   x'   = A x + B u,   S_i' = A S_i + (dA/da_i) x   with dA/da_i = -e_{n-1} e_i^T (B does not depend on a).
+// Exact ZOH discretization of the canonical state (and optionally its sensitivities to
+// a_0..a_{n-1}). Layout of the continuous system z = [x; S_0; ...; S_{n-1}], S_i = dx/da_i:
+//   x'   = A x + B u,   S_i' = A S_i + (dA/da_i) x   with dA/da_i = -e_{n-1} e_i^T (B does not
+//   depend on a).
 struct Discretization {
-  Eigen::MatrixXd ad;             // n x n
-  Eigen::VectorXd bd;             // n
-  std::vector<Eigen::MatrixXd> f; // dAd/da_i, n x n each (only with sensitivities)
-  std::vector<Eigen::VectorXd> g; // dBd/da_i
+  Eigen::MatrixXd ad;              // n x n
+  Eigen::VectorXd bd;              // n
+  std::vector<Eigen::MatrixXd> f;  // dAd/da_i, n x n each (only with sensitivities)
+  std::vector<Eigen::VectorXd> g;  // dBd/da_i
 };
 
 Eigen::MatrixXd companion(const double* a_ascending, int n) {
@@ -55,9 +56,9 @@ Discretization discretize(const double* a_ascending, int n, double t_s, bool sen
   return d;
 }
 
-// The simulation loop for a compile-time order N. b holds b_0..b_m (ascending), nb = m + 1. For every
-// sample it hands sink(k, y_sim[k], row) the simulated output and, when with_jac, the Jacobian row
-// d y_sim[k] / d theta (row is nullptr otherwise).
+// The simulation loop for a compile-time order N. b holds b_0..b_m (ascending), nb = m + 1. For
+// every sample it hands sink(k, y_sim[k], row) the simulated output and, when with_jac, the
+// Jacobian row d y_sim[k] / d theta (row is nullptr otherwise).
 template <int N, class Sink>
 bool run(const Discretization& disc, const double* b, int nb, const double* x0,
          const Eigen::VectorXd& u, int delay, bool with_jac, Sink&& sink) {
@@ -168,10 +169,14 @@ template <class Sink>
 bool run_any(int n, const Discretization& disc, const double* b, int nb, const double* x0,
              const Eigen::VectorXd& u, int delay, bool with_jac, Sink&& sink) {
   switch (n) {
-    case 1: return run<1>(disc, b, nb, x0, u, delay, with_jac, sink);
-    case 2: return run<2>(disc, b, nb, x0, u, delay, with_jac, sink);
-    case 3: return run<3>(disc, b, nb, x0, u, delay, with_jac, sink);
-    default: return run<4>(disc, b, nb, x0, u, delay, with_jac, sink);
+    case 1:
+      return run<1>(disc, b, nb, x0, u, delay, with_jac, sink);
+    case 2:
+      return run<2>(disc, b, nb, x0, u, delay, with_jac, sink);
+    case 3:
+      return run<3>(disc, b, nb, x0, u, delay, with_jac, sink);
+    default:
+      return run<4>(disc, b, nb, x0, u, delay, with_jac, sink);
   }
 }
 
@@ -203,10 +208,18 @@ template <class Sink>
 void run_states_any(int n, const Discretization& disc, const Eigen::VectorXd& u, int delay,
                     Sink&& sink) {
   switch (n) {
-    case 1: run_states<1>(disc, u, delay, sink); break;
-    case 2: run_states<2>(disc, u, delay, sink); break;
-    case 3: run_states<3>(disc, u, delay, sink); break;
-    default: run_states<4>(disc, u, delay, sink); break;
+    case 1:
+      run_states<1>(disc, u, delay, sink);
+      break;
+    case 2:
+      run_states<2>(disc, u, delay, sink);
+      break;
+    case 3:
+      run_states<3>(disc, u, delay, sink);
+      break;
+    default:
+      run_states<4>(disc, u, delay, sink);
+      break;
   }
 }
 
@@ -276,7 +289,8 @@ Eigen::VectorXd stabilize(const Eigen::VectorXd& den, double min_rate_rad_s) {
   return lti::poly_from_roots(r);
 }
 
-OeSimulator::OeSimulator(const OeStructure& structure, const Eigen::VectorXd& u, double sample_time_s)
+OeSimulator::OeSimulator(const OeStructure& structure, const Eigen::VectorXd& u,
+                         double sample_time_s)
     : structure_(structure), u_(&u), sample_time_s_(sample_time_s) {
   assert(structure_.poles >= 1 && structure_.poles <= 4);
   assert(structure_.zeros >= 0 && structure_.zeros < structure_.poles);

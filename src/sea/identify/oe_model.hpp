@@ -1,20 +1,20 @@
 // The output-error model of the fit and its exact sampled simulation with derivatives.
-// OeStructure says what is fitted: n poles, m zeros, an integer input delay d and whether the initial state
-// is a parameter. theta = [b_m ... b_0, a_{n-1} ... a_0, (x0_1 ... x0_n)] for
-// G(s) = (b_m s^m + ... + b_0) / (s^n + a_{n-1} s^{n-1} + ... + a_0), realized in the controllable canonical
-// form of lti::controllable_canonical (A companion with last row -a, B = e_n, C = [b_0 ... b_m 0 ...]).
-// OeSimulator computes y_sim[k] = C x[k], x[k+1] = Ad x[k] + Bd u[k-d] (u = 0 before the record) with
-// (Ad, Bd) the EXACT zero-order-hold discretization, and, when asked, the exact Jacobian d y_sim / d theta:
-// the sensitivities dx/da_i obey a continuous linear system driven by the same held input, so discretizing
-// the state together with its sensitivities by one matrix exponential gives the derivative of the sampled
-// simulation itself (not an approximation of it). The loop is templated on n (1..4) and keeps everything
-// in fixed-size arrays. What it is not: no noise model, no MIMO, no biproper models (m < n).
+// OeStructure says what is fitted: n poles, m zeros, an integer input delay d and whether the
+// initial state is a parameter. theta = [b_m ... b_0, a_{n-1} ... a_0, (x0_1 ... x0_n)] for G(s) =
+// (b_m s^m + ... + b_0) / (s^n + a_{n-1} s^{n-1} + ... + a_0), realized in the controllable
+// canonical form of lti::controllable_canonical (A companion with last row -a, B = e_n, C = [b_0
+// ... b_m 0 ...]). OeSimulator computes y_sim[k] = C x[k], x[k+1] = Ad x[k] + Bd u[k-d] (u = 0
+// before the record) with (Ad, Bd) the EXACT zero-order-hold discretization, and, when asked, the
+// exact Jacobian d y_sim / d theta: the sensitivities dx/da_i obey a continuous linear system
+// driven by the same held input, so discretizing the state together with its sensitivities by one
+// matrix exponential gives the derivative of the sampled simulation itself (not an approximation of
+// it). The loop is templated on n (1..4) and keeps everything in fixed-size arrays. What it is not:
+// no noise model, no MIMO, no biproper models (m < n).
 #pragma once
 
+#include <Eigen/Dense>
 #include <string>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "sea/lti/transfer_function.hpp"
 
@@ -38,8 +38,8 @@ std::vector<std::string> parameter_names(const OeStructure& s);
 // The transfer function of theta (den monic [1 a_{n-1} ... a_0], num [b_m ... b_0]).
 lti::TransferFunction theta_to_tf(const OeStructure& s, const Eigen::VectorXd& theta);
 
-// theta from a transfer function (normalized to a monic den first; num padded/trimmed to m+1 coefficients)
-// and an initial state (zeros when x0 is empty and the structure estimates it).
+// theta from a transfer function (normalized to a monic den first; num padded/trimmed to m+1
+// coefficients) and an initial state (zeros when x0 is empty and the structure estimates it).
 Eigen::VectorXd tf_to_theta(const OeStructure& s, const lti::TransferFunction& g,
                             const Eigen::VectorXd& x0 = {});
 
@@ -57,25 +57,26 @@ class OeSimulator {
   OeSimulator(const OeStructure& structure, const Eigen::VectorXd& u, double sample_time_s);
   OeSimulator(const OeStructure&, Eigen::VectorXd&&, double) = delete;  // no temporaries
 
-  // Writes y_sim (N values) and, when jacobian != nullptr, the Jacobian d y_sim / d theta as a ROW-MAJOR
-  // N x p array (Ceres' layout). Returns false (outputs unspecified) when theta's den is not stable or a
-  // value is not finite: the caller treats that point as infeasible.
+  // Writes y_sim (N values) and, when jacobian != nullptr, the Jacobian d y_sim / d theta as a
+  // ROW-MAJOR N x p array (Ceres' layout). Returns false (outputs unspecified) when theta's den is
+  // not stable or a value is not finite: the caller treats that point as infeasible.
   bool simulate(const double* theta, double* y_sim, double* jacobian) const;
 
-  // The same pass without storing anything of size N: ssr = sum (y_sim - y)^2 and, when jtj and jtr are
-  // not null, J^T J and J^T r with r = y_sim - y (J = d y_sim / d theta). False as simulate().
+  // The same pass without storing anything of size N: ssr = sum (y_sim - y)^2 and, when jtj and jtr
+  // are not null, J^T J and J^T r with r = y_sim - y (J = d y_sim / d theta). False as simulate().
   bool accumulate(const double* theta, const Eigen::VectorXd& y, double* ssr, Eigen::MatrixXd* jtj,
                   Eigen::VectorXd* jtr) const;
 
   // Convenience: y_sim as a vector; empty when simulate() returned false.
   Eigen::VectorXd simulate(const Eigen::VectorXd& theta) const;
 
-  // The states of 1/A(s) (so column j is s^j/A(s) u_delayed, j = 0..n-1) for a stable monic den, N x n.
-  // The output of B(s)/A(s) with zero initial state is states * [b_0 ... b_m]: global.cpp's linear step.
+  // The states of 1/A(s) (so column j is s^j/A(s) u_delayed, j = 0..n-1) for a stable monic den, N
+  // x n. The output of B(s)/A(s) with zero initial state is states * [b_0 ... b_m]: global.cpp's
+  // linear step.
   Eigen::MatrixXd basis(const Eigen::VectorXd& den_monic) const;
 
-  // The same without storing the basis: X^T X and X^T y for the first m + 1 columns of basis(den), so
-  // the least-squares numerator is b_ascending = (X^T X)^-1 X^T y. False when not finite.
+  // The same without storing the basis: X^T X and X^T y for the first m + 1 columns of basis(den),
+  // so the least-squares numerator is b_ascending = (X^T X)^-1 X^T y. False when not finite.
   bool basis_normal_equations(const Eigen::VectorXd& den_monic, const Eigen::VectorXd& y,
                               Eigen::MatrixXd* xtx, Eigen::VectorXd* xty) const;
 

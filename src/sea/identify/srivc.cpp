@@ -26,12 +26,12 @@ Eigen::VectorXd binomial_den(int n, double lambda) {
   return Eigen::Map<const Eigen::VectorXd>(c.data(), n + 1);
 }
 
-// Exact discretization of the state-variable filter 1/A(s) for a held input (phi, g0: ZOH) and for a
-// linearly interpolated one (g1 multiplies w_k, g2 the increment w_{k+1} - w_k: FOH).
+// Exact discretization of the state-variable filter 1/A(s) for a held input (phi, g0: ZOH) and for
+// a linearly interpolated one (g1 multiplies w_k, g2 the increment w_{k+1} - w_k: FOH).
 struct FilterMatrices {
   std::array<double, 16> phi{};  // row-major n x n (stride 4)
   std::array<double, 4> g0{}, g1{}, g2{};
-  std::array<double, 4> a{};     // a[i]: coefficient of s^i in A
+  std::array<double, 4> a{};  // a[i]: coefficient of s^i in A
 };
 
 FilterMatrices filter_matrices(const Eigen::VectorXd& den, double t) {
@@ -45,7 +45,8 @@ FilterMatrices filter_matrices(const Eigen::VectorXd& den, double t) {
   }
   m(n - 1, n) = 1.0;
   m(n, n + 1) = 1.0 / t;
-  // exp of the (n+2) FOH block: its top-left (n+1) block is the ZOH exponential, so one expm gives both.
+  // exp of the (n+2) FOH block: its top-left (n+1) block is the ZOH exponential, so one expm gives
+  // both.
   const Eigen::MatrixXd e = lti::expm(m * t);
   for (int r = 0; r < n; ++r) {
     for (int c = 0; c < n; ++c) f.phi[static_cast<size_t>(r * 4 + c)] = e(r, c);
@@ -68,10 +69,10 @@ inline void step_filter(const FilterMatrices& f, std::array<double, N>* z, doubl
   *z = zn;
 }
 
-// Normal (or IV) equations of one SRIVC pass, accumulated in one sweep over the data without storing the
-// filtered signals: lhs = sum zeta phi^T, rhs = sum zeta t, norm2 = sum phi_j^2. With an instrument the
-// model B/A_f (A_f the filter, b given ascending) is simulated in the same sweep (x_hat, ZOH, exact) and
-// filtered like y.
+// Normal (or IV) equations of one SRIVC pass, accumulated in one sweep over the data without
+// storing the filtered signals: lhs = sum zeta phi^T, rhs = sum zeta t, norm2 = sum phi_j^2. With
+// an instrument the model B/A_f (A_f the filter, b given ascending) is simulated in the same sweep
+// (x_hat, ZOH, exact) and filtered like y.
 struct Normal {
   Eigen::MatrixXd lhs;
   Eigen::VectorXd rhs;
@@ -124,24 +125,29 @@ Normal accumulate(const FilterMatrices& f, const Eigen::VectorXd& y, const Eigen
 Normal accumulate_n(int n, const FilterMatrices& f, const Eigen::VectorXd& y,
                     const Eigen::VectorXd& u, int delay, int m, const double* b_asc) {
   switch (n) {
-    case 1: return accumulate<1>(f, y, u, delay, m, b_asc);
-    case 2: return accumulate<2>(f, y, u, delay, m, b_asc);
-    case 3: return accumulate<3>(f, y, u, delay, m, b_asc);
-    default: return accumulate<4>(f, y, u, delay, m, b_asc);
+    case 1:
+      return accumulate<1>(f, y, u, delay, m, b_asc);
+    case 2:
+      return accumulate<2>(f, y, u, delay, m, b_asc);
+    case 3:
+      return accumulate<3>(f, y, u, delay, m, b_asc);
+    default:
+      return accumulate<4>(f, y, u, delay, m, b_asc);
   }
 }
 
-// theta = [b_m..b_0, a_{n-1}..a_0] from the accumulated equations, columns scaled to unit norm first so
-// coefficients of very different size do not spoil the conditioning.
+// theta = [b_m..b_0, a_{n-1}..a_0] from the accumulated equations, columns scaled to unit norm
+// first so coefficients of very different size do not spoil the conditioning.
 Result<Eigen::VectorXd> solve_normal(const Normal& eq) {
   const Eigen::Index p = eq.rhs.size();
   Eigen::VectorXd scale(p);
   for (Eigen::Index j = 0; j < p; ++j) {
     const double nrm2 = eq.norm2(j);
     if (!(nrm2 > 0.0) || !std::isfinite(nrm2)) {
-      return fail(ErrorCode::kNumerical,
-                  "initial estimate: a regressor is zero or not finite (the input does not excite the "
-                  "model structure)");
+      return fail(
+          ErrorCode::kNumerical,
+          "initial estimate: a regressor is zero or not finite (the input does not excite the "
+          "model structure)");
     }
     scale(j) = 1.0 / std::sqrt(nrm2);
   }
@@ -150,13 +156,14 @@ Result<Eigen::VectorXd> solve_normal(const Normal& eq) {
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(lhs);
   qr.setThreshold(1e-12);
   if (qr.rank() < p) {
-    return fail(ErrorCode::kNumerical,
-                "initial estimate: the regression is singular (rank " + std::to_string(qr.rank()) +
-                    " < " + std::to_string(p) + "): the input does not excite this many parameters");
+    return fail(ErrorCode::kNumerical, "initial estimate: the regression is singular (rank " +
+                                           std::to_string(qr.rank()) + " < " + std::to_string(p) +
+                                           "): the input does not excite this many parameters");
   }
   Eigen::VectorXd theta = scale.asDiagonal() * qr.solve(rhs);
   if (!theta.allFinite()) {
-    return fail(ErrorCode::kNumerical, "initial estimate: the regression produced non-finite values");
+    return fail(ErrorCode::kNumerical,
+                "initial estimate: the regression produced non-finite values");
   }
   return theta;
 }
@@ -175,8 +182,8 @@ std::optional<Error> check_sizes(const Dataset& data, int poles, int zeros, int 
   if (data.size() - delay < need) {
     return Error{ErrorCode::kTooFewSamples,
                  "initial estimate: " + std::to_string(data.size()) + " samples with a delay of " +
-                     std::to_string(delay) + " leave fewer than " + std::to_string(need) +
-                     " for " + std::to_string(poles + zeros + 1) + " parameters"};
+                     std::to_string(delay) + " leave fewer than " + std::to_string(need) + " for " +
+                     std::to_string(poles + zeros + 1) + " parameters"};
   }
   if (data.u.cwiseAbs().maxCoeff() == 0.0) {
     return Error{ErrorCode::kNotExcited, "initial estimate: the input is zero"};
@@ -239,7 +246,8 @@ Eigen::MatrixXd state_variable_filter(const Eigen::VectorXd& w, const Eigen::Vec
     std::array<double, 4> xn{};
     for (int r = 0; r < n; ++r) {
       double s = g1[static_cast<size_t>(r)] * wk + g2[static_cast<size_t>(r)] * dw;
-      for (int c = 0; c < n; ++c) s += phi[static_cast<size_t>(r * 4 + c)] * x[static_cast<size_t>(c)];
+      for (int c = 0; c < n; ++c)
+        s += phi[static_cast<size_t>(r * 4 + c)] * x[static_cast<size_t>(c)];
       xn[static_cast<size_t>(r)] = s;
     }
     x = xn;
@@ -254,14 +262,15 @@ Result<SrivcResult> srivc(const Dataset& data, int poles, int zeros, int delay_s
   const int m = zeros;
   const double t = data.sample_time_s;
   const double lambda = options.filter_cutoff_rad_s > 0.0 ? options.filter_cutoff_rad_s
-                                                           : default_filter_cutoff_rad_s(data);
-  // The slowest pole the record can show: one cycle over the record. Mirrored poles keep at least this rate.
+                                                          : default_filter_cutoff_rad_s(data);
+  // The slowest pole the record can show: one cycle over the record. Mirrored poles keep at least
+  // this rate.
   const double min_rate = 2.0 * std::numbers::pi / (static_cast<double>(data.size()) * t) * 0.1;
 
   SrivcResult result;
   result.filter_cutoff_rad_s = lambda;
-  auto ls = solve_normal(accumulate_n(n, filter_matrices(binomial_den(n, lambda), t), data.y, data.u,
-                                      delay_samples, m, nullptr));
+  auto ls = solve_normal(accumulate_n(n, filter_matrices(binomial_den(n, lambda), t), data.y,
+                                      data.u, delay_samples, m, nullptr));
   if (!ls) return std::unexpected(ls.error());
   Eigen::VectorXd theta = *ls;
 
@@ -274,8 +283,8 @@ Result<SrivcResult> srivc(const Dataset& data, int poles, int zeros, int delay_s
     }
     std::array<double, 4> b_asc{};
     for (int j = 0; j <= m; ++j) b_asc[static_cast<size_t>(j)] = theta(m - j);
-    auto iv = solve_normal(accumulate_n(n, filter_matrices(den, t), data.y, data.u,
-                                        delay_samples, m, b_asc.data()));
+    auto iv = solve_normal(
+        accumulate_n(n, filter_matrices(den, t), data.y, data.u, delay_samples, m, b_asc.data()));
     if (!iv) break;  // keep the last good estimate
     const double change = (*iv - theta).norm() / std::max(theta.norm(), 1e-300);
     theta = *iv;
@@ -305,16 +314,18 @@ Result<int> estimate_delay_svf(const Dataset& data, int poles, int zeros, int ma
   const double lambda =
       filter_cutoff_rad_s > 0.0 ? filter_cutoff_rad_s : default_filter_cutoff_rad_s(data);
   const Eigen::VectorXd den_f = binomial_den(n, lambda);
-  // Filtered input derivatives for every sample (the lags need them); the filtered output is produced on
-  // the fly. The sums use every stride-th row from big_d on: the equation holds row by row, so a subset
-  // of rows still ranks the delays (15 000 rows are plenty), at a quarter of the cost for 60 000 samples.
+  // Filtered input derivatives for every sample (the lags need them); the filtered output is
+  // produced on the fly. The sums use every stride-th row from big_d on: the equation holds row by
+  // row, so a subset of rows still ranks the delays (15 000 rows are plenty), at a quarter of the
+  // cost for 60 000 samples.
   const Eigen::MatrixXd uf = state_variable_filter(data.u, den_f, data.sample_time_s, true);
   const FilterMatrices f = filter_matrices(den_f, data.sample_time_s);
   const Eigen::Index len = data.size();
   const Eigen::Index stride = std::max<Eigen::Index>(1, (len - big_d) / 15000);
   const int lags = big_d + 1;
   Eigen::MatrixXd yty = Eigen::MatrixXd::Zero(n + 1, n + 1);
-  // ytu(i, j * lags + d) = sum yf_i(k) uf_j(k - d); utu(j * (m+1) + l, d) = sum uf_j(k-d) uf_l(k-d).
+  // ytu(i, j * lags + d) = sum yf_i(k) uf_j(k - d); utu(j * (m+1) + l, d) = sum uf_j(k-d)
+  // uf_l(k-d).
   Eigen::MatrixXd ytu = Eigen::MatrixXd::Zero(n + 1, (m + 1) * lags);
   Eigen::MatrixXd utu = Eigen::MatrixXd::Zero((m + 1) * (m + 1), lags);
   std::array<double, 5> yrow{};
@@ -330,7 +341,8 @@ Result<int> estimate_delay_svf(const Dataset& data, int poles, int zeros, int ma
         }
         yrow[static_cast<size_t>(N)] = top;
         for (int i = 0; i <= N; ++i) {
-          for (int l = 0; l <= N; ++l) yty(i, l) += yrow[static_cast<size_t>(i)] * yrow[static_cast<size_t>(l)];
+          for (int l = 0; l <= N; ++l)
+            yty(i, l) += yrow[static_cast<size_t>(i)] * yrow[static_cast<size_t>(l)];
         }
         for (int j = 0; j <= m; ++j) {
           const double* col = uf.col(j).data() + k;  // col[-d] = uf_j(k - d)
@@ -346,10 +358,18 @@ Result<int> estimate_delay_svf(const Dataset& data, int poles, int zeros, int ma
     }
   };
   switch (n) {
-    case 1: run.template operator()<1>(); break;
-    case 2: run.template operator()<2>(); break;
-    case 3: run.template operator()<3>(); break;
-    default: run.template operator()<4>(); break;
+    case 1:
+      run.template operator()<1>();
+      break;
+    case 2:
+      run.template operator()<2>();
+      break;
+    case 3:
+      run.template operator()<3>();
+      break;
+    default:
+      run.template operator()<4>();
+      break;
   }
 
   int best = 0;
@@ -357,16 +377,21 @@ Result<int> estimate_delay_svf(const Dataset& data, int poles, int zeros, int ma
   Eigen::MatrixXd g(p, p);
   Eigen::VectorXd c(p);
   for (int d = 0; d <= big_d; ++d) {
-    // Regressor column j: b_{m-j} (u power m-j, sign +) for j <= m, else a_{n-1-(j-m-1)} (y power, sign -).
+    // Regressor column j: b_{m-j} (u power m-j, sign +) for j <= m, else a_{n-1-(j-m-1)} (y power,
+    // sign -).
     auto power = [&](int j) { return j <= m ? m - j : n - 1 - (j - m - 1); };
     auto inner = [&](int j, int l) {
       const bool ju = j <= m, lu = l <= m;
       const int pj = power(j), pl = power(l);
       double v;
-      if (ju && lu) v = utu(pj * (m + 1) + pl, d);
-      else if (!ju && !lu) v = yty(pj, pl);
-      else if (ju) v = -ytu(pl, pj * lags + d);
-      else v = -ytu(pj, pl * lags + d);
+      if (ju && lu)
+        v = utu(pj * (m + 1) + pl, d);
+      else if (!ju && !lu)
+        v = yty(pj, pl);
+      else if (ju)
+        v = -ytu(pl, pj * lags + d);
+      else
+        v = -ytu(pj, pl * lags + d);
       return v;
     };
     for (int j = 0; j < p; ++j) {
