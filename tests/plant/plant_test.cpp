@@ -319,3 +319,63 @@ TEST(Plant, WorksWithAnyStepSize) {
 
 }  // namespace
 }  // namespace sea::plant
+
+namespace sea::plant {
+namespace {
+
+TEST(Plant, DisturbanceIsHeldOverEachStepAtItsValueAtTheStepStart) {
+  // A step at 1.0005 s with 1 ms samples first acts over the step that starts at 1.001 s.
+  PlantConfig c = PlantConfig::paper();
+  c.disturbance = {.kind = DisturbanceKind::kStep, .amplitude = 200.0, .start_s = 1.0005};
+  Plant disturbed(c);
+  Plant reference(PlantConfig::paper());
+  for (int k = 0; k < 1001; ++k) {
+    disturbed.advance(kT);
+    reference.advance(kT);
+  }
+  EXPECT_EQ(disturbed.true_output(), 0.0);
+  for (int k = 0; k < 500; ++k) {
+    disturbed.advance(kT);
+    reference.apply(200.0);  // the same force applied as an input from the same instant
+    reference.advance(kT);
+    ASSERT_NEAR(disturbed.true_output(), reference.true_output(), 1e-12) << k;
+  }
+}
+
+TEST(Plant, FrictionWithTheFastModeStillHoldsASmallInput) {
+  PlantConfig c = PlantConfig::paper();
+  c.coulomb_friction_n = 5.0;
+  c.fast_mode_hz = 50.0;
+  c.fast_mode_damping = 0.2;  // the motor force rings past the command; still below the friction
+  Plant plant(c);
+  for (int k = 0; k < 2000; ++k) {
+    plant.apply(k < 1000 ? 2.0 : -2.0);  // peaks: 2 * 1.53 = 3.1 N, then -2 - 4 * 0.53 = -4.1 N
+    plant.advance(kT);
+    ASSERT_EQ(plant.true_output(), 0.0) << k;
+  }
+  // A large command breaks it away and it settles near the kinetic-friction equilibrium.
+  for (int k = 0; k < 10000; ++k) {
+    plant.apply(60.0);
+    plant.advance(kT);
+  }
+  EXPECT_NEAR(plant.state()(0), (60.0 - 5.0) / c.stiffness_n_per_m, 1e-4);
+}
+
+TEST(Plant, RandomDisturbanceDoesNotDependOnTheNoiseSetting) {
+  PlantConfig quiet = PlantConfig::paper();
+  quiet.disturbance = {.kind = DisturbanceKind::kRandom, .amplitude = 10.0, .hold_s = 0.005};
+  PlantConfig noisy = quiet;
+  noisy.noise_std = 0.05;
+  Plant a(quiet, 3);
+  Plant b(noisy, 3);
+  for (int k = 0; k < 1000; ++k) {
+    (void)b.measure();
+    ASSERT_EQ(a.disturbance(), b.disturbance());
+    a.advance(kT);
+    b.advance(kT);
+  }
+  EXPECT_EQ(a.true_output(), b.true_output());
+}
+
+}  // namespace
+}  // namespace sea::plant
