@@ -255,3 +255,30 @@ TEST(Session, ReportsADisconnect) {
 
 }  // namespace
 }  // namespace sea::link
+
+namespace sea::link {
+namespace {
+
+TEST(Session, LearnsTheDeviceStateFromPingReplies) {
+  Fixture fx;
+  fx.peer->on_frame = [](const device::Frame& f, testing::ScriptedPeer& p) {
+    if (f.id == device::MsgId::kPing) {
+      // The activity ended and its last telemetry frame was lost: only the ping reply says so.
+      p.send(device::AckMsg{.msg_id = f.id,
+                            .value = static_cast<uint32_t>(device::State::kFault) |
+                                     (static_cast<uint32_t>(device::Fault::kYLimit) << 8)},
+             f.seq);
+    }
+  };
+  fx.session->begin_activity(1);
+  EXPECT_FALSE(fx.session->reported_state().has_value());
+  for (int i = 0; i < 20; ++i) ASSERT_TRUE(fx.session->poll(0.01).has_value());
+  ASSERT_TRUE(fx.session->reported_state().has_value());
+  EXPECT_EQ(*fx.session->reported_state(), device::State::kFault);
+  EXPECT_EQ(fx.session->reported_fault(), device::Fault::kYLimit);
+  fx.session->begin_activity(1);
+  EXPECT_FALSE(fx.session->reported_state().has_value()) << "a new activity forgets the old state";
+}
+
+}  // namespace
+}  // namespace sea::link

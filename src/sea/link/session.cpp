@@ -102,6 +102,8 @@ void Session::begin_activity(uint16_t decimate) {
   have_device_time_ = false;
   device_now_us_ = 0;
   device_tx_mark_us_ = 0;
+  reported_state_.reset();
+  reported_fault_ = device::Fault::kNone;
 }
 
 void Session::dispatch(const device::Frame& f, MsgId want_id, int want_seq,
@@ -149,6 +151,10 @@ void Session::dispatch(const device::Frame& f, MsgId want_id, int want_seq,
       device::AckMsg m;
       if (!device::decode(f.payload.data(), f.size, &m)) return;
       if (match && m.msg_id == want_id) *reply = Reply{.ack = true, .ack_msg = m};
+      if (m.msg_id == MsgId::kPing) {
+        reported_state_ = static_cast<device::State>(m.value & 0xFFu);
+        reported_fault_ = static_cast<device::Fault>((m.value >> 8) & 0xFFu);
+      }
       return;
     }
     case MsgId::kNack: {

@@ -95,6 +95,11 @@ class Session {
   void on_frame(std::function<void(const device::Frame&)> f) { on_frame_ = std::move(f); }
 
   const LinkStats& stats() const { return stats_; }
+  // The device's state as its last PING ACK since begin_activity() reported it (ACK value = state |
+  // fault << 8), if one arrived. On a lossy link the last telemetry frame or a FAULT frame can be lost;
+  // the ping replies still tell the host that the activity ended or faulted.
+  std::optional<device::State> reported_state() const { return reported_state_; }
+  device::Fault reported_fault() const { return reported_fault_; }
   // The last PARAM_DATA reply (set by command() for kParamRead).
   const std::optional<device::ParamDataMsg>& last_param_data() const { return param_data_; }
   Transport& transport() { return *transport_; }
@@ -131,6 +136,8 @@ class Session {
   uint32_t device_now_us_ = 0;       // last telemetry t_us
   uint32_t device_tx_mark_us_ = 0;   // device time at the last frame we sent
   std::optional<device::FaultMsg> pending_fault_;
+  std::optional<device::State> reported_state_;
+  device::Fault reported_fault_ = device::Fault::kNone;
   std::optional<device::ParamDataMsg> param_data_;
   std::function<void(const device::TelemetryChirpMsg&)> on_chirp_;
   std::function<void(const device::TelemetryRunMsg&)> on_run_;
