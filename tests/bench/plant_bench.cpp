@@ -1,6 +1,6 @@
-// Cost of the simulated SEA and of the lti basics it stands on. The plant step (measure, apply, advance at
-// 1 kHz) is what the virtual SEA and sea-design's closed-loop prediction pay per sample; its inverse is the
-// plant's share of "times real time". Run: <builddir>/tests/bench/plant_bench
+// Cost of the simulated SEA and of the lti basics it stands on. The plant step (measure, apply,
+// advance at 1 kHz) is what the virtual SEA and sea-design's closed-loop prediction pay per sample;
+// its inverse is the plant's share of "times real time". Run: <builddir>/tests/bench/plant_bench
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -27,7 +27,9 @@ void run_plant(benchmark::State& state, const sea::plant::PlantConfig& config) {
       benchmark::Counter(kT * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-void BM_PlantStepIdeal(benchmark::State& state) { run_plant(state, sea::plant::PlantConfig::paper()); }
+void BM_PlantStepIdeal(benchmark::State& state) {
+  run_plant(state, sea::plant::PlantConfig::paper());
+}
 
 void BM_PlantStepSimJsonDefaults(benchmark::State& state) {
   sea::plant::PlantConfig c = sea::plant::PlantConfig::paper();

@@ -1,8 +1,8 @@
 #include "sea/lti/discretize.hpp"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "sea/lti/frequency_response.hpp"

@@ -1,9 +1,9 @@
 #include "sea/lti/frequency_response.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
-
-#include <gtest/gtest.h>
 
 #include "sea/lti/discretize.hpp"
 #include "sea/lti/realization.hpp"

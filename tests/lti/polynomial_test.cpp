@@ -1,10 +1,10 @@
 #include "sea/lti/polynomial.hpp"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <complex>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace sea::lti {
 namespace {

@@ -1,9 +1,9 @@
 #include "sea/plant/plant_config.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
-
-#include <gtest/gtest.h>
 
 namespace sea::plant {
 namespace {

@@ -1,10 +1,10 @@
 #include "sea/plant/plant.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
 #include <set>
-
-#include <gtest/gtest.h>
 
 #include "sea/lti/simulate.hpp"
 
@@ -19,7 +19,8 @@ Eigen::VectorXd chirp(int n) {
   const double duration_s = n * kT;
   for (int k = 0; k < n; ++k) {
     const double t = k * kT;
-    u(k) = 50.0 * std::sin(2.0 * std::numbers::pi * (0.1 * t + (20.0 - 0.1) * t * t / (2.0 * duration_s)));
+    u(k) = 50.0 *
+           std::sin(2.0 * std::numbers::pi * (0.1 * t + (20.0 - 0.1) * t * t / (2.0 * duration_s)));
   }
   return u;
 }
@@ -228,13 +229,15 @@ TEST(Plant, FrictionStopsALargerStepInsideTheStictionBand) {
     plant.apply(50.0);
     plant.advance(kT);
   }
-  // At rest, k x = u - F_c +- (static band): sliding from below, the overdamped mass creeps up to the
-  // kinetic-friction equilibrium (u - F_c) / k and stays there, short of the frictionless u / k.
+  // At rest, k x = u - F_c +- (static band): sliding from below, the overdamped mass creeps up to
+  // the kinetic-friction equilibrium (u - F_c) / k and stays there, short of the frictionless u /
+  // k.
   const double k_n_per_m = c.stiffness_n_per_m;
   const double x = plant.state()(0);
   EXPECT_NEAR(x, (50.0 - 5.0) / k_n_per_m, 1e-6);
   EXPECT_LT(std::abs(plant.state()(1)), 1e-6);
-  // Releasing the command to u = 48: the spring force change (2 N) is inside the friction band: no motion.
+  // Releasing the command to u = 48: the spring force change (2 N) is inside the friction band: no
+  // motion.
   const double before = plant.true_output();
   for (int k = 0; k < 3000; ++k) {
     plant.apply(48.0);
@@ -263,7 +266,8 @@ TEST(Plant, FastModeMakesItFourthOrderAndLeavesTheDcGainUnchanged) {
   const Eigen::VectorXd u = chirp(4000);
   const Eigen::VectorXd y = run(fresh, u);
   const Eigen::VectorXd expected = lti::simulate_zoh(g, u, kT);
-  // Relative 1e-8: the 4th-order canonical form has coefficients up to wn^2 a0 ~ 7e6, which costs digits.
+  // Relative 1e-8: the 4th-order canonical form has coefficients up to wn^2 a0 ~ 7e6, which costs
+  // digits.
   for (Eigen::Index k = 0; k < u.size(); ++k) ASSERT_NEAR(y(k), expected(k), 1e-8) << k;
 }
 

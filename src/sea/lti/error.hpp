@@ -1,7 +1,8 @@
-// Errors of the lti layer. Most lti functions take numbers the program already trusts (a model that was
-// fitted or validated) and treat bad input as a programmer error (assert). The few that take numbers
-// straight from a person or a file (make_transfer_function) validate them and return Result<T> instead,
-// with a one-line message that says which argument was wrong and what was expected.
+// Errors of the lti layer. Most lti functions take numbers the program already trusts (a model that
+// was fitted or validated) and treat bad input as a programmer error (assert). The few that take
+// numbers straight from a person or a file (make_transfer_function) validate them and return
+// Result<T> instead, with a one-line message that says which argument was wrong and what was
+// expected.
 #pragma once
 
 #include <expected>
@@ -10,7 +11,8 @@
 namespace sea::lti {
 
 enum class ErrorCode {
-  kInvalid,    // a coefficient list is empty, holds a non-finite number, or describes an improper model
+  kInvalid,    // a coefficient list is empty, holds a non-finite number, or describes an improper
+               // model
   kNumerical,  // a computation failed numerically (singular matrix, eigen solver did not converge)
 };
 

@@ -54,8 +54,8 @@ Eigen::VectorXcd poly_roots(const Eigen::VectorXd& p) {
   if (n <= 0 || q(0) == 0.0) {
     return Eigen::VectorXcd();
   }
-  // Companion matrix with the normalized coefficients in the first row; its characteristic polynomial
-  // is q / q(0).
+  // Companion matrix with the normalized coefficients in the first row; its characteristic
+  // polynomial is q / q(0).
   Eigen::MatrixXd c = Eigen::MatrixXd::Zero(n, n);
   c.row(0) = -q.tail(n).transpose() / q(0);
   if (n > 1) {

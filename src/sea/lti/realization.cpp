@@ -10,10 +10,11 @@ namespace sea::lti {
 namespace {
 
 // C (sI - A)^-1 B + D as num(s) / den(s) with den(s) = det(sI - A), for A n x n, B n x 1, C 1 x n.
-// den comes from the eigenvalues of A. num comes from the Markov parameters h_0 = D, h_k = C A^(k-1) B:
-// G(s) = sum_k h_k s^-k, so num = den * G gives num_j = sum_{i<=j} den_i h_{j-i}, j = 0..n. Unlike the
-// classic poly(A - B C) - poly(A) (MATLAB's ss2tf), this never subtracts two O(1) polynomials to get a
-// small one, so the tiny numerator of a fast-sampled ZOH model (~b0 T^2) keeps its relative accuracy.
+// den comes from the eigenvalues of A. num comes from the Markov parameters h_0 = D, h_k = C
+// A^(k-1) B: G(s) = sum_k h_k s^-k, so num = den * G gives num_j = sum_{i<=j} den_i h_{j-i}, j =
+// 0..n. Unlike the classic poly(A - B C) - poly(A) (MATLAB's ss2tf), this never subtracts two O(1)
+// polynomials to get a small one, so the tiny numerator of a fast-sampled ZOH model (~b0 T^2) keeps
+// its relative accuracy.
 TransferFunction siso_transfer_function(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
                                         const Eigen::MatrixXd& c, const Eigen::MatrixXd& d) {
   assert(a.rows() == a.cols() && b.cols() == 1 && c.rows() == 1 && b.rows() == a.rows() &&
@@ -49,12 +50,11 @@ TransferFunction siso_transfer_function(const Eigen::MatrixXd& a, const Eigen::M
     num(static_cast<Eigen::Index>(j)) = sum;
     scale.push_back(abs_sum);
   }
-  // A leading coefficient at the rounding level of its own sum is a structural zero (the relative degree
-  // of a realization in non-canonical coordinates); 64 ulps of the summed magnitudes.
+  // A leading coefficient at the rounding level of its own sum is a structural zero (the relative
+  // degree of a realization in non-canonical coordinates); 64 ulps of the summed magnitudes.
   constexpr double kRoundingLevel = 64.0 * std::numeric_limits<double>::epsilon();
   Eigen::Index lead = 0;
-  while (lead < n &&
-         std::abs(num(lead)) <= kRoundingLevel * scale[static_cast<size_t>(lead)]) {
+  while (lead < n && std::abs(num(lead)) <= kRoundingLevel * scale[static_cast<size_t>(lead)]) {
     ++lead;
   }
   return TransferFunction{num.tail(n + 1 - lead), den};
@@ -69,7 +69,7 @@ StateSpace controllable_canonical(const TransferFunction& g) {
   assert(h.num.size() <= n + 1);
   Eigen::VectorXd num = Eigen::VectorXd::Zero(n + 1);
   num.tail(h.num.size()) = h.num;
-  const double d = num(0);  // non-zero only for a biproper G
+  const double d = num(0);                                 // non-zero only for a biproper G
   const Eigen::VectorXd rest = (num - d * h.den).tail(n);  // strictly proper remainder, descending
 
   StateSpace sys;

@@ -26,8 +26,8 @@ Eigen::VectorXd simulate(const DiscreteStateSpace& sys, const Eigen::VectorXd& u
   return y;
 }
 
-Eigen::VectorXd simulate_zoh(const TransferFunction& g, const Eigen::VectorXd& u, double sample_time_s,
-                             int input_delay_samples) {
+Eigen::VectorXd simulate_zoh(const TransferFunction& g, const Eigen::VectorXd& u,
+                             double sample_time_s, int input_delay_samples) {
   assert(input_delay_samples >= 0);
   Eigen::VectorXd shifted = Eigen::VectorXd::Zero(u.size());
   const Eigen::Index delay = input_delay_samples;

@@ -1,16 +1,16 @@
-// A continuous-time SISO transfer function G(s) = num(s) / den(s), coefficients in DESCENDING powers of s
-// (see polynomial.hpp), e.g. the paper's plant: num = [0.6945], den = [1, 21.57, 49.95].
-// Invariant: den is non-empty with den(0) != 0 and deg num <= deg den (proper). Code that builds one from
-// numbers a person typed should use make_transfer_function(), which checks that and says what is wrong;
-// the rest of the layer asserts it. The same struct holds a discrete G(z) when a caller says so (the
-// algebra is the same); freqresp() and dc_gain() here interpret it as continuous.
-// What it is not: no pole-zero cancellation, no time delay term (delays are samples in simulate_zoh).
+// A continuous-time SISO transfer function G(s) = num(s) / den(s), coefficients in DESCENDING
+// powers of s (see polynomial.hpp), e.g. the paper's plant: num = [0.6945], den =
+// [1, 21.57, 49.95]. Invariant: den is non-empty with den(0) != 0 and deg num <= deg den (proper).
+// Code that builds one from numbers a person typed should use make_transfer_function(), which
+// checks that and says what is wrong; the rest of the layer asserts it. The same struct holds a
+// discrete G(z) when a caller says so (the algebra is the same); freqresp() and dc_gain() here
+// interpret it as continuous. What it is not: no pole-zero cancellation, no time delay term (delays
+// are samples in simulate_zoh).
 #pragma once
 
+#include <Eigen/Dense>
 #include <complex>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "sea/lti/error.hpp"
 #include "sea/lti/polynomial.hpp"
@@ -33,9 +33,10 @@ struct TransferFunction {
   TransferFunction normalized() const;
 };
 
-// Validating constructor for numbers from a file or a command line. Errors (kInvalid, message names the
-// argument): empty num or den, a non-finite coefficient, den's leading coefficient zero, all-zero den,
-// improper (deg num > deg den after trimming num's leading zeros). Leading zeros of num are trimmed.
+// Validating constructor for numbers from a file or a command line. Errors (kInvalid, message names
+// the argument): empty num or den, a non-finite coefficient, den's leading coefficient zero,
+// all-zero den, improper (deg num > deg den after trimming num's leading zeros). Leading zeros of
+// num are trimmed.
 Result<TransferFunction> make_transfer_function(std::vector<double> num, std::vector<double> den);
 
 // Roots of den (poles) and of num (zeros).

@@ -42,17 +42,18 @@ double Disturbance::value(double t_s) {
     case DisturbanceKind::kStep:
       return c.amplitude;
     case DisturbanceKind::kSine:
-      return c.amplitude * std::sin(2.0 * std::numbers::pi * c.frequency_hz * std::max(since_s, 0.0));
+      return c.amplitude *
+             std::sin(2.0 * std::numbers::pi * c.frequency_hz * std::max(since_s, 0.0));
     case DisturbanceKind::kRandom: {
       assert(t_s >= last_t_s_ - kEdgeTolS && "Disturbance::value: time went backwards");
       last_t_s_ = t_s;
       const auto index = static_cast<int64_t>(std::floor((since_s + kEdgeTolS) / c.hold_s));
-      // One standard-normal draw per hold interval, in order, so the sequence does not depend on how
-      // often value() is called.
+      // One standard-normal draw per hold interval, in order, so the sequence does not depend on
+      // how often value() is called.
       std::normal_distribution<double> normal(0.0, 1.0);
       while (held_index_ < index) {
-        // A fresh distribution per draw: normal_distribution caches its second Box-Muller value, which
-        // would make the sequence depend on when the object was created.
+        // A fresh distribution per draw: normal_distribution caches its second Box-Muller value,
+        // which would make the sequence depend on when the object was created.
         held_value_ = normal(rng_);
         normal.reset();
         ++held_index_;

@@ -1,7 +1,7 @@
-// The input-disturbance generator: evaluates a DisturbanceConfig profile at a time. Step and sine are pure
-// functions of time; the random profile draws its held Gaussian values from its own seeded std::mt19937_64
-// in time order, so the same seed gives the same d(t) however often or finely it is sampled (times must
-// not go backwards between reset() calls; asserted).
+// The input-disturbance generator: evaluates a DisturbanceConfig profile at a time. Step and sine
+// are pure functions of time; the random profile draws its held Gaussian values from its own seeded
+// std::mt19937_64 in time order, so the same seed gives the same d(t) however often or finely it is
+// sampled (times must not go backwards between reset() calls; asserted).
 #pragma once
 
 #include <cstdint>

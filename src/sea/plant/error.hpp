@@ -1,6 +1,6 @@
 // Errors of the plant layer: a PlantConfig that cannot describe a physical SEA (non-positive mass,
-// non-finite numbers, ADC without a range, ...). The message names the field and what was expected, in
-// PlantConfig's field names; the io reader adds the file and JSON key in front.
+// non-finite numbers, ADC without a range, ...). The message names the field and what was expected,
+// in PlantConfig's field names; the io reader adds the file and JSON key in front.
 #pragma once
 
 #include <expected>

@@ -10,7 +10,8 @@
 namespace sea::plant {
 namespace {
 
-// The random disturbance gets its own stream so switching sensor noise on or off does not change d(t).
+// The random disturbance gets its own stream so switching sensor noise on or off does not change
+// d(t).
 uint64_t disturbance_seed(uint64_t seed) {
   uint64_t z = seed + 0x9E3779B97F4A7C15ULL;  // splitmix64 finalizer
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
@@ -89,7 +90,8 @@ double Plant::sensor_reading() {
     y += config_.noise_std * normal_(noise_rng_);
   }
   if (config_.adc_bits > 0) {
-    // Mid-tread ADC over [-range/2, range/2): codes -2^(bits-1) .. 2^(bits-1) - 1, clipping outside.
+    // Mid-tread ADC over [-range/2, range/2): codes -2^(bits-1) .. 2^(bits-1) - 1, clipping
+    // outside.
     const double half_codes = std::ldexp(1.0, config_.adc_bits - 1);
     const double q = config_.adc_range / (2.0 * half_codes);
     const double code = std::clamp(std::round(y / q), -half_codes, half_codes - 1.0);
@@ -106,7 +108,8 @@ double Plant::measure() {
 }
 
 void Plant::apply(double u) {
-  // A driver refuses a non-finite command; the plant sees 0 rather than a NaN that would poison the state.
+  // A driver refuses a non-finite command; the plant sees 0 rather than a NaN that would poison the
+  // state.
   commanded_u_ = std::isfinite(u) ? u : 0.0;
   applied_u_ = commanded_u_;
   saturated_ = false;
@@ -149,21 +152,22 @@ void Plant::step_with_friction(double dt_s, double load_force_n) {
     const double v = x_(1);
     const double motor_n = fast ? x_(2) : config_.input_gain * applied_u_;
     // Every force on the mass except friction, at the start of the sub-step.
-    const double other_n = motor_n + load_force_n - config_.stiffness_n_per_m * x_(0) -
-                           config_.damping_n_s_per_m * v;
-    // Karnopp's stick band: a velocity that friction alone would cancel within one sub-step counts as
-    // rest. Without it an overdamped mass creeping towards equilibrium (v -> 0 without a sign change)
-    // would slide forever instead of sticking.
+    const double other_n =
+        motor_n + load_force_n - config_.stiffness_n_per_m * x_(0) - config_.damping_n_s_per_m * v;
+    // Karnopp's stick band: a velocity that friction alone would cancel within one sub-step counts
+    // as rest. Without it an overdamped mass creeping towards equilibrium (v -> 0 without a sign
+    // change) would slide forever instead of sticking.
     if (std::abs(v) <= stick_speed && std::abs(other_n) <= fc) {
-      // Stuck: static friction balances the rest exactly; the mass stays put (the actuator mode, if any,
-      // still evolves).
+      // Stuck: static friction balances the rest exactly; the mass stays put (the actuator mode, if
+      // any, still evolves).
       const double pos = x_(0);
       step_linear(h, load_force_n - other_n);
       x_(0) = pos;
       x_(1) = 0.0;
       continue;
     }
-    // Sliding (or breaking away): kinetic friction opposes the motion, or the net force when at rest.
+    // Sliding (or breaking away): kinetic friction opposes the motion, or the net force when at
+    // rest.
     const double direction = v != 0.0 ? std::copysign(1.0, v) : std::copysign(1.0, other_n);
     step_linear(h, load_force_n - fc * direction);
     // A velocity reversal inside the sub-step means the mass stopped in it: stick there instead of
@@ -194,8 +198,9 @@ lti::TransferFunction Plant::ideal_transfer_function() const {
                           Eigen::Vector3d(1.0, config_.a1(), config_.a0())};
   if (config_.fast_mode_hz > 0.0) {
     const double wn = 2.0 * std::numbers::pi * config_.fast_mode_hz;
-    const lti::TransferFunction mode{Eigen::VectorXd::Constant(1, wn * wn),
-                                     Eigen::Vector3d(1.0, 2.0 * config_.fast_mode_damping * wn, wn * wn)};
+    const lti::TransferFunction mode{
+        Eigen::VectorXd::Constant(1, wn * wn),
+        Eigen::Vector3d(1.0, 2.0 * config_.fast_mode_damping * wn, wn * wn)};
     g = lti::series(g, mode);
   }
   return g;

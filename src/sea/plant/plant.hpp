@@ -2,25 +2,26 @@
 //
 // Every sample period T the user does exactly:   y = plant.measure(); u = controller(y);
 //                                                 plant.apply(u); plant.advance(T);
-// measure() is the sensor now (true output + Gaussian noise, then ADC quantization; with one_sample_delay
-// the reading taken at the start of the previous advance()). apply() holds u (ZOH) until the next apply();
-// saturation |u| <= u_max happens here. advance(dt) integrates the linear part EXACTLY for a held input: the
-// discrete matrices exp([[A B];[0 0]] dt) are computed once per distinct dt and cached. The disturbance d is
-// evaluated at the START of each advance() and held over it (so a step at 1 s acts from the advance that
-// starts at t >= 1 s - 1 ns); it adds to u at the input: x' = A x + B (u + d). With Coulomb friction on,
-// advance() sub-steps at friction_substep_s and uses a stick-slip model (Karnopp): the screw sticks (v = 0)
-// while the other forces are within +-coulomb_friction_n and its speed is below what friction removes in
-// one sub-step; a velocity sign change inside a sub-step ends in sticking rather than chattering.
+// measure() is the sensor now (true output + Gaussian noise, then ADC quantization; with
+// one_sample_delay the reading taken at the start of the previous advance()). apply() holds u (ZOH)
+// until the next apply(); saturation |u| <= u_max happens here. advance(dt) integrates the linear
+// part EXACTLY for a held input: the discrete matrices exp([[A B];[0 0]] dt) are computed once per
+// distinct dt and cached. The disturbance d is evaluated at the START of each advance() and held
+// over it (so a step at 1 s acts from the advance that starts at t >= 1 s - 1 ns); it adds to u at
+// the input: x' = A x + B (u + d). With Coulomb friction on, advance() sub-steps at
+// friction_substep_s and uses a stick-slip model (Karnopp): the screw sticks (v = 0) while the
+// other forces are within +-coulomb_friction_n and its speed is below what friction removes in one
+// sub-step; a velocity sign change inside a sub-step ends in sticking rather than chattering.
 //
-// State (state()): [x deflection m, v velocity m/s] and, with the fast mode, [f actuator force N, f' N/s].
-// Not thread-safe; one owner drives it. Not a model of backlash, hysteresis or temperature.
+// State (state()): [x deflection m, v velocity m/s] and, with the fast mode, [f actuator force N,
+// f' N/s]. Not thread-safe; one owner drives it. Not a model of backlash, hysteresis or
+// temperature.
 #pragma once
 
+#include <Eigen/Dense>
 #include <cstdint>
 #include <random>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "sea/lti/transfer_function.hpp"
 #include "sea/plant/disturbance.hpp"
@@ -55,15 +56,17 @@ class Plant {
   // [x1 = y_true / b0, x2 = x1'] (the fast mode, if any, is not part of it).
   Eigen::Vector2d canonical_state() const;
 
-  // Back to t = 0, zero state, zero input, noise and disturbance streams re-seeded (same run again).
+  // Back to t = 0, zero state, zero input, noise and disturbance streams re-seeded (same run
+  // again).
   void reset();
 
-  // Replaces the disturbance profile and starts its clock now: its start_s counts from the current time_s().
-  // The virtual SEA uses this to start the paper's step when a run begins rather than when the sim started.
+  // Replaces the disturbance profile and starts its clock now: its start_s counts from the current
+  // time_s(). The virtual SEA uses this to start the paper's step when a run begins rather than
+  // when the sim started.
   void set_disturbance(const DisturbanceConfig& config);
 
-  // The true linear G(s) from u to y: the 2nd-order part times the fast mode when it is on (no saturation,
-  // friction, noise, quantization or delay).
+  // The true linear G(s) from u to y: the 2nd-order part times the fast mode when it is on (no
+  // saturation, friction, noise, quantization or delay).
   lti::TransferFunction ideal_transfer_function() const;
 
   const PlantConfig& config() const { return config_; }

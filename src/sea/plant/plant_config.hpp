@@ -1,17 +1,19 @@
 // The simulated SEA's parameters, in physical units, and its switchable non-idealities.
 //
-// Physics (the paper's high-impedance model, eq. 1-3): the motor pushes the screw mass m against the spring
-// k through the effective damping b; the load force d adds to the motor force at the input:
+// Physics (the paper's high-impedance model, eq. 1-3): the motor pushes the screw mass m against
+// the spring k through the effective damping b; the load force d adds to the motor force at the
+// input:
 //     m x'' + b x' + k x = input_gain * (u_act + d) - f_coulomb,    y = output_gain * x,
-// where u is the command (the paper's u, N), x the spring deflection (m) and y the sensor reading (y units).
-// So the ideal plant is G(s) = input_gain output_gain / (m s^2 + b s + k), and from_transfer_function()
-// picks m, b, k (input_gain = 1 so d stays in u units) to equal ANY b0 / (s^2 + a1 s + a0) exactly.
-// u_act is u after saturation and, if fast_mode_hz > 0, after an unmodelled 2nd-order actuator mode
-// wn^2 / (s^2 + 2 zeta wn s + wn^2) (unity DC gain, so it changes the plant's order to 4 but not G(0));
-// the disturbance d is a load force and does not pass through that mode.
+// where u is the command (the paper's u, N), x the spring deflection (m) and y the sensor reading
+// (y units). So the ideal plant is G(s) = input_gain output_gain / (m s^2 + b s + k), and
+// from_transfer_function() picks m, b, k (input_gain = 1 so d stays in u units) to equal ANY b0 /
+// (s^2 + a1 s + a0) exactly. u_act is u after saturation and, if fast_mode_hz > 0, after an
+// unmodelled 2nd-order actuator mode wn^2 / (s^2 + 2 zeta wn s + wn^2) (unity DC gain, so it
+// changes the plant's order to 4 but not G(0)); the disturbance d is a load force and does not pass
+// through that mode.
 //
-// Every non-ideality is off at its zero/false default; paper() is the ideal paper plant. validate() says
-// what is wrong with a config (Plant asserts a valid one).
+// Every non-ideality is off at its zero/false default; paper() is the ideal paper plant. validate()
+// says what is wrong with a config (Plant asserts a valid one).
 #pragma once
 
 #include <cstdint>
@@ -23,11 +25,13 @@ namespace sea::plant {
 enum class DisturbanceKind : uint8_t { kNone, kStep, kSine, kRandom };
 
 // The input disturbance d(t), in u units, with t measured from the profile's start (see
-// Plant::set_disturbance): 0 before start_s and after start_s + duration_s (duration_s == 0: forever).
-//   kStep:   amplitude                                             (the paper's test: 200 at start_s = 1 s)
+// Plant::set_disturbance): 0 before start_s and after start_s + duration_s (duration_s == 0:
+// forever).
+//   kStep:   amplitude (the paper's test: 200 at start_s = 1 s)
 //   kSine:   amplitude sin(2 pi frequency_hz (t - start_s))
-//   kRandom: amplitude * N(0,1), a new Gaussian value every hold_s, held in between (band-limited to about
-//            1 / (2 hold_s) Hz); repeatable: drawn from its own stream seeded by Plant's seed.
+//   kRandom: amplitude * N(0,1), a new Gaussian value every hold_s, held in between
+//            (band-limited to about 1 / (2 hold_s) Hz); repeatable: drawn from its own stream
+//            seeded by the Plant's seed.
 struct DisturbanceConfig {
   DisturbanceKind kind = DisturbanceKind::kNone;
   double amplitude = 0.0;     // u units (N in the paper); for kRandom the standard deviation
@@ -35,9 +39,10 @@ struct DisturbanceConfig {
   double duration_s = 0.0;    // 0 = until the end
   double frequency_hz = 0.0;  // kSine only
   double hold_s = 0.01;       // kRandom only: time each random value is held
-  // For the virtual SEA (sea::sim), which starts the profile when a device activity begins: false = only
-  // controller runs see it (the paper's test), so a chirp identifies the undisturbed plant; true = chirps
-  // too (to test identification under a load disturbance). The Plant itself ignores this flag.
+  // For the virtual SEA (sea::sim), which starts the profile when a device activity begins: false =
+  // only controller runs see it (the paper's test), so a chirp identifies the undisturbed plant;
+  // true = chirps too (to test identification under a load disturbance). The Plant itself ignores
+  // this flag.
   bool during_chirp = false;
 };
 
@@ -52,19 +57,21 @@ struct PlantConfig {
   // Actuator.
   double u_max = 0.0;               // |u| clamp before the plant; 0 = no saturation
   double coulomb_friction_n = 0.0;  // Coulomb/stiction force on the screw; 0 = off
-  double friction_substep_s = 1e-4; // integration sub-step while friction is on (stick-slip resolution)
-  double fast_mode_hz = 0.0;        // natural frequency of the unmodelled actuator mode; 0 = off
-  double fast_mode_damping = 0.7;   // its damping ratio zeta
+  // Integration sub-step while friction is on (resolves stick-slip within a sample).
+  double friction_substep_s = 1e-4;
+  double fast_mode_hz = 0.0;       // natural frequency of the unmodelled actuator mode; 0 = off
+  double fast_mode_damping = 0.7;  // its damping ratio zeta
 
   // Sensor.
-  double noise_std = 0.0;           // white Gaussian noise on y (y units, standard deviation); 0 = off
-  int adc_bits = 0;                 // 0 = no quantization
-  double adc_range = 0.0;           // full span of the ADC in y units: codes cover [-range/2, range/2)
-  bool one_sample_delay = false;    // measure() returns the reading taken at the previous advance()
+  double noise_std = 0.0;  // white Gaussian noise on y (y units, standard deviation); 0 = off
+  int adc_bits = 0;        // 0 = no quantization
+  double adc_range = 0.0;  // full span of the ADC in y units: codes cover [-range/2, range/2)
+  bool one_sample_delay = false;  // measure() returns the reading taken at the previous advance()
 
   DisturbanceConfig disturbance;
 
-  // m = 1/|b0|, b = a1 m, k = a0 m, input_gain = 1, output_gain = sign(b0): G = b0/(s^2 + a1 s + a0).
+  // m = 1/|b0|, b = a1 m, k = a0 m, input_gain = 1, output_gain = sign(b0),
+  // so that G = b0 / (s^2 + a1 s + a0).
   static PlantConfig from_transfer_function(double b0, double a1, double a0);
   // The paper's G(s) = 0.6945 / (s^2 + 21.57 s + 49.95), every non-ideality off.
   static PlantConfig paper();
@@ -74,11 +81,11 @@ struct PlantConfig {
   double a1() const { return damping_n_s_per_m / mass_kg; }
   double a0() const { return stiffness_n_per_m / mass_kg; }
 
-  // Ok, or kInvalid naming the first bad field: non-finite anything; mass_kg <= 0; damping or stiffness
-  // < 0; input_gain or output_gain == 0; u_max, coulomb_friction_n, noise_std, fast_mode_hz < 0;
-  // friction_substep_s <= 0; fast_mode_damping <= 0 when the mode is on; adc_bits outside 0..24 or
-  // adc_range <= 0 when adc_bits > 0; disturbance: amplitude/start_s/duration_s non-finite or negative
-  // times, kSine with frequency_hz <= 0, kRandom with hold_s <= 0.
+  // Ok, or kInvalid naming the first bad field: non-finite anything; mass_kg <= 0; damping or
+  // stiffness < 0; input_gain or output_gain == 0; u_max, coulomb_friction_n, noise_std,
+  // fast_mode_hz < 0; friction_substep_s <= 0; fast_mode_damping <= 0 when the mode is on; adc_bits
+  // outside 0..24 or adc_range <= 0 when adc_bits > 0; disturbance: amplitude/start_s/duration_s
+  // non-finite or negative times, kSine with frequency_hz <= 0, kRandom with hold_s <= 0.
   Result<void> validate() const;
 };
 
