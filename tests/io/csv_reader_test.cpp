@@ -149,3 +149,27 @@ TEST(CsvReader, ReadsAFileAndReportsAMissingOne) {
 
 }  // namespace
 }  // namespace sea::io
+
+namespace sea::io {
+namespace {
+
+TEST(CsvReader, ReadLogCanUseOneColumnTwice) {
+  const auto path = std::filesystem::temp_directory_path() / "sea_csv_reader_twice.csv";
+  {
+    std::ofstream f(path);
+    f << "t,u,y\n0,1,2\n0.001,3,4\n";
+  }
+  auto log = read_log(path.string(), LogColumns{"t", "y", "y", "seq"});
+  ASSERT_TRUE(log) << log.error().message;
+  EXPECT_EQ(log->u, (std::vector<double>{2, 4}));
+  EXPECT_EQ(log->y, (std::vector<double>{2, 4}));
+  EXPECT_EQ(log->t, (std::vector<double>{0, 0.001}));
+  EXPECT_TRUE(log->seq.empty());
+  auto missing = read_log(path.string(), LogColumns{"t", "force", "y", "seq"});
+  ASSERT_FALSE(missing);
+  EXPECT_TRUE(missing.error().message.find("no column 'force'") != std::string::npos);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace sea::io

@@ -48,11 +48,16 @@ void fft_radix2(std::vector<std::complex<double>>* a) {
   // Twiddles from one table (computed directly, no accumulated rotation error), and the butterflies in
   // real arithmetic: std::complex's operator* checks for inf/NaN through a library call (C99 Annex G)
   // unless -ffast-math, which made the Welch FRF of 60 000 samples five times slower.
-  std::vector<double> wr(n / 2), wi(n / 2);
-  for (std::size_t k = 0; k < n / 2; ++k) {
-    const double angle = -2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(n);
-    wr[k] = std::cos(angle);
-    wi[k] = std::sin(angle);
+  // The Welch loop calls this for every segment at one size, so the table is kept per thread.
+  thread_local std::vector<double> wr, wi;
+  if (wr.size() != n / 2) {
+    wr.resize(n / 2);
+    wi.resize(n / 2);
+    for (std::size_t k = 0; k < n / 2; ++k) {
+      const double angle = -2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(n);
+      wr[k] = std::cos(angle);
+      wi[k] = std::sin(angle);
+    }
   }
   double* d = reinterpret_cast<double*>(v.data());  // std::complex<double> is layout-compatible with double[2]
   for (std::size_t len = 2; len <= n; len <<= 1) {

@@ -1,11 +1,18 @@
 #include "sea/identify/residual_tests.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <cstdio>
 
+#include <Eigen/Eigenvalues>
+
 namespace sea::identify {
 namespace {
+
+// Eigenvalues of the input's correlation matrix below this share of the largest are treated as zero: they
+// are at the level of the estimation noise of r_uu itself for records of 10^3 - 10^5 samples.
+constexpr double kRankTolerance = 1e-6;
 
 // Upper 99 % point of chi^2(k) by the Wilson-Hilferty cube approximation (within 0.1 % for k >= 10).
 double chi2_99(int k) {
@@ -64,7 +71,37 @@ ResidualTestResult test_residuals(const Eigen::VectorXd& e_in, const Eigen::Vect
   r.portmanteau_q = static_cast<double>(e.size()) * r.autocorrelation.tail(lags).squaredNorm();
   r.portmanteau_limit = chi2_99(lags);
   r.autocorrelation_pass = r.autocorrelation_outside <= 1 && r.portmanteau_q <= r.portmanteau_limit;
-  r.cross_correlation_pass = r.cross_correlation_outside <= (2 * lags + 1) / 25;
+  // Independence: Ljung's chi^2 test on the whole cross-correlation vector. Under the hypothesis
+  // (e white, independent of u) sqrt(N) r_eu ~ N(0, R_u) with R_u the Toeplitz matrix of u's normalized
+  // autocorrelation over the lag span, so xi = N r' R_u^+ r ~ chi^2(rank R_u). For a smooth input R_u is
+  // nearly singular (neighbouring lags carry the same information); the pseudo-inverse keeps the
+  // directions whose eigenvalue is above kRankTolerance of the largest, and the degrees of freedom follow.
+  const int m = 2 * lags + 1;
+  Eigen::MatrixXd ru(m, m);
+  if (uu > 0.0) {
+    Eigen::VectorXd ruu(m);
+    for (int k = 0; k < m; ++k) ruu(k) = lagged_dot(u, u, k) / uu;
+    for (int i = 0; i < m; ++i) {
+      for (int j = 0; j < m; ++j) ru(i, j) = ruu(std::abs(i - j));
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(ru);
+    const Eigen::VectorXd lambda = eig.eigenvalues();
+    double lmax = 0.0;  // a loop, not maxCoeff(): GCC 12 at -O3 warns inside Eigen's reduction here
+    for (int k = 0; k < m; ++k) lmax = std::max(lmax, lambda(k));
+    const Eigen::VectorXd proj = eig.eigenvectors().transpose() * r.cross_correlation;
+    double xi = 0.0;
+    int dof = 0;
+    for (int k = 0; k < m; ++k) {
+      if (lambda(k) > kRankTolerance * lmax) {
+        xi += proj(k) * proj(k) / lambda(k);
+        ++dof;
+      }
+    }
+    r.cross_chi2 = static_cast<double>(e.size()) * xi;
+    r.cross_chi2_dof = dof;
+    r.cross_chi2_limit = chi2_99(std::max(dof, 1));
+  }
+  r.cross_correlation_pass = r.cross_chi2 <= r.cross_chi2_limit;
   return r;
 }
 
@@ -75,7 +112,8 @@ std::string ResidualTestResult::verdict() const {
        " lags outside, Q " + fmt(portmanteau_q) + " vs " + fmt(portmanteau_limit) + "), ";
   s += cross_correlation_pass ? "independent of u" : "CORRELATED with u";
   s += " (max |r_eu| " + fmt(cross_correlation_max) + ", " + std::to_string(cross_correlation_outside) +
-       " lags outside): ";
+       " lags outside, chi2 " + fmt(cross_chi2) + " vs " + fmt(cross_chi2_limit) + " at " +
+       std::to_string(cross_chi2_dof) + " dof): ";
   s += pass() ? "PASS" : "FAIL";
   return s;
 }

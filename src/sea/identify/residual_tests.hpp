@@ -8,9 +8,13 @@
 //     Q = N sum_{k=1..L} r_ee(k)^2 below the 99 % point of chi^2(L). With 25 lags each at 99 % one excursion
 //     is expected by chance in 22 % of perfect models (two in 3 %); Q catches residuals whose colour shows
 //     at one strong lag only (an MA(1) error has a single big r_ee(1)).
-//   independence: at most (2L+1)/25 lags (2 of 51) outside the band. No chi^2 here: for a smooth input such
-//     as a chirp the r_eu(k) of neighbouring lags are strongly correlated, so their squares do not add up
-//     to a chi^2; a model that misses input dynamics puts a run of lags outside, not one or two.
+//   independence: Ljung's chi^2 test over all 2L+1 lags: xi = N r_eu' R_u^+ r_eu, with R_u the Toeplitz
+//     matrix of u's normalized autocorrelation, below the 99 % point of chi^2(rank R_u). Counting lags
+//     outside the band does not work here: for a smooth input such as a chirp neighbouring r_eu(k) are
+//     nearly the same number, so one chance excursion puts a run of lags outside (a correct model then
+//     "failed" in 5 % of runs), while for a white input 51 independent lags put one or two outside by
+//     chance. The pseudo-inverse drops the directions a smooth input does not excite (eigenvalues below
+//     1e-6 of the largest) and the degrees of freedom follow.
 // A failed whiteness test says the noise is coloured or the model misses dynamics; a failed independence
 // test says the model misses input-to-output dynamics (wrong order, wrong delay).
 // r_ee(0) = 1 is not tested.
@@ -38,6 +42,9 @@ struct ResidualTestResult {
   int cross_correlation_outside = 0;
   double portmanteau_q = 0.0;        // N sum r_ee(k)^2, k = 1..max_lag
   double portmanteau_limit = 0.0;    // 99 % point of chi^2(max_lag)
+  double cross_chi2 = 0.0;           // N r_eu' R_u^+ r_eu
+  int cross_chi2_dof = 0;            // rank of R_u used
+  double cross_chi2_limit = 0.0;     // 99 % point of chi^2(dof)
   bool autocorrelation_pass = true;
   bool cross_correlation_pass = true;
 

@@ -204,13 +204,17 @@ Result<CsvTable> read_csv(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) return fail(ErrorCode::kFileNotFound, path + ": cannot open: " + std::strerror(errno));
   std::string text;
-  char chunk[1 << 16];
-  std::size_t got = 0;
   if (std::fseek(f, 0, SEEK_END) == 0) {
     const long size = std::ftell(f);
-    if (size > 0) text.reserve(static_cast<std::size_t>(size));
     std::rewind(f);
+    if (size > 0) {
+      text.resize(static_cast<std::size_t>(size));
+      text.resize(std::fread(text.data(), 1, text.size(), f));
+    }
   }
+  // Whatever the size query missed (a pipe, a file still growing) is appended in chunks.
+  char chunk[1 << 14];
+  std::size_t got = 0;
   while ((got = std::fread(chunk, 1, sizeof chunk, f)) > 0) text.append(chunk, got);
   const bool failed = std::ferror(f) != 0;
   std::fclose(f);
@@ -239,7 +243,30 @@ Result<LogSignals> select_log(const CsvTable& table, const LogColumns& names) {
 Result<LogSignals> read_log(const std::string& path, const LogColumns& names) {
   auto table = read_csv(path);
   if (!table) return std::unexpected(table.error());
-  return select_log(*table, names);
+  // Check the names on the table, then move the columns out instead of copying them.
+  for (const std::string* name : {&names.time, &names.input, &names.output}) {
+    if (auto c = table->column(*name); !c) return std::unexpected(c.error());
+  }
+  LogSignals out;
+  out.path = table->path;
+  out.metadata = std::move(table->metadata);
+  out.lines = std::move(table->lines);
+  // Moves each column out; a column named twice (e.g. --input-col y) is copied from where it went.
+  std::vector<const std::vector<double>*> owner(table->columns.size(), nullptr);
+  auto take = [&](const std::string& name, std::vector<double>* dst) {
+    const auto c = static_cast<std::size_t>(table->find(name));
+    if (owner[c]) {
+      *dst = *owner[c];
+    } else {
+      *dst = std::move(table->columns[c]);
+      owner[c] = dst;
+    }
+  };
+  take(names.time, &out.t);
+  take(names.input, &out.u);
+  take(names.output, &out.y);
+  if (!names.seq.empty() && table->find(names.seq) >= 0) take(names.seq, &out.seq);
+  return out;
 }
 
 }  // namespace sea::io
