@@ -19,8 +19,13 @@ namespace {
 
 // Below this fit % (or with poles this lightly damped) the local path alone is not trusted and the
 // global stage runs too. 90 % is what a clean chirp experiment reaches easily (the paper plant at 5
-// % noise gives ~95 %); a resonance with zeta < 0.3 is where SRIVC's start most often lands in a
-// neighbouring minimum.
+// % noise gives ~95 %). Around a resonance with zeta < 0.3 the output-error cost has narrow valleys
+// and a local start on the wrong side stalls (global_test.cpp shows starts that do); SRIVC's start
+// was good in every resonant case we tried, so there the global stage is mostly a check that costs
+// ~1 ms per 1000 samples. Pairs damped less than the global search can represent
+// (GlobalOptions::min_damping, 0.005) do not trigger it: in practice they are near pole-zero
+// cancellations of an over-parametrized structure (seen with 4 poles on second-order data), not a
+// resonance the search could improve on.
 constexpr double kGlobalFitPercent = 90.0;
 constexpr double kResonantDamping = 0.3;
 
@@ -126,7 +131,7 @@ class Fitter {
     } else {
       const double fp = fit_percent(data_.y, local->y_sim);
       const double zeta = min_damping(theta_to_tf(st, local->theta).den);
-      if (zeta < kResonantDamping)
+      if (zeta < kResonantDamping && zeta >= GlobalOptions{}.min_damping)
         reason = "lightly damped poles (zeta " + format_g(zeta) + ")";
       else if (fp < kGlobalFitPercent)
         reason = "a poor local fit (" + format_g(fp) + " %)";
@@ -238,10 +243,16 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
       bool moved = false;
       for (int d = best->structure.delay_samples + dir; d >= 0 && d <= options.max_delay_samples;
            d += dir) {
+        // A delay is one more parameter: a neighbour must lower the SSR by more than 2 sigma^2 (the
+        // AIC price of a parameter), i.e. the cost by sigma^2, or the walk stops. Without this an
+        // over-parametrized structure, whose cost is nearly flat in the delay, walks far for
+        // nothing.
+        const double sigma2 = 2.0 * best->fit.cost / static_cast<double>(data.size() - p);
+        const double better_than = best->fit.cost - sigma2;
         const auto predicted = fitter.predicted_cost(d, best->fit.theta);
-        if (!predicted || !(*predicted < best->fit.cost)) break;
+        if (!predicted || !(*predicted < better_than)) break;
         auto c = fitter.refit(d, best->fit.theta);
-        if (!c || !(c->fit.cost < best->fit.cost)) break;
+        if (!c || !(c->fit.cost < better_than)) break;
         c->method = best->method;
         c->global_ran = best->global_ran;
         c->global_reason = best->global_reason;
