@@ -259,6 +259,21 @@ TEST_F(SeaIdentify, RanksOrdersAndKeepsTheTrueOne) {
   EXPECT_EQ(m->num.size(), 1U) << r.out;
 }
 
+TEST_F(SeaIdentify, IdentifiesThePaperPlantFromTheExampleLogInData) {
+  const std::string log = SEA_SOURCE_DIR "/data/chirp_paper.csv";  // sea-chirp on the virtual SEA
+  if (!fs::exists(log)) GTEST_SKIP() << log << " not there yet";
+  const std::string model = (dir_ / "m.json").string();
+  const ToolRun r = run("'" + log + "' -o '" + model + "'");
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  auto m = sea::io::read_model(model);
+  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_EQ(m->den.size(), 3U);
+  EXPECT_NEAR(m->num[0], 0.6945, 0.01 * 0.6945);
+  EXPECT_NEAR(m->den[1], 21.57, 0.01 * 21.57);
+  EXPECT_NEAR(m->den[2], 49.95, 0.01 * 49.95);
+  EXPECT_TRUE(m->metrics.residuals.autocorrelation_pass);
+}
+
 TEST_F(SeaIdentify, PrintsTheExportWithoutAnOutputFile) {
   ChirpLog c;
   c.duration_s = 10.0;
