@@ -107,6 +107,22 @@ TEST(FitTransferFunction, RunsTheGlobalStageForALightlyDampedResonanceAndSaysSo)
   EXPECT_LE(r->cost, local->cost * (1.0 + 1e-9));
 }
 
+// A longer record (24 s) runs the global search on a 3x coarser copy of the data; the full-rate
+// refinement still lands on the optimum, whichever path wins.
+TEST(FitTransferFunction, KeepsTheOptimumWhenTheGlobalSearchRunsOnACoarserCopy) {
+  const double wn = 2.0 * std::numbers::pi * 6.0;
+  const Eigen::VectorXd u = linear_chirp(24000, 1e-3, 0.1, 20.0, 1.0);
+  const Dataset d = make_data(resonant_plant(wn, 0.12), u, 1e-3, 2, 0.05, 12);
+  FitOptions o;
+  o.delay_samples = 2;
+  const auto r = fit_transfer_function(d, o);
+  ASSERT_TRUE(r.has_value()) << r.error().message;
+  EXPECT_TRUE(r->global_ran);
+  EXPECT_LT(std::abs(r->theta(1) - 2.0 * 0.12 * wn), 3.0 * r->std(1));
+  EXPECT_LT(std::abs(r->theta(2) - wn * wn), 3.0 * r->std(2));
+  EXPECT_GT(r->fit_percent, 94.0);
+}
+
 // Short noisy records (3 s, 10 % noise), 30 seeds: the truth lies within 3 reported sigma
 // essentially always, and the normalized errors have about unit spread (the sigmas are neither
 // optimistic nor inflated).

@@ -53,6 +53,35 @@ std::string format_g(double v) {
   return buf;
 }
 
+// The global search only has to find the right basin, so it may run on fewer samples: every r-th
+// output sample and the mean of the input over each block of r, held (ZOH) at r T. That model error
+// is O((w r T)^2) for the dynamics w the input excites; r is chosen so the coarse Nyquist stays 10x
+// above the input's RMS frequency (and at least 8000 samples remain): r = 4 for the paper's 1 kHz,
+// 0.1-20 Hz chirp, 4x less search time. Poles above the coarse Nyquist are then outside the search
+// box (the full-rate refinement can still move there).
+int decimation_for_search(const Dataset& data) {
+  const double w_u = default_filter_cutoff_rad_s(data);
+  const double t = data.sample_time_s;
+  const double by_band = std::numbers::pi / (10.0 * w_u * t);
+  const double by_length = static_cast<double>(data.size()) / 8000.0;
+  const double r = std::floor(std::min(by_band, by_length));
+  return r >= 2.0 ? static_cast<int>(std::min(r, 64.0)) : 1;
+}
+
+Dataset coarse_copy(const Dataset& data, int r) {
+  const Eigen::Index blocks = data.size() / r;
+  Dataset c;
+  c.u.resize(blocks);
+  c.y.resize(blocks);
+  c.sample_time_s = data.sample_time_s * r;
+  c.t0_s = data.t0_s;
+  for (Eigen::Index j = 0; j < blocks; ++j) {
+    c.u(j) = data.u.segment(j * r, r).mean();
+    c.y(j) = data.y(j * r);
+  }
+  return c;
+}
+
 struct Candidate {
   OeFitResult fit;
   OeStructure structure;
@@ -143,10 +172,16 @@ class Fitter {
       return Candidate{std::move(*local), st, "srivc+oe(ceres)", false, {}, std::move(warnings)};
     }
 
+    // The search runs on a coarser copy of the record (see coarse_copy()); its continuous-time
+    // result is a start at the full rate as it is, and the refinement below uses every sample.
     OeStructure st0 = st;
     st0.estimate_initial_state = false;
-    const OeSimulator sim0(st0, data_.u, data_.sample_time_s);
-    auto g = global_pole_search(sim0, data_.y);
+    const int r = decimation_for_search(data_);
+    const Dataset coarse = r > 1 ? coarse_copy(data_, r) : Dataset{};
+    const Dataset& search_data = r > 1 ? coarse : data_;
+    st0.delay_samples = (delay + r / 2) / r;
+    const OeSimulator sim0(st0, search_data.u, search_data.sample_time_s);
+    auto g = global_pole_search(sim0, search_data.y);
     std::optional<OeFitResult> global;
     if (g) {
       Eigen::VectorXd theta0 = Eigen::VectorXd::Zero(st.num_parameters());
