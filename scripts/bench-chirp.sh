@@ -28,33 +28,33 @@ start_sim() {  # start_sim ARGS... ; sets PTY
 }
 stop_sim() { kill "${sims[-1]}" 2>/dev/null || true; wait "${sims[-1]}" 2>/dev/null || true; unset 'sims[-1]'; }
 
-# run_chirp OUT ARGS... ; prints "<wall s> <logged> <missing>"
+# run_chirp OUT ARGS... ; prints "<wall s> <cpu s of sea-chirp> <logged> <missing>"
 run_chirp() {
   local out="$1"; shift
-  local t0 t1
-  t0=$(date +%s.%N)
-  "$chirp" --config configs/chirp.json -o "$out" --force "$@" 2> "$tmp/chirp.err" || true
-  t1=$(date +%s.%N)
-  local logged missing
+  /usr/bin/time -o "$tmp/time" -f "%e %U %S" \
+    "$chirp" --config configs/chirp.json -o "$out" --force "$@" 2> "$tmp/chirp.err" || true
+  local wall user sys logged missing
+  read -r wall user sys < "$tmp/time"
   logged=$(sed -n 's/.*logged \([0-9]*\) samples.*/\1/p' "$tmp/chirp.err" | head -1)
   missing=$(sed -n 's/.*(\([0-9]*\) missing.*/\1/p' "$tmp/chirp.err" | head -1)
-  echo "$(echo "$t1 - $t0" | bc -l | xargs printf '%.2f') ${logged:-?} ${missing:-?}"
+  echo "$wall $(echo "$user + $sys" | bc -l) ${logged:-?} ${missing:-?}"
 }
 
 echo "sea-chirp figures ($(nproc) cores, $(date -u +%FT%TZ))"
-read -r w n m < <(run_chirp "$tmp/a.csv" --port sim --sim-config "$tmp/ideal.json" --duration-s 60 --settle-s 0 --rate-hz 1000 -q)
-echo "60 s chirp at 1 kHz, --port sim:          ${w} s wall  ($(echo "60 / $w" | bc -l | xargs printf '%.0f')x real time), $n samples, $m missing"
+echo "(machine load now: $(cut -d' ' -f1-3 /proc/loadavg); wall times on a loaded machine are upper bounds)"
+read -r w c n m < <(run_chirp "$tmp/a.csv" --port sim --sim-config "$tmp/ideal.json" --duration-s 60 --settle-s 0 --rate-hz 1000)
+echo "60 s chirp at 1 kHz, --port sim:          ${w} s wall, ${c} s CPU  ($(echo "60 / $w" | bc -l | xargs printf '%.0f')x real time), $n samples, $m missing"
 start_sim --fast
-read -r w n m < <(run_chirp "$tmp/b.csv" --port "$PTY" --duration-s 60 --settle-s 0 --rate-hz 1000 -q)
-echo "60 s chirp at 1 kHz, PTY sea-sim --fast:  ${w} s wall  ($(echo "60 / $w" | bc -l | xargs printf '%.0f')x real time), $n samples, $m missing"
+read -r w c n m < <(run_chirp "$tmp/b.csv" --port "$PTY" --duration-s 60 --settle-s 0 --rate-hz 1000)
+echo "60 s chirp at 1 kHz, PTY sea-sim --fast:  ${w} s wall, ${c} s CPU in sea-chirp  ($(echo "60 / $w" | bc -l | xargs printf '%.0f')x real time), $n samples, $m missing"
 stop_sim
 start_sim --baud 921600
-read -r w n m < <(run_chirp "$tmp/c.csv" --port "$PTY" --duration-s 10 --settle-s 0 --rate-hz 1000 -q)
+read -r w c n m < <(run_chirp "$tmp/c.csv" --port "$PTY" --duration-s 10 --settle-s 0 --rate-hz 1000)
 echo "10 s chirp at 1 kHz, PTY real time, 921600 baud: $n samples logged, $m missing"
 stop_sim
 for d in 1 2 3 4; do
   start_sim --baud 115200
-  read -r w n m < <(run_chirp "$tmp/d$d.csv" --port "$PTY" --duration-s 10 --settle-s 0 --rate-hz 1000 --decimate "$d" -q)
+  read -r w c n m < <(run_chirp "$tmp/d$d.csv" --port "$PTY" --duration-s 10 --settle-s 0 --rate-hz 1000 --decimate "$d")
   echo "10 s chirp at 1 kHz, PTY real time, 115200 baud, --decimate $d: $n frames logged ($(( 1000 / d )) Hz), $m samples missing"
   stop_sim
 done

@@ -493,7 +493,19 @@ int main(int argc, char** argv) {
     if (recorder.stats().samples != last_count) {
       last_count = recorder.stats().samples;
       last_data_wall = now;
-    } else if (now - last_data_wall > 2.0) {
+    } else if (now - last_data_wall > 0.3 && session.reported_state()) {
+      // Telemetry stopped and a ping reply says why: on a lossy link the last frame or the FAULT frame
+      // itself may have been lost.
+      if (*session.reported_state() == sea::device::State::kIdle) break;
+      if (*session.reported_state() == sea::device::State::kFault) {
+        progress.finish();
+        (void)writer->close();
+        return fail_line(std::string("the device stopped on a fault: ") +
+                             sea::device::to_string(session.reported_fault()) + kept(),
+                         kExitFault);
+      }
+    }
+    if (now - last_data_wall > 2.0) {
       progress.finish();
       (void)session.stop();
       (void)writer->close();
@@ -509,7 +521,13 @@ int main(int argc, char** argv) {
 
   // ---- summary ----------------------------------------------------------------------------------------
   const auto& s = recorder.stats();
-  const uint64_t missing = session.stats().missing_samples;
+  // Gaps inside the log, plus frames lost after the last one that arrived.
+  uint64_t missing = session.stats().missing_samples;
+  if (s.samples > 0 && last_seq + 1 < planned) {
+    missing += (planned - 1 - last_seq + p.decimate - 1) / p.decimate;
+  } else if (s.samples == 0) {
+    missing += (planned + p.decimate - 1) / p.decimate;
+  }
   std::ostringstream out;
   out << "sea-chirp: logged " << s.samples << " samples to " << output << " in " << fmt(wall_elapsed, 3)
       << " s (" << missing << " missing";
@@ -522,10 +540,18 @@ int main(int argc, char** argv) {
   out << "; device clock vs sample index: " << fmt(s.max_t_error_s * 1e6, 3) << " us at most\n";
   if (!quiet) std::cerr << out.str();
   if (missing > 0) {
-    std::cerr << "sea-chirp: warning: " << missing
-              << " samples missing (sequence gaps): the link is too slow or noisy for this rate; use "
-                 "--decimate "
-              << (p.decimate * 2) << ", a higher --baud, a lower --rate-hz, or a shorter cable\n";
+    // A telemetry frame is at most 23 bytes, 230 bits with start and stop bits; 5% margin for replies.
+    const double bits_per_s = 230.0 * 1.05 * p.sample_rate_hz;
+    const auto needed = static_cast<uint64_t>(std::ceil(bits_per_s / cfg.baud));
+    std::cerr << "sea-chirp: warning: " << missing << " samples missing (sequence gaps): the link is too "
+              << "slow or noisy for this rate";
+    if (port != "sim" && needed > p.decimate) {
+      std::cerr << "; at " << cfg.baud << " baud, " << p.sample_rate_hz << " Hz needs --decimate "
+                << needed << " or more (or a higher --baud)";
+    } else {
+      std::cerr << "; try a higher --decimate, a lower --rate-hz, or a shorter cable / another USB port";
+    }
+    std::cerr << "\n";
     if (strict) exit_code = kExitLink;
   }
   if (s.saturated > 0) {

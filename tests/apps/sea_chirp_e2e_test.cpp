@@ -136,6 +136,37 @@ TEST(SeaChirpE2e, RealTimePtyLosesNothingAt921600Baud) {
   expect_exact_log(out, p);
 }
 
+TEST(SeaChirpE2e, At115200BaudDecimateThreeLosesNothing) {
+  Process sim(kSim, {"--config", ideal_sim_config(), "--baud", "115200"});
+  const std::string pty = sim.first_line(10.0);
+  ASSERT_FALSE(pty.empty()) << sim.err();
+  const std::string out = out_path("pty_115200_d3.csv");
+  auto flags = chirp_flags(short_chirp(1.0f));
+  flags[19] = "3";  // --decimate
+  auto r = run(kChirp, concat({"--port", pty, "-o", out, "--strict", "--baud", "115200"}, flags));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("(0 missing"), std::string::npos) << r.err;
+  auto log = io::read_log(out);
+  ASSERT_TRUE(log.has_value());
+  EXPECT_EQ(log->t.size(), 501u) << "every 3rd of 1500 samples, and the last one";
+}
+
+TEST(SeaChirpE2e, At115200BaudEverySampleIsTooMuchAndStrictSaysSo) {
+  Process sim(kSim, {"--config", ideal_sim_config(), "--baud", "115200"});
+  const std::string pty = sim.first_line(10.0);
+  ASSERT_FALSE(pty.empty()) << sim.err();
+  const std::string out = out_path("pty_115200_d1.csv");
+  auto r = run(kChirp, concat({"--port", pty, "-o", out, "--strict", "--baud", "115200"},
+                              chirp_flags(short_chirp(1.0f))));
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_NE(r.err.find("samples missing"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--decimate 3"), std::string::npos) << "advice with the number: " << r.err;
+  auto log = io::read_log(out);
+  ASSERT_TRUE(log.has_value()) << log.error().message;
+  EXPECT_GT(log->t.size(), 500u);
+  EXPECT_LT(log->t.size(), 1500u);
+}
+
 TEST(SeaChirpE2e, CtrlCStopsTheDeviceAndLeavesAValidPartialLog) {
   Process sim(kSim, {"--config", ideal_sim_config()});
   const std::string pty = sim.first_line(10.0);
