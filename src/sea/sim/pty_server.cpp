@@ -143,7 +143,13 @@ void PtyServer::run_samples(double wall_s) {
     sea_->step_sample();
     ++stats_.samples;
     ++steps;
-    if (!connected_) sea_->discard_output();
+    if (!connected_) {
+      sea_->discard_output();
+    } else if (!fast && sea_->tx_pending() >= options_.uart_buffer_bytes / 2) {
+      // A burst of catch-up samples (the process was not scheduled for a while): drain as the UART would
+      // have during those samples, so only a host that really stops reading loses telemetry.
+      (void)write_host();
+    }
   }
 }
 
