@@ -1,0 +1,152 @@
+// sea-design as a user runs it: the built tool on a model.json or --num/--den. The paper's model must give the
+// paper's gains, a controller.json that read_controller (and so the device's validate) accepts with its
+// prediction, and every bad input must give exit code 3 (bad usage 2) with one line on stderr.
+#include <sys/wait.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "sea/io/controller_json.hpp"
+#include "sea/io/model_json.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kTool = SEA_BINARY_DIR "/apps/sea-design/sea-design";
+
+struct ToolRun {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+class SeaDesign : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("sea_design_e2e_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  ToolRun run(const std::string& args) {
+    const fs::path out = dir_ / "stdout.txt";
+    const fs::path err = dir_ / "stderr.txt";
+    const std::string cmd = kTool + " " + args + " >" + out.string() + " 2>" + err.string();
+    const int status = std::system(cmd.c_str());
+    ToolRun r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(out);
+    r.err = slurp(err);
+    return r;
+  }
+
+  fs::path write_paper_model() {
+    sea::io::ModelDocument m;
+    m.num = {0.6945};
+    m.den = {1.0, 21.57, 49.95};
+    m.parameters = {{"b0", 0.6945, 0.005}, {"a1", 21.57, 0.1}, {"a0", 49.95, 0.3}};
+    m.noise_std = 0.002;
+    const fs::path p = dir_ / "model.json";
+    EXPECT_TRUE(sea::io::write_model(m, p.string()));
+    return p;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(SeaDesign, PaperModelGivesThePapersGainsAndAControllerTheDeviceAccepts) {
+  const fs::path model = write_paper_model();
+  const fs::path out = dir_ / "controller.json";
+  const ToolRun r = run(model.string() + " -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("K = [29.95, 12.57]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ISMC+DOB sign"), std::string::npos);
+  EXPECT_NE(r.out.find("-3sigma"), std::string::npos);  // perturbed plants from the model's sigmas
+  auto doc = sea::io::read_controller(out.string());
+  ASSERT_TRUE(doc) << doc.error().message;
+  EXPECT_FLOAT_EQ(doc->params.k[0], 29.95f);
+  EXPECT_EQ(doc->model_fnv1a64, sea::io::fnv1a64_hex(slurp(model)));
+  ASSERT_TRUE(doc->has_prediction);
+  EXPECT_EQ(doc->predicted.measurement, "y");
+  EXPECT_LT(doc->predicted.metrics.max_abs_e, 1.0);
+  EXPECT_NEAR(doc->predicted.full_state_metrics.max_abs_e, 0.55, 0.05);
+  EXPECT_NEAR(doc->predicted.mean_d_e_steady, 200.0, 5.0);
+}
+
+TEST_F(SeaDesign, FlagsSelectTheImplicitLawAndAFixedDmax) {
+  const fs::path out = dir_ / "c.json";
+  const ToolRun r = run("--num 0.6945 --den 1,21.57,49.95 --switching implicit --dmax 250 --q-cutoff-hz auto -o " +
+                        out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto doc = sea::io::read_controller(out.string());
+  ASSERT_TRUE(doc) << doc.error().message;
+  EXPECT_EQ(doc->params.switching, sea::device::Switching::kImplicit);
+  EXPECT_EQ(doc->params.dmax_policy, sea::device::DmaxPolicy::kFixed);
+  EXPECT_FLOAT_EQ(doc->params.d_max, 250.0f);
+  EXPECT_GT(doc->design.q_cutoff_hz, 5.0);
+  EXPECT_GE(doc->design.robust_margin, 0.3);
+}
+
+TEST_F(SeaDesign, BadInputsExitWithThreeAndOneLine) {
+  const fs::path out = dir_ / "never.json";
+  for (const std::string& args :
+       {std::string("/nonexistent/model.json"), std::string("--num 0.6945 --den 1,21.57,-49.95"),
+        std::string("--num 0.6945 --den 1,21.57,49.95 --poles=-4,3"),
+        std::string("--num 0.6945 --den 1,21.57,49.95 --q-cutoff-hz 100"),
+        std::string("--num 0.6945 --den 1,21.57,49.95 --dmax -1")}) {
+    const ToolRun r = run(args + " -o " + out.string());
+    EXPECT_EQ(r.code, 3) << args << "\n" << r.err;
+    EXPECT_EQ(r.err.find("sea-design: error: "), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << args;
+  }
+  std::ofstream(dir_ / "broken.json") << "{\"format\": \"sea-model\", \"version\": 1, \"num\": [1]";
+  EXPECT_EQ(run((dir_ / "broken.json").string()).code, 3);
+  std::ofstream(dir_ / "cfg.json") << "{\"dob\": {\"q_cutof_hz\": 5}}";
+  const ToolRun cfg = run("--num 0.6945 --den 1,21.57,49.95 --config " + (dir_ / "cfg.json").string());
+  EXPECT_EQ(cfg.code, 3);
+  EXPECT_NE(cfg.err.find("dob.q_cutof_hz"), std::string::npos) << cfg.err;
+}
+
+TEST_F(SeaDesign, UsageErrorsExitWithTwo) {
+  EXPECT_EQ(run("").code, 2);
+  EXPECT_EQ(run("--num 1 --den 1,2,3 --switching bogus").code, 2);
+  EXPECT_EQ(run("--num 1 --den 1,2,3 --dmax 1 --dob-ratio 0.1").code, 2);
+  const ToolRun v = run("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_EQ(v.out.rfind("sea-design ", 0), 0u);
+}
+
+TEST_F(SeaDesign, ShippedConfigIsTheDefaultDesign) {
+  const ToolRun a = run("--num 0.6945 --den 1,21.57,49.95 --config configs/design.json");
+  const ToolRun b = run("--num 0.6945 --den 1,21.57,49.95");
+  ASSERT_EQ(a.code, 0) << a.err;
+  EXPECT_EQ(a.out, b.out);
+}
+
+TEST_F(SeaDesign, TuneImprovesItsCost) {
+  const ToolRun r = run("--num 0.6945 --den 1,21.57,49.95 --tune");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const size_t before = r.out.find("before:");
+  const size_t after = r.out.find("after:");
+  ASSERT_NE(before, std::string::npos) << r.out;
+  ASSERT_NE(after, std::string::npos);
+  const double cost_before = std::stod(r.out.substr(r.out.find("cost", before) + 5));
+  const double cost_after = std::stod(r.out.substr(r.out.find("cost", after) + 5));
+  EXPECT_LT(cost_after, cost_before);
+}
+
+}  // namespace
