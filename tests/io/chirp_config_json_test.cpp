@@ -1,0 +1,62 @@
+#include "sea/io/chirp_config_json.hpp"
+
+#include <gtest/gtest.h>
+
+namespace sea::io {
+namespace {
+
+TEST(ChirpConfig, TheShippedConfigEqualsTheBuiltInDefaults) {
+  auto cfg = read_chirp_config("configs/chirp.json");
+  ASSERT_TRUE(cfg.has_value()) << cfg.error().message;
+  const device::ChirpParams d = ChirpConfig::default_chirp();
+  EXPECT_EQ(cfg->chirp.f0_hz, d.f0_hz);
+  EXPECT_EQ(cfg->chirp.f1_hz, d.f1_hz);
+  EXPECT_EQ(cfg->chirp.duration_s, d.duration_s);
+  EXPECT_EQ(cfg->chirp.amplitude, d.amplitude);
+  EXPECT_EQ(cfg->chirp.sample_rate_hz, d.sample_rate_hz);
+  EXPECT_EQ(cfg->chirp.decimate, d.decimate);
+  EXPECT_EQ(cfg->baud, 921600u);
+  EXPECT_EQ(device::validate(cfg->chirp), device::ChirpError::kOk);
+  EXPECT_EQ(cfg->u_unit, "N");
+}
+
+TEST(ChirpConfig, AnEmptyObjectIsTheDefaults) {
+  auto cfg = parse_chirp_config("{}", "test");
+  ASSERT_TRUE(cfg.has_value());
+  EXPECT_EQ(cfg->chirp.duration_s, 60.0f);
+}
+
+TEST(ChirpConfig, RefusesAnUnknownKeyNamingIt) {
+  auto cfg = parse_chirp_config(R"({"chirp": {"f1_hzz": 3}})", "c.json");
+  ASSERT_FALSE(cfg.has_value());
+  EXPECT_EQ(cfg.error().code, ErrorCode::kInvalid);
+  EXPECT_NE(cfg.error().message.find("c.json: key 'chirp.f1_hzz'"), std::string::npos)
+      << cfg.error().message;
+}
+
+TEST(ChirpConfig, RefusesAZeroDecimation) {
+  auto cfg = parse_chirp_config(R"({"chirp": {"decimate": 0}})", "c.json");
+  ASSERT_FALSE(cfg.has_value());
+  EXPECT_NE(cfg.error().message.find("chirp.decimate"), std::string::npos);
+}
+
+TEST(ChirpConfig, RefusesTextWhereANumberBelongs) {
+  auto cfg = parse_chirp_config(R"({"chirp": {"amplitude": "big"}})", "c.json");
+  ASSERT_FALSE(cfg.has_value());
+  EXPECT_NE(cfg.error().message.find("chirp.amplitude"), std::string::npos);
+}
+
+TEST(ChirpConfig, ReportsBrokenJson) {
+  auto cfg = parse_chirp_config("{\"chirp\": ", "c.json");
+  ASSERT_FALSE(cfg.has_value());
+  EXPECT_EQ(cfg.error().code, ErrorCode::kParse);
+}
+
+TEST(ChirpConfig, IgnoresDocumentationKeys) {
+  auto cfg = parse_chirp_config(R"({"_about": "x", "chirp": {"_doc": {"a": 1}, "f1_hz": 5}})", "c");
+  ASSERT_TRUE(cfg.has_value()) << cfg.error().message;
+  EXPECT_EQ(cfg->chirp.f1_hz, 5.0f);
+}
+
+}  // namespace
+}  // namespace sea::io
