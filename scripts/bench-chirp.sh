@@ -5,7 +5,8 @@
 #
 #   scripts/bench-chirp.sh [BUILD_DIR]      (default build/release; the tools must be built)
 #
-# Real-time runs take their chirp's length in wall time (10 s each here, ~1 min in all).
+# Real-time runs take their chirp's length in wall time (10 s each here, ~1 min in all). The CPU cost of the
+# virtual SEA and of the session alone (no CSV) is tests/bench/chirp_link_bench.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build="${1:-build/release}"
