@@ -1,14 +1,84 @@
 #include "controller_input.hpp"
 
-#if __has_include("sea/io/controller_json.hpp")
+#include <cmath>
+#include <cstdio>
+
 #include "sea/io/controller_json.hpp"
-#define SEA_RUN_HAVE_CONTROLLER_JSON 0
-#endif
 
 namespace sea::run {
+namespace {
+
+plant::DisturbanceKind kind_from(const std::string& s) {
+  if (s == "step") return plant::DisturbanceKind::kStep;
+  if (s == "sine") return plant::DisturbanceKind::kSine;
+  if (s == "random") return plant::DisturbanceKind::kRandom;
+  return plant::DisturbanceKind::kNone;
+}
+
+bool close(double a, double b) { return std::fabs(a - b) <= 1e-6 * std::max(1.0, std::fabs(b)); }
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+}  // namespace
 
 std::expected<LoadedController, std::string> load_controller(const std::string& path) {
-  return std::unexpected(path + ": this build has no controller.json reader yet (io/controller_json.hpp)");
+  auto doc = io::read_controller(path);
+  if (!doc) return std::unexpected(doc.error().message);
+  LoadedController c;
+  c.params = doc->params;
+  c.watchdog_ms = doc->limits.watchdog_ms;
+  if (doc->has_prediction) {
+    const io::PredictedRun& p = doc->predicted;
+    Prediction pr;
+    pr.metrics = p.metrics;
+    pr.has_mean_d_e = true;
+    pr.mean_d_e = p.mean_d_e;
+    pr.controller = "selected (" + p.measurement + ", " + p.plant + " plant)";
+    std::string text = p.scenario + ": " + p.disturbance;
+    if (p.disturbance != "none") text += " " + num(p.disturbance_amplitude) + " at " + num(p.disturbance_start_s) + " s";
+    if (p.reference_amplitude != 0.0) text += ", r step " + num(p.reference_amplitude) + " at " + num(p.reference_start_s) + " s";
+    text += ", " + num(p.duration_s) + " s";
+    pr.scenario = text;
+    c.prediction = pr;
+    c.scenario.duration_s = p.duration_s;
+    if (p.reference_amplitude != 0.0) {
+      c.scenario.reference.kind = device::ReferenceKind::kStep;
+      c.scenario.reference.amplitude = static_cast<float>(p.reference_amplitude);
+      c.scenario.reference.start_s = static_cast<float>(p.reference_start_s);
+    }
+    c.scenario.disturbance.kind = kind_from(p.disturbance);
+    c.scenario.disturbance.amplitude = p.disturbance_amplitude;
+    c.scenario.disturbance.start_s = p.disturbance_start_s;
+    c.scenario.disturbance.frequency_hz = p.disturbance_frequency_hz;
+  }
+  return c;
+}
+
+std::string scenario_difference(const PredictedScenario& predicted, const device::ReferenceParams& reference,
+                                double duration_s, const plant::DisturbanceConfig* sim_disturbance) {
+  const device::ReferenceParams& pr = predicted.reference;
+  const bool same_reference =
+      (pr.kind == device::ReferenceKind::kZero && reference.kind == device::ReferenceKind::kZero) ||
+      (pr.kind == reference.kind && close(static_cast<double>(pr.amplitude), static_cast<double>(reference.amplitude)) &&
+       close(static_cast<double>(pr.start_s), static_cast<double>(reference.start_s)));
+  if (!same_reference) return "the reference differs from the prediction's";
+  if (!close(duration_s, predicted.duration_s)) {
+    return "the run lasts " + num(duration_s) + " s, the prediction " + num(predicted.duration_s) + " s";
+  }
+  if (sim_disturbance != nullptr) {
+    const plant::DisturbanceConfig& a = *sim_disturbance;
+    const plant::DisturbanceConfig& b = predicted.disturbance;
+    const bool same = a.kind == b.kind &&
+                      (a.kind == plant::DisturbanceKind::kNone ||
+                       (close(a.amplitude, b.amplitude) && close(a.start_s, b.start_s) &&
+                        (a.kind != plant::DisturbanceKind::kSine || close(a.frequency_hz, b.frequency_hz))));
+    if (!same) return "the virtual SEA's disturbance differs from the prediction's";
+  }
+  return "";
 }
 
 }  // namespace sea::run

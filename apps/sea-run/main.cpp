@@ -211,7 +211,7 @@ int main(int argc, char** argv) {
       if (notes) std::cerr << "sea-run: note: " << spec->file << ": " << table_note << "\n";
     }
   }
-  if (duration_s < 0.0) duration_s = ctrl->prediction_duration_s > 0.0 ? ctrl->prediction_duration_s : 6.0;
+  if (duration_s < 0.0) duration_s = ctrl->scenario.duration_s > 0.0 ? ctrl->scenario.duration_s : 6.0;
   const auto& params = ctrl->params;
 
   // ---- the log (created now, so it exists whatever happens next) ---------------------------------------
@@ -234,6 +234,7 @@ int main(int argc, char** argv) {
 
   // ---- the port ---------------------------------------------------------------------------------------
   std::unique_ptr<sea::link::Transport> transport;
+  std::optional<sea::plant::DisturbanceConfig> sim_disturbance;
   if (port == "sim") {
     sea::io::SimConfig sim;
     if (sim_config_path.empty() && std::filesystem::exists("configs/sim.json")) sim_config_path = "configs/sim.json";
@@ -250,6 +251,7 @@ int main(int argc, char** argv) {
     log.meta("sim_config", sim_config_path.empty() ? "ideal paper plant" : sim_config_path);
     log.meta("sim_disturbance", disturbance_text(sim.plant.disturbance));
     log.meta("sim_seed", std::to_string(sim_seed));
+    sim_disturbance = sim.plant.disturbance;
     transport = std::make_unique<sea::link::SimTransport>(sim.plant, sim_device_config(sim), sim_seed);
   } else {
     sea::link::PortOptions po;
@@ -321,17 +323,18 @@ int main(int argc, char** argv) {
   req.reference.duration_s = static_cast<float>(duration_s);
   req.decimate = static_cast<uint16_t>(decimate);
   log.ensure_header();
-  if (auto s = sea::link::start_run(session, *set, req); !s) {
-    log.close("run refused: " + s.error().message);
-    return error(s.error().message, kExitLink);
-  }
   sea::run::RunLoopOptions lo;
   lo.duration_s = duration_s;
   lo.sample_rate_hz = params.sample_rate_hz;
   lo.param_hash = set->hash();
   lo.status_line = !quiet && isatty(STDERR_FILENO) != 0;
   lo.interrupted = &g_interrupted;
-  const sea::run::RunOutcome outcome = sea::run::watch_run(session, *log.writer, lo);
+  sea::run::RunWatcher watcher(session, *log.writer, lo);  // before RUN_START: no frame is missed
+  if (auto s = sea::link::start_run(session, *set, req); !s) {
+    log.close("run refused: " + s.error().message);
+    return error(s.error().message, kExitLink);
+  }
+  const sea::run::RunOutcome outcome = watcher.watch();
 
   // ---- summary -----------------------------------------------------------------------------------------
   const double sample_time_s = static_cast<double>(decimate) / static_cast<double>(params.sample_rate_hz);
@@ -339,14 +342,14 @@ int main(int argc, char** argv) {
   std::optional<sea::run::Prediction> prediction;
   std::string prediction_note;
   if (ctrl->prediction) {
-    if (spec->params.kind != sea::device::ReferenceKind::kZero) {
-      prediction_note = "the prediction in controller.json is for r = 0; this run has a reference: not compared";
-    } else if (std::fabs(duration_s - ctrl->prediction_duration_s) > 1e-9 ||
-               outcome.end != sea::run::RunEnd::kCompleted) {
-      prediction_note = "the prediction is for a run of " + std::to_string(ctrl->prediction_duration_s) +
-                        " s; this run is not that long: not compared";
+    const std::string diff = sea::run::scenario_difference(
+        ctrl->scenario, spec->params, duration_s, sim_disturbance ? &*sim_disturbance : nullptr);
+    if (!diff.empty()) {
+      prediction_note = "not compared with the prediction: " + diff;
+    } else if (outcome.end != sea::run::RunEnd::kCompleted) {
+      prediction_note = "not compared with the prediction: the run did not complete";
     } else if (decimate != 1) {
-      prediction_note = "decimated log: the u metrics are not comparable with the prediction: not compared";
+      prediction_note = "not compared with the prediction: a decimated log changes the u metrics";
     } else {
       prediction = ctrl->prediction;
     }

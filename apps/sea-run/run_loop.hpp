@@ -43,8 +43,29 @@ struct RunLoopOptions {
   const volatile std::sig_atomic_t* interrupted = nullptr;  // set by the SIGINT handler
 };
 
-// Runs until the end; writes rows to `log` as they arrive. The session's activity must be on (start_run()).
-RunOutcome watch_run(link::Session& session, io::CsvWriter& log, const RunLoopOptions& options);
+// Records a run. Construct it BEFORE start_run(): it installs the session's telemetry callbacks, so the
+// frames that arrive in the same read as RUN_START's ACK are not lost. Then watch() runs until the end,
+// writing rows to `log` as they arrive.
+class RunWatcher {
+ public:
+  RunWatcher(link::Session& session, io::CsvWriter& log, const RunLoopOptions& options);
+  ~RunWatcher();
+  RunWatcher(const RunWatcher&) = delete;
+  RunWatcher& operator=(const RunWatcher&) = delete;
+  RunOutcome watch();
+
+ private:
+  void on_frame(const device::TelemetryRunMsg& m);
+  link::Session& session_;
+  io::CsvWriter& log_;
+  RunLoopOptions options_;
+  RunOutcome out_;
+  bool done_ = false;
+  bool log_failed_ = false;
+  uint64_t wraps_ = 0;
+  uint32_t last_t_us_ = 0;
+  double last_frame_link_s_ = 0.0;
+};
 
 // The run log's columns: seq,t,r,y,u,u0,u_d,d_e,s2,flags.
 std::vector<io::CsvColumn> run_log_columns();

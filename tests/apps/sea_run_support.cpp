@@ -6,8 +6,16 @@
 #include <memory>
 #include <sstream>
 
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
+#include <thread>
+
+#include "sea/io/controller_json.hpp"
 #include "sea/io/csv_reader.hpp"
 #include "sea/link/controller_upload.hpp"
 #include "sea/link/session.hpp"
@@ -137,6 +145,122 @@ std::optional<RunLog> read_run_log(const std::string& path) {
     return std::nullopt;
   }
   return log;
+}
+
+design::Scenario predicted_scenario() {
+  design::Scenario sc = design::paper_scenario();
+  sc.full_state = false;
+  return sc;
+}
+
+bool write_controller(const design::Design& d, const device::ControllerParams& params, const std::string& path,
+                      bool with_prediction) {
+  io::ControllerDocument doc = io::make_controller_document(d);
+  doc.params = params;
+  doc.tool_version = "test";
+  if (with_prediction) {
+    const design::Scenario sc = predicted_scenario();
+    const design::Trace tr = design::simulate_loop(params, plant::PlantConfig::paper(), sc);
+    doc.has_prediction = true;
+    doc.predicted.scenario = sc.name;
+    doc.predicted.duration_s = sc.duration_s;
+    doc.predicted.disturbance = "step";
+    doc.predicted.disturbance_amplitude = sc.disturbance.amplitude;
+    doc.predicted.disturbance_start_s = sc.disturbance.start_s;
+    doc.predicted.metrics = design::trace_metrics(tr);
+    design::Scenario full = sc;
+    full.full_state = true;
+    doc.predicted.full_state_metrics = design::trace_metrics(design::simulate_loop(params, plant::PlantConfig::paper(), full));
+    double sum = 0.0;
+    for (double v : tr.d_e) sum += v;
+    doc.predicted.mean_d_e = tr.d_e.empty() ? 0.0 : sum / static_cast<double>(tr.d_e.size());
+  }
+  auto w = io::write_controller(doc, path);
+  if (!w) std::fprintf(stderr, "write_controller: %s\n", w.error().message.c_str());
+  return w.has_value();
+}
+
+Child spawn(const std::vector<std::string>& argv, const std::string& stderr_path,
+            const std::string& stdout_path) {
+  Child c;
+  int fds[2] = {-1, -1};
+  if (stdout_path.empty() && ::pipe(fds) != 0) return c;
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int err = ::open(stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (err >= 0) ::dup2(err, 2);
+    if (stdout_path.empty()) {
+      ::dup2(fds[1], 1);
+      ::close(fds[0]);
+      ::close(fds[1]);
+    } else {
+      const int out = ::open(stdout_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (out >= 0) ::dup2(out, 1);
+    }
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    ::execv(args[0], args.data());
+    ::_exit(127);
+  }
+  if (stdout_path.empty()) {
+    ::close(fds[1]);
+    c.stdout_fd = fds[0];
+  }
+  c.pid = pid;
+  return c;
+}
+
+std::string read_line(const Child& c, double timeout_s) {
+  std::string line;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < deadline) {
+    pollfd p{c.stdout_fd, POLLIN, 0};
+    if (::poll(&p, 1, 50) <= 0) continue;
+    char ch = 0;
+    if (::read(c.stdout_fd, &ch, 1) != 1) return "";
+    if (ch == '\n') return line;
+    line += ch;
+  }
+  return "";
+}
+
+int wait_exit(Child& c, double timeout_s) {
+  if (c.pid <= 0) return -1;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  for (;;) {
+    int status = 0;
+    const pid_t r = ::waitpid(c.pid, &status, WNOHANG);
+    if (r == c.pid) {
+      c.pid = -1;
+      if (c.stdout_fd >= 0) ::close(c.stdout_fd);
+      c.stdout_fd = -1;
+      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    }
+    if (std::chrono::steady_clock::now() >= deadline) return -1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+void kill_child(Child& c) {
+  if (c.pid <= 0) return;
+  ::kill(c.pid, SIGKILL);
+  (void)wait_exit(c, 5.0);
+}
+
+size_t count_rows(const std::string& path) {
+  std::ifstream f(path);
+  size_t n = 0;
+  bool header = false;
+  for (std::string l; std::getline(f, l);) {
+    if (l.empty() || l[0] == '#') continue;
+    if (!header) {
+      header = true;
+      continue;
+    }
+    ++n;
+  }
+  return n;
 }
 
 std::string write_text(const std::string& path, const std::string& text) {

@@ -58,8 +58,28 @@ struct RunLog {
 };
 std::optional<RunLog> read_run_log(const std::string& path);
 
-// Writes a controller.json for params (through io's controller writer, as sea-design does).
-bool write_controller(const design::Design& d, const device::ControllerParams& params, const std::string& path);
+// Writes a controller.json for params (through io's controller writer, as sea-design does), with the
+// prediction sea-design stores: the paper's scenario (d = 200 at 1 s, 6 s) on the nominal plant, y measured.
+bool write_controller(const design::Design& d, const device::ControllerParams& params, const std::string& path,
+                      bool with_prediction = true);
+// The scenario of that prediction.
+design::Scenario predicted_scenario();
+
+// A child process (fork + exec), its stdout readable through a pipe.
+struct Child {
+  int pid = -1;
+  int stdout_fd = -1;
+};
+Child spawn(const std::vector<std::string>& argv, const std::string& stderr_path,
+            const std::string& stdout_path = "");
+// The first line of the child's stdout (without the newline), waiting up to timeout_s; "" on timeout.
+std::string read_line(const Child& c, double timeout_s);
+// Waits up to timeout_s for the child to exit; its exit code (128 + signal when killed), or -1 if still running.
+int wait_exit(Child& c, double timeout_s);
+// SIGKILL and reap (for cleanup).
+void kill_child(Child& c);
+// Number of data rows in a growing run.csv (lines not starting with '#', minus the header).
+size_t count_rows(const std::string& path);
 
 // Writes a sim config file (JSON text) and returns its path.
 std::string write_text(const std::string& path, const std::string& text);
