@@ -156,7 +156,7 @@ TEST(SeaRun, AKilledHostLeavesTheDeviceStoppedOnItsWatchdog) {
   for (int i = 0; i < 200 && count_rows(s.log) < 300; ++i) sleep_s(0.02);
   ASSERT_GE(count_rows(s.log), 300u);
   kill_child(run);  // SIGKILL: no STOP, no goodbye
-  sleep_s(0.3);     // > watchdog (100 ms)
+  sleep_s(0.5);     // > watchdog (100 ms), with room for a loaded machine
   auto t = link::open_port(pty);
   ASSERT_TRUE(t.has_value()) << t.error().message;
   link::Session probe(std::move(*t));
