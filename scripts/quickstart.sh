@@ -4,47 +4,72 @@
 #   sea-identify out/chirp.csv -> out/model.json
 #   sea-design out/model.json -> out/controller.json
 #   sea-run --port <pty> out/controller.json -> out/run.csv
-# Installs what is missing, builds the release preset, writes everything to out/ and prints a short report.
+# Installs what is missing, builds the tools (release preset), writes every file, plot and tool output to out/
+# and prints a short report: the identified G(s) against the simulator's true one, the gains, the closed loop.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/deps.sh
 cmake --preset release >/dev/null
-cmake --build --preset release -j "$(nproc)"
+cmake --build --preset release -j "$(nproc)" --target sea-sim sea-chirp sea-identify sea-design sea-run
 bin=build/release/apps
 out=${SEA_OUT:-out}
 mkdir -p "$out"
 start=$(date +%s.%N)
 
-# The virtual SEA on a PTY, sped up so the whole pipeline fits in well under two minutes.
-"$bin"/sea-sim/sea-sim --config configs/sim.json --fast --seed 1 > "$out/sea-sim.stdout" 2> "$out/sea-sim.log" &
+# Each step's full output goes to out/<step>.txt; a failing step shows it and stops the script.
+step() {
+  local name=$1
+  shift
+  if ! "$@" > "$out/$name.txt" 2>&1; then
+    cat "$out/$name.txt" >&2
+    echo "quickstart: $name failed (its output is in $out/$name.txt)" >&2
+    exit 1
+  fi
+}
+
+# The virtual SEA on a PTY, as fast as the host reads (the device clock stays exact; nothing is dropped).
+"$bin"/sea-sim/sea-sim --config configs/sim.json --fast --seed 1 > "$out/sea-sim.stdout" 2> "$out/sea-sim.txt" &
 sim_pid=$!
 trap 'kill "$sim_pid" 2>/dev/null || true; wait "$sim_pid" 2>/dev/null || true' EXIT
-for _ in $(seq 100); do
+for _ in $(seq 200); do
   [[ -s "$out/sea-sim.stdout" ]] && break
   sleep 0.05
 done
 port=$(head -n 1 "$out/sea-sim.stdout")
-[[ -n "$port" ]] || { echo "quickstart: sea-sim did not start (see $out/sea-sim.log)" >&2; exit 4; }
-echo "== virtual SEA on $port"
+[[ -n "$port" ]] || { echo "quickstart: sea-sim did not start (see $out/sea-sim.txt)" >&2; exit 4; }
 
-echo "== sea-chirp: excite and log"
-"$bin"/sea-chirp/sea-chirp --port "$port" --config configs/chirp.json -o "$out/chirp.csv" --force --quiet \
-  --plot "$out/chirp.png"
-
-echo "== sea-identify: fit G(s)"
-"$bin"/sea-identify/sea-identify "$out/chirp.csv" -o "$out/model.json" --plot-dir "$out/identify"
-
-if [[ -x "$bin"/sea-design/sea-design ]]; then
-  echo "== sea-design: ISMC + DOB"
-  "$bin"/sea-design/sea-design "$out/model.json" --config configs/design.json -o "$out/controller.json" \
-    --plot-dir "$out/design"
-fi
-
-if [[ -x "$bin"/sea-run/sea-run ]]; then
-  echo "== sea-run: upload, verify and run the loop with the paper's d = 200 disturbance"
-  "$bin"/sea-run/sea-run --port "$port" "$out/controller.json" --duration-s 6 -o "$out/run.csv" \
-    --plot-dir "$out/run" --quiet
-fi
-
+step sea-chirp "$bin"/sea-chirp/sea-chirp --port "$port" --config configs/chirp.json -o "$out/chirp.csv" \
+  --force --quiet --plot "$out/chirp.png"
+step sea-identify "$bin"/sea-identify/sea-identify "$out/chirp.csv" -o "$out/model.json" \
+  --plot-dir "$out/identify"
+step sea-design "$bin"/sea-design/sea-design "$out/model.json" --config configs/design.json \
+  -o "$out/controller.json" --plot-dir "$out/design"
+step sea-run "$bin"/sea-run/sea-run --port "$port" "$out/controller.json" -o "$out/run.csv" --force \
+  --plot-dir "$out/run" --quiet
 end=$(date +%s.%N)
-awk -v a="$start" -v b="$end" -v o="$out" 'BEGIN { printf "== quickstart done in %.1f s; everything is in %s/\n", b - a, o }'
+
+# The simulator's true plant, from the "model" block of configs/sim.json.
+true_num=$(grep -m1 -o '"num": *\[[^]]*\]' configs/sim.json | sed 's/.*\[\(.*\)\]/\1/')
+true_den=$(grep -m1 -o '"den": *\[[^]]*\]' configs/sim.json | sed 's/.*\[\(.*\)\]/\1/')
+
+echo
+echo "sea-toolchain quickstart on the virtual SEA (port $port)"
+echo
+echo "true plant (configs/sim.json):   num [$true_num]  den [$true_den]"
+grep -m1 '^  G(s) =' "$out/sea-identify.txt" | sed 's/^  G(s) =/identified (out\/model.json): G(s) =/'
+sed -n '/^  param /,/^$/p' "$out/sea-identify.txt" | sed '/^$/d'
+grep -m1 '^fit:' "$out/sea-identify.txt"
+grep -m1 '^residuals' "$out/sea-identify.txt" | sed 's/^residuals.*: \(PASS\|FAIL\)$/residual tests: \1 (whiteness, independence from u; lags +-25, 99 % bands)/'
+echo
+grep -m1 'K = ' "$out/sea-design.txt" | sed 's/^ */gains:       /'
+grep -m1 '^DOB:' "$out/sea-design.txt"
+grep -m1 '^            order .* cutoff' "$out/sea-design.txt"
+grep -m1 '^D_max:' "$out/sea-design.txt"
+echo
+echo "closed loop on the device (out/run.csv) against sea-design's prediction:"
+sed -n '/^  metric /,/^tolerance/p' "$out/sea-run.txt"
+grep -m1 '^run ' "$out/sea-run.txt" || true
+grep -i 'warning' "$out/sea-run.txt" || true
+echo
+awk -v a="$start" -v b="$end" -v o="$out" \
+  'BEGIN { printf "pipeline (chirp, identify, design, run) took %.1f s; logs, models, plots and each tool'"'"'s output are in %s/\n", b - a, o }'
