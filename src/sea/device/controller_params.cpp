@@ -1,10 +1,10 @@
 // encode / decode / validate of ControllerParams (declared in controller.hpp).
-#include <bit>
 #include <cmath>
 
 #include "sea/device/controller.hpp"
 #include "sea/device/controller_sos.hpp"
 #include "sea/device/controller_stability.hpp"
+#include "sea/device/wire_bytes.hpp"
 
 namespace sea::device {
 namespace {
@@ -12,49 +12,7 @@ namespace {
 constexpr uint8_t kMagic0 = 'S';
 constexpr uint8_t kMagic1 = 'C';
 
-// Byte-by-byte little-endian writer/reader; never casts the buffer.
-class Writer {
- public:
-  explicit Writer(uint8_t* buf) : buf_(buf) {}
-  void u8(uint8_t v) { buf_[pos_++] = v; }
-  void u16(uint16_t v) {
-    u8(static_cast<uint8_t>(v & 0xFFu));
-    u8(static_cast<uint8_t>(v >> 8));
-  }
-  void u32(uint32_t v) {
-    for (int i = 0; i < 4; ++i) u8(static_cast<uint8_t>((v >> (8 * i)) & 0xFFu));
-  }
-  void f32(float v) { u32(std::bit_cast<uint32_t>(v)); }
-  size_t pos() const { return pos_; }
-
- private:
-  uint8_t* buf_;
-  size_t pos_ = 0;
-};
-
-class Reader {
- public:
-  explicit Reader(const uint8_t* buf) : buf_(buf) {}
-  uint8_t u8() { return buf_[pos_++]; }
-  uint16_t u16() {
-    const uint16_t lo = u8();
-    const uint16_t hi = u8();
-    return static_cast<uint16_t>(lo | static_cast<uint16_t>(hi << 8));
-  }
-  uint32_t u32() {
-    uint32_t v = 0;
-    for (int i = 0; i < 4; ++i) v |= static_cast<uint32_t>(u8()) << (8 * i);
-    return v;
-  }
-  float f32() { return std::bit_cast<float>(u32()); }
-  size_t pos() const { return pos_; }
-
- private:
-  const uint8_t* buf_;
-  size_t pos_ = 0;
-};
-
-void put_filter(Writer& w, const SosFilter& f) {
+void put_filter(WireWriter& w, const SosFilter& f) {
   w.u8(f.n_sections);
   for (const auto& s : f.sections) {
     w.f32(s.b0);
@@ -65,7 +23,7 @@ void put_filter(Writer& w, const SosFilter& f) {
   }
 }
 
-void get_filter(Reader& r, SosFilter* f) {
+void get_filter(WireReader& r, SosFilter* f) {
   f->n_sections = r.u8();
   for (auto& s : f->sections) {
     s.b0 = r.f32();
@@ -125,7 +83,7 @@ const char* to_string(ParamError e) {
 
 size_t encode(const ControllerParams& p, uint8_t* buf, size_t cap) {
   if (buf == nullptr || cap < kParamBytes) return 0;
-  Writer w(buf);
+  WireWriter w(buf, cap);
   w.u8(kMagic0);
   w.u8(kMagic1);
   w.u16(kParamSchemaVersion);
@@ -152,12 +110,12 @@ size_t encode(const ControllerParams& p, uint8_t* buf, size_t cap) {
   put_filter(w, p.q_over_pn);
   w.f32(p.u_max);
   w.f32(p.y_max);
-  return w.pos();
+  return w.size();
 }
 
 ParamError decode(const uint8_t* buf, size_t n, ControllerParams* out) {
   if (buf == nullptr || out == nullptr || n != kParamBytes) return ParamError::kBadLength;
-  Reader r(buf);
+  WireReader r(buf, n);
   if (r.u8() != kMagic0 || r.u8() != kMagic1) return ParamError::kBadMagic;
   if (r.u16() != kParamSchemaVersion) return ParamError::kBadVersion;
   ControllerParams p;
