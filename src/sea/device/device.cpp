@@ -110,12 +110,17 @@ void Device::handle(const Frame& f) {
   }
 }
 
+// Decodes a command's payload; a payload of the wrong length is answered with NACK kBadLength.
+template <class M>
+bool Device::decode_or_nack(const Frame& f, M* m) {
+  if (decode(f.payload.data(), f.size, m)) return true;
+  nack(f, Nack::kBadLength);
+  return false;
+}
+
 void Device::handle_hello(const Frame& f) {
   HelloCmd m;
-  if (!decode(f.payload.data(), f.size, &m)) {
-    nack(f, Nack::kBadLength);
-    return;
-  }
+  if (!decode_or_nack(f, &m)) return;
   cache_valid_ = false;  // a new session starts with HELLO: its sequence numbers start afresh
   InfoMsg info;
   for (size_t i = 0; i < kDeviceNameSize; ++i) info.name[i] = cfg_.name[i];
@@ -136,19 +141,13 @@ void Device::handle_hello(const Frame& f) {
 
 void Device::handle_ping(const Frame& f) {
   PingCmd m;
-  if (!decode(f.payload.data(), f.size, &m)) {
-    nack(f, Nack::kBadLength);
-    return;
-  }
+  if (!decode_or_nack(f, &m)) return;
   ack(f, static_cast<uint32_t>(code(state_)) | (static_cast<uint32_t>(code(fault_)) << 8));
 }
 
 void Device::handle_stop(const Frame& f) {
   StopCmd m;
-  if (!decode(f.payload.data(), f.size, &m)) {
-    nack(f, Nack::kBadLength);
-    return;
-  }
+  if (!decode_or_nack(f, &m)) return;
   if (is_active(state_)) state_ = State::kIdle;
   hal_->write_actuator(0.0f);  // at once, not at the next tick
   ack(f, 0);
@@ -156,10 +155,7 @@ void Device::handle_stop(const Frame& f) {
 
 void Device::handle_clear_fault(const Frame& f) {
   ClearFaultCmd m;
-  if (!decode(f.payload.data(), f.size, &m)) {
-    nack(f, Nack::kBadLength);
-    return;
-  }
+  if (!decode_or_nack(f, &m)) return;
   if (state_ == State::kFault) {
     state_ = State::kIdle;
     fault_ = Fault::kNone;
@@ -169,10 +165,7 @@ void Device::handle_clear_fault(const Frame& f) {
 
 void Device::handle_set_limits(const Frame& f) {
   SetLimitsCmd m;
-  if (!decode(f.payload.data(), f.size, &m)) {
-    nack(f, Nack::kBadLength);
-    return;
-  }
+  if (!decode_or_nack(f, &m)) return;
   if (is_active(state_)) {
     nack(f, Nack::kWrongState);
     return;
@@ -199,10 +192,7 @@ void Device::handle_set_limits(const Frame& f) {
 
 void Device::handle_chirp_start(const Frame& f) {
   ChirpStartCmd m;
-  if (!decode(f.payload.data(), f.size, &m)) {
-    nack(f, Nack::kBadLength);
-    return;
-  }
+  if (!decode_or_nack(f, &m)) return;
   if (state_ == State::kFault) {
     nack(f, Nack::kFaultLatched, code(fault_));
     return;
@@ -232,10 +222,7 @@ void Device::handle_chirp_start(const Frame& f) {
 
 void Device::handle_param_write(const Frame& f) {
   ParamWriteCmd m;
-  if (!decode(f.payload.data(), f.size, &m)) {
-    nack(f, Nack::kBadLength);
-    return;
-  }
+  if (!decode_or_nack(f, &m)) return;
   if (is_active(state_)) {
     nack(f, Nack::kWrongState);
     return;
@@ -250,10 +237,7 @@ void Device::handle_param_write(const Frame& f) {
 
 void Device::handle_param_commit(const Frame& f) {
   ParamCommitCmd m;
-  if (!decode(f.payload.data(), f.size, &m)) {
-    nack(f, Nack::kBadLength);
-    return;
-  }
+  if (!decode_or_nack(f, &m)) return;
   if (is_active(state_)) {
     nack(f, Nack::kWrongState);
     return;
@@ -289,10 +273,7 @@ void Device::handle_param_commit(const Frame& f) {
 
 void Device::handle_param_read(const Frame& f) {
   ParamReadCmd m;
-  if (!decode(f.payload.data(), f.size, &m)) {
-    nack(f, Nack::kBadLength);
-    return;
-  }
+  if (!decode_or_nack(f, &m)) return;
   if (!has_params_) {
     nack(f, Nack::kNoVerifiedParams);
     return;
@@ -310,10 +291,7 @@ void Device::handle_param_read(const Frame& f) {
 
 void Device::handle_ref_point(const Frame& f) {
   RefPointCmd m;
-  if (!decode(f.payload.data(), f.size, &m)) {
-    nack(f, Nack::kBadLength);
-    return;
-  }
+  if (!decode_or_nack(f, &m)) return;
   if (is_active(state_)) {
     nack(f, Nack::kWrongState);
     return;
@@ -337,10 +315,7 @@ void Device::handle_ref_point(const Frame& f) {
 
 void Device::handle_run_start(const Frame& f) {
   RunStartCmd m;
-  if (!decode(f.payload.data(), f.size, &m)) {
-    nack(f, Nack::kBadLength);
-    return;
-  }
+  if (!decode_or_nack(f, &m)) return;
   if (state_ == State::kFault) {
     nack(f, Nack::kFaultLatched, code(fault_));
     return;

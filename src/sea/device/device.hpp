@@ -102,6 +102,8 @@ class Device {
 
   void ack(const Frame& f, uint32_t value);
   void nack(const Frame& f, Nack reason, uint8_t detail = 0);
+  template <class M>
+  bool decode_or_nack(const Frame& f, M* m);
   // Sends the answer to command f (same seq) and keeps it in the reply cache if f is a cached
   // command.
   template <class M>
