@@ -26,6 +26,7 @@
 #include <string>
 
 #include "chirp_recorder.hpp"
+#include "common/exit_codes.hpp"
 #include "sea/device/chirp.hpp"
 #include "sea/device/protocol.hpp"
 #include "sea/io/chirp_config_json.hpp"
@@ -39,12 +40,12 @@
 
 namespace {
 
-constexpr int kExitOk = 0;
-constexpr int kExitUsage = 2;
-constexpr int kExitConfig = 3;
-constexpr int kExitLink = 4;
-constexpr int kExitFault = 5;
-constexpr int kExitInterrupted = 130;
+using sea::apps::kExitOk;
+using sea::apps::kExitUsage;
+using sea::apps::kExitBadInput;
+using sea::apps::kExitLink;
+using sea::apps::kExitFault;
+using sea::apps::kExitInterrupted;
 
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint(int) { g_interrupted.store(true); }
@@ -295,7 +296,7 @@ int main(int argc, char** argv) {
   }
   if (!config_path.empty()) {
     auto c = sea::io::read_chirp_config(config_path);
-    if (!c) return fail_line(c.error().message, kExitConfig);
+    if (!c) return fail_line(c.error().message, kExitBadInput);
     cfg = *c;
   }
   auto& p = cfg.chirp;
@@ -311,7 +312,7 @@ int main(int argc, char** argv) {
   if (decimate) p.decimate = *decimate;
   if (baud) cfg.baud = *baud;
   if (const auto e = sea::device::validate(p); e != sea::device::ChirpError::kOk) {
-    return fail_line("invalid chirp: " + chirp_problem(p, e) + " (nothing was sent)", kExitConfig);
+    return fail_line("invalid chirp: " + chirp_problem(p, e) + " (nothing was sent)", kExitBadInput);
   }
   if (output.empty()) return fail_line("no output file: give -o LOG.csv", kExitUsage);
   if (!force && std::filesystem::exists(output)) {
@@ -322,7 +323,7 @@ int main(int argc, char** argv) {
   // ---- dry run: the planned excitation, no device ----------------------------------------------------
   if (dry_run) {
     auto w = sea::io::CsvWriter::create(output, {.overwrite = force, .flush_each_row = false});
-    if (!w) return fail_line(w.error().message, kExitConfig);
+    if (!w) return fail_line(w.error().message, kExitBadInput);
     (void)w->meta("tool", std::string("sea-chirp ") + sea::kVersion + " --dry-run");
     (void)w->meta("start_time_utc", utc_now());
     write_chirp_meta(*w, cfg);
@@ -330,10 +331,10 @@ int main(int argc, char** argv) {
     for (uint64_t k = 0; k < planned; ++k) {
       const double t = static_cast<double>(k) / p.sample_rate_hz;
       if (auto r = w->row({t, static_cast<double>(sea::device::chirp_value(p, t))}); !r) {
-        return fail_line(r.error().message, kExitConfig);
+        return fail_line(r.error().message, kExitBadInput);
       }
     }
-    if (auto r = w->close(); !r) return fail_line(r.error().message, kExitConfig);
+    if (auto r = w->close(); !r) return fail_line(r.error().message, kExitBadInput);
     if (!quiet) {
       std::cerr << "sea-chirp: planned " << planned << " samples (" << fmt(static_cast<double>(planned) / p.sample_rate_hz)
                 << " s at " << p.sample_rate_hz << " Hz, |u| <= "
@@ -357,7 +358,7 @@ int main(int argc, char** argv) {
   }
   if (port == "sim") {
     auto sim = sea::io::read_sim_config(sim_config);
-    if (!sim) return fail_line(sim.error().message, kExitConfig);
+    if (!sim) return fail_line(sim.error().message, kExitBadInput);
     port_options.sim_plant = sim->plant;
     port_options.sim_device = sea::sim::device_config_with_limits(
         sim->plant, sim->device.u_max, sim->device.y_max, sim->device.watchdog_ms,
@@ -403,7 +404,7 @@ int main(int argc, char** argv) {
   if (p.sample_rate_hz > info->max_sample_rate_hz) {
     return fail_line("rate_hz " + std::to_string(p.sample_rate_hz) + " is above the device's maximum " +
                          std::to_string(info->max_sample_rate_hz) + " Hz (nothing was sent)",
-                     kExitConfig);
+                     kExitBadInput);
   }
   if (std::abs(p.offset) + p.amplitude > info->u_max) {
     std::cerr << "sea-chirp: warning: |offset| + amplitude = " << fmt(std::abs(p.offset) + p.amplitude)
@@ -415,7 +416,7 @@ int main(int argc, char** argv) {
   auto writer = sea::io::CsvWriter::create(output, {.overwrite = force});
   if (!writer) return fail_line(writer.error().message, writer.error().code == sea::io::ErrorCode::kInvalid
                                                             ? kExitUsage
-                                                            : kExitConfig);
+                                                            : kExitBadInput);
   (void)writer->meta("tool", std::string("sea-chirp ") + sea::kVersion);
   (void)writer->meta("start_time_utc", utc_now());
   (void)writer->meta("port", session.port());
@@ -438,7 +439,7 @@ int main(int argc, char** argv) {
                                {"u", sea::io::CsvColumn::kFloat32},
                                {"y", sea::io::CsvColumn::kFloat32}});
       !r) {
-    return fail_line(r.error().message, kExitConfig);
+    return fail_line(r.error().message, kExitBadInput);
   }
 
   sea::chirp_app::ChirpRecorder recorder(&*writer, p);
@@ -458,7 +459,7 @@ int main(int argc, char** argv) {
   if (auto r = session.command(sea::device::ChirpStartCmd{.chirp = p}); !r) {
     const bool refused = r.error().code == sea::link::ErrorCode::kNack;
     return fail_line(r.error().message + (refused ? " (nothing moved)" : ""),
-                     refused ? kExitConfig : kExitLink);
+                     refused ? kExitBadInput : kExitLink);
   }
   const double start_wall = wall_s();
   double last_data_wall = start_wall;
@@ -481,7 +482,7 @@ int main(int argc, char** argv) {
     if (write_error) {
       progress.finish();
       (void)session.stop();
-      return fail_line(write_error->message, kExitConfig);
+      return fail_line(write_error->message, kExitBadInput);
     }
     if (!r) {
       progress.finish();
@@ -517,7 +518,7 @@ int main(int argc, char** argv) {
   session.end_activity();
   progress.finish();
   const double wall_elapsed = wall_s() - start_wall;
-  if (auto r = writer->close(); !r) return fail_line(r.error().message, kExitConfig);
+  if (auto r = writer->close(); !r) return fail_line(r.error().message, kExitBadInput);
 
   // ---- summary ----------------------------------------------------------------------------------------
   const auto& s = recorder.stats();
@@ -558,7 +559,7 @@ int main(int argc, char** argv) {
     std::cerr << "sea-chirp: warning: " << s.saturated << " samples saturated at |u| = "
               << fmt(info->u_max) << ": the log is not linear there; lower --amplitude or --offset so "
                                      "|offset| + amplitude < u_max\n";
-    if (strict && exit_code == kExitOk) exit_code = kExitConfig;
+    if (strict && exit_code == kExitOk) exit_code = kExitBadInput;
   }
   if (!plot_path.empty()) {
     if (auto e = plot(output, plot_path, cfg, false); !e.empty()) {

@@ -16,6 +16,7 @@
 #include "design_config.hpp"
 #include "plots.hpp"
 #include "report.hpp"
+#include "common/exit_codes.hpp"
 #include "sea/design/design.hpp"
 #include "sea/design/prediction.hpp"
 #include "sea/design/tune.hpp"
@@ -27,8 +28,8 @@
 
 namespace {
 
-constexpr int kExitUsage = 2;
-constexpr int kExitBadInput = 3;
+using sea::apps::kExitUsage;
+using sea::apps::kExitBadInput;
 
 int error(const std::string& message, int code) {
   std::cerr << "sea-design: error: " << message << "\n";

@@ -11,6 +11,7 @@
 
 #include "model_output.hpp"
 #include "plots.hpp"
+#include "common/exit_codes.hpp"
 #include "sea/identify/identify.hpp"
 #include "sea/io/atomic_file.hpp"
 #include "sea/io/csv_reader.hpp"
@@ -19,8 +20,8 @@
 
 namespace {
 
-constexpr int kExitUsage = 2;
-constexpr int kExitBadInput = 3;
+using sea::apps::kExitUsage;
+using sea::apps::kExitBadInput;
 
 int error(const std::string& message, int code) {
   std::cerr << "sea-identify: error: " << message << "\n";

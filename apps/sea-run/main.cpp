@@ -22,6 +22,7 @@
 #include "run_loop.hpp"
 #include "run_plots.hpp"
 #include "run_summary.hpp"
+#include "common/exit_codes.hpp"
 #include "sea/device/protocol.hpp"
 #include "sea/io/csv_reader.hpp"
 #include "sea/io/csv_writer.hpp"
@@ -39,11 +40,11 @@ namespace {
 volatile std::sig_atomic_t g_interrupted = 0;
 extern "C" void on_sigint(int) { g_interrupted = 1; }
 
-constexpr int kExitUsage = 2;
-constexpr int kExitInput = 3;
-constexpr int kExitLink = 4;
-constexpr int kExitFault = 5;
-constexpr int kExitInterrupted = 130;
+using sea::apps::kExitUsage;
+using sea::apps::kExitBadInput;
+using sea::apps::kExitLink;
+using sea::apps::kExitFault;
+using sea::apps::kExitInterrupted;
 
 int error(const std::string& message, int code) {
   std::cerr << "sea-run: error: " << message << "\n";
@@ -187,20 +188,20 @@ int main(int argc, char** argv) {
 
   // ---- inputs ------------------------------------------------------------------------------------------
   auto ctrl = sea::run::load_controller(controller_path);
-  if (!ctrl) return error(ctrl.error(), kExitInput);
+  if (!ctrl) return error(ctrl.error(), kExitBadInput);
   auto spec = sea::link::parse_reference_spec(reference_text);
   if (!spec) return error(spec.error().message, kExitUsage);
   sea::device::ReferenceTable table{};
   std::string table_note;
   if (spec->params.kind == sea::device::ReferenceKind::kTable) {
     auto csv = sea::io::read_csv(spec->file);
-    if (!csv) return error(csv.error().message, kExitInput);
+    if (!csv) return error(csv.error().message, kExitBadInput);
     auto t = csv->column("t");
-    if (!t) return error(t.error().message, kExitInput);
+    if (!t) return error(t.error().message, kExitBadInput);
     auto r = csv->column("r");
-    if (!r) return error(r.error().message, kExitInput);
+    if (!r) return error(r.error().message, kExitBadInput);
     auto fit = sea::link::fit_reference_table(**t, **r);
-    if (!fit) return error(spec->file + ": " + fit.error().message, kExitInput);
+    if (!fit) return error(spec->file + ": " + fit.error().message, kExitBadInput);
     table = fit->table;
     if (fit->resampled) {
       char buf[200];
@@ -220,7 +221,7 @@ int main(int argc, char** argv) {
     sea::io::CsvWriterOptions wo;
     wo.overwrite = force;
     auto w = sea::io::CsvWriter::create(output, wo);
-    if (!w) return error(w.error().message, kExitInput);
+    if (!w) return error(w.error().message, kExitBadInput);
     log.writer.emplace(std::move(*w));
   }
   log.meta("tool", std::string("sea-run ") + sea::kVersion);
@@ -242,7 +243,7 @@ int main(int argc, char** argv) {
       auto c = sea::io::read_sim_config(sim_config_path);
       if (!c) {
         log.close("bad sim config");
-        return error(c.error().message, kExitInput);
+        return error(c.error().message, kExitBadInput);
       }
       sim = *c;
     } else if (notes) {

@@ -11,11 +11,16 @@
 #include <optional>
 #include <string>
 
+#include "common/exit_codes.hpp"
 #include "sea/io/plant_config_json.hpp"
 #include "sea/sim/pty.hpp"
 #include "sea/sim/pty_server.hpp"
 #include "sea/sim/virtual_sea.hpp"
 #include "sea/version.hpp"
+
+using sea::apps::kExitBadInput;
+using sea::apps::kExitLink;
+using sea::apps::kExitUsage;
 
 namespace {
 
@@ -62,7 +67,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return e.get_exit_code() == 0 ? app.exit(e) : (app.exit(e), 2);
+    return e.get_exit_code() == 0 ? app.exit(e) : (app.exit(e), kExitUsage);
   }
   if (version) {
     std::cout << "sea-sim " << sea::kVersion << "\n";
@@ -75,7 +80,7 @@ int main(int argc, char** argv) {
   }
   if (!config_path.empty()) {
     auto c = sea::io::read_sim_config(config_path);
-    if (!c) return error(c.error().message, 3);
+    if (!c) return error(c.error().message, kExitBadInput);
     config = *c;
   } else {
     std::cerr << "sea-sim: no --config and no configs/sim.json here: serving the ideal paper plant\n";
@@ -85,9 +90,9 @@ int main(int argc, char** argv) {
       config.device.max_sample_rate_hz);
 
   auto pty = sea::sim::Pty::open();
-  if (!pty) return error(pty.error().message, 4);
+  if (!pty) return error(pty.error().message, kExitLink);
   if (!link_path.empty()) {
-    if (auto r = pty->make_link(link_path); !r) return error(r.error().message, 4);
+    if (auto r = pty->make_link(link_path); !r) return error(r.error().message, kExitLink);
   }
 
   struct sigaction sa {};
@@ -125,6 +130,6 @@ int main(int argc, char** argv) {
   const auto& st = server.stats();
   std::cerr << "sea-sim: stopped after " << st.samples << " samples, " << st.connections
             << " connection(s), " << st.dropped_frames << " telemetry frame(s) dropped\n";
-  if (!r) return error(r.error().message, 4);
+  if (!r) return error(r.error().message, kExitLink);
   return 0;
 }
