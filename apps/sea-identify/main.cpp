@@ -5,6 +5,7 @@
 // Exit codes: 0 ok, 2 bad usage, 3 bad input file (one line naming file, line and problem) or no model.
 #include <CLI/CLI.hpp>
 #include <charconv>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -95,6 +96,14 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (log_path.empty()) return error("no log given (usage: sea-identify LOG.csv [-o model.json] ...)", kExitUsage);
+  // Refuse an output nobody can write before the fit, not after it.
+  if (!output_path.empty()) {
+    const std::filesystem::path dir = std::filesystem::path(output_path).parent_path();
+    std::error_code ec;
+    if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) {
+      return error(output_path + ": the directory '" + dir.string() + "' does not exist", kExitBadInput);
+    }
+  }
 
   sea::identify::IdentifyOptions options;
   options.preprocess.offset = offset == "mean"      ? sea::identify::OffsetRemoval::kMean

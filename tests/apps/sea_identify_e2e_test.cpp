@@ -274,6 +274,17 @@ TEST_F(SeaIdentify, IdentifiesThePaperPlantFromTheExampleLogInData) {
   EXPECT_TRUE(m->metrics.residuals.autocorrelation_pass);
 }
 
+TEST_F(SeaIdentify, RefusesAnOutputInAMissingDirectoryBeforeFitting) {
+  const std::string log = write("good.csv", kHeader + good_rows(2000));
+  const std::string model = (dir_ / "no_such_dir" / "m.json").string();
+  const ToolRun r = run("'" + log + "' -o '" + model + "'");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "more than one line: " << r.err;
+  EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out.find("G(s)"), std::string::npos) << "the fit ran before the output was checked";
+  EXPECT_FALSE(fs::exists(model));
+}
+
 TEST_F(SeaIdentify, PrintsTheExportWithoutAnOutputFile) {
   ChirpLog c;
   c.duration_s = 10.0;
