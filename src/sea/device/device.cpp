@@ -118,6 +118,20 @@ bool Device::decode_or_nack(const Frame& f, M* m) {
   return false;
 }
 
+// Commands that start an activity need an idle device: a latched fault is answered with
+// NACK kFaultLatched (detail: the fault), a running or exciting device with NACK kWrongState.
+bool Device::idle_or_nack(const Frame& f) {
+  if (state_ == State::kFault) {
+    nack(f, Nack::kFaultLatched, code(fault_));
+    return false;
+  }
+  if (is_active(state_)) {
+    nack(f, Nack::kWrongState);
+    return false;
+  }
+  return true;
+}
+
 void Device::handle_hello(const Frame& f) {
   HelloCmd m;
   if (!decode_or_nack(f, &m)) return;
@@ -193,14 +207,7 @@ void Device::handle_set_limits(const Frame& f) {
 void Device::handle_chirp_start(const Frame& f) {
   ChirpStartCmd m;
   if (!decode_or_nack(f, &m)) return;
-  if (state_ == State::kFault) {
-    nack(f, Nack::kFaultLatched, code(fault_));
-    return;
-  }
-  if (is_active(state_)) {
-    nack(f, Nack::kWrongState);
-    return;
-  }
+  if (!idle_or_nack(f)) return;
   ChirpError e = validate(m.chirp);
   if (e == ChirpError::kOk && m.chirp.sample_rate_hz > cfg_.max_sample_rate_hz) {
     e = ChirpError::kBadSampleRate;
@@ -316,14 +323,7 @@ void Device::handle_ref_point(const Frame& f) {
 void Device::handle_run_start(const Frame& f) {
   RunStartCmd m;
   if (!decode_or_nack(f, &m)) return;
-  if (state_ == State::kFault) {
-    nack(f, Nack::kFaultLatched, code(fault_));
-    return;
-  }
-  if (is_active(state_)) {
-    nack(f, Nack::kWrongState);
-    return;
-  }
+  if (!idle_or_nack(f)) return;
   if (!has_params_) {
     nack(f, Nack::kNoVerifiedParams);
     return;

@@ -104,6 +104,7 @@ class Device {
   void nack(const Frame& f, Nack reason, uint8_t detail = 0);
   template <class M>
   bool decode_or_nack(const Frame& f, M* m);
+  bool idle_or_nack(const Frame& f);
   // Sends the answer to command f (same seq) and keeps it in the reply cache if f is a cached
   // command.
   template <class M>
