@@ -106,6 +106,19 @@ void Session::begin_activity(uint16_t decimate) {
   reported_fault_ = device::Fault::kNone;
 }
 
+// Bookkeeping shared by both telemetry kinds: samples missing from sequence gaps (the device skips
+// decimate - 1 numbers between frames it sends) and the device clock the heartbeat paces against.
+void Session::note_telemetry(uint32_t seq, uint32_t t_us) {
+  ++stats_.telemetry_frames;
+  if (have_seq_ && seq > last_seq_) stats_.missing_samples += (seq - last_seq_ - 1) / decimate_;
+  if (!have_seq_ && seq > 0) stats_.missing_samples += (seq - 1 + decimate_) / decimate_;
+  have_seq_ = true;
+  last_seq_ = seq;
+  if (!have_device_time_) device_tx_mark_us_ = t_us;
+  have_device_time_ = true;
+  device_now_us_ = t_us;
+}
+
 void Session::dispatch(const device::Frame& f, MsgId want_id, int want_seq,
                        std::optional<Reply>* reply) {
   ++stats_.frames_received;
@@ -114,28 +127,14 @@ void Session::dispatch(const device::Frame& f, MsgId want_id, int want_seq,
     case MsgId::kTelemetryChirp: {
       device::TelemetryChirpMsg m;
       if (!device::decode(f.payload.data(), f.size, &m)) return;
-      ++stats_.telemetry_frames;
-      if (have_seq_ && m.seq > last_seq_) stats_.missing_samples += (m.seq - last_seq_ - 1) / decimate_;
-      if (!have_seq_ && m.seq > 0) stats_.missing_samples += (m.seq - 1 + decimate_) / decimate_;
-      have_seq_ = true;
-      last_seq_ = m.seq;
-      if (!have_device_time_) device_tx_mark_us_ = m.t_us;
-      have_device_time_ = true;
-      device_now_us_ = m.t_us;
+      note_telemetry(m.seq, m.t_us);
       if (on_chirp_) on_chirp_(m);
       return;
     }
     case MsgId::kTelemetryRun: {
       device::TelemetryRunMsg m;
       if (!device::decode(f.payload.data(), f.size, &m)) return;
-      ++stats_.telemetry_frames;
-      if (have_seq_ && m.seq > last_seq_) stats_.missing_samples += (m.seq - last_seq_ - 1) / decimate_;
-      if (!have_seq_ && m.seq > 0) stats_.missing_samples += (m.seq - 1 + decimate_) / decimate_;
-      have_seq_ = true;
-      last_seq_ = m.seq;
-      if (!have_device_time_) device_tx_mark_us_ = m.t_us;
-      have_device_time_ = true;
-      device_now_us_ = m.t_us;
+      note_telemetry(m.seq, m.t_us);
       if (on_run_) on_run_(m);
       return;
     }

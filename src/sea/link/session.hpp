@@ -106,6 +106,7 @@ class Session {
   std::string port() const { return transport_->describe(); }
 
  private:
+  void note_telemetry(uint32_t seq, uint32_t t_us);
   struct Reply {
     bool ack = false;
     device::AckMsg ack_msg{};
