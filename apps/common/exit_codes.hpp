@@ -6,11 +6,11 @@
 namespace sea::apps {
 
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitUsage = 2;         // bad flags or arguments
-inline constexpr int kExitBadInput = 3;      // bad input file or config (also: an output that cannot be written)
-inline constexpr int kExitLink = 4;          // link or device failure: port, handshake, protocol, no answer
-inline constexpr int kExitFault = 5;         // the device stopped on a fault
-inline constexpr int kExitNoResult = 6;      // the data were read but no acceptable result was found
+inline constexpr int kExitUsage = 2;          // bad flags or arguments
+inline constexpr int kExitBadInput = 3;       // bad input file or config (also: an output that cannot be written)
+inline constexpr int kExitLink = 4;           // link or device failure: port, handshake, protocol, no answer
+inline constexpr int kExitFault = 5;          // the device stopped on a fault
+inline constexpr int kExitNoResult = 6;       // the data were read but no acceptable result was found
 inline constexpr int kExitInterrupted = 130;  // interrupted by the user (Ctrl-C)
 
 }  // namespace sea::apps

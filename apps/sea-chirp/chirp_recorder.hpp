@@ -23,15 +23,14 @@ struct RecorderStats {
   double t_last_s = 0.0;
   double max_u_deviation = 0.0;  // over samples that were not saturated
   double max_u_deviation_t_s = 0.0;
-  double max_t_error_s = 0.0;    // |t - seq / rate|: the device clock against its sample index
-  bool done = false;             // the last sample (flag) arrived
+  double max_t_error_s = 0.0;  // |t - seq / rate|: the device clock against its sample index
+  bool done = false;           // the last sample (flag) arrived
   bool fault_flag = false;
 };
 
 class ChirpRecorder {
  public:
-  ChirpRecorder(io::CsvWriter* writer, const device::ChirpParams& params)
-      : writer_(writer), params_(params) {}
+  ChirpRecorder(io::CsvWriter* writer, const device::ChirpParams& params) : writer_(writer), params_(params) {}
 
   // Writes one row; returns the writer's error, if any.
   io::Result<void> add(const device::TelemetryChirpMsg& m);

@@ -126,8 +126,10 @@ design::Scenario parse_scenario(Ctx& c, const json& s, const std::string& prefix
   design::Scenario sc;
   only(c, s, prefix, {"name", "duration_s", "disturbance", "reference", "noise_std_y", "measurement", "seed"});
   if (s.contains("name")) {
-    if (!s.at("name").is_string()) c.bad(prefix + "name", "expected a string");
-    else sc.name = s.at("name").get<std::string>();
+    if (!s.at("name").is_string())
+      c.bad(prefix + "name", "expected a string");
+    else
+      sc.name = s.at("name").get<std::string>();
   }
   number(c, s, "duration_s", prefix, &sc.duration_s, 0.01, 3600.0);
   number(c, s, "noise_std_y", prefix, &sc.noise_std, 0.0);
@@ -184,8 +186,9 @@ std::expected<DesignConfig, std::string> parse_design_config(const std::string& 
   DesignConfig cfg = default_design_config();
   design::DesignOptions& o = cfg.options;
   Ctx c{origin, ""};
-  only(c, j, "", {"format", "version", "nominal", "estimator", "ismc", "d_max", "dob", "robustness", "limits",
-                  "scenarios", "prediction", "tune"});
+  only(c, j, "",
+       {"format", "version", "nominal", "estimator", "ismc", "d_max", "dob", "robustness", "limits", "scenarios",
+        "prediction", "tune"});
   if (c.ok() && j.contains("format") && j.at("format") != "sea-design") c.bad("format", "expected \"sea-design\"");
   if (c.ok() && j.contains("version") && j.at("version") != 1) c.bad("version", "expected 1");
   if (const json* n = object(c, j, "nominal", "")) {
@@ -209,7 +212,7 @@ std::expected<DesignConfig, std::string> parse_design_config(const std::string& 
     boolean(c, *s, "enabled", p, &o.ismc);
     std::string sw = "sign";
     text(c, *s, "switching", p, &sw, {"sign", "saturation", "implicit"});
-    o.switching = sw == "sign" ? device::Switching::kSign
+    o.switching = sw == "sign"         ? device::Switching::kSign
                   : sw == "saturation" ? device::Switching::kSaturation
                                        : device::Switching::kImplicit;
     number(c, *s, "boundary_layer", p, &o.boundary_layer, 0.0);
@@ -243,8 +246,9 @@ std::expected<DesignConfig, std::string> parse_design_config(const std::string& 
   }
   if (const json* r = object(c, j, "robustness", "")) {
     const std::string p = "robustness.";
-    only(c, *r, p, {"k_sigma", "default_relative_sigma", "computation_delay_s", "extra_delay_s", "extra_mode_hz",
-                    "extra_mode_damping", "required_margin", "noise_budget_u", "noise_std_y"});
+    only(c, *r, p,
+         {"k_sigma", "default_relative_sigma", "computation_delay_s", "extra_delay_s", "extra_mode_hz",
+          "extra_mode_damping", "required_margin", "noise_budget_u", "noise_std_y"});
     number(c, *r, "k_sigma", p, &o.k_sigma, 0.0, 10.0);
     number(c, *r, "default_relative_sigma", p, &cfg.default_relative_sigma, 0.0, 1.0);
     number(c, *r, "computation_delay_s", p, &o.computation_delay_s, 0.0, 1.0);

@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
+#include "common/exit_codes.hpp"
 #include "design_config.hpp"
 #include "plots.hpp"
 #include "report.hpp"
-#include "common/exit_codes.hpp"
 #include "sea/design/design.hpp"
 #include "sea/design/prediction.hpp"
 #include "sea/design/tune.hpp"
@@ -102,9 +102,10 @@ std::optional<std::vector<std::complex<double>>> parse_poles(const std::string& 
 
 int main(int argc, char** argv) {
   using namespace sea;
-  CLI::App app{"Design the ISMC + DOB force controller of an SEA from its model and predict the closed loop.\n"
-               "Prints K, poles, observer, Z dynamics, D_max policy, Q(s) with its robust-stability and noise\n"
-               "margins, the discrete device coefficients and a prediction table; writes controller.json."};
+  CLI::App app{
+      "Design the ISMC + DOB force controller of an SEA from its model and predict the closed loop.\n"
+      "Prints K, poles, observer, Z dynamics, D_max policy, Q(s) with its robust-stability and noise\n"
+      "margins, the discrete device coefficients and a prediction table; writes controller.json."};
   std::string model_path, config_path, output_path, plot_dir, poles_text, num_text, den_text, q_text, switching,
       observer, observer_poles_text;
   std::optional<double> rate_hz, dmax, dob_ratio, dmax_floor;
@@ -183,7 +184,8 @@ int main(int argc, char** argv) {
     o.observer_poles = *p;
   }
   if (rate_hz) o.sample_rate_hz = *rate_hz;
-  if (dmax && dob_ratio) return error("--dmax and --dob-ratio exclude each other (fixed or DOB-scaled D_max)", kExitUsage);
+  if (dmax && dob_ratio)
+    return error("--dmax and --dob-ratio exclude each other (fixed or DOB-scaled D_max)", kExitUsage);
   if (dmax) {
     o.d_max = *dmax;
     o.dmax_policy = device::DmaxPolicy::kFixed;
@@ -204,7 +206,7 @@ int main(int argc, char** argv) {
     }
   }
   if (!switching.empty()) {
-    o.switching = switching == "sign" ? device::Switching::kSign
+    o.switching = switching == "sign"         ? device::Switching::kSign
                   : switching == "saturation" ? device::Switching::kSaturation
                                               : device::Switching::kImplicit;
   }
@@ -225,16 +227,19 @@ int main(int argc, char** argv) {
   if (o.sigmas.empty() && cfg.default_relative_sigma > 0.0) {
     const lti::TransferFunction gn = g->normalized();
     for (Eigen::Index i = 0; i < gn.num.size(); ++i) {
-      o.sigmas.push_back({"b" + std::to_string(gn.num.size() - 1 - i), cfg.default_relative_sigma * std::fabs(gn.num(i))});
+      o.sigmas.push_back(
+          {"b" + std::to_string(gn.num.size() - 1 - i), cfg.default_relative_sigma * std::fabs(gn.num(i))});
     }
     for (Eigen::Index i = 1; i < gn.den.size(); ++i) {
-      o.sigmas.push_back({"a" + std::to_string(gn.den.size() - 1 - i), cfg.default_relative_sigma * std::fabs(gn.den(i))});
+      o.sigmas.push_back(
+          {"a" + std::to_string(gn.den.size() - 1 - i), cfg.default_relative_sigma * std::fabs(gn.den(i))});
     }
   }
 
   auto d = design::design_controller(*g, o);
-  if (!d) return error((model_path.empty() ? std::string("--num/--den") : model_path) + ": " + d.error().message,
-                       kExitBadInput);
+  if (!d)
+    return error((model_path.empty() ? std::string("--num/--den") : model_path) + ": " + d.error().message,
+                 kExitBadInput);
 
   std::cout << "sea-design " << sea::kVersion << ": " << (model_path.empty() ? "--num/--den" : model_path) << "\n\n";
   std::cout << design_app::design_report(*d);
@@ -255,12 +260,12 @@ int main(int argc, char** argv) {
     t.chatter_weight = cfg.tune_chatter_weight;
     auto tuned = design::tune_design(*g, o, plants, stored, t);
     if (!tuned) return error(tuned.error().message, kExitBadInput);
-    std::cout << "\nTune (NLopt " << tuned->evaluations << " evaluations; cost = sum of max|e1| + "
-              << t.chatter_weight << " HF rms u over " << plants.size() << " plants, " << stored.name << "):\n";
+    std::cout << "\nTune (NLopt " << tuned->evaluations << " evaluations; cost = sum of max|e1| + " << t.chatter_weight
+              << " HF rms u over " << plants.size() << " plants, " << stored.name << "):\n";
     char buf[200];
-    std::snprintf(buf, sizeof buf, "  before: Q %.4g Hz, floor %.4g -> cost %.5g\n  after:  Q %.4g Hz, floor %.4g -> cost %.5g\n",
-                  tuned->before_q_hz, tuned->before_floor, tuned->before_cost, tuned->q_hz, tuned->floor,
-                  tuned->cost);
+    std::snprintf(buf, sizeof buf,
+                  "  before: Q %.4g Hz, floor %.4g -> cost %.5g\n  after:  Q %.4g Hz, floor %.4g -> cost %.5g\n",
+                  tuned->before_q_hz, tuned->before_floor, tuned->before_cost, tuned->q_hz, tuned->floor, tuned->cost);
     std::cout << buf;
     o = tuned->design.options;
     d = tuned->design;
@@ -277,13 +282,15 @@ int main(int argc, char** argv) {
 
   if (!plot_dir.empty() && !plants.empty()) {
     for (const auto& v : design::comparison_variants()) {
-      plot_traces.emplace_back(v.name, design::simulate_loop(design::variant_params(*d, v), plants[0].config,
-                                                             cfg.scenarios.front()));
+      plot_traces.emplace_back(
+          v.name, design::simulate_loop(design::variant_params(*d, v), plants[0].config, cfg.scenarios.front()));
     }
     plot_traces.emplace_back("selected, y measured", design::simulate_loop(d->params, plants[0].config, stored));
     const auto pr = design_app::write_plots(plot_dir, *d, plot_traces);
-    if (!pr.ok) warn(pr.message);
-    else std::cout << "\nPlots: " << pr.files.size() << " PNG files in " << plot_dir << "\n";
+    if (!pr.ok)
+      warn(pr.message);
+    else
+      std::cout << "\nPlots: " << pr.files.size() << " PNG files in " << plot_dir << "\n";
   }
 
   if (!output_path.empty()) {

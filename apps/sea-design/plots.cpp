@@ -53,8 +53,8 @@ PlotResult write_plots(const std::string& dir, const design::Design& d,
       dat << "# t x1 x2 x1_nominal e1 u u0 u_d d d_e s2\n";
       for (size_t k = 0; k < tr.t.size(); ++k) {
         dat << tr.t[k] << ' ' << tr.x1[k] << ' ' << tr.x2[k] << ' ' << tr.x1_nominal[k] << ' ' << tr.e1[k] << ' '
-            << tr.u[k] << ' ' << tr.u0[k] << ' ' << tr.u_d[k] << ' ' << tr.d[k] << ' ' << tr.d_e[k] << ' '
-            << tr.s2[k] << '\n';
+            << tr.u[k] << ' ' << tr.u0[k] << ' ' << tr.u_d[k] << ' ' << tr.d[k] << ' ' << tr.d_e[k] << ' ' << tr.s2[k]
+            << '\n';
       }
       if (!dat) return {false, base + ".dat: cannot write", res.files};
     }
@@ -87,7 +87,8 @@ PlotResult write_plots(const std::string& dir, const design::Design& d,
       std::complex<double> common = std::exp(-s * d.uncertainty.delay_s);
       if (d.uncertainty.extra_dynamics.num.size() > 0) common *= d.uncertainty.extra_dynamics.eval(s);
       double delta = std::abs(common - 1.0);
-      for (const auto& g : d.uncertainty.plants) delta = std::max(delta, std::abs(g.eval(s) * common / pn.eval(s) - 1.0));
+      for (const auto& g : d.uncertainty.plants)
+        delta = std::max(delta, std::abs(g.eval(s) * common / pn.eval(s) - 1.0));
       const double q = std::abs(d.q.eval(s));
       dat << f << ' ' << q << ' ' << delta << ' ' << delta * q << '\n';
     }

@@ -22,7 +22,8 @@ std::string complex_text(std::complex<double> c) {
 
 std::string vec_text(const Eigen::VectorXd& v, bool precise = false) {
   std::string s = "[";
-  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + (precise ? strf("%.9g", v(i)) : strf("%.6g", v(i)));
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    s += (i ? ", " : "") + (precise ? strf("%.9g", v(i)) : strf("%.6g", v(i)));
   return s + "]";
 }
 
@@ -47,9 +48,9 @@ std::string sections_text(const device::SosFilter& f) {
   for (int i = 0; i < f.n_sections; ++i) {
     const auto& x = f.sections[static_cast<size_t>(i)];
     char buf[200];
-    std::snprintf(buf, sizeof buf, "%s[b %.9g %.9g %.9g | a 1 %.9g %.9g]", i ? " " : "",
-                  static_cast<double>(x.b0), static_cast<double>(x.b1), static_cast<double>(x.b2),
-                  static_cast<double>(x.a1), static_cast<double>(x.a2));
+    std::snprintf(buf, sizeof buf, "%s[b %.9g %.9g %.9g | a 1 %.9g %.9g]", i ? " " : "", static_cast<double>(x.b0),
+                  static_cast<double>(x.b1), static_cast<double>(x.b2), static_cast<double>(x.a1),
+                  static_cast<double>(x.a2));
     s += buf;
   }
   return s;
@@ -86,8 +87,8 @@ std::string design_report(const design::Design& d) {
   if (o.estimator == device::Estimator::kObserver) {
     std::string op;
     for (size_t i = 0; i < d.observer_poles.size(); ++i) op += (i ? ", " : "") + complex_text(d.observer_poles[i]);
-    r += "Estimator:  current observer (predicts with u + d_e), poles " + op + " rad/s, L = " +
-         vec_text(d.observer_l) + "\n";
+    r += "Estimator:  current observer (predicts with u + d_e), poles " + op + " rad/s, L = " + vec_text(d.observer_l) +
+         "\n";
   } else {
     r += "Estimator:  filtered derivative, pole z = " + strf("%.6g", d.derivative_pole) + " (" +
          strf("%g", o.derivative_cutoff_hz) + " Hz)\n";
@@ -122,8 +123,10 @@ std::string design_report(const design::Design& d) {
 std::string scenario_title(const design::Scenario& s) {
   std::string d = "no disturbance";
   const auto& dc = s.disturbance;
-  if (dc.kind == plant::DisturbanceKind::kStep) d = "d = " + strf("%g", dc.amplitude) + " step at " + strf("%g", dc.start_s) + " s";
-  if (dc.kind == plant::DisturbanceKind::kSine) d = "d = " + strf("%g", dc.amplitude) + " sine " + strf("%g", dc.frequency_hz) + " Hz";
+  if (dc.kind == plant::DisturbanceKind::kStep)
+    d = "d = " + strf("%g", dc.amplitude) + " step at " + strf("%g", dc.start_s) + " s";
+  if (dc.kind == plant::DisturbanceKind::kSine)
+    d = "d = " + strf("%g", dc.amplitude) + " sine " + strf("%g", dc.frequency_hz) + " Hz";
   if (dc.kind == plant::DisturbanceKind::kRandom) d = "random d, std " + strf("%g", dc.amplitude);
   std::string r = s.name + ": " + d + ", " + strf("%g", s.duration_s) + " s, " +
                   (s.full_state ? "full state measured" : "y measured (estimator)");

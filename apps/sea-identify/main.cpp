@@ -11,9 +11,9 @@
 #include <optional>
 #include <string>
 
+#include "common/exit_codes.hpp"
 #include "model_output.hpp"
 #include "plots.hpp"
-#include "common/exit_codes.hpp"
 #include "sea/identify/identify.hpp"
 #include "sea/io/atomic_file.hpp"
 #include "sea/io/csv_reader.hpp"
@@ -52,10 +52,10 @@ sea::identify::Signals to_signals(sea::io::LogSignals&& log) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Identify the continuous-time transfer function G(s) of an actuator from a logged chirp.\n"
-               "Prints G(s) with +-1 sigma per coefficient, poles, damping, DC gain, fit and residual tests."};
-  std::string log_path, output_path, validate_path, plot_dir, delay = "auto", offset = "estimate", orders,
-                                                                  export_lang;
+  CLI::App app{
+      "Identify the continuous-time transfer function G(s) of an actuator from a logged chirp.\n"
+      "Prints G(s) with +-1 sigma per coefficient, poles, damping, DC gain, fit and residual tests."};
+  std::string log_path, output_path, validate_path, plot_dir, delay = "auto", offset = "estimate", orders, export_lang;
   int poles = 2, zeros = 0, max_delay = 50, max_iterations = 100;
   double trim_s = 0.0, time_tolerance = 0.01, sample_time_s = 0.0;
   std::optional<double> min_fit;
@@ -124,8 +124,8 @@ int main(int argc, char** argv) {
   }
 
   sea::identify::IdentifyOptions options;
-  options.preprocess.offset = offset == "estimate" ? sea::identify::OffsetRemoval::kEstimate
-                              : offset == "mean"   ? sea::identify::OffsetRemoval::kMean
+  options.preprocess.offset = offset == "estimate"  ? sea::identify::OffsetRemoval::kEstimate
+                              : offset == "mean"    ? sea::identify::OffsetRemoval::kMean
                               : offset == "initial" ? sea::identify::OffsetRemoval::kInitial
                                                     : sea::identify::OffsetRemoval::kNone;
   options.preprocess.trim_s = trim_s;
@@ -141,7 +141,8 @@ int main(int argc, char** argv) {
   options.fit.max_iterations = max_iterations;
   if (delay != "auto") {
     int d = 0;
-    if (!parse_int(delay, &d) || d < 0) return error("--delay: expected 'auto' or samples >= 0, got '" + delay + "'", kExitUsage);
+    if (!parse_int(delay, &d) || d < 0)
+      return error("--delay: expected 'auto' or samples >= 0, got '" + delay + "'", kExitUsage);
     options.fit.delay_samples = d;
   }
   if (!orders.empty()) {
@@ -196,8 +197,8 @@ int main(int argc, char** argv) {
     if (!p.ok) return error(p.message, kExitBadInput);
     if (!p.message.empty()) warn(p.message);
     if (p.gnuplot_ran) {
-      std::cout << "plots:       " << plot_dir << "/{fit,bode,residuals" << (result->fit.delay_costs.empty() ? "" : ",delay")
-                << "}.png\n";
+      std::cout << "plots:       " << plot_dir << "/{fit,bode,residuals"
+                << (result->fit.delay_costs.empty() ? "" : ",delay") << "}.png\n";
     }
   }
   return 0;

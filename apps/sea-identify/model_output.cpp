@@ -37,12 +37,11 @@ io::ModelDocument to_model_document(const identify::IdentifyResult& r, const std
   // go to data.preprocessing and data.initial_state.
   const Eigen::Index nm = r.fit.structure.poles > 0 ? r.fit.structure.num_model() : r.fit.theta.size();
   const bool finite = r.fit.covariance.rows() == r.fit.theta.size() &&
-                      r.fit.covariance.topLeftCorner(nm, nm).allFinite() &&
-                      r.fit.std.head(nm).allFinite();
+                      r.fit.covariance.topLeftCorner(nm, nm).allFinite() && r.fit.std.head(nm).allFinite();
   for (Eigen::Index i = 0; i < nm; ++i) {
     io::ModelParameter p;
     p.name = static_cast<std::size_t>(i) < r.fit.names.size() ? r.fit.names[static_cast<std::size_t>(i)]
-                                                                : "p" + std::to_string(i);
+                                                              : "p" + std::to_string(i);
     p.value = r.fit.theta(i);
     p.std = finite ? r.fit.std(i) : 0.0;
     m.parameters.push_back(p);

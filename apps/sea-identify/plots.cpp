@@ -106,8 +106,8 @@ PlotOutcome write_plots(const identify::IdentifyResult& r, const std::string& di
     char line[128];
     for (Eigen::Index k = 0; k < data.size(); k += step) {
       const double ys = k < r.fit.y_sim.size() ? r.fit.y_sim(k) : 0.0;
-      std::snprintf(line, sizeof line, "%.6f %.9g %.9g %.9g\n",
-                    data.t0_s + static_cast<double>(k) * data.sample_time_s, data.y(k), ys, data.y(k) - ys);
+      std::snprintf(line, sizeof line, "%.6f %.9g %.9g %.9g\n", data.t0_s + static_cast<double>(k) * data.sample_time_s,
+                    data.y(k), ys, data.y(k) - ys);
       f << line;
     }
     if (!f) {
@@ -120,8 +120,8 @@ PlotOutcome write_plots(const identify::IdentifyResult& r, const std::string& di
     f << "# f_hz magnitude_db phase_deg coherence\n";
     if (r.frf) {
       for (Eigen::Index k = 0; k < r.frf->f_hz.size(); ++k) {
-        f << r.frf->f_hz(k) << " " << lti::magnitude_db(r.frf->h(k)) << " " << lti::phase_deg(r.frf->h(k))
-          << " " << r.frf->coherence(k) << "\n";
+        f << r.frf->f_hz(k) << " " << lti::magnitude_db(r.frf->h(k)) << " " << lti::phase_deg(r.frf->h(k)) << " "
+          << r.frf->coherence(k) << "\n";
       }
     }
     std::ofstream m(d / "model_frf.dat");

@@ -14,9 +14,9 @@
 namespace sea::apps {
 
 struct PlotOutcome {
-  bool ok = false;          // data and script written (and PNGs drawn when gnuplot ran)
+  bool ok = false;  // data and script written (and PNGs drawn when gnuplot ran)
   bool gnuplot_ran = false;
-  std::string message;      // error (when !ok) or a warning (gnuplot missing or failed)
+  std::string message;  // error (when !ok) or a warning (gnuplot missing or failed)
 };
 
 PlotOutcome write_plots(const identify::IdentifyResult& result, const std::string& dir);

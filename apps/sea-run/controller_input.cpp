@@ -39,8 +39,10 @@ std::expected<LoadedController, std::string> load_controller(const std::string& 
     pr.mean_d_e = p.mean_d_e;
     pr.controller = "selected (" + p.measurement + ", " + p.plant + " plant)";
     std::string text = p.scenario + ": " + p.disturbance;
-    if (p.disturbance != "none") text += " " + num(p.disturbance_amplitude) + " at " + num(p.disturbance_start_s) + " s";
-    if (p.reference_amplitude != 0.0) text += ", r step " + num(p.reference_amplitude) + " at " + num(p.reference_start_s) + " s";
+    if (p.disturbance != "none")
+      text += " " + num(p.disturbance_amplitude) + " at " + num(p.disturbance_start_s) + " s";
+    if (p.reference_amplitude != 0.0)
+      text += ", r step " + num(p.reference_amplitude) + " at " + num(p.reference_start_s) + " s";
     text += ", " + num(p.duration_s) + " s";
     pr.scenario = text;
     c.prediction = pr;
@@ -63,7 +65,8 @@ std::string scenario_difference(const PredictedScenario& predicted, const device
   const device::ReferenceParams& pr = predicted.reference;
   const bool same_reference =
       (pr.kind == device::ReferenceKind::kZero && reference.kind == device::ReferenceKind::kZero) ||
-      (pr.kind == reference.kind && close(static_cast<double>(pr.amplitude), static_cast<double>(reference.amplitude)) &&
+      (pr.kind == reference.kind &&
+       close(static_cast<double>(pr.amplitude), static_cast<double>(reference.amplitude)) &&
        close(static_cast<double>(pr.start_s), static_cast<double>(reference.start_s)));
   if (!same_reference) return "the reference differs from the prediction's";
   if (!close(duration_s, predicted.duration_s)) {
@@ -72,10 +75,10 @@ std::string scenario_difference(const PredictedScenario& predicted, const device
   if (sim_disturbance != nullptr) {
     const plant::DisturbanceConfig& a = *sim_disturbance;
     const plant::DisturbanceConfig& b = predicted.disturbance;
-    const bool same = a.kind == b.kind &&
-                      (a.kind == plant::DisturbanceKind::kNone ||
-                       (close(a.amplitude, b.amplitude) && close(a.start_s, b.start_s) &&
-                        (a.kind != plant::DisturbanceKind::kSine || close(a.frequency_hz, b.frequency_hz))));
+    const bool same =
+        a.kind == b.kind && (a.kind == plant::DisturbanceKind::kNone ||
+                             (close(a.amplitude, b.amplitude) && close(a.start_s, b.start_s) &&
+                              (a.kind != plant::DisturbanceKind::kSine || close(a.frequency_hz, b.frequency_hz))));
     if (!same) return "the virtual SEA's disturbance differs from the prediction's";
   }
   return "";

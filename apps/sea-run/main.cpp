@@ -18,13 +18,13 @@
 #include <optional>
 #include <string>
 
+#include "common/default_config.hpp"
+#include "common/exit_codes.hpp"
+#include "common/link_summary.hpp"
 #include "controller_input.hpp"
 #include "run_loop.hpp"
 #include "run_plots.hpp"
 #include "run_summary.hpp"
-#include "common/default_config.hpp"
-#include "common/exit_codes.hpp"
-#include "common/link_summary.hpp"
 #include "sea/device/protocol.hpp"
 #include "sea/io/csv_reader.hpp"
 #include "sea/io/csv_writer.hpp"
@@ -131,9 +131,10 @@ std::string disturbance_text(const sea::plant::DisturbanceConfig& d) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Deploy a controller to the SEA, verify it, run the closed loop and log it.\n"
-               "The device validates the parameter set, the host reads it back and compares it byte for "
-               "byte before the run may start."};
+  CLI::App app{
+      "Deploy a controller to the SEA, verify it, run the closed loop and log it.\n"
+      "The device validates the parameter set, the host reads it back and compares it byte for "
+      "byte before the run may start."};
   std::string port;
   std::string controller_path;
   std::string reference_text = "zero";
@@ -291,8 +292,8 @@ int main(int argc, char** argv) {
     return error(info.error().message, kExitLink);
   }
   log.meta("device", device_name(*info) + " firmware " + std::to_string(info->fw_major) + "." +
-                         std::to_string(info->fw_minor) + "." + std::to_string(info->fw_patch) +
-                         ", protocol " + std::to_string(info->protocol_version));
+                         std::to_string(info->fw_minor) + "." + std::to_string(info->fw_patch) + ", protocol " +
+                         std::to_string(info->protocol_version));
   if (info->state == sea::device::State::kFault) {
     if (notes) {
       std::cerr << "sea-run: note: the device had a latched fault (" << sea::device::to_string(info->fault)
@@ -316,8 +317,8 @@ int main(int argc, char** argv) {
     log.close(std::string("refused: ") + set.error().message);
     return error("the controller was not deployed: " + set.error().message, fault ? kExitFault : kExitLink);
   }
-  log.meta("controller_hash", hex32(set->hash()) + " (CRC-32 of " + std::to_string(set->blob().size()) +
-                                  " bytes, verified by read-back)");
+  log.meta("controller_hash",
+           hex32(set->hash()) + " (CRC-32 of " + std::to_string(set->blob().size()) + " bytes, verified by read-back)");
   if (notes) {
     std::cerr << "sea-run: controller " << hex32(set->hash()) << " verified on " << session.port() << " ("
               << device_name(*info) << ")\n";
@@ -365,8 +366,8 @@ int main(int argc, char** argv) {
   std::optional<sea::run::Prediction> prediction;
   std::string prediction_note;
   if (ctrl->prediction) {
-    const std::string diff = sea::run::scenario_difference(
-        ctrl->scenario, spec->params, duration_s, sim_disturbance ? &*sim_disturbance : nullptr);
+    const std::string diff = sea::run::scenario_difference(ctrl->scenario, spec->params, duration_s,
+                                                           sim_disturbance ? &*sim_disturbance : nullptr);
     if (!diff.empty()) {
       prediction_note = "not compared with the prediction: " + diff;
     } else if (outcome.end != sea::run::RunEnd::kCompleted) {
@@ -390,8 +391,9 @@ int main(int argc, char** argv) {
                     " frames carried another parameter hash than the verified set");
   }
   if (cmp.any_disagreement) {
-    lines.push_back("warning: the run differs from sea-design's prediction beyond the tolerance (rows marked "
-                    "'<- differs'): the plant is not the model, or the scenario differs");
+    lines.push_back(
+        "warning: the run differs from sea-design's prediction beyond the tolerance (rows marked "
+        "'<- differs'): the plant is not the model, or the scenario differs");
   }
   std::string end;
   int code = 0;
@@ -430,8 +432,8 @@ int main(int argc, char** argv) {
     }
   }
   if (outcome.end == sea::run::RunEnd::kFault) {
-    return error("the device stopped on a fault: " + std::string(sea::device::to_string(outcome.fault)) +
-                     " (" + outcome.message + "); the log is kept in " + output,
+    return error("the device stopped on a fault: " + std::string(sea::device::to_string(outcome.fault)) + " (" +
+                     outcome.message + "); the log is kept in " + output,
                  code);
   }
   if (outcome.end == sea::run::RunEnd::kLinkLost) {

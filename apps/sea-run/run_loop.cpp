@@ -7,21 +7,18 @@
 namespace sea::run {
 namespace {
 
-double wall_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double wall_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 void draw_status(const RunSample& s, uint64_t missing, double duration_s) {
   char line[200];
   if (duration_s > 0.0) {
-    std::snprintf(line, sizeof line,
-                  "\r t %7.3f / %.1f s  r %9.4f  y %9.4f  u %9.3f  d_e %9.3f  dropped %llu   ", s.t_s,
-                  duration_s, static_cast<double>(s.r), static_cast<double>(s.y), static_cast<double>(s.u),
+    std::snprintf(line, sizeof line, "\r t %7.3f / %.1f s  r %9.4f  y %9.4f  u %9.3f  d_e %9.3f  dropped %llu   ",
+                  s.t_s, duration_s, static_cast<double>(s.r), static_cast<double>(s.y), static_cast<double>(s.u),
                   static_cast<double>(s.d_e), static_cast<unsigned long long>(missing));
   } else {
     std::snprintf(line, sizeof line,
-                  "\r t %7.3f s  r %9.4f  y %9.4f  u %9.3f  d_e %9.3f  dropped %llu  (Ctrl-C stops)   ",
-                  s.t_s, static_cast<double>(s.r), static_cast<double>(s.y), static_cast<double>(s.u),
+                  "\r t %7.3f s  r %9.4f  y %9.4f  u %9.3f  d_e %9.3f  dropped %llu  (Ctrl-C stops)   ", s.t_s,
+                  static_cast<double>(s.r), static_cast<double>(s.y), static_cast<double>(s.u),
                   static_cast<double>(s.d_e), static_cast<unsigned long long>(missing));
   }
   std::fputs(line, stderr);
@@ -32,8 +29,8 @@ void draw_status(const RunSample& s, uint64_t missing, double duration_s) {
 
 std::vector<io::CsvColumn> run_log_columns() {
   using K = io::CsvColumn;
-  return {{"seq", K::kInteger}, {"t", K::kFloat64}, {"r", K::kFloat32},   {"y", K::kFloat32},
-          {"u", K::kFloat32},   {"u0", K::kFloat32}, {"u_d", K::kFloat32}, {"d_e", K::kFloat32},
+  return {{"seq", K::kInteger}, {"t", K::kFloat64},    {"r", K::kFloat32},   {"y", K::kFloat32},
+          {"u", K::kFloat32},   {"u0", K::kFloat32},   {"u_d", K::kFloat32}, {"d_e", K::kFloat32},
           {"s2", K::kFloat32},  {"flags", K::kInteger}};
 }
 

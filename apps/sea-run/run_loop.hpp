@@ -26,12 +26,12 @@ enum class RunEnd { kCompleted, kInterrupted, kFault, kLinkLost };
 
 struct RunOutcome {
   RunEnd end = RunEnd::kCompleted;
-  std::string message;                      // one line: why it ended (fault name, link error)
+  std::string message;  // one line: why it ended (fault name, link error)
   device::Fault fault = device::Fault::kNone;
   std::vector<RunSample> samples;
-  uint64_t missing_samples = 0;             // telemetry gaps counted by the session
-  uint32_t wrong_hash_frames = 0;           // frames stamped with another parameter hash than ours
-  bool stop_acked = false;                  // STOP sent and acknowledged at the end
+  uint64_t missing_samples = 0;    // telemetry gaps counted by the session
+  uint32_t wrong_hash_frames = 0;  // frames stamped with another parameter hash than ours
+  bool stop_acked = false;         // STOP sent and acknowledged at the end
 };
 
 struct RunLoopOptions {

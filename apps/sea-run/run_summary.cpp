@@ -36,8 +36,7 @@ std::vector<double> nominal_response(const device::ControllerParams& p, const st
   return out;
 }
 
-RunMetrics run_metrics(const device::ControllerParams& p, const std::vector<RunSample>& samples,
-                       double sample_time_s) {
+RunMetrics run_metrics(const device::ControllerParams& p, const std::vector<RunSample>& samples, double sample_time_s) {
   RunMetrics m;
   m.samples = samples.size();
   m.sample_time_s = sample_time_s;
@@ -133,8 +132,8 @@ std::vector<std::string> format_summary(const RunMetrics& run, const Comparison&
   std::snprintf(buf, sizeof buf, "  %-18s %14.6g", "mean_d_e (last 10%)", run.mean_d_e_steady);
   lines.emplace_back(buf);
   if (prediction) {
-    std::snprintf(buf, sizeof buf,
-                  "tolerance: |run - predicted| <= %.0f %% of the larger plus a per-metric floor", 100.0 * cmp.tolerance);
+    std::snprintf(buf, sizeof buf, "tolerance: |run - predicted| <= %.0f %% of the larger plus a per-metric floor",
+                  100.0 * cmp.tolerance);
     lines.emplace_back(buf);
   }
   return lines;

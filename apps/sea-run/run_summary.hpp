@@ -34,13 +34,12 @@ struct RunMetrics {
 std::vector<double> nominal_response(const device::ControllerParams& p, const std::vector<RunSample>& s,
                                      bool* e_in_x1_units);
 
-RunMetrics run_metrics(const device::ControllerParams& p, const std::vector<RunSample>& samples,
-                       double sample_time_s);
+RunMetrics run_metrics(const device::ControllerParams& p, const std::vector<RunSample>& samples, double sample_time_s);
 
 // What controller.json says the same scenario should give (from sea-design's prediction).
 struct Prediction {
-  std::string scenario;     // e.g. "paper: d = 200 step at 1 s, 6 s"
-  std::string controller;   // which row of the table (the selected controller)
+  std::string scenario;    // e.g. "paper: d = 200 step at 1 s, 6 s"
+  std::string controller;  // which row of the table (the selected controller)
   design::Metrics metrics;
   bool has_mean_d_e = false;
   double mean_d_e = 0.0;

@@ -53,10 +53,9 @@ int main(int argc, char** argv) {
                  "virtual SEA config (plant, non-idealities, device limits); default configs/sim.json, "
                  "or the ideal paper plant when that file does not exist");
   app.add_option("--link", link_path, "also make this symlink to the PTY (removed on exit)");
-  auto* speed_opt = app.add_option("--speed", speed, "simulated seconds per wall second (default 1)")
-                        ->check(CLI::PositiveNumber);
-  app.add_flag("--fast", fast,
-               "run as fast as the host reads while a chirp or run is active (nothing dropped)")
+  auto* speed_opt =
+      app.add_option("--speed", speed, "simulated seconds per wall second (default 1)")->check(CLI::PositiveNumber);
+  app.add_flag("--fast", fast, "run as fast as the host reads while a chirp or run is active (nothing dropped)")
       ->excludes(speed_opt);
   app.add_option("--baud", baud,
                  "pace output like a UART at this baud rate (10 bits per byte); telemetry that does not "
@@ -85,9 +84,9 @@ int main(int argc, char** argv) {
   } else {
     std::cerr << "sea-sim: no --config and no configs/sim.json here: serving the ideal paper plant\n";
   }
-  const sea::device::DeviceConfig device = sea::sim::device_config_with_limits(
-      config.plant, config.device.u_max, config.device.y_max, config.device.watchdog_ms,
-      config.device.max_sample_rate_hz);
+  const sea::device::DeviceConfig device =
+      sea::sim::device_config_with_limits(config.plant, config.device.u_max, config.device.y_max,
+                                          config.device.watchdog_ms, config.device.max_sample_rate_hz);
 
   auto pty = sea::sim::Pty::open();
   if (!pty) return error(pty.error().message, kExitLink);
@@ -122,18 +121,17 @@ int main(int argc, char** argv) {
   std::cerr << "sea-sim " << sea::kVersion << ": serving " << pty->slave_path()
             << (link_path.empty() ? "" : " (" + link_path + ")") << ", "
             << (fast ? std::string("fast") : "speed " + std::to_string(speed).substr(0, 5) + "x")
-            << (baud > 0 && !fast ? ", " + std::to_string(baud) + " baud" : "")
-            << "; Ctrl-C to stop\n";
+            << (baud > 0 && !fast ? ", " + std::to_string(baud) + " baud" : "") << "; Ctrl-C to stop\n";
 
   sea::sim::PtyServer server(&sea, &*pty, options);
   auto r = server.serve(g_stop);
   const auto& st = server.stats();
   const auto& ds = sea.device().stats();
   std::cerr << "sea-sim: stopped after " << st.samples << " samples, " << st.connections
-            << " connection(s); device: " << ds.frames_rejected << " frame(s) rejected, "
-            << ds.replays << " replay(s), " << ds.replies_dropped << " reply(ies) dropped, "
-            << ds.telemetry_dropped << " telemetry frame(s) dropped, " << ds.overruns
-            << " overrun(s) (" << st.stalls_caught_up << " caught up, " << st.stalls_skipped
+            << " connection(s); device: " << ds.frames_rejected << " frame(s) rejected, " << ds.replays
+            << " replay(s), " << ds.replies_dropped << " reply(ies) dropped, " << ds.telemetry_dropped
+            << " telemetry frame(s) dropped, " << ds.overruns << " overrun(s) (" << st.stalls_caught_up
+            << " caught up, " << st.stalls_skipped
             << " skipped: " << static_cast<long long>(std::llround(st.skipped_s * 1000.0))
             << " ms not simulated), worst tick " << ds.worst_tick_us << " us";
   if (st.watchdog_faults > 0) {

@@ -64,7 +64,7 @@ void io_init(const Clocks& clocks) {
   at(reg::kTim3 + reg::kTimCcr1) = 0;
   at(reg::kTim3 + reg::kTimCcr2) = 0;
   at(reg::kTim3 + reg::kTimCcer) = (1u << 0) | (1u << 4);
-  at(reg::kTim3 + reg::kTimEgr) = 1;  // load the preloaded registers
+  at(reg::kTim3 + reg::kTimEgr) = 1;               // load the preloaded registers
   at(reg::kTim3 + reg::kTimCr1) = (1u << 7) | 1u;  // ARPE, counter on
 }
 

@@ -15,9 +15,9 @@ bool wait_set(uint32_t addr, uint32_t mask) {
 }
 
 void enable_peripheral_clocks() {
-  at(reg::kRccAhb1enr) |= 0x1u;                  // GPIOA
-  at(reg::kRccApb1enr) |= (1u << 1) | (1u << 3);  // TIM3, TIM5
-  at(reg::kRccApb2enr) |= (1u << 4) | (1u << 8);  // USART1, ADC1
+  at(reg::kRccAhb1enr) |= 0x1u;                    // GPIOA
+  at(reg::kRccApb1enr) |= (1u << 1) | (1u << 3);   // TIM3, TIM5
+  at(reg::kRccApb2enr) |= (1u << 4) | (1u << 8);   // USART1, ADC1
   const uint32_t readback = at(reg::kRccApb2enr);  // RM0090 7.3: delays the first access
   (void)readback;
 }
@@ -29,8 +29,7 @@ Clocks clocks_init() {
   if (at(reg::kRccCr) == 0) {
     // HSION/HSIRDY read 0 although silicon sets them at reset: the RCC is not there (emulator).
     enable_peripheral_clocks();
-    return Clocks{ClockSource::kEmulatorStub, full.sysclk_hz, full.apb1_hz, full.apb2_hz,
-                  full.apb1_timer_hz};
+    return Clocks{ClockSource::kEmulatorStub, full.sysclk_hz, full.apb1_hz, full.apb2_hz, full.apb1_timer_hz};
   }
   const Clocks hsi{ClockSource::kHsi16MHzNoHse, 16000000, 16000000, 16000000, 16000000};
   at(reg::kRccCr) |= reg::kRccCrHseon;

@@ -19,9 +19,9 @@
 namespace fw {
 
 enum class ClockSource : uint8_t {
-  kPllHse168MHz,    // the board's crystal through the PLL: the normal case
-  kHsi16MHzNoHse,   // HSE or PLL did not become ready: running on the internal RC
-  kEmulatorStub,    // RCC registers read as zero: an emulator, assumed 168 MHz
+  kPllHse168MHz,   // the board's crystal through the PLL: the normal case
+  kHsi16MHzNoHse,  // HSE or PLL did not become ready: running on the internal RC
+  kEmulatorStub,   // RCC registers read as zero: an emulator, assumed 168 MHz
 };
 
 struct Clocks {

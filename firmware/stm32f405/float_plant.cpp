@@ -100,9 +100,8 @@ void FloatPlant::set_rate(uint32_t rate_hz) {
   bd0_ = static_cast<float>(e[0][2]);
   bd1_ = static_cast<float>(e[1][2]);
   d_start_k_ = samples_at(c_.disturbance_start_s, rate_hz);
-  d_end_k_ = c_.disturbance_duration_s > 0
-                 ? samples_at(c_.disturbance_start_s + c_.disturbance_duration_s, rate_hz)
-                 : 0u;
+  d_end_k_ =
+      c_.disturbance_duration_s > 0 ? samples_at(c_.disturbance_start_s + c_.disturbance_duration_s, rate_hz) : 0u;
   const double hold = std::round(c_.disturbance_hold_s * static_cast<double>(rate_hz));
   d_hold_k_ = hold < 1 ? 1u : static_cast<uint32_t>(hold);
   d_cycles_per_sample_ = static_cast<float>(c_.disturbance_frequency_hz * t);
@@ -166,10 +165,8 @@ float FloatPlant::disturbance_now() {
   const uint32_t k = d_k_++;
   if (k < d_start_k_ || (d_end_k_ != 0 && k >= d_end_k_)) return 0.0f;
   switch (c_.disturbance_kind) {
-    case DisturbanceKind::kNone:
-      return 0.0f;
-    case DisturbanceKind::kStep:
-      return amplitude_;
+    case DisturbanceKind::kNone: return 0.0f;
+    case DisturbanceKind::kStep: return amplitude_;
     case DisturbanceKind::kSine: {
       // Phase in cycles accumulated in float and kept in [0, 1): the disturbance is not THE
       // reference signal, a drift of ~1e-3 cycle over a minute does not matter here.

@@ -44,8 +44,7 @@ void io_activity(sea::device::State s) {
   // As sim/virtual_sea.cpp: the profile starts with each run (and each chirp when during_chirp)
   // and is removed when the activity ends.
   if (s == g_last) return;
-  if (s == sea::device::State::kRunning ||
-      (s == sea::device::State::kExciting && kSimPlant.disturbance_during_chirp)) {
+  if (s == sea::device::State::kRunning || (s == sea::device::State::kExciting && kSimPlant.disturbance_during_chirp)) {
     g_plant.disturbance_on();
   } else if (is_activity(g_last)) {
     g_plant.disturbance_off();

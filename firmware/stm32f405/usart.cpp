@@ -59,18 +59,15 @@ void usart_service() {
   __asm volatile("cpsie i" ::: "memory");
 }
 
-bool usart_tx_ready() {
-  return g_tx_head != g_tx_tail && (at(reg::kUsart1 + reg::kUsartSr) & reg::kUsartSrTxe) != 0;
-}
+bool usart_tx_ready() { return g_tx_head != g_tx_tail && (at(reg::kUsart1 + reg::kUsartSr) & reg::kUsartSrTxe) != 0; }
 
 void usart_init(uint32_t apb2_hz, uint32_t baud) {
-  gpio_af7(9);   // PA9  USART1_TX
-  gpio_af7(10);  // PA10 USART1_RX
+  gpio_af7(9);                                          // PA9  USART1_TX
+  gpio_af7(10);                                         // PA10 USART1_RX
   at(reg::kGpioA + reg::kGpioPupdr) |= 1u << (2 * 10);  // pull-up on RX: an open line reads idle
   // Oversampling by 16: BRR = apb2 / baud in 1/16 steps (mantissa << 4 | fraction), rounded.
   at(reg::kUsart1 + reg::kUsartBrr) = (apb2_hz + baud / 2) / baud;
-  at(reg::kUsart1 + reg::kUsartCr1) =
-      reg::kUsartCr1Ue | reg::kUsartCr1Te | reg::kUsartCr1Re | reg::kUsartCr1Rxneie;
+  at(reg::kUsart1 + reg::kUsartCr1) = reg::kUsartCr1Ue | reg::kUsartCr1Te | reg::kUsartCr1Re | reg::kUsartCr1Rxneie;
   // Priority 1 (the 4 implemented bits are the byte's top nibble), below SysTick's 0; enable IRQ 37.
   reg::at8(reg::kNvicIpr0 + reg::kUsart1Irq) = 0x10;
   at(reg::kNvicIser0 + 4 * (reg::kUsart1Irq / 32)) = 1u << (reg::kUsart1Irq % 32);

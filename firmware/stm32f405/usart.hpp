@@ -25,7 +25,7 @@ struct UsartStats {
   uint32_t rx_bytes;
   uint32_t rx_overruns;  // bytes lost: ring full or hardware overrun
   uint32_t tx_bytes;
-  uint32_t tx_refused;   // blocks refused because the ring had no room for all of them
+  uint32_t tx_refused;  // blocks refused because the ring had no room for all of them
 };
 
 // apb2_hz: the USART1 kernel clock. baud: e.g. 921600.

@@ -1,8 +1,7 @@
 // sea-chirp end to end, as a user runs it: against sea-sim over a real PTY (--fast and real time) and
 // against --port sim; Ctrl-C, a killed simulator and a protocol mismatch.
-#include <signal.h>
-
 #include <gtest/gtest.h>
+#include <signal.h>
 
 #include <chrono>
 #include <cmath>
@@ -54,9 +53,17 @@ device::ChirpParams short_chirp(float duration_s) {
 }
 
 std::vector<std::string> chirp_flags(const device::ChirpParams& p) {
-  return {"--config", "configs/chirp.json", "--f0-hz", "0.5", "--f1-hz", "20", "--duration-s",
-          std::to_string(p.duration_s), "--amplitude", "200", "--offset", "0", "--fade-s", "0.5",
-          "--settle-s", "0.5", "--rate-hz", "1000", "--decimate", "1", "--repeat", "1"};
+  return {"--config",     "configs/chirp.json",
+          "--f0-hz",      "0.5",
+          "--f1-hz",      "20",
+          "--duration-s", std::to_string(p.duration_s),
+          "--amplitude",  "200",
+          "--offset",     "0",
+          "--fade-s",     "0.5",
+          "--settle-s",   "0.5",
+          "--rate-hz",    "1000",
+          "--decimate",   "1",
+          "--repeat",     "1"};
 }
 
 std::vector<std::string> concat(std::vector<std::string> a, const std::vector<std::string>& b) {
@@ -75,8 +82,7 @@ void expect_exact_log(const std::string& path, const device::ChirpParams& p) {
   for (size_t k = 0; k < n; ++k) {
     ASSERT_EQ(log->seq[k], static_cast<double>(k));
     ASSERT_NEAR(log->t[k], static_cast<double>(k) / 1000.0, 1e-12) << "row " << k;
-    ASSERT_EQ(static_cast<float>(log->u[k]), device::chirp_value(p, static_cast<double>(k) / 1000.0))
-        << "row " << k;
+    ASSERT_EQ(static_cast<float>(log->u[k]), device::chirp_value(p, static_cast<double>(k) / 1000.0)) << "row " << k;
     u(static_cast<Eigen::Index>(k)) = log->u[k];
   }
   const plant::PlantConfig plant = plant::PlantConfig::paper();
@@ -106,16 +112,17 @@ device::InfoMsg probe(const std::string& pty) {
 TEST(SeaChirpE2e, PortSimLogsEverySampleExactly) {
   const auto p = short_chirp(4.0f);
   const std::string out = out_path("sim.csv");
-  auto r = run(kChirp, concat({"--port", "sim", "--sim-config", ideal_sim_config(), "-o", out, "--quiet"},
-                              chirp_flags(p)));
+  auto r =
+      run(kChirp, concat({"--port", "sim", "--sim-config", ideal_sim_config(), "-o", out, "--quiet"}, chirp_flags(p)));
   ASSERT_EQ(r.code, 0) << r.err;
   expect_exact_log(out, p);
   // The log closes with the link's loss counters (all 0 on the in-process link).
   std::ifstream f(out);
   std::string line, last;
   while (std::getline(f, line)) last = line;
-  EXPECT_EQ(last, "# link: 0 frames rejected (COBS/CRC), 0 duplicate or late telemetry frames dropped, "
-                  "0 samples missing, 0 commands re-sent");
+  EXPECT_EQ(last,
+            "# link: 0 frames rejected (COBS/CRC), 0 duplicate or late telemetry frames dropped, "
+            "0 samples missing, 0 commands re-sent");
 }
 
 TEST(SeaChirpE2e, FastPtyLogsEverySampleExactly) {
@@ -162,8 +169,8 @@ TEST(SeaChirpE2e, At115200BaudEverySampleIsTooMuchAndStrictSaysSo) {
   const std::string pty = sim.first_line(10.0);
   ASSERT_FALSE(pty.empty()) << sim.err();
   const std::string out = out_path("pty_115200_d1.csv");
-  auto r = run(kChirp, concat({"--port", pty, "-o", out, "--strict", "--baud", "115200"},
-                              chirp_flags(short_chirp(1.0f))));
+  auto r =
+      run(kChirp, concat({"--port", pty, "-o", out, "--strict", "--baud", "115200"}, chirp_flags(short_chirp(1.0f))));
   EXPECT_EQ(r.code, 4) << r.err;
   EXPECT_NE(r.err.find("samples missing"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("--decimate 3"), std::string::npos) << "advice with the number: " << r.err;
@@ -261,15 +268,13 @@ TEST(SeaChirpE2e, RefusesASimulatorWithAnotherProtocolVersion) {
   auto r = run(kChirp, concat({"--port", pty, "-o", out}, chirp_flags(short_chirp(1.0f))));
   EXPECT_EQ(r.code, 4) << r.err;
   EXPECT_NE(r.err.find("protocol 9"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("protocol " + std::to_string(device::kProtocolVersion)), std::string::npos)
-      << r.err;
+  EXPECT_NE(r.err.find("protocol " + std::to_string(device::kProtocolVersion)), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out)) << "nothing logged from a refused device";
 }
 
 TEST(SeaChirpE2e, RefusesAChirpAboveNyquistBeforeAnythingMoves) {
   const std::string out = out_path("nyquist.csv");
-  auto r = run(kChirp, {"--port", "/dev/ttyDOESNOTEXIST", "--f1-hz", "500", "--rate-hz", "1000", "-o",
-                        out});
+  auto r = run(kChirp, {"--port", "/dev/ttyDOESNOTEXIST", "--f1-hz", "500", "--rate-hz", "1000", "-o", out});
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_NE(r.err.find("Nyquist"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out));

@@ -1,5 +1,3 @@
-#include "sea_chirp_process.hpp"
-
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -11,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
+
+#include "sea_chirp_process.hpp"
 
 namespace sea::chirp_e2e {
 
@@ -27,14 +27,11 @@ std::atomic<int> g_counter{0};
 
 }  // namespace
 
-std::string tool_path(const std::string& tool) {
-  return std::string(SEA_BINARY_DIR) + "/apps/" + tool + "/" + tool;
-}
+std::string tool_path(const std::string& tool) { return std::string(SEA_BINARY_DIR) + "/apps/" + tool + "/" + tool; }
 
 std::string temp_dir() {
   static const std::string dir = [] {
-    const auto d = std::filesystem::temp_directory_path() /
-                   ("sea_chirp_e2e_" + std::to_string(::getpid()));
+    const auto d = std::filesystem::temp_directory_path() / ("sea_chirp_e2e_" + std::to_string(::getpid()));
     std::filesystem::remove_all(d);
     std::filesystem::create_directories(d);
     return d.string();

@@ -1,9 +1,8 @@
 // sea-design as a user runs it: the built tool on a model.json or --num/--den. The paper's model must give the
 // paper's gains, a controller.json that read_controller (and so the device's validate) accepts with its
 // prediction, and every bad input must give exit code 3 (bad usage 2) with one line on stderr.
-#include <sys/wait.h>
-
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -88,8 +87,8 @@ TEST_F(SeaDesign, PaperModelGivesThePapersGainsAndAControllerTheDeviceAccepts) {
 
 TEST_F(SeaDesign, FlagsSelectTheImplicitLawAndAFixedDmax) {
   const fs::path out = dir_ / "c.json";
-  const ToolRun r = run("--num 0.6945 --den 1,21.57,49.95 --switching implicit --dmax 250 --q-cutoff-hz auto -o " +
-                        out.string());
+  const ToolRun r =
+      run("--num 0.6945 --den 1,21.57,49.95 --switching implicit --dmax 250 --q-cutoff-hz auto -o " + out.string());
   ASSERT_EQ(r.code, 0) << r.err;
   auto doc = sea::io::read_controller(out.string());
   ASSERT_TRUE(doc) << doc.error().message;

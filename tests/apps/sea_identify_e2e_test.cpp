@@ -1,21 +1,19 @@
 // sea-identify as a user runs it: the built tool on generated logs. Every bad input of issue 4 must give
 // exit code 3 and one line on stderr naming the file and the line; a good chirp log must give a model.json
 // that read_model accepts, with the paper's G(s) inside the reported uncertainty.
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
-#include <regex>
 
 #include "../identify/chirp_data.hpp"
 #include "sea/io/model_json.hpp"
@@ -46,9 +44,8 @@ std::string slurp(const fs::path& p) {
 class SeaIdentify : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("sea_identify_e2e_" + std::to_string(::getpid()) + "_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ = fs::temp_directory_path() / ("sea_identify_e2e_" + std::to_string(::getpid()) + "_" +
+                                        std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -106,13 +103,12 @@ const std::string kHeader = "# tool: test\nseq,t,u,y\n";  // header on line 2, d
 
 TEST_F(SeaIdentify, RejectsAnEmptyFile) { expect_bad_input("empty.csv", "", "line 1", "empty file"); }
 
-TEST_F(SeaIdentify, RejectsAHeaderOnly) {
-  expect_bad_input("header.csv", kHeader, "line 2", "header only");
-}
+TEST_F(SeaIdentify, RejectsAHeaderOnly) { expect_bad_input("header.csv", kHeader, "line 2", "header only"); }
 
 TEST_F(SeaIdentify, RejectsAMissingColumn) {
-  expect_bad_input("nocol.csv", "seq,t,u,force\n0,0,1,2\n", "line 1", "no column 'y' in the header (columns "
-                                                                     "found: seq, t, u, force)");
+  expect_bad_input("nocol.csv", "seq,t,u,force\n0,0,1,2\n", "line 1",
+                   "no column 'y' in the header (columns "
+                   "found: seq, t, u, force)");
 }
 
 TEST_F(SeaIdentify, RejectsANonNumberCell) {
@@ -193,7 +189,8 @@ TEST_F(SeaIdentify, IdentifiesThePaperPlantAndWritesAModelThatReadModelAccepts) 
   const std::string log = (dir_ / "chirp.csv").string();
   write_log_csv(make_chirp_log(paper_plant(), c), log);
   const std::string model = (dir_ / "model.json").string();
-  const ToolRun r = run("'" + log + "' -o '" + model + "' --export python --plot-dir '" + (dir_ / "plots").string() + "'");
+  const ToolRun r =
+      run("'" + log + "' -o '" + model + "' --export python --plot-dir '" + (dir_ / "plots").string() + "'");
   ASSERT_EQ(r.code, 0) << r.err << r.out;
   EXPECT_NE(r.out.find("G(s) = "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("damping ratio"), std::string::npos);
@@ -389,14 +386,13 @@ TEST_F(SeaIdentify, ReachesTheReferenceFitOnRealMeasuredLogs) {
     }
     const bool has_time = header.rfind("t,", 0) == 0;
     for (const auto& m : d.at("models")) {
-      const std::string name = d.at("name").get<std::string>() + " " + std::to_string(m.at("poles").get<int>()) +
-                               " " + std::to_string(m.at("zeros").get<int>());
+      const std::string name = d.at("name").get<std::string>() + " " + std::to_string(m.at("poles").get<int>()) + " " +
+                               std::to_string(m.at("zeros").get<int>());
       std::string args = "'" + est + "' --poles " + std::to_string(m.at("poles").get<int>()) + " --zeros " +
                          std::to_string(m.at("zeros").get<int>()) + " --validate '" + val + "'";
       if (!has_time) args += " --sample-time-s " + std::to_string(d.at("sample_time_s").get<double>());
       const ToolRun r = run(args);
-      const bool short_known =
-          std::find(known_short.begin(), known_short.end(), name) != known_short.end();
+      const bool short_known = std::find(known_short.begin(), known_short.end(), name) != known_short.end();
       if (short_known) {
         EXPECT_TRUE(r.code == 0 || r.code == 6) << name << ": " << r.err;
         continue;

@@ -1,8 +1,7 @@
 // sea-run as a user runs it: `--port sim` in-process and over a PTY served by sea-sim, the log, the summary
 // against the prediction, and every ending (completed, fault, Ctrl-C, host killed, link lost, bad input).
-#include <signal.h>
-
 #include <gtest/gtest.h>
+#include <signal.h>
 
 #include <chrono>
 #include <cmath>
@@ -125,9 +124,8 @@ TEST(SeaRun, DecimatesAutomaticallyWhereTheBaudRateCannotCarryEverySampleAndSays
   Child sim = spawn({tool("sea-sim"), "--config", s.sim_config, "--baud", "115200"}, s.dir + "/sim.stderr");
   const std::string pty = read_line(sim, 10.0);
   ASSERT_FALSE(pty.empty());
-  const Exec e = run_command(tool("sea-run") + " --port " + pty + " " + s.controller +
-                                 " --baud 115200 --duration-s 1 -o " + s.log,
-                             s.dir);
+  const Exec e = run_command(
+      tool("sea-run") + " --port " + pty + " " + s.controller + " --baud 115200 --duration-s 1 -o " + s.log, s.dir);
   kill_child(sim);
   ASSERT_EQ(e.exit_code, 0) << e.err;
   EXPECT_NE(e.err.find("logging 1 sample in 5: "), std::string::npos) << e.err;
@@ -234,9 +232,8 @@ TEST(SeaRun, WarnsWhenThePlantIsFarFromTheModelThePredictionUsed) {
   const Files s = setup("disagrees", nullptr, R"({"format": "sea-sim", "version": 1,
     "model": {"num": [0.6945], "den": [1, 21.57, 49.95]}, "sensor": {"noise_std_y": 0.01},
     "disturbance": {"kind": "step", "amplitude": 200, "start_s": 1.0}})");
-  const Exec e = run_command(tool("sea-run") + " --port sim " + s.controller + " --sim-config " + s.sim_config +
-                                 " -o " + s.log,
-                             s.dir);
+  const Exec e = run_command(
+      tool("sea-run") + " --port sim " + s.controller + " --sim-config " + s.sim_config + " -o " + s.log, s.dir);
   ASSERT_EQ(e.exit_code, 0) << e.err;
   EXPECT_NE(e.out.find("<- differs"), std::string::npos) << e.out;
   EXPECT_NE(e.err.find("warning"), std::string::npos) << e.err;
@@ -254,11 +251,10 @@ TEST(SeaRun, RefusesBadUsageAndBadFilesWithTheDocumentedCodes) {
   EXPECT_NE(exists.err.find("--force"), std::string::npos) << exists.err;
   write_text(s.dir + "/broken.json", "{\"format\": \"sea-controller\"");
   EXPECT_EQ(run_command(base + s.dir + "/broken.json -o " + s.dir + "/x.csv", s.dir).exit_code, 3);
-  EXPECT_EQ(run_command(tool("sea-run") + " --port /dev/nonexistent-sea " + s.controller + " -o " + s.dir +
-                            "/y.csv",
-                        s.dir)
-                .exit_code,
-            4);
+  EXPECT_EQ(
+      run_command(tool("sea-run") + " --port /dev/nonexistent-sea " + s.controller + " -o " + s.dir + "/y.csv", s.dir)
+          .exit_code,
+      4);
   const Exec v = run_command(tool("sea-run") + " --version", s.dir);
   EXPECT_EQ(v.exit_code, 0);
   EXPECT_EQ(v.out.rfind("sea-run ", 0), 0u);

@@ -96,8 +96,8 @@ TEST(SeaRunLoop, TheDevicesLoopGivesThePredictionsTrajectorySampleForSample) {
     if (f.u != static_cast<float>(pred.u[k]) || f.d_e != static_cast<float>(pred.d_e[k]) ||
         f.s2 != static_cast<float>(pred.s2[k]) || f.y != static_cast<float>(pred.y[k])) {
       if (mismatches++ < 3) {
-        ADD_FAILURE() << "sample " << k << ": device u " << f.u << " y " << f.y << ", prediction u "
-                      << pred.u[k] << " y " << pred.y[k];
+        ADD_FAILURE() << "sample " << k << ": device u " << f.u << " y " << f.y << ", prediction u " << pred.u[k]
+                      << " y " << pred.y[k];
       }
     }
   }
@@ -171,8 +171,7 @@ TEST(SeaRunLoop, TheDeviceStopsWithinTheWatchdogPlusOneSampleWhenTheHostDies) {
   // The host dies: nobody writes any more. Step the device on its own clock.
   const double silent_from_s = sim->last_write_s();
   const double period_s = sim->sea().sample_period_s();
-  while (sim->sea().device().state() == device::State::kRunning &&
-         sim->sea().time_s() < silent_from_s + 1.0) {
+  while (sim->sea().device().state() == device::State::kRunning && sim->sea().time_s() < silent_from_s + 1.0) {
     sim->sea().step_sample();
   }
   // step_sample() ticks at time_s() and then advances the clock: the stopping tick was one period ago.

@@ -1,11 +1,5 @@
 #include "sea_run_support.hpp"
 
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <memory>
-#include <sstream>
-
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -13,6 +7,11 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
 #include <thread>
 
 #include "sea/io/controller_json.hpp"
@@ -56,8 +55,8 @@ plant::PlantConfig paper_plant_with_step() {
   return p;
 }
 
-InProcessRun run_in_process(const device::ControllerParams& params, const plant::PlantConfig& plant,
-                            double duration_s, const device::ReferenceParams& reference, uint64_t seed) {
+InProcessRun run_in_process(const device::ControllerParams& params, const plant::PlantConfig& plant, double duration_s,
+                            const device::ReferenceParams& reference, uint64_t seed) {
   InProcessRun out;
   auto transport = std::make_unique<link::SimTransport>(plant, sim::default_device_config(plant), seed);
   link::Session session(std::move(transport));
@@ -92,9 +91,7 @@ InProcessRun run_in_process(const device::ControllerParams& params, const plant:
   return out;
 }
 
-std::string tool(const std::string& name) {
-  return std::string(SEA_BINARY_DIR) + "/apps/" + name + "/" + name;
-}
+std::string tool(const std::string& name) { return std::string(SEA_BINARY_DIR) + "/apps/" + name + "/" + name; }
 
 std::string scratch_dir(const std::string& test_name) {
   const std::filesystem::path dir = std::filesystem::path(SEA_BINARY_DIR) / "test-scratch" / "sea_run" / test_name;
@@ -139,9 +136,9 @@ std::optional<RunLog> read_run_log(const std::string& path) {
     *out = **c;
     return true;
   };
-  if (!col("seq", &log.seq) || !col("t", &log.t) || !col("r", &log.r) || !col("y", &log.y) ||
-      !col("u", &log.u) || !col("u0", &log.u0) || !col("u_d", &log.u_d) || !col("d_e", &log.d_e) ||
-      !col("s2", &log.s2) || !col("flags", &log.flags)) {
+  if (!col("seq", &log.seq) || !col("t", &log.t) || !col("r", &log.r) || !col("y", &log.y) || !col("u", &log.u) ||
+      !col("u0", &log.u0) || !col("u_d", &log.u_d) || !col("d_e", &log.d_e) || !col("s2", &log.s2) ||
+      !col("flags", &log.flags)) {
     return std::nullopt;
   }
   return log;
@@ -170,7 +167,8 @@ bool write_controller(const design::Design& d, const device::ControllerParams& p
     doc.predicted.metrics = design::trace_metrics(tr);
     design::Scenario full = sc;
     full.full_state = true;
-    doc.predicted.full_state_metrics = design::trace_metrics(design::simulate_loop(params, plant::PlantConfig::paper(), full));
+    doc.predicted.full_state_metrics =
+        design::trace_metrics(design::simulate_loop(params, plant::PlantConfig::paper(), full));
     double sum = 0.0;
     for (double v : tr.d_e) sum += v;
     doc.predicted.mean_d_e = tr.d_e.empty() ? 0.0 : sum / static_cast<double>(tr.d_e.size());
@@ -180,8 +178,7 @@ bool write_controller(const design::Design& d, const device::ControllerParams& p
   return w.has_value();
 }
 
-Child spawn(const std::vector<std::string>& argv, const std::string& stderr_path,
-            const std::string& stdout_path) {
+Child spawn(const std::vector<std::string>& argv, const std::string& stderr_path, const std::string& stdout_path) {
   Child c;
   int fds[2] = {-1, -1};
   if (stdout_path.empty() && ::pipe(fds) != 0) return c;

@@ -33,9 +33,8 @@ struct InProcessRun {
 };
 
 // Upload + verify + run `duration_s` (reference r) on an in-process virtual SEA, as sea-run does.
-InProcessRun run_in_process(const device::ControllerParams& params, const plant::PlantConfig& plant,
-                            double duration_s, const device::ReferenceParams& reference = {},
-                            uint64_t seed = 1);
+InProcessRun run_in_process(const device::ControllerParams& params, const plant::PlantConfig& plant, double duration_s,
+                            const device::ReferenceParams& reference = {}, uint64_t seed = 1);
 
 // The built tool's path: SEA_BINARY_DIR/apps/<tool>/<tool>.
 std::string tool(const std::string& name);
@@ -70,8 +69,7 @@ struct Child {
   int pid = -1;
   int stdout_fd = -1;
 };
-Child spawn(const std::vector<std::string>& argv, const std::string& stderr_path,
-            const std::string& stdout_path = "");
+Child spawn(const std::vector<std::string>& argv, const std::string& stderr_path, const std::string& stdout_path = "");
 // The first line of the child's stdout (without the newline), waiting up to timeout_s; "" on timeout.
 std::string read_line(const Child& c, double timeout_s);
 // Waits up to timeout_s for the child to exit; its exit code (128 + signal when killed), or -1 if still running.

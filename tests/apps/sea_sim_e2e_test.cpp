@@ -3,12 +3,11 @@
 // fault, bounded memory, a PING answered within 50 ms), and reproducibility (the same seed gives the
 // same chirp and run logs over a PTY, run after run, and in-process).
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <poll.h>
 #include <signal.h>
 #include <termios.h>
 #include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include <array>
 #include <atomic>
@@ -58,9 +57,7 @@ const char* kStepSim = R"({"format": "sea-sim", "version": 1,
   "sensor": {"noise_std_y": 0.002},
   "disturbance": {"kind": "step", "amplitude": 200, "start_s": 1.0}})";
 
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path);
@@ -138,9 +135,8 @@ TEST(SeaSim, RealTimeClosedLoopRidesOutSigstopStallsWithoutAWatchdogFault) {
       std::this_thread::sleep_for(std::chrono::milliseconds(gap_ms(rng)));
     }
   });
-  const Exec e = run_command(tool("sea-run") + " --port " + sim.pty + " " + controller +
-                                 " --duration-s 2.5 -o " + dir + "/run.csv",
-                             dir);
+  const Exec e = run_command(
+      tool("sea-run") + " --port " + sim.pty + " " + controller + " --duration-s 2.5 -o " + dir + "/run.csv", dir);
   done.store(true);
   staller.join();
   ::kill(sim.child.pid, SIGCONT);
@@ -321,13 +317,11 @@ void expect_flood_survived(const FloodResult& r) {
   EXPECT_LT(r.worst_probe_s, kPingBoundS) << "a PING waited " << r.worst_probe_s * 1e3 << " ms\n" << r.sim_err;
   EXPECT_GT(r.peak_rss_kb, 0);
   expect_rss_within_bound(r.peak_rss_kb);
-  std::printf("flood: %d probes, worst PING reply %.1f ms, peak sim RSS %ld kB, %llu telemetry frames\n",
-              r.probes_sent, r.worst_probe_s * 1e3, r.peak_rss_kb, static_cast<unsigned long long>(r.telemetry));
+  std::printf("flood: %d probes, worst PING reply %.1f ms, peak sim RSS %ld kB, %llu telemetry frames\n", r.probes_sent,
+              r.worst_probe_s * 1e3, r.peak_rss_kb, static_cast<unsigned long long>(r.telemetry));
 }
 
-TEST(SeaSim, RealTimeFloodNeitherFaultsNorGrowsNorDelaysAPing) {
-  expect_flood_survived(flood("sea_sim_flood_rt", {}));
-}
+TEST(SeaSim, RealTimeFloodNeitherFaultsNorGrowsNorDelaysAPing) { expect_flood_survived(flood("sea_sim_flood_rt", {})); }
 
 TEST(SeaSim, FastFloodNeitherFaultsNorGrowsNorDelaysAPing) {
   expect_flood_survived(flood("sea_sim_flood_fast", {"--fast"}));
@@ -335,10 +329,9 @@ TEST(SeaSim, FastFloodNeitherFaultsNorGrowsNorDelaysAPing) {
 
 TEST(SeaSim, AHostThatFloodsWithoutReadingNeitherFaultsTheDeviceNorGrowsTheSim) {
   for (const bool fast : {false, true}) {
-    const FloodResult r =
-        flood(fast ? "sea_sim_flood_unread_fast" : "sea_sim_flood_unread", fast ? std::vector<std::string>{"--fast"}
-                                                                                : std::vector<std::string>{},
-              /*read_during=*/false);
+    const FloodResult r = flood(fast ? "sea_sim_flood_unread_fast" : "sea_sim_flood_unread",
+                                fast ? std::vector<std::string>{"--fast"} : std::vector<std::string>{},
+                                /*read_during=*/false);
     ASSERT_TRUE(r.started) << r.sim_err;
     EXPECT_FALSE(r.fault) << (fast ? "fast" : "real time") << "\n" << r.sim_err;
     expect_rss_within_bound(r.peak_rss_kb);
@@ -366,9 +359,8 @@ TEST(SeaSim, SameSeedGivesByteIdenticalChirpLogsOverAPtyRunAfterRunAndInProcess)
     std::this_thread::sleep_for(std::chrono::milliseconds(150 * i));
   }
   stop_sim(sim);
-  const Exec e = run_command(tool("sea-chirp") + " --port sim --sim-config " + config + " --seed 7" + chirp +
-                                 " -o " + dir + "/sim.csv",
-                             dir);
+  const Exec e = run_command(
+      tool("sea-chirp") + " --port sim --sim-config " + config + " --seed 7" + chirp + " -o " + dir + "/sim.csv", dir);
   ASSERT_EQ(e.exit_code, 0) << e.err;
   logs.push_back(data_rows(dir + "/sim.csv"));
   ASSERT_GT(logs[0].size(), 1700u * 10);  // 1700 samples
@@ -376,9 +368,9 @@ TEST(SeaSim, SameSeedGivesByteIdenticalChirpLogsOverAPtyRunAfterRunAndInProcess)
   EXPECT_EQ(logs[2], logs[0]) << "third PTY run differs";
   EXPECT_EQ(logs[3], logs[0]) << "--port sim differs from the PTY";
   // And the seed matters: another seed gives another noise realisation.
-  const Exec other = run_command(tool("sea-chirp") + " --port sim --sim-config " + config + " --seed 8" + chirp +
-                                     " -o " + dir + "/other.csv",
-                                 dir);
+  const Exec other = run_command(
+      tool("sea-chirp") + " --port sim --sim-config " + config + " --seed 8" + chirp + " -o " + dir + "/other.csv",
+      dir);
   ASSERT_EQ(other.exit_code, 0) << other.err;
   EXPECT_NE(data_rows(dir + "/other.csv"), logs[0]);
 }
@@ -401,8 +393,7 @@ TEST(SeaSim, SameSeedGivesByteIdenticalRunLogsOverAPtyRunAfterRunAndInProcess) {
   }
   stop_sim(sim);
   const Exec e = run_command(
-      tool("sea-run") + " --port sim --sim-config " + config + " --seed 11" + run + " -o " + dir + "/sim.csv",
-      dir);
+      tool("sea-run") + " --port sim --sim-config " + config + " --seed 11" + run + " -o " + dir + "/sim.csv", dir);
   ASSERT_EQ(e.exit_code, 0) << e.err;
   logs.push_back(data_rows(dir + "/sim.csv"));
   ASSERT_GT(logs[0].size(), 1500u * 10);

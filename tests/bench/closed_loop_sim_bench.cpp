@@ -38,8 +38,8 @@ void BM_ClosedLoopVirtualSea(benchmark::State& state) {
   uint64_t samples = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    sea::link::Session session(std::make_unique<sea::link::SimTransport>(
-        plant, sea::sim::default_device_config(plant), 1));
+    sea::link::Session session(
+        std::make_unique<sea::link::SimTransport>(plant, sea::sim::default_device_config(plant), 1));
     if (!session.handshake()) {
       state.SkipWithError("handshake failed");
       return;

@@ -16,14 +16,13 @@
 //   in 1 sigma the share of runs whose truth lies within theta_hat +- reported sigma (aim 60-76 %),
 // and the share of runs that found delay 0, converged, and estimated x0.
 // Run: build/<dir>/tests/bench/identify_monte_carlo [runs=50] [first-sample|level|mid-motion|all]
+#include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "../identify/chirp_data.hpp"
 #include "sea/identify/identify.hpp"
@@ -103,7 +102,8 @@ int run_case(const Case& cs, int runs) {
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jac(u.size(), p);
   Eigen::VectorXd ysim(u.size());
   if (!sim.simulate(th.data(), ysim.data(), jac.data())) return 1;
-  const Eigen::MatrixXd crb = noise_std * noise_std * (Eigen::MatrixXd(jac).transpose() * Eigen::MatrixXd(jac)).inverse();
+  const Eigen::MatrixXd crb =
+      noise_std * noise_std * (Eigen::MatrixXd(jac).transpose() * Eigen::MatrixXd(jac)).inverse();
   const double level_crb = std::sqrt(crb(st.output_level_index(), st.output_level_index()));
 
   constexpr int kShown = 4;  // b0, a1, a0, y_level
@@ -140,18 +140,19 @@ int run_case(const Case& cs, int runs) {
     }
   }
   if (ok == 0) return 1;
-  std::printf("Monte Carlo [%s]: paper plant, %d of %d runs fitted with the defaults, 60 s chirp 0.1-20 Hz at 1 kHz "
-              "from the first sample%s, output level %g, noise std %.4g; unknowns: b0 a1 a0 y_level %s\n",
-              cs.name, ok, runs, cs.cut_s > 0.0 ? " (log starts 2 s into the sweep, in motion)" : "", cs.y_offset,
-              noise_std, st.estimate_initial_state ? "x0" : "u_level");
+  std::printf(
+      "Monte Carlo [%s]: paper plant, %d of %d runs fitted with the defaults, 60 s chirp 0.1-20 Hz at 1 kHz "
+      "from the first sample%s, output level %g, noise std %.4g; unknowns: b0 a1 a0 y_level %s\n",
+      cs.name, ok, runs, cs.cut_s > 0.0 ? " (log starts 2 s into the sweep, in motion)" : "", cs.y_offset, noise_std,
+      st.estimate_initial_state ? "x0" : "u_level");
   std::printf("  %-8s %10s %12s %12s %12s %8s %12s %10s\n", "par", "truth", "bias", "RMSE", "CRB", "RMSE/CRB",
               "mean std", "in 1 sigma");
   for (int i = 0; i < kShown; ++i) {
     const double rmse = std::sqrt(sq(i) / ok);
     const double bound = i < 3 ? std::sqrt(crb(i, i)) : level_crb;
     const double tru = i < 3 ? truth(i) : cs.y_offset;
-    std::printf("  %-8s %10.5g %12.3g %12.4g %12.4g %8.3f %12.4g %9.1f%%\n", names[i], tru, bias(i) / ok, rmse,
-                bound, rmse / bound, std_sum(i) / ok, 100.0 * inside(i) / ok);
+    std::printf("  %-8s %10.5g %12.3g %12.4g %12.4g %8.3f %12.4g %9.1f%%\n", names[i], tru, bias(i) / ok, rmse, bound,
+                rmse / bound, std_sum(i) / ok, 100.0 * inside(i) / ok);
   }
   std::printf("  delay 0 found in %d/%d runs, converged in %d/%d, initial state estimated in %d/%d\n", delay0, ok,
               converged, ok, x0_estimated, ok);
@@ -169,8 +170,9 @@ int main(int argc, char** argv) {
     if (which != "all" && which != cs.name) continue;
     rc |= run_case(cs, runs);
   }
-  std::printf("(aims: RMSE/CRB <= 1.1; 60-76 %% of runs within 1 sigma; with %d runs the 68 %% share has a "
-              "standard error of %.0f %%)\n",
-              runs, 100.0 * std::sqrt(0.68 * 0.32 / runs));
+  std::printf(
+      "(aims: RMSE/CRB <= 1.1; 60-76 %% of runs within 1 sigma; with %d runs the 68 %% share has a "
+      "standard error of %.0f %%)\n",
+      runs, 100.0 * std::sqrt(0.68 * 0.32 / runs));
   return rc;
 }

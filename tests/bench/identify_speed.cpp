@@ -33,7 +33,9 @@ double cpu_ms() {
   rusage self{}, kids{};
   getrusage(RUSAGE_SELF, &self);
   getrusage(RUSAGE_CHILDREN, &kids);
-  auto ms = [](const timeval& t) { return 1e3 * static_cast<double>(t.tv_sec) + 1e-3 * static_cast<double>(t.tv_usec); };
+  auto ms = [](const timeval& t) {
+    return 1e3 * static_cast<double>(t.tv_sec) + 1e-3 * static_cast<double>(t.tv_usec);
+  };
   return ms(self.ru_utime) + ms(self.ru_stime) + ms(kids.ru_utime) + ms(kids.ru_stime);
 }
 
@@ -100,24 +102,23 @@ int main(int argc, char** argv) {
   std::printf("  %-44s %9s %9s\n", "", "CPU ms", "wall ms");
   row("CSV read + parse (read_log)", median_ms(repeats, [&] { (void)sea::io::read_log(csv); }));
   row("preprocess (checks, excitation, offsets)",
-              median_ms(repeats, [&] { (void)sea::identify::preprocess(sig, {}); }));
-  row("fit, --delay 0",
-              median_ms(repeats, [&] { (void)sea::identify::fit_transfer_function(d, no_delay); }));
+      median_ms(repeats, [&] { (void)sea::identify::preprocess(sig, {}); }));
+  row("fit, --delay 0", median_ms(repeats, [&] { (void)sea::identify::fit_transfer_function(d, no_delay); }));
   row("fit, --delay auto (0..50)",
-              median_ms(repeats, [&] { (void)sea::identify::fit_transfer_function(d, auto_delay); }));
+      median_ms(repeats, [&] { (void)sea::identify::fit_transfer_function(d, auto_delay); }));
   row("metrics + residual tests", median_ms(repeats, [&] {
-                (void)sea::identify::compute_metrics(d.y, fit->y_sim, 3);
-                (void)sea::identify::test_residuals(d.y - fit->y_sim, d.u);
-              }));
+        (void)sea::identify::compute_metrics(d.y, fit->y_sim, 3);
+        (void)sea::identify::test_residuals(d.y - fit->y_sim, d.u);
+      }));
   row("H1 frequency response (Welch)",
-              median_ms(repeats, [&] { (void)sea::identify::estimate_frf(d.u, d.y, d.sample_time_s); }));
+      median_ms(repeats, [&] { (void)sea::identify::estimate_frf(d.u, d.y, d.sample_time_s); }));
   sea::identify::IdentifyOptions io;
   row("identify() (all of the above, delay auto)",
-              median_ms(repeats, [&] { (void)sea::identify::identify(sig, nullptr, io); }));
+      median_ms(repeats, [&] { (void)sea::identify::identify(sig, nullptr, io); }));
   sea::identify::IdentifyOptions orders = io;
   orders.orders = sea::identify::OrderRange{1, 4};
   row("identify() --orders 1:4 (10 structures)",
-              median_ms(std::max(1, repeats / 2), [&] { (void)sea::identify::identify(sig, nullptr, orders); }));
+      median_ms(std::max(1, repeats / 2), [&] { (void)sea::identify::identify(sig, nullptr, orders); }));
 
   const std::string tool = SEA_BINARY_DIR "/apps/sea-identify/sea-identify";
   if (!fs::exists(tool)) {

@@ -27,9 +27,7 @@ void run_plant(benchmark::State& state, const sea::plant::PlantConfig& config) {
       benchmark::Counter(kT * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-void BM_PlantStepIdeal(benchmark::State& state) {
-  run_plant(state, sea::plant::PlantConfig::paper());
-}
+void BM_PlantStepIdeal(benchmark::State& state) { run_plant(state, sea::plant::PlantConfig::paper()); }
 
 void BM_PlantStepSimJsonDefaults(benchmark::State& state) {
   sea::plant::PlantConfig c = sea::plant::PlantConfig::paper();
@@ -54,14 +52,12 @@ void BM_PlantStepFriction(benchmark::State& state) {
 }
 
 void BM_C2dZohSecondOrder(benchmark::State& state) {
-  const sea::lti::TransferFunction g{Eigen::VectorXd::Constant(1, 0.6945),
-                                     Eigen::Vector3d(1.0, 21.57, 49.95)};
+  const sea::lti::TransferFunction g{Eigen::VectorXd::Constant(1, 0.6945), Eigen::Vector3d(1.0, 21.57, 49.95)};
   for (auto _ : state) benchmark::DoNotOptimize(sea::lti::c2d_zoh(g, kT));
 }
 
 void BM_SimulateZoh10k(benchmark::State& state) {
-  const sea::lti::TransferFunction g{Eigen::VectorXd::Constant(1, 0.6945),
-                                     Eigen::Vector3d(1.0, 21.57, 49.95)};
+  const sea::lti::TransferFunction g{Eigen::VectorXd::Constant(1, 0.6945), Eigen::Vector3d(1.0, 21.57, 49.95)};
   const Eigen::VectorXd u = Eigen::VectorXd::LinSpaced(10000, -1.0, 1.0);
   for (auto _ : state) benchmark::DoNotOptimize(sea::lti::simulate_zoh(g, u, kT));
   state.SetItemsProcessed(state.iterations() * u.size());

@@ -65,9 +65,8 @@ TEST(PaperCase, ObserverWithDobStillRejectsTheDisturbance) {
   Scenario s = paper_scenario();
   s.full_state = false;
   const auto plant = *plant_from_model(testing::paper_plant());
-  const Metrics sf =
-      trace_metrics(simulate_loop(variant_params(*d, {"sf", false, false, Switching::kSign, DmaxPolicy::kFixed}),
-                                  plant, s));
+  const Metrics sf = trace_metrics(
+      simulate_loop(variant_params(*d, {"sf", false, false, Switching::kSign, DmaxPolicy::kFixed}), plant, s));
   const Metrics both = trace_metrics(simulate_loop(d->params, plant, s));
   EXPECT_LT(both.max_abs_e, 0.4);
   EXPECT_GT(sf.max_abs_e, 10.0 * both.max_abs_e);

@@ -36,9 +36,7 @@ void* checked_malloc(std::size_t n) {
 
 [[gnu::weak]] void* operator new(std::size_t n) { return checked_malloc(n); }
 [[gnu::weak]] void* operator new[](std::size_t n) { return checked_malloc(n); }
-[[gnu::weak]] void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  return std::malloc(n == 0 ? 1 : n);
-}
+[[gnu::weak]] void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return std::malloc(n == 0 ? 1 : n); }
 [[gnu::weak]] void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
   return std::malloc(n == 0 ? 1 : n);
 }

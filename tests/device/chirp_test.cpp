@@ -14,8 +14,7 @@ constexpr double kPi = 3.14159265358979323846;
 double reference_chirp(const ChirpParams& p, double t) {
   const double f0 = p.f0_hz, f1 = p.f1_hz, T = p.duration_s;
   return static_cast<double>(p.offset) +
-         static_cast<double>(p.amplitude) *
-             std::sin(2.0 * kPi * (f0 * t + (f1 - f0) * t * t / (2.0 * T)));
+         static_cast<double>(p.amplitude) * std::sin(2.0 * kPi * (f0 * t + (f1 - f0) * t * t / (2.0 * T)));
 }
 
 ChirpParams sweep(float f0, float f1, float duration_s, uint32_t rate_hz) {
@@ -85,9 +84,7 @@ TEST(Chirp, RepeatsTheSweepBackToBack) {
   }
 }
 
-TEST(Chirp, AcceptsTheIssuesExample) {
-  EXPECT_EQ(validate(sweep(0.1f, 20.0f, 10.0f, 1000)), ChirpError::kOk);
-}
+TEST(Chirp, AcceptsTheIssuesExample) { EXPECT_EQ(validate(sweep(0.1f, 20.0f, 10.0f, 1000)), ChirpError::kOk); }
 
 TEST(Chirp, RejectsAnEndFrequencyAtOrAboveNyquist) {
   EXPECT_EQ(validate(sweep(1.0f, 500.0f, 1.0f, 1000)), ChirpError::kBadFrequency);

@@ -155,8 +155,7 @@ TEST(FrameDecoder, SurvivesRandomGarbageAndThenDecodesAGoodFrame) {
   for (int trial = 0; trial < 200; ++trial) {
     FrameDecoder d;
     std::vector<uint8_t> stream(std::uniform_int_distribution<size_t>(0, 500)(rng));
-    for (auto& b : stream)
-      b = static_cast<uint8_t>(std::uniform_int_distribution<unsigned>(0, 255)(rng));
+    for (auto& b : stream) b = static_cast<uint8_t>(std::uniform_int_distribution<unsigned>(0, 255)(rng));
     for (const uint8_t b : stream) d.push(b);
     const std::vector<uint8_t> payload = {0xDE, 0x00, 0xAD};
     std::vector<uint8_t> tail = {0};  // a delimiter ends whatever garbage was pending

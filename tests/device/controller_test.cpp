@@ -171,14 +171,26 @@ TEST(ControllerParams, ValidateRefusesWhatTheDeviceCannotRun) {
   expect([](ControllerParams& p) { p.k[0] = 100.0f; }, ParamError::kUnstableLoop);
   expect([](ControllerParams& p) { p.observer_l = {5.0f, 0.0f, 0.0f, 0.0f}; }, ParamError::kUnstableObserver);
   expect([](ControllerParams& p) { p.estimator = Estimator::kFullState; }, ParamError::kNotMeasurable);
-  expect([](ControllerParams& p) { p.order = 3; p.estimator = Estimator::kFilteredDerivative; },
-         ParamError::kNotMeasurable);
+  expect(
+      [](ControllerParams& p) {
+        p.order = 3;
+        p.estimator = Estimator::kFilteredDerivative;
+      },
+      ParamError::kNotMeasurable);
   expect([](ControllerParams& p) { p.d_max = -1.0f; }, ParamError::kBadGain);
   expect([](ControllerParams& p) { p.d_max = 0.0f; }, ParamError::kBadGain);
-  expect([](ControllerParams& p) { p.switching = Switching::kSaturation; p.boundary_layer = 0.0f; },
-         ParamError::kBadGain);
-  expect([](ControllerParams& p) { p.dmax_policy = DmaxPolicy::kDobRatio; p.dob_enabled = false; },
-         ParamError::kBadGain);
+  expect(
+      [](ControllerParams& p) {
+        p.switching = Switching::kSaturation;
+        p.boundary_layer = 0.0f;
+      },
+      ParamError::kBadGain);
+  expect(
+      [](ControllerParams& p) {
+        p.dmax_policy = DmaxPolicy::kDobRatio;
+        p.dob_enabled = false;
+      },
+      ParamError::kBadGain);
   expect([](ControllerParams& p) { p.q_over_pn.sections[0].a2 = 1.0f; }, ParamError::kBadFilter);
   expect([](ControllerParams& p) { p.q_u.n_sections = 0; }, ParamError::kBadFilter);
   expect([](ControllerParams& p) { p.q_u.n_sections = kMaxSections + 1; }, ParamError::kBadFilter);

@@ -14,9 +14,7 @@ TEST(Crc16CcittFalse, MatchesThePublishedCheckValue) {
   EXPECT_EQ(kCrc16Check, 0x29B1);
 }
 
-TEST(Crc16CcittFalse, OfNothingIsTheInitialValue) {
-  EXPECT_EQ(crc16_ccitt_false(nullptr, 0), 0xFFFF);
-}
+TEST(Crc16CcittFalse, OfNothingIsTheInitialValue) { EXPECT_EQ(crc16_ccitt_false(nullptr, 0), 0xFFFF); }
 
 TEST(Crc16CcittFalse, CanBeComputedInPieces) {
   const uint16_t first = crc16_ccitt_false(check_bytes(), 4);

@@ -316,8 +316,7 @@ TEST_F(DeviceTest, NacksAnUnknownMessageIdEchoingIdAndSeq) {
 
 TEST_F(DeviceTest, NacksAPayloadOfTheWrongLength) {
   EXPECT_EQ(find_nack(send_raw(MsgId::kPing, 1, {0}))->reason, Nack::kBadLength);
-  EXPECT_EQ(find_nack(send_raw(MsgId::kChirpStart, 2, std::vector<uint8_t>(35)))->reason,
-            Nack::kBadLength);
+  EXPECT_EQ(find_nack(send_raw(MsgId::kChirpStart, 2, std::vector<uint8_t>(35)))->reason, Nack::kBadLength);
   EXPECT_EQ(find_nack(send_raw(MsgId::kParamWrite, 3, {0, 0, 5, 1}))->reason, Nack::kBadLength);
   EXPECT_EQ(dev.state(), State::kIdle);
 }
@@ -348,8 +347,7 @@ TEST_F(DeviceTest, RefusesAnInvalidChirpWithTheReasonAsDetail) {
   p.sample_rate_hz = 8000;  // above the device's 5 kHz
   EXPECT_EQ(find_nack(start_chirp(p))->detail, static_cast<uint8_t>(ChirpError::kBadSampleRate));
   hal.accept_rates = false;
-  EXPECT_EQ(find_nack(start_chirp(testing::short_chirp()))->detail,
-            static_cast<uint8_t>(ChirpError::kBadSampleRate));
+  EXPECT_EQ(find_nack(start_chirp(testing::short_chirp()))->detail, static_cast<uint8_t>(ChirpError::kBadSampleRate));
   EXPECT_EQ(dev.state(), State::kIdle);
 }
 
@@ -373,8 +371,7 @@ TEST_F(DeviceTest, SetLimitsTightensTheLimitsAndRefusesRaisingThem) {
   EXPECT_EQ(info.at(0).u_max, 1.0f);
   EXPECT_EQ(find_nack(host.send(dev, SetLimitsCmd{11.0f, 2.0f, 100}))->detail,
             static_cast<uint8_t>(LimitsError::kUMax));
-  EXPECT_EQ(find_nack(host.send(dev, SetLimitsCmd{1.0f, 0.0f, 100}))->detail,
-            static_cast<uint8_t>(LimitsError::kYMax));
+  EXPECT_EQ(find_nack(host.send(dev, SetLimitsCmd{1.0f, 0.0f, 100}))->detail, static_cast<uint8_t>(LimitsError::kYMax));
   EXPECT_EQ(find_nack(host.send(dev, SetLimitsCmd{1.0f, 1.0f, 5}))->detail,
             static_cast<uint8_t>(LimitsError::kWatchdog));
   EXPECT_EQ(find_nack(host.send(dev, SetLimitsCmd{NAN, 1.0f, 100}))->detail,
@@ -427,24 +424,21 @@ TEST_F(DeviceTest, CommitsAnUploadedSetAcksItsCrc32AndReadsItBack) {
   std::vector<uint8_t> back;
   for (size_t off = 0; off < blob.size(); off += kMaxParamChunk) {
     const auto n = static_cast<uint8_t>(std::min(kMaxParamChunk, blob.size() - off));
-    const auto data =
-        messages<ParamDataMsg>(host.send(dev, ParamReadCmd{static_cast<uint16_t>(off), n}));
+    const auto data = messages<ParamDataMsg>(host.send(dev, ParamReadCmd{static_cast<uint16_t>(off), n}));
     ASSERT_EQ(data.size(), 1u);
     EXPECT_EQ(data[0].offset, off);
     back.insert(back.end(), data[0].bytes.begin(), data[0].bytes.begin() + data[0].n);
   }
   EXPECT_EQ(back, blob);
-  EXPECT_EQ(
-      find_nack(host.send(dev, ParamReadCmd{static_cast<uint16_t>(blob.size() - 4), 8}))->reason,
-      Nack::kInvalidParam);
+  EXPECT_EQ(find_nack(host.send(dev, ParamReadCmd{static_cast<uint16_t>(blob.size() - 4), 8}))->reason,
+            Nack::kInvalidParam);
 }
 
 TEST_F(DeviceTest, RefusesACommitWhoseHashDiffersAndForgetsTheOldSet) {
   const std::vector<uint8_t> blob = testing::test_controller_blob();
   ASSERT_TRUE(find_ack(testing::upload(host, dev, blob)));
-  const auto nack =
-      find_nack(host.send(dev, ParamCommitCmd{static_cast<uint16_t>(blob.size()),
-                                              crc32_ieee(blob.data(), blob.size()) ^ 1u}));
+  const auto nack = find_nack(
+      host.send(dev, ParamCommitCmd{static_cast<uint16_t>(blob.size()), crc32_ieee(blob.data(), blob.size()) ^ 1u}));
   ASSERT_TRUE(nack);
   EXPECT_EQ(nack->reason, Nack::kHashMismatch);
   EXPECT_FALSE(dev.has_verified_params());
@@ -520,8 +514,7 @@ TEST_F(DeviceTest, RunsTheControllerEveryTickAndReportsTheActiveHash) {
 }
 
 TEST_F(DeviceTest, RunUntilStopThenStopZeroesTheActuator) {
-  const uint32_t hash =
-      find_ack(testing::upload(host, dev, testing::test_controller_blob()))->value;
+  const uint32_t hash = find_ack(testing::upload(host, dev, testing::test_controller_blob()))->value;
   RunStartCmd r;
   r.param_hash = hash;
   r.reference = ReferenceParams{ReferenceKind::kStep, 1.0f, 0.0f, 0.0f, 0.0f, 0.0f};
@@ -536,8 +529,7 @@ TEST_F(DeviceTest, RunUntilStopThenStopZeroesTheActuator) {
 }
 
 TEST_F(DeviceTest, RunFaultsOnTheWatchdogToo) {
-  const uint32_t hash =
-      find_ack(testing::upload(host, dev, testing::test_controller_blob()))->value;
+  const uint32_t hash = find_ack(testing::upload(host, dev, testing::test_controller_blob()))->value;
   RunStartCmd r;
   r.param_hash = hash;
   r.reference.kind = ReferenceKind::kZero;
@@ -549,8 +541,7 @@ TEST_F(DeviceTest, RunFaultsOnTheWatchdogToo) {
 }
 
 TEST_F(DeviceTest, TableRunNeedsEveryPoint) {
-  const uint32_t hash =
-      find_ack(testing::upload(host, dev, testing::test_controller_blob()))->value;
+  const uint32_t hash = find_ack(testing::upload(host, dev, testing::test_controller_blob()))->value;
   EXPECT_TRUE(find_ack(host.send(dev, RefPointCmd{0, 3, 0.0f, 0.0f})));
   EXPECT_TRUE(find_ack(host.send(dev, RefPointCmd{1, 3, 0.1f, 1.0f})));
   RunStartCmd r;
@@ -598,8 +589,7 @@ TEST(DeviceRobustness, RandomBytesNeverCrashItAndTheNextGoodFrameIsAnswered) {
   std::mt19937 rng(99);
   for (int trial = 0; trial < 200; ++trial) {
     std::vector<uint8_t> junk(std::uniform_int_distribution<size_t>(0, 400)(rng));
-    for (auto& b : junk)
-      b = static_cast<uint8_t>(std::uniform_int_distribution<unsigned>(0, 255)(rng));
+    for (auto& b : junk) b = static_cast<uint8_t>(std::uniform_int_distribution<unsigned>(0, 255)(rng));
     dev.receive(junk.data(), junk.size());
     dev.tick();
     const uint8_t flush = 0;
@@ -615,18 +605,15 @@ TEST(DeviceRobustness, FramesWithAValidCrcButRandomContentAreAnsweredOrRefusedNe
   Device dev(&hal, testing::test_config());
   Host host(&hal);
   std::mt19937 rng(5);
-  const MsgId ids[] = {MsgId::kHello,           MsgId::kPing,       MsgId::kSetLimits,
-                       MsgId::kChirpStart,      MsgId::kParamWrite, MsgId::kParamCommit,
-                       MsgId::kParamRead,       MsgId::kRefPoint,   MsgId::kRunStart,
-                       static_cast<MsgId>(0x55)};
+  const MsgId ids[] = {
+      MsgId::kHello,       MsgId::kPing,      MsgId::kSetLimits, MsgId::kChirpStart, MsgId::kParamWrite,
+      MsgId::kParamCommit, MsgId::kParamRead, MsgId::kRefPoint,  MsgId::kRunStart,   static_cast<MsgId>(0x55)};
   for (int trial = 0; trial < 3000; ++trial) {
     const MsgId id = ids[std::uniform_int_distribution<size_t>(0, std::size(ids) - 1)(rng)];
     std::vector<uint8_t> payload(std::uniform_int_distribution<size_t>(0, kMaxPayload)(rng));
-    for (auto& b : payload)
-      b = static_cast<uint8_t>(std::uniform_int_distribution<unsigned>(0, 255)(rng));
+    for (auto& b : payload) b = static_cast<uint8_t>(std::uniform_int_distribution<unsigned>(0, 255)(rng));
     std::vector<uint8_t> w(kMaxWireFrame);
-    w.resize(encode_frame(id, static_cast<uint8_t>(trial), payload.data(), payload.size(), w.data(),
-                          w.size()));
+    w.resize(encode_frame(id, static_cast<uint8_t>(trial), payload.data(), payload.size(), w.data(), w.size()));
     dev.receive(w.data(), w.size());
     const auto frames = host.take();
     ASSERT_EQ(frames.size(), 1u) << "every command gets exactly one reply";
@@ -692,8 +679,7 @@ TEST(DeviceCommands, ParamWriteOutsideTheBufferIsRefused) {
   w.n = 4;
   EXPECT_TRUE(find_ack(host.send(dev, w)));
   EXPECT_EQ(find_nack(host.send(dev, ParamCommitCmd{0, 0}))->reason, Nack::kInvalidParam);
-  EXPECT_EQ(find_nack(host.send(dev, ParamCommitCmd{static_cast<uint16_t>(kMaxParamBytes + 1), 0}))
-                ->reason,
+  EXPECT_EQ(find_nack(host.send(dev, ParamCommitCmd{static_cast<uint16_t>(kMaxParamBytes + 1), 0}))->reason,
             Nack::kInvalidParam);
 }
 

@@ -88,8 +88,7 @@ TEST(Frame, ReaderResyncsAfterRandomGarbageEveryTime) {
   uint32_t delivered = 0;
   for (int trial = 0; trial < 300; ++trial) {
     std::vector<uint8_t> stream(std::uniform_int_distribution<size_t>(1, 300)(rng));
-    for (auto& b : stream)
-      b = static_cast<uint8_t>(std::uniform_int_distribution<unsigned>(0, 255)(rng));
+    for (auto& b : stream) b = static_cast<uint8_t>(std::uniform_int_distribution<unsigned>(0, 255)(rng));
     stream.push_back(0);
     const auto seq = static_cast<uint8_t>(trial);
     const std::vector<uint8_t> good = wire(MsgId::kAck, seq, {seq, 0, seq});

@@ -173,16 +173,16 @@ TEST(Protocol, ParamDataRoundTrips) {
 }
 
 TEST(Protocol, TelemetryRoundTripsIncludingNaN) {
-  const TelemetryChirpMsg c = round_trip(TelemetryChirpMsg{4000000000u, 5u, -1.5f, NAN, kFlagLast},
-                                         TelemetryChirpMsg::kSize);
+  const TelemetryChirpMsg c =
+      round_trip(TelemetryChirpMsg{4000000000u, 5u, -1.5f, NAN, kFlagLast}, TelemetryChirpMsg::kSize);
   EXPECT_EQ(c.seq, 4000000000u);
   EXPECT_EQ(c.t_us, 5u);
   EXPECT_EQ(c.u, -1.5f);
   EXPECT_TRUE(std::isnan(c.y));
   EXPECT_EQ(c.flags, kFlagLast);
-  const TelemetryRunMsg r = round_trip(
-      TelemetryRunMsg{7, 7000, 1.0f, 0.9f, 50.0f, 40.0f, -5.0f, 195.0f, 0.01f, kFlagSaturated, 42},
-      TelemetryRunMsg::kSize);
+  const TelemetryRunMsg r =
+      round_trip(TelemetryRunMsg{7, 7000, 1.0f, 0.9f, 50.0f, 40.0f, -5.0f, 195.0f, 0.01f, kFlagSaturated, 42},
+                 TelemetryRunMsg::kSize);
   EXPECT_EQ(r.seq, 7u);
   EXPECT_EQ(r.t_us, 7000u);
   EXPECT_EQ(r.r, 1.0f);
@@ -244,8 +244,7 @@ TEST(Protocol, TheWireSpecQuotesTheCurrentSchemaHashAndVersion) {
   char hash[16];
   std::snprintf(hash, sizeof hash, "0x%08X", kSchemaHash);
   EXPECT_NE(text.find(hash), std::string::npos) << "README.md must quote kSchemaHash " << hash;
-  EXPECT_NE(text.find("`kProtocolVersion` (u16, now " + std::to_string(kProtocolVersion) + ")"),
-            std::string::npos);
+  EXPECT_NE(text.find("`kProtocolVersion` (u16, now " + std::to_string(kProtocolVersion) + ")"), std::string::npos);
 }
 
 }  // namespace

@@ -11,8 +11,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 const ReferenceTable kNoTable{};
 
-ReferenceParams params(ReferenceKind kind, float amplitude, float f_hz, float start_s,
-                       float offset) {
+ReferenceParams params(ReferenceKind kind, float amplitude, float f_hz, float start_s, float offset) {
   return ReferenceParams{kind, amplitude, f_hz, start_s, offset, 0.0f};
 }
 
@@ -62,25 +61,18 @@ TEST(Reference, TableInterpolatesLinearlyAndHoldsItsEnds) {
 }
 
 TEST(Reference, RejectsBadKindFrequencyTimesAndTables) {
-  EXPECT_EQ(validate(params(static_cast<ReferenceKind>(9), 1, 1, 0, 0), kNoTable, 1000),
-            ReferenceError::kBadKind);
-  EXPECT_EQ(validate(params(ReferenceKind::kSine, 1, 0, 0, 0), kNoTable, 1000),
-            ReferenceError::kBadFrequency);
-  EXPECT_EQ(validate(params(ReferenceKind::kSine, 1, 500, 0, 0), kNoTable, 1000),
-            ReferenceError::kBadFrequency);
-  EXPECT_EQ(validate(params(ReferenceKind::kStep, 1, 0, -1, 0), kNoTable, 1000),
-            ReferenceError::kBadStart);
-  EXPECT_EQ(validate(params(ReferenceKind::kStep, std::numeric_limits<float>::quiet_NaN(), 0, 0, 0),
-                     kNoTable, 1000),
+  EXPECT_EQ(validate(params(static_cast<ReferenceKind>(9), 1, 1, 0, 0), kNoTable, 1000), ReferenceError::kBadKind);
+  EXPECT_EQ(validate(params(ReferenceKind::kSine, 1, 0, 0, 0), kNoTable, 1000), ReferenceError::kBadFrequency);
+  EXPECT_EQ(validate(params(ReferenceKind::kSine, 1, 500, 0, 0), kNoTable, 1000), ReferenceError::kBadFrequency);
+  EXPECT_EQ(validate(params(ReferenceKind::kStep, 1, 0, -1, 0), kNoTable, 1000), ReferenceError::kBadStart);
+  EXPECT_EQ(validate(params(ReferenceKind::kStep, std::numeric_limits<float>::quiet_NaN(), 0, 0, 0), kNoTable, 1000),
             ReferenceError::kNonFinite);
-  EXPECT_EQ(validate(params(ReferenceKind::kTable, 0, 0, 0, 0), kNoTable, 1000),
-            ReferenceError::kBadTable);
+  EXPECT_EQ(validate(params(ReferenceKind::kTable, 0, 0, 0, 0), kNoTable, 1000), ReferenceError::kBadTable);
   ReferenceTable backwards;
   backwards.count = 2;
   backwards.points[0] = {1.0f, 0.0f};
   backwards.points[1] = {1.0f, 1.0f};
-  EXPECT_EQ(validate(params(ReferenceKind::kTable, 0, 0, 0, 0), backwards, 1000),
-            ReferenceError::kBadTable);
+  EXPECT_EQ(validate(params(ReferenceKind::kTable, 0, 0, 0, 0), backwards, 1000), ReferenceError::kBadTable);
   ReferenceParams negative = params(ReferenceKind::kStep, 1, 0, 0, 0);
   negative.duration_s = -1.0f;
   EXPECT_EQ(validate(negative, kNoTable, 1000), ReferenceError::kBadDuration);

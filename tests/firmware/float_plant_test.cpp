@@ -178,8 +178,8 @@ TEST(FloatPlant, TheGeneratedConstantsAreWhatTheHostReadsFromConfigsSimJson) {
   EXPECT_EQ(g.disturbance_duration_s, p.disturbance.duration_s);
   EXPECT_EQ(g.disturbance_during_chirp, p.disturbance.during_chirp);
   // The device limits: what sea-sim would use for the same file.
-  const auto dev = sea::sim::device_config_with_limits(p, sim->device.u_max, sim->device.y_max,
-                                                       sim->device.watchdog_ms, sim->device.max_sample_rate_hz);
+  const auto dev = sea::sim::device_config_with_limits(p, sim->device.u_max, sim->device.y_max, sim->device.watchdog_ms,
+                                                       sim->device.max_sample_rate_hz);
   EXPECT_EQ(fw::kSimDeviceUMax, dev.u_max);
   EXPECT_EQ(fw::kSimDeviceYMax, dev.y_max);
   EXPECT_EQ(fw::kSimWatchdogMs, dev.watchdog_ms);

@@ -8,9 +8,8 @@
 // Emulation runs in real time (SysTick at its programmed rate), so every timing here is the device's own
 // clock from telemetry, never the host's wall clock; wall-clock waits only bound how long a test may take
 // and are generous for a loaded machine.
-#include <signal.h>
-
 #include <gtest/gtest.h>
+#include <signal.h>
 
 #include <chrono>
 #include <cmath>
@@ -171,8 +170,7 @@ TEST(Firmware, AcceptsAControllerUploadAndReadsItBackByteForByte) {
   EXPECT_EQ(set->blob(), link::encode_params(d.params));
   EXPECT_EQ(set->attempts(), 1);
   // Written, committed and read back (2 x ~ 330 bytes of frames) at the emulated USART's ~6-10 kB/s.
-  std::printf("upload with readback of %zu bytes in %zu chunks: %.3f s\n", set->blob().size(), set->chunks(),
-              upload_s);
+  std::printf("upload with readback of %zu bytes in %zu chunks: %.3f s\n", set->blob().size(), set->chunks(), upload_s);
   EXPECT_LT(upload_s, 5.0);
   // A fresh session sees the committed set (INFO after HELLO does not clear it).
   s.reset();

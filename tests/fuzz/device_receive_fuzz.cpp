@@ -53,11 +53,14 @@ class FuzzHal final : public Hal {
 
 bool is_device_message(MsgId id) {
   switch (id) {
-    case MsgId::kInfo: case MsgId::kAck: case MsgId::kNack: case MsgId::kFault:
-    case MsgId::kTelemetryChirp: case MsgId::kTelemetryRun: case MsgId::kParamData:
-      return true;
-    default:
-      return false;
+    case MsgId::kInfo:
+    case MsgId::kAck:
+    case MsgId::kNack:
+    case MsgId::kFault:
+    case MsgId::kTelemetryChirp:
+    case MsgId::kTelemetryRun:
+    case MsgId::kParamData: return true;
+    default: return false;
   }
 }
 
@@ -101,10 +104,9 @@ struct Host {
   }
 };
 
-constexpr MsgId kCommands[] = {MsgId::kHello,      MsgId::kPing,       MsgId::kStop,
-                               MsgId::kClearFault, MsgId::kSetLimits,  MsgId::kChirpStart,
-                               MsgId::kParamWrite, MsgId::kParamCommit, MsgId::kParamRead,
-                               MsgId::kRefPoint,   MsgId::kRunStart};
+constexpr MsgId kCommands[] = {MsgId::kHello,     MsgId::kPing,       MsgId::kStop,       MsgId::kClearFault,
+                               MsgId::kSetLimits, MsgId::kChirpStart, MsgId::kParamWrite, MsgId::kParamCommit,
+                               MsgId::kParamRead, MsgId::kRefPoint,   MsgId::kRunStart};
 
 DeviceConfig fuzz_config() {
   DeviceConfig cfg;
@@ -123,7 +125,9 @@ struct Rig {
   Host host;
   uint8_t seq = 0;
   Rig() : dev(&hal, fuzz_config()), host{&hal, FrameReader{}, Frame{}} {
-    hal.tx.reserve(4096); hal.u_limit = fuzz_config().u_max; }
+    hal.tx.reserve(4096);
+    hal.u_limit = fuzz_config().u_max;
+  }
 
   // Sends one frame after a delimiter (so earlier garbage cannot swallow it) and checks its single reply.
   // Returns the reply (id kHello if none).

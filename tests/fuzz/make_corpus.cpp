@@ -91,12 +91,23 @@ int main(int argc, char** argv) {
   ok &= write(out / "frame_reader/handshake_and_ack", handshake);
   Bytes telemetry;
   for (uint32_t k = 0; k < 8; ++k) {
-    append(telemetry, wire(TelemetryChirpMsg{.seq = k, .t_us = 1000 * k, .u = 0.5f * static_cast<float>(k),
-                                             .y = 0.01f * static_cast<float>(k), .flags = 0},
+    append(telemetry, wire(TelemetryChirpMsg{.seq = k,
+                                             .t_us = 1000 * k,
+                                             .u = 0.5f * static_cast<float>(k),
+                                             .y = 0.01f * static_cast<float>(k),
+                                             .flags = 0},
                            0));
   }
-  append(telemetry, wire(TelemetryRunMsg{.seq = 9, .t_us = 9000, .r = 1, .y = 0.9f, .u = 30, .u0 = 28,
-                                         .u_d = 2, .d_e = 0.1f, .s2 = 0.001f, .flags = kFlagLast,
+  append(telemetry, wire(TelemetryRunMsg{.seq = 9,
+                                         .t_us = 9000,
+                                         .r = 1,
+                                         .y = 0.9f,
+                                         .u = 30,
+                                         .u0 = 28,
+                                         .u_d = 2,
+                                         .d_e = 0.1f,
+                                         .s2 = 0.001f,
+                                         .flags = kFlagLast,
                                          .param_hash = 0xdeadbeef},
                          0));
   ok &= write(out / "frame_reader/telemetry", telemetry);

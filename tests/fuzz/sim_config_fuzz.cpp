@@ -16,8 +16,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t n) {
     return 0;
   }
   FUZZ_CHECK(c->plant.validate().has_value(), "accepted a plant the plant layer refuses");
-  FUZZ_CHECK(c->device.u_max >= 0 && c->device.y_max >= 0 && c->device.watchdog_ms >= 0 &&
-                 c->device.max_sample_rate_hz >= 0,
-             "negative device limit accepted");
+  FUZZ_CHECK(
+      c->device.u_max >= 0 && c->device.y_max >= 0 && c->device.watchdog_ms >= 0 && c->device.max_sample_rate_hz >= 0,
+      "negative device limit accepted");
   return 0;
 }

@@ -4,14 +4,13 @@
 // it (#include "../identify/chirp_data.hpp").
 #pragma once
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <numbers>
 #include <random>
 #include <string>
-
-#include <Eigen/Dense>
 
 #include "sea/identify/preprocess.hpp"
 #include "sea/lti/simulate.hpp"
@@ -29,8 +28,8 @@ inline lti::TransferFunction paper_plant() {
 struct ChirpLog {
   double f0_hz = 0.1;
   double f1_hz = 20.0;
-  double duration_s = 60.0;   // of the sweep
-  double settle_s = 0.5;      // u = offset before the sweep
+  double duration_s = 60.0;  // of the sweep
+  double settle_s = 0.5;     // u = offset before the sweep
   double amplitude = 100.0;
   double u_offset = 0.0;
   double y_offset = 0.0;
@@ -41,16 +40,14 @@ struct ChirpLog {
 };
 
 // t, u, y (and seq) of the chirp log; y_clean gets the noise-free output when non-null.
-inline Signals make_chirp_log(const lti::TransferFunction& g, const ChirpLog& c,
-                              Eigen::VectorXd* y_clean = nullptr) {
+inline Signals make_chirp_log(const lti::TransferFunction& g, const ChirpLog& c, Eigen::VectorXd* y_clean = nullptr) {
   const double dt = 1.0 / c.sample_rate_hz;
   const int n = static_cast<int>(std::lround((c.settle_s + c.duration_s) * c.sample_rate_hz));
   Eigen::VectorXd u(n);
   const double rate = (c.f1_hz - c.f0_hz) / c.duration_s;
   for (int k = 0; k < n; ++k) {
     const double ts = k * dt - c.settle_s;
-    u(k) = ts < 0.0 ? 0.0
-                    : c.amplitude * std::sin(2.0 * std::numbers::pi * (c.f0_hz * ts + 0.5 * rate * ts * ts));
+    u(k) = ts < 0.0 ? 0.0 : c.amplitude * std::sin(2.0 * std::numbers::pi * (c.f0_hz * ts + 0.5 * rate * ts * ts));
   }
   const Eigen::VectorXd y0 = lti::simulate_zoh(g, u, dt, c.delay_samples);
   const double ystd = std::sqrt((y0.array() - y0.mean()).square().mean());

@@ -44,8 +44,7 @@ TEST(FitTransferFunction, RecoversThePaperPlantWithinItsReportedSigma) {
   EXPECT_GT(r->fit_percent, 94.0);
   EXPECT_EQ(r->y_sim.size(), d.y.size());
   // sigma from the residuals against the noise actually added (5 % of the output's std).
-  EXPECT_NEAR(r->noise_std, 0.05 * std::sqrt((r->y_sim.array() - r->y_sim.mean()).square().mean()),
-              0.1 * r->noise_std);
+  EXPECT_NEAR(r->noise_std, 0.05 * std::sqrt((r->y_sim.array() - r->y_sim.mean()).square().mean()), 0.1 * r->noise_std);
   EXPECT_EQ(r->covariance.rows(), 3);
   EXPECT_NEAR(r->std(0), std::sqrt(r->covariance(0, 0)), 1e-15);
 }

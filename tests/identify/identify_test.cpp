@@ -53,9 +53,9 @@ TEST(Identify, ReportShowsEverythingTheIssueAsksFor) {
   auto r = identify(s, nullptr, fixed_delay());
   ASSERT_TRUE(r) << r.error().message;
   const std::string text = r->report();
-  for (const char* part : {"G(s) = (0.69", "s^2 + 21.", "+- 1 sigma", "b0", "a1", "a0", "poles:", "natural frequency",
-                           "damping ratio", "DC gain", "1 / (m s^2 + b s + k)", "fit:", "AIC", "BIC", "residuals",
-                           "warnings"}) {
+  for (const char* part :
+       {"G(s) = (0.69", "s^2 + 21.", "+- 1 sigma", "b0", "a1", "a0", "poles:", "natural frequency", "damping ratio",
+        "DC gain", "1 / (m s^2 + b s + k)", "fit:", "AIC", "BIC", "residuals", "warnings"}) {
     EXPECT_TRUE(contains(text, part)) << part << "\n" << text;
   }
   const std::string brief = r->brief_report();

@@ -10,8 +10,8 @@ namespace {
 
 TEST(Metrics, FitPercentIsOneMinusNrmse) {
   Eigen::VectorXd y(4), yhat(4);
-  y << 1, 2, 3, 4;      // mean 2.5, ||y - mean|| = sqrt(5)
-  yhat << 1, 2, 3, 5;   // ||e|| = 1
+  y << 1, 2, 3, 4;     // mean 2.5, ||y - mean|| = sqrt(5)
+  yhat << 1, 2, 3, 5;  // ||e|| = 1
   EXPECT_NEAR(fit_percent(y, yhat), 100.0 * (1.0 - 1.0 / std::sqrt(5.0)), 1e-12);
   EXPECT_DOUBLE_EQ(fit_percent(y, y), 100.0);
   // Predicting the mean scores 0, worse than the mean scores below 0.

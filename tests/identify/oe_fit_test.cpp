@@ -53,10 +53,8 @@ TEST(OeSimulator, AnInputLevelIsAnInitialStateAndAnOutputLevel) {
   const double b2 = 0.7, b1 = 3.0, b0 = 40.0, a1 = 21.57, a0 = 49.95, yl = 0.3, ul = 0.2;
   const std::vector<double> t1{b2, b1, b0, a1, a0, yl, ul};
   const std::vector<double> t2{b2, b1, b0, a1, a0, ul / a0, 0.0, yl - b0 / a0 * ul};
-  const Eigen::VectorXd y1 =
-      OeSimulator(with_ul, u, 1e-3).simulate(Eigen::Map<const Eigen::VectorXd>(t1.data(), 7));
-  const Eigen::VectorXd y2 =
-      OeSimulator(with_x0, u, 1e-3).simulate(Eigen::Map<const Eigen::VectorXd>(t2.data(), 8));
+  const Eigen::VectorXd y1 = OeSimulator(with_ul, u, 1e-3).simulate(Eigen::Map<const Eigen::VectorXd>(t1.data(), 7));
+  const Eigen::VectorXd y2 = OeSimulator(with_x0, u, 1e-3).simulate(Eigen::Map<const Eigen::VectorXd>(t2.data(), 8));
   ASSERT_EQ(y1.size(), y2.size());
   EXPECT_LT((y1 - y2).cwiseAbs().maxCoeff(), 1e-12);
 }

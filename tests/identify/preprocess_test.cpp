@@ -94,8 +94,9 @@ TEST(Preprocess, RejectsASequenceGap) {
   for (int k = 0; k < 1000; ++k) s.seq.push_back(k < 700 ? k : k + 3);
   auto r = preprocess(s, {});
   ASSERT_FALSE(r);
-  EXPECT_TRUE(contains(r.error().message, "log.csv line 703: sequence gap, seq jumps from 699 to 703 (3 "
-                                          "samples lost)"))
+  EXPECT_TRUE(contains(r.error().message,
+                       "log.csv line 703: sequence gap, seq jumps from 699 to 703 (3 "
+                       "samples lost)"))
       << r.error().message;
   // A decimated log (seq steps of 2) is fine.
   Signals d = chirp_log(3000);

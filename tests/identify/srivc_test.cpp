@@ -22,10 +22,7 @@ TEST(StateVariableFilter, IsTheExactZohSimulationOfItsDerivativeFilters) {
   const auto a = tf({1.0}, {1.0, 30.0, 400.0});
   const Eigen::MatrixXd f = state_variable_filter(w, a.den, 1e-3, true);
   EXPECT_LT((f.col(0) - lti::simulate_zoh(a, w, 1e-3)).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_LT((f.col(1) - lti::simulate_zoh(tf({1.0, 0.0}, {1.0, 30.0, 400.0}), w, 1e-3))
-                .cwiseAbs()
-                .maxCoeff(),
-            1e-10);
+  EXPECT_LT((f.col(1) - lti::simulate_zoh(tf({1.0, 0.0}, {1.0, 30.0, 400.0}), w, 1e-3)).cwiseAbs().maxCoeff(), 1e-10);
 }
 
 TEST(Srivc, RecoversThePaperPlantFromNoiseFreeData) {

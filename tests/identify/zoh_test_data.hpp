@@ -14,20 +14,17 @@
 
 namespace sea::identify::testing {
 
-inline Eigen::VectorXd linear_chirp(Eigen::Index n, double t_s, double f0_hz, double f1_hz,
-                                    double amplitude) {
+inline Eigen::VectorXd linear_chirp(Eigen::Index n, double t_s, double f0_hz, double f1_hz, double amplitude) {
   Eigen::VectorXd u(n);
   const double duration = static_cast<double>(n) * t_s;
   for (Eigen::Index k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * t_s;
-    u(k) = amplitude * std::sin(2.0 * std::numbers::pi *
-                                (f0_hz * t + (f1_hz - f0_hz) * t * t / (2.0 * duration)));
+    u(k) = amplitude * std::sin(2.0 * std::numbers::pi * (f0_hz * t + (f1_hz - f0_hz) * t * t / (2.0 * duration)));
   }
   return u;
 }
 
-inline lti::TransferFunction tf(std::initializer_list<double> num,
-                                std::initializer_list<double> den) {
+inline lti::TransferFunction tf(std::initializer_list<double> num, std::initializer_list<double> den) {
   lti::TransferFunction g;
   g.num = Eigen::Map<const Eigen::VectorXd>(num.begin(), static_cast<Eigen::Index>(num.size()));
   g.den = Eigen::Map<const Eigen::VectorXd>(den.begin(), static_cast<Eigen::Index>(den.size()));
@@ -42,8 +39,8 @@ inline lti::TransferFunction resonant_plant(double wn_rad_s, double zeta) {
 }
 
 // y = G u (exact ZOH, delay in samples) + noise with std = noise_fraction * std(noise-free y).
-inline Dataset make_data(const lti::TransferFunction& g, const Eigen::VectorXd& u, double t_s,
-                         int delay_samples, double noise_fraction, unsigned seed) {
+inline Dataset make_data(const lti::TransferFunction& g, const Eigen::VectorXd& u, double t_s, int delay_samples,
+                         double noise_fraction, unsigned seed) {
   Dataset d;
   d.u = u;
   d.y = lti::simulate_zoh(g, u, t_s, delay_samples);

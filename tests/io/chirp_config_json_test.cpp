@@ -30,8 +30,7 @@ TEST(ChirpConfig, RefusesAnUnknownKeyNamingIt) {
   auto cfg = parse_chirp_config(R"({"chirp": {"f1_hzz": 3}})", "c.json");
   ASSERT_FALSE(cfg.has_value());
   EXPECT_EQ(cfg.error().code, ErrorCode::kInvalid);
-  EXPECT_NE(cfg.error().message.find("c.json: key 'chirp.f1_hzz'"), std::string::npos)
-      << cfg.error().message;
+  EXPECT_NE(cfg.error().message.find("c.json: key 'chirp.f1_hzz'"), std::string::npos) << cfg.error().message;
 }
 
 TEST(ChirpConfig, RefusesAZeroDecimation) {

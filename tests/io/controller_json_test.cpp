@@ -122,8 +122,8 @@ TEST(ControllerJson, ReportsNotJsonAndMissingFiles) {
 // Regression (found by tests/fuzz/controller_json_fuzz): a number too large for a double aborted sea-run
 // (an uncaught nlohmann out_of_range) instead of exit 3.
 TEST(ControllerJson, RefusesANumberTooLargeForADouble) {
-  auto r = parse_controller("{\"format\": \"sea-controller\", \"version\": 1, \"limits\": {\"u_max\": 1e400}}",
-                            "x.json");
+  auto r =
+      parse_controller("{\"format\": \"sea-controller\", \"version\": 1, \"limits\": {\"u_max\": 1e400}}", "x.json");
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().code, ErrorCode::kParse);
   EXPECT_NE(r.error().message.find("x.json"), std::string::npos) << r.error().message;

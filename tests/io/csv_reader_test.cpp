@@ -49,8 +49,7 @@ TEST(CsvReader, MissingColumnNamesTheColumnsFound) {
   auto log = select_log(*table);
   ASSERT_FALSE(log);
   EXPECT_EQ(log.error().code, ErrorCode::kInvalid);
-  EXPECT_EQ(log.error().message,
-            "log.csv line 2: no column 'y' in the header (columns found: t, u, force)");
+  EXPECT_EQ(log.error().message, "log.csv line 2: no column 'y' in the header (columns found: t, u, force)");
 }
 
 TEST(CsvReader, RejectsEmptyFile) {
@@ -233,8 +232,7 @@ TEST(CsvReaderAsTheyCome, PicksColumnsByNumberAndGeneratesTimeFromTheSampleTime)
   cols.input = "3";
   auto out = select_log(*table, cols);
   ASSERT_FALSE(out);
-  EXPECT_NE(out.error().message.find("column number 3 is out of range (the log has 2 columns)"),
-            std::string::npos)
+  EXPECT_NE(out.error().message.find("column number 3 is out of range (the log has 2 columns)"), std::string::npos)
       << out.error().message;
   // Without a time column and without a sample time, the message says what to give.
   cols.input = "cmd";

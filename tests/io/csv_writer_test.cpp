@@ -13,8 +13,7 @@ namespace sea::io {
 namespace {
 
 std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() /
-          ("sea_csv_writer_" + std::to_string(::getpid()) + "_" + name))
+  return (std::filesystem::temp_directory_path() / ("sea_csv_writer_" + std::to_string(::getpid()) + "_" + name))
       .string();
 }
 

@@ -79,16 +79,15 @@ TEST(ModelJson, RoundTripsEveryField) {
 }
 
 TEST(ModelJson, AcceptsAMinimalHandWrittenModel) {
-  auto m = parse_model(R"({"format": "sea-model", "version": 1, "num": [0.6945], "den": [1, 21.57, 49.95]})",
-                       "hand.json");
+  auto m =
+      parse_model(R"({"format": "sea-model", "version": 1, "num": [0.6945], "den": [1, 21.57, 49.95]})", "hand.json");
   ASSERT_TRUE(m) << m.error().message;
   EXPECT_DOUBLE_EQ(m->input_delay_s, 0.0);
   EXPECT_TRUE(m->parameters.empty());
 }
 
 TEST(ModelJson, RejectsADenominatorThatIsNotMonic) {
-  auto r = parse_model(with(to_json_text(paper_model()), "\"den\": [\n    1.0", "\"den\": [\n    2.0"),
-                       "model.json");
+  auto r = parse_model(with(to_json_text(paper_model()), "\"den\": [\n    1.0", "\"den\": [\n    2.0"), "model.json");
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().code, ErrorCode::kInvalid);
   EXPECT_EQ(r.error().message, "model.json: field 'den[0]': must be 1 (monic denominator), got 2.0");
@@ -114,8 +113,7 @@ TEST(ModelJson, RejectsMissingOrNonNumericCoefficients) {
   auto text = parse_model(R"({"format": "sea-model", "version": 1, "num": ["x"], "den": [1, 2]})", "m.json");
   ASSERT_FALSE(text);
   EXPECT_TRUE(contains(text.error().message, "field 'num[0]'"));
-  auto improper =
-      parse_model(R"({"format": "sea-model", "version": 1, "num": [1, 2, 3], "den": [1, 2]})", "m.json");
+  auto improper = parse_model(R"({"format": "sea-model", "version": 1, "num": [1, 2, 3], "den": [1, 2]})", "m.json");
   ASSERT_FALSE(improper);
   EXPECT_TRUE(contains(improper.error().message, "proper"));
 }

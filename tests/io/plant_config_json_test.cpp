@@ -58,19 +58,19 @@ TEST(PlantConfigJson, EveryKeyInTheShippedFileIsDocumented) {
   ASSERT_TRUE(text);
   const nlohmann::json doc = nlohmann::json::parse(*text);
   int checked = 0;
-  std::function<void(const nlohmann::json&, const std::string&)> walk =
-      [&](const nlohmann::json& obj, const std::string& where) {
-        ASSERT_TRUE(obj.contains("_doc")) << where << " has no _doc object";
-        const nlohmann::json& docs = obj.at("_doc");
-        for (auto it = obj.begin(); it != obj.end(); ++it) {
-          if (it.key()[0] == '_') continue;
-          ASSERT_TRUE(docs.contains(it.key())) << where << it.key() << " is not documented";
-          EXPECT_TRUE(docs.at(it.key()).is_string());
-          EXPECT_GT(docs.at(it.key()).get<std::string>().size(), 10u) << where << it.key();
-          ++checked;
-          if (it.value().is_object()) walk(it.value(), where + it.key() + ".");
-        }
-      };
+  std::function<void(const nlohmann::json&, const std::string&)> walk = [&](const nlohmann::json& obj,
+                                                                            const std::string& where) {
+    ASSERT_TRUE(obj.contains("_doc")) << where << " has no _doc object";
+    const nlohmann::json& docs = obj.at("_doc");
+    for (auto it = obj.begin(); it != obj.end(); ++it) {
+      if (it.key()[0] == '_') continue;
+      ASSERT_TRUE(docs.contains(it.key())) << where << it.key() << " is not documented";
+      EXPECT_TRUE(docs.at(it.key()).is_string());
+      EXPECT_GT(docs.at(it.key()).get<std::string>().size(), 10u) << where << it.key();
+      ++checked;
+      if (it.value().is_object()) walk(it.value(), where + it.key() + ".");
+    }
+  };
   walk(doc, "");
   EXPECT_GT(checked, 25);
 }
@@ -94,8 +94,7 @@ TEST(PlantConfigJson, ReadsAnyTransferFunctionAndNormalizesTheDenominator) {
 }
 
 TEST(PlantConfigJson, ReadsPhysicalParameters) {
-  const auto r =
-      parse(R"({"model": {"mass_kg": 2.0, "damping_n_s_per_m": 8.0, "stiffness_n_per_m": 50.0,
+  const auto r = parse(R"({"model": {"mass_kg": 2.0, "damping_n_s_per_m": 8.0, "stiffness_n_per_m": 50.0,
                                      "input_gain_n_per_u": 3.0, "output_gain_y_per_m": 1000.0}})");
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_DOUBLE_EQ(r->plant.mass_kg, 2.0);
@@ -104,8 +103,7 @@ TEST(PlantConfigJson, ReadsPhysicalParameters) {
 }
 
 TEST(PlantConfigJson, ReadsEveryNonIdeality) {
-  const auto r =
-      parse(R"({"actuator": {"u_max": 50, "coulomb_friction_n": 2.5, "friction_substep_s": 0.0002,
+  const auto r = parse(R"({"actuator": {"u_max": 50, "coulomb_friction_n": 2.5, "friction_substep_s": 0.0002,
                                         "fast_mode_hz": 80, "fast_mode_damping": 0.3},
                            "sensor": {"noise_std_y": 0.01, "adc_bits": 10, "adc_range_y": 4,
                                       "one_sample_delay": true},
@@ -171,8 +169,7 @@ TEST(PlantConfigJson, RejectsOutOfRangeValuesNamingTheKey) {
   expect_error(R"({"sensor": {"adc_bits": 40, "adc_range_y": 1}})", ErrorCode::kInvalid,
                "key 'sensor.adc_bits': expected an integer 0..24, got 40");
   expect_error(R"({"sensor": {"adc_bits": 12}})", ErrorCode::kInvalid, "key 'sensor.adc_range_y'");
-  expect_error(R"({"sensor": {"noise_std_y": -0.1}})", ErrorCode::kInvalid,
-               "key 'sensor.noise_std_y'");
+  expect_error(R"({"sensor": {"noise_std_y": -0.1}})", ErrorCode::kInvalid, "key 'sensor.noise_std_y'");
   expect_error(R"({"model": {"mass_kg": 0}})", ErrorCode::kInvalid, "key 'model.mass_kg'");
   expect_error(R"({"device": {"y_max": 0}})", ErrorCode::kInvalid, "key 'device.y_max'");
   expect_error(R"({"disturbance": {"kind": "sine", "amplitude": 5}})", ErrorCode::kInvalid,
@@ -184,27 +181,20 @@ TEST(PlantConfigJson, RejectsOutOfRangeValuesNamingTheKey) {
 TEST(PlantConfigJson, RejectsAModelTheSimulatorCannotRepresent) {
   expect_error(R"({"model": {"num": [1], "den": [1, 2, 3, 4]}})", ErrorCode::kInvalid,
                "key 'model.den': the simulated SEA is b0 / (s^2 + a1 s + a0)");
-  expect_error(R"({"model": {"num": [1, 2, 3, 4], "den": [1, 2, 3]}})", ErrorCode::kInvalid,
-               "improper");
-  expect_error(R"({"model": {"num": [1], "den": [0, 2, 3]}})", ErrorCode::kInvalid,
-               "leading coefficient");
-  expect_error(R"({"model": {"num": [1], "den": [1, -2, 3]}})", ErrorCode::kInvalid,
-               "a1 and a0 must be >= 0");
+  expect_error(R"({"model": {"num": [1, 2, 3, 4], "den": [1, 2, 3]}})", ErrorCode::kInvalid, "improper");
+  expect_error(R"({"model": {"num": [1], "den": [0, 2, 3]}})", ErrorCode::kInvalid, "leading coefficient");
+  expect_error(R"({"model": {"num": [1], "den": [1, -2, 3]}})", ErrorCode::kInvalid, "a1 and a0 must be >= 0");
   expect_error(R"({"model": {"num": [1]}})", ErrorCode::kInvalid, "key 'model.den': missing");
-  expect_error(R"({"model": {"num": [1], "den": [1, 2, 3], "mass_kg": 1}})", ErrorCode::kInvalid,
-               "not both");
+  expect_error(R"({"model": {"num": [1], "den": [1, 2, 3], "mass_kg": 1}})", ErrorCode::kInvalid, "not both");
 }
 
 TEST(PlantConfigJson, RejectsAWrongFormatOrVersion) {
-  expect_error(R"({"format": "sea-model"})", ErrorCode::kInvalid,
-               "key 'format': expected \"sea-sim\"");
-  expect_error(R"({"version": 2})", ErrorCode::kInvalid,
-               "key 'version': this tool reads version 1");
+  expect_error(R"({"format": "sea-model"})", ErrorCode::kInvalid, "key 'format': expected \"sea-sim\"");
+  expect_error(R"({"version": 2})", ErrorCode::kInvalid, "key 'version': this tool reads version 1");
 }
 
 TEST(PlantConfigJson, ReportsNonJsonWithLineAndColumn) {
-  expect_error("{\n  \"sensor\": {\n    \"adc_bits\": 12,\n  }\n}", ErrorCode::kParse,
-               "line 4, column 3");
+  expect_error("{\n  \"sensor\": {\n    \"adc_bits\": 12,\n  }\n}", ErrorCode::kParse, "line 4, column 3");
   expect_error("[1, 2]", ErrorCode::kInvalid, "expected a JSON object");
 }
 
@@ -222,14 +212,12 @@ TEST(PlantConfigJson, MissingFileIsFileNotFoundNamingThePath) {
 }
 
 TEST(PlantConfigJson, ErrorsFromAFileNameThatFile) {
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "sea_plant_config_json_test.json").string();
+  const std::string path = (std::filesystem::temp_directory_path() / "sea_plant_config_json_test.json").string();
   ASSERT_TRUE(write_file_atomic(path, R"({"actuator": {"fast_mode_damping": 0}})"));
   const auto r = read_sim_config(path);
   std::filesystem::remove(path);
   ASSERT_FALSE(r);
-  EXPECT_EQ(r.error().message.rfind(path + ": key 'actuator.fast_mode_damping'", 0), 0u)
-      << r.error().message;
+  EXPECT_EQ(r.error().message.rfind(path + ": key 'actuator.fast_mode_damping'", 0), 0u) << r.error().message;
 }
 
 }  // namespace

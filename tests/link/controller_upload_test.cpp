@@ -181,8 +181,7 @@ TEST(ControllerUpload, RefusesAReadbackThatDiffersByOneByteAndRetiresTheSet) {
   ASSERT_FALSE(set.has_value());
   EXPECT_EQ(set.error().code, ErrorCode::kFault);
   EXPECT_EQ(set.error().message.rfind("readback mismatch", 0), 0u) << set.error().message;
-  EXPECT_NE(set.error().message.find("byte " + std::to_string(2 * device::kMaxParamChunk + 7)),
-            std::string::npos)
+  EXPECT_NE(set.error().message.find("byte " + std::to_string(2 * device::kMaxParamChunk + 7)), std::string::npos)
       << set.error().message;
   // Nothing is left on the device that could be run.
   EXPECT_FALSE(rig.link->sea().device().has_verified_params());

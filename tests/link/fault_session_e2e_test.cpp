@@ -28,12 +28,12 @@ int exit_code(ErrorCode c) { return c == ErrorCode::kFault ? 5 : 4; }
 
 struct Outcome {
   bool completed = false;
-  bool hung = false;       // the session ran past its simulated-time budget
-  ErrorCode code{};         // when !completed
+  bool hung = false;  // the session ran past its simulated-time budget
+  ErrorCode code{};   // when !completed
   std::string message;
-  uint64_t samples = 0;     // telemetry rows logged
-  uint64_t missing = 0;     // counted by the session, plus the samples after the last frame that came
-  bool increasing = true;   // logged seq strictly increasing
+  uint64_t samples = 0;    // telemetry rows logged
+  uint64_t missing = 0;    // counted by the session, plus the samples after the last frame that came
+  bool increasing = true;  // logged seq strictly increasing
   LinkStats link;
   FaultStats faults;
 };
@@ -173,21 +173,21 @@ Outcome run(const FaultOptions& f) {
 
 std::string describe(const Outcome& o) {
   char buf[400];
-  std::snprintf(buf, sizeof buf,
-                "%s: %llu logged, %llu missing; link: %llu bad frames, %llu retries, %llu stale, %llu pings; "
-                "injected: %llu bytes dropped, %llu corrupted, %llu duplicated, %llu frames dropped, "
-                "%llu duplicated, %llu delayed",
-                o.completed ? "completed" : ("exit " + std::to_string(exit_code(o.code)) + " (" + o.message + ")").c_str(),
-                static_cast<unsigned long long>(o.samples), static_cast<unsigned long long>(o.missing),
-                static_cast<unsigned long long>(o.link.bad_frames), static_cast<unsigned long long>(o.link.retries),
-                static_cast<unsigned long long>(o.link.stale_telemetry),
-                static_cast<unsigned long long>(o.link.pings_sent),
-                static_cast<unsigned long long>(o.faults.bytes_dropped),
-                static_cast<unsigned long long>(o.faults.bytes_corrupted),
-                static_cast<unsigned long long>(o.faults.bytes_duplicated),
-                static_cast<unsigned long long>(o.faults.frames_dropped),
-                static_cast<unsigned long long>(o.faults.frames_duplicated),
-                static_cast<unsigned long long>(o.faults.frames_delayed));
+  std::snprintf(
+      buf, sizeof buf,
+      "%s: %llu logged, %llu missing; link: %llu bad frames, %llu retries, %llu stale, %llu pings; "
+      "injected: %llu bytes dropped, %llu corrupted, %llu duplicated, %llu frames dropped, "
+      "%llu duplicated, %llu delayed",
+      o.completed ? "completed" : ("exit " + std::to_string(exit_code(o.code)) + " (" + o.message + ")").c_str(),
+      static_cast<unsigned long long>(o.samples), static_cast<unsigned long long>(o.missing),
+      static_cast<unsigned long long>(o.link.bad_frames), static_cast<unsigned long long>(o.link.retries),
+      static_cast<unsigned long long>(o.link.stale_telemetry), static_cast<unsigned long long>(o.link.pings_sent),
+      static_cast<unsigned long long>(o.faults.bytes_dropped),
+      static_cast<unsigned long long>(o.faults.bytes_corrupted),
+      static_cast<unsigned long long>(o.faults.bytes_duplicated),
+      static_cast<unsigned long long>(o.faults.frames_dropped),
+      static_cast<unsigned long long>(o.faults.frames_duplicated),
+      static_cast<unsigned long long>(o.faults.frames_delayed));
   return buf;
 }
 

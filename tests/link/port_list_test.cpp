@@ -61,9 +61,7 @@ TEST(PortList, ListsAUsbPortWithVendorProductAndSerial) {
   EXPECT_NE(line.find("Raspberry Pi Pico"), std::string::npos) << line;
 }
 
-TEST(PortList, ReturnsNothingForAMissingSysfs) {
-  EXPECT_TRUE(list_ports("/nonexistent/sys/class/tty").empty());
-}
+TEST(PortList, ReturnsNothingForAMissingSysfs) { EXPECT_TRUE(list_ports("/nonexistent/sys/class/tty").empty()); }
 
 }  // namespace
 }  // namespace sea::link

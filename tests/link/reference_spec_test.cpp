@@ -42,8 +42,8 @@ TEST(ReferenceSpec, ParsesZeroAndAFilePath) {
 }
 
 TEST(ReferenceSpec, RefusesMalformedSpecsWithAReason) {
-  for (const char* bad : {"ramp:1", "step", "step:", "step:x", "step:1,2", "sine:1", "sine:1,0",
-                          "square:1,-2", "step:1@-1", "step:nan", "file:", "sine:1,2@"}) {
+  for (const char* bad : {"ramp:1", "step", "step:", "step:x", "step:1,2", "sine:1", "sine:1,0", "square:1,-2",
+                          "step:1@-1", "step:nan", "file:", "sine:1,2@"}) {
     auto s = parse_reference_spec(bad);
     ASSERT_FALSE(s.has_value()) << bad;
     EXPECT_EQ(s.error().code, ErrorCode::kInvalid);

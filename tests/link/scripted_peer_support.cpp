@@ -1,7 +1,7 @@
-#include "scripted_peer.hpp"
-
 #include <algorithm>
 #include <cstring>
+
+#include "scripted_peer.hpp"
 
 namespace sea::link::testing {
 

@@ -57,8 +57,10 @@ TEST(SerialPort, MovesBytesBothWaysOverAPty) {
   std::vector<uint8_t> back;
   for (int i = 0; i < 100 && back.size() < 256; ++i) {
     ssize_t n = ::read(pty->master_fd(), buf.data(), buf.size());
-    if (n > 0) back.insert(back.end(), buf.begin(), buf.begin() + n);
-    else ::usleep(1000);
+    if (n > 0)
+      back.insert(back.end(), buf.begin(), buf.begin() + n);
+    else
+      ::usleep(1000);
   }
   EXPECT_EQ(back, all);
 }

@@ -33,9 +33,7 @@ void answer_everything(const device::Frame& f, ScriptedPeer& peer, device::InfoM
 
 TEST(Session, HandshakeReturnsTheDeviceInfo) {
   Fixture fx;
-  fx.peer->on_frame = [](const device::Frame& f, ScriptedPeer& p) {
-    answer_everything(f, p, testing::make_info());
-  };
+  fx.peer->on_frame = [](const device::Frame& f, ScriptedPeer& p) { answer_everything(f, p, testing::make_info()); };
   auto info = fx.session->handshake();
   ASSERT_TRUE(info.has_value()) << info.error().message;
   EXPECT_EQ(info->protocol_version, device::kProtocolVersion);
@@ -155,8 +153,7 @@ TEST(Session, TurnsANackIntoAMessageNamingTheReason) {
   ASSERT_FALSE(r.has_value());
   EXPECT_EQ(r.error().code, ErrorCode::kNack);
   EXPECT_NE(r.error().message.find("CHIRP"), std::string::npos) << r.error().message;
-  EXPECT_NE(r.error().message.find(device::to_string(device::ChirpError::kBadFrequency)),
-            std::string::npos)
+  EXPECT_NE(r.error().message.find(device::to_string(device::ChirpError::kBadFrequency)), std::string::npos)
       << r.error().message;
 }
 
@@ -166,8 +163,7 @@ TEST(Session, CountsTelemetryGapsInUnitsOfTheDecimation) {
   fx.session->on_chirp([&](const device::TelemetryChirpMsg& m) { seen.push_back(m.seq); });
   fx.session->begin_activity(10);
   for (uint32_t seq : {0u, 10u, 20u, 50u, 60u, 65u}) {  // 30 and 40 lost; 65 is the short last one
-    fx.peer->send(device::TelemetryChirpMsg{.seq = seq, .t_us = seq * 1000, .u = 0, .y = 0, .flags = 0},
-                  0);
+    fx.peer->send(device::TelemetryChirpMsg{.seq = seq, .t_us = seq * 1000, .u = 0, .y = 0, .flags = 0}, 0);
   }
   for (int i = 0; i < 10 && seen.size() < 6; ++i) ASSERT_TRUE(fx.session->poll(0.01).has_value());
   EXPECT_EQ(seen.size(), 6u);
@@ -197,9 +193,7 @@ TEST(Session, DeliversTelemetryThatArrivesWhileWaitingForAnAck) {
 
 TEST(Session, SendsAHeartbeatWhileActiveOnly) {
   Fixture fx;
-  fx.peer->on_frame = [](const device::Frame& f, ScriptedPeer& p) {
-    answer_everything(f, p, testing::make_info());
-  };
+  fx.peer->on_frame = [](const device::Frame& f, ScriptedPeer& p) { answer_everything(f, p, testing::make_info()); };
   ASSERT_TRUE(fx.session->handshake().has_value());
   for (int i = 0; i < 10; ++i) ASSERT_TRUE(fx.session->poll(0.05).has_value());
   EXPECT_EQ(fx.peer->count_sent(MsgId::kPing), 0u) << "idle: no heartbeat";

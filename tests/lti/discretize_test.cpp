@@ -32,8 +32,7 @@ TEST(Expm, OfADiagonalizableMatrixIsVExpLambdaVInverse) {
 }
 
 TEST(Expm, AgreesWithEigensMatrixFunctionsOnALargeNormMatrix) {
-  const Eigen::MatrixXd a =
-      (Eigen::MatrixXd(3, 3) << -50.0, 30.0, 2.0, 1.0, -80.0, 7.0, 0.5, 3.0, -10.0).finished();
+  const Eigen::MatrixXd a = (Eigen::MatrixXd(3, 3) << -50.0, 30.0, 2.0, 1.0, -80.0, 7.0, 0.5, 3.0, -10.0).finished();
   const Eigen::MatrixXd reference = a.exp();
   EXPECT_LT((expm(a) - reference).norm() / reference.norm(), 1e-12);
   EXPECT_LT((expm(Eigen::MatrixXd::Zero(3, 3)) - Eigen::MatrixXd::Identity(3, 3)).norm(), 1e-15);
@@ -52,8 +51,7 @@ TEST(C2dZoh, ReproducesThePapersPlantExactly) {
   const double prod_expected = std::exp((p(0).real() + p(1).real()) * t);
   EXPECT_NEAR((zp(0) * zp(1)).real(), prod_expected, 1e-14);
   // DC gain is preserved: C (I - Ad)^-1 Bd = G(0).
-  const Eigen::MatrixXd dc =
-      d.C * (Eigen::MatrixXd::Identity(2, 2) - d.A).partialPivLu().solve(d.B) + d.D;
+  const Eigen::MatrixXd dc = d.C * (Eigen::MatrixXd::Identity(2, 2) - d.A).partialPivLu().solve(d.B) + d.D;
   EXPECT_NEAR(dc(0, 0), g.dc_gain(), 1e-12);
 }
 

@@ -46,10 +46,8 @@ void expect_same_tf(const TransferFunction& a, const TransferFunction& b, double
   const TransferFunction y = b.normalized();
   ASSERT_EQ(x.den.size(), y.den.size());
   ASSERT_EQ(x.num.size(), y.num.size());
-  for (Eigen::Index i = 0; i < x.den.size(); ++i)
-    EXPECT_NEAR(x.den(i), y.den(i), tol) << "den " << i;
-  for (Eigen::Index i = 0; i < x.num.size(); ++i)
-    EXPECT_NEAR(x.num(i), y.num(i), tol) << "num " << i;
+  for (Eigen::Index i = 0; i < x.den.size(); ++i) EXPECT_NEAR(x.den(i), y.den(i), tol) << "den " << i;
+  for (Eigen::Index i = 0; i < x.num.size(); ++i) EXPECT_NEAR(x.num(i), y.num(i), tol) << "num " << i;
 }
 
 TEST(ToTransferFunction, RoundTripsThePapersPlant) {
@@ -58,8 +56,7 @@ TEST(ToTransferFunction, RoundTripsThePapersPlant) {
 }
 
 TEST(ToTransferFunction, RoundTripsAFourthOrderModelWithZeros) {
-  const TransferFunction g =
-      *make_transfer_function({2.0, 5.0, 3.0}, {1.0, 40.0, 900.0, 5000.0, 12000.0});
+  const TransferFunction g = *make_transfer_function({2.0, 5.0, 3.0}, {1.0, 40.0, 900.0, 5000.0, 12000.0});
   expect_same_tf(to_transfer_function(controllable_canonical(g)), g, 1e-8);
 }
 
@@ -85,15 +82,12 @@ TEST(ToTransferFunction, HandlesANonCanonicalRealization) {
 namespace sea::lti {
 namespace {
 
-std::complex<double> tf_at_z(const TransferFunction& g, double w, double t) {
-  return g.eval(std::polar(1.0, w * t));
-}
+std::complex<double> tf_at_z(const TransferFunction& g, double w, double t) { return g.eval(std::polar(1.0, w * t)); }
 
 std::complex<double> ss_at_z(const DiscreteStateSpace& d, double w) {
   const std::complex<double> z = std::polar(1.0, w * d.sample_time_s);
   const Eigen::Index n = d.A.rows();
-  const Eigen::MatrixXcd m =
-      z * Eigen::MatrixXcd::Identity(n, n) - d.A.cast<std::complex<double>>();
+  const Eigen::MatrixXcd m = z * Eigen::MatrixXcd::Identity(n, n) - d.A.cast<std::complex<double>>();
   const Eigen::VectorXcd x = m.partialPivLu().solve(d.B.col(0).cast<std::complex<double>>());
   return (d.C.row(0).cast<std::complex<double>>() * x)(0) + d.D(0, 0);
 }

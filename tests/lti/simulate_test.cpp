@@ -16,8 +16,7 @@ double paper_step(double t) {
   const double disc = std::sqrt(21.57 * 21.57 - 4.0 * 49.95);
   const double p1 = (-21.57 + disc) / 2.0;
   const double p2 = (-21.57 - disc) / 2.0;
-  return b0 / (p1 * p2) + b0 / (p1 * (p1 - p2)) * std::exp(p1 * t) +
-         b0 / (p2 * (p2 - p1)) * std::exp(p2 * t);
+  return b0 / (p1 * p2) + b0 / (p1 * (p1 - p2)) * std::exp(p1 * t) + b0 / (p2 * (p2 - p1)) * std::exp(p2 * t);
 }
 
 TEST(SimulateZoh, StepResponseOfThePapersPlantEqualsTheAnalyticOneAt1kHz) {

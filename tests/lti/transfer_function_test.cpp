@@ -76,8 +76,7 @@ TEST(MakeTransferFunction, RejectsEmptyDenominator) {
 }
 
 TEST(MakeTransferFunction, RejectsNonFiniteCoefficientsAndSaysWhich) {
-  const auto r =
-      make_transfer_function({1.0}, {1.0, std::numeric_limits<double>::quiet_NaN(), 2.0});
+  const auto r = make_transfer_function({1.0}, {1.0, std::numeric_limits<double>::quiet_NaN(), 2.0});
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("denominator coefficient 1"), std::string::npos);
   const auto q = make_transfer_function({std::numeric_limits<double>::infinity()}, {1.0, 2.0});

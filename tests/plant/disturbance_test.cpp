@@ -15,8 +15,7 @@ TEST(Disturbance, NoneIsZero) {
 }
 
 TEST(Disturbance, StepStartsAtStartTimeAndEndsAfterDuration) {
-  Disturbance d(
-      {.kind = DisturbanceKind::kStep, .amplitude = 200.0, .start_s = 1.0, .duration_s = 2.0});
+  Disturbance d({.kind = DisturbanceKind::kStep, .amplitude = 200.0, .start_s = 1.0, .duration_s = 2.0});
   EXPECT_EQ(d.value(0.999), 0.0);
   EXPECT_EQ(d.value(1.0), 200.0);
   // A clock that summed 1000 steps of 1 ms lands a hair below 1 s: still the onset.
@@ -28,8 +27,7 @@ TEST(Disturbance, StepStartsAtStartTimeAndEndsAfterDuration) {
 }
 
 TEST(Disturbance, SineHasItsAmplitudeAndFrequency) {
-  Disturbance d(
-      {.kind = DisturbanceKind::kSine, .amplitude = 5.0, .start_s = 0.5, .frequency_hz = 2.0});
+  Disturbance d({.kind = DisturbanceKind::kSine, .amplitude = 5.0, .start_s = 0.5, .frequency_hz = 2.0});
   EXPECT_EQ(d.value(0.4), 0.0);
   EXPECT_NEAR(d.value(0.5 + 0.125), 5.0, 1e-12);  // a quarter period after the start
   EXPECT_NEAR(d.value(0.5 + 0.25), 0.0, 1e-12);

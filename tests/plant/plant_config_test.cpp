@@ -65,8 +65,7 @@ TEST(PlantConfig, ValidateNamesTheFirstBadField) {
   c = PlantConfig::paper();
   c.damping_n_s_per_m = std::numeric_limits<double>::quiet_NaN();
   ASSERT_FALSE(c.validate());
-  EXPECT_NE(c.validate().error().message.find("damping_n_s_per_m is not a finite"),
-            std::string::npos);
+  EXPECT_NE(c.validate().error().message.find("damping_n_s_per_m is not a finite"), std::string::npos);
 
   c = PlantConfig::paper();
   c.disturbance.kind = DisturbanceKind::kSine;

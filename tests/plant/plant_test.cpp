@@ -19,8 +19,7 @@ Eigen::VectorXd chirp(int n) {
   const double duration_s = n * kT;
   for (int k = 0; k < n; ++k) {
     const double t = k * kT;
-    u(k) = 50.0 *
-           std::sin(2.0 * std::numbers::pi * (0.1 * t + (20.0 - 0.1) * t * t / (2.0 * duration_s)));
+    u(k) = 50.0 * std::sin(2.0 * std::numbers::pi * (0.1 * t + (20.0 - 0.1) * t * t / (2.0 * duration_s)));
   }
   return u;
 }

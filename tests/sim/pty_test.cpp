@@ -29,8 +29,7 @@ TEST(Pty, SeesAHostConnectAndLeave) {
 
 TEST(Pty, MakesAndRemovesTheSymlink) {
   const std::string link =
-      (std::filesystem::temp_directory_path() / ("sea_pty_link_" + std::to_string(::getpid())))
-          .string();
+      (std::filesystem::temp_directory_path() / ("sea_pty_link_" + std::to_string(::getpid()))).string();
   {
     auto pty = Pty::open();
     ASSERT_TRUE(pty.has_value());
@@ -42,9 +41,11 @@ TEST(Pty, MakesAndRemovesTheSymlink) {
 
 TEST(Pty, RefusesToReplaceARegularFileWithTheLink) {
   const std::string path =
-      (std::filesystem::temp_directory_path() / ("sea_pty_file_" + std::to_string(::getpid())))
-          .string();
-  { std::FILE* f = std::fopen(path.c_str(), "w"); std::fclose(f); }
+      (std::filesystem::temp_directory_path() / ("sea_pty_file_" + std::to_string(::getpid()))).string();
+  {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    std::fclose(f);
+  }
   auto pty = Pty::open();
   ASSERT_TRUE(pty.has_value());
   auto r = pty->make_link(path);

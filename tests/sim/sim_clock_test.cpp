@@ -36,8 +36,8 @@ TEST(SimClock, ActiveSpedUpSimWaitsForTheHostAtTheLead) {
 TEST(SimClock, ActiveSpedUpSimResumesWhenTheHostSpeaks) {
   SimClock c({.mode = ClockMode::kRealTime, .speed = 10.0, .lead_s = 0.05});
   c.anchor(0.0, 0.0);
-  c.target_sim_s(0.03, 0.0, true, 0.0, 0.0);                            // stalled at 0.05
-  const double t = c.target_sim_s(0.031, 0.05, true, 0.05, 0.031);      // host pinged at 0.05
+  c.target_sim_s(0.03, 0.0, true, 0.0, 0.0);                        // stalled at 0.05
+  const double t = c.target_sim_s(0.031, 0.05, true, 0.05, 0.031);  // host pinged at 0.05
   EXPECT_FALSE(c.stalled());
   EXPECT_NEAR(t, 0.05 + 0.01, 1e-9) << "10x from where it stood, no burst";
 }

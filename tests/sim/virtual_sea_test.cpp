@@ -73,8 +73,7 @@ plant::PlantConfig noisy_plant() {
 }
 
 // HELLO, `idle` samples of idle, then the chirp to its end with a heartbeat: its telemetry.
-std::vector<device::TelemetryChirpMsg> chirp_after_idle(VirtualSea& sea, Host& host, int idle,
-                                                        bool hello = true) {
+std::vector<device::TelemetryChirpMsg> chirp_after_idle(VirtualSea& sea, Host& host, int idle, bool hello = true) {
   if (hello) host.send(device::HelloCmd{});
   for (int k = 0; k < idle; ++k) sea.step_sample();
   host.drain();
@@ -89,8 +88,7 @@ std::vector<device::TelemetryChirpMsg> chirp_after_idle(VirtualSea& sea, Host& h
   return host.chirp_telemetry();
 }
 
-bool same_telemetry(const std::vector<device::TelemetryChirpMsg>& a,
-                    const std::vector<device::TelemetryChirpMsg>& b) {
+bool same_telemetry(const std::vector<device::TelemetryChirpMsg>& a, const std::vector<device::TelemetryChirpMsg>& b) {
   if (a.size() != b.size()) return false;
   for (size_t k = 0; k < a.size(); ++k) {
     if (a[k].seq != b[k].seq || a[k].t_us != b[k].t_us || a[k].u != b[k].u || a[k].y != b[k].y) return false;

@@ -11,8 +11,7 @@ namespace sea::design {
 namespace {
 
 double auto_boundary_layer(const DesignOptions& o, device::DmaxPolicy policy, double t) {
-  const double d_ref =
-      policy == device::DmaxPolicy::kFixed ? o.d_max : std::max(o.d_floor, o.dob_ratio * o.d_max);
+  const double d_ref = policy == device::DmaxPolicy::kFixed ? o.d_max : std::max(o.d_floor, o.dob_ratio * o.d_max);
   // s2 moves by T D per sample under full switching: a layer of two such steps keeps the discrete
   // saturation law from overshooting (gain T D / layer = 0.5 < 1).
   return 2.0 * t * std::max(d_ref, 1e-6);
@@ -29,9 +28,7 @@ const char* to_string(device::Switching s) {
   return "?";
 }
 
-const char* to_string(device::DmaxPolicy p) {
-  return p == device::DmaxPolicy::kFixed ? "fixed" : "dob-ratio";
-}
+const char* to_string(device::DmaxPolicy p) { return p == device::DmaxPolicy::kFixed ? "fixed" : "dob-ratio"; }
 
 const char* to_string(device::Estimator e) {
   switch (e) {
@@ -46,9 +43,8 @@ Result<Design> design_controller(const lti::TransferFunction& g, const DesignOpt
   if (!(o.sample_rate_hz >= static_cast<double>(device::kMinSampleRateHz)) ||
       !(o.sample_rate_hz <= static_cast<double>(device::kMaxSampleRateHz)) ||
       o.sample_rate_hz != std::round(o.sample_rate_hz)) {
-    return fail(ErrorCode::kInvalidOption,
-                strf("rate_hz: %g Hz is not a whole number in [%u, %u] Hz", o.sample_rate_hz,
-                            device::kMinSampleRateHz, device::kMaxSampleRateHz));
+    return fail(ErrorCode::kInvalidOption, strf("rate_hz: %g Hz is not a whole number in [%u, %u] Hz", o.sample_rate_hz,
+                                                device::kMinSampleRateHz, device::kMaxSampleRateHz));
   }
   if (o.d_max < 0.0 || !std::isfinite(o.d_max)) {
     return fail(ErrorCode::kInvalidOption, strf("d_max: %g must be >= 0", o.d_max));
@@ -85,8 +81,8 @@ Result<Design> design_controller(const lti::TransferFunction& g, const DesignOpt
     if (!(std::abs(d.discrete_loop_eigs(i)) < 1.0)) {
       return fail(ErrorCode::kUnstableDesign,
                   strf("design: discrete loop eigenvalue %.6g%+.6gi is outside the unit circle at "
-                              "%g Hz (poles too fast for the rate)",
-                              d.discrete_loop_eigs(i).real(), d.discrete_loop_eigs(i).imag(), o.sample_rate_hz));
+                       "%g Hz (poles too fast for the rate)",
+                       d.discrete_loop_eigs(i).real(), d.discrete_loop_eigs(i).imag(), o.sample_rate_hz));
     }
   }
   const Eigen::MatrixXd eye = Eigen::MatrixXd::Identity(n, n);
@@ -108,9 +104,9 @@ Result<Design> design_controller(const lti::TransferFunction& g, const DesignOpt
   const int rel = d.nominal.plant.relative_degree();
   d.q_order = o.q_order > 0 ? o.q_order : std::max(1, rel);
   if (d.q_order < rel) {
-    return fail(ErrorCode::kInvalidOption,
-                strf("dob: Q order %d is below the plant's relative degree %d (Q/Pn would be improper)",
-                            d.q_order, rel));
+    return fail(
+        ErrorCode::kInvalidOption,
+        strf("dob: Q order %d is below the plant's relative degree %d (Q/Pn would be improper)", d.q_order, rel));
   }
   d.uncertainty.plants = perturbed_plants(d.nominal.plant, o.sigmas, o.k_sigma);
   d.uncertainty.delay_s = 0.5 * t + o.computation_delay_s + o.extra_delay_s;
@@ -122,8 +118,7 @@ Result<Design> design_controller(const lti::TransferFunction& g, const DesignOpt
   req.sample_time_s = t;
   const double max_cutoff_hz = o.force ? 0.45 * o.sample_rate_hz : 0.1 * o.sample_rate_hz;
   if (o.q_auto) {
-    auto m = auto_q_cutoff(d.nominal.plant, d.q_order, d.uncertainty, req, o.auto_q_min_hz,
-                           0.999 * max_cutoff_hz);
+    auto m = auto_q_cutoff(d.nominal.plant, d.q_order, d.uncertainty, req, o.auto_q_min_hz, 0.999 * max_cutoff_hz);
     if (!m) return std::unexpected(m.error());
     d.q_margins = *m;
   } else {
@@ -133,17 +128,17 @@ Result<Design> design_controller(const lti::TransferFunction& g, const DesignOpt
     if (o.q_cutoff_hz >= 0.1 * o.sample_rate_hz && !o.force) {
       return fail(ErrorCode::kInvalidOption,
                   strf("q_cutoff_hz: %g Hz is at or above a tenth of the sample rate (%g Hz); use "
-                              "--force to accept it",
-                              o.q_cutoff_hz, 0.1 * o.sample_rate_hz));
+                       "--force to accept it",
+                       o.q_cutoff_hz, 0.1 * o.sample_rate_hz));
     }
     d.q_margins = evaluate_q(d.nominal.plant, d.q_order, o.q_cutoff_hz, d.uncertainty, req);
     if (!d.q_margins.robust_ok) {
-      d.warnings.push_back(strf("Q at %g Hz: peak |Delta Q| = %.3f exceeds 1 - margin = %.3f",
-                                       o.q_cutoff_hz, d.q_margins.peak_delta_q, 1.0 - o.required_margin));
+      d.warnings.push_back(strf("Q at %g Hz: peak |Delta Q| = %.3f exceeds 1 - margin = %.3f", o.q_cutoff_hz,
+                                d.q_margins.peak_delta_q, 1.0 - o.required_margin));
     }
     if (!d.q_margins.noise_ok) {
-      d.warnings.push_back(strf("Q at %g Hz: noise on d_e %.3g exceeds the budget %.3g",
-                                       o.q_cutoff_hz, d.q_margins.noise_d_e, o.noise_budget));
+      d.warnings.push_back(strf("Q at %g Hz: noise on d_e %.3g exceeds the budget %.3g", o.q_cutoff_hz,
+                                d.q_margins.noise_d_e, o.noise_budget));
     }
   }
   d.q = butterworth_q(d.q_order, d.q_margins.cutoff_hz);
@@ -209,10 +204,10 @@ device::ControllerParams variant_params(const Design& d, const VariantSpec& v) {
   p.d_max = static_cast<float>(o.d_max);
   p.dob_ratio = static_cast<float>(o.dob_ratio);
   p.d_floor = static_cast<float>(o.d_floor);
-  const double layer = v.switching == device::Switching::kSaturation && v.name != "selected"
-                           ? (o.boundary_layer > 0.0 ? o.boundary_layer
-                                                     : auto_boundary_layer(o, v.dmax_policy, 1.0 / o.sample_rate_hz))
-                           : d.boundary_layer;
+  const double layer =
+      v.switching == device::Switching::kSaturation && v.name != "selected"
+          ? (o.boundary_layer > 0.0 ? o.boundary_layer : auto_boundary_layer(o, v.dmax_policy, 1.0 / o.sample_rate_hz))
+          : d.boundary_layer;
   p.boundary_layer = static_cast<float>(layer);
   p.dob_enabled = v.dob;
   p.q_u = d.dob.q_u;

@@ -10,11 +10,10 @@
 // It does not simulate (prediction.hpp) or read files (apps do).
 #pragma once
 
+#include <Eigen/Dense>
 #include <complex>
 #include <string>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "sea/design/dob_filter.hpp"
 #include "sea/design/error.hpp"
@@ -35,12 +34,12 @@ struct DesignOptions {
   double derivative_cutoff_hz = 50.0;
   // ISMC.
   bool ismc = true;
-  device::Switching switching = device::Switching::kSign;  // the paper's
-  double boundary_layer = 0.0;  // s2 units; 0: automatic, 2 T D
+  device::Switching switching = device::Switching::kSign;          // the paper's
+  double boundary_layer = 0.0;                                     // s2 units; 0: automatic, 2 T D
   device::DmaxPolicy dmax_policy = device::DmaxPolicy::kDobRatio;  // the paper's ISMC+DOB: 0.15 |d_e|
-  double d_max = 250.0;      // fixed D (the paper's 250 for a disturbance bound of 200)
-  double dob_ratio = 0.15;   // the paper's eq. 15
-  double d_floor = 0.0;      // lower bound on the DOB-scaled D
+  double d_max = 250.0;     // fixed D (the paper's 250 for a disturbance bound of 200)
+  double dob_ratio = 0.15;  // the paper's eq. 15
+  double d_floor = 0.0;     // lower bound on the DOB-scaled D
   // DOB.
   bool dob = true;
   bool q_auto = false;
@@ -54,7 +53,7 @@ struct DesignOptions {
   double extra_delay_s = 0.0;
   lti::TransferFunction extra_dynamics;  // empty: none
   double required_margin = 0.3;
-  double noise_std = 0.0;    // y units (model.json's noise_std)
+  double noise_std = 0.0;  // y units (model.json's noise_std)
   double noise_budget = 10.0;
   double auto_q_min_hz = 0.2;
   // Limits that travel with the parameters.
@@ -65,19 +64,19 @@ struct DesignOptions {
 struct Design {
   DesignOptions options;
   NominalDesign nominal;
-  lti::DiscreteStateSpace plant_d;     // ZOH of the realization
-  Eigen::VectorXcd discrete_loop_eigs; // eig(A_d + B_d K)
-  double feedforward_d = 0.0;          // discrete N (unit DC gain at the samples)
+  lti::DiscreteStateSpace plant_d;      // ZOH of the realization
+  Eigen::VectorXcd discrete_loop_eigs;  // eig(A_d + B_d K)
+  double feedforward_d = 0.0;           // discrete N (unit DC gain at the samples)
   std::vector<std::complex<double>> observer_poles;
   Eigen::VectorXd observer_l;
   double derivative_pole = 0.0;
   int q_order = 0;
-  lti::TransferFunction q;             // continuous Q(s)
+  lti::TransferFunction q;  // continuous Q(s)
   QMargins q_margins;
   Uncertainty uncertainty;
   DiscreteDob dob;
   double boundary_layer = 0.0;
-  device::ControllerParams params;     // the selected controller
+  device::ControllerParams params;  // the selected controller
   std::vector<std::string> warnings;
 };
 

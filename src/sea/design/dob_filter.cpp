@@ -1,11 +1,11 @@
 #include "sea/design/dob_filter.hpp"
-#include "sea/design/text.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
 
+#include "sea/design/text.hpp"
 #include "sea/lti/discretize.hpp"
 #include "sea/lti/polynomial.hpp"
 #include "sea/lti/realization.hpp"
@@ -88,9 +88,9 @@ Result<device::SosFilter> to_sos(const Eigen::VectorXd& num_in, const Eigen::Vec
     const auto b = pad3(num / den(0), 2 - m);
     device::SosFilter f;
     f.n_sections = 1;
-    f.sections[0] = device::SecondOrderSection{static_cast<float>(b[0]), static_cast<float>(b[1]),
-                                               static_cast<float>(b[2]), static_cast<float>(a[1]),
-                                               static_cast<float>(a[2])};
+    f.sections[0] =
+        device::SecondOrderSection{static_cast<float>(b[0]), static_cast<float>(b[1]), static_cast<float>(b[2]),
+                                   static_cast<float>(a[1]), static_cast<float>(a[2])};
     return f;
   }
   const double gain = num(0) / den(0);
@@ -134,8 +134,8 @@ std::complex<double> sos_response(const device::SosFilter& f, double w_rad_s, do
   if (f.n_sections == 0) return 0.0;
   for (int i = 0; i < f.n_sections; ++i) {
     const auto& s = f.sections[static_cast<size_t>(i)];
-    const std::complex<double> num = static_cast<double>(s.b0) + static_cast<double>(s.b1) * zi +
-                                     static_cast<double>(s.b2) * zi * zi;
+    const std::complex<double> num =
+        static_cast<double>(s.b0) + static_cast<double>(s.b1) * zi + static_cast<double>(s.b2) * zi * zi;
     const std::complex<double> den = 1.0 + static_cast<double>(s.a1) * zi + static_cast<double>(s.a2) * zi * zi;
     h *= num / den;
   }
@@ -164,9 +164,8 @@ Result<DiscreteDob> discretize_dob(const lti::TransferFunction& plant, int q_ord
   for (int i = q_order; i < n; ++i) zp(i) = 0.0;  // pure delays pad the order up to the plant's
   const Eigen::VectorXd dz = lti::poly_from_roots(zp);
   if (dz.size() - 1 > 2 * device::kMaxSections) {
-    return fail(ErrorCode::kInvalidOption,
-                strf("dob: filter order %d exceeds the device's %d", static_cast<int>(dz.size() - 1),
-                            2 * device::kMaxSections));
+    return fail(ErrorCode::kInvalidOption, strf("dob: filter order %d exceeds the device's %d",
+                                                static_cast<int>(dz.size() - 1), 2 * device::kMaxSections));
   }
   const double b1 = lti::poly_eval(b_pd, 1.0).real();
   if (!(std::fabs(b1) > 0.0)) return fail(ErrorCode::kNumerical, "dob: the sampled plant has no DC gain");

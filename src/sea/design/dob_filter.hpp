@@ -12,9 +12,8 @@
 // alternative would invert them). The device runs both as second-order sections (q_u = z Q_d fed with u_{k-1}).
 #pragma once
 
-#include <complex>
-
 #include <Eigen/Dense>
+#include <complex>
 
 #include "sea/design/error.hpp"
 #include "sea/device/controller.hpp"
@@ -26,10 +25,10 @@ namespace sea::design {
 lti::TransferFunction butterworth_q(int order, double cutoff_hz);
 
 struct DiscreteDob {
-  lti::TransferFunction q_d;          // Q_d(z), descending powers of z
-  lti::TransferFunction q_over_pd;    // Q_d(z) / P_d(z)
-  device::SosFilter q_u;              // z Q_d(z) as sections (fed with u_{k-1})
-  device::SosFilter q_over_pn;        // Q_d / P_d as sections (fed with y_k)
+  lti::TransferFunction q_d;        // Q_d(z), descending powers of z
+  lti::TransferFunction q_over_pd;  // Q_d(z) / P_d(z)
+  device::SosFilter q_u;            // z Q_d(z) as sections (fed with u_{k-1})
+  device::SosFilter q_over_pn;      // Q_d / P_d as sections (fed with y_k)
 };
 
 // Errors: kInvalidOption (order < 1, or > 4 after padding, cutoff <= 0 or >= Nyquist), kNumerical.

@@ -75,19 +75,18 @@ Metrics compute_metrics(std::span<const double> e, std::span<const double> u, st
   }
   if (saturated.size() == n) {
     m.saturation_time_s =
-        static_cast<double>(std::count_if(saturated.begin(), saturated.end(), [](uint8_t v) { return v != 0; })) * sample_time_s;
+        static_cast<double>(std::count_if(saturated.begin(), saturated.end(), [](uint8_t v) { return v != 0; })) *
+        sample_time_s;
   }
   return m;
 }
 
 std::vector<std::string> metric_names() {
-  return {"max_abs_e", "rms_e", "steady_state_e", "tv_u_per_s", "hf_rms_u", "p2p_u", "s2_band",
-          "saturation_time_s"};
+  return {"max_abs_e", "rms_e", "steady_state_e", "tv_u_per_s", "hf_rms_u", "p2p_u", "s2_band", "saturation_time_s"};
 }
 
 std::vector<double> metric_values(const Metrics& m) {
-  return {m.max_abs_e, m.rms_e, m.steady_state_e, m.tv_u_per_s, m.hf_rms_u, m.p2p_u, m.s2_band,
-          m.saturation_time_s};
+  return {m.max_abs_e, m.rms_e, m.steady_state_e, m.tv_u_per_s, m.hf_rms_u, m.p2p_u, m.s2_band, m.saturation_time_s};
 }
 
 }  // namespace sea::design

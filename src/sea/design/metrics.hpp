@@ -40,8 +40,7 @@ struct MetricsOptions {
 
 // e, u, s2 and saturated of equal length (s2 and saturated (0 or 1) may be empty: their metrics are then 0).
 Metrics compute_metrics(std::span<const double> e, std::span<const double> u, std::span<const double> s2,
-                        std::span<const uint8_t> saturated, double sample_time_s,
-                        const MetricsOptions& options = {});
+                        std::span<const uint8_t> saturated, double sample_time_s, const MetricsOptions& options = {});
 
 // The high-pass used for hf_rms_u (exposed for tests and plots).
 std::vector<double> zero_phase_highpass(std::span<const double> x, double cutoff_hz, double sample_time_s);

@@ -1,8 +1,8 @@
 #include "sea/design/nominal_design.hpp"
-#include "sea/design/text.hpp"
 
 #include <cmath>
 
+#include "sea/design/text.hpp"
 #include "sea/lti/polynomial.hpp"
 #include "sea/lti/realization.hpp"
 
@@ -24,16 +24,16 @@ Result<lti::TransferFunction> check_model(const lti::TransferFunction& g_in) {
   if (g.relative_degree() < 1) {
     return fail(ErrorCode::kInvalidModel,
                 strf("model: must be strictly proper (relative degree %d), a force sensor behind a "
-                            "spring has no direct feedthrough",
-                            g.relative_degree()));
+                     "spring has no direct feedthrough",
+                     g.relative_degree()));
   }
   const Eigen::VectorXcd p = lti::poles(g);
   for (Eigen::Index i = 0; i < p.size(); ++i) {
     if (!(p(i).real() < 0.0)) {
       return fail(ErrorCode::kInvalidModel,
                   strf("model: pole %.6g%+.6gi is not in the open left half plane (an unstable or "
-                              "marginal fit of a stable SEA: check the identification)",
-                              p(i).real(), p(i).imag()));
+                       "marginal fit of a stable SEA: check the identification)",
+                       p(i).real(), p(i).imag()));
     }
   }
   const Eigen::VectorXcd z = lti::zeros(g);
@@ -42,8 +42,8 @@ Result<lti::TransferFunction> check_model(const lti::TransferFunction& g_in) {
       if (std::abs(z(i) - p(j)) <= 1e-8 * (1.0 + std::abs(p(j)))) {
         return fail(ErrorCode::kInvalidModel,
                     strf("model: zero and pole cancel at %.6g%+.6gi (that mode is uncontrollable or "
-                                "unobservable)",
-                                p(j).real(), p(j).imag()));
+                         "unobservable)",
+                         p(j).real(), p(j).imag()));
       }
     }
   }
@@ -52,9 +52,8 @@ Result<lti::TransferFunction> check_model(const lti::TransferFunction& g_in) {
 
 Result<Eigen::VectorXcd> check_poles(const std::vector<std::complex<double>>& poles, int order) {
   if (static_cast<int>(poles.size()) != order) {
-    return fail(ErrorCode::kInvalidPoles,
-                strf("poles: %d given, the plant has order %d (give exactly %d)", static_cast<int>(poles.size()), order,
-                            order));
+    return fail(ErrorCode::kInvalidPoles, strf("poles: %d given, the plant has order %d (give exactly %d)",
+                                               static_cast<int>(poles.size()), order, order));
   }
   Eigen::VectorXcd out(order);
   for (int i = 0; i < order; ++i) {
@@ -74,8 +73,7 @@ Result<Eigen::VectorXcd> check_poles(const std::vector<std::complex<double>>& po
         if (std::abs(q - p) <= 1e-9 * std::abs(p)) ++same;
       }
       if (conj < same) {
-        return fail(ErrorCode::kInvalidPoles,
-                    strf("poles: complex pole %g%+gi has no conjugate", p.real(), p.imag()));
+        return fail(ErrorCode::kInvalidPoles, strf("poles: complex pole %g%+gi has no conjugate", p.real(), p.imag()));
       }
     }
     out(i) = p;

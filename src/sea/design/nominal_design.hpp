@@ -10,10 +10,9 @@
 // conjugate. It does not discretize (see device_params.hpp).
 #pragma once
 
+#include <Eigen/Dense>
 #include <complex>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "sea/design/error.hpp"
 #include "sea/lti/state_space.hpp"
@@ -22,12 +21,12 @@
 namespace sea::design {
 
 struct NominalDesign {
-  lti::TransferFunction plant;          // normalized (den(0) = 1)
-  lti::StateSpace realization;          // paper's form
-  Eigen::VectorXcd poles;               // requested closed-loop poles (rad/s)
-  Eigen::RowVectorXd k;                 // u0 = k x + feedforward r
-  double feedforward = 0.0;             // N
-  Eigen::VectorXd closed_loop_char;     // det(sI - (A + B K)), descending
+  lti::TransferFunction plant;       // normalized (den(0) = 1)
+  lti::StateSpace realization;       // paper's form
+  Eigen::VectorXcd poles;            // requested closed-loop poles (rad/s)
+  Eigen::RowVectorXd k;              // u0 = k x + feedforward r
+  double feedforward = 0.0;          // N
+  Eigen::VectorXd closed_loop_char;  // det(sI - (A + B K)), descending
 };
 
 // Checks a model for use by the design. Errors: kInvalidModel.
@@ -37,8 +36,7 @@ Result<lti::TransferFunction> check_model(const lti::TransferFunction& g);
 Result<Eigen::VectorXcd> check_poles(const std::vector<std::complex<double>>& poles, int order);
 
 // Errors: those of check_model and check_poles; kNumerical when C (A + B K)^-1 B = 0 (no unit DC gain possible).
-Result<NominalDesign> design_nominal(const lti::TransferFunction& g,
-                                     const std::vector<std::complex<double>>& poles);
+Result<NominalDesign> design_nominal(const lti::TransferFunction& g, const std::vector<std::complex<double>>& poles);
 
 // Default poles when none are given: the paper's -4, -5 for n = 2; for other orders, n real poles spread from -4
 // to -4 - (n - 1) (a slow, calm loop like the paper's).

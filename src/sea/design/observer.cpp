@@ -1,9 +1,9 @@
 #include "sea/design/observer.hpp"
-#include "sea/design/text.hpp"
 
 #include <cmath>
 #include <numbers>
 
+#include "sea/design/text.hpp"
 #include "sea/lti/polynomial.hpp"
 
 namespace sea::design {
@@ -45,8 +45,7 @@ Result<Eigen::VectorXd> observer_gain(const lti::DiscreteStateSpace& plant_d,
   return l;
 }
 
-std::vector<std::complex<double>> default_observer_poles(const Eigen::VectorXcd& controller_poles,
-                                                         double factor) {
+std::vector<std::complex<double>> default_observer_poles(const Eigen::VectorXcd& controller_poles, double factor) {
   std::vector<std::complex<double>> p;
   for (Eigen::Index i = 0; i < controller_poles.size(); ++i) p.push_back(controller_poles(i) * factor);
   return p;

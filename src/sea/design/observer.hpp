@@ -10,10 +10,9 @@
 // prediction shows. It does not choose between them (DesignOptions does).
 #pragma once
 
+#include <Eigen/Dense>
 #include <complex>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "sea/design/error.hpp"
 #include "sea/lti/state_space.hpp"
@@ -24,8 +23,7 @@ namespace sea::design {
 Result<Eigen::VectorXd> observer_gain(const lti::DiscreteStateSpace& plant_d,
                                       const std::vector<std::complex<double>>& poles_rad_s);
 
-std::vector<std::complex<double>> default_observer_poles(const Eigen::VectorXcd& controller_poles,
-                                                         double factor);
+std::vector<std::complex<double>> default_observer_poles(const Eigen::VectorXcd& controller_poles, double factor);
 
 double derivative_pole(double cutoff_hz, double sample_time_s);
 

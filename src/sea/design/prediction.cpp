@@ -24,8 +24,8 @@ Trace simulate_loop(const device::ControllerParams& params, const plant::PlantCo
   const auto steps = static_cast<size_t>(std::llround(scenario.duration_s / t_s));
   Trace tr;
   tr.sample_time_s = t_s;
-  for (auto* v : {&tr.t, &tr.r, &tr.y, &tr.u, &tr.u0, &tr.u_d, &tr.d_e, &tr.s2, &tr.d, &tr.x1, &tr.x2,
-                  &tr.x1_nominal, &tr.e1, &tr.e2}) {
+  for (auto* v : {&tr.t, &tr.r, &tr.y, &tr.u, &tr.u0, &tr.u_d, &tr.d_e, &tr.s2, &tr.d, &tr.x1, &tr.x2, &tr.x1_nominal,
+                  &tr.e1, &tr.e2}) {
     v->reserve(steps);
   }
   tr.saturated.reserve(steps);
@@ -35,7 +35,8 @@ Trace simulate_loop(const device::ControllerParams& params, const plant::PlantCo
   std::array<double, device::kMaxOrder> xn{};
   auto nominal_step = [&](double r) {
     double u0 = static_cast<double>(params.feedforward) * r;
-    for (int j = 0; j < n; ++j) u0 += static_cast<double>(params.k[static_cast<size_t>(j)]) * xn[static_cast<size_t>(j)];
+    for (int j = 0; j < n; ++j)
+      u0 += static_cast<double>(params.k[static_cast<size_t>(j)]) * xn[static_cast<size_t>(j)];
     std::array<double, device::kMaxOrder> next{};
     for (int i = 0; i < n; ++i) {
       double acc = static_cast<double>(params.b_d[static_cast<size_t>(i)]) * u0;

@@ -44,8 +44,7 @@ struct Trace {
 std::optional<plant::PlantConfig> plant_from_model(const lti::TransferFunction& g);
 
 // Runs one scenario. params must be valid apart from the estimator (kFullState is allowed here).
-Trace simulate_loop(const device::ControllerParams& params, const plant::PlantConfig& plant,
-                    const Scenario& scenario);
+Trace simulate_loop(const device::ControllerParams& params, const plant::PlantConfig& plant, const Scenario& scenario);
 
 Metrics trace_metrics(const Trace& trace);
 

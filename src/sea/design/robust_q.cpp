@@ -4,9 +4,8 @@
 #include <charconv>
 #include <cmath>
 #include <complex>
-#include <numbers>
-
 #include <nlopt.hpp>
+#include <numbers>
 
 #include "sea/design/dob_filter.hpp"
 #include "sea/design/text.hpp"
@@ -89,8 +88,9 @@ std::vector<lti::TransferFunction> perturbed_plants(const lti::TransferFunction&
   return out;
 }
 
-std::vector<std::pair<std::string, lti::TransferFunction>> corner_plants(
-    const lti::TransferFunction& nominal_in, const std::vector<ParameterSigma>& sigmas, double k) {
+std::vector<std::pair<std::string, lti::TransferFunction>> corner_plants(const lti::TransferFunction& nominal_in,
+                                                                         const std::vector<ParameterSigma>& sigmas,
+                                                                         double k) {
   const lti::TransferFunction nominal = nominal_in.normalized();
   lti::TransferFunction low = nominal;
   lti::TransferFunction high = nominal;
@@ -110,8 +110,8 @@ std::vector<std::pair<std::string, lti::TransferFunction>> corner_plants(
   return out;
 }
 
-QMargins evaluate_q(const lti::TransferFunction& nominal_in, int q_order, double cutoff_hz,
-                    const Uncertainty& unc, const QRequirements& req) {
+QMargins evaluate_q(const lti::TransferFunction& nominal_in, int q_order, double cutoff_hz, const Uncertainty& unc,
+                    const QRequirements& req) {
   const lti::TransferFunction nominal = nominal_in.normalized();
   const lti::TransferFunction q = butterworth_q(q_order, cutoff_hz);
   const Eigen::VectorXd w = grid_rad_s(req.sample_time_s);
@@ -145,14 +145,12 @@ Result<QMargins> auto_q_cutoff(const lti::TransferFunction& nominal, int q_order
   const QMargins lo = evaluate_q(nominal, q_order, min_cutoff_hz, unc, req);
   if (!lo.robust_ok) {
     return fail(ErrorCode::kInvalidOption,
-                strf("dob: no robust Q: even at %g Hz peak |Delta Q| = %.3f > %.3f (at %.3g Hz)",
-                            min_cutoff_hz, lo.peak_delta_q, 1.0 - req.required_margin,
-                            lo.peak_frequency_hz));
+                strf("dob: no robust Q: even at %g Hz peak |Delta Q| = %.3f > %.3f (at %.3g Hz)", min_cutoff_hz,
+                     lo.peak_delta_q, 1.0 - req.required_margin, lo.peak_frequency_hz));
   }
   if (!lo.noise_ok) {
-    return fail(ErrorCode::kInvalidOption,
-                strf("dob: even at %g Hz the noise on d_e %.3g exceeds the budget %.3g",
-                            min_cutoff_hz, lo.noise_d_e, req.noise_budget));
+    return fail(ErrorCode::kInvalidOption, strf("dob: even at %g Hz the noise on d_e %.3g exceeds the budget %.3g",
+                                                min_cutoff_hz, lo.noise_d_e, req.noise_budget));
   }
   struct Ctx {
     const lti::TransferFunction* nominal;
@@ -164,8 +162,7 @@ Result<QMargins> auto_q_cutoff(const lti::TransferFunction& nominal, int q_order
   nlopt::opt opt(nlopt::LN_COBYLA, 1);
   opt.set_lower_bounds(std::vector<double>{std::log10(min_cutoff_hz)});
   opt.set_upper_bounds(std::vector<double>{std::log10(max_cutoff_hz)});
-  opt.set_max_objective([](const std::vector<double>& x, std::vector<double>&, void*) { return x[0]; },
-                        nullptr);
+  opt.set_max_objective([](const std::vector<double>& x, std::vector<double>&, void*) { return x[0]; }, nullptr);
   opt.add_inequality_constraint(
       [](const std::vector<double>& x, std::vector<double>&, void* data) {
         const Ctx* c = static_cast<const Ctx*>(data);

@@ -36,18 +36,19 @@ std::vector<lti::TransferFunction> perturbed_plants(const lti::TransferFunction&
 
 // The two "corner" plants used in the prediction table: every parameter moved by +k sigma in the direction that
 // lowers the plant's DC gain ("low") and the opposite ("high").
-std::vector<std::pair<std::string, lti::TransferFunction>> corner_plants(
-    const lti::TransferFunction& nominal, const std::vector<ParameterSigma>& sigmas, double k);
+std::vector<std::pair<std::string, lti::TransferFunction>> corner_plants(const lti::TransferFunction& nominal,
+                                                                         const std::vector<ParameterSigma>& sigmas,
+                                                                         double k);
 
 struct QMargins {
   double cutoff_hz = 0.0;
-  double peak_delta_q = 0.0;      // max_w |Delta(jw) Q(jw)|
+  double peak_delta_q = 0.0;  // max_w |Delta(jw) Q(jw)|
   double peak_frequency_hz = 0.0;
-  double robust_margin = 0.0;     // 1 - peak_delta_q
-  double noise_gain = 0.0;        // max_w |Q/Pn|  (u units per y unit)
-  double noise_d_e = 0.0;         // noise_gain * noise_std
-  bool robust_ok = false;         // peak <= 1 - required margin
-  bool noise_ok = false;          // noise_d_e <= budget
+  double robust_margin = 0.0;  // 1 - peak_delta_q
+  double noise_gain = 0.0;     // max_w |Q/Pn|  (u units per y unit)
+  double noise_d_e = 0.0;      // noise_gain * noise_std
+  bool robust_ok = false;      // peak <= 1 - required margin
+  bool noise_ok = false;       // noise_d_e <= budget
 };
 
 struct QRequirements {
@@ -57,8 +58,8 @@ struct QRequirements {
   double sample_time_s = 0.001;
 };
 
-QMargins evaluate_q(const lti::TransferFunction& nominal, int q_order, double cutoff_hz,
-                    const Uncertainty& unc, const QRequirements& req);
+QMargins evaluate_q(const lti::TransferFunction& nominal, int q_order, double cutoff_hz, const Uncertainty& unc,
+                    const QRequirements& req);
 
 // Errors: kInvalidOption when even min_cutoff_hz violates the requirements (message names which), kNumerical
 // if NLopt fails.

@@ -27,8 +27,7 @@ double tune_cost(const Design& d, const std::vector<PlantCase>& plants, const Sc
 }
 
 Result<TuneResult> tune_design(const lti::TransferFunction& g, const DesignOptions& base,
-                               const std::vector<PlantCase>& plants, const Scenario& scenario,
-                               const TuneOptions& t) {
+                               const std::vector<PlantCase>& plants, const Scenario& scenario, const TuneOptions& t) {
   if (plants.empty()) return fail(ErrorCode::kInvalidOption, "tune: no plants to predict on");
   const double q_cap = base.force ? 0.45 * base.sample_rate_hz : 0.0999 * base.sample_rate_hz;
   const double q_hi = std::min(t.q_max_hz, q_cap);

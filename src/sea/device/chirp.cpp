@@ -12,8 +12,7 @@ constexpr float kPi = 3.14159265358979323846f;
 constexpr double kMaxSamples = 2147483647.0;
 
 double total_time_s(const ChirpParams& p) {
-  return static_cast<double>(p.settle_s) +
-         static_cast<double>(p.repeat) * static_cast<double>(p.duration_s);
+  return static_cast<double>(p.settle_s) + static_cast<double>(p.repeat) * static_cast<double>(p.duration_s);
 }
 
 // Raised-cosine window: 0 at the ends of the sweep, 1 in between (1 everywhere when fade_s == 0).
@@ -30,35 +29,23 @@ float fade_weight(const ChirpParams& p, float tau_s) {
 
 const char* to_string(ChirpError e) {
   switch (e) {
-    case ChirpError::kOk:
-      return "ok";
-    case ChirpError::kNonFinite:
-      return "a parameter is not a finite number";
-    case ChirpError::kBadSampleRate:
-      return "sample rate is zero or above the device's maximum";
-    case ChirpError::kBadFrequency:
-      return "frequencies must be >= 0 and below Nyquist (sample rate / 2)";
-    case ChirpError::kBadDuration:
-      return "duration must be positive and at least two samples";
-    case ChirpError::kBadAmplitude:
-      return "amplitude must be >= 0";
-    case ChirpError::kBadFade:
-      return "fade must be >= 0 and at most half the duration";
-    case ChirpError::kBadSettle:
-      return "settle time must be >= 0";
-    case ChirpError::kBadDecimate:
-      return "decimate must be >= 1";
-    case ChirpError::kBadRepeat:
-      return "repeat must be >= 1";
-    case ChirpError::kTooLong:
-      return "the excitation exceeds 2^31 samples";
+    case ChirpError::kOk: return "ok";
+    case ChirpError::kNonFinite: return "a parameter is not a finite number";
+    case ChirpError::kBadSampleRate: return "sample rate is zero or above the device's maximum";
+    case ChirpError::kBadFrequency: return "frequencies must be >= 0 and below Nyquist (sample rate / 2)";
+    case ChirpError::kBadDuration: return "duration must be positive and at least two samples";
+    case ChirpError::kBadAmplitude: return "amplitude must be >= 0";
+    case ChirpError::kBadFade: return "fade must be >= 0 and at most half the duration";
+    case ChirpError::kBadSettle: return "settle time must be >= 0";
+    case ChirpError::kBadDecimate: return "decimate must be >= 1";
+    case ChirpError::kBadRepeat: return "repeat must be >= 1";
+    case ChirpError::kTooLong: return "the excitation exceeds 2^31 samples";
   }
   return "unknown chirp error";
 }
 
 ChirpError validate(const ChirpParams& p) {
-  const float floats[] = {p.f0_hz,  p.f1_hz,  p.duration_s, p.amplitude,
-                          p.offset, p.fade_s, p.settle_s};
+  const float floats[] = {p.f0_hz, p.f1_hz, p.duration_s, p.amplitude, p.offset, p.fade_s, p.settle_s};
   for (const float v : floats) {
     if (!std::isfinite(v)) return ChirpError::kNonFinite;
   }
@@ -68,8 +55,7 @@ ChirpError validate(const ChirpParams& p) {
       static_cast<double>(p.f1_hz) >= nyquist_hz) {
     return ChirpError::kBadFrequency;
   }
-  if (!(p.duration_s > 0.0f) ||
-      static_cast<double>(p.duration_s) * static_cast<double>(p.sample_rate_hz) < 2.0) {
+  if (!(p.duration_s > 0.0f) || static_cast<double>(p.duration_s) * static_cast<double>(p.sample_rate_hz) < 2.0) {
     return ChirpError::kBadDuration;
   }
   if (p.amplitude < 0.0f) return ChirpError::kBadAmplitude;
@@ -77,8 +63,7 @@ ChirpError validate(const ChirpParams& p) {
   if (p.settle_s < 0.0f) return ChirpError::kBadSettle;
   if (p.decimate == 0) return ChirpError::kBadDecimate;
   if (p.repeat == 0) return ChirpError::kBadRepeat;
-  if (total_time_s(p) * static_cast<double>(p.sample_rate_hz) > kMaxSamples)
-    return ChirpError::kTooLong;
+  if (total_time_s(p) * static_cast<double>(p.sample_rate_hz) > kMaxSamples) return ChirpError::kTooLong;
   return ChirpError::kOk;
 }
 
@@ -102,8 +87,7 @@ float chirp_value(const ChirpParams& p, double t_s) {
 }
 
 uint32_t chirp_sample_count(const ChirpParams& p) {
-  return static_cast<uint32_t>(
-      std::llround(total_time_s(p) * static_cast<double>(p.sample_rate_hz)));
+  return static_cast<uint32_t>(std::llround(total_time_s(p) * static_cast<double>(p.sample_rate_hz)));
 }
 
 ChirpGenerator::ChirpGenerator(const ChirpParams& p) : p_(p), count_(chirp_sample_count(p)) {}

@@ -28,8 +28,8 @@ struct ChirpParams {
   float duration_s = 10.0f;  // T: length of one sweep
   float amplitude = 1.0f;    // A (actuator units), >= 0
   float offset = 0.0f;       // added throughout (actuator units)
-  float fade_s = 0.0f;    // raised-cosine fade in/out at each end of a sweep, 0 <= fade_s <= T / 2
-  float settle_s = 0.0f;  // time at `offset` before the first sweep
+  float fade_s = 0.0f;       // raised-cosine fade in/out at each end of a sweep, 0 <= fade_s <= T / 2
+  float settle_s = 0.0f;     // time at `offset` before the first sweep
   uint32_t sample_rate_hz = 1000;
   // Telemetry every `decimate`-th sample (>= 1); the last sample is always sent.
   uint16_t decimate = 1;

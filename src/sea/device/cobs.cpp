@@ -73,8 +73,7 @@ bool FrameDecoder::push(uint8_t byte) {
   encoded_size_ = 0;
   overflow_ = false;
   decoded_size_ = 0;
-  if (n == 0 && !overflow)
-    return false;  // repeated delimiter (an idle line, or a sender's leading zero)
+  if (n == 0 && !overflow) return false;  // repeated delimiter (an idle line, or a sender's leading zero)
   if (overflow) {
     ++dropped_;
     return false;

@@ -55,14 +55,13 @@ Vec estimate(const ControllerParams& p, ControllerState* st, float y, int n) {
   const Vec xbar = st->started ? predict(p, st->x, u_plant, n) : st->x;
   const float innovation = y - dot(p.c, xbar, n);
   for (int i = 0; i < n; ++i) {
-    x[static_cast<size_t>(i)] =
-        xbar[static_cast<size_t>(i)] + p.observer_l[static_cast<size_t>(i)] * innovation;
+    x[static_cast<size_t>(i)] = xbar[static_cast<size_t>(i)] + p.observer_l[static_cast<size_t>(i)] * innovation;
   }
   return x;
 }
 
-ControllerOutput step_with_state(const ControllerParams& p, ControllerState* st, float r, float y,
-                                 const Vec& x, int n) {
+ControllerOutput step_with_state(const ControllerParams& p, ControllerState* st, float r, float y, const Vec& x,
+                                 int n) {
   ControllerOutput out;
   out.u0 = dot(p.k, x, n) + p.feedforward * r;
 
@@ -90,12 +89,8 @@ ControllerOutput step_with_state(const ControllerParams& p, ControllerState* st,
       if (d < p.d_floor) d = p.d_floor;
     }
     switch (p.switching) {
-      case Switching::kSign:
-        out.u_d = out.s2 > 0.0f ? -d : (out.s2 < 0.0f ? d : 0.0f);
-        break;
-      case Switching::kSaturation:
-        out.u_d = -d * clampf(out.s2 / p.boundary_layer, -1.0f, 1.0f);
-        break;
+      case Switching::kSign: out.u_d = out.s2 > 0.0f ? -d : (out.s2 < 0.0f ? d : 0.0f); break;
+      case Switching::kSaturation: out.u_d = -d * clampf(out.s2 / p.boundary_layer, -1.0f, 1.0f); break;
       case Switching::kImplicit: {
         const float g = dot(p.s_weight, p.b_d, n);
         out.u_d = g != 0.0f ? -clampf(out.s2 / g, -d, d) : 0.0f;

@@ -93,19 +93,19 @@ struct ControllerParams {
 
 enum class ParamError : uint8_t {
   kOk = 0,
-  kBadLength,        // decode: blob size is not kParamBytes
-  kBadMagic,         // decode: not a controller blob
-  kBadVersion,       // decode: schema version != kParamSchemaVersion
-  kBadEnum,          // an enum field or bool out of range
-  kNonFinite,        // a NaN or infinity
-  kBadOrder,         // order outside 1..kMaxOrder
-  kUnsupportedRate,  // sample rate outside [kMinSampleRateHz, kMaxSampleRateHz]
-  kUnstableLoop,     // eigenvalues of a_d + b_d k not strictly inside the unit circle
-  kUnstableObserver, // (I - l c) a_d not strictly inside the unit circle
-  kBadFilter,        // a DOB section unstable or n_sections > kMaxSections, or DOB on without filters
-  kBadGain,          // negative or zero where a positive value is needed (d_max, ratio, boundary layer...)
-  kBadLimits,        // u_max or y_max not positive
-  kNotMeasurable,    // Estimator::kFullState (host simulation only) or a derivative for n != 2
+  kBadLength,         // decode: blob size is not kParamBytes
+  kBadMagic,          // decode: not a controller blob
+  kBadVersion,        // decode: schema version != kParamSchemaVersion
+  kBadEnum,           // an enum field or bool out of range
+  kNonFinite,         // a NaN or infinity
+  kBadOrder,          // order outside 1..kMaxOrder
+  kUnsupportedRate,   // sample rate outside [kMinSampleRateHz, kMaxSampleRateHz]
+  kUnstableLoop,      // eigenvalues of a_d + b_d k not strictly inside the unit circle
+  kUnstableObserver,  // (I - l c) a_d not strictly inside the unit circle
+  kBadFilter,         // a DOB section unstable or n_sections > kMaxSections, or DOB on without filters
+  kBadGain,           // negative or zero where a positive value is needed (d_max, ratio, boundary layer...)
+  kBadLimits,         // u_max or y_max not positive
+  kNotMeasurable,     // Estimator::kFullState (host simulation only) or a derivative for n != 2
 };
 
 inline constexpr uint32_t kMinSampleRateHz = 50;
@@ -113,11 +113,10 @@ inline constexpr uint32_t kMaxSampleRateHz = 50000;
 
 // Blob layout: magic "SC" (2 bytes), schema version u16, then every field above in order, little-endian,
 // floats as IEEE-754 binary32, arrays at their full fixed size. Always exactly kParamBytes long.
-inline constexpr size_t kParamBytes = 4 /*magic, version*/ + 1 /*order*/ + 4 /*rate*/ +
-                                      4 * (kMaxOrder * kMaxOrder + 5 * kMaxOrder) /*a_d b_d c k l w*/ +
-                                      4 /*feedforward*/ + 1 + 4 /*estimator, deriv_pole*/ +
-                                      1 + 1 + 4 /*ismc, switching, boundary*/ + 1 + 3 * 4 /*D policy*/ +
-                                      1 + 2 * (1 + kMaxSections * 5 * 4) /*DOB*/ + 2 * 4 /*limits*/;
+inline constexpr size_t kParamBytes =
+    4 /*magic, version*/ + 1 /*order*/ + 4 /*rate*/ + 4 * (kMaxOrder * kMaxOrder + 5 * kMaxOrder) /*a_d b_d c k l w*/ +
+    4 /*feedforward*/ + 1 + 4 /*estimator, deriv_pole*/ + 1 + 1 + 4 /*ismc, switching, boundary*/ + 1 +
+    3 * 4 /*D policy*/ + 1 + 2 * (1 + kMaxSections * 5 * 4) /*DOB*/ + 2 * 4 /*limits*/;
 inline constexpr size_t kMaxParamBytes = 512;
 static_assert(kParamBytes <= kMaxParamBytes);
 
@@ -135,16 +134,16 @@ struct SosState {
 };
 
 struct ControllerState {
-  std::array<float, kMaxOrder> x{};       // state estimate X_k (after the step)
-  std::array<float, kMaxOrder> s{};       // sliding variable S_k
-  float u0 = 0.0f;                        // nominal input of the last step
-  float u = 0.0f;                         // applied input of the last step (after saturation)
-  float d_e = 0.0f;                       // last disturbance estimate
-  float y = 0.0f;                         // last measured y (filtered derivative)
-  float deriv = 0.0f;                     // filtered derivative memory
+  std::array<float, kMaxOrder> x{};  // state estimate X_k (after the step)
+  std::array<float, kMaxOrder> s{};  // sliding variable S_k
+  float u0 = 0.0f;                   // nominal input of the last step
+  float u = 0.0f;                    // applied input of the last step (after saturation)
+  float d_e = 0.0f;                  // last disturbance estimate
+  float y = 0.0f;                    // last measured y (filtered derivative)
+  float deriv = 0.0f;                // filtered derivative memory
   SosState q_u{};
   SosState q_over_pn{};
-  bool started = false;                   // false until the first step after reset (Z(0) = X(0))
+  bool started = false;  // false until the first step after reset (Z(0) = X(0))
 };
 
 struct ControllerOutput {

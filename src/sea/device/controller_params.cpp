@@ -164,8 +164,8 @@ ParamError validate(const ControllerParams& p) {
   }
   if (!finite(p.b_d) || !finite(p.c) || !finite(p.k) || !finite(p.observer_l) || !finite(p.s_weight) ||
       !finite(p.feedforward) || !finite(p.deriv_pole) || !finite(p.boundary_layer) || !finite(p.d_max) ||
-      !finite(p.dob_ratio) || !finite(p.d_floor) || !finite(p.q_u) || !finite(p.q_over_pn) ||
-      !finite(p.u_max) || !finite(p.y_max)) {
+      !finite(p.dob_ratio) || !finite(p.d_floor) || !finite(p.q_u) || !finite(p.q_over_pn) || !finite(p.u_max) ||
+      !finite(p.y_max)) {
     return ParamError::kNonFinite;
   }
   if (p.sample_rate_hz < kMinSampleRateHz || p.sample_rate_hz > kMaxSampleRateHz) {
@@ -179,15 +179,13 @@ ParamError validate(const ControllerParams& p) {
     for (int j = 0; j < n; ++j) {
       const size_t ii = static_cast<size_t>(i);
       const size_t jj = static_cast<size_t>(j);
-      loop[ii][jj] = static_cast<double>(p.a_d[ii][jj]) +
-                     static_cast<double>(p.b_d[ii]) * static_cast<double>(p.k[jj]);
+      loop[ii][jj] = static_cast<double>(p.a_d[ii][jj]) + static_cast<double>(p.b_d[ii]) * static_cast<double>(p.k[jj]);
     }
   }
   if (!matrix_schur_stable(loop, n)) return ParamError::kUnstableLoop;
 
   switch (p.estimator) {
-    case Estimator::kFullState:
-      return ParamError::kNotMeasurable;
+    case Estimator::kFullState: return ParamError::kNotMeasurable;
     case Estimator::kFilteredDerivative:
       if (n != 2) return ParamError::kNotMeasurable;
       if (!(p.deriv_pole >= 0.0f && p.deriv_pole < 1.0f)) return ParamError::kBadGain;

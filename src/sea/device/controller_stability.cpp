@@ -16,8 +16,7 @@ std::array<double, kMaxOrder + 1> characteristic_polynomial(const SmallMatrix& m
       for (int j = 0; j < n; ++j) {
         double acc = 0.0;
         for (int l = 0; l < n; ++l) {
-          acc += m[static_cast<size_t>(i)][static_cast<size_t>(l)] *
-                 mk[static_cast<size_t>(l)][static_cast<size_t>(j)];
+          acc += m[static_cast<size_t>(i)][static_cast<size_t>(l)] * mk[static_cast<size_t>(l)][static_cast<size_t>(j)];
         }
         am[static_cast<size_t>(i)][static_cast<size_t>(j)] = acc;
       }
@@ -43,8 +42,7 @@ bool schur_stable(const std::array<double, kMaxOrder + 1>& c, int n, double marg
     if (!std::isfinite(k) || std::fabs(k) >= 1.0 - margin) return false;
     std::array<double, kMaxOrder + 1> b{};
     for (int i = 0; i < m; ++i) {
-      b[static_cast<size_t>(i)] =
-          (a[static_cast<size_t>(i)] - k * a[static_cast<size_t>(m - i)]) / (1.0 - k * k);
+      b[static_cast<size_t>(i)] = (a[static_cast<size_t>(i)] - k * a[static_cast<size_t>(m - i)]) / (1.0 - k * k);
     }
     a = b;
   }

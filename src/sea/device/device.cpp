@@ -21,10 +21,8 @@ bool is_command(MsgId id) {
     case MsgId::kParamCommit:
     case MsgId::kParamRead:
     case MsgId::kRefPoint:
-    case MsgId::kRunStart:
-      return true;
-    default:
-      return false;
+    case MsgId::kRunStart: return true;
+    default: return false;
   }
 }
 
@@ -73,45 +71,19 @@ void Device::handle(const Frame& f) {
     return;
   }
   switch (f.id) {
-    case MsgId::kHello:
-      handle_hello(f);
-      return;
-    case MsgId::kPing:
-      handle_ping(f);
-      return;
-    case MsgId::kStop:
-      handle_stop(f);
-      return;
-    case MsgId::kClearFault:
-      handle_clear_fault(f);
-      return;
-    case MsgId::kStatsRead:
-      handle_stats_read(f);
-      return;
-    case MsgId::kSetLimits:
-      handle_set_limits(f);
-      return;
-    case MsgId::kChirpStart:
-      handle_chirp_start(f);
-      return;
-    case MsgId::kParamWrite:
-      handle_param_write(f);
-      return;
-    case MsgId::kParamCommit:
-      handle_param_commit(f);
-      return;
-    case MsgId::kParamRead:
-      handle_param_read(f);
-      return;
-    case MsgId::kRefPoint:
-      handle_ref_point(f);
-      return;
-    case MsgId::kRunStart:
-      handle_run_start(f);
-      return;
-    default:
-      nack(f, Nack::kUnknownMsg);
-      return;
+    case MsgId::kHello: handle_hello(f); return;
+    case MsgId::kPing: handle_ping(f); return;
+    case MsgId::kStop: handle_stop(f); return;
+    case MsgId::kClearFault: handle_clear_fault(f); return;
+    case MsgId::kStatsRead: handle_stats_read(f); return;
+    case MsgId::kSetLimits: handle_set_limits(f); return;
+    case MsgId::kChirpStart: handle_chirp_start(f); return;
+    case MsgId::kParamWrite: handle_param_write(f); return;
+    case MsgId::kParamCommit: handle_param_commit(f); return;
+    case MsgId::kParamRead: handle_param_read(f); return;
+    case MsgId::kRefPoint: handle_ref_point(f); return;
+    case MsgId::kRunStart: handle_run_start(f); return;
+    default: nack(f, Nack::kUnknownMsg); return;
   }
 }
 
@@ -358,12 +330,10 @@ void Device::handle_run_start(const Frame& f) {
   ReferenceError e = validate(m.reference, table_, rate_hz);
   if (e == ReferenceError::kOk && m.decimate == 0) e = ReferenceError::kBadDecimate;
   if (e == ReferenceError::kOk && m.reference.kind == ReferenceKind::kTable) {
-    const uint64_t all =
-        table_.count >= 64 ? ~uint64_t{0} : (uint64_t{1} << table_.count) - uint64_t{1};
+    const uint64_t all = table_.count >= 64 ? ~uint64_t{0} : (uint64_t{1} << table_.count) - uint64_t{1};
     if (table_received_ != all) e = ReferenceError::kBadTable;
   }
-  if (e == ReferenceError::kOk &&
-      (rate_hz > cfg_.max_sample_rate_hz || !hal_->set_sample_rate_hz(rate_hz))) {
+  if (e == ReferenceError::kOk && (rate_hz > cfg_.max_sample_rate_hz || !hal_->set_sample_rate_hz(rate_hz))) {
     e = ReferenceError::kBadSampleRate;
   }
   if (e != ReferenceError::kOk) {
@@ -390,22 +360,15 @@ void Device::tick() {
       if (f != Fault::kNone) enter_fault(f, now_us);
       return;
     }
-    case State::kFault:
-      hal_->write_actuator(0.0f);
-      return;
-    case State::kExciting:
-      tick_exciting(now_us, y);
-      return;
-    case State::kRunning:
-      tick_running(now_us, y);
-      return;
+    case State::kFault: hal_->write_actuator(0.0f); return;
+    case State::kExciting: tick_exciting(now_us, y); return;
+    case State::kRunning: tick_running(now_us, y); return;
   }
 }
 
 Fault Device::check(uint32_t now_us, float y, float y_max) const {
   // Unsigned difference: correct across the 2^32 us wrap of the clock.
-  if (is_active(state_) &&
-      now_us - last_rx_us_ > static_cast<uint32_t>(watchdog_ms_) * uint32_t{1000}) {
+  if (is_active(state_) && now_us - last_rx_us_ > static_cast<uint32_t>(watchdog_ms_) * uint32_t{1000}) {
     return Fault::kWatchdog;
   }
   if (!std::isfinite(y)) return Fault::kSensor;
@@ -463,8 +426,7 @@ void Device::tick_running(uint32_t now_us, float y) {
   if (f == Fault::kNone) {
     if (sample_index_ == 0) controller_reset(params_, &controller_, y, 0.0f);  // idle held u = 0
     m.r =
-        reference_value(reference_, table_,
-                        static_cast<double>(sample_index_) / static_cast<double>(sample_rate_hz_));
+        reference_value(reference_, table_, static_cast<double>(sample_index_) / static_cast<double>(sample_rate_hz_));
     out = controller_step(params_, &controller_, m.r, y);
     if (!std::isfinite(out.u)) f = Fault::kInternal;
   }

@@ -43,8 +43,8 @@ inline constexpr uint16_t kMaxWatchdogMs = 10000;
 struct DeviceConfig {
   char name[16] = {};                   // reported in INFO, zero padded
   uint32_t max_sample_rate_hz = 10000;  // CHIRP_START / the parameter set may not ask for more
-  float u_max = 1.0f;  // hardware actuator limit (SET_LIMITS may lower it, never raise it)
-  float y_max = 1.0f;  // hardware output limit (same rule)
+  float u_max = 1.0f;                   // hardware actuator limit (SET_LIMITS may lower it, never raise it)
+  float y_max = 1.0f;                   // hardware output limit (same rule)
   uint16_t watchdog_ms = 100;
   uint32_t default_sample_rate_hz = 1000;  // the Hal's sample timer starts at this rate
 };

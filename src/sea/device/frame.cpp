@@ -4,8 +4,7 @@
 
 namespace sea::device {
 
-size_t encode_frame(MsgId id, uint8_t seq, const uint8_t* payload, size_t n, uint8_t* out,
-                    size_t cap) {
+size_t encode_frame(MsgId id, uint8_t seq, const uint8_t* payload, size_t n, uint8_t* out, size_t cap) {
   if (n > kMaxPayload) return 0;
   std::array<uint8_t, kMaxRawFrame> raw;  // filled below up to n + 4
   raw[0] = static_cast<uint8_t>(id);

@@ -27,9 +27,7 @@ static_assert(kMaxWireFrame <= 64, "a frame must fit one 64-byte USB packet");
 static_assert(cobs_max_encoded_size(kMaxRawFrame) <= FrameDecoder::kCapacity);
 
 // Bytes on the wire for a payload of n bytes, worst case (delimiter included).
-constexpr size_t wire_frame_size(size_t payload_n) {
-  return cobs_max_encoded_size(payload_n + kFrameOverhead) + 1;
-}
+constexpr size_t wire_frame_size(size_t payload_n) { return cobs_max_encoded_size(payload_n + kFrameOverhead) + 1; }
 
 struct Frame {
   MsgId id{};
@@ -42,8 +40,7 @@ enum class FrameError : uint8_t { kOk = 0, kTooShort, kTooLong, kBadCrc };
 
 // Builds the wire bytes of one frame into out (cap >= kMaxWireFrame always suffices). Returns the
 // number of bytes including the trailing 0x00, or 0 if n > kMaxPayload or cap is too small.
-size_t encode_frame(MsgId id, uint8_t seq, const uint8_t* payload, size_t n, uint8_t* out,
-                    size_t cap);
+size_t encode_frame(MsgId id, uint8_t seq, const uint8_t* payload, size_t n, uint8_t* out, size_t cap);
 
 // Checks and splits a COBS-decoded frame (no delimiter): length, CRC, then id/seq/payload into
 // *out.

@@ -29,9 +29,7 @@ class Hal {
   virtual bool set_sample_rate_hz(uint32_t hz) = 0;
   // Optional persistent storage; the default has none.
   virtual bool storage_read(uint32_t /*addr*/, uint8_t* /*data*/, size_t /*n*/) { return false; }
-  virtual bool storage_write(uint32_t /*addr*/, const uint8_t* /*data*/, size_t /*n*/) {
-    return false;
-  }
+  virtual bool storage_write(uint32_t /*addr*/, const uint8_t* /*data*/, size_t /*n*/) { return false; }
 
  protected:
   ~Hal() = default;

@@ -358,104 +358,64 @@ bool decode(const uint8_t* in, size_t n, TelemetryRunMsg* m) {
 // ---- names --------------------------------------------------------------------------------------
 const char* to_string(MsgId id) {
   switch (id) {
-    case MsgId::kHello:
-      return "HELLO";
-    case MsgId::kPing:
-      return "PING";
-    case MsgId::kStop:
-      return "STOP";
-    case MsgId::kClearFault:
-      return "CLEAR_FAULT";
-    case MsgId::kSetLimits:
-      return "SET_LIMITS";
-    case MsgId::kStatsRead:
-      return "STATS_READ";
-    case MsgId::kChirpStart:
-      return "CHIRP_START";
-    case MsgId::kParamWrite:
-      return "PARAM_WRITE";
-    case MsgId::kParamCommit:
-      return "PARAM_COMMIT";
-    case MsgId::kParamRead:
-      return "PARAM_READ";
-    case MsgId::kRefPoint:
-      return "REF_POINT";
-    case MsgId::kRunStart:
-      return "RUN_START";
-    case MsgId::kInfo:
-      return "INFO";
-    case MsgId::kAck:
-      return "ACK";
-    case MsgId::kNack:
-      return "NACK";
-    case MsgId::kFault:
-      return "FAULT";
-    case MsgId::kStats:
-      return "STATS";
-    case MsgId::kTelemetryChirp:
-      return "TELEMETRY_CHIRP";
-    case MsgId::kTelemetryRun:
-      return "TELEMETRY_RUN";
-    case MsgId::kParamData:
-      return "PARAM_DATA";
+    case MsgId::kHello: return "HELLO";
+    case MsgId::kPing: return "PING";
+    case MsgId::kStop: return "STOP";
+    case MsgId::kClearFault: return "CLEAR_FAULT";
+    case MsgId::kSetLimits: return "SET_LIMITS";
+    case MsgId::kStatsRead: return "STATS_READ";
+    case MsgId::kChirpStart: return "CHIRP_START";
+    case MsgId::kParamWrite: return "PARAM_WRITE";
+    case MsgId::kParamCommit: return "PARAM_COMMIT";
+    case MsgId::kParamRead: return "PARAM_READ";
+    case MsgId::kRefPoint: return "REF_POINT";
+    case MsgId::kRunStart: return "RUN_START";
+    case MsgId::kInfo: return "INFO";
+    case MsgId::kAck: return "ACK";
+    case MsgId::kNack: return "NACK";
+    case MsgId::kFault: return "FAULT";
+    case MsgId::kStats: return "STATS";
+    case MsgId::kTelemetryChirp: return "TELEMETRY_CHIRP";
+    case MsgId::kTelemetryRun: return "TELEMETRY_RUN";
+    case MsgId::kParamData: return "PARAM_DATA";
   }
   return "unknown message";
 }
 
 const char* to_string(Nack n) {
   switch (n) {
-    case Nack::kOk:
-      return "ok";
-    case Nack::kBadFrame:
-      return "bad frame";
-    case Nack::kUnknownMsg:
-      return "unknown message";
-    case Nack::kBadLength:
-      return "bad length";
-    case Nack::kInvalidParam:
-      return "invalid parameter";
-    case Nack::kWrongState:
-      return "wrong state";
-    case Nack::kNoVerifiedParams:
-      return "no verified parameters";
-    case Nack::kHashMismatch:
-      return "hash mismatch";
-    case Nack::kFaultLatched:
-      return "fault latched";
-    case Nack::kBusy:
-      return "busy";
+    case Nack::kOk: return "ok";
+    case Nack::kBadFrame: return "bad frame";
+    case Nack::kUnknownMsg: return "unknown message";
+    case Nack::kBadLength: return "bad length";
+    case Nack::kInvalidParam: return "invalid parameter";
+    case Nack::kWrongState: return "wrong state";
+    case Nack::kNoVerifiedParams: return "no verified parameters";
+    case Nack::kHashMismatch: return "hash mismatch";
+    case Nack::kFaultLatched: return "fault latched";
+    case Nack::kBusy: return "busy";
   }
   return "unknown reason";
 }
 
 const char* to_string(Fault f) {
   switch (f) {
-    case Fault::kNone:
-      return "none";
-    case Fault::kWatchdog:
-      return "watchdog";
-    case Fault::kYLimit:
-      return "y limit";
-    case Fault::kInvalidParams:
-      return "invalid parameters";
-    case Fault::kSensor:
-      return "sensor";
-    case Fault::kInternal:
-      return "internal";
+    case Fault::kNone: return "none";
+    case Fault::kWatchdog: return "watchdog";
+    case Fault::kYLimit: return "y limit";
+    case Fault::kInvalidParams: return "invalid parameters";
+    case Fault::kSensor: return "sensor";
+    case Fault::kInternal: return "internal";
   }
   return "unknown fault";
 }
 
 const char* to_string(State s) {
   switch (s) {
-    case State::kIdle:
-      return "idle";
-    case State::kExciting:
-      return "exciting";
-    case State::kRunning:
-      return "running";
-    case State::kFault:
-      return "fault";
+    case State::kIdle: return "idle";
+    case State::kExciting: return "exciting";
+    case State::kRunning: return "running";
+    case State::kFault: return "fault";
   }
   return "unknown state";
 }

@@ -56,11 +56,11 @@ enum class MsgId : uint8_t {
 
 enum class Nack : uint8_t {
   kOk = 0,
-  kBadFrame,      // reserved: corrupt frames are dropped unanswered (id/seq cannot be trusted)
-  kUnknownMsg,    // id not a host->device command
-  kBadLength,     // payload length wrong for the id
-  kInvalidParam,  // values refused; detail = ChirpError / ParamError / ReferenceError / LimitsError
-  kWrongState,    // command not allowed in the current state
+  kBadFrame,          // reserved: corrupt frames are dropped unanswered (id/seq cannot be trusted)
+  kUnknownMsg,        // id not a host->device command
+  kBadLength,         // payload length wrong for the id
+  kInvalidParam,      // values refused; detail = ChirpError / ParamError / ReferenceError / LimitsError
+  kWrongState,        // command not allowed in the current state
   kNoVerifiedParams,  // RUN_START / PARAM_READ without a committed parameter set
   kHashMismatch,      // hash differs from the staged blob's / the committed set's
   kFaultLatched,      // a fault is latched: CLEAR_FAULT first

@@ -26,30 +26,20 @@ float table_value(const ReferenceTable& table, float tau_s) {
 
 const char* to_string(ReferenceError e) {
   switch (e) {
-    case ReferenceError::kOk:
-      return "ok";
-    case ReferenceError::kBadKind:
-      return "unknown reference kind";
-    case ReferenceError::kNonFinite:
-      return "a reference parameter is not a finite number";
-    case ReferenceError::kBadFrequency:
-      return "frequency must be > 0 and below Nyquist";
-    case ReferenceError::kBadStart:
-      return "start time must be >= 0";
-    case ReferenceError::kBadDuration:
-      return "duration must be >= 0 and below 2^31 samples";
-    case ReferenceError::kBadTable:
-      return "reference table incomplete or times not increasing";
-    case ReferenceError::kBadSampleRate:
-      return "sample rate is zero";
-    case ReferenceError::kBadDecimate:
-      return "decimate must be >= 1";
+    case ReferenceError::kOk: return "ok";
+    case ReferenceError::kBadKind: return "unknown reference kind";
+    case ReferenceError::kNonFinite: return "a reference parameter is not a finite number";
+    case ReferenceError::kBadFrequency: return "frequency must be > 0 and below Nyquist";
+    case ReferenceError::kBadStart: return "start time must be >= 0";
+    case ReferenceError::kBadDuration: return "duration must be >= 0 and below 2^31 samples";
+    case ReferenceError::kBadTable: return "reference table incomplete or times not increasing";
+    case ReferenceError::kBadSampleRate: return "sample rate is zero";
+    case ReferenceError::kBadDecimate: return "decimate must be >= 1";
   }
   return "unknown reference error";
 }
 
-ReferenceError validate(const ReferenceParams& p, const ReferenceTable& table,
-                        uint32_t sample_rate_hz) {
+ReferenceError validate(const ReferenceParams& p, const ReferenceTable& table, uint32_t sample_rate_hz) {
   if (static_cast<uint8_t>(p.kind) > static_cast<uint8_t>(ReferenceKind::kTable)) {
     return ReferenceError::kBadKind;
   }
@@ -59,14 +49,12 @@ ReferenceError validate(const ReferenceParams& p, const ReferenceTable& table,
   }
   if (sample_rate_hz == 0) return ReferenceError::kBadSampleRate;
   if (p.kind == ReferenceKind::kSine || p.kind == ReferenceKind::kSquare) {
-    if (!(p.frequency_hz > 0.0f) ||
-        static_cast<double>(p.frequency_hz) >= 0.5 * static_cast<double>(sample_rate_hz)) {
+    if (!(p.frequency_hz > 0.0f) || static_cast<double>(p.frequency_hz) >= 0.5 * static_cast<double>(sample_rate_hz)) {
       return ReferenceError::kBadFrequency;
     }
   }
   if (p.start_s < 0.0f) return ReferenceError::kBadStart;
-  if (p.duration_s < 0.0f ||
-      static_cast<double>(p.duration_s) * static_cast<double>(sample_rate_hz) > kMaxSamples) {
+  if (p.duration_s < 0.0f || static_cast<double>(p.duration_s) * static_cast<double>(sample_rate_hz) > kMaxSamples) {
     return ReferenceError::kBadDuration;
   }
   if (p.kind == ReferenceKind::kTable) {
@@ -85,10 +73,8 @@ float reference_value(const ReferenceParams& p, const ReferenceTable& table, dou
   if (t_s < start_s) return p.offset;
   const double tau_s = t_s - start_s;
   switch (p.kind) {
-    case ReferenceKind::kZero:
-      return p.offset;
-    case ReferenceKind::kStep:
-      return p.offset + p.amplitude;
+    case ReferenceKind::kZero: return p.offset;
+    case ReferenceKind::kStep: return p.offset + p.amplitude;
     case ReferenceKind::kSine:
     case ReferenceKind::kSquare: {
       // Phase in cycles from the time in double, reduced to [0, 1) before the float sine (no
@@ -100,16 +86,14 @@ float reference_value(const ReferenceParams& p, const ReferenceTable& table, dou
       }
       return p.offset + p.amplitude * std::sin(kTwoPi * static_cast<float>(cycles));
     }
-    case ReferenceKind::kTable:
-      return p.offset + table_value(table, static_cast<float>(tau_s));
+    case ReferenceKind::kTable: return p.offset + table_value(table, static_cast<float>(tau_s));
   }
   return p.offset;
 }
 
 uint32_t reference_sample_count(const ReferenceParams& p, uint32_t sample_rate_hz) {
   if (!(p.duration_s > 0.0f)) return 0;
-  const long long n =
-      std::llround(static_cast<double>(p.duration_s) * static_cast<double>(sample_rate_hz));
+  const long long n = std::llround(static_cast<double>(p.duration_s) * static_cast<double>(sample_rate_hz));
   // A positive duration shorter than half a sample is one sample, not "until STOP".
   return n < 1 ? 1u : static_cast<uint32_t>(n);
 }

@@ -59,8 +59,7 @@ enum class ReferenceError : uint8_t {
 
 const char* to_string(ReferenceError e);
 
-ReferenceError validate(const ReferenceParams& p, const ReferenceTable& table,
-                        uint32_t sample_rate_hz);
+ReferenceError validate(const ReferenceParams& p, const ReferenceTable& table, uint32_t sample_rate_hz);
 
 // r at t_s seconds since the start of the run. p and table must be valid.
 float reference_value(const ReferenceParams& p, const ReferenceTable& table, double t_s);

@@ -2,18 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
 #include <string>
+#include <vector>
 
 namespace sea::identify {
 
-Result<ParameterCovariance> parameter_covariance(const Eigen::MatrixXd& jtj, double ssr,
-                                                 Eigen::Index num_samples) {
+Result<ParameterCovariance> parameter_covariance(const Eigen::MatrixXd& jtj, double ssr, Eigen::Index num_samples) {
   const Eigen::Index p = jtj.rows();
   if (num_samples <= p) {
-    return fail(ErrorCode::kTooFewSamples, "covariance: " + std::to_string(num_samples) +
-                                               " samples for " + std::to_string(p) +
-                                               " parameters (need more samples than parameters)");
+    return fail(ErrorCode::kTooFewSamples, "covariance: " + std::to_string(num_samples) + " samples for " +
+                                               std::to_string(p) + " parameters (need more samples than parameters)");
   }
   if (!jtj.allFinite() || !std::isfinite(ssr)) {
     return fail(ErrorCode::kNumerical, "covariance: the Jacobian is not finite");
@@ -22,8 +20,8 @@ Result<ParameterCovariance> parameter_covariance(const Eigen::MatrixXd& jtj, dou
   for (Eigen::Index i = 0; i < p; ++i) {
     const double d = jtj(i, i);
     if (!(d > 0.0)) {
-      return fail(ErrorCode::kNumerical, "covariance: parameter " + std::to_string(i) +
-                                             " does not affect the output (zero Jacobian column)");
+      return fail(ErrorCode::kNumerical,
+                  "covariance: parameter " + std::to_string(i) + " does not affect the output (zero Jacobian column)");
     }
     scale(i) = 1.0 / std::sqrt(d);
   }
@@ -36,13 +34,11 @@ Result<ParameterCovariance> parameter_covariance(const Eigen::MatrixXd& jtj, dou
   const double lmin = eig.eigenvalues().minCoeff();
   const double rcond = lmax > 0.0 ? lmin / lmax : 0.0;
   if (!(rcond > 1e-12)) {
-    return fail(ErrorCode::kNumerical, "covariance: J^T J is singular (reciprocal condition " +
-                                           std::to_string(rcond) +
+    return fail(ErrorCode::kNumerical, "covariance: J^T J is singular (reciprocal condition " + std::to_string(rcond) +
                                            "): the data do not determine every parameter");
   }
-  const Eigen::MatrixXd inv_scaled = eig.eigenvectors() *
-                                     eig.eigenvalues().cwiseInverse().asDiagonal() *
-                                     eig.eigenvectors().transpose();
+  const Eigen::MatrixXd inv_scaled =
+      eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
   const double sigma2 = ssr / static_cast<double>(num_samples - p);
   ParameterCovariance out;
   out.covariance = sigma2 * (scale.asDiagonal() * inv_scaled * scale.asDiagonal());
@@ -53,8 +49,7 @@ Result<ParameterCovariance> parameter_covariance(const Eigen::MatrixXd& jtj, dou
   return out;
 }
 
-Result<ParameterCovariance> sandwich_covariance(const Eigen::MatrixXd& jac, const Eigen::VectorXd& e,
-                                                int lags) {
+Result<ParameterCovariance> sandwich_covariance(const Eigen::MatrixXd& jac, const Eigen::VectorXd& e, int lags) {
   const Eigen::Index n = jac.rows();
   const Eigen::Index p = jac.cols();
   const Eigen::MatrixXd jtj = jac.transpose() * jac;

@@ -24,8 +24,7 @@ struct ParameterCovariance {
 // jtj: J^T J (p x p), ssr: the sum of squared residuals, num_samples: N (> p).
 // Errors: kTooFewSamples (N <= p), kNumerical (J^T J not finite or singular: some parameter is not
 // determined by the data; the message gives the reciprocal condition number).
-Result<ParameterCovariance> parameter_covariance(const Eigen::MatrixXd& jtj, double ssr,
-                                                 Eigen::Index num_samples);
+Result<ParameterCovariance> parameter_covariance(const Eigen::MatrixXd& jtj, double ssr, Eigen::Index num_samples);
 
 // The covariance under coloured residuals, the sandwich (Huber-White / Newey-West) form
 //   cov = (J^T J)^-1 (sum_{|l| <= L} w_l c_e(l) sum_k J_k J_{k+l}^T) (J^T J)^-1,
@@ -34,8 +33,7 @@ Result<ParameterCovariance> parameter_covariance(const Eigen::MatrixXd& jtj, dou
 // reduces to sigma^2 (J^T J)^-1; for coloured ones it is the asymptotic covariance of the
 // output-error estimate, which sigma^2 (J^T J)^-1 understates. jac: N x p (J_k its rows), e: the N
 // residuals, lags: L >= 0. Errors: those of parameter_covariance (it checks J^T J the same way).
-Result<ParameterCovariance> sandwich_covariance(const Eigen::MatrixXd& jac, const Eigen::VectorXd& e,
-                                                int lags);
+Result<ParameterCovariance> sandwich_covariance(const Eigen::MatrixXd& jac, const Eigen::VectorXd& e, int lags);
 
 // A lag window for sandwich_covariance(): twice the lag at which the residual autocorrelation first
 // falls inside +-bound, within [max_lag, 200] (the correlation length of the residuals, generously).

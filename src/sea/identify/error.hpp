@@ -11,12 +11,12 @@
 namespace sea::identify {
 
 enum class ErrorCode {
-  kBadData,         // non-finite sample, time not increasing/uniform, sequence gap, u/y lengths
-  kTooFewSamples,   // fewer samples than the model structure needs (or than the checks ask for)
-  kNotExcited,      // the input is constant or does not excite the structure asked for
-  kInvalidOptions,  // an option is out of range (poles, zeros, delay range, iterations, ...)
-  kDidNotConverge,  // no stable model could be fitted (every start failed or the solver gave up)
-  kNumerical,       // a linear system was singular / a computation produced a non-finite number
+  kBadData,            // non-finite sample, time not increasing/uniform, sequence gap, u/y lengths
+  kTooFewSamples,      // fewer samples than the model structure needs (or than the checks ask for)
+  kNotExcited,         // the input is constant or does not excite the structure asked for
+  kInvalidOptions,     // an option is out of range (poles, zeros, delay range, iterations, ...)
+  kDidNotConverge,     // no stable model could be fitted (every start failed or the solver gave up)
+  kNumerical,          // a linear system was singular / a computation produced a non-finite number
   kNoAcceptableModel,  // a model was fitted but is not acceptable: not converged, or below min fit
 };
 

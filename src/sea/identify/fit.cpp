@@ -107,9 +107,7 @@ class Fitter {
 
   // Only the output-error refinement, from a warm start (theta of the same structure at another
   // delay).
-  Result<Candidate> refit(int delay, const Eigen::VectorXd& theta0) const {
-    return refit(structure(delay), theta0);
-  }
+  Result<Candidate> refit(int delay, const Eigen::VectorXd& theta0) const { return refit(structure(delay), theta0); }
   Result<Candidate> refit(const OeStructure& st, const Eigen::VectorXd& theta0) const {
     const OeSimulator sim(st, data_.u, data_.sample_time_s);
     auto fit = fit_output_error(sim, data_.y, theta0, oe_options_);
@@ -136,9 +134,7 @@ class Fitter {
   }
 
   // The full path at one delay: SRIVC start, OE refinement, the global stage when needed.
-  Result<Candidate> full(int delay, bool global_allowed = true) const {
-    return full(structure(delay), global_allowed);
-  }
+  Result<Candidate> full(int delay, bool global_allowed = true) const { return full(structure(delay), global_allowed); }
   Result<Candidate> full(const OeStructure& st, bool global_allowed = true) const {
     const int delay = st.delay_samples;
     const OeSimulator sim(st, data_.u, data_.sample_time_s);
@@ -166,8 +162,7 @@ class Fitter {
         local = std::move(*fit);
       else
         local_error = fit.error().message;
-    } else if (start.error().code == ErrorCode::kTooFewSamples ||
-               start.error().code == ErrorCode::kNotExcited) {
+    } else if (start.error().code == ErrorCode::kTooFewSamples || start.error().code == ErrorCode::kNotExcited) {
       return std::unexpected(start.error());
     } else {
       local_error = start.error().message;
@@ -187,8 +182,8 @@ class Fitter {
       // bar (cost_to_beat: it gains nothing on the best simpler structure) is an over-parametrized
       // structure, not a poor basin: no global stage for it.
       const bool pinned = w_max > 0.99 * std::numbers::pi / data_.sample_time_s;
-      const bool over_parametrized = pinned && fp >= kGlobalFitPercent && options_.cost_to_beat &&
-                                     local->cost > *options_.cost_to_beat;
+      const bool over_parametrized =
+          pinned && fp >= kGlobalFitPercent && options_.cost_to_beat && local->cost > *options_.cost_to_beat;
       if (pinned && !over_parametrized)
         reason = "a pole at the Nyquist bound (" + format_g(w_max) + " rad/s)";
       else if (zeta < kResonantDamping && zeta >= GlobalOptions{}.min_damping)
@@ -225,14 +220,13 @@ class Fitter {
       if (fit) global = std::move(*fit);
     }
     if (!local && !global) {
-      return fail(ErrorCode::kDidNotConverge, "no stable model found by the local path (" +
-                                                  local_error + ") nor by the global search");
+      return fail(ErrorCode::kDidNotConverge,
+                  "no stable model found by the local path (" + local_error + ") nor by the global search");
     }
     const bool global_wins = global && (!local || global->cost < local->cost * (1.0 - 1e-9));
     if (global_wins && local) {
-      warnings.push_back("the local start converged to a worse optimum (cost " +
-                         format_g(local->cost) + " vs " + format_g(global->cost) +
-                         "); the global search result is kept");
+      warnings.push_back("the local start converged to a worse optimum (cost " + format_g(local->cost) + " vs " +
+                         format_g(global->cost) + "); the global search result is kept");
     }
     Candidate c{global_wins ? std::move(*global) : std::move(*local),
                 st,
@@ -301,8 +295,7 @@ std::vector<double> held_model_costs(const Dataset& data, const Candidate& c, in
 // refitted neighbours. `table` gets one row per delay: refitted costs where refitted, else the
 // final screen.
 Result<Candidate> search_delay(const Fitter& fitter, const Dataset& data, int max_delay,
-                               std::optional<double> cost_to_beat, Candidate best,
-                               std::vector<DelayCost>* table) {
+                               std::optional<double> cost_to_beat, Candidate best, std::vector<DelayCost>* table) {
   const int count = max_delay + 1;
   std::vector<double> refitted(static_cast<size_t>(count), -1.0);
   std::vector<double> screen;
@@ -387,8 +380,8 @@ std::optional<std::string> FitOptions::validate() const {
     return "poles must be 1.." + std::to_string(kMaxPoles) + ", got " + std::to_string(poles);
   }
   if (zeros < 0 || zeros > poles) {
-    return "zeros must be 0.." + std::to_string(poles) + " (" + std::to_string(poles) +
-           ": direct feedthrough), got " + std::to_string(zeros);
+    return "zeros must be 0.." + std::to_string(poles) + " (" + std::to_string(poles) + ": direct feedthrough), got " +
+           std::to_string(zeros);
   }
   if (delay_samples && *delay_samples < 0) {
     return "delay_samples must be >= 0, got " + std::to_string(*delay_samples);
@@ -422,9 +415,8 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
   const int max_delay = options.delay_samples ? *options.delay_samples : options.max_delay_samples;
   const Eigen::Index need = 10 * static_cast<Eigen::Index>(p) + max_delay;
   if (data.size() < need) {
-    return fail(ErrorCode::kTooFewSamples, "fit: " + std::to_string(data.size()) +
-                                               " samples, need at least " + std::to_string(need) +
-                                               " (10 per parameter plus the delay range)");
+    return fail(ErrorCode::kTooFewSamples, "fit: " + std::to_string(data.size()) + " samples, need at least " +
+                                               std::to_string(need) + " (10 per parameter plus the delay range)");
   }
   if (data.u.maxCoeff() == data.u.minCoeff()) {
     return fail(ErrorCode::kNotExcited, "fit: the input is constant, nothing to identify");
@@ -479,9 +471,7 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
     const double n_samples = static_cast<double>(data.size());
     const int extra = sx.num_parameters() - best->structure.num_parameters();
     const double price = extra * std::log(n_samples);  // BIC: p ln N
-    auto bic_drop = [&](double cost) {
-      return n_samples * std::log(best->fit.cost / std::max(cost, 1e-300));
-    };
+    auto bic_drop = [&](double cost) { return n_samples * std::log(best->fit.cost / std::max(cost, 1e-300)); };
     bool taken = false;
     // From that equivalent start the Gauss-Newton prediction of the drop screens out a log that
     // starts at rest (a drop of ~chi^2(n), far below half the price) for one pass over the data.
@@ -489,8 +479,8 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
     // start, which the start transient does not mislead as it does the zero-state fit.
     const auto predicted = fitter.predicted_cost(sx, th);
     // A structure above its bar (cost_to_beat) only refits when the prediction goes below it.
-    const bool cannot_matter = options.cost_to_beat && best->fit.cost > *options.cost_to_beat &&
-                               predicted && *predicted >= *options.cost_to_beat;
+    const bool cannot_matter = options.cost_to_beat && best->fit.cost > *options.cost_to_beat && predicted &&
+                               *predicted >= *options.cost_to_beat;
     if (!cannot_matter && (!predicted || bic_drop(*predicted) > 0.5 * price)) {
       auto c = fitter.refit(sx, th);
       if (c) {
@@ -502,8 +492,8 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
       auto fresh = fitter.full(sx);
       if (fresh && (!c || fresh->fit.cost < c->fit.cost)) c = std::move(fresh);
       if (c && bic_drop(c->fit.cost) > price) {
-        x0_note = "estimated: the log does not start at rest (BIC drops by " +
-                  format_g(bic_drop(c->fit.cost) - price) + " with x0 free)";
+        x0_note = "estimated: the log does not start at rest (BIC drops by " + format_g(bic_drop(c->fit.cost) - price) +
+                  " with x0 free)";
         best = std::move(c);
         fitter.set_base(sx);
         taken = true;
@@ -515,13 +505,10 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
   }
 
   if (!options.delay_samples) {
-    best = search_delay(fitter, data, options.max_delay_samples, options.cost_to_beat,
-                        std::move(*best), &table);
+    best = search_delay(fitter, data, options.max_delay_samples, options.cost_to_beat, std::move(*best), &table);
     if (!best) return std::unexpected(best.error());
-    if (best->structure.delay_samples == options.max_delay_samples &&
-        options.max_delay_samples > 0) {
-      warnings.push_back("the delay is at the edge of the search range (" +
-                         std::to_string(options.max_delay_samples) +
+    if (best->structure.delay_samples == options.max_delay_samples && options.max_delay_samples > 0) {
+      warnings.push_back("the delay is at the edge of the search range (" + std::to_string(options.max_delay_samples) +
                          " samples): the true delay may be longer; widen max_delay_samples");
     }
   }
@@ -561,8 +548,7 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
     const double nan = std::numeric_limits<double>::quiet_NaN();
     r.covariance = Eigen::MatrixXd::Constant(p_final, p_final, nan);
     r.std = Eigen::VectorXd::Constant(p_final, nan);
-    r.noise_std = std::sqrt(c.fit.ssr /
-                            static_cast<double>(std::max<Eigen::Index>(data.size() - p_final, 1)));
+    r.noise_std = std::sqrt(c.fit.ssr / static_cast<double>(std::max<Eigen::Index>(data.size() - p_final, 1)));
     r.warnings.push_back(cov.error().message);
   }
   return r;

@@ -60,8 +60,8 @@ struct FitOptions {
   bool auto_initial_state = false;
   bool estimate_output_level = false;  // y_level: the output's level is a parameter
   bool estimate_input_level = false;   // u_level: the rest input before the record (dropped with x0)
-  bool allow_global = true;  // false: never run the NLopt global stage
-  int max_iterations = 100;  // Ceres iterations per refinement, >= 1
+  bool allow_global = true;            // false: never run the NLopt global stage
+  int max_iterations = 100;            // Ceres iterations per refinement, >= 1
 
   // nullopt when usable, else a one-line message naming the bad option.
   std::optional<std::string> validate() const;
@@ -70,35 +70,33 @@ struct FitOptions {
 // One row of the cost-vs-delay table.
 struct DelayCost {
   int delay_samples = 0;
-  double cost = 0.0;       // SSR / 2
-  bool refitted = false;   // true: the refitted model's cost; false: the chosen model moved there
+  double cost = 0.0;      // SSR / 2
+  bool refitted = false;  // true: the refitted model's cost; false: the chosen model moved there
 };
 
 struct FitResult {
   lti::TransferFunction tf;  // den monic, num of length zeros+1
   int delay_samples = 0;
-  double input_delay_s = 0.0;      // delay_samples * sample_time_s
-  std::vector<std::string> names;  // one per theta entry: "b1", "b0", "a1", "a0", "x0_1", ...
-  Eigen::VectorXd theta;           // [b_m..b_0, a_{n-1}..a_0, (x0)]
-  Eigen::VectorXd std;             // +-1 sigma per theta entry (sqrt of the covariance diagonal)
-  Eigen::MatrixXd covariance;      // sigma^2 (J^T J)^-1
-  double noise_std = 0.0;          // sigma = sqrt(SSR / (N - p))
-  Eigen::VectorXd y_sim;           // the model's simulated output on the data (same length as y)
-  double cost = 0.0;               // SSR / 2 (Ceres convention)
-  int iterations = 0;              // Ceres iterations of the refinement that produced the result
-  bool converged = false;          // Ceres reported convergence (not a hit iteration limit)
-  std::string method;         // "srivc+oe(ceres)" or "nlopt-global+oe(ceres)": the winning path
-  bool global_ran = false;    // the NLopt stage ran (it may have lost to the local path)
-  std::string global_reason;  // why it ran ("lightly damped poles (zeta 0.12)", ...), else empty
-  double fit_percent = 0.0;   // 100 (1 - |y - y_sim| / |y - mean(y)|), as MATLAB's compare
+  double input_delay_s = 0.0;          // delay_samples * sample_time_s
+  std::vector<std::string> names;      // one per theta entry: "b1", "b0", "a1", "a0", "x0_1", ...
+  Eigen::VectorXd theta;               // [b_m..b_0, a_{n-1}..a_0, (x0)]
+  Eigen::VectorXd std;                 // +-1 sigma per theta entry (sqrt of the covariance diagonal)
+  Eigen::MatrixXd covariance;          // sigma^2 (J^T J)^-1
+  double noise_std = 0.0;              // sigma = sqrt(SSR / (N - p))
+  Eigen::VectorXd y_sim;               // the model's simulated output on the data (same length as y)
+  double cost = 0.0;                   // SSR / 2 (Ceres convention)
+  int iterations = 0;                  // Ceres iterations of the refinement that produced the result
+  bool converged = false;              // Ceres reported convergence (not a hit iteration limit)
+  std::string method;                  // "srivc+oe(ceres)" or "nlopt-global+oe(ceres)": the winning path
+  bool global_ran = false;             // the NLopt stage ran (it may have lost to the local path)
+  std::string global_reason;           // why it ran ("lightly damped poles (zeta 0.12)", ...), else empty
+  double fit_percent = 0.0;            // 100 (1 - |y - y_sim| / |y - mean(y)|), as MATLAB's compare
   std::vector<DelayCost> delay_costs;  // delay searched: one row per delay, ascending; else empty
   bool initial_state_estimated = false;
-  std::string initial_state_note;      // the automatic decision and its reason (empty when forced)
-  OeStructure structure;               // what theta holds: poles, zeros, delay, x0 and levels
-  std::vector<std::string>
-      warnings;  // e.g. delay at the search edge, start stabilized, singular covariance
+  std::string initial_state_note;     // the automatic decision and its reason (empty when forced)
+  OeStructure structure;              // what theta holds: poles, zeros, delay, x0 and levels
+  std::vector<std::string> warnings;  // e.g. delay at the search edge, start stabilized, singular covariance
 };
-
 
 // Errors: kInvalidOptions (options.validate() failed), kTooFewSamples (N < 10 p or N <= p + delay
 // range), kNotExcited (u is zero or constant), kDidNotConverge (no stable model from any start),

@@ -30,9 +30,7 @@ void segment_spectrum(const Eigen::VectorXd& x, Eigen::Index start, const Eigen:
   fft_radix2(buf);
 }
 
-int segment_count(Eigen::Index n, int len, int step) {
-  return n < len ? 0 : static_cast<int>((n - len) / step) + 1;
-}
+int segment_count(Eigen::Index n, int len, int step) { return n < len ? 0 : static_cast<int>((n - len) / step) + 1; }
 
 }  // namespace
 
@@ -85,8 +83,7 @@ int default_segment_length(Eigen::Index n) {
   return len;
 }
 
-Eigen::VectorXd welch_psd(const Eigen::VectorXd& x, double sample_time_s, int segment_length,
-                          double overlap) {
+Eigen::VectorXd welch_psd(const Eigen::VectorXd& x, double sample_time_s, int segment_length, double overlap) {
   const int len = segment_length;
   const Eigen::VectorXd w = hann(len);
   const int step = std::max(1, static_cast<int>(std::lround(len * (1.0 - overlap))));
@@ -105,11 +102,11 @@ Eigen::VectorXd welch_psd(const Eigen::VectorXd& x, double sample_time_s, int se
   return p;
 }
 
-Result<FrequencyResponseEstimate> estimate_frf(const Eigen::VectorXd& u, const Eigen::VectorXd& y,
-                                               double sample_time_s, const FrfOptions& options) {
+Result<FrequencyResponseEstimate> estimate_frf(const Eigen::VectorXd& u, const Eigen::VectorXd& y, double sample_time_s,
+                                               const FrfOptions& options) {
   if (u.size() != y.size()) {
-    return fail(ErrorCode::kBadData, "frf: u has " + std::to_string(u.size()) + " samples, y " +
-                                         std::to_string(y.size()));
+    return fail(ErrorCode::kBadData,
+                "frf: u has " + std::to_string(u.size()) + " samples, y " + std::to_string(y.size()));
   }
   if (!(sample_time_s > 0.0)) return fail(ErrorCode::kBadData, "frf: sample_time_s must be > 0");
   if (options.overlap < 0.0 || options.overlap > 0.9) {
@@ -123,9 +120,8 @@ Result<FrequencyResponseEstimate> estimate_frf(const Eigen::VectorXd& u, const E
   const int step = std::max(1, static_cast<int>(std::lround(len * (1.0 - options.overlap))));
   const int segs = segment_count(u.size(), len, step);
   if (segs < 2) {
-    return fail(ErrorCode::kTooFewSamples, "frf: " + std::to_string(u.size()) +
-                                               " samples give fewer than 2 segments of " +
-                                               std::to_string(len));
+    return fail(ErrorCode::kTooFewSamples,
+                "frf: " + std::to_string(u.size()) + " samples give fewer than 2 segments of " + std::to_string(len));
   }
   const Eigen::VectorXd w = hann(len);
   const int bins = len / 2;

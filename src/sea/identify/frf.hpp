@@ -10,10 +10,9 @@
 // What it does not do: windows other than Hann, detrending beyond the mean, confidence bands on H.
 #pragma once
 
+#include <Eigen/Dense>
 #include <complex>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "sea/identify/error.hpp"
 
@@ -25,24 +24,23 @@ struct FrfOptions {
 };
 
 struct FrequencyResponseEstimate {
-  Eigen::VectorXd f_hz;        // bin frequencies k fs / L, k = 1 .. L/2 (DC left out)
-  Eigen::VectorXcd h;          // H1 estimate at f_hz
-  Eigen::VectorXd coherence;   // in [0, 1]
-  Eigen::VectorXd suu;         // one-sided input PSD (u^2 / Hz)
-  Eigen::VectorXd syy;         // one-sided output PSD (y^2 / Hz)
+  Eigen::VectorXd f_hz;       // bin frequencies k fs / L, k = 1 .. L/2 (DC left out)
+  Eigen::VectorXcd h;         // H1 estimate at f_hz
+  Eigen::VectorXd coherence;  // in [0, 1]
+  Eigen::VectorXd suu;        // one-sided input PSD (u^2 / Hz)
+  Eigen::VectorXd syy;        // one-sided output PSD (y^2 / Hz)
   int segment_length = 0;
   int segments = 0;
 };
 
 // Errors: kTooFewSamples (fewer than 2 segments of 16 samples), kInvalidOptions (segment length not a power
 // of two or longer than the data, overlap out of range), kBadData (lengths differ, sample_time_s <= 0).
-Result<FrequencyResponseEstimate> estimate_frf(const Eigen::VectorXd& u, const Eigen::VectorXd& y,
-                                               double sample_time_s, const FrfOptions& options = {});
+Result<FrequencyResponseEstimate> estimate_frf(const Eigen::VectorXd& u, const Eigen::VectorXd& y, double sample_time_s,
+                                               const FrfOptions& options = {});
 
 // One-sided Welch PSD of x at the bins k fs / L, k = 0 .. L/2 (DC included, mean removed per segment).
 // segment_length must be a power of two <= x.size(). Used by the excitation check.
-Eigen::VectorXd welch_psd(const Eigen::VectorXd& x, double sample_time_s, int segment_length,
-                          double overlap = 0.5);
+Eigen::VectorXd welch_psd(const Eigen::VectorXd& x, double sample_time_s, int segment_length, double overlap = 0.5);
 
 // The automatic segment length for n samples.
 int default_segment_length(Eigen::Index n);

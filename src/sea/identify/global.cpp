@@ -51,8 +51,7 @@ double objective(const std::vector<double>& v, std::vector<double>& /*grad*/, vo
   if (!den.allFinite() || !is_stable(den)) return std::numeric_limits<double>::max();
   Eigen::MatrixXd g;
   Eigen::VectorXd c;
-  if (!s->sim->basis_normal_equations(den, *s->y, &g, &c))
-    return std::numeric_limits<double>::max();
+  if (!s->sim->basis_normal_equations(den, *s->y, &g, &c)) return std::numeric_limits<double>::max();
   Eigen::VectorXd scale = g.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
   const Eigen::MatrixXd gs = scale.asDiagonal() * g * scale.asDiagonal();
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(gs);
@@ -122,8 +121,7 @@ Result<GlobalResult> global_pole_search(const OeSimulator& sim, const Eigen::Vec
     }
   }
   if (search.best_theta.size() == 0) {
-    return fail(ErrorCode::kDidNotConverge,
-                "global search: no pole set gave a finite least-squares fit");
+    return fail(ErrorCode::kDidNotConverge, "global search: no pole set gave a finite least-squares fit");
   }
   GlobalResult out;
   out.theta = search.best_theta;

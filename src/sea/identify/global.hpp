@@ -28,7 +28,7 @@ struct GlobalOptions {
 };
 
 struct GlobalResult {
-  Eigen::VectorXd theta;  // [b_m..b_0, a_{n-1}..a_0] (no initial state)
+  Eigen::VectorXd theta;      // [b_m..b_0, a_{n-1}..a_0] (no initial state)
   double output_level = 0.0;  // the least-squares level when the structure estimates one
   double ssr = 0.0;
   int evaluations = 0;

@@ -68,8 +68,7 @@ void judge(IdentifyResult* r, const IdentifyOptions& o) {
     if (r->fit.names[i].rfind("x0", 0) == 0) continue;
     if (std::abs(s) > o.max_relative_std * std::abs(v)) {
       w.push_back("parameter " + r->fit.names[i] + " is poorly determined: " + g(v) + " +- " + g(s) + " (" +
-                  fixed(0, 100.0 * s / std::max(std::abs(v), 1e-300)) +
-                  " %); more excitation or fewer parameters");
+                  fixed(0, 100.0 * s / std::max(std::abs(v), 1e-300)) + " %); more excitation or fewer parameters");
     }
   }
   if (r->metrics.fit_percent < kMinFitPercent) {
@@ -123,18 +122,17 @@ void judge(IdentifyResult* r, const IdentifyOptions& o) {
         // resolution, coarser than that. Name the one that applies.
         if (fc < record_hz) {
           w.push_back("poorly excited band: pole " + pole_text(p(i)) + " rad/s (" + sig(3, fc) +
-                      " Hz) is slower than the record can resolve (1 / record length = " +
-                      sig(3, record_hz) + " Hz)");
+                      " Hz) is slower than the record can resolve (1 / record length = " + sig(3, record_hz) + " Hz)");
         } else {
           w.push_back("pole " + pole_text(p(i)) + " rad/s (" + sig(3, fc) +
-                      " Hz) lies outside the band of the H1 coherence estimate (" + sig(3, f.f_hz(0)) +
-                      "-" + sig(3, f.f_hz(f.f_hz.size() - 1)) +
-                      " Hz, Welch segments); its excitation is not checked (record resolution " +
-                      sig(3, record_hz) + " Hz)");
+                      " Hz) lies outside the band of the H1 coherence estimate (" + sig(3, f.f_hz(0)) + "-" +
+                      sig(3, f.f_hz(f.f_hz.size() - 1)) +
+                      " Hz, Welch segments); its excitation is not checked (record resolution " + sig(3, record_hz) +
+                      " Hz)");
         }
       } else if (sum / count < kMinCoherence) {
-        w.push_back("poorly excited band: coherence " + fixed(2, sum / count) + " around " +
-                    sig(3, fc) + " Hz (pole " + pole_text(p(i)) + " rad/s); that pole is uncertain");
+        w.push_back("poorly excited band: coherence " + fixed(2, sum / count) + " around " + sig(3, fc) + " Hz (pole " +
+                    pole_text(p(i)) + " rad/s); that pole is uncertain");
       }
     }
   }
@@ -145,8 +143,9 @@ void judge(IdentifyResult* r, const IdentifyOptions& o) {
 // in --plot-dir's delay.dat).
 std::string delay_table(const FitResult& fit, const Dataset& d) {
   const double spread = (d.y.array() - d.y.mean()).matrix().norm();
-  std::string s = "\ndelay search (output-error cost of the refitted model per delay; '~' = the chosen "
-                  "model moved to that delay, not refitted: an upper bound):\n";
+  std::string s =
+      "\ndelay search (output-error cost of the refitted model per delay; '~' = the chosen "
+      "model moved to that delay, not refitted: an upper bound):\n";
   std::vector<double> costs;
   for (const auto& row : fit.delay_costs) costs.push_back(row.cost);
   std::sort(costs.begin(), costs.end());
@@ -161,12 +160,10 @@ std::string delay_table(const FitResult& fit, const Dataset& d) {
       ++skipped;
       continue;
     }
-    const double fp = spread > 0.0 && std::isfinite(row.cost)
-                          ? 100.0 * (1.0 - std::sqrt(2.0 * row.cost) / spread)
-                          : 0.0;
-    std::snprintf(line, sizeof line, "  %-6d %13.6g%s %9.2f%s\n", row.delay_samples, row.cost,
-                  row.refitted ? " " : "~", fp,
-                  row.delay_samples == fit.delay_samples ? "  <- chosen" : "");
+    const double fp =
+        spread > 0.0 && std::isfinite(row.cost) ? 100.0 * (1.0 - std::sqrt(2.0 * row.cost) / spread) : 0.0;
+    std::snprintf(line, sizeof line, "  %-6d %13.6g%s %9.2f%s\n", row.delay_samples, row.cost, row.refitted ? " " : "~",
+                  fp, row.delay_samples == fit.delay_samples ? "  <- chosen" : "");
     s += line;
   }
   if (skipped > 0) s += "  (" + std::to_string(skipped) + " more rows in --plot-dir's delay.dat)\n";
@@ -211,8 +208,7 @@ std::string polynomial_text(const Eigen::VectorXd& p, const char* var) {
   return s.empty() ? "0" : s;
 }
 
-Result<IdentifyResult> identify(const Signals& estimation, const Signals* validation,
-                                const IdentifyOptions& options) {
+Result<IdentifyResult> identify(const Signals& estimation, const Signals* validation, const IdentifyOptions& options) {
   if (auto bad = options.validate()) return fail(ErrorCode::kInvalidOptions, *bad);
   IdentifyResult r;
   r.source = estimation.source;
@@ -261,8 +257,8 @@ Result<IdentifyResult> identify(const Signals& estimation, const Signals* valida
       if (sw) {
         r.fit.covariance = sw->covariance;
         r.fit.std = sw->std;
-        r.covariance_method = "sandwich form for coloured residuals (Bartlett window, " +
-                              std::to_string(lags) + " lags); the white-noise formula would understate them";
+        r.covariance_method = "sandwich form for coloured residuals (Bartlett window, " + std::to_string(lags) +
+                              " lags); the white-noise formula would understate them";
       } else {
         r.covariance_method = "white-noise formula; the residuals are NOT white, so the sigmas are optimistic (" +
                               sw.error().message + ")";
@@ -292,14 +288,13 @@ Result<IdentifyResult> identify(const Signals& estimation, const Signals* valida
   if (!r.fit.converged) {
     return fail(ErrorCode::kNoAcceptableModel,
                 r.source + ": no acceptable model: the output-error fit did not converge in " +
-                    std::to_string(options.fit.max_iterations) + " iterations (fit " +
-                    fixed(1, r.metrics.fit_percent) +
+                    std::to_string(options.fit.max_iterations) + " iterations (fit " + fixed(1, r.metrics.fit_percent) +
                     " %); raise --max-iterations or change the structure");
   }
   if (options.min_fit_percent && r.metrics.fit_percent < *options.min_fit_percent) {
-    return fail(ErrorCode::kNoAcceptableModel,
-                r.source + ": no acceptable model: fit " + fixed(1, r.metrics.fit_percent) +
-                    " % is below --min-fit " + fixed(1, *options.min_fit_percent) + " %");
+    return fail(ErrorCode::kNoAcceptableModel, r.source + ": no acceptable model: fit " +
+                                                   fixed(1, r.metrics.fit_percent) + " % is below --min-fit " +
+                                                   fixed(1, *options.min_fit_percent) + " %");
   }
   auto frf = estimate_frf(data.u, data.y, data.sample_time_s, options.frf);
   if (frf) r.frf = std::move(*frf);
@@ -311,15 +306,14 @@ Result<IdentifyResult> identify(const Signals& estimation, const Signals* valida
 std::string IdentifyResult::report() const {
   const Dataset& d = estimation.data;
   std::string s;
-  s += "data:        " + (source.empty() ? std::string("(signals)") : source) + ", " +
-       std::to_string(d.size()) + " samples at " + g(1.0 / d.sample_time_s) + " Hz (" +
-       fixed(3, static_cast<double>(d.size()) * d.sample_time_s) + " s)";
+  s += "data:        " + (source.empty() ? std::string("(signals)") : source) + ", " + std::to_string(d.size()) +
+       " samples at " + g(1.0 / d.sample_time_s) + " Hz (" + fixed(3, static_cast<double>(d.size()) * d.sample_time_s) +
+       " s)";
   if (estimation.trimmed_samples > 0) s += ", first " + std::to_string(estimation.trimmed_samples) + " trimmed";
   if (y_level_estimated) {
     s += "\nlevels:      estimated in the fit: y " + g(y_level) + " +- " + sig(2, y_level_std);
     if (u_level_estimated) {
-      s += ", u (rest input before the log; the input moves at once) " + g(u_level) + " +- " +
-           sig(2, u_level_std);
+      s += ", u (rest input before the log; the input moves at once) " + g(u_level) + " +- " + sig(2, u_level_std);
     } else {
       s += ", u " + g(u_level) + " (subtracted: u[0]" +
            (fit.initial_state_estimated ? "; the initial state holds the rest)" : ", the input's rest value)");
@@ -335,9 +329,9 @@ std::string IdentifyResult::report() const {
          "\n";
   }
   s += "model:       " + std::to_string(fit.tf.order()) + " poles, " + std::to_string(fit.tf.num.size() - 1) +
-       " zeros, input delay " + std::to_string(fit.delay_samples) + " samples (" +
-       g(fit.input_delay_s * 1e3) + " ms); " + fit.method + ", " + std::to_string(fit.iterations) +
-       " iterations, " + (fit.converged ? "converged" : "NOT converged") + "\n\n";
+       " zeros, input delay " + std::to_string(fit.delay_samples) + " samples (" + g(fit.input_delay_s * 1e3) +
+       " ms); " + fit.method + ", " + std::to_string(fit.iterations) + " iterations, " +
+       (fit.converged ? "converged" : "NOT converged") + "\n\n";
   s += "  G(s) = (" + polynomial_text(fit.tf.num) + ") / (" + polynomial_text(fit.tf.den) + ")";
   if (fit.delay_samples > 0) s += " * exp(-" + g(fit.input_delay_s) + " s)";
   s += "\n\n";
@@ -367,8 +361,7 @@ std::string IdentifyResult::report() const {
       if (p(i).imag() < -1e-12) continue;
       const double wn = std::abs(p(i));
       s += "  pole " + pole_text(p(i)) + ": natural frequency " + g(wn) + " rad/s (" +
-           g(wn / (2.0 * std::numbers::pi)) + " Hz), damping ratio " + g(wn > 0 ? -p(i).real() / wn : 1.0) +
-           "\n";
+           g(wn / (2.0 * std::numbers::pi)) + " Hz), damping ratio " + g(wn > 0 ? -p(i).real() / wn : 1.0) + "\n";
     }
   }
   s += "DC gain:     " + g(fit.tf.dc_gain()) + "\n";
@@ -383,9 +376,9 @@ std::string IdentifyResult::report() const {
          validation_note + ")";
   }
   s += "\n";
-  s += "metrics:     MSE " + sig(4, metrics.mse) + ", FPE " + sig(4, metrics.fpe) + ", AIC " +
-       fixed(1, metrics.aic) + ", AICc " + fixed(1, metrics.aicc) + ", BIC " + fixed(1, metrics.bic) +
-       " (N " + std::to_string(metrics.samples) + ", p " + std::to_string(metrics.parameters) + ")\n";
+  s += "metrics:     MSE " + sig(4, metrics.mse) + ", FPE " + sig(4, metrics.fpe) + ", AIC " + fixed(1, metrics.aic) +
+       ", AICc " + fixed(1, metrics.aicc) + ", BIC " + fixed(1, metrics.bic) + " (N " +
+       std::to_string(metrics.samples) + ", p " + std::to_string(metrics.parameters) + ")\n";
   s += "noise std:   " + g(fit.noise_std) + "\n";
   s += "sigma:       " + covariance_method + "\n";
   s += residuals.verdict() + "\n";
@@ -407,13 +400,12 @@ std::string IdentifyResult::report() const {
 }
 
 std::string IdentifyResult::brief_report() const {
-  std::string s = "Identified G(s) = (" + polynomial_text(fit.tf.num) + ") / (" + polynomial_text(fit.tf.den) +
-                  ")";
+  std::string s = "Identified G(s) = (" + polynomial_text(fit.tf.num) + ") / (" + polynomial_text(fit.tf.den) + ")";
   if (fit.delay_samples > 0) s += " with an input delay of " + g(fit.input_delay_s * 1e3) + " ms";
   s += " from " + std::to_string(estimation.data.size()) + " samples" +
        (source.empty() ? std::string() : " of " + source) + " by " + fit.method + " (" +
-       std::to_string(fit.iterations) + " iterations, " + (fit.converged ? "converged" : "not converged") +
-       "); fit " + fixed(1, metrics.fit_percent) + " %";
+       std::to_string(fit.iterations) + " iterations, " + (fit.converged ? "converged" : "not converged") + "); fit " +
+       fixed(1, metrics.fit_percent) + " %";
   if (validation_metrics) s += " (" + fixed(1, validation_metrics->fit_percent) + " % on validation)";
   s += ", residual tests " + std::string(residuals.pass() ? "passed" : "failed") + ", " +
        std::to_string(warnings.size()) + (warnings.size() == 1 ? " warning." : " warnings.");

@@ -6,8 +6,9 @@
 // Steps: preprocess (data checks, trim, offsets) -> fit_transfer_function (or, with `orders`, every
 // structure in the range, ranked by BIC: order_selection.hpp) -> metrics and residual tests on the
 // estimation data, metrics on the validation data when given (preprocessed with the same options, model
-// replayed with its own levels and initial state, replay_fit()) -> the H1 frequency response estimate for the Bode comparison -> warnings.
-// It does not read files (sea::io does; the app converts io::LogSignals into Signals), print, or plot.
+// replayed with its own levels and initial state, replay_fit()) -> the H1 frequency response estimate for the Bode
+// comparison -> warnings. It does not read files (sea::io does; the app converts io::LogSignals into Signals), print,
+// or plot.
 #pragma once
 
 #include <optional>
@@ -26,8 +27,8 @@ namespace sea::identify {
 
 struct IdentifyOptions {
   PreprocessOptions preprocess;
-  FitOptions fit;                     // poles, zeros, delay; ignored structure-wise when `orders` is set
-  std::optional<OrderRange> orders;   // --orders 1:4
+  FitOptions fit;                    // poles, zeros, delay; ignored structure-wise when `orders` is set
+  std::optional<OrderRange> orders;  // --orders 1:4
   ResidualTestOptions residuals;
   FrfOptions frf;
   // A parameter whose 1-sigma is above this share of its value is reported as poorly determined.
@@ -50,18 +51,18 @@ struct PhysicalForm {
 };
 
 struct IdentifyResult {
-  std::string source;                       // estimation file
+  std::string source;  // estimation file
   PreprocessResult estimation;
   std::optional<PreprocessResult> validation;
   std::string validation_source;
   FitResult fit;
-  FitMetrics metrics;                       // on the estimation data
+  FitMetrics metrics;  // on the estimation data
   std::optional<FitMetrics> validation_metrics;
-  Eigen::VectorXd validation_y_sim;         // the model on the validation data (empty if none)
-  ResidualTestResult residuals;             // e = y - y_sim on the estimation data
+  Eigen::VectorXd validation_y_sim;              // the model on the validation data (empty if none)
+  ResidualTestResult residuals;                  // e = y - y_sim on the estimation data
   std::optional<FrequencyResponseEstimate> frf;  // nullopt when the record is too short
   std::optional<OrderSelectionResult> order_selection;
-  std::optional<PhysicalForm> physical;     // 2 poles, 0 zeros only
+  std::optional<PhysicalForm> physical;  // 2 poles, 0 zeros only
   // Levels in the units of the log (preprocessing's start value plus the fitted remainder) when the
   // fit estimated them (--offset estimate), with their 1-sigma; else the offsets removed.
   double y_level = 0.0, y_level_std = 0.0;
@@ -70,10 +71,10 @@ struct IdentifyResult {
   // How the +-1 sigma were computed: "white" (sigma^2 (J^T J)^-1, residuals white) or the sandwich
   // form for coloured residuals (covariance.hpp), with its lag window.
   std::string covariance_method;
-  std::string validation_note;              // what the validation replay estimated (own levels, x0)
-  Eigen::VectorXd validation_nuisance;      // its values, named validation_nuisance_names
+  std::string validation_note;          // what the validation replay estimated (own levels, x0)
+  Eigen::VectorXd validation_nuisance;  // its values, named validation_nuisance_names
   std::vector<std::string> validation_nuisance_names;
-  std::vector<std::string> warnings;        // preprocessing, fit and judgement warnings, one line each
+  std::vector<std::string> warnings;  // preprocessing, fit and judgement warnings, one line each
 
   // The stdout block: G(s) with each coefficient +- sigma, poles, natural frequency and damping, DC gain,
   // physical form, fit %, metrics, residual verdict, warnings.
@@ -85,8 +86,7 @@ struct IdentifyResult {
 // Errors: those of preprocess() (kBadData, kTooFewSamples, kNotExcited; messages name the file and line),
 // of fit_transfer_function() / select_order(), kInvalidOptions, and kNoAcceptableModel (the fit did
 // not converge, or its fit % is below min_fit_percent; the message gives the reason on one line).
-Result<IdentifyResult> identify(const Signals& estimation, const Signals* validation,
-                                const IdentifyOptions& options);
+Result<IdentifyResult> identify(const Signals& estimation, const Signals* validation, const IdentifyOptions& options);
 
 // "0.6945 s + 1.2" style text of a polynomial in descending powers of s.
 std::string polynomial_text(const Eigen::VectorXd& p, const char* var = "s");

@@ -28,8 +28,7 @@ class OutputErrorCost final : public ceres::CostFunction {
     mutable_parameter_block_sizes()->push_back(p);
   }
 
-  bool Evaluate(double const* const* parameters, double* residuals,
-                double** jacobians) const override {
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     const int p = sim_->structure().num_parameters();
     const bool want_jac = jacobians != nullptr && jacobians[0] != nullptr;
     double ssr = 0.0;
@@ -50,10 +49,8 @@ class OutputErrorCost final : public ceres::CostFunction {
     const Eigen::VectorXd lam = eig.eigenvalues().cwiseMax(floor);
     const Eigen::MatrixXd& v = eig.eigenvectors();
     // J~ = Lambda^1/2 V^T D^-1, r~_top = Lambda^-1/2 V^T D J^T r.
-    const Eigen::MatrixXd jt =
-        lam.cwiseSqrt().asDiagonal() * v.transpose() * d.cwiseInverse().asDiagonal();
-    const Eigen::VectorXd rt =
-        lam.cwiseSqrt().cwiseInverse().asDiagonal() * v.transpose() * (d.asDiagonal() * jtr);
+    const Eigen::MatrixXd jt = lam.cwiseSqrt().asDiagonal() * v.transpose() * d.cwiseInverse().asDiagonal();
+    const Eigen::VectorXd rt = lam.cwiseSqrt().cwiseInverse().asDiagonal() * v.transpose() * (d.asDiagonal() * jtr);
     for (int i = 0; i < p; ++i) residuals[i] = rt(i);
     residuals[p] = std::sqrt(std::max(0.0, ssr - rt.squaredNorm()));
     double* jac = jacobians[0];  // row-major (p + 1) x p
@@ -71,8 +68,8 @@ class OutputErrorCost final : public ceres::CostFunction {
 
 }  // namespace
 
-Result<OeFitResult> fit_output_error(const OeSimulator& sim, const Eigen::VectorXd& y,
-                                     const Eigen::VectorXd& theta0, const OeFitOptions& options) {
+Result<OeFitResult> fit_output_error(const OeSimulator& sim, const Eigen::VectorXd& y, const Eigen::VectorXd& theta0,
+                                     const OeFitOptions& options) {
   const int p = sim.structure().num_parameters();
   if (theta0.size() != p || !theta0.allFinite()) {
     return fail(ErrorCode::kDidNotConverge, "output-error fit: the start is not finite");
@@ -119,8 +116,8 @@ Result<OeFitResult> fit_output_error(const OeSimulator& sim, const Eigen::Vector
   return out;
 }
 
-Result<OeFitResult> fit_output_error(const Dataset& data, const OeStructure& structure,
-                                     const Eigen::VectorXd& theta0, const OeFitOptions& options) {
+Result<OeFitResult> fit_output_error(const Dataset& data, const OeStructure& structure, const Eigen::VectorXd& theta0,
+                                     const OeFitOptions& options) {
   const OeSimulator sim(structure, data.u, data.sample_time_s);
   return fit_output_error(sim, data.y, theta0, options);
 }

@@ -37,14 +37,12 @@ struct OeFitResult {
 
 // Errors: kDidNotConverge (theta0 not stable / not finite, or Ceres failed without any usable
 // iterate).
-Result<OeFitResult> fit_output_error(const Dataset& data, const OeStructure& structure,
-                                     const Eigen::VectorXd& theta0,
+Result<OeFitResult> fit_output_error(const Dataset& data, const OeStructure& structure, const Eigen::VectorXd& theta0,
                                      const OeFitOptions& options = {});
 
 // The same fit on an existing simulator (avoids copying u again when refitting at several
 // starts/delays that share the structure).
-Result<OeFitResult> fit_output_error(const OeSimulator& sim, const Eigen::VectorXd& y,
-                                     const Eigen::VectorXd& theta0,
+Result<OeFitResult> fit_output_error(const OeSimulator& sim, const Eigen::VectorXd& y, const Eigen::VectorXd& theta0,
                                      const OeFitOptions& options = {});
 
 }  // namespace sea::identify

@@ -73,8 +73,8 @@ struct Nuisance {
 // as G = b_N + (B - b_N A) / A: y = c^T x + b_N u with c_r = b_r - b_N a_r, so dy/db_N = u - a^T x
 // and dy/da_i = c^T dx/da_i - b_N x_i.
 template <int N, class Sink>
-bool run(const Discretization& disc, const double* b, int nb, const Nuisance& nu,
-         const Eigen::VectorXd& u, int delay, bool with_jac, Sink&& sink) {
+bool run(const Discretization& disc, const double* b, int nb, const Nuisance& nu, const Eigen::VectorXd& u, int delay,
+         bool with_jac, Sink&& sink) {
   using Vec = std::array<double, N>;
   using Mat = std::array<double, N * N>;  // row-major
   Mat ad{};
@@ -216,17 +216,13 @@ bool run(const Discretization& disc, const double* b, int nb, const Nuisance& nu
 
 // Dispatch on the order with a sink; see run().
 template <class Sink>
-bool run_any(int n, const Discretization& disc, const double* b, int nb, const Nuisance& x0,
-             const Eigen::VectorXd& u, int delay, bool with_jac, Sink&& sink) {
+bool run_any(int n, const Discretization& disc, const double* b, int nb, const Nuisance& x0, const Eigen::VectorXd& u,
+             int delay, bool with_jac, Sink&& sink) {
   switch (n) {
-    case 1:
-      return run<1>(disc, b, nb, x0, u, delay, with_jac, sink);
-    case 2:
-      return run<2>(disc, b, nb, x0, u, delay, with_jac, sink);
-    case 3:
-      return run<3>(disc, b, nb, x0, u, delay, with_jac, sink);
-    default:
-      return run<4>(disc, b, nb, x0, u, delay, with_jac, sink);
+    case 1: return run<1>(disc, b, nb, x0, u, delay, with_jac, sink);
+    case 2: return run<2>(disc, b, nb, x0, u, delay, with_jac, sink);
+    case 3: return run<3>(disc, b, nb, x0, u, delay, with_jac, sink);
+    default: return run<4>(disc, b, nb, x0, u, delay, with_jac, sink);
   }
 }
 
@@ -255,21 +251,12 @@ void run_states(const Discretization& disc, const Eigen::VectorXd& u, int delay,
 }
 
 template <class Sink>
-void run_states_any(int n, const Discretization& disc, const Eigen::VectorXd& u, int delay,
-                    Sink&& sink) {
+void run_states_any(int n, const Discretization& disc, const Eigen::VectorXd& u, int delay, Sink&& sink) {
   switch (n) {
-    case 1:
-      run_states<1>(disc, u, delay, sink);
-      break;
-    case 2:
-      run_states<2>(disc, u, delay, sink);
-      break;
-    case 3:
-      run_states<3>(disc, u, delay, sink);
-      break;
-    default:
-      run_states<4>(disc, u, delay, sink);
-      break;
+    case 1: run_states<1>(disc, u, delay, sink); break;
+    case 2: run_states<2>(disc, u, delay, sink); break;
+    case 3: run_states<3>(disc, u, delay, sink); break;
+    default: run_states<4>(disc, u, delay, sink); break;
   }
 }
 
@@ -329,8 +316,7 @@ lti::TransferFunction theta_to_tf(const OeStructure& s, const Eigen::VectorXd& t
   return g;
 }
 
-Eigen::VectorXd tf_to_theta(const OeStructure& s, const lti::TransferFunction& g,
-                            const Eigen::VectorXd& x0) {
+Eigen::VectorXd tf_to_theta(const OeStructure& s, const lti::TransferFunction& g, const Eigen::VectorXd& x0) {
   assert(g.den.size() == s.poles + 1 && g.den(0) != 0.0);
   Eigen::VectorXd theta = Eigen::VectorXd::Zero(s.num_parameters());
   const double lead = g.den(0);
@@ -364,8 +350,7 @@ Eigen::VectorXd stabilize(const Eigen::VectorXd& den, double min_rate_rad_s) {
   return lti::poly_from_roots(r);
 }
 
-OeSimulator::OeSimulator(const OeStructure& structure, const Eigen::VectorXd& u,
-                         double sample_time_s)
+OeSimulator::OeSimulator(const OeStructure& structure, const Eigen::VectorXd& u, double sample_time_s)
     : structure_(structure), u_(&u), sample_time_s_(sample_time_s) {
   assert(structure_.poles >= 1 && structure_.poles <= 4);
   assert(structure_.zeros >= 0 && structure_.zeros <= structure_.poles);
@@ -421,8 +406,8 @@ bool OeSimulator::simulate(const double* theta, double* y_sim, double* jacobian)
                  structure_.delay_samples, jacobian != nullptr, sink);
 }
 
-bool OeSimulator::accumulate(const double* theta, const Eigen::VectorXd& y, double* ssr,
-                             Eigen::MatrixXd* jtj, Eigen::VectorXd* jtr) const {
+bool OeSimulator::accumulate(const double* theta, const Eigen::VectorXd& y, double* ssr, Eigen::MatrixXd* jtj,
+                             Eigen::VectorXd* jtr) const {
   assert(y.size() == u_->size());
   Prepared prep;
   const bool with_jac = jtj != nullptr && jtr != nullptr;
@@ -493,8 +478,8 @@ Eigen::MatrixXd OeSimulator::basis(const Eigen::VectorXd& den) const {
   return out;
 }
 
-bool OeSimulator::basis_normal_equations(const Eigen::VectorXd& den, const Eigen::VectorXd& y,
-                                         Eigen::MatrixXd* xtx, Eigen::VectorXd* xty) const {
+bool OeSimulator::basis_normal_equations(const Eigen::VectorXd& den, const Eigen::VectorXd& y, Eigen::MatrixXd* xtx,
+                                         Eigen::VectorXd* xty) const {
   const int n = structure_.poles;
   const int nb = structure_.num_b();
   assert(den.size() == n + 1 && y.size() == u_->size() && nb <= n + 1);

@@ -55,8 +55,7 @@ lti::TransferFunction theta_to_tf(const OeStructure& s, const Eigen::VectorXd& t
 
 // theta from a transfer function (normalized to a monic den first; num padded/trimmed to m+1
 // coefficients) and an initial state (zeros when x0 is empty and the structure estimates it).
-Eigen::VectorXd tf_to_theta(const OeStructure& s, const lti::TransferFunction& g,
-                            const Eigen::VectorXd& x0 = {});
+Eigen::VectorXd tf_to_theta(const OeStructure& s, const lti::TransferFunction& g, const Eigen::VectorXd& x0 = {});
 
 // Monic den [1 a_{n-1} ... a_0]: true when every root has a negative real part.
 bool is_stable(const Eigen::VectorXd& den_monic);
@@ -100,8 +99,8 @@ class OeSimulator {
   // With a feedthrough (zeros == poles) the last column is u - a^T x, the derivative by b_n. With
   // estimate_output_level a constant column follows, with estimate_initial_state n columns that
   // span the free response (first row of Ad^k): the solution is [b_asc, (level), (free)].
-  bool basis_normal_equations(const Eigen::VectorXd& den_monic, const Eigen::VectorXd& y,
-                              Eigen::MatrixXd* xtx, Eigen::VectorXd* xty) const;
+  bool basis_normal_equations(const Eigen::VectorXd& den_monic, const Eigen::VectorXd& y, Eigen::MatrixXd* xtx,
+                              Eigen::VectorXd* xty) const;
 
   const OeStructure& structure() const { return structure_; }
   Eigen::Index num_samples() const { return u_->size(); }

@@ -1,12 +1,11 @@
 #include "sea/identify/order_selection.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <limits>
-#include <optional>
-
-#include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "sea/identify/preprocess.hpp"
 #include "sea/lti/simulate.hpp"
@@ -47,8 +46,7 @@ Replay replay_fit(const FitResult& fit, const Dataset& data, bool auto_initial_s
   OeStructure dyn;
   dyn.poles = st.poles;
   dyn.zeros = st.zeros;
-  const Eigen::VectorXd model =
-      fit.theta.size() >= nm ? Eigen::VectorXd(fit.theta.head(nm)) : tf_to_theta(dyn, fit.tf);
+  const Eigen::VectorXd model = fit.theta.size() >= nm ? Eigen::VectorXd(fit.theta.head(nm)) : tf_to_theta(dyn, fit.tf);
 
   // y_sim = y0 + Jn nu exactly (the output is linear in x0, y_level and u_level).
   auto solve = [&](const OeStructure& s, double* ssr) {
@@ -83,10 +81,10 @@ Replay replay_fit(const FitResult& fit, const Dataset& data, bool auto_initial_s
     double ssr1 = 0.0;
     Eigen::VectorXd t1 = solve(s1, &ssr1);
     const double n = static_cast<double>(data.size());
-    const bool take = st.estimate_initial_state && !auto_initial_state
-                          ? true
-                          : n * std::log(ssr0 / std::max(ssr1, 1e-300)) >
-                                (s1.num_parameters() - s0.num_parameters()) * std::log(n);
+    const bool take =
+        st.estimate_initial_state && !auto_initial_state
+            ? true
+            : n * std::log(ssr0 / std::max(ssr1, 1e-300)) > (s1.num_parameters() - s0.num_parameters()) * std::log(n);
     if (take && std::isfinite(ssr1)) {
       theta = t1;
       chosen = s1;
@@ -115,8 +113,8 @@ Eigen::VectorXd simulate_fit(const FitResult& fit, const Dataset& data, bool aut
   return replay_fit(fit, data, auto_initial_state).y_sim;
 }
 
-Result<OrderSelectionResult> select_order(const Dataset& estimation, const Dataset* validation,
-                                          const FitOptions& base, const OrderRange& range) {
+Result<OrderSelectionResult> select_order(const Dataset& estimation, const Dataset* validation, const FitOptions& base,
+                                          const OrderRange& range) {
   if (range.min_poles < 1 || range.max_poles > kMaxPoles || range.min_poles > range.max_poles) {
     return fail(ErrorCode::kInvalidOptions, "orders: expected a range within 1:" + std::to_string(kMaxPoles) +
                                                 ", got " + std::to_string(range.min_poles) + ":" +
@@ -125,8 +123,9 @@ Result<OrderSelectionResult> select_order(const Dataset& estimation, const Datas
   OrderSelectionResult out;
   out.on_validation = validation != nullptr;
   if (!validation) {
-    out.note = "no validation data: ranked on the estimation data (BIC guards against overfitting, a "
-               "separate --validate log does so better)";
+    out.note =
+        "no validation data: ranked on the estimation data (BIC guards against overfitting, a "
+        "separate --validate log does so better)";
   }
   std::string first_error;
   // The delay of the best ranked structure so far starts the next one's delay search: it is the
@@ -154,8 +153,7 @@ Result<OrderSelectionResult> select_order(const Dataset& estimation, const Datas
         s.estimate_input_level = o.estimate_input_level && !o.estimate_initial_state;
         const double N = static_cast<double>(estimation.size());
         const double gauss = N * (std::log(2.0 * std::numbers::pi) + 1.0);
-        o.cost_to_beat =
-            0.5 * N * std::exp((best_criterion - s.num_parameters() * std::log(N) - gauss) / N);
+        o.cost_to_beat = 0.5 * N * std::exp((best_criterion - s.num_parameters() * std::log(N) - gauss) / N);
       }
       if (auto bad = o.validate()) return fail(ErrorCode::kInvalidOptions, *bad);
       auto fit = fit_transfer_function(estimation, o);
@@ -173,8 +171,7 @@ Result<OrderSelectionResult> select_order(const Dataset& estimation, const Datas
       c.estimation = compute_metrics(estimation.y, c.fit.y_sim, p);
       c.criterion = c.estimation.bic;
       if (validation) {
-        c.validation =
-            compute_metrics(validation->y, simulate_fit(c.fit, *validation, base.auto_initial_state), p);
+        c.validation = compute_metrics(validation->y, simulate_fit(c.fit, *validation, base.auto_initial_state), p);
         // On separate data the residuals themselves judge: BIC of the validation residuals is the
         // validation fit (N ln MSE) with the p ln N price of each parameter.
         c.criterion = c.validation->bic;
@@ -192,19 +189,18 @@ Result<OrderSelectionResult> select_order(const Dataset& estimation, const Datas
       out.candidates.push_back(std::move(c));
     }
   }
-  std::stable_sort(out.candidates.begin(), out.candidates.end(),
-                   [](const OrderCandidate& a, const OrderCandidate& b) {
-                     if (a.ranked != b.ranked) return a.ranked;
-                     return a.criterion < b.criterion;
-                   });
+  std::stable_sort(out.candidates.begin(), out.candidates.end(), [](const OrderCandidate& a, const OrderCandidate& b) {
+    if (a.ranked != b.ranked) return a.ranked;
+    return a.criterion < b.criterion;
+  });
   if (!out.candidates.front().ranked) {
     const auto& f = out.candidates.front();
-    return fail(ErrorCode::kDidNotConverge,
-                "orders: no structure gave a converged, stable model (" +
-                    (first_error.empty() ? std::to_string(f.poles) + " poles, " +
-                                               std::to_string(f.zeros) + " zeros: " + f.error
-                                         : first_error) +
-                    ")");
+    return fail(
+        ErrorCode::kDidNotConverge,
+        "orders: no structure gave a converged, stable model (" +
+            (first_error.empty() ? std::to_string(f.poles) + " poles, " + std::to_string(f.zeros) + " zeros: " + f.error
+                                 : first_error) +
+            ")");
   }
   return out;
 }
@@ -212,8 +208,8 @@ Result<OrderSelectionResult> select_order(const Dataset& estimation, const Datas
 std::string OrderSelectionResult::table() const {
   std::string s;
   char line[200];
-  std::snprintf(line, sizeof line, "  %-5s %-5s %-5s %-9s %10s %10s %14s %14s\n", "poles", "zeros",
-                "delay", "converged", "fit % est", on_validation ? "fit % val" : "", "AIC", "BIC");
+  std::snprintf(line, sizeof line, "  %-5s %-5s %-5s %-9s %10s %10s %14s %14s\n", "poles", "zeros", "delay",
+                "converged", "fit % est", on_validation ? "fit % val" : "", "AIC", "BIC");
   s += line;
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     const auto& c = candidates[i];
@@ -224,9 +220,9 @@ std::string OrderSelectionResult::table() const {
     }
     char val[16] = "";
     if (c.validation) std::snprintf(val, sizeof val, "%.2f", c.validation->fit_percent);
-    std::snprintf(line, sizeof line, "  %-5d %-5d %-5d %-9s %10.2f %10s %14.1f %14.1f", c.poles,
-                  c.zeros, c.fit.delay_samples, c.fit.converged ? "yes" : "no",
-                  c.estimation.fit_percent, val, c.estimation.aic, c.estimation.bic);
+    std::snprintf(line, sizeof line, "  %-5d %-5d %-5d %-9s %10.2f %10s %14.1f %14.1f", c.poles, c.zeros,
+                  c.fit.delay_samples, c.fit.converged ? "yes" : "no", c.estimation.fit_percent, val, c.estimation.aic,
+                  c.estimation.bic);
     s += line;
     if (i == 0) s += "  <- best (BIC)";
     if (!c.ranked) s += "  not ranked: " + c.error;

@@ -30,18 +30,18 @@ struct OrderCandidate {
   int poles = 0;
   int zeros = 0;
   bool ok = false;
-  bool ranked = false;                 // converged and stable: eligible to be chosen
-  std::string error;                   // when !ok, or why it was not ranked
-  FitResult fit;                       // when ok
-  FitMetrics estimation;               // on the estimation data
+  bool ranked = false;                   // converged and stable: eligible to be chosen
+  std::string error;                     // when !ok, or why it was not ranked
+  FitResult fit;                         // when ok
+  FitMetrics estimation;                 // on the estimation data
   std::optional<FitMetrics> validation;  // on the validation data, when given
-  double criterion = 0.0;              // BIC on validation data if given, else on estimation data
+  double criterion = 0.0;                // BIC on validation data if given, else on estimation data
 };
 
 struct OrderSelectionResult {
   std::vector<OrderCandidate> candidates;  // best first
   bool on_validation = false;
-  std::string note;                        // e.g. "no validation data: ranked on the estimation data"
+  std::string note;  // e.g. "no validation data: ranked on the estimation data"
 
   const OrderCandidate& best() const { return candidates.front(); }
   // A table: poles, zeros, fit % (estimation, validation), AIC, BIC, the best marked.
@@ -51,10 +51,10 @@ struct OrderSelectionResult {
 // A fitted model replayed on another data set.
 struct Replay {
   Eigen::VectorXd y_sim;
-  OeStructure structure;        // the fit's dynamics and delay, this data set's nuisance parameters
-  Eigen::VectorXd nuisance;     // x0, y_level, u_level of this data set (structure's order)
+  OeStructure structure;     // the fit's dynamics and delay, this data set's nuisance parameters
+  Eigen::VectorXd nuisance;  // x0, y_level, u_level of this data set (structure's order)
   std::vector<std::string> names;
-  std::string note;             // what was estimated on this data set, one line
+  std::string note;  // what was estimated on this data set, one line
 };
 
 // Simulates a fitted model on a data set with that data set's OWN levels and initial state, as
@@ -66,12 +66,11 @@ struct Replay {
 Replay replay_fit(const FitResult& fit, const Dataset& data, bool auto_initial_state);
 
 // The same, y_sim only.
-Eigen::VectorXd simulate_fit(const FitResult& fit, const Dataset& data,
-                             bool auto_initial_state = false);
+Eigen::VectorXd simulate_fit(const FitResult& fit, const Dataset& data, bool auto_initial_state = false);
 
 // Errors: kInvalidOptions (range empty or outside 1..kMaxPoles, or base.validate() fails for a
 // structure), kDidNotConverge when no structure could be fitted (the message carries the first error).
-Result<OrderSelectionResult> select_order(const Dataset& estimation, const Dataset* validation,
-                                          const FitOptions& base, const OrderRange& range);
+Result<OrderSelectionResult> select_order(const Dataset& estimation, const Dataset* validation, const FitOptions& base,
+                                          const OrderRange& range);
 
 }  // namespace sea::identify

@@ -39,14 +39,10 @@ Eigen::Index rest_samples(const Eigen::VectorXd& u) {
 
 const char* offset_name(OffsetRemoval offset) {
   switch (offset) {
-    case OffsetRemoval::kEstimate:
-      return "estimate";
-    case OffsetRemoval::kMean:
-      return "mean";
-    case OffsetRemoval::kInitial:
-      return "initial";
-    case OffsetRemoval::kNone:
-      return "none";
+    case OffsetRemoval::kEstimate: return "estimate";
+    case OffsetRemoval::kMean: return "mean";
+    case OffsetRemoval::kInitial: return "initial";
+    case OffsetRemoval::kNone: return "none";
   }
   return "none";
 }
@@ -113,14 +109,13 @@ Result<PreprocessResult> preprocess(const Signals& s, const PreprocessOptions& o
   const std::string src = s.source.empty() ? std::string("data") : s.source;
   const std::size_t n = s.t.size();
   if (s.u.size() != n || s.y.size() != n || (!s.seq.empty() && s.seq.size() != n)) {
-    return fail(ErrorCode::kBadData, src + ": t, u, y (and seq) must have the same length; got " +
-                                         std::to_string(n) + ", " + std::to_string(s.u.size()) + ", " +
-                                         std::to_string(s.y.size()));
+    return fail(ErrorCode::kBadData, src + ": t, u, y (and seq) must have the same length; got " + std::to_string(n) +
+                                         ", " + std::to_string(s.u.size()) + ", " + std::to_string(s.y.size()));
   }
   if (n < 2) {
-    return fail(ErrorCode::kTooFewSamples, (n == 1 ? at(s, 0) : src) + ": the log ends after " +
-                                               std::to_string(n) + " samples; at least " +
-                                               std::to_string(options.min_samples) + " are needed");
+    return fail(ErrorCode::kTooFewSamples, (n == 1 ? at(s, 0) : src) + ": the log ends after " + std::to_string(n) +
+                                               " samples; at least " + std::to_string(options.min_samples) +
+                                               " are needed");
   }
   for (std::size_t i = 0; i < n; ++i) {
     const double vals[] = {s.t[i], s.u[i], s.y[i]};
@@ -143,19 +138,18 @@ Result<PreprocessResult> preprocess(const Signals& s, const PreprocessOptions& o
   if (!s.seq.empty()) {
     const double step = s.seq[1] - s.seq[0];
     if (!(step >= 1.0)) {
-      return fail(ErrorCode::kBadData, at(s, 1) + ": seq does not increase (" + num(s.seq[1]) + " after " +
-                                           num(s.seq[0]) + ")");
+      return fail(ErrorCode::kBadData,
+                  at(s, 1) + ": seq does not increase (" + num(s.seq[1]) + " after " + num(s.seq[0]) + ")");
     }
     for (std::size_t i = 1; i < n; ++i) {
       const double d = s.seq[i] - s.seq[i - 1];
       if (d != step) {
         if (d > step) {
-          return fail(ErrorCode::kBadData,
-                      at(s, i) + ": sequence gap, seq jumps from " + num(s.seq[i - 1]) + " to " +
-                          num(s.seq[i]) + " (" + num(d / step - 1.0) + " samples lost)");
+          return fail(ErrorCode::kBadData, at(s, i) + ": sequence gap, seq jumps from " + num(s.seq[i - 1]) + " to " +
+                                               num(s.seq[i]) + " (" + num(d / step - 1.0) + " samples lost)");
         }
-        return fail(ErrorCode::kBadData, at(s, i) + ": seq out of order (" + num(s.seq[i]) + " after " +
-                                             num(s.seq[i - 1]) + ")");
+        return fail(ErrorCode::kBadData,
+                    at(s, i) + ": seq out of order (" + num(s.seq[i]) + " after " + num(s.seq[i - 1]) + ")");
       }
     }
   }
@@ -164,9 +158,8 @@ Result<PreprocessResult> preprocess(const Signals& s, const PreprocessOptions& o
   for (std::size_t i = 1; i < n; ++i) {
     const double step = s.t[i] - s.t[i - 1];
     if (std::abs(step - dt) > options.time_tolerance * dt) {
-      return fail(ErrorCode::kBadData, at(s, i) + ": non-uniform time step " + num(step) + " s (mean step " +
-                                           num(dt) + " s, tolerance " + num(100.0 * options.time_tolerance) +
-                                           " %)");
+      return fail(ErrorCode::kBadData, at(s, i) + ": non-uniform time step " + num(step) + " s (mean step " + num(dt) +
+                                           " s, tolerance " + num(100.0 * options.time_tolerance) + " %)");
     }
   }
   // 4. Trim, then enough samples.
@@ -176,8 +169,8 @@ Result<PreprocessResult> preprocess(const Signals& s, const PreprocessOptions& o
   if (kept < static_cast<std::size_t>(options.min_samples)) {
     return fail(ErrorCode::kTooFewSamples,
                 at(s, n - 1) + ": the log ends after " + std::to_string(kept) + " samples" +
-                    (first > 0 ? " (after trimming " + num(options.trim_s) + " s)" : std::string()) +
-                    "; at least " + std::to_string(options.min_samples) + " are needed");
+                    (first > 0 ? " (after trimming " + num(options.trim_s) + " s)" : std::string()) + "; at least " +
+                    std::to_string(options.min_samples) + " are needed");
   }
   PreprocessResult out;
   out.first_sample = static_cast<int>(first);
@@ -191,8 +184,8 @@ Result<PreprocessResult> preprocess(const Signals& s, const PreprocessOptions& o
   const double umax = d.u.maxCoeff();
   const double umin = d.u.minCoeff();
   if (umax - umin <= 1e-12 * std::max(1.0, std::abs(umax))) {
-    return fail(ErrorCode::kNotExcited, at(s, first) + ": input u is constant (" + num(umin) +
-                                            ") over the whole record; nothing to identify");
+    return fail(ErrorCode::kNotExcited,
+                at(s, first) + ": input u is constant (" + num(umin) + ") over the whole record; nothing to identify");
   }
   out.excitation = excitation(d.u, dt);
   if (out.excitation.peak_fraction > kSingleFrequencyFraction) {
@@ -216,13 +209,13 @@ Result<PreprocessResult> preprocess(const Signals& s, const PreprocessOptions& o
       out.u_offset = d.u(0);
       out.y_offset = d.y.head(out.rest_samples).mean();
       if (out.rest_samples == 1) {
-        out.warnings.push_back("offset 'initial': the input changes at the first sample, so the output "
-                               "offset is y[0] alone (noisy); a settle period before the excitation helps");
+        out.warnings.push_back(
+            "offset 'initial': the input changes at the first sample, so the output "
+            "offset is y[0] alone (noisy); a settle period before the excitation helps");
       }
       break;
     }
-    case OffsetRemoval::kNone:
-      break;
+    case OffsetRemoval::kNone: break;
   }
   d.u.array() -= out.u_offset;
   d.y.array() -= out.y_offset;

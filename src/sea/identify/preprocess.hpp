@@ -26,9 +26,9 @@ namespace sea::identify {
 // The signals of one log, as read (sea::io::LogSignals carries the same fields).
 struct Signals {
   std::vector<double> t, u, y;
-  std::vector<double> seq;   // empty: no sequence column
-  std::vector<int> lines;    // file line of each sample (empty: messages give the sample index instead)
-  std::string source;        // file name for messages
+  std::vector<double> seq;  // empty: no sequence column
+  std::vector<int> lines;   // file line of each sample (empty: messages give the sample index instead)
+  std::string source;       // file name for messages
 };
 
 enum class OffsetRemoval {
@@ -59,19 +59,19 @@ struct PreprocessOptions {
 
 // Power spread of a signal (see excitation()).
 struct Excitation {
-  double band_lo_hz = 0.0;  // 5 % of the input power (DC excluded) lies below this frequency
-  double band_hi_hz = 0.0;  // 95 % lies below this one
+  double band_lo_hz = 0.0;     // 5 % of the input power (DC excluded) lies below this frequency
+  double band_hi_hz = 0.0;     // 95 % lies below this one
   double peak_fraction = 0.0;  // share of the power in the window's main lobe at the strongest frequency
   double peak_hz = 0.0;
 };
 
 struct PreprocessResult {
   Dataset data;
-  double u_offset = 0.0;       // subtracted from u
-  double y_offset = 0.0;       // subtracted from y
-  int trimmed_samples = 0;     // dropped by trim_s
-  int first_sample = 0;        // index into the raw signals of data sample 0
-  int rest_samples = 0;        // samples before u first changes (1: the input moves at once)
+  double u_offset = 0.0;    // subtracted from u
+  double y_offset = 0.0;    // subtracted from y
+  int trimmed_samples = 0;  // dropped by trim_s
+  int first_sample = 0;     // index into the raw signals of data sample 0
+  int rest_samples = 0;     // samples before u first changes (1: the input moves at once)
   Excitation excitation;
   std::vector<std::string> warnings;
 };

@@ -1,11 +1,10 @@
 #include "sea/identify/residual_tests.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <cstdio>
-
-#include <Eigen/Eigenvalues>
 
 namespace sea::identify {
 namespace {

@@ -20,9 +20,8 @@
 // r_ee(0) = 1 is not tested.
 #pragma once
 
-#include <string>
-
 #include <Eigen/Dense>
+#include <string>
 
 namespace sea::identify {
 
@@ -33,18 +32,18 @@ struct ResidualTestOptions {
 
 struct ResidualTestResult {
   int max_lag = 25;
-  double bound = 0.0;                // z / sqrt(N)
-  Eigen::VectorXd autocorrelation;   // r_ee(k), k = 0 .. max_lag
-  Eigen::VectorXd cross_correlation; // r_eu(k), k = -max_lag .. max_lag (index k + max_lag)
-  double autocorrelation_max = 0.0;  // max |r_ee(k)|, k >= 1
+  double bound = 0.0;                 // z / sqrt(N)
+  Eigen::VectorXd autocorrelation;    // r_ee(k), k = 0 .. max_lag
+  Eigen::VectorXd cross_correlation;  // r_eu(k), k = -max_lag .. max_lag (index k + max_lag)
+  double autocorrelation_max = 0.0;   // max |r_ee(k)|, k >= 1
   double cross_correlation_max = 0.0;
-  int autocorrelation_outside = 0;   // lags outside the band
+  int autocorrelation_outside = 0;  // lags outside the band
   int cross_correlation_outside = 0;
-  double portmanteau_q = 0.0;        // N sum r_ee(k)^2, k = 1..max_lag
-  double portmanteau_limit = 0.0;    // 99 % point of chi^2(max_lag)
-  double cross_chi2 = 0.0;           // N r_eu' R_u^+ r_eu
-  int cross_chi2_dof = 0;            // rank of R_u used
-  double cross_chi2_limit = 0.0;     // 99 % point of chi^2(dof)
+  double portmanteau_q = 0.0;      // N sum r_ee(k)^2, k = 1..max_lag
+  double portmanteau_limit = 0.0;  // 99 % point of chi^2(max_lag)
+  double cross_chi2 = 0.0;         // N r_eu' R_u^+ r_eu
+  int cross_chi2_dof = 0;          // rank of R_u used
+  double cross_chi2_limit = 0.0;   // 99 % point of chi^2(dof)
   bool autocorrelation_pass = true;
   bool cross_correlation_pass = true;
 

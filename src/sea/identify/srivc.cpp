@@ -58,8 +58,7 @@ FilterMatrices filter_matrices(const Eigen::VectorXd& den, double t) {
 }
 
 template <int N>
-inline void step_filter(const FilterMatrices& f, std::array<double, N>* z, double w, double dw,
-                        bool zoh) {
+inline void step_filter(const FilterMatrices& f, std::array<double, N>* z, double w, double dw, bool zoh) {
   std::array<double, N> zn;
   for (int r = 0; r < N; ++r) {
     double s = zoh ? f.g0[r] * w : f.g1[r] * w + f.g2[r] * dw;
@@ -80,8 +79,8 @@ struct Normal {
 };
 
 template <int N>
-Normal accumulate(const FilterMatrices& f, const Eigen::VectorXd& y, const Eigen::VectorXd& u,
-                  int delay, int m, const double* b_asc) {
+Normal accumulate(const FilterMatrices& f, const Eigen::VectorXd& y, const Eigen::VectorXd& u, int delay, int m,
+                  const double* b_asc) {
   const int p = N + m + 1;
   const bool iv = b_asc != nullptr;
   std::array<double, N> zy{}, zu{}, zx{}, xs{};
@@ -122,17 +121,13 @@ Normal accumulate(const FilterMatrices& f, const Eigen::VectorXd& y, const Eigen
   return Normal{lhs, rhs, norm2};
 }
 
-Normal accumulate_n(int n, const FilterMatrices& f, const Eigen::VectorXd& y,
-                    const Eigen::VectorXd& u, int delay, int m, const double* b_asc) {
+Normal accumulate_n(int n, const FilterMatrices& f, const Eigen::VectorXd& y, const Eigen::VectorXd& u, int delay,
+                    int m, const double* b_asc) {
   switch (n) {
-    case 1:
-      return accumulate<1>(f, y, u, delay, m, b_asc);
-    case 2:
-      return accumulate<2>(f, y, u, delay, m, b_asc);
-    case 3:
-      return accumulate<3>(f, y, u, delay, m, b_asc);
-    default:
-      return accumulate<4>(f, y, u, delay, m, b_asc);
+    case 1: return accumulate<1>(f, y, u, delay, m, b_asc);
+    case 2: return accumulate<2>(f, y, u, delay, m, b_asc);
+    case 3: return accumulate<3>(f, y, u, delay, m, b_asc);
+    default: return accumulate<4>(f, y, u, delay, m, b_asc);
   }
 }
 
@@ -144,10 +139,9 @@ Result<Eigen::VectorXd> solve_normal(const Normal& eq) {
   for (Eigen::Index j = 0; j < p; ++j) {
     const double nrm2 = eq.norm2(j);
     if (!(nrm2 > 0.0) || !std::isfinite(nrm2)) {
-      return fail(
-          ErrorCode::kNumerical,
-          "initial estimate: a regressor is zero or not finite (the input does not excite the "
-          "model structure)");
+      return fail(ErrorCode::kNumerical,
+                  "initial estimate: a regressor is zero or not finite (the input does not excite the "
+                  "model structure)");
     }
     scale(j) = 1.0 / std::sqrt(nrm2);
   }
@@ -162,8 +156,7 @@ Result<Eigen::VectorXd> solve_normal(const Normal& eq) {
   }
   Eigen::VectorXd theta = scale.asDiagonal() * qr.solve(rhs);
   if (!theta.allFinite()) {
-    return fail(ErrorCode::kNumerical,
-                "initial estimate: the regression produced non-finite values");
+    return fail(ErrorCode::kNumerical, "initial estimate: the regression produced non-finite values");
   }
   return theta;
 }
@@ -180,10 +173,10 @@ std::optional<Error> check_sizes(const Dataset& data, int poles, int zeros, int 
   assert(data.u.size() == data.y.size() && data.sample_time_s > 0.0);
   const Eigen::Index need = 10 * static_cast<Eigen::Index>(poles + zeros + 1);
   if (data.size() - delay < need) {
-    return Error{ErrorCode::kTooFewSamples,
-                 "initial estimate: " + std::to_string(data.size()) + " samples with a delay of " +
-                     std::to_string(delay) + " leave fewer than " + std::to_string(need) + " for " +
-                     std::to_string(poles + zeros + 1) + " parameters"};
+    return Error{ErrorCode::kTooFewSamples, "initial estimate: " + std::to_string(data.size()) +
+                                                " samples with a delay of " + std::to_string(delay) +
+                                                " leave fewer than " + std::to_string(need) + " for " +
+                                                std::to_string(poles + zeros + 1) + " parameters"};
   }
   if (data.u.cwiseAbs().maxCoeff() == 0.0) {
     return Error{ErrorCode::kNotExcited, "initial estimate: the input is zero"};
@@ -209,8 +202,8 @@ double default_filter_cutoff_rad_s(const Dataset& data) {
   return std::clamp(w, std::min(lo, hi), hi);
 }
 
-Eigen::MatrixXd state_variable_filter(const Eigen::VectorXd& w, const Eigen::VectorXd& den,
-                                      double sample_time_s, bool zoh) {
+Eigen::MatrixXd state_variable_filter(const Eigen::VectorXd& w, const Eigen::VectorXd& den, double sample_time_s,
+                                      bool zoh) {
   const int n = static_cast<int>(den.size()) - 1;
   assert(n >= 1 && n <= 4 && den(0) == 1.0);
   const int size = zoh ? n + 1 : n + 2;
@@ -246,8 +239,7 @@ Eigen::MatrixXd state_variable_filter(const Eigen::VectorXd& w, const Eigen::Vec
     std::array<double, 4> xn{};
     for (int r = 0; r < n; ++r) {
       double s = g1[static_cast<size_t>(r)] * wk + g2[static_cast<size_t>(r)] * dw;
-      for (int c = 0; c < n; ++c)
-        s += phi[static_cast<size_t>(r * 4 + c)] * x[static_cast<size_t>(c)];
+      for (int c = 0; c < n; ++c) s += phi[static_cast<size_t>(r * 4 + c)] * x[static_cast<size_t>(c)];
       xn[static_cast<size_t>(r)] = s;
     }
     x = xn;
@@ -255,22 +247,21 @@ Eigen::MatrixXd state_variable_filter(const Eigen::VectorXd& w, const Eigen::Vec
   return out;
 }
 
-Result<SrivcResult> srivc(const Dataset& data, int poles, int zeros, int delay_samples,
-                          const SrivcOptions& options) {
+Result<SrivcResult> srivc(const Dataset& data, int poles, int zeros, int delay_samples, const SrivcOptions& options) {
   if (auto err = check_sizes(data, poles, zeros, delay_samples)) return std::unexpected(*err);
   const int n = poles;
   const int m = zeros;
   const double t = data.sample_time_s;
-  const double lambda = options.filter_cutoff_rad_s > 0.0 ? options.filter_cutoff_rad_s
-                                                          : default_filter_cutoff_rad_s(data);
+  const double lambda =
+      options.filter_cutoff_rad_s > 0.0 ? options.filter_cutoff_rad_s : default_filter_cutoff_rad_s(data);
   // The slowest pole the record can show: one cycle over the record. Mirrored poles keep at least
   // this rate.
   const double min_rate = 2.0 * std::numbers::pi / (static_cast<double>(data.size()) * t) * 0.1;
 
   SrivcResult result;
   result.filter_cutoff_rad_s = lambda;
-  auto ls = solve_normal(accumulate_n(n, filter_matrices(binomial_den(n, lambda), t), data.y,
-                                      data.u, delay_samples, m, nullptr));
+  auto ls = solve_normal(
+      accumulate_n(n, filter_matrices(binomial_den(n, lambda), t), data.y, data.u, delay_samples, m, nullptr));
   if (!ls) return std::unexpected(ls.error());
   Eigen::VectorXd theta = *ls;
 
@@ -283,8 +274,7 @@ Result<SrivcResult> srivc(const Dataset& data, int poles, int zeros, int delay_s
     }
     std::array<double, 4> b_asc{};
     for (int j = 0; j <= m; ++j) b_asc[static_cast<size_t>(j)] = theta(m - j);
-    auto iv = solve_normal(
-        accumulate_n(n, filter_matrices(den, t), data.y, data.u, delay_samples, m, b_asc.data()));
+    auto iv = solve_normal(accumulate_n(n, filter_matrices(den, t), data.y, data.u, delay_samples, m, b_asc.data()));
     if (!iv) break;  // keep the last good estimate
     const double change = (*iv - theta).norm() / std::max(theta.norm(), 1e-300);
     theta = *iv;
@@ -311,8 +301,7 @@ Result<int> estimate_delay_svf(const Dataset& data, int poles, int zeros, int ma
   const int m = zeros;
   const int p = n + m + 1;
   const int big_d = max_delay_samples;
-  const double lambda =
-      filter_cutoff_rad_s > 0.0 ? filter_cutoff_rad_s : default_filter_cutoff_rad_s(data);
+  const double lambda = filter_cutoff_rad_s > 0.0 ? filter_cutoff_rad_s : default_filter_cutoff_rad_s(data);
   const Eigen::VectorXd den_f = binomial_den(n, lambda);
   // Filtered input derivatives for every sample (the lags need them); the filtered output is
   // produced on the fly. The sums use every stride-th row from big_d on: the equation holds row by
@@ -341,8 +330,7 @@ Result<int> estimate_delay_svf(const Dataset& data, int poles, int zeros, int ma
         }
         yrow[static_cast<size_t>(N)] = top;
         for (int i = 0; i <= N; ++i) {
-          for (int l = 0; l <= N; ++l)
-            yty(i, l) += yrow[static_cast<size_t>(i)] * yrow[static_cast<size_t>(l)];
+          for (int l = 0; l <= N; ++l) yty(i, l) += yrow[static_cast<size_t>(i)] * yrow[static_cast<size_t>(l)];
         }
         for (int j = 0; j <= m; ++j) {
           const double* col = uf.col(j).data() + k;  // col[-d] = uf_j(k - d)
@@ -358,18 +346,10 @@ Result<int> estimate_delay_svf(const Dataset& data, int poles, int zeros, int ma
     }
   };
   switch (n) {
-    case 1:
-      run.template operator()<1>();
-      break;
-    case 2:
-      run.template operator()<2>();
-      break;
-    case 3:
-      run.template operator()<3>();
-      break;
-    default:
-      run.template operator()<4>();
-      break;
+    case 1: run.template operator()<1>(); break;
+    case 2: run.template operator()<2>(); break;
+    case 3: run.template operator()<3>(); break;
+    default: run.template operator()<4>(); break;
   }
 
   int best = 0;

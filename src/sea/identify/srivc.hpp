@@ -24,18 +24,16 @@
 namespace sea::identify {
 
 struct SrivcOptions {
-  int max_iterations = 8;   // IV passes after the least-squares pass
-  double tolerance = 1e-7;  // stop when the relative change of theta is below this
-  double filter_cutoff_rad_s =
-      0.0;  // lambda of the first filter; 0: from the input's RMS frequency
+  int max_iterations = 8;            // IV passes after the least-squares pass
+  double tolerance = 1e-7;           // stop when the relative change of theta is below this
+  double filter_cutoff_rad_s = 0.0;  // lambda of the first filter; 0: from the input's RMS frequency
 };
 
 struct SrivcResult {
   lti::TransferFunction tf;  // den monic, stable (see stabilized)
   int iterations = 0;        // IV passes run
   bool converged = false;
-  bool stabilized =
-      false;  // an estimate had unstable poles and was mirrored into the left half plane
+  bool stabilized = false;  // an estimate had unstable poles and was mirrored into the left half plane
   double filter_cutoff_rad_s = 0.0;
 };
 
@@ -51,8 +49,8 @@ Result<int> estimate_delay_svf(const Dataset& data, int poles, int zeros, int ma
 
 // The state-variable filter: column i of the result is s^i / A(s) applied to w (i = 0..n), A monic
 // and stable, zero initial state, w held (zoh = true) or linearly interpolated between samples.
-Eigen::MatrixXd state_variable_filter(const Eigen::VectorXd& w, const Eigen::VectorXd& den_monic,
-                                      double sample_time_s, bool zoh);
+Eigen::MatrixXd state_variable_filter(const Eigen::VectorXd& w, const Eigen::VectorXd& den_monic, double sample_time_s,
+                                      bool zoh);
 
 // The default lambda: the RMS angular frequency of u (from its sample differences), clamped to
 // [20 pi / (N T), 0.2 pi / T].

@@ -51,8 +51,7 @@ class Fields {
     if (!obj_.contains(key)) return {};
     const json& v = obj_.at(key);
     if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi) {
-      return bad(key, "expected an integer " + std::to_string(lo) + ".." + std::to_string(hi) +
-                          ", got " + v.dump());
+      return bad(key, "expected an integer " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + v.dump());
     }
     *out = static_cast<Int>(v.get<long long>());
     return {};
@@ -114,16 +113,15 @@ Result<ChirpConfig> parse_chirp_config(const std::string& text, const std::strin
   const Fields top(doc, origin, "");
   SEA_TRY(top.only({"format", "version", "chirp", "signals", "link"}));
   if (doc.contains("format") && doc["format"] != kChirpConfigFormat) {
-    return top.bad("format", std::string("expected \"") + kChirpConfigFormat + "\", got " +
-                                 doc["format"].dump());
+    return top.bad("format", std::string("expected \"") + kChirpConfigFormat + "\", got " + doc["format"].dump());
   }
   if (doc.contains("version") && doc["version"] != 1) {
     return top.bad("version", "expected 1, got " + doc["version"].dump());
   }
   auto chirp = top.object("chirp");
   if (!chirp) return std::unexpected(chirp.error());
-  SEA_TRY(chirp->only({"f0_hz", "f1_hz", "duration_s", "amplitude", "offset", "fade_s", "settle_s",
-                       "rate_hz", "decimate", "repeat"}));
+  SEA_TRY(chirp->only(
+      {"f0_hz", "f1_hz", "duration_s", "amplitude", "offset", "fade_s", "settle_s", "rate_hz", "decimate", "repeat"}));
   device::ChirpParams& p = cfg.chirp;
   SEA_TRY(chirp->number("f0_hz", &p.f0_hz));
   SEA_TRY(chirp->number("f1_hz", &p.f1_hz));

@@ -155,8 +155,7 @@ class Reader {
       return out;
     }
     if (exact_size != 0 && v->size() != exact_size) {
-      fail_field(prefix + key, "expected " + std::to_string(exact_size) + " numbers, got " +
-                                   std::to_string(v->size()));
+      fail_field(prefix + key, "expected " + std::to_string(exact_size) + " numbers, got " + std::to_string(v->size()));
       return out;
     }
     for (size_t i = 0; i < v->size(); ++i) {
@@ -197,8 +196,7 @@ class Reader {
   std::optional<Error> error_;
 };
 
-void read_filter(Reader& r, const json& obj, const std::string& key, const std::string& prefix,
-                 device::SosFilter* f) {
+void read_filter(Reader& r, const json& obj, const std::string& key, const std::string& prefix, device::SosFilter* f) {
   const json* j = r.child(obj, key, prefix + key, true);
   if (j == nullptr) return;
   const std::string pre = prefix + key + ".";
@@ -383,8 +381,8 @@ std::string to_json_text(const ControllerDocument& doc) {
   j["format"] = kControllerFormat;
   j["version"] = kControllerVersion;
   j["tool_version"] = doc.tool_version;
-  j["model"] = {{"file", doc.model_file}, {"fnv1a64", doc.model_fnv1a64}, {"num", doc.model_num},
-                {"den", doc.model_den}};
+  j["model"] = {
+      {"file", doc.model_file}, {"fnv1a64", doc.model_fnv1a64}, {"num", doc.model_num}, {"den", doc.model_den}};
   j["design"] = {{"sample_rate_hz", d.sample_rate_hz},
                  {"poles_rad_s", pairs(d.poles_rad_s)},
                  {"k", d.k},
@@ -410,8 +408,7 @@ std::string to_json_text(const ControllerDocument& doc) {
                    {"robust_margin", d.robust_margin},
                    {"noise_gain", d.noise_gain},
                    {"noise_d_e", d.noise_d_e}}}};
-  j["limits"] = {{"u_max", doc.limits.u_max}, {"y_max", doc.limits.y_max},
-                 {"watchdog_ms", doc.limits.watchdog_ms}};
+  j["limits"] = {{"u_max", doc.limits.u_max}, {"y_max", doc.limits.y_max}, {"watchdog_ms", doc.limits.watchdog_ms}};
   j["device_params"] = params_json(doc.params);
   if (doc.has_prediction) {
     const PredictedRun& p = doc.predicted;
@@ -448,8 +445,8 @@ Result<ControllerDocument> parse_controller(const std::string& text, const std::
   }
   const double version = r.number(j, "version", "", true);
   if (r.ok() && version != kControllerVersion) {
-    r.fail_field("version", "expected " + std::to_string(kControllerVersion) + " (this tool's), got " +
-                                json(version).dump());
+    r.fail_field("version",
+                 "expected " + std::to_string(kControllerVersion) + " (this tool's), got " + json(version).dump());
   }
   doc.tool_version = r.text(j, "tool_version", "", false);
   if (const json* m = r.child(j, "model", "model", false)) {
@@ -497,8 +494,8 @@ Result<ControllerDocument> parse_controller(const std::string& text, const std::
     const double wd = r.number(*l, "watchdog_ms", "limits.", false, 100.0);
     if (r.ok() && (wd < device::kMinWatchdogMs || wd > device::kMaxWatchdogMs || wd != std::floor(wd))) {
       // The range SET_LIMITS accepts.
-      r.fail_field("limits.watchdog_ms", "expected an integer " + std::to_string(device::kMinWatchdogMs) +
-                                             ".." + std::to_string(device::kMaxWatchdogMs));
+      r.fail_field("limits.watchdog_ms", "expected an integer " + std::to_string(device::kMinWatchdogMs) + ".." +
+                                             std::to_string(device::kMaxWatchdogMs));
     }
     doc.limits.watchdog_ms = static_cast<int>(wd);
   } else {

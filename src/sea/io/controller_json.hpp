@@ -67,8 +67,8 @@ struct ControllerDesignSummary {
 };
 
 struct ControllerLimits {
-  double u_max = 0.0;   // u units; equals params.u_max
-  double y_max = 0.0;   // y units; equals params.y_max (the device faults above it)
+  double u_max = 0.0;  // u units; equals params.u_max
+  double y_max = 0.0;  // y units; equals params.y_max (the device faults above it)
   int watchdog_ms = 100;
 };
 

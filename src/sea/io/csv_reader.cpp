@@ -21,9 +21,7 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-std::string where(const std::string& path, int line) {
-  return path + " line " + std::to_string(line) + ": ";
-}
+std::string where(const std::string& path, int line) { return path + " line " + std::to_string(line) + ": "; }
 
 // Line (1-based) that contains byte `offset` of `text`.
 int line_of_offset(std::string_view text, std::size_t offset) {
@@ -121,13 +119,13 @@ Result<CsvTable> parse_csv(std::string_view text, const std::string& path, bool 
   CsvTable table;
   table.path = path;
   if (text.find_first_not_of(" \t\r\n") == std::string_view::npos) {
-    return fail(ErrorCode::kParse, where(path, 1) + "empty file; expected a header row (e.g. t,u,y) "
-                                                     "and rows of numbers");
+    return fail(ErrorCode::kParse, where(path, 1) +
+                                       "empty file; expected a header row (e.g. t,u,y) "
+                                       "and rows of numbers");
   }
   const std::size_t bad = first_binary_byte(text.substr(0, kBinaryProbeBytes));
   if (bad != std::string_view::npos) {
-    return fail(ErrorCode::kParse, where(path, line_of_offset(text, bad)) +
-                                       "binary data (byte " + std::to_string(bad) +
+    return fail(ErrorCode::kParse, where(path, line_of_offset(text, bad)) + "binary data (byte " + std::to_string(bad) +
                                        " is not UTF-8 text); expected a CSV log");
   }
 
@@ -146,8 +144,7 @@ Result<CsvTable> parse_csv(std::string_view text, const std::string& path, bool 
           trim(row.substr(start, comma == std::string_view::npos ? row.size() - start : comma - start));
       if (c >= ncols) {
         if (cell.empty() && comma == std::string_view::npos) break;  // a trailing delimiter
-        *error = where(path, line) + "more cells than the " + std::to_string(ncols) +
-                 " columns of the header";
+        *error = where(path, line) + "more cells than the " + std::to_string(ncols) + " columns of the header";
         return false;
       }
       const char* first = cell.data();
@@ -156,8 +153,7 @@ Result<CsvTable> parse_csv(std::string_view text, const std::string& path, bool 
       double value = 0.0;
       const auto [ptr, ec] = std::from_chars(first, last, value);
       if (cell.empty() || ec != std::errc() || ptr != last) {
-        *error = where(path, line) + "column '" + table.header[c] + "': '" + std::string(cell) +
-                 "' is not a number";
+        *error = where(path, line) + "column '" + table.header[c] + "': '" + std::string(cell) + "' is not a number";
         return false;
       }
       if (!std::isfinite(value)) {
@@ -171,8 +167,8 @@ Result<CsvTable> parse_csv(std::string_view text, const std::string& path, bool 
       start = split.after(row, comma);
     }
     if (c != ncols) {
-      *error = where(path, line) + std::to_string(c) + " cells, expected " + std::to_string(ncols) +
-               " as in the header";
+      *error =
+          where(path, line) + std::to_string(c) + " cells, expected " + std::to_string(ncols) + " as in the header";
       return false;
     }
     table.lines.push_back(line);
@@ -200,8 +196,7 @@ Result<CsvTable> parse_csv(std::string_view text, const std::string& path, bool 
       std::size_t start = 0;
       while (true) {
         const std::size_t comma = split.next(row, start);
-        names.push_back(
-            trim(row.substr(start, comma == std::string_view::npos ? row.size() - start : comma - start)));
+        names.push_back(trim(row.substr(start, comma == std::string_view::npos ? row.size() - start : comma - start)));
         if (comma == std::string_view::npos) break;
         start = split.after(row, comma);
       }
@@ -220,12 +215,11 @@ Result<CsvTable> parse_csv(std::string_view text, const std::string& path, bool 
           return fail(ErrorCode::kInvalid, where(path, line) + "empty column name in the header row");
         }
         if (!headerless && looks_numeric(name)) {
-          return fail(ErrorCode::kParse, where(path, line) + "expected a header row of column names, got '" +
-                                             name + "' (a file without a header: pick its columns by number)");
+          return fail(ErrorCode::kParse, where(path, line) + "expected a header row of column names, got '" + name +
+                                             "' (a file without a header: pick its columns by number)");
         }
         if (table.find(name) >= 0) {
-          return fail(ErrorCode::kInvalid,
-                      where(path, line) + "column '" + name + "' appears twice in the header");
+          return fail(ErrorCode::kInvalid, where(path, line) + "column '" + name + "' appears twice in the header");
         }
         table.header.push_back(name);
       }
@@ -335,8 +329,7 @@ Result<LogSignals> select_log(const CsvTable& table, const LogColumns& names) {
   out.path = table.path;
   out.metadata = table.metadata;
   out.lines = table.lines;
-  out.t = p->t >= 0 ? table.columns[static_cast<std::size_t>(p->t)]
-                    : uniform_time(table.rows(), names.sample_time_s);
+  out.t = p->t >= 0 ? table.columns[static_cast<std::size_t>(p->t)] : uniform_time(table.rows(), names.sample_time_s);
   out.u = table.columns[static_cast<std::size_t>(p->u)];
   out.y = table.columns[static_cast<std::size_t>(p->y)];
   if (p->seq >= 0) out.seq = table.columns[static_cast<std::size_t>(p->seq)];
@@ -348,8 +341,8 @@ Result<LogSignals> read_log(const std::string& path, const LogColumns& names) {
   auto is_number = [](const std::string& n) {
     return !n.empty() && n.find_first_not_of("0123456789") == std::string::npos;
   };
-  const bool by_number = (names.sample_time_s > 0.0 || is_number(names.time)) && is_number(names.input) &&
-                         is_number(names.output);
+  const bool by_number =
+      (names.sample_time_s > 0.0 || is_number(names.time)) && is_number(names.input) && is_number(names.output);
   auto table = read_csv(path, by_number);
   if (!table) return std::unexpected(table.error());
   // Check the names on the table, then move the columns out instead of copying them.

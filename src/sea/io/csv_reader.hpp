@@ -27,12 +27,12 @@ namespace sea::io {
 
 // A parsed log, stored by column.
 struct CsvTable {
-  std::string path;                               // as given; used in messages
-  std::map<std::string, std::string> metadata;    // from `# key: value` lines
-  std::vector<std::string> header;                // column names, trimmed
-  std::vector<std::vector<double>> columns;       // columns[c][row], all the same length
-  std::vector<int> lines;                         // 1-based file line of each row
-  int header_line = 0;                            // 1-based file line of the header row
+  std::string path;                             // as given; used in messages
+  std::map<std::string, std::string> metadata;  // from `# key: value` lines
+  std::vector<std::string> header;              // column names, trimmed
+  std::vector<std::vector<double>> columns;     // columns[c][row], all the same length
+  std::vector<int> lines;                       // 1-based file line of each row
+  int header_line = 0;                          // 1-based file line of the header row
 
   std::size_t rows() const { return lines.size(); }
   // Index of the column called `name`, or -1.

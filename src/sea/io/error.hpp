@@ -1,6 +1,7 @@
 // Errors of the io layer: reading and writing the files a person can open (CSV logs, model.json,
 // controller.json, configs). Every message is one line that names the file, and where it applies the line or
-// the JSON field, and what was expected; apps print it as is and exit 3 (bad input file or config; also for kIo, a file that cannot be written).
+// the JSON field, and what was expected; apps print it as is and exit 3 (bad input file or config; also for kIo, a file
+// that cannot be written).
 #pragma once
 
 #include <expected>

@@ -13,9 +13,9 @@
 namespace sea::io {
 
 struct JsonTextError {
-  std::string what;   // nlohmann's message, e.g. "[json.exception.parse_error.101] parse error at line 1, ..."
-  std::size_t byte;   // 1-based, just past the offending character (nlohmann's parse_error::byte)
-  bool syntax;        // true: a parse_error (the text is not JSON); false: e.g. out_of_range.406 (1e99999)
+  std::string what;  // nlohmann's message, e.g. "[json.exception.parse_error.101] parse error at line 1, ..."
+  std::size_t byte;  // 1-based, just past the offending character (nlohmann's parse_error::byte)
+  bool syntax;       // true: a parse_error (the text is not JSON); false: e.g. out_of_range.406 (1e99999)
 };
 
 // Parses all of `text` (trailing non-space is an error) into `out`; nullopt on success.

@@ -41,8 +41,7 @@ Result<void> get_number(const json& obj, const char* key, const std::string& pre
   return {};
 }
 
-Result<void> get_bool(const json& obj, const char* key, const std::string& prefix, const std::string& path,
-                      bool* out) {
+Result<void> get_bool(const json& obj, const char* key, const std::string& prefix, const std::string& path, bool* out) {
   if (!obj.contains(key)) return {};
   const json& v = obj.at(key);
   if (!v.is_boolean()) return bad(path, prefix + key, "expected true or false, got " + v.dump());
@@ -50,8 +49,8 @@ Result<void> get_bool(const json& obj, const char* key, const std::string& prefi
   return {};
 }
 
-Result<void> get_string(const json& obj, const char* key, const std::string& prefix,
-                        const std::string& path, std::string* out) {
+Result<void> get_string(const json& obj, const char* key, const std::string& prefix, const std::string& path,
+                        std::string* out) {
   if (!obj.contains(key)) return {};
   const json& v = obj.at(key);
   if (!v.is_string()) return bad(path, prefix + key, "expected a string, got " + v.dump());
@@ -79,16 +78,15 @@ Result<void> get_vector(const json& obj, const char* key, const std::string& pat
   out->clear();
   for (std::size_t i = 0; i < v.size(); ++i) {
     if (!v[i].is_number()) {
-      return bad(path, std::string(key) + "[" + std::to_string(i) + "]", "expected a number, got " +
-                                                                              v[i].dump());
+      return bad(path, std::string(key) + "[" + std::to_string(i) + "]", "expected a number, got " + v[i].dump());
     }
     out->push_back(v[i].get<double>());
   }
   return {};
 }
 
-#define SEA_TRY(expr)                                   \
-  do {                                                  \
+#define SEA_TRY(expr)                                              \
+  do {                                                             \
     if (auto r_ = (expr); !r_) return std::unexpected(r_.error()); \
   } while (false)
 
@@ -105,8 +103,9 @@ Result<void> validate(const ModelDocument& m, const std::string& path) {
     return bad(path, "den[0]", "must be 1 (monic denominator), got " + num_text(m.den[0]));
   }
   if (m.num.size() > m.den.size()) {
-    return bad(path, "num", std::to_string(m.num.size()) + " coefficients for a denominator of degree " +
-                                std::to_string(m.den.size() - 1) + " (the model must be proper)");
+    return bad(path, "num",
+               std::to_string(m.num.size()) + " coefficients for a denominator of degree " +
+                   std::to_string(m.den.size() - 1) + " (the model must be proper)");
   }
   if (!std::isfinite(m.input_delay_s) || m.input_delay_s < 0.0) {
     return bad(path, "input_delay_s", "must be >= 0, got " + num_text(m.input_delay_s));
@@ -126,9 +125,9 @@ Result<void> validate(const ModelDocument& m, const std::string& path) {
   }
   const auto& is = m.data.initial_state;
   if (is.estimated && is.x0.size() + 1 != m.den.size()) {
-    return bad(path, "data.initial_state.x0",
-               std::to_string(is.x0.size()) + " values, expected " + std::to_string(m.den.size() - 1) +
-                   " (one per pole)");
+    return bad(
+        path, "data.initial_state.x0",
+        std::to_string(is.x0.size()) + " values, expected " + std::to_string(m.den.size() - 1) + " (one per pole)");
   }
   for (std::size_t i = 0; i < is.x0.size(); ++i) {
     if (!std::isfinite(is.x0[i])) return bad(path, "data.initial_state.x0[" + std::to_string(i) + "]", "not finite");
@@ -139,8 +138,8 @@ Result<void> validate(const ModelDocument& m, const std::string& path) {
   const std::size_t p = m.parameters.size();
   if (!m.covariance.empty()) {
     if (m.covariance.size() != p) {
-      return bad(path, "covariance", std::to_string(m.covariance.size()) + " rows, expected " +
-                                         std::to_string(p) + " (one per parameter)");
+      return bad(path, "covariance",
+                 std::to_string(m.covariance.size()) + " rows, expected " + std::to_string(p) + " (one per parameter)");
     }
     for (std::size_t i = 0; i < p; ++i) {
       if (m.covariance[i].size() != p) {
@@ -153,8 +152,7 @@ Result<void> validate(const ModelDocument& m, const std::string& path) {
         }
       }
       if (m.covariance[i][i] < 0.0) {
-        return bad(path, "covariance[" + std::to_string(i) + "][" + std::to_string(i) + "]",
-                   "a variance must be >= 0");
+        return bad(path, "covariance[" + std::to_string(i) + "][" + std::to_string(i) + "]", "a variance must be >= 0");
       }
     }
     for (std::size_t i = 0; i < p; ++i) {
@@ -167,7 +165,7 @@ Result<void> validate(const ModelDocument& m, const std::string& path) {
       }
     }
   }
-  const double metric_values[] = {m.metrics.fit_percent, m.metrics.mse, m.metrics.fpe,
+  const double metric_values[] = {m.metrics.fit_percent, m.metrics.mse,  m.metrics.fpe,
                                   m.metrics.aic,         m.metrics.aicc, m.metrics.bic};
   const char* metric_names[] = {"fit_percent", "mse", "fpe", "aic", "aicc", "bic"};
   for (std::size_t i = 0; i < 6; ++i) {
@@ -218,18 +216,18 @@ json to_json(const ModelDocument& m) {
   j["metrics"] = metrics;
   const auto& pp = m.data.preprocessing;
   const auto& is = m.data.initial_state;
-  j["data"] = {{"file", m.data.file},
-               {"samples", m.data.samples},
-               {"preprocessing",
-                {{"offset", pp.offset}, {"u_offset", pp.u_offset}, {"y_offset", pp.y_offset},
-                 {"u_offset_std", pp.u_offset_std}, {"y_offset_std", pp.y_offset_std},
-                 {"trim_s", pp.trim_s}}},
-               {"initial_state",
-                {{"estimated", is.estimated}, {"x0", is.x0}, {"file", is.file},
-                 {"decision", is.decision}}}};
-  j["method"] = {{"name", m.method.name},
-                 {"iterations", m.method.iterations},
-                 {"converged", m.method.converged}};
+  j["data"] = {
+      {"file", m.data.file},
+      {"samples", m.data.samples},
+      {"preprocessing",
+       {{"offset", pp.offset},
+        {"u_offset", pp.u_offset},
+        {"y_offset", pp.y_offset},
+        {"u_offset_std", pp.u_offset_std},
+        {"y_offset_std", pp.y_offset_std},
+        {"trim_s", pp.trim_s}}},
+      {"initial_state", {{"estimated", is.estimated}, {"x0", is.x0}, {"file", is.file}, {"decision", is.decision}}}};
+  j["method"] = {{"name", m.method.name}, {"iterations", m.method.iterations}, {"converged", m.method.converged}};
   return j;
 }
 
@@ -250,13 +248,14 @@ Result<ModelDocument> parse_model(const std::string& text, const std::string& pa
   if (j.is_discarded()) return fail(ErrorCode::kParse, path + ": not valid JSON");
   if (!j.is_object()) return fail(ErrorCode::kParse, path + ": expected a JSON object at the top level");
   if (!j.contains("format") || j.at("format") != kModelFormat) {
-    return bad(path, "format", std::string("expected \"") + kModelFormat + "\", got " +
-                                   (j.contains("format") ? j.at("format").dump() : std::string("nothing")));
+    return bad(path, "format",
+               std::string("expected \"") + kModelFormat + "\", got " +
+                   (j.contains("format") ? j.at("format").dump() : std::string("nothing")));
   }
-  if (!j.contains("version") || !j.at("version").is_number_integer() ||
-      j.at("version").get<int>() != kModelVersion) {
-    return bad(path, "version", "expected " + std::to_string(kModelVersion) + ", got " +
-                                    (j.contains("version") ? j.at("version").dump() : std::string("nothing")));
+  if (!j.contains("version") || !j.at("version").is_number_integer() || j.at("version").get<int>() != kModelVersion) {
+    return bad(path, "version",
+               "expected " + std::to_string(kModelVersion) + ", got " +
+                   (j.contains("version") ? j.at("version").dump() : std::string("nothing")));
   }
   ModelDocument m;
   SEA_TRY(get_string(j, "tool_version", "", path, &m.tool_version));

@@ -43,7 +43,7 @@ struct ModelParameter {
 struct ModelResidualTests {
   int max_lag = 25;
   double confidence = 0.99;
-  double bound = 0.0;              // 2.58 / sqrt(N)
+  double bound = 0.0;                // 2.58 / sqrt(N)
   double autocorrelation_max = 0.0;  // max |r_ee(k)|, k = 1..max_lag
   bool autocorrelation_pass = true;
   double cross_correlation_max = 0.0;  // max |r_eu(k)|, k = -max_lag..max_lag
@@ -69,10 +69,10 @@ struct ModelPreprocessing {
   // The model reproduces the log as y = G (u - u_offset) + y_offset (simulated from initial_state).
   // With offset "estimate" both are levels estimated in the fit (u_offset: the input at which the
   // system rested before the log), with their 1-sigma; otherwise what was subtracted.
-  double u_offset = 0.0;        // u units
-  double y_offset = 0.0;        // y units
-  double trim_s = 0.0;          // seconds dropped from the start of the log
-  double u_offset_std = 0.0;    // 0 when not estimated
+  double u_offset = 0.0;      // u units
+  double y_offset = 0.0;      // y units
+  double trim_s = 0.0;        // seconds dropped from the start of the log
+  double u_offset_std = 0.0;  // 0 when not estimated
   double y_offset_std = 0.0;
 };
 
@@ -80,10 +80,10 @@ struct ModelPreprocessing {
 // (lti::controllable_canonical), at the first sample after trim_s of `file`: it belongs to that
 // data set only (another log has its own).
 struct ModelInitialState {
-  bool estimated = false;   // false: the model starts at rest (x0 all zero)
-  std::vector<double> x0;   // den degree values when estimated, else empty
-  std::string file;         // the data set it belongs to
-  std::string decision;     // why (automatic choice), may be empty
+  bool estimated = false;  // false: the model starts at rest (x0 all zero)
+  std::vector<double> x0;  // den degree values when estimated, else empty
+  std::string file;        // the data set it belongs to
+  std::string decision;    // why (automatic choice), may be empty
 };
 
 struct ModelData {
@@ -106,7 +106,7 @@ struct ModelDocument {
   double sample_time_s = 0.0;  // of the identification data; 0 = unknown (hand-written model)
   std::vector<ModelParameter> parameters;
   std::vector<std::vector<double>> covariance;  // parameters.size() square, same order; may be empty
-  double noise_std = 0.0;  // std of the output error (y units)
+  double noise_std = 0.0;                       // std of the output error (y units)
   ModelMetrics metrics;
   ModelData data;
   ModelMethod method;

@@ -26,8 +26,7 @@ class Reader {
       : obj_(obj), origin_(std::move(origin)), prefix_(std::move(prefix)) {}
 
   std::unexpected<Error> bad(std::string_view key, const std::string& what) const {
-    return fail(ErrorCode::kInvalid,
-                origin_ + ": key '" + prefix_ + std::string(key) + "': " + what);
+    return fail(ErrorCode::kInvalid, origin_ + ": key '" + prefix_ + std::string(key) + "': " + what);
   }
 
   // Every key that does not start with '_' must be one of `known`.
@@ -52,12 +51,10 @@ class Reader {
   Result<void> number(const char* key, double lo, bool strict, double* out) const {
     if (!obj_.contains(key)) return {};
     const json& v = obj_.at(key);
-    const std::string expect =
-        std::string("expected a number ") + (strict ? "> " : ">= ") + text(lo);
+    const std::string expect = std::string("expected a number ") + (strict ? "> " : ">= ") + text(lo);
     if (!v.is_number()) return bad(key, expect + ", got " + v.dump());
     const double x = v.get<double>();
-    if (!std::isfinite(x) || (strict ? !(x > lo) : !(x >= lo)))
-      return bad(key, expect + ", got " + v.dump());
+    if (!std::isfinite(x) || (strict ? !(x > lo) : !(x >= lo))) return bad(key, expect + ", got " + v.dump());
     *out = x;
     return {};
   }
@@ -69,8 +66,8 @@ class Reader {
   Result<void> integer(const char* key, int64_t lo, int64_t hi, int* out) const {
     if (!obj_.contains(key)) return {};
     const json& v = obj_.at(key);
-    const std::string expect = "expected an integer " + std::to_string(lo) + ".." +
-                               std::to_string(hi) + ", got " + v.dump();
+    const std::string expect =
+        "expected an integer " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + v.dump();
     if (!v.is_number_integer()) return bad(key, expect);
     const auto x = v.get<int64_t>();
     if (x < lo || x > hi) return bad(key, expect);
@@ -92,8 +89,7 @@ class Reader {
     out->clear();
     for (size_t i = 0; i < v.size(); ++i) {
       if (!v[i].is_number()) {
-        return bad(std::string(key) + "[" + std::to_string(i) + "]",
-                   "expected a number, got " + v[i].dump());
+        return bad(std::string(key) + "[" + std::to_string(i) + "]", "expected a number, got " + v[i].dump());
       }
       out->push_back(v[i].get<double>());
     }
@@ -129,22 +125,18 @@ class Reader {
   } while (false)
 
 Result<void> read_model(const Reader& r, plant::PlantConfig* c) {
-  SEA_TRY(r.only({"num", "den", "mass_kg", "damping_n_s_per_m", "stiffness_n_per_m",
-                  "input_gain_n_per_u", "output_gain_y_per_m"}));
+  SEA_TRY(r.only({"num", "den", "mass_kg", "damping_n_s_per_m", "stiffness_n_per_m", "input_gain_n_per_u",
+                  "output_gain_y_per_m"}));
   const bool tf = r.has("num") || r.has("den");
-  const bool physical = r.has("mass_kg") || r.has("damping_n_s_per_m") ||
-                        r.has("stiffness_n_per_m") || r.has("input_gain_n_per_u") ||
-                        r.has("output_gain_y_per_m");
+  const bool physical = r.has("mass_kg") || r.has("damping_n_s_per_m") || r.has("stiffness_n_per_m") ||
+                        r.has("input_gain_n_per_u") || r.has("output_gain_y_per_m");
   if (tf && physical) {
-    return r.bad(
-        r.has("num") ? "num" : "den",
-        "give the model either as num/den or as physical parameters (mass_kg, ...), not both");
+    return r.bad(r.has("num") ? "num" : "den",
+                 "give the model either as num/den or as physical parameters (mass_kg, ...), not both");
   }
   if (tf) {
-    if (!r.has("num"))
-      return r.bad("num", "missing (den is given; expected num too, e.g. [0.6945])");
-    if (!r.has("den"))
-      return r.bad("den", "missing (num is given; expected den too, e.g. [1, 21.57, 49.95])");
+    if (!r.has("num")) return r.bad("num", "missing (den is given; expected num too, e.g. [0.6945])");
+    if (!r.has("den")) return r.bad("den", "missing (num is given; expected den too, e.g. [1, 21.57, 49.95])");
     std::vector<double> num, den;
     SEA_TRY(r.numbers("num", &num));
     SEA_TRY(r.numbers("den", &den));
@@ -155,16 +147,14 @@ Result<void> read_model(const Reader& r, plant::PlantConfig* c) {
       return r.bad("den",
                    "the simulated SEA is b0 / (s^2 + a1 s + a0): expected num with one coefficient "
                    "and den with three, got a model of order " +
-                       std::to_string(h.order()) + " with " + std::to_string(h.num.size() - 1) +
-                       " zeros");
+                       std::to_string(h.order()) + " with " + std::to_string(h.num.size() - 1) + " zeros");
     }
     if (h.num(0) == 0.0) return r.bad("num", "b0 is 0: the plant would not respond to u");
     if (h.den(1) < 0.0 || h.den(2) < 0.0) {
       return r.bad("den", "a1 and a0 must be >= 0 (a passive spring-mass-damper), got a1 = " +
                               std::to_string(h.den(1)) + ", a0 = " + std::to_string(h.den(2)));
     }
-    const plant::PlantConfig m =
-        plant::PlantConfig::from_transfer_function(h.num(0), h.den(1), h.den(2));
+    const plant::PlantConfig m = plant::PlantConfig::from_transfer_function(h.num(0), h.den(1), h.den(2));
     c->mass_kg = m.mass_kg;
     c->damping_n_s_per_m = m.damping_n_s_per_m;
     c->stiffness_n_per_m = m.stiffness_n_per_m;
@@ -179,17 +169,14 @@ Result<void> read_model(const Reader& r, plant::PlantConfig* c) {
     SEA_TRY(r.number("stiffness_n_per_m", 0.0, false, &c->stiffness_n_per_m));
     SEA_TRY(r.any_number("input_gain_n_per_u", &c->input_gain));
     SEA_TRY(r.any_number("output_gain_y_per_m", &c->output_gain));
-    if (c->input_gain == 0.0)
-      return r.bad("input_gain_n_per_u", "expected a non-zero number, got 0");
-    if (c->output_gain == 0.0)
-      return r.bad("output_gain_y_per_m", "expected a non-zero number, got 0");
+    if (c->input_gain == 0.0) return r.bad("input_gain_n_per_u", "expected a non-zero number, got 0");
+    if (c->output_gain == 0.0) return r.bad("output_gain_y_per_m", "expected a non-zero number, got 0");
   }
   return {};
 }
 
 Result<void> read_actuator(const Reader& r, plant::PlantConfig* c) {
-  SEA_TRY(r.only(
-      {"u_max", "coulomb_friction_n", "friction_substep_s", "fast_mode_hz", "fast_mode_damping"}));
+  SEA_TRY(r.only({"u_max", "coulomb_friction_n", "friction_substep_s", "fast_mode_hz", "fast_mode_damping"}));
   SEA_TRY(r.number("u_max", 0.0, false, &c->u_max));
   SEA_TRY(r.number("coulomb_friction_n", 0.0, false, &c->coulomb_friction_n));
   SEA_TRY(r.number("friction_substep_s", 0.0, true, &c->friction_substep_s));
@@ -205,19 +192,16 @@ Result<void> read_sensor(const Reader& r, plant::PlantConfig* c) {
   SEA_TRY(r.number("adc_range_y", 0.0, false, &c->adc_range));
   SEA_TRY(r.boolean("one_sample_delay", &c->one_sample_delay));
   if (c->adc_bits > 0 && !(c->adc_range > 0.0)) {
-    return r.bad("adc_range_y",
-                 "expected a number > 0 when adc_bits > 0 (the ADC's full span in y units)");
+    return r.bad("adc_range_y", "expected a number > 0 when adc_bits > 0 (the ADC's full span in y units)");
   }
   return {};
 }
 
 Result<void> read_disturbance(const Reader& r, plant::DisturbanceConfig* d) {
-  SEA_TRY(r.only(
-      {"kind", "amplitude", "start_s", "duration_s", "frequency_hz", "hold_s", "during_chirp"}));
+  SEA_TRY(r.only({"kind", "amplitude", "start_s", "duration_s", "frequency_hz", "hold_s", "during_chirp"}));
   if (r.has("kind")) {
     const json& v = r.raw("kind");
-    const std::string expect =
-        "expected \"none\", \"step\", \"sine\" or \"random\", got " + v.dump();
+    const std::string expect = "expected \"none\", \"step\", \"sine\" or \"random\", got " + v.dump();
     if (!v.is_string()) return r.bad("kind", expect);
     const std::string kind = v.get<std::string>();
     if (kind == "none") {
@@ -285,16 +269,15 @@ Result<SimConfig> parse_sim_config(const std::string& text, const std::string& o
   if (top.has("format")) {
     const json& f = top.raw("format");
     if (!f.is_string() || f.get<std::string>() != kSimConfigFormat) {
-      return top.bad("format",
-                     std::string("expected \"") + kSimConfigFormat + "\", got " + f.dump());
+      return top.bad("format", std::string("expected \"") + kSimConfigFormat + "\", got " + f.dump());
     }
   }
   if (top.has("version")) {
     int version = 0;
     SEA_TRY(top.integer("version", 1, 1000000, &version));
     if (version != kSimConfigVersion) {
-      return top.bad("version", "this tool reads version " + std::to_string(kSimConfigVersion) +
-                                    ", got " + std::to_string(version));
+      return top.bad("version", "this tool reads version " + std::to_string(kSimConfigVersion) + ", got " +
+                                    std::to_string(version));
     }
   }
   SimConfig cfg;

@@ -67,11 +67,9 @@ Result<VerifiedSet> upload_controller(Session& session, const device::Controller
   return upload_blob(session, blob, options);
 }
 
-Result<VerifiedSet> upload_blob(Session& session, std::span<const uint8_t> blob,
-                                const UploadOptions& options) {
+Result<VerifiedSet> upload_blob(Session& session, std::span<const uint8_t> blob, const UploadOptions& options) {
   if (blob.empty() || blob.size() > device::kMaxParamBytes) {
-    return fail(ErrorCode::kInvalid, "parameter blob of " + std::to_string(blob.size()) +
-                                         " bytes (expected 1.." +
+    return fail(ErrorCode::kInvalid, "parameter blob of " + std::to_string(blob.size()) + " bytes (expected 1.." +
                                          std::to_string(device::kMaxParamBytes) + ")");
   }
   const std::size_t chunk = std::clamp<std::size_t>(options.chunk_bytes, 1, device::kMaxParamChunk);
@@ -85,14 +83,13 @@ Result<VerifiedSet> upload_blob(Session& session, std::span<const uint8_t> blob,
     if (!device_hash) {
       const Error& e = device_hash.error();
       const bool corrupted = e.code == ErrorCode::kNack &&
-                             e.message.find(device::to_string(device::Nack::kHashMismatch)) !=
-                                 std::string::npos;
+                             e.message.find(device::to_string(device::Nack::kHashMismatch)) != std::string::npos;
       if (corrupted) {
         if (attempt < attempts) continue;
-        return fail(ErrorCode::kProtocol,
-                    "upload corrupted on " + session.port() + ": the staged parameter bytes do not hash to " +
-                        hex32(host_hash) + " after " + std::to_string(attempts) +
-                        " attempts (the device refused to commit them)");
+        return fail(ErrorCode::kProtocol, "upload corrupted on " + session.port() +
+                                              ": the staged parameter bytes do not hash to " + hex32(host_hash) +
+                                              " after " + std::to_string(attempts) +
+                                              " attempts (the device refused to commit them)");
       }
       if (e.code == ErrorCode::kNack &&
           e.message.find(device::to_string(device::Nack::kInvalidParam)) != std::string::npos) {
@@ -116,16 +113,15 @@ Result<VerifiedSet> upload_blob(Session& session, std::span<const uint8_t> blob,
     const auto& data = session.last_param_data();
     if (!data || data->offset != rd.offset || data->n != rd.n) {
       retire_set(session);
-      return fail(ErrorCode::kFault, "readback mismatch: PARAM_READ at offset " + std::to_string(offset) +
-                                         " answered with another range");
+      return fail(ErrorCode::kFault,
+                  "readback mismatch: PARAM_READ at offset " + std::to_string(offset) + " answered with another range");
     }
     for (std::size_t i = 0; i < rd.n; ++i) {
       if (data->bytes[i] != blob[offset + i]) {
         retire_set(session);
-        return fail(ErrorCode::kFault,
-                    "readback mismatch: byte " + std::to_string(offset + i) + " of " +
-                        std::to_string(blob.size()) + " reads " + hex8(data->bytes[i]) +
-                        " on the device, " + hex8(blob[offset + i]) + " was sent (set retired)");
+        return fail(ErrorCode::kFault, "readback mismatch: byte " + std::to_string(offset + i) + " of " +
+                                           std::to_string(blob.size()) + " reads " + hex8(data->bytes[i]) +
+                                           " on the device, " + hex8(blob[offset + i]) + " was sent (set retired)");
       }
     }
   }
@@ -136,8 +132,7 @@ Result<VerifiedSet> upload_blob(Session& session, std::span<const uint8_t> blob,
 
 Result<void> upload_reference_table(Session& session, const device::ReferenceTable& table) {
   if (table.count == 0 || table.count > device::kMaxReferencePoints) {
-    return fail(ErrorCode::kInvalid, "reference table of " + std::to_string(table.count) +
-                                         " points (expected 1.." +
+    return fail(ErrorCode::kInvalid, "reference table of " + std::to_string(table.count) + " points (expected 1.." +
                                          std::to_string(device::kMaxReferencePoints) + ")");
   }
   for (uint8_t i = 0; i < table.count; ++i) {

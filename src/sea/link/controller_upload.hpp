@@ -45,7 +45,7 @@ class VerifiedSet {
  public:
   uint32_t hash() const { return hash_; }
   const std::vector<uint8_t>& blob() const { return blob_; }
-  int attempts() const { return attempts_; }  // uploads it took
+  int attempts() const { return attempts_; }      // uploads it took
   std::size_t chunks() const { return chunks_; }  // PARAM_WRITE frames of the successful upload
 
  private:
@@ -66,8 +66,7 @@ uint32_t blob_hash(std::span<const uint8_t> blob);
 Result<VerifiedSet> upload_controller(Session& session, const device::ControllerParams& params,
                                       const UploadOptions& options = {});
 // The same for a blob already encoded (tests send damaged ones).
-Result<VerifiedSet> upload_blob(Session& session, std::span<const uint8_t> blob,
-                                const UploadOptions& options = {});
+Result<VerifiedSet> upload_blob(Session& session, std::span<const uint8_t> blob, const UploadOptions& options = {});
 
 // REF_POINT for every point of the table (1..kMaxReferencePoints points). Errors: those of command().
 Result<void> upload_reference_table(Session& session, const device::ReferenceTable& table);

@@ -17,18 +17,17 @@ FaultOptions FaultOptions::uniform(double rate, uint64_t seed) {
 
 Result<void> FaultOptions::validate() const {
   const std::pair<const char*, double> rates[] = {
-      {"byte_drop_rate", byte_drop_rate},   {"byte_corrupt_rate", byte_corrupt_rate},
+      {"byte_drop_rate", byte_drop_rate},           {"byte_corrupt_rate", byte_corrupt_rate},
       {"byte_duplicate_rate", byte_duplicate_rate}, {"stall_rate", stall_rate},
-      {"frame_drop_rate", frame_drop_rate}, {"frame_duplicate_rate", frame_duplicate_rate},
+      {"frame_drop_rate", frame_drop_rate},         {"frame_duplicate_rate", frame_duplicate_rate},
       {"frame_delay_rate", frame_delay_rate}};
   for (const auto& [name, r] : rates) {
     if (!(r >= 0.0 && r <= 1.0)) {
-      return fail(ErrorCode::kInvalid, std::string("fault injection: ") + name + " must be in [0, 1], got " +
-                                           std::to_string(r));
+      return fail(ErrorCode::kInvalid,
+                  std::string("fault injection: ") + name + " must be in [0, 1], got " + std::to_string(r));
     }
   }
-  if (!(stall_s >= 0.0) || !(frame_delay_s >= 0.0) || !std::isfinite(stall_s) ||
-      !std::isfinite(frame_delay_s)) {
+  if (!(stall_s >= 0.0) || !(frame_delay_s >= 0.0) || !std::isfinite(stall_s) || !std::isfinite(frame_delay_s)) {
     return fail(ErrorCode::kInvalid, "fault injection: stall_s and frame_delay_s must be finite and >= 0");
   }
   return {};
@@ -162,8 +161,7 @@ Result<std::size_t> FaultTransport::read(std::span<std::uint8_t> buffer, double 
     if (to_host_.enabled) {
       damage(to_host_, stage_.data(), *r);
     } else if (*r > 0) {
-      enqueue(to_host_, std::vector<uint8_t>(stage_.begin(), stage_.begin() + static_cast<std::ptrdiff_t>(*r)),
-              now);
+      enqueue(to_host_, std::vector<uint8_t>(stage_.begin(), stage_.begin() + static_cast<std::ptrdiff_t>(*r)), now);
     }
   }
 }

@@ -53,7 +53,7 @@ struct FaultOptions {
 };
 
 struct FaultStats {
-  uint64_t bytes_passed = 0;      // bytes delivered (both directions, duplicates included)
+  uint64_t bytes_passed = 0;  // bytes delivered (both directions, duplicates included)
   uint64_t bytes_dropped = 0;
   uint64_t bytes_corrupted = 0;
   uint64_t bytes_duplicated = 0;
@@ -63,8 +63,7 @@ struct FaultStats {
   uint64_t frames_delayed = 0;
   bool cut = false;
   uint64_t damaged() const {
-    return bytes_dropped + bytes_corrupted + bytes_duplicated + frames_dropped + frames_duplicated +
-           frames_delayed;
+    return bytes_dropped + bytes_corrupted + bytes_duplicated + frames_dropped + frames_duplicated + frames_delayed;
   }
 };
 

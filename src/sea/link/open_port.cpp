@@ -9,8 +9,7 @@ namespace sea::link {
 Result<std::unique_ptr<Transport>> open_port(const std::string& port, const PortOptions& options) {
   if (port == "sim") {
     auto t = std::make_unique<SimTransport>(
-        options.sim_plant,
-        options.sim_device ? *options.sim_device : sim::default_device_config(options.sim_plant),
+        options.sim_plant, options.sim_device ? *options.sim_device : sim::default_device_config(options.sim_plant),
         options.sim_seed);
     t->sea().set_reported_protocol_version(options.sim_protocol_version);
     return std::unique_ptr<Transport>(std::move(t));

@@ -15,7 +15,7 @@
 namespace sea::link {
 
 struct PortOptions {
-  uint32_t baud = 921600;  // serial ports only (a PTY and USB CDC ignore it)
+  uint32_t baud = 921600;                                      // serial ports only (a PTY and USB CDC ignore it)
   plant::PlantConfig sim_plant = plant::PlantConfig::paper();  // "sim" only
   uint64_t sim_seed = 1;
   // "sim" only: the device limits (sim::device_config_with_limits of the sim config's "device" block);

@@ -65,8 +65,7 @@ std::vector<PortInfo> list_ports(const std::string& sys_class_tty) {
     }
     ports.push_back(std::move(info));
   }
-  std::sort(ports.begin(), ports.end(),
-            [](const PortInfo& a, const PortInfo& b) { return a.path < b.path; });
+  std::sort(ports.begin(), ports.end(), [](const PortInfo& a, const PortInfo& b) { return a.path < b.path; });
   return ports;
 }
 

@@ -28,9 +28,8 @@ std::string format_number(double v) {
 }
 
 std::unexpected<Error> bad(const std::string& text, const std::string& why) {
-  return fail(ErrorCode::kInvalid,
-              "--reference '" + text + "': " + why +
-                  " (expected step:A[@t0], sine:A,f[@t0], square:A,f[@t0], zero or file:REF.csv)");
+  return fail(ErrorCode::kInvalid, "--reference '" + text + "': " + why +
+                                       " (expected step:A[@t0], sine:A,f[@t0], square:A,f[@t0], zero or file:REF.csv)");
 }
 
 }  // namespace
@@ -110,8 +109,9 @@ Result<ReferenceTableFit> fit_reference_table(std::span<const double> t_s, std::
     if (!std::isfinite(t_s[i]) || !std::isfinite(r[i])) return fail(ErrorCode::kInvalid, where + " is not finite");
     if (t_s[i] < 0.0) return fail(ErrorCode::kInvalid, where + ": t is negative");
     if (i > 0 && !(t_s[i] > t_s[i - 1])) {
-      return fail(ErrorCode::kInvalid, where + ": t is not strictly increasing (a step needs two "
-                                               "distinct times, e.g. 0.999 and 1.0)");
+      return fail(ErrorCode::kInvalid, where +
+                                           ": t is not strictly increasing (a step needs two "
+                                           "distinct times, e.g. 0.999 and 1.0)");
     }
   }
   ReferenceTableFit fit;
@@ -144,8 +144,7 @@ Result<ReferenceTableFit> fit_reference_table(std::span<const double> t_s, std::
   }
   fit.table.count = static_cast<uint8_t>(keep.size());
   for (size_t j = 0; j < keep.size(); ++j) {
-    fit.table.points[j] = device::ReferencePoint{static_cast<float>(t_s[keep[j]]),
-                                                 static_cast<float>(r[keep[j]])};
+    fit.table.points[j] = device::ReferencePoint{static_cast<float>(t_s[keep[j]]), static_cast<float>(r[keep[j]])};
   }
   // Worst deviation of the table the device will use (with its float values) from the file.
   for (size_t seg = 0; seg + 1 < keep.size(); ++seg) {
@@ -172,8 +171,7 @@ std::string describe(const device::ReferenceParams& p, const device::ReferenceTa
     case device::ReferenceKind::kSquare:
       return "square " + format_number(static_cast<double>(p.amplitude)) + " at " +
              format_number(static_cast<double>(p.frequency_hz)) + " Hz" + from;
-    case device::ReferenceKind::kTable:
-      return "table of " + std::to_string(table.count) + " points" + from;
+    case device::ReferenceKind::kTable: return "table of " + std::to_string(table.count) + " points" + from;
   }
   return "unknown";
 }

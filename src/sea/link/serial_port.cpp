@@ -51,8 +51,7 @@ unsigned int baud_constant(std::uint32_t baud) {
 Result<std::unique_ptr<SerialPort>> SerialPort::open(const std::string& path, std::uint32_t baud) {
   const unsigned int speed = baud_constant(baud);
   if (speed == 0) {
-    return fail(ErrorCode::kInvalid, "baud " + std::to_string(baud) +
-                                         " is not a standard rate (try 115200 or 921600)");
+    return fail(ErrorCode::kInvalid, "baud " + std::to_string(baud) + " is not a standard rate (try 115200 or 921600)");
   }
   int fd = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) return fail(ErrorCode::kOpen, "cannot open port " + path + ": " + reason());
@@ -79,8 +78,8 @@ Result<std::unique_ptr<SerialPort>> SerialPort::open(const std::string& path, st
   ::cfsetospeed(&tio, speed);
   if (::tcsetattr(fd, TCSANOW, &tio) != 0) {
     ::close(fd);
-    return fail(ErrorCode::kOpen, "cannot configure port " + path + " at " +
-                                      std::to_string(baud) + " baud: " + reason());
+    return fail(ErrorCode::kOpen,
+                "cannot configure port " + path + " at " + std::to_string(baud) + " baud: " + reason());
   }
   // Bytes queued before we opened (a device that was already talking) are stale.
   ::tcflush(fd, TCIOFLUSH);
@@ -93,8 +92,7 @@ SerialPort::~SerialPort() {
 
 Result<std::size_t> SerialPort::write(std::span<const std::uint8_t> data) {
   std::size_t done = 0;
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration<double>(write_timeout_s_);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(write_timeout_s_);
   while (done < data.size()) {
     ssize_t n = ::write(fd_, data.data() + done, data.size() - done);
     if (n > 0) {

@@ -31,25 +31,20 @@ const char* limits_error_name(uint8_t d) {
 std::string detail_text(const device::NackMsg& nack) {
   if (nack.reason != device::Nack::kInvalidParam) return {};
   switch (nack.msg_id) {
-    case MsgId::kChirpStart:
-      return device::to_string(static_cast<device::ChirpError>(nack.detail));
-    case MsgId::kSetLimits:
-      return limits_error_name(nack.detail);
-    case MsgId::kParamCommit:
-      return device::to_string(static_cast<device::ParamError>(nack.detail));
+    case MsgId::kChirpStart: return device::to_string(static_cast<device::ChirpError>(nack.detail));
+    case MsgId::kSetLimits: return limits_error_name(nack.detail);
+    case MsgId::kParamCommit: return device::to_string(static_cast<device::ParamError>(nack.detail));
     case MsgId::kRunStart:
-    case MsgId::kRefPoint:
-      return device::to_string(static_cast<device::ReferenceError>(nack.detail));
-    default:
-      return "detail " + std::to_string(nack.detail);
+    case MsgId::kRefPoint: return device::to_string(static_cast<device::ReferenceError>(nack.detail));
+    default: return "detail " + std::to_string(nack.detail);
   }
 }
 
 }  // namespace
 
 std::string describe_nack(const device::NackMsg& nack) {
-  std::string s = std::string("device refused ") + device::to_string(nack.msg_id) + ": " +
-                  device::to_string(nack.reason);
+  std::string s =
+      std::string("device refused ") + device::to_string(nack.msg_id) + ": " + device::to_string(nack.reason);
   const std::string detail = detail_text(nack);
   if (!detail.empty()) s += " (" + detail + ")";
   return s;
@@ -87,8 +82,7 @@ Result<void> Session::heartbeat() {
   const double period_s = heartbeat_period_s();
   const bool wall_due = transport_->now_s() - last_tx_wall_s_ >= period_s;
   const bool device_due =
-      have_device_time_ &&
-      static_cast<double>(device_now_us_ - device_tx_mark_us_) * 1e-6 >= period_s;
+      have_device_time_ && static_cast<double>(device_now_us_ - device_tx_mark_us_) * 1e-6 >= period_s;
   if (!wall_due && !device_due) return {};
   ++stats_.pings_sent;
   return send_frame(MsgId::kPing, next_seq(), {});
@@ -125,8 +119,7 @@ bool Session::note_telemetry(uint32_t seq, uint32_t t_us) {
   return true;
 }
 
-void Session::dispatch(const device::Frame& f, MsgId want_id, int want_seq,
-                       std::optional<Reply>* reply) {
+void Session::dispatch(const device::Frame& f, MsgId want_id, int want_seq, std::optional<Reply>* reply) {
   ++stats_.frames_received;
   const bool match = want_seq >= 0 && f.seq == static_cast<uint8_t>(want_seq);
   switch (f.id) {
@@ -200,8 +193,7 @@ void Session::dispatch(const device::Frame& f, MsgId want_id, int want_seq,
   }
 }
 
-Result<void> Session::pump(double timeout_s, MsgId want_id, int want_seq,
-                           std::optional<Reply>* reply) {
+Result<void> Session::pump(double timeout_s, MsgId want_id, int want_seq, std::optional<Reply>* reply) {
   auto r = transport_->read(std::span<uint8_t>(rx_buffer_.data(), rx_buffer_.size()), timeout_s);
   if (!r) return std::unexpected(r.error());
   const uint32_t bad_before = reader_.bad_frames();
@@ -214,8 +206,7 @@ Result<void> Session::pump(double timeout_s, MsgId want_id, int want_seq,
 
 Result<device::AckMsg> Session::command_raw(MsgId id, std::span<const uint8_t> payload) {
   const uint8_t seq = next_seq();
-  const double attempt_timeout_s = id == MsgId::kHello ? options_.handshake_timeout_s
-                                                       : options_.reply_timeout_s;
+  const double attempt_timeout_s = id == MsgId::kHello ? options_.handshake_timeout_s : options_.reply_timeout_s;
   for (int attempt = 0; attempt <= options_.retries; ++attempt) {
     if (attempt > 0) ++stats_.retries;
     if (auto s = send_frame(id, seq, payload); !s) return std::unexpected(s.error());
@@ -231,36 +222,32 @@ Result<device::AckMsg> Session::command_raw(MsgId id, std::span<const uint8_t> p
     if (!reply->ack) return fail(ErrorCode::kNack, describe_nack(reply->nack_msg));
     return reply->ack_msg;
   }
-  return fail(ErrorCode::kTimeout,
-              std::string("no answer from the device on ") + transport_->describe() + " to " +
-                  device::to_string(id) + " after " + std::to_string(options_.retries + 1) +
-                  " attempts");
+  return fail(ErrorCode::kTimeout, std::string("no answer from the device on ") + transport_->describe() + " to " +
+                                       device::to_string(id) + " after " + std::to_string(options_.retries + 1) +
+                                       " attempts");
 }
 
 Result<device::InfoMsg> Session::handshake() {
   auto r = command_raw(MsgId::kHello, {});
   if (!r) {
     if (r.error().code == ErrorCode::kTimeout) {
-      return fail(ErrorCode::kTimeout,
-                  "no device answered on " + transport_->describe() +
-                      " (is it the actuator's port, powered, running sea firmware, and the baud "
-                      "rate right?)");
+      return fail(ErrorCode::kTimeout, "no device answered on " + transport_->describe() +
+                                           " (is it the actuator's port, powered, running sea firmware, and the baud "
+                                           "rate right?)");
     }
     return std::unexpected(r.error());
   }
   if (info_.protocol_version != options_.protocol_version) {
-    return fail(ErrorCode::kProtocol,
-                "protocol mismatch on " + transport_->describe() + ": the device speaks protocol " +
-                    std::to_string(info_.protocol_version) + ", this host speaks protocol " +
-                    std::to_string(options_.protocol_version) +
-                    " (update the firmware or the tools so they match)");
+    return fail(ErrorCode::kProtocol, "protocol mismatch on " + transport_->describe() +
+                                          ": the device speaks protocol " + std::to_string(info_.protocol_version) +
+                                          ", this host speaks protocol " + std::to_string(options_.protocol_version) +
+                                          " (update the firmware or the tools so they match)");
   }
   if (info_.schema_hash != options_.schema_hash) {
-    return fail(ErrorCode::kProtocol,
-                "protocol mismatch on " + transport_->describe() + ": message schema hash " +
-                    hex32(info_.schema_hash) + " on the device, " + hex32(options_.schema_hash) +
-                    " on the host (protocol version " + std::to_string(info_.protocol_version) +
-                    " on both; the builds differ)");
+    return fail(ErrorCode::kProtocol, "protocol mismatch on " + transport_->describe() + ": message schema hash " +
+                                          hex32(info_.schema_hash) + " on the device, " + hex32(options_.schema_hash) +
+                                          " on the host (protocol version " + std::to_string(info_.protocol_version) +
+                                          " on both; the builds differ)");
   }
   return info_;
 }
@@ -269,9 +256,8 @@ Result<void> Session::poll(double timeout_s) {
   if (pending_fault_) {
     const device::FaultMsg f = *pending_fault_;
     pending_fault_.reset();
-    return fail(ErrorCode::kFault, std::string("the device stopped on a fault: ") +
-                                       device::to_string(f.code) + " at t = " +
-                                       std::to_string(f.t_us / 1e6) + " s");
+    return fail(ErrorCode::kFault, std::string("the device stopped on a fault: ") + device::to_string(f.code) +
+                                       " at t = " + std::to_string(f.t_us / 1e6) + " s");
   }
   std::optional<Reply> none;
   if (auto p = pump(timeout_s, MsgId::kHello, -1, &none); !p) return p;
@@ -288,11 +274,10 @@ Result<device::StatsMsg> Session::read_stats() {
 }
 
 std::string describe_stats(const device::StatsMsg& s) {
-  return "device: " + std::to_string(s.frames_rejected) + " frame(s) rejected, " +
-         std::to_string(s.replays) + " replay(s), " + std::to_string(s.replies_dropped) +
-         " reply(ies) dropped, " + std::to_string(s.telemetry_dropped) +
-         " telemetry frame(s) dropped, " + std::to_string(s.overruns) + " overrun(s), worst tick " +
-         std::to_string(s.worst_tick_us) + " us";
+  return "device: " + std::to_string(s.frames_rejected) + " frame(s) rejected, " + std::to_string(s.replays) +
+         " replay(s), " + std::to_string(s.replies_dropped) + " reply(ies) dropped, " +
+         std::to_string(s.telemetry_dropped) + " telemetry frame(s) dropped, " + std::to_string(s.overruns) +
+         " overrun(s), worst tick " + std::to_string(s.worst_tick_us) + " us";
 }
 
 Result<void> Session::stop() {

@@ -38,10 +38,10 @@
 namespace sea::link {
 
 struct SessionOptions {
-  double reply_timeout_s = 0.1;     // per attempt
-  int retries = 3;                  // extra attempts after the first
-  double heartbeat_period_s = 0.0;  // 0: a quarter of the device's watchdog (25 ms for 100 ms)
-  double handshake_timeout_s = 0.3; // per HELLO attempt (a device that just booted may be slow)
+  double reply_timeout_s = 0.1;      // per attempt
+  int retries = 3;                   // extra attempts after the first
+  double heartbeat_period_s = 0.0;   // 0: a quarter of the device's watchdog (25 ms for 100 ms)
+  double handshake_timeout_s = 0.3;  // per HELLO attempt (a device that just booted may be slow)
   // Protocol the host speaks; tests change them to exercise the refusal.
   uint16_t protocol_version = device::kProtocolVersion;
   uint32_t schema_hash = device::kSchemaHash;
@@ -123,8 +123,7 @@ class Session {
   Result<void> send_frame(device::MsgId id, uint8_t seq, std::span<const uint8_t> payload);
   // Reads once (up to timeout_s) and dispatches; sets *reply when a reply for (id, seq) arrived.
   Result<void> pump(double timeout_s, device::MsgId want_id, int want_seq, std::optional<Reply>* reply);
-  void dispatch(const device::Frame& f, device::MsgId want_id, int want_seq,
-                std::optional<Reply>* reply);
+  void dispatch(const device::Frame& f, device::MsgId want_id, int want_seq, std::optional<Reply>* reply);
   Result<void> heartbeat();
   uint8_t next_seq();
   double heartbeat_period_s() const;
@@ -141,8 +140,8 @@ class Session {
   uint32_t last_seq_ = 0;
   double last_tx_wall_s_ = 0.0;
   bool have_device_time_ = false;
-  uint32_t device_now_us_ = 0;       // last telemetry t_us
-  uint32_t device_tx_mark_us_ = 0;   // device time at the last frame we sent
+  uint32_t device_now_us_ = 0;      // last telemetry t_us
+  uint32_t device_tx_mark_us_ = 0;  // device time at the last frame we sent
   std::optional<device::FaultMsg> pending_fault_;
   std::optional<device::State> reported_state_;
   device::Fault reported_fault_ = device::Fault::kNone;

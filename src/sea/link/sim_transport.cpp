@@ -2,8 +2,7 @@
 
 namespace sea::link {
 
-SimTransport::SimTransport(const plant::PlantConfig& plant, const device::DeviceConfig& device,
-                           uint64_t seed)
+SimTransport::SimTransport(const plant::PlantConfig& plant, const device::DeviceConfig& device, uint64_t seed)
     : sea_(plant, device, seed) {
   sea_.set_tx_capacity(0);  // unbounded: the host drains it synchronously
 }

@@ -41,11 +41,11 @@ Eigen::MatrixXd expm(const Eigen::MatrixXd& m) {
   const Eigen::MatrixXd a2 = a * a;
   const Eigen::MatrixXd a4 = a2 * a2;
   const Eigen::MatrixXd a6 = a4 * a2;
-  const Eigen::MatrixXd u_inner = a6 * (kB[13] * a6 + kB[11] * a4 + kB[9] * a2) + kB[7] * a6 +
-                                  kB[5] * a4 + kB[3] * a2 + kB[1] * id;
+  const Eigen::MatrixXd u_inner =
+      a6 * (kB[13] * a6 + kB[11] * a4 + kB[9] * a2) + kB[7] * a6 + kB[5] * a4 + kB[3] * a2 + kB[1] * id;
   const Eigen::MatrixXd u = a * u_inner;
-  const Eigen::MatrixXd v = a6 * (kB[12] * a6 + kB[10] * a4 + kB[8] * a2) + kB[6] * a6 +
-                            kB[4] * a4 + kB[2] * a2 + kB[0] * id;
+  const Eigen::MatrixXd v =
+      a6 * (kB[12] * a6 + kB[10] * a4 + kB[8] * a2) + kB[6] * a6 + kB[4] * a4 + kB[2] * a2 + kB[0] * id;
   Eigen::MatrixXd r = (v - u).partialPivLu().solve(v + u);
   for (int i = 0; i < squarings; ++i) {
     r = r * r;
@@ -62,8 +62,7 @@ DiscreteStateSpace c2d_zoh(const StateSpace& sys, double sample_time_s) {
   aug.topLeftCorner(n, n) = sys.A * sample_time_s;
   aug.topRightCorner(n, m) = sys.B * sample_time_s;
   const Eigen::MatrixXd e = expm(aug);
-  return DiscreteStateSpace{e.topLeftCorner(n, n), e.topRightCorner(n, m), sys.C, sys.D,
-                            sample_time_s};
+  return DiscreteStateSpace{e.topLeftCorner(n, n), e.topRightCorner(n, m), sys.C, sys.D, sample_time_s};
 }
 
 DiscreteStateSpace c2d_zoh(const TransferFunction& g, double sample_time_s) {
@@ -81,8 +80,7 @@ DiscreteStateSpace c2d_tustin(const StateSpace& sys, double sample_time_s) {
   const Eigen::MatrixXd ad = lu.solve(id + h * sys.A);
   const Eigen::MatrixXd mb = lu.solve(sys.B);
   // C M = (M^T C^T)^T.
-  const Eigen::MatrixXd cm =
-      (id - h * sys.A).transpose().partialPivLu().solve(sys.C.transpose()).transpose();
+  const Eigen::MatrixXd cm = (id - h * sys.A).transpose().partialPivLu().solve(sys.C.transpose()).transpose();
   return DiscreteStateSpace{ad, mb * sample_time_s, cm, sys.D + sys.C * mb * h, sample_time_s};
 }
 

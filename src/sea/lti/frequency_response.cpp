@@ -7,9 +7,8 @@
 namespace sea::lti {
 namespace {
 
-std::complex<double> resolvent_gain(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
-                                    const Eigen::MatrixXd& c, const Eigen::MatrixXd& d,
-                                    std::complex<double> s) {
+std::complex<double> resolvent_gain(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, const Eigen::MatrixXd& c,
+                                    const Eigen::MatrixXd& d, std::complex<double> s) {
   assert(b.cols() == 1 && c.rows() == 1);
   const Eigen::Index n = a.rows();
   if (n == 0) {

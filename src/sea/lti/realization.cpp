@@ -15,10 +15,10 @@ namespace {
 // 0..n. Unlike the classic poly(A - B C) - poly(A) (MATLAB's ss2tf), this never subtracts two O(1)
 // polynomials to get a small one, so the tiny numerator of a fast-sampled ZOH model (~b0 T^2) keeps
 // its relative accuracy.
-TransferFunction siso_transfer_function(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
-                                        const Eigen::MatrixXd& c, const Eigen::MatrixXd& d) {
-  assert(a.rows() == a.cols() && b.cols() == 1 && c.rows() == 1 && b.rows() == a.rows() &&
-         c.cols() == a.rows() && d.rows() == 1 && d.cols() == 1);
+TransferFunction siso_transfer_function(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, const Eigen::MatrixXd& c,
+                                        const Eigen::MatrixXd& d) {
+  assert(a.rows() == a.cols() && b.cols() == 1 && c.rows() == 1 && b.rows() == a.rows() && c.cols() == a.rows() &&
+         d.rows() == 1 && d.cols() == 1);
   const Eigen::Index n = a.rows();
   const double d0 = d(0, 0);
   if (n == 0) {

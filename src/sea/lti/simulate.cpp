@@ -6,8 +6,7 @@
 
 namespace sea::lti {
 
-Eigen::VectorXd simulate(const DiscreteStateSpace& sys, const Eigen::VectorXd& u,
-                         const Eigen::VectorXd& x0) {
+Eigen::VectorXd simulate(const DiscreteStateSpace& sys, const Eigen::VectorXd& u, const Eigen::VectorXd& x0) {
   const Eigen::Index n = sys.A.rows();
   assert(sys.B.cols() == 1 && sys.C.rows() == 1 && sys.D.rows() == 1 && sys.D.cols() == 1);
   assert(x0.size() == 0 || x0.size() == n);
@@ -26,8 +25,8 @@ Eigen::VectorXd simulate(const DiscreteStateSpace& sys, const Eigen::VectorXd& u
   return y;
 }
 
-Eigen::VectorXd simulate_zoh(const TransferFunction& g, const Eigen::VectorXd& u,
-                             double sample_time_s, int input_delay_samples) {
+Eigen::VectorXd simulate_zoh(const TransferFunction& g, const Eigen::VectorXd& u, double sample_time_s,
+                             int input_delay_samples) {
   assert(input_delay_samples >= 0);
   Eigen::VectorXd shifted = Eigen::VectorXd::Zero(u.size());
   const Eigen::Index delay = input_delay_samples;

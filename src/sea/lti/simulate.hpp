@@ -14,10 +14,9 @@
 namespace sea::lti {
 
 // x0 empty means zero initial state. SISO: B one column, C one row (asserted).
-Eigen::VectorXd simulate(const DiscreteStateSpace& sys, const Eigen::VectorXd& u,
-                         const Eigen::VectorXd& x0 = {});
+Eigen::VectorXd simulate(const DiscreteStateSpace& sys, const Eigen::VectorXd& u, const Eigen::VectorXd& x0 = {});
 
-Eigen::VectorXd simulate_zoh(const TransferFunction& g, const Eigen::VectorXd& u,
-                             double sample_time_s, int input_delay_samples = 0);
+Eigen::VectorXd simulate_zoh(const TransferFunction& g, const Eigen::VectorXd& u, double sample_time_s,
+                             int input_delay_samples = 0);
 
 }  // namespace sea::lti

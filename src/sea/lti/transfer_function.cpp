@@ -57,14 +57,12 @@ Result<TransferFunction> make_transfer_function(std::vector<double> num, std::ve
   }
   for (size_t i = 0; i < num.size(); ++i) {
     if (!std::isfinite(num[i])) {
-      return fail(ErrorCode::kInvalid,
-                  "numerator coefficient " + std::to_string(i) + " is not a finite number");
+      return fail(ErrorCode::kInvalid, "numerator coefficient " + std::to_string(i) + " is not a finite number");
     }
   }
   for (size_t i = 0; i < den.size(); ++i) {
     if (!std::isfinite(den[i])) {
-      return fail(ErrorCode::kInvalid,
-                  "denominator coefficient " + std::to_string(i) + " is not a finite number");
+      return fail(ErrorCode::kInvalid, "denominator coefficient " + std::to_string(i) + " is not a finite number");
     }
   }
   if (den.front() == 0.0) {
@@ -75,9 +73,8 @@ Result<TransferFunction> make_transfer_function(std::vector<double> num, std::ve
   TransferFunction g{poly_trim(to_vector(num)), to_vector(den)};
   const int deg_num = static_cast<int>(g.num.size()) - 1;
   if (deg_num > g.order()) {
-    return fail(ErrorCode::kInvalid, "improper transfer function: numerator degree " +
-                                         std::to_string(deg_num) + " exceeds denominator degree " +
-                                         std::to_string(g.order()));
+    return fail(ErrorCode::kInvalid, "improper transfer function: numerator degree " + std::to_string(deg_num) +
+                                         " exceeds denominator degree " + std::to_string(g.order()));
   }
   return g;
 }
@@ -92,8 +89,7 @@ TransferFunction series(const TransferFunction& a, const TransferFunction& b) {
 
 TransferFunction feedback(const TransferFunction& g, const TransferFunction& h) {
   // g / (1 + g h) = (ng dh) / (dg dh + ng nh)
-  return TransferFunction{poly_mul(g.num, h.den),
-                          poly_add(poly_mul(g.den, h.den), poly_mul(g.num, h.num))};
+  return TransferFunction{poly_mul(g.num, h.den), poly_add(poly_mul(g.den, h.den), poly_mul(g.num, h.num))};
 }
 
 }  // namespace sea::lti

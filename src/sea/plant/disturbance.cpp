@@ -14,8 +14,7 @@ constexpr double kEdgeTolS = 1e-9;
 
 }  // namespace
 
-Disturbance::Disturbance(const DisturbanceConfig& config, uint64_t seed)
-    : config_(config), seed_(seed), rng_(seed) {}
+Disturbance::Disturbance(const DisturbanceConfig& config, uint64_t seed) : config_(config), seed_(seed), rng_(seed) {}
 
 void Disturbance::reset() {
   rng_.seed(seed_);
@@ -37,13 +36,10 @@ double Disturbance::value(double t_s) {
     return 0.0;
   }
   switch (c.kind) {
-    case DisturbanceKind::kNone:
-      return 0.0;
-    case DisturbanceKind::kStep:
-      return c.amplitude;
+    case DisturbanceKind::kNone: return 0.0;
+    case DisturbanceKind::kStep: return c.amplitude;
     case DisturbanceKind::kSine:
-      return c.amplitude *
-             std::sin(2.0 * std::numbers::pi * c.frequency_hz * std::max(since_s, 0.0));
+      return c.amplitude * std::sin(2.0 * std::numbers::pi * c.frequency_hz * std::max(since_s, 0.0));
     case DisturbanceKind::kRandom: {
       assert(t_s >= last_t_s_ - kEdgeTolS && "Disturbance::value: time went backwards");
       last_t_s_ = t_s;

@@ -25,10 +25,7 @@ constexpr size_t kMaxCachedSteps = 8;
 }  // namespace
 
 Plant::Plant(const PlantConfig& config, uint64_t seed)
-    : config_(config),
-      seed_(seed),
-      noise_rng_(seed),
-      disturbance_(config.disturbance, disturbance_seed(seed)) {
+    : config_(config), seed_(seed), noise_rng_(seed), disturbance_(config.disturbance, disturbance_seed(seed)) {
   assert(config.validate().has_value());
   const double m = config.mass_kg;
   const double k = config.stiffness_n_per_m;
@@ -135,9 +132,8 @@ const Plant::Discrete& Plant::discrete_for(double dt_s) {
   if (cache_.size() >= kMaxCachedSteps) {
     cache_.erase(cache_.begin());
   }
-  const lti::DiscreteStateSpace d = lti::c2d_zoh(
-      lti::StateSpace{a_, b_, Eigen::MatrixXd::Zero(1, a_.rows()), Eigen::MatrixXd::Zero(1, 2)},
-      dt_s);
+  const lti::DiscreteStateSpace d =
+      lti::c2d_zoh(lti::StateSpace{a_, b_, Eigen::MatrixXd::Zero(1, a_.rows()), Eigen::MatrixXd::Zero(1, 2)}, dt_s);
   cache_.push_back(Discrete{dt_s, d.A, d.B});
   return cache_.back();
 }
@@ -159,8 +155,7 @@ void Plant::step_with_friction(double dt_s, double load_force_n) {
     const double v = x_(1);
     const double motor_n = fast ? x_(2) : config_.input_gain * applied_u_;
     // Every force on the mass except friction, at the start of the sub-step.
-    const double other_n =
-        motor_n + load_force_n - config_.stiffness_n_per_m * x_(0) - config_.damping_n_s_per_m * v;
+    const double other_n = motor_n + load_force_n - config_.stiffness_n_per_m * x_(0) - config_.damping_n_s_per_m * v;
     // Karnopp's stick band: a velocity that friction alone would cancel within one sub-step counts
     // as rest. Without it an overdamped mass creeping towards equilibrium (v -> 0 without a sign
     // change) would slide forever instead of sticking.
@@ -201,13 +196,11 @@ void Plant::advance(double dt_s) {
 }
 
 lti::TransferFunction Plant::ideal_transfer_function() const {
-  lti::TransferFunction g{Eigen::VectorXd::Constant(1, config_.b0()),
-                          Eigen::Vector3d(1.0, config_.a1(), config_.a0())};
+  lti::TransferFunction g{Eigen::VectorXd::Constant(1, config_.b0()), Eigen::Vector3d(1.0, config_.a1(), config_.a0())};
   if (config_.fast_mode_hz > 0.0) {
     const double wn = 2.0 * std::numbers::pi * config_.fast_mode_hz;
-    const lti::TransferFunction mode{
-        Eigen::VectorXd::Constant(1, wn * wn),
-        Eigen::Vector3d(1.0, 2.0 * config_.fast_mode_damping * wn, wn * wn)};
+    const lti::TransferFunction mode{Eigen::VectorXd::Constant(1, wn * wn),
+                                     Eigen::Vector3d(1.0, 2.0 * config_.fast_mode_damping * wn, wn * wn)};
     g = lti::series(g, mode);
   }
   return g;

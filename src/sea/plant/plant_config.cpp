@@ -19,8 +19,8 @@ Result<void> check(const char* name, double v, double lo, bool strict) {
     return fail(ErrorCode::kInvalid, std::string(name) + " is not a finite number");
   }
   if (strict ? !(v > lo) : !(v >= lo)) {
-    return fail(ErrorCode::kInvalid, std::string(name) + " is " + str(v) + ": expected a value " +
-                                         (strict ? "> " : ">= ") + str(lo));
+    return fail(ErrorCode::kInvalid,
+                std::string(name) + " is " + str(v) + ": expected a value " + (strict ? "> " : ">= ") + str(lo));
   }
   return {};
 }
@@ -59,8 +59,7 @@ Result<void> PlantConfig::validate() const {
   }
   if (!(r = check("noise_std", noise_std, 0.0, false))) return r;
   if (adc_bits < 0 || adc_bits > 24) {
-    return fail(ErrorCode::kInvalid,
-                "adc_bits is " + std::to_string(adc_bits) + ": expected 0 (off) to 24");
+    return fail(ErrorCode::kInvalid, "adc_bits is " + std::to_string(adc_bits) + ": expected 0 (off) to 24");
   }
   if (adc_bits > 0) {
     if (!(r = check("adc_range", adc_range, 0.0, true))) return r;

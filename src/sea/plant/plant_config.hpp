@@ -63,9 +63,9 @@ struct PlantConfig {
   double fast_mode_damping = 0.7;  // its damping ratio zeta
 
   // Sensor.
-  double noise_std = 0.0;  // white Gaussian noise on y (y units, standard deviation); 0 = off
-  int adc_bits = 0;        // 0 = no quantization
-  double adc_range = 0.0;  // full span of the ADC in y units: codes cover [-range/2, range/2)
+  double noise_std = 0.0;         // white Gaussian noise on y (y units, standard deviation); 0 = off
+  int adc_bits = 0;               // 0 = no quantization
+  double adc_range = 0.0;         // full span of the ADC in y units: codes cover [-range/2, range/2)
   bool one_sample_delay = false;  // measure() returns the reading taken at the previous advance()
 
   DisturbanceConfig disturbance;

@@ -8,9 +8,9 @@
 namespace sea::sim {
 
 enum class ErrorCode {
-  kPty,  // posix_openpt / grantpt / unlockpt / ptsname / termios failed
-  kIo,   // reading or writing the PTY master failed (other than a disconnect)
-  kLink, // the --link symlink cannot be made
+  kPty,   // posix_openpt / grantpt / unlockpt / ptsname / termios failed
+  kIo,    // reading or writing the PTY master failed (other than a disconnect)
+  kLink,  // the --link symlink cannot be made
 };
 
 struct Error {

@@ -112,8 +112,8 @@ size_t PtyServer::read_budget() const {
   // feeds the watchdog. In fast mode the room is counted to the high-water mark, so replies to a flood
   // leave the samples their share of the queue and the activity goes on.
   const size_t pending = output_pending();
-  const size_t cap = options_.clock.mode == ClockMode::kFast ? options_.fast_high_water_bytes
-                                                             : options_.uart_buffer_bytes;
+  const size_t cap =
+      options_.clock.mode == ClockMode::kFast ? options_.fast_high_water_bytes : options_.uart_buffer_bytes;
   const size_t room = cap > pending ? cap - pending : 0;
   return std::clamp<size_t>(room / 8, kMinReadBytes, options_.read_budget_bytes);
 }

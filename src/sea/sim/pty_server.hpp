@@ -39,8 +39,8 @@ namespace sea::sim {
 
 struct ServeOptions {
   ClockOptions clock;
-  uint32_t baud = 0;                // 0: no UART pacing (bytes as fast as the PTY takes them)
-  size_t uart_buffer_bytes = 1024;  // device transmit buffer in real-time modes (a typical MCU ring)
+  uint32_t baud = 0;                    // 0: no UART pacing (bytes as fast as the PTY takes them)
+  size_t uart_buffer_bytes = 1024;      // device transmit buffer in real-time modes (a typical MCU ring)
   size_t fast_high_water_bytes = 2048;  // fast mode: stop stepping while this much output waits
   size_t fast_queue_bytes = 65536;      // fast mode: the device's transmit buffer
   size_t read_budget_bytes = 16384;     // most host bytes taken per read (then samples and output run)
@@ -91,16 +91,16 @@ class PtyServer {
   SimClock clock_;
   ServeStats stats_;
   bool connected_ = false;
-  double last_rx_sim_s_ = 0.0;       // sim and wall time of the last host byte
+  double last_rx_sim_s_ = 0.0;  // sim and wall time of the last host byte
   double last_rx_wall_s_ = 0.0;
   double disconnected_wall_s_ = 0.0;  // pacing while nobody listens: real time from here
   double disconnected_sim_s_ = 0.0;
-  double credit_bytes_ = 0.0;         // UART budget
+  double credit_bytes_ = 0.0;  // UART budget
   double credit_sim_s_ = 0.0;
   double target_sim_s_ = 0.0;
-  bool late_ = false;                 // in a caught-up backlog (counted once)
-  std::optional<Error> read_error_;   // read_host failed inside a batch: reported by turn()
-  std::vector<uint8_t> wire_;         // bytes taken from the device, not yet accepted by the PTY
+  bool late_ = false;                // in a caught-up backlog (counted once)
+  std::optional<Error> read_error_;  // read_host failed inside a batch: reported by turn()
+  std::vector<uint8_t> wire_;        // bytes taken from the device, not yet accepted by the PTY
   size_t wire_head_ = 0;
 };
 

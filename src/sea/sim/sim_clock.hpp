@@ -15,8 +15,8 @@
 // mode, the sim may run at most lead_s of sim time past the last byte it received from the host; past that
 // it runs on at wall-clock pace from the host's last byte. A host that pings every watchdog/4 never meets
 // the limit; a host that went silent meets it and the watchdog fires watchdog_ms of wall time after its
-// last frame, as on the bench. In plain real time (speed 1) the limit only binds after a stall: the sim then catches up on the
-// wall clock as fast as the host's frames allow (lead_s per frame), instead of bursting past them.
+// last frame, as on the bench. In plain real time (speed 1) the limit only binds after a stall: the sim then catches up
+// on the wall clock as fast as the host's frames allow (lead_s per frame), instead of bursting past them.
 //
 // Pure arithmetic on times given by the caller (no clock reads), so it is tested with made-up times.
 #pragma once
@@ -31,8 +31,8 @@ enum class ClockMode : uint8_t { kRealTime, kFast };
 
 struct ClockOptions {
   ClockMode mode = ClockMode::kRealTime;
-  double speed = 1.0;   // kRealTime only: sim seconds per wall second (> 0)
-  double lead_s = 0.05; // most sim time past the last host byte while active (half the 100 ms watchdog)
+  double speed = 1.0;    // kRealTime only: sim seconds per wall second (> 0)
+  double lead_s = 0.05;  // most sim time past the last host byte while active (half the 100 ms watchdog)
 };
 
 class SimClock {
@@ -59,8 +59,8 @@ class SimClock {
       was_active_ = true;
     }
     const bool paced = options_.mode == ClockMode::kRealTime;
-    const double target = paced ? anchor_sim_s_ + (wall_s - anchor_wall_s_) * options_.speed
-                                : std::numeric_limits<double>::infinity();
+    const double target =
+        paced ? anchor_sim_s_ + (wall_s - anchor_wall_s_) * options_.speed : std::numeric_limits<double>::infinity();
     const double limit = rx_sim_s + options_.lead_s;
     if (!active || target <= limit) {
       stalled_ = false;

@@ -30,9 +30,8 @@ device::DeviceConfig default_device_config(const plant::PlantConfig& plant) {
   return cfg;
 }
 
-device::DeviceConfig device_config_with_limits(const plant::PlantConfig& plant, double u_max,
-                                               double y_max, int watchdog_ms,
-                                               int max_sample_rate_hz) {
+device::DeviceConfig device_config_with_limits(const plant::PlantConfig& plant, double u_max, double y_max,
+                                               int watchdog_ms, int max_sample_rate_hz) {
   device::DeviceConfig cfg = default_device_config(plant);
   if (u_max > 0.0) cfg.u_max = static_cast<float>(u_max);
   if (y_max > 0.0) cfg.y_max = static_cast<float>(y_max);
@@ -49,8 +48,7 @@ uint64_t activity_seed(uint64_t seed, uint32_t index) {
   return z ^ (z >> 31);
 }
 
-VirtualSea::VirtualSea(const plant::PlantConfig& plant, const device::DeviceConfig& device,
-                       uint64_t seed)
+VirtualSea::VirtualSea(const plant::PlantConfig& plant, const device::DeviceConfig& device, uint64_t seed)
     : plant_config_(plant),
       plant_(plant, seed),
       board_(this),
@@ -73,8 +71,7 @@ void VirtualSea::update_disturbance() {
     return;
   }
   if (s == last_state_) return;
-  const bool was_active =
-      last_state_ == device::State::kRunning || last_state_ == device::State::kExciting;
+  const bool was_active = last_state_ == device::State::kRunning || last_state_ == device::State::kExciting;
   if (was_active && !active_now) plant_.set_disturbance(plant::DisturbanceConfig{});
   last_state_ = s;
 }
@@ -126,8 +123,7 @@ void VirtualSea::step_sample() {
   const double period_s = sample_period_s();
   const auto t0 = std::chrono::steady_clock::now();
   device_.tick();
-  const auto tick_us =
-      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0);
+  const auto tick_us = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0);
   device_.note_tick_us(static_cast<uint32_t>(std::min<int64_t>(tick_us.count(), UINT32_MAX)));
   update_disturbance();
   plant_.advance(period_s);
@@ -152,8 +148,7 @@ size_t VirtualSea::queue_rewritten_info(const uint8_t* data, size_t n) {
     return queue(data, n);
   }
   device::Frame f;
-  if (device::parse_frame(raw.data(), raw_n, &f) != device::FrameError::kOk ||
-      f.id != device::MsgId::kInfo) {
+  if (device::parse_frame(raw.data(), raw_n, &f) != device::FrameError::kOk || f.id != device::MsgId::kInfo) {
     return queue(data, n);
   }
   device::InfoMsg info;

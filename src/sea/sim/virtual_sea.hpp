@@ -23,8 +23,8 @@
 // Simulated time is the sample count over the sample rate (exact: t_us of sample k at 1 kHz is 1000 k), the
 // device's now_us() reads it. The plant's disturbance profile acts only during activities: it starts with
 // each controller run (and each chirp when disturbance.during_chirp), so "a step of 200 at 1 s" means 1 s
-// into the run, and it is removed when the activity ends (an idle device is not pushed into its y limit). A test hook rewrites the protocol version in
-// INFO replies so hosts can be tested against an incompatible device.
+// into the run, and it is removed when the activity ends (an idle device is not pushed into its y limit). A test hook
+// rewrites the protocol version in INFO replies so hosts can be tested against an incompatible device.
 #pragma once
 
 #include <cstddef>
@@ -46,9 +46,8 @@ device::DeviceConfig default_device_config();
 
 // The device limits of a sim config file's "device" block (io::SimDeviceLimits) over the defaults above:
 // each value <= 0 keeps the default. Shared by sea-sim, --port sim in sea-chirp and sea-run.
-device::DeviceConfig device_config_with_limits(const plant::PlantConfig& plant, double u_max,
-                                               double y_max, int watchdog_ms,
-                                               int max_sample_rate_hz);
+device::DeviceConfig device_config_with_limits(const plant::PlantConfig& plant, double u_max, double y_max,
+                                               int watchdog_ms, int max_sample_rate_hz);
 
 // The noise/disturbance seed of activity `index` (0, 1, ...) since the last HELLO: index 0 uses `seed`
 // itself, later ones a splitmix64 mix of both (independent streams for repeated activities).
@@ -117,8 +116,8 @@ class VirtualSea {
   device::Device device_;
   uint32_t max_rate_hz_;
   uint32_t sample_rate_hz_;
-  uint64_t base_us_ = 0;       // time at the last rate change
-  uint64_t ticks_at_rate_ = 0; // samples since then
+  uint64_t base_us_ = 0;        // time at the last rate change
+  uint64_t ticks_at_rate_ = 0;  // samples since then
   std::vector<uint8_t> tx_;
   size_t tx_head_ = 0;
   size_t tx_capacity_ = 0;
@@ -126,8 +125,8 @@ class VirtualSea {
   device::State last_state_ = device::State::kIdle;
   uint64_t seed_;
   uint32_t activities_seen_ = 0;  // device activity count at the last look
-  uint32_t sessions_seen_ = 0;   // device HELLO count at the last activity start
-  uint32_t activity_index_ = 0;  // activities since the last HELLO
+  uint32_t sessions_seen_ = 0;    // device HELLO count at the last activity start
+  uint32_t activity_index_ = 0;   // activities since the last HELLO
   std::optional<uint16_t> reported_protocol_;
 };
 
