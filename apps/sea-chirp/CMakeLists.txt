@@ -1,1 +1,1 @@
-sea_add_tool(sea-chirp DEPS ${sea_tool_deps_sea-chirp})
+sea_add_tool(sea-chirp DEPS sea::apps_common sea::device sea::sim sea::link sea::io CLI11::CLI11)

@@ -18,7 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
+#include <expected>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -28,7 +28,11 @@
 #include "chirp_recorder.hpp"
 #include "common/default_config.hpp"
 #include "common/exit_codes.hpp"
+#include "common/gnuplot.hpp"
 #include "common/link_summary.hpp"
+#include "common/sim_device.hpp"
+#include "common/text.hpp"
+#include "common/tool.hpp"
 #include "sea/device/chirp.hpp"
 #include "sea/device/protocol.hpp"
 #include "sea/io/chirp_config_json.hpp"
@@ -37,11 +41,11 @@
 #include "sea/link/open_port.hpp"
 #include "sea/link/port_list.hpp"
 #include "sea/link/session.hpp"
-#include "sea/sim/virtual_sea.hpp"
 #include "sea/version.hpp"
 
 namespace {
 
+using sea::apps::Failure;
 using sea::apps::kExitOk;
 using sea::apps::kExitUsage;
 using sea::apps::kExitBadInput;
@@ -52,39 +56,19 @@ using sea::apps::kExitInterrupted;
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint(int) { g_interrupted.store(true); }
 
-int fail_line(const std::string& message, int code) {
-  std::cerr << "sea-chirp: error: " << message << "\n";
-  return code;
-}
+using sea::apps::strf;
+
+const sea::apps::Tool kTool("sea-chirp");
 
 double wall_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
-std::string fmt(double v, int precision = 4) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-  return buf;
-}
+std::string fmt(double v, int precision = 4) { return strf("%.*g", precision, v); }
 
 // Shortest text that reads back as the same float (the device's parameters are float32).
 std::string fmt_f(float v) {
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
-}
-
-std::string hex32(uint32_t v) {
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "0x%08x", v);
-  return buf;
 }
 
 std::string device_name(const sea::device::InfoMsg& info) {
@@ -145,47 +129,36 @@ void write_chirp_meta(sea::io::CsvWriter& w, const sea::io::ChirpConfig& cfg) {
 
 // Draws u and y over t with gnuplot. Returns an error message, empty on success.
 std::string plot(const std::string& csv, const std::string& png, const sea::io::ChirpConfig& cfg, bool dry_run) {
+  using sea::apps::gnuplot_quote;
   const std::string script_path = png + ".gp.tmp";
   {
     std::FILE* f = std::fopen(script_path.c_str(), "w");
     if (f == nullptr) return "cannot write " + script_path;
     auto label = [](const std::string& name, const std::string& unit) {
-      return unit.empty() ? name : name + " [" + unit + "]";
+      return gnuplot_quote(unit.empty() ? name : name + " [" + unit + "]");
     };
+    const std::string data = gnuplot_quote(csv);
     std::string s;
     s += "set terminal pngcairo size 1200,800\n";
-    s += "set output '" + png + "'\n";
+    s += "set output " + gnuplot_quote(png) + "\n";
     s += "set datafile separator ','\nset key autotitle columnhead\nset grid\n";
     s += dry_run ? "set multiplot layout 1,1 title 'planned chirp'\n"
                  : "set multiplot layout 2,1 title 'sea-chirp log'\n";
-    s += "set ylabel '" + label(cfg.u_name, cfg.u_unit) + "'\n";
+    s += "set ylabel " + label(cfg.u_name, cfg.u_unit) + "\n";
     if (dry_run) {
-      s += "set xlabel 't [s]'\nplot '" + csv + "' using 1:2 with lines lw 1 title 'u planned'\n";
+      s += "set xlabel 't [s]'\nplot " + data + " using 1:2 with lines lw 1 title 'u planned'\n";
     } else {
-      s += "plot '" + csv + "' using 2:3 with lines lw 1 title 'u'\n";
-      s += "set xlabel 't [s]'\nset ylabel '" + label(cfg.y_name, cfg.y_unit) + "'\n";
-      s += "plot '" + csv + "' using 2:4 with lines lw 1 lc rgb '#c03030' title 'y'\n";
+      s += "plot " + data + " using 2:3 with lines lw 1 title 'u'\n";
+      s += "set xlabel 't [s]'\nset ylabel " + label(cfg.y_name, cfg.y_unit) + "\n";
+      s += "plot " + data + " using 2:4 with lines lw 1 lc rgb '#c03030' title 'y'\n";
     }
     s += "unset multiplot\n";
     std::fputs(s.c_str(), f);
     std::fclose(f);
   }
-  const std::string cmd = "gnuplot '" + script_path + "' 2>&1";
-  std::FILE* p = ::popen(cmd.c_str(), "r");
-  std::string out;
-  if (p != nullptr) {
-    char buf[256];
-    while (std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
-  }
-  const int rc = p == nullptr ? -1 : ::pclose(p);
+  auto ran = sea::apps::run_gnuplot(script_path);
   std::remove(script_path.c_str());
-  if (rc != 0) {
-    while (!out.empty() && out.back() == '\n') out.pop_back();
-    const auto nl = out.rfind('\n');
-    return "gnuplot failed" +
-           (out.empty() ? std::string(" (is it installed?)") : ": " + out.substr(nl == std::string::npos ? 0 : nl + 1));
-  }
-  return {};
+  return ran ? std::string() : ran.error();
 }
 
 class Progress {
@@ -202,13 +175,11 @@ class Progress {
     const int fill = static_cast<int>(frac * width);
     const double elapsed = now - start_;
     const double remaining = frac > 0.01 ? elapsed * (1.0 - frac) / frac : 0.0;
-    char buf[256];
-    std::snprintf(buf, sizeof buf,
-                  "\r[%.*s%*s] %3d%%  t %.1f/%.1f s  elapsed %.0f s  remaining %.0f s  y [%.3g, %.3g] ", fill,
-                  "##############################", width - fill, "", static_cast<int>(frac * 100),
-                  static_cast<double>(seq) / rate_hz_, static_cast<double>(total_) / rate_hz_, elapsed, remaining,
-                  s.y_min, s.y_max);
-    std::cerr << buf << std::flush;
+    std::cerr << strf("\r[%.*s%*s] %3d%%  t %.1f/%.1f s  elapsed %.0f s  remaining %.0f s  y [%.3g, %.3g] ", fill,
+                      "##############################", width - fill, "", static_cast<int>(frac * 100),
+                      static_cast<double>(seq) / rate_hz_, static_cast<double>(total_) / rate_hz_, elapsed, remaining,
+                      s.y_min, s.y_max)
+              << std::flush;
     shown_ = true;
   }
   void finish() {
@@ -225,19 +196,16 @@ class Progress {
   bool shown_ = false;
 };
 
-}  // namespace
+// ---- options from the flags ------------------------------------------------------------------------------
 
-int main(int argc, char** argv) {
-  CLI::App app{
-      "Excite the actuator with a linear chirp (generated by the device on its own clock) and log "
-      "seq,t,u,y to a CSV."};
+struct ChirpFlags {
   std::string port;
   std::string config_path;
   std::string output;
   std::string sim_config = "configs/sim.json";
   std::string plot_path;
   bool force = false, list_ports = false, dry_run = false, quiet = false, strict = false;
-  bool version = false, clear_fault = false;
+  bool clear_fault = false;
   uint64_t sim_seed = 1;
   std::optional<double> f0, f1, duration, amplitude, offset, fade, settle;
   std::optional<uint32_t> rate, baud;
@@ -245,80 +213,82 @@ int main(int argc, char** argv) {
   int retries = 3;
   double reply_timeout_s = 0.1;
   int sim_protocol_version = -1;
-  app.add_option("--port", port, "serial port (/dev/ttyACM0), a sea-sim PTY, or 'sim' (in-process)");
-  app.add_option("--config", config_path,
+};
+
+void add_chirp_flags(CLI::App& app, ChirpFlags& f) {
+  app.add_option("--port", f.port, "serial port (/dev/ttyACM0), a sea-sim PTY, or 'sim' (in-process)");
+  app.add_option("--config", f.config_path,
                  "chirp config (default configs/chirp.json if present, else built-in defaults)");
-  app.add_option("-o,--output", output, "log file to write (CSV)");
-  app.add_flag("--force", force, "overwrite an existing output file");
-  app.add_flag("--list-ports", list_ports, "list serial ports (USB vendor/product/serial) and exit");
-  app.add_flag("--dry-run", dry_run, "write the planned excitation t,u to the output; no device");
-  app.add_option("--f0-hz", f0, "start frequency (Hz)");
-  app.add_option("--f1-hz", f1, "end frequency (Hz, below rate/2)");
-  app.add_option("--duration-s", duration, "length of one sweep (s)");
-  app.add_option("--amplitude", amplitude, "chirp amplitude (u units)");
-  app.add_option("--offset", offset, "constant added to u (u units)");
-  app.add_option("--rate-hz", rate, "device sample rate (Hz)");
-  app.add_option("--fade-s", fade, "raised-cosine fade at both ends of each sweep (s)");
-  app.add_option("--settle-s", settle, "time at offset before the sweep (s)");
-  app.add_option("--repeat", repeat, "number of sweeps");
-  app.add_option("--decimate", decimate,
+  app.add_option("-o,--output", f.output, "log file to write (CSV)");
+  app.add_flag("--force", f.force, "overwrite an existing output file");
+  app.add_flag("--list-ports", f.list_ports, "list serial ports (USB vendor/product/serial) and exit");
+  app.add_flag("--dry-run", f.dry_run, "write the planned excitation t,u to the output; no device");
+  app.add_option("--f0-hz", f.f0, "start frequency (Hz)");
+  app.add_option("--f1-hz", f.f1, "end frequency (Hz, below rate/2)");
+  app.add_option("--duration-s", f.duration, "length of one sweep (s)");
+  app.add_option("--amplitude", f.amplitude, "chirp amplitude (u units)");
+  app.add_option("--offset", f.offset, "constant added to u (u units)");
+  app.add_option("--rate-hz", f.rate, "device sample rate (Hz)");
+  app.add_option("--fade-s", f.fade, "raised-cosine fade at both ends of each sweep (s)");
+  app.add_option("--settle-s", f.settle, "time at offset before the sweep (s)");
+  app.add_option("--repeat", f.repeat, "number of sweeps");
+  app.add_option("--decimate", f.decimate,
                  "log every N-th sample (slow links; without it, chosen automatically when --baud cannot "
                  "carry every sample)");
-  app.add_option("--baud", baud, "serial baud rate (default from the config, 921600)");
-  app.add_option("--sim-config", sim_config, "virtual SEA config for --port sim")->capture_default_str();
-  app.add_option("--seed", sim_seed, "noise seed for --port sim")->capture_default_str();
-  app.add_option("--retries", retries, "command retries on timeout")->capture_default_str();
-  app.add_option("--reply-timeout-s", reply_timeout_s, "wait per command attempt (s)")->capture_default_str();
-  app.add_flag("--clear-fault", clear_fault, "clear a latched device fault other than a watchdog stop before starting");
-  app.add_flag("-q,--quiet", quiet, "no progress bar");
-  app.add_flag("--strict", strict, "exit non-zero when samples are missing (4) or saturated (3)");
-  app.add_option("--plot", plot_path, "also draw u and y over t into this PNG (gnuplot)");
-  app.add_option("--sim-protocol-version", sim_protocol_version, "test hook")->group("");
-  app.add_flag("--version", version, "print the version and exit");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : kExitUsage;
-  }
-  if (version) {
-    std::cout << "sea-chirp " << sea::kVersion << "\n";
-    return kExitOk;
-  }
-  if (list_ports) {
-    const auto ports = sea::link::list_ports();
-    if (ports.empty()) {
-      std::cout << "no serial ports found (a sea-sim PTY is not listed: use the path it prints)\n";
-    }
-    for (const auto& p : ports) std::cout << p.describe() << "\n";
-    return kExitOk;
-  }
+  app.add_option("--baud", f.baud, "serial baud rate (default from the config, 921600)");
+  app.add_option("--sim-config", f.sim_config, "virtual SEA config for --port sim")->capture_default_str();
+  app.add_option("--seed", f.sim_seed, "noise seed for --port sim")->capture_default_str();
+  app.add_option("--retries", f.retries, "command retries on timeout")->capture_default_str();
+  app.add_option("--reply-timeout-s", f.reply_timeout_s, "wait per command attempt (s)")->capture_default_str();
+  app.add_flag("--clear-fault", f.clear_fault,
+               "clear a latched device fault other than a watchdog stop before starting");
+  app.add_flag("-q,--quiet", f.quiet, "no progress bar");
+  app.add_flag("--strict", f.strict, "exit non-zero when samples are missing (4) or saturated (3)");
+  app.add_option("--plot", f.plot_path, "also draw u and y over t into this PNG (gnuplot)");
+  app.add_option("--sim-protocol-version", f.sim_protocol_version, "test hook")->group("");
+}
 
-  // ---- configuration: file, then flags ----------------------------------------------------------------
+int list_serial_ports() {
+  const auto ports = sea::link::list_ports();
+  if (ports.empty()) std::cout << "no serial ports found (a sea-sim PTY is not listed: use the path it prints)\n";
+  for (const auto& p : ports) std::cout << p.describe() << "\n";
+  return kExitOk;
+}
+
+// The chirp to run: the config file, then the flags over it, checked before anything is sent.
+struct Plan {
   sea::io::ChirpConfig cfg;
-  if (config_path.empty()) config_path = sea::apps::default_config_path("chirp.json");
-  if (!config_path.empty()) {
-    auto c = sea::io::read_chirp_config(config_path);
-    if (!c) return fail_line(c.error().message, kExitBadInput);
+  std::string decimate_auto;  // why the log is decimated automatically ("" when it is not)
+  uint64_t planned = 0;       // samples of the whole excitation
+};
+
+std::expected<Plan, Failure> plan_from(ChirpFlags& f) {
+  Plan plan;
+  auto fail = [](std::string m, int code) { return std::unexpected(Failure{std::move(m), code}); };
+  sea::io::ChirpConfig& cfg = plan.cfg;
+  if (f.config_path.empty()) f.config_path = sea::apps::default_config_path("chirp.json");
+  if (!f.config_path.empty()) {
+    auto c = sea::io::read_chirp_config(f.config_path);
+    if (!c) return fail(c.error().message, kExitBadInput);
     cfg = *c;
   }
   auto& p = cfg.chirp;
-  if (f0) p.f0_hz = static_cast<float>(*f0);
-  if (f1) p.f1_hz = static_cast<float>(*f1);
-  if (duration) p.duration_s = static_cast<float>(*duration);
-  if (amplitude) p.amplitude = static_cast<float>(*amplitude);
-  if (offset) p.offset = static_cast<float>(*offset);
-  if (fade) p.fade_s = static_cast<float>(*fade);
-  if (settle) p.settle_s = static_cast<float>(*settle);
-  if (rate) p.sample_rate_hz = *rate;
-  if (repeat) p.repeat = *repeat;
-  if (decimate) p.decimate = *decimate;
-  if (baud) cfg.baud = *baud;
+  if (f.f0) p.f0_hz = static_cast<float>(*f.f0);
+  if (f.f1) p.f1_hz = static_cast<float>(*f.f1);
+  if (f.duration) p.duration_s = static_cast<float>(*f.duration);
+  if (f.amplitude) p.amplitude = static_cast<float>(*f.amplitude);
+  if (f.offset) p.offset = static_cast<float>(*f.offset);
+  if (f.fade) p.fade_s = static_cast<float>(*f.fade);
+  if (f.settle) p.settle_s = static_cast<float>(*f.settle);
+  if (f.rate) p.sample_rate_hz = *f.rate;
+  if (f.repeat) p.repeat = *f.repeat;
+  if (f.decimate) p.decimate = *f.decimate;
+  if (f.baud) cfg.baud = *f.baud;
   // Automatic decimation: without --decimate, a serial link whose baud rate cannot carry one frame per sample
   // gets the smallest decimation that fits instead of losing samples at random; the log's metadata says so.
   // (At the default 921600 baud a 1 kHz chirp fits: sea-sim and the emulated board are not decimated.)
-  std::string decimate_auto;
-  if (!decimate && p.decimate == 1 && port != "sim") {
+  std::string& decimate_auto = plan.decimate_auto;
+  if (!f.decimate && p.decimate == 1 && f.port != "sim") {
     if (const uint64_t needed = decimation_for_baud(p.sample_rate_hz, cfg.baud); needed > 1 && needed <= 65535) {
       p.decimate = static_cast<uint16_t>(needed);
       decimate_auto = std::to_string(needed) + " (" + std::to_string(p.sample_rate_hz) +
@@ -327,67 +297,85 @@ int main(int argc, char** argv) {
     }
   }
   if (const auto e = sea::device::validate(p); e != sea::device::ChirpError::kOk) {
-    return fail_line("invalid chirp: " + chirp_problem(p, e) + " (nothing was sent)", kExitBadInput);
+    return fail("invalid chirp: " + chirp_problem(p, e) + " (nothing was sent)", kExitBadInput);
   }
-  if (output.empty()) return fail_line("no output file: give -o LOG.csv", kExitUsage);
-  if (!force && std::filesystem::exists(output)) {
-    return fail_line(output + " exists (use --force to overwrite it)", kExitUsage);
+  if (f.output.empty()) return fail("no output file: give -o LOG.csv", kExitUsage);
+  if (!f.force && std::filesystem::exists(f.output)) {
+    return fail(f.output + " exists (use --force to overwrite it)", kExitUsage);
   }
-  const uint64_t planned = sea::device::chirp_sample_count(p);
+  plan.planned = sea::device::chirp_sample_count(p);
+  return plan;
+}
 
-  // ---- dry run: the planned excitation, no device ----------------------------------------------------
-  if (dry_run) {
-    auto w = sea::io::CsvWriter::create(output, {.overwrite = force, .flush_each_row = false});
-    if (!w) return fail_line(w.error().message, kExitBadInput);
-    (void)w->meta("tool", std::string("sea-chirp ") + sea::kVersion + " --dry-run");
-    (void)w->meta("start_time_utc", utc_now());
-    write_chirp_meta(*w, cfg);
-    (void)w->header({{"t", sea::io::CsvColumn::kFloat64}, {"u", sea::io::CsvColumn::kFloat32}});
-    for (uint64_t k = 0; k < planned; ++k) {
-      const double t = static_cast<double>(k) / p.sample_rate_hz;
-      if (auto r = w->row({t, static_cast<double>(sea::device::chirp_value(p, t))}); !r) {
-        return fail_line(r.error().message, kExitBadInput);
-      }
-    }
-    if (auto r = w->close(); !r) return fail_line(r.error().message, kExitBadInput);
-    if (!quiet) {
-      std::cerr << "sea-chirp: planned " << planned << " samples ("
-                << fmt(static_cast<double>(planned) / p.sample_rate_hz) << " s at " << p.sample_rate_hz
-                << " Hz, |u| <= " << fmt(std::abs(p.offset) + p.amplitude) << ") written to " << output << "\n";
-    }
-    if (!plot_path.empty()) {
-      if (auto e = plot(output, plot_path, cfg, true); !e.empty()) {
-        std::cerr << "sea-chirp: warning: " << e << "\n";
-      }
-    }
-    return kExitOk;
-  }
-  if (port.empty()) return fail_line("no port: give --port PATH (or --port sim, or --list-ports)", kExitUsage);
+// ---- run: the dry run, or the chirp on the device -----------------------------------------------------------
 
-  // ---- link ------------------------------------------------------------------------------------------
+// The planned excitation t,u into the output; no device.
+int write_dry_run(const ChirpFlags& f, const Plan& plan) {
+  const auto& p = plan.cfg.chirp;
+  const uint64_t planned = plan.planned;
+  auto w = sea::io::CsvWriter::create(f.output, {.overwrite = f.force, .flush_each_row = false});
+  if (!w) return kTool.fail(w.error().message, kExitBadInput);
+  (void)w->meta("tool", std::string("sea-chirp ") + sea::kVersion + " --dry-run");
+  (void)w->meta("start_time_utc", sea::apps::utc_timestamp());
+  write_chirp_meta(*w, plan.cfg);
+  (void)w->header({{"t", sea::io::CsvColumn::kFloat64}, {"u", sea::io::CsvColumn::kFloat32}});
+  for (uint64_t k = 0; k < planned; ++k) {
+    const double t = static_cast<double>(k) / p.sample_rate_hz;
+    if (auto r = w->row({t, static_cast<double>(sea::device::chirp_value(p, t))}); !r) {
+      return kTool.fail(r.error().message, kExitBadInput);
+    }
+  }
+  if (auto r = w->close(); !r) return kTool.fail(r.error().message, kExitBadInput);
+  if (!f.quiet) {
+    std::cerr << "sea-chirp: planned " << planned << " samples ("
+              << fmt(static_cast<double>(planned) / p.sample_rate_hz) << " s at " << p.sample_rate_hz
+              << " Hz, |u| <= " << fmt(std::abs(p.offset) + p.amplitude) << ") written to " << f.output << "\n";
+  }
+  if (!f.plot_path.empty()) {
+    if (auto e = plot(f.output, f.plot_path, plan.cfg, true); !e.empty()) {
+      kTool.warn(e);
+    }
+  }
+  return kExitOk;
+}
+
+// What the recording ended with, for the summary.
+struct Recorded {
+  uint64_t last_seq = 0;
+  double wall_elapsed_s = 0.0;
+};
+
+int summarize(const ChirpFlags& f, const Plan& plan, sea::link::Session& session, const sea::device::InfoMsg& info,
+              const sea::chirp_app::ChirpRecorder& recorder, const Recorded& rec);
+
+// Link, handshake, the log's metadata, CHIRP_START and the telemetry loop until the chirp ends.
+int record(ChirpFlags& f, const Plan& plan) {
+  const auto& cfg = plan.cfg;
+  const auto& p = cfg.chirp;
+  const uint64_t planned = plan.planned;
+  const std::string& decimate_auto = plan.decimate_auto;
   sea::link::PortOptions port_options;
   port_options.baud = cfg.baud;
-  port_options.sim_seed = sim_seed;
-  if (sim_protocol_version >= 0) {
-    port_options.sim_protocol_version = static_cast<uint16_t>(sim_protocol_version);
+  port_options.sim_seed = f.sim_seed;
+  if (f.sim_protocol_version >= 0) {
+    port_options.sim_protocol_version = static_cast<uint16_t>(f.sim_protocol_version);
   }
-  if (port == "sim") {
+  if (f.port == "sim") {
     const std::string found = sea::apps::default_config_path("sim.json");
-    if (sim_config == "configs/sim.json" && !found.empty()) sim_config = found;
-    auto sim = sea::io::read_sim_config(sim_config);
-    if (!sim) return fail_line(sim.error().message, kExitBadInput);
+    if (f.sim_config == "configs/sim.json" && !found.empty()) f.sim_config = found;
+    auto sim = sea::io::read_sim_config(f.sim_config);
+    if (!sim) return kTool.fail(sim.error().message, kExitBadInput);
     port_options.sim_plant = sim->plant;
-    port_options.sim_device = sea::sim::device_config_with_limits(
-        sim->plant, sim->device.u_max, sim->device.y_max, sim->device.watchdog_ms, sim->device.max_sample_rate_hz);
+    port_options.sim_device = sea::apps::sim_device_config(*sim);
   }
-  auto transport = sea::link::open_port(port, port_options);
+  auto transport = sea::link::open_port(f.port, port_options);
   if (!transport) {
     const int code = transport.error().code == sea::link::ErrorCode::kInvalid ? kExitUsage : kExitLink;
-    return fail_line(transport.error().message, code);
+    return kTool.fail(transport.error().message, code);
   }
   sea::link::SessionOptions session_options;
-  session_options.retries = retries;
-  session_options.reply_timeout_s = reply_timeout_s;
+  session_options.retries = f.retries;
+  session_options.reply_timeout_s = f.reply_timeout_s;
   sea::link::Session session(std::move(*transport), session_options);
 
   struct sigaction sa {};
@@ -398,27 +386,27 @@ int main(int argc, char** argv) {
   signal(SIGPIPE, SIG_IGN);
 
   auto info = session.handshake();
-  if (!info) return fail_line(info.error().message, kExitLink);
+  if (!info) return kTool.fail(info.error().message, kExitLink);
   if (info->state == sea::device::State::kExciting || info->state == sea::device::State::kRunning) {
-    if (auto r = session.stop(); !r) return fail_line(r.error().message, kExitLink);
+    if (auto r = session.stop(); !r) return kTool.fail(r.error().message, kExitLink);
   }
   if (info->fault != sea::device::Fault::kNone) {
-    if (info->fault != sea::device::Fault::kWatchdog && !clear_fault) {
-      return fail_line(std::string("the device has a latched fault (") + sea::device::to_string(info->fault) +
-                           "): check the actuator, then rerun with --clear-fault",
-                       kExitFault);
+    if (info->fault != sea::device::Fault::kWatchdog && !f.clear_fault) {
+      return kTool.fail(std::string("the device has a latched fault (") + sea::device::to_string(info->fault) +
+                            "): check the actuator, then rerun with --clear-fault",
+                        kExitFault);
     }
-    if (!quiet) {
+    if (!f.quiet) {
       std::cerr << "sea-chirp: clearing a latched " << sea::device::to_string(info->fault) << " fault from before\n";
     }
     if (auto r = session.command(sea::device::ClearFaultCmd{}); !r) {
-      return fail_line(r.error().message, kExitLink);
+      return kTool.fail(r.error().message, kExitLink);
     }
   }
   if (p.sample_rate_hz > info->max_sample_rate_hz) {
-    return fail_line("rate_hz " + std::to_string(p.sample_rate_hz) + " is above the device's maximum " +
-                         std::to_string(info->max_sample_rate_hz) + " Hz (nothing was sent)",
-                     kExitBadInput);
+    return kTool.fail("rate_hz " + std::to_string(p.sample_rate_hz) + " is above the device's maximum " +
+                          std::to_string(info->max_sample_rate_hz) + " Hz (nothing was sent)",
+                      kExitBadInput);
   }
   if (std::abs(p.offset) + p.amplitude > info->u_max) {
     std::cerr << "sea-chirp: warning: |offset| + amplitude = " << fmt(std::abs(p.offset) + p.amplitude)
@@ -427,23 +415,23 @@ int main(int argc, char** argv) {
   }
 
   // ---- the log ----------------------------------------------------------------------------------------
-  auto writer = sea::io::CsvWriter::create(output, {.overwrite = force});
+  auto writer = sea::io::CsvWriter::create(f.output, {.overwrite = f.force});
   if (!writer)
-    return fail_line(writer.error().message,
-                     writer.error().code == sea::io::ErrorCode::kInvalid ? kExitUsage : kExitBadInput);
+    return kTool.fail(writer.error().message,
+                      writer.error().code == sea::io::ErrorCode::kInvalid ? kExitUsage : kExitBadInput);
   (void)writer->meta("tool", std::string("sea-chirp ") + sea::kVersion);
-  (void)writer->meta("start_time_utc", utc_now());
+  (void)writer->meta("start_time_utc", sea::apps::utc_timestamp());
   (void)writer->meta("port", session.port());
   (void)writer->meta("device", device_name(*info));
   (void)writer->meta("firmware", std::to_string(info->fw_major) + "." + std::to_string(info->fw_minor) + "." +
                                      std::to_string(info->fw_patch));
   (void)writer->meta("protocol_version", std::to_string(info->protocol_version));
-  (void)writer->meta("schema_hash", hex32(info->schema_hash));
+  (void)writer->meta("schema_hash", strf("0x%08x", info->schema_hash));
   (void)writer->meta("device_u_max", fmt_f(info->u_max));
   (void)writer->meta("device_y_max", fmt_f(info->y_max));
-  if (port == "sim") {
-    (void)writer->meta("sim_config", sim_config);
-    (void)writer->meta("sim_seed", std::to_string(sim_seed));
+  if (f.port == "sim") {
+    (void)writer->meta("sim_config", f.sim_config);
+    (void)writer->meta("sim_seed", std::to_string(f.sim_seed));
   }
   write_chirp_meta(*writer, cfg);
   if (!decimate_auto.empty()) (void)writer->meta("decimate_auto", decimate_auto);
@@ -455,11 +443,11 @@ int main(int argc, char** argv) {
                                {"u", sea::io::CsvColumn::kFloat32},
                                {"y", sea::io::CsvColumn::kFloat32}});
       !r) {
-    return fail_line(r.error().message, kExitBadInput);
+    return kTool.fail(r.error().message, kExitBadInput);
   }
 
   sea::chirp_app::ChirpRecorder recorder(&*writer, p);
-  Progress progress(!quiet && ::isatty(STDERR_FILENO), planned, p.sample_rate_hz);
+  Progress progress(!f.quiet && ::isatty(STDERR_FILENO), planned, p.sample_rate_hz);
   std::optional<sea::io::Error> write_error;
   uint64_t last_seq = 0;
   session.on_chirp([&](const sea::device::TelemetryChirpMsg& m) {
@@ -468,18 +456,17 @@ int main(int argc, char** argv) {
     last_seq = m.seq;
   });
   const auto kept = [&]() {
-    return " (log kept: " + std::to_string(recorder.stats().samples) + " samples in " + output + ")";
+    return " (log kept: " + std::to_string(recorder.stats().samples) + " samples in " + f.output + ")";
   };
 
   session.begin_activity(p.decimate);
   if (auto r = session.command(sea::device::ChirpStartCmd{.chirp = p}); !r) {
     const bool refused = r.error().code == sea::link::ErrorCode::kNack;
-    return fail_line(r.error().message + (refused ? " (nothing moved)" : ""), refused ? kExitBadInput : kExitLink);
+    return kTool.fail(r.error().message + (refused ? " (nothing moved)" : ""), refused ? kExitBadInput : kExitLink);
   }
   const double start_wall = wall_s();
   double last_data_wall = start_wall;
   uint64_t last_count = 0;
-  int exit_code = kExitOk;
   while (!recorder.stats().done) {
     if (g_interrupted.load()) {
       progress.finish();
@@ -497,14 +484,14 @@ int main(int argc, char** argv) {
     if (write_error) {
       progress.finish();
       (void)session.stop();
-      return fail_line(write_error->message, kExitBadInput);
+      return kTool.fail(write_error->message, kExitBadInput);
     }
     if (!r) {
       progress.finish();
       (void)writer->comment(sea::apps::link_summary(session.stats()));
       (void)writer->close();
       const bool fault = r.error().code == sea::link::ErrorCode::kFault;
-      return fail_line(r.error().message + kept(), fault ? kExitFault : kExitLink);
+      return kTool.fail(r.error().message + kept(), fault ? kExitFault : kExitLink);
     }
     const double now = wall_s();
     if (recorder.stats().samples != last_count) {
@@ -517,7 +504,7 @@ int main(int argc, char** argv) {
       if (*session.reported_state() == sea::device::State::kFault) {
         progress.finish();
         (void)writer->close();
-        return fail_line(
+        return kTool.fail(
             std::string("the device stopped on a fault: ") + sea::device::to_string(session.reported_fault()) + kept(),
             kExitFault);
       }
@@ -526,7 +513,7 @@ int main(int argc, char** argv) {
       progress.finish();
       (void)session.stop();
       (void)writer->close();
-      return fail_line("no telemetry from the device on " + session.port() + " for 2 s" + kept(), kExitLink);
+      return kTool.fail("no telemetry from the device on " + session.port() + " for 2 s" + kept(), kExitLink);
     }
     progress.update(recorder.stats(), last_seq);
   }
@@ -534,9 +521,25 @@ int main(int argc, char** argv) {
   progress.finish();
   const double wall_elapsed = wall_s() - start_wall;
   (void)writer->comment(sea::apps::link_summary(session.stats()));
-  if (auto r = writer->close(); !r) return fail_line(r.error().message, kExitBadInput);
+  if (auto r = writer->close(); !r) return kTool.fail(r.error().message, kExitBadInput);
 
-  // ---- summary ----------------------------------------------------------------------------------------
+  Recorded rec;
+  rec.last_seq = last_seq;
+  rec.wall_elapsed_s = wall_elapsed;
+  return summarize(f, plan, session, *info, recorder, rec);
+}
+
+// ---- report ---------------------------------------------------------------------------------------------
+
+// The summary on stderr, the warnings (missing samples, saturation; exit codes with --strict) and the plot.
+int summarize(const ChirpFlags& f, const Plan& plan, sea::link::Session& session, const sea::device::InfoMsg& info,
+              const sea::chirp_app::ChirpRecorder& recorder, const Recorded& rec) {
+  const auto& cfg = plan.cfg;
+  const auto& p = cfg.chirp;
+  const uint64_t planned = plan.planned;
+  const uint64_t last_seq = rec.last_seq;
+  const double wall_elapsed = rec.wall_elapsed_s;
+  int exit_code = kExitOk;
   const auto& s = recorder.stats();
   // Gaps inside the log, plus frames lost after the last one that arrived.
   uint64_t missing = session.stats().missing_samples;
@@ -546,7 +549,7 @@ int main(int argc, char** argv) {
     missing += (planned + p.decimate - 1) / p.decimate;
   }
   std::ostringstream out;
-  out << "sea-chirp: logged " << s.samples << " samples to " << output << " in " << fmt(wall_elapsed, 3) << " s ("
+  out << "sea-chirp: logged " << s.samples << " samples to " << f.output << " in " << fmt(wall_elapsed, 3) << " s ("
       << missing << " missing";
   if (p.decimate > 1) out << ", every " << p.decimate << "th of " << planned;
   out << "), achieved rate " << fmt(recorder.achieved_rate_hz(), 6) << " Hz\n";
@@ -555,7 +558,7 @@ int main(int argc, char** argv) {
   out << "sea-chirp: largest deviation of u from the planned chirp: " << fmt(s.max_u_deviation, 3);
   if (s.max_u_deviation > 0) out << " (at t = " << fmt(s.max_u_deviation_t_s, 6) << " s)";
   out << "; device clock vs sample index: " << fmt(s.max_t_error_s * 1e6, 3) << " us at most\n";
-  if (!quiet) {
+  if (!f.quiet) {
     // The device's own link and timing counters (STATS).
     if (auto st = session.read_stats()) out << "sea-chirp: " << sea::link::describe_stats(*st) << "\n";
     std::cerr << out.str();
@@ -564,27 +567,45 @@ int main(int argc, char** argv) {
     const uint64_t needed = decimation_for_baud(p.sample_rate_hz, cfg.baud);
     std::cerr << "sea-chirp: warning: " << missing << " samples missing (sequence gaps): the link is too "
               << "slow or noisy for this rate";
-    if (port != "sim" && needed > p.decimate) {
+    if (f.port != "sim" && needed > p.decimate) {
       std::cerr << "; at " << cfg.baud << " baud, " << p.sample_rate_hz << " Hz needs --decimate " << needed
                 << " or more (or a higher --baud)";
     } else {
       std::cerr << "; try a higher --decimate, a lower --rate-hz, or a shorter cable / another USB port";
     }
     std::cerr << "\n";
-    if (strict) exit_code = kExitLink;
+    if (f.strict) exit_code = kExitLink;
   }
   if (s.saturated > 0) {
-    std::cerr << "sea-chirp: warning: " << s.saturated << " samples saturated at |u| = " << fmt(info->u_max)
+    std::cerr << "sea-chirp: warning: " << s.saturated << " samples saturated at |u| = " << fmt(info.u_max)
               << ": the log is not linear there; lower --amplitude or --offset so "
                  "|offset| + amplitude < u_max\n";
-    if (strict && exit_code == kExitOk) exit_code = kExitBadInput;
+    if (f.strict && exit_code == kExitOk) exit_code = kExitBadInput;
   }
-  if (!plot_path.empty()) {
-    if (auto e = plot(output, plot_path, cfg, false); !e.empty()) {
-      std::cerr << "sea-chirp: warning: " << e << "\n";
-    } else if (!quiet) {
-      std::cerr << "sea-chirp: plot written to " << plot_path << "\n";
+  if (!f.plot_path.empty()) {
+    if (auto e = plot(f.output, f.plot_path, cfg, false); !e.empty()) {
+      kTool.warn(e);
+    } else if (!f.quiet) {
+      std::cerr << "sea-chirp: plot written to " << f.plot_path << "\n";
     }
   }
   return exit_code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Excite the actuator with a linear chirp (generated by the device on its own clock) and log "
+      "seq,t,u,y to a CSV."};
+  ChirpFlags flags;
+  add_chirp_flags(app, flags);
+  kTool.add_version_flag(app);
+  if (const auto code = kTool.parse(app, argc, argv)) return *code;
+  if (flags.list_ports) return list_serial_ports();
+  auto plan = plan_from(flags);
+  if (!plan) return kTool.fail(plan.error());
+  if (flags.dry_run) return write_dry_run(flags, *plan);
+  if (flags.port.empty()) return kTool.fail("no port: give --port PATH (or --port sim, or --list-ports)", kExitUsage);
+  return record(flags, *plan);
 }

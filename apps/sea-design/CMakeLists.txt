@@ -1,1 +1,1 @@
-sea_add_tool(sea-design DEPS ${sea_tool_deps_sea-design})
+sea_add_tool(sea-design DEPS sea::apps_common sea::lti sea::design sea::io CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -1,12 +1,11 @@
 #include "plots.hpp"
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 
+#include "common/gnuplot.hpp"
 #include "sea/design/dob_filter.hpp"
 
 namespace sea::design_app {
@@ -27,14 +26,12 @@ std::string slug(const std::string& name) {
   return s;
 }
 
-bool run_gnuplot(const std::string& script, std::string* message) {
-  const std::string cmd = "gnuplot '" + script + "' 2>/dev/null";
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) {
-    *message = "gnuplot failed on " + script + " (is gnuplot installed?)";
-    return false;
-  }
-  return true;
+// The scripts name their files relative to the plot directory and run there, so any directory name works
+// and a person can rerun one with `gnuplot NAME.gp` in it.
+bool plot(const std::filesystem::path& dir, const std::string& name, std::string* message) {
+  auto ran = apps::run_gnuplot(dir / (name + ".gp"), dir);
+  if (!ran) *message = ran.error();
+  return ran.has_value();
 }
 
 }  // namespace
@@ -46,8 +43,11 @@ PlotResult write_plots(const std::string& dir, const design::Design& d,
   std::filesystem::create_directories(dir, ec);
   if (ec) return {false, dir + ": cannot create: " + ec.message(), {}};
 
+  using apps::gnuplot_quote;
+  const std::filesystem::path root(dir);
   for (const auto& [name, tr] : traces) {
-    const std::string base = dir + "/response_" + slug(name);
+    const std::string stem = "response_" + slug(name);
+    const std::string base = (root / stem).string();
     {
       std::ofstream dat(base + ".dat");
       dat << "# t x1 x2 x1_nominal e1 u u0 u_d d d_e s2\n";
@@ -60,14 +60,15 @@ PlotResult write_plots(const std::string& dir, const design::Design& d,
     }
     {
       std::ofstream gp(base + ".gp");
-      gp << "set terminal pngcairo size 1000,1100\nset output '" << base << ".png'\n"
-         << "set multiplot layout 4,1 title '" << name << " (nominal plant)'\nset grid\nset xlabel 't (s)'\n"
-         << "plot '" << base << ".dat' u 1:2 w l t 'x1', '' u 1:3 w l t 'x2', '' u 1:4 w l dt 2 t 'x1 nominal'\n"
-         << "plot '" << base << ".dat' u 1:6 w l t 'u', '' u 1:7 w l t 'u0', '' u 1:8 w l t 'u_d'\n"
-         << "plot '" << base << ".dat' u 1:9 w l t 'd', '' u 1:10 w l t 'd_e'\n"
-         << "plot '" << base << ".dat' u 1:11 w l t 's2'\nunset multiplot\n";
+      gp << "set terminal pngcairo size 1000,1100\nset output '" << stem << ".png'\n"
+         << "set multiplot layout 4,1 title " << gnuplot_quote(name + " (nominal plant)")
+         << "\nset grid\nset xlabel 't (s)'\n"
+         << "plot '" << stem << ".dat' u 1:2 w l t 'x1', '' u 1:3 w l t 'x2', '' u 1:4 w l dt 2 t 'x1 nominal'\n"
+         << "plot '" << stem << ".dat' u 1:6 w l t 'u', '' u 1:7 w l t 'u0', '' u 1:8 w l t 'u_d'\n"
+         << "plot '" << stem << ".dat' u 1:9 w l t 'd', '' u 1:10 w l t 'd_e'\n"
+         << "plot '" << stem << ".dat' u 1:11 w l t 's2'\nunset multiplot\n";
     }
-    if (!run_gnuplot(base + ".gp", &res.message)) {
+    if (!plot(root, stem, &res.message)) {
       res.ok = false;
       return res;
     }
@@ -76,7 +77,7 @@ PlotResult write_plots(const std::string& dir, const design::Design& d,
 
   // |Delta Q| against frequency.
   {
-    const std::string base = dir + "/delta_q";
+    const std::string base = (root / "delta_q").string();
     std::ofstream dat(base + ".dat");
     dat << "# f_hz |Q| |Delta| |Delta Q|\n";
     const lti::TransferFunction pn = d.nominal.plant;
@@ -94,12 +95,12 @@ PlotResult write_plots(const std::string& dir, const design::Design& d,
     }
     dat.close();
     std::ofstream gp(base + ".gp");
-    gp << "set terminal pngcairo size 900,600\nset output '" << base << ".png'\nset logscale xy\nset grid\n"
+    gp << "set terminal pngcairo size 900,600\nset output 'delta_q.png'\nset logscale xy\nset grid\n"
        << "set xlabel 'f (Hz)'\nset title 'Robust stability: |Delta Q| < 1 (peak " << d.q_margins.peak_delta_q
-       << ")'\nplot '" << base << ".dat' u 1:2 w l t '|Q|', '' u 1:3 w l t '|Delta|', '' u 1:4 w l lw 2 t '|Delta Q|', "
+       << ")'\nplot 'delta_q.dat' u 1:2 w l t '|Q|', '' u 1:3 w l t '|Delta|', '' u 1:4 w l lw 2 t '|Delta Q|', "
        << "1 w l dt 2 t 'limit'\n";
     gp.close();
-    if (!run_gnuplot(base + ".gp", &res.message)) {
+    if (!plot(root, "delta_q", &res.message)) {
       res.ok = false;
       return res;
     }
@@ -107,7 +108,7 @@ PlotResult write_plots(const std::string& dir, const design::Design& d,
   }
   // Pole map (z-plane): the discrete loop, the observer's error poles and Q_d's poles.
   {
-    const std::string base = dir + "/poles";
+    const std::string base = (root / "poles").string();
     std::ofstream dat(base + ".dat");
     const double t = 1.0 / d.options.sample_rate_hz;
     dat << "# re im kind(0 loop, 1 observer, 2 Q)\n";
@@ -122,12 +123,11 @@ PlotResult write_plots(const std::string& dir, const design::Design& d,
     for (Eigen::Index i = 0; i < qp.size(); ++i) dat << qp(i).real() << ' ' << qp(i).imag() << " 2\n";
     dat.close();
     std::ofstream gp(base + ".gp");
-    gp << "set terminal pngcairo size 700,700\nset output '" << base << ".png'\nset grid\nset size square\n"
+    gp << "set terminal pngcairo size 700,700\nset output 'poles.png'\nset grid\nset size square\n"
        << "set parametric\nset trange [0:2*pi]\nset title 'z-plane: loop (0), observer (1), Q_d (2)'\n"
-       << "plot cos(t),sin(t) w l dt 2 t 'unit circle', '" << base
-       << ".dat' u 1:2:3 w p pt 7 ps 1.5 lc variable t 'poles'\n";
+       << "plot cos(t),sin(t) w l dt 2 t 'unit circle', 'poles.dat' u 1:2:3 w p pt 7 ps 1.5 lc variable t 'poles'\n";
     gp.close();
-    if (!run_gnuplot(base + ".gp", &res.message)) {
+    if (!plot(root, "poles", &res.message)) {
       res.ok = false;
       return res;
     }

@@ -1,23 +1,16 @@
 #include "report.hpp"
 
-#include <cstdio>
 #include <string>
 
-#include "sea/design/text.hpp"
+#include "common/text.hpp"
 
 namespace sea::design_app {
 namespace {
 
-using design::strf;
+using apps::strf;
 
 std::string complex_text(std::complex<double> c) {
-  char buf[96];
-  if (c.imag() == 0.0) {
-    std::snprintf(buf, sizeof buf, "%.6g", c.real());
-  } else {
-    std::snprintf(buf, sizeof buf, "%.6g%+.6gi", c.real(), c.imag());
-  }
-  return buf;
+  return c.imag() == 0.0 ? strf("%.6g", c.real()) : strf("%.6g%+.6gi", c.real(), c.imag());
 }
 
 std::string vec_text(const Eigen::VectorXd& v, bool precise = false) {
@@ -47,11 +40,9 @@ std::string sections_text(const device::SosFilter& f) {
   std::string s;
   for (int i = 0; i < f.n_sections; ++i) {
     const auto& x = f.sections[static_cast<size_t>(i)];
-    char buf[200];
-    std::snprintf(buf, sizeof buf, "%s[b %.9g %.9g %.9g | a 1 %.9g %.9g]", i ? " " : "", static_cast<double>(x.b0),
-                  static_cast<double>(x.b1), static_cast<double>(x.b2), static_cast<double>(x.a1),
-                  static_cast<double>(x.a2));
-    s += buf;
+    s +=
+        strf("%s[b %.9g %.9g %.9g | a 1 %.9g %.9g]", i ? " " : "", static_cast<double>(x.b0), static_cast<double>(x.b1),
+             static_cast<double>(x.b2), static_cast<double>(x.a1), static_cast<double>(x.a2));
   }
   return s;
 }
@@ -136,17 +127,13 @@ std::string scenario_title(const design::Scenario& s) {
 }
 
 std::string prediction_table_text(const std::vector<design::PredictionRow>& rows) {
-  std::string r;
-  char buf[300];
-  std::snprintf(buf, sizeof buf, "  %-16s %-20s %10s %10s %10s %10s %9s %8s %9s %7s\n", "plant", "controller",
-                "max|e1|", "rms e1", "ss e1", "TV u /s", "HF rms u", "p2p u", "s2 band", "sat s");
-  r += buf;
+  std::string r = strf("  %-16s %-20s %10s %10s %10s %10s %9s %8s %9s %7s\n", "plant", "controller", "max|e1|",
+                       "rms e1", "ss e1", "TV u /s", "HF rms u", "p2p u", "s2 band", "sat s");
   for (const auto& row : rows) {
     const auto& m = row.metrics;
-    std::snprintf(buf, sizeof buf, "  %-16s %-20s %10.4g %10.4g %10.3g %10.4g %9.4g %8.4g %9.3g %7.3g\n",
-                  row.plant.c_str(), row.controller.c_str(), m.max_abs_e, m.rms_e, m.steady_state_e, m.tv_u_per_s,
-                  m.hf_rms_u, m.p2p_u, m.s2_band, m.saturation_time_s);
-    r += buf;
+    r += strf("  %-16s %-20s %10.4g %10.4g %10.3g %10.4g %9.4g %8.4g %9.3g %7.3g\n", row.plant.c_str(),
+              row.controller.c_str(), m.max_abs_e, m.rms_e, m.steady_state_e, m.tv_u_per_s, m.hf_rms_u, m.p2p_u,
+              m.s2_band, m.saturation_time_s);
   }
   return r;
 }

@@ -1,1 +1,1 @@
-sea_add_tool(sea-identify DEPS ${sea_tool_deps_sea-identify})
+sea_add_tool(sea-identify DEPS sea::apps_common sea::lti sea::identify sea::io CLI11::CLI11)

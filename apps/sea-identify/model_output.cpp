@@ -1,20 +1,16 @@
 #include "model_output.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 
+#include "common/text.hpp"
 #include "sea/version.hpp"
 
 namespace sea::apps {
 namespace {
 
 // Full round-trip precision, so the exported model is the one in model.json.
-std::string exact(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string exact(double v) { return strf("%.17g", v); }
 
 std::string list(const std::vector<double>& v, const char* sep) {
   std::string s;
@@ -100,8 +96,7 @@ io::ModelDocument to_model_document(const identify::IdentifyResult& r, const std
 
 std::string export_snippet(const io::ModelDocument& m, const std::string& language) {
   std::string s;
-  char fit[32];
-  std::snprintf(fit, sizeof fit, "%.2f", m.metrics.fit_percent);
+  const std::string fit = strf("%.2f", m.metrics.fit_percent);
   const std::string origin = "sea-identify " + m.tool_version + " from " + m.data.file + " (" +
                              std::to_string(m.data.samples) + " samples, fit " + fit + " %)";
   if (language == "matlab") {

@@ -4,11 +4,11 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 
+#include "common/gnuplot.hpp"
 #include "sea/lti/discretize.hpp"
 #include "sea/lti/frequency_response.hpp"
 
@@ -84,8 +84,6 @@ plot "delay.dat" using 1:($3 > 0 ? $2 : 1/0) with linespoints pt 7 title "refitt
 unset logscale y
 unset title
 )gp";
-
-bool gnuplot_available() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
 }  // namespace
 
@@ -176,10 +174,8 @@ PlotOutcome write_plots(const identify::IdentifyResult& r, const std::string& di
                   " but no PNGs (install gnuplot and run it there)";
     return out;
   }
-  const std::string cmd = "cd '" + d.string() + "' && gnuplot plots.gp >gnuplot.log 2>&1";
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) {
-    out.message = "gnuplot failed (see " + (d / "gnuplot.log").string() + "); the plot data is in " + d.string();
+  if (auto ran = run_gnuplot(d / "plots.gp", d); !ran) {
+    out.message = ran.error() + "; the plot data is in " + d.string();
     return out;
   }
   out.gnuplot_ran = true;

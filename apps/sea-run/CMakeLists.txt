@@ -1,1 +1,1 @@
-sea_add_tool(sea-run DEPS ${sea_tool_deps_sea-run})
+sea_add_tool(sea-run DEPS sea::apps_common sea::device sea::plant sea::design sea::sim sea::link sea::io CLI11::CLI11)

@@ -1,8 +1,8 @@
 #include "controller_input.hpp"
 
 #include <cmath>
-#include <cstdio>
 
+#include "common/text.hpp"
 #include "sea/io/controller_json.hpp"
 
 namespace sea::run {
@@ -17,11 +17,7 @@ plant::DisturbanceKind kind_from(const std::string& s) {
 
 bool close(double a, double b) { return std::fabs(a - b) <= 1e-6 * std::max(1.0, std::fabs(b)); }
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
+std::string num(double v) { return apps::strf("%g", v); }
 
 }  // namespace
 

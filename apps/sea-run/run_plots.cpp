@@ -1,24 +1,13 @@
 #include "run_plots.hpp"
 
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
+#include "common/gnuplot.hpp"
+#include "common/text.hpp"
+
 namespace sea::run {
 namespace {
-
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (const char c : s) {
-    if (c == '\'') {
-      out += "'\\''";
-    } else {
-      out += c;
-    }
-  }
-  return out + "'";
-}
 
 constexpr const char* kScript = R"(# sea-run plots: gnuplot plots.gp (in this directory)
 if (strstrt(GPVAL_TERMINALS, "pngcairo") > 0) {
@@ -67,15 +56,12 @@ PlotResult write_run_plots(const std::vector<RunSample>& samples, const std::vec
       res.message = "cannot write " + (base / "run.dat").string();
       return res;
     }
-    char line[256];
     for (size_t k = 0; k < samples.size(); ++k) {
       const RunSample& s = samples[k];
       const double yn = k < nominal_y.size() ? nominal_y[k] : 0.0;
-      std::snprintf(line, sizeof line, "%.6f %.7g %.7g %.7g %.7g %.7g %.7g %.7g %.7g\n", s.t_s,
-                    static_cast<double>(s.r), static_cast<double>(s.y), static_cast<double>(s.u),
-                    static_cast<double>(s.u0), static_cast<double>(s.u_d), static_cast<double>(s.d_e),
-                    static_cast<double>(s.s2), yn);
-      data << line;
+      data << apps::strf("%.6f %.7g %.7g %.7g %.7g %.7g %.7g %.7g %.7g\n", s.t_s, static_cast<double>(s.r),
+                         static_cast<double>(s.y), static_cast<double>(s.u), static_cast<double>(s.u0),
+                         static_cast<double>(s.u_d), static_cast<double>(s.d_e), static_cast<double>(s.s2), yn);
     }
     std::ofstream script(base / "plots.gp");
     script << kScript;
@@ -89,10 +75,8 @@ PlotResult write_run_plots(const std::vector<RunSample>& samples, const std::vec
     res.message = "no samples to plot";
     return res;
   }
-  const std::string cmd = "cd " + shell_quote(dir) + " && gnuplot plots.gp > /dev/null 2>&1";
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) {
-    res.message = "gnuplot failed or is not installed; the data and plots.gp are in " + dir;
+  if (auto ran = apps::run_gnuplot(base / "plots.gp", base); !ran) {
+    res.message = ran.error() + "; the data and plots.gp are in " + dir;
     return res;
   }
   res.gnuplot_ran = true;

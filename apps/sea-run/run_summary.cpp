@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "common/text.hpp"
+
 namespace sea::run {
 
 std::vector<double> nominal_response(const device::ControllerParams& p, const std::vector<RunSample>& s,
@@ -108,33 +110,25 @@ Comparison compare(const RunMetrics& run, const std::optional<Prediction>& predi
 
 std::vector<std::string> format_summary(const RunMetrics& run, const Comparison& cmp,
                                         const std::optional<Prediction>& prediction) {
+  using apps::strf;
   std::vector<std::string> lines;
-  char buf[200];
-  std::snprintf(buf, sizeof buf, "summary over %zu samples (%.3f s), e = x1 - x1_nominal%s", run.samples,
-                static_cast<double>(run.samples) * run.sample_time_s,
-                run.e_in_x1_units ? " (x1 = y / c0, the paper's states)" : " (in y units)");
-  lines.emplace_back(buf);
+  lines.push_back(strf("summary over %zu samples (%.3f s), e = x1 - x1_nominal%s", run.samples,
+                       static_cast<double>(run.samples) * run.sample_time_s,
+                       run.e_in_x1_units ? " (x1 = y / c0, the paper's states)" : " (in y units)"));
   if (prediction) {
     lines.push_back("prediction from controller.json: " + prediction->scenario +
                     (prediction->controller.empty() ? "" : ", controller " + prediction->controller));
   }
-  std::snprintf(buf, sizeof buf, "  %-18s %14s %14s", "metric", "run", prediction ? "predicted" : "");
-  lines.emplace_back(buf);
+  lines.push_back(strf("  %-18s %14s %14s", "metric", "run", prediction ? "predicted" : ""));
   for (const auto& row : cmp.rows) {
-    if (row.predicted) {
-      std::snprintf(buf, sizeof buf, "  %-18s %14.6g %14.6g%s", row.name.c_str(), row.run, *row.predicted,
-                    row.disagrees ? "  <- differs" : "");
-    } else {
-      std::snprintf(buf, sizeof buf, "  %-18s %14.6g", row.name.c_str(), row.run);
-    }
-    lines.emplace_back(buf);
+    lines.push_back(row.predicted ? strf("  %-18s %14.6g %14.6g%s", row.name.c_str(), row.run, *row.predicted,
+                                         row.disagrees ? "  <- differs" : "")
+                                  : strf("  %-18s %14.6g", row.name.c_str(), row.run));
   }
-  std::snprintf(buf, sizeof buf, "  %-18s %14.6g", "mean_d_e (last 10%)", run.mean_d_e_steady);
-  lines.emplace_back(buf);
+  lines.push_back(strf("  %-18s %14.6g", "mean_d_e (last 10%)", run.mean_d_e_steady));
   if (prediction) {
-    std::snprintf(buf, sizeof buf, "tolerance: |run - predicted| <= %.0f %% of the larger plus a per-metric floor",
-                  100.0 * cmp.tolerance);
-    lines.emplace_back(buf);
+    lines.push_back(
+        strf("tolerance: |run - predicted| <= %.0f %% of the larger plus a per-metric floor", 100.0 * cmp.tolerance));
   }
   return lines;
 }

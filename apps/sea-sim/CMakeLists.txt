@@ -1,1 +1,1 @@
-sea_add_tool(sea-sim DEPS ${sea_tool_deps_sea-sim})
+sea_add_tool(sea-sim DEPS sea::apps_common sea::sim sea::io CLI11::CLI11)

@@ -1,1 +1,1 @@
-sea_add_layer(design DEPS sea::lti sea::plant sea::device NLopt::nlopt)
+sea_add_layer(design DEPS sea::device sea::lti sea::plant Eigen3::Eigen NLopt::nlopt)

@@ -1,1 +1,1 @@
-sea_add_layer(identify DEPS sea::lti Ceres::ceres NLopt::nlopt)
+sea_add_layer(identify DEPS sea::lti Eigen3::Eigen Ceres::ceres NLopt::nlopt)

@@ -1,1 +1,1 @@
-sea_add_layer(link DEPS sea::device sea::sim Threads::Threads)
+sea_add_layer(link DEPS sea::device sea::plant sea::sim)

@@ -1,1 +1,1 @@
-sea_add_layer(sim DEPS sea::device sea::plant Threads::Threads)
+sea_add_layer(sim DEPS sea::device sea::plant)

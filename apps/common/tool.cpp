@@ -1,0 +1,47 @@
+#include "common/tool.hpp"
+
+#include <ctime>
+#include <iostream>
+
+#include "common/exit_codes.hpp"
+#include "sea/version.hpp"
+
+namespace sea::apps {
+
+void Tool::error(std::string_view message) const { std::cerr << name_ << ": error: " << message << "\n"; }
+
+int Tool::fail(std::string_view message, int code) const {
+  error(message);
+  return code;
+}
+
+void Tool::warn(std::string_view message) const { std::cerr << name_ << ": warning: " << message << "\n"; }
+
+void Tool::note(std::string_view message) const { std::cerr << name_ << ": note: " << message << "\n"; }
+
+void Tool::say(std::string_view message) const { std::cerr << name_ << ": " << message << "\n"; }
+
+void Tool::add_version_flag(CLI::App& app) const {
+  app.set_version_flag("--version", name_ + " " + sea::kVersion, "print the version and exit");
+}
+
+std::optional<int> Tool::parse(CLI::App& app, int argc, char** argv) const {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);  // prints the help, the version or the complaint
+    return rc == 0 ? kExitOk : kExitUsage;
+  }
+  return std::nullopt;
+}
+
+std::string utc_timestamp() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+}  // namespace sea::apps

@@ -1,0 +1,50 @@
+// What every tool does the same way: its lines on stderr ("sea-run: error: ..."), its flag parse with CLI11's
+// own --version, and the UTC time stamp it writes into a log's metadata. One definition, so the five tools
+// cannot drift apart (the exit codes are in exit_codes.hpp).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace sea::apps {
+
+// Why a step of a tool stopped: the one line for stderr and the exit code (exit_codes.hpp).
+struct Failure {
+  std::string message;
+  int code = 0;
+};
+
+class Tool {
+ public:
+  explicit Tool(std::string_view name) : name_(name) {}
+  const std::string& name() const { return name_; }
+
+  // "<tool>: error: <message>" on stderr.
+  void error(std::string_view message) const;
+  // The same, returning `code`, so a main can `return tool.fail(..., kExitBadInput)`.
+  int fail(std::string_view message, int code) const;
+  int fail(const Failure& f) const { return fail(f.message, f.code); }
+  // "<tool>: warning: <message>".
+  void warn(std::string_view message) const;
+  // "<tool>: note: <message>".
+  void note(std::string_view message) const;
+  // "<tool>: <message>" (progress and summary lines).
+  void say(std::string_view message) const;
+
+  // --version through CLI11's version flag: prints "<tool> <version>" on stdout and exits 0 (help2man and
+  // scripts/test-install.sh read that line).
+  void add_version_flag(CLI::App& app) const;
+  // Parses the flags. Empty: go on; else the exit code to return (0 after --help or --version, 2 after a bad
+  // flag, whose message CLI11 has printed).
+  std::optional<int> parse(CLI::App& app, int argc, char** argv) const;
+
+ private:
+  std::string name_;
+};
+
+// The current time in UTC as ISO 8601, "2026-01-31T12:00:00Z".
+std::string utc_timestamp();
+
+}  // namespace sea::apps

@@ -1,0 +1,126 @@
+#include "flags.hpp"
+
+#include <cmath>
+
+#include "common/exit_codes.hpp"
+
+namespace sea::design_app {
+namespace {
+
+// One item of a comma-separated list: a finite real number, or (complex) a pole like -3+2i, parsed by CLI11.
+// CLI11 splits the list (delimiter ','); it is only told not to pair "-4,-5" into the complex number -4-5i,
+// which it does for a list of std::complex, hence strings checked and converted here.
+CLI::Validator finite_number() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        double v = 0.0;
+        if (CLI::detail::lexical_cast(s, v) && std::isfinite(v)) return {};
+        return "expected comma-separated numbers, got '" + s + "'";
+      },
+      "NUMBER,...");
+}
+
+std::optional<std::complex<double>> to_pole(const std::string& s) {
+  std::complex<double> c;
+  if (!CLI::detail::lexical_cast(s, c) || !std::isfinite(c.real()) || !std::isfinite(c.imag())) return std::nullopt;
+  return c;
+}
+
+CLI::Option* add_poles(CLI::App& app, const std::string& name, std::vector<std::complex<double>>& out,
+                       const std::string& help, const std::string& example) {
+  return app
+      .add_option_function<std::vector<std::string>>(
+          name,
+          [&out](const std::vector<std::string>& items) {
+            out.clear();
+            for (const auto& item : items) out.push_back(*to_pole(item));
+          },
+          help)
+      ->delimiter(',')
+      ->check(CLI::Validator(
+          [example](std::string& s) -> std::string {
+            return to_pole(s) ? std::string() : "expected e.g. " + example + ", got '" + s + "'";
+          },
+          "POLE,..."));
+}
+
+}  // namespace
+
+void add_design_flags(CLI::App& app, DesignFlags& f) {
+  app.add_option("MODEL.json", f.model_path, "the identified model (sea-identify's model.json)");
+  app.add_option("--num", f.num, "instead of MODEL.json: numerator, descending powers, e.g. 0.6945")
+      ->delimiter(',')
+      ->check(finite_number());
+  app.add_option("--den", f.den, "instead of MODEL.json: denominator, e.g. 1,21.57,49.95")
+      ->delimiter(',')
+      ->check(finite_number());
+  app.add_option("--config", f.config_path, "design config (default: the paper's design; see configs/design.json)");
+  add_poles(app, "--poles", f.poles, "closed-loop poles in rad/s, e.g. -4,-5 or -3+2i,-3-2i (default the paper's)",
+            "-4,-5 or -3+2i,-3-2i");
+  app.add_option("--rate-hz", f.rate_hz, "device sample rate (default 1000)");
+  app.add_option("--dmax", f.dmax, "fixed switching gain D_max (u units; sets the fixed policy)");
+  app.add_option("--dob-ratio", f.dob_ratio, "D_max = ratio * |d_e| (sets the DOB-scaled policy; the paper: 0.15)");
+  app.add_option("--dmax-floor", f.dmax_floor, "lower bound of the DOB-scaled D_max (u units)");
+  app.add_option("--q-cutoff-hz", f.q_cutoff, "Q(s) cutoff in Hz, or 'auto' (robust stability + noise budget)")
+      ->check(CLI::Validator(
+          [](std::string& s) -> std::string {
+            double v = 0.0;
+            if (s == "auto" || (CLI::detail::lexical_cast(s, v) && std::isfinite(v))) return {};
+            return "expected a number of Hz or 'auto', got '" + s + "'";
+          },
+          "HZ|auto"));
+  app.add_option("--switching", f.switching, "switching law: sign (paper), saturation or implicit")
+      ->check(CLI::IsMember({"sign", "saturation", "implicit"}));
+  app.add_option("--observer", f.observer, "state estimate on the device: observer or derivative")
+      ->check(CLI::IsMember({"observer", "derivative"}));
+  add_poles(app, "--observer-poles", f.observer_poles, "observer poles in rad/s (default 10x the controller's)",
+            "-40,-50");
+  app.add_flag("--no-dob", f.no_dob, "design without the DOB");
+  app.add_flag("--no-ismc", f.no_ismc, "design without the switching input");
+  app.add_flag("--force", f.force, "accept a Q cutoff at or above a tenth of the sample rate");
+  app.add_flag("--tune", f.tune, "choose the Q cutoff and the D_max floor with NLopt (cost: tracking + chattering)");
+  app.add_option("-o,--output", f.output_path, "write controller.json here (whole or not at all)");
+  app.add_option("--plot-dir", f.plot_dir, "write PNG plots (gnuplot) and their data here");
+}
+
+std::expected<void, apps::Failure> apply_flags(const DesignFlags& f, design::DesignOptions& o) {
+  if (!f.poles.empty()) o.poles = f.poles;
+  if (!f.observer_poles.empty()) o.observer_poles = f.observer_poles;
+  if (f.rate_hz) o.sample_rate_hz = *f.rate_hz;
+  if (f.dmax && f.dob_ratio) {
+    return std::unexpected(
+        apps::Failure{"--dmax and --dob-ratio exclude each other (fixed or DOB-scaled D_max)", apps::kExitUsage});
+  }
+  if (f.dmax) {
+    o.d_max = *f.dmax;
+    o.dmax_policy = device::DmaxPolicy::kFixed;
+  }
+  if (f.dob_ratio) {
+    o.dob_ratio = *f.dob_ratio;
+    o.dmax_policy = device::DmaxPolicy::kDobRatio;
+  }
+  if (f.dmax_floor) o.d_floor = *f.dmax_floor;
+  if (f.q_cutoff == "auto") {
+    o.q_auto = true;
+  } else if (!f.q_cutoff.empty()) {
+    o.q_auto = false;
+    (void)CLI::detail::lexical_cast(f.q_cutoff, o.q_cutoff_hz);  // checked by the flag's validator
+  }
+  if (!f.switching.empty()) {
+    o.switching = f.switching == "sign"         ? device::Switching::kSign
+                  : f.switching == "saturation" ? device::Switching::kSaturation
+                                                : device::Switching::kImplicit;
+  }
+  if (!f.observer.empty()) {
+    o.estimator = f.observer == "observer" ? device::Estimator::kObserver : device::Estimator::kFilteredDerivative;
+  }
+  if (f.no_dob) {
+    o.dob = false;
+    if (o.dmax_policy == device::DmaxPolicy::kDobRatio) o.dmax_policy = device::DmaxPolicy::kFixed;
+  }
+  if (f.no_ismc) o.ismc = false;
+  if (f.force) o.force = true;
+  return {};
+}
+
+}  // namespace sea::design_app
