@@ -10,6 +10,7 @@ preset=${SEA_PRESET:-ci}
 jobs=${SEA_JOBS:-$(nproc)}
 cmake --preset "$preset" >/dev/null
 cmake --build --preset "$preset" -j "$jobs"
+python3 scripts/check-links.py "build/$preset"  # every target links what it includes, along ARCHITECTURE.md
 bash scripts/cross-build-device.sh
 ctest --preset "$preset" -j "$jobs" --timeout 300
 bash scripts/test-firmware.sh "build/$preset"

@@ -1,0 +1,272 @@
+#!/usr/bin/env python3
+"""The link graph says what the code does: for every library layer (src/sea/<layer>/) and every tool
+(apps/<tool>/, apps/common/), compare the layers and packages its files #include with the ones its CMakeLists
+declares, and the declared ones with the dependency table of ARCHITECTURE.md. Given a build directory, also
+checks the built tools' DT_NEEDED entries (objdump -p) against the shared libraries they must not load.
+
+  python3 scripts/check-links.py [BUILD_DIR]
+
+Prints one line per violation and exits 1 if there is any; prints one summary line and exits 0 otherwise.
+Python 3 standard library only; reads the sources, never configures or builds.
+"""
+
+import os
+import re
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+# The dependency table of ARCHITECTURE.md ("Layers": the "may depend on" column). The design document lives
+# outside this repository (the project's shared design folder), so its arrows are copied here; change both
+# together. Layers are named by folder, packages by the short names of EXTERNAL below. A layer may also use
+# a package that a layer it may depend on exposes (Eigen through lti). Two arrows the table's column omits but
+# its text names: design's tuning uses NLopt ("tuning (NLopt)"), and Threads is the C++ standard library's.
+ALLOWED = {
+    "device": set(),
+    "lti": {"eigen"},
+    "plant": {"lti"},
+    "identify": {"lti", "ceres", "nlopt"},
+    "design": {"lti", "plant", "device", "nlopt"},
+    "sim": {"device", "plant", "threads"},
+    "link": {"device", "plant", "sim", "threads"},
+    "io": {"device", "lti", "plant", "design", "nlohmann_json"},
+}
+LAYERS = list(ALLOWED)  # in the table's order
+TOOL_PACKAGES = {"cli11", "nlohmann_json", "threads", "eigen"}  # an app "may depend on everything above"
+
+# Shared libraries a tool must not load (issue 12: the PTY server and the chirp recorder need no optimizer).
+FORBIDDEN_NEEDED = {
+    "sea-sim": ["libceres", "libnlopt"],
+    "sea-chirp": ["libceres", "libnlopt"],
+}
+
+# CMake target name -> short name; None: not a dependency the check compares (warnings, test frameworks).
+EXTERNAL = {
+    "Eigen3::Eigen": "eigen",
+    "Ceres::ceres": "ceres",
+    "NLopt::nlopt": "nlopt",
+    "nlohmann_json::nlohmann_json": "nlohmann_json",
+    "CLI11::CLI11": "cli11",
+    "Threads::Threads": "threads",
+    "sea::warnings": None,
+}
+# #include <...> prefix -> short name.
+INCLUDE_PACKAGES = [
+    (re.compile(r"^(unsupported/)?Eigen/"), "eigen"),
+    (re.compile(r"^ceres/"), "ceres"),
+    (re.compile(r"^nlopt\.hp?p?$"), "nlopt"),
+    (re.compile(r"^nlohmann/"), "nlohmann_json"),
+    (re.compile(r"^CLI/"), "cli11"),
+    (re.compile(r"^(thread|future|pthread\.h)$"), "threads"),
+]
+INCLUDE_RE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
+SOURCE_EXT = (".hpp", ".cpp", ".h", ".cc")
+
+
+def strip_comments(text):
+    return re.sub(r"#[^\n]*", "", text)
+
+
+def cmake_calls(text):
+    """(command, [args]) for each call in a CMakeLists, comments removed (no nested parentheses needed)."""
+    calls = []
+    for m in re.finditer(r"([A-Za-z_][A-Za-z0-9_]*)\s*\(([^()]*(?:\([^()]*\)[^()]*)*)\)", strip_comments(text)):
+        calls.append((m.group(1).lower(), m.group(2).split(), text.count("\n", 0, m.start()) + 1))
+    return calls
+
+
+class Target:
+    def __init__(self, name, kind, layer, cmake, line):
+        self.name, self.kind, self.layer, self.cmake, self.line = name, kind, layer, cmake, line
+        self.declared = {}  # short dep -> declared text
+        self.used = {}  # short dep -> "file:line"
+
+
+def dep_name(item):
+    """Short name of a declared dependency, '' to skip it, None if unknown."""
+    item = re.sub(r"^\$<LINK_ONLY:(.*)>$", r"\1", item)
+    if item in ("PUBLIC", "PRIVATE", "INTERFACE"):
+        return ""
+    m = re.match(r"^sea(?:::|_)([a-z_]+)$", item)
+    if m:
+        return "" if m.group(1) == "warnings" else m.group(1)
+    if item in EXTERNAL:
+        return EXTERNAL[item] or ""
+    return None
+
+
+def read_targets(problems):
+    targets = {}
+    variables = {}
+
+    def expand(args):
+        out = []
+        for a in args:
+            m = re.fullmatch(r"\$\{([A-Za-z0-9_-]+)\}", a)
+            out.extend(variables.get(m.group(1), []) if m else [a])
+        return out
+
+    def declare(t, items):
+        for item in expand(items):
+            short = dep_name(item)
+            if short is None:
+                problems.append(f"{t.cmake}:{t.line}: {t.name} links '{item}', a target this check does not know")
+            elif short:
+                t.declared[short] = item
+
+    files = [os.path.join("src/sea", d, "CMakeLists.txt") for d in LAYERS]
+    files += ["apps/CMakeLists.txt"]
+    files += sorted(
+        os.path.join("apps", d, "CMakeLists.txt")
+        for d in os.listdir(os.path.join(ROOT, "apps"))
+        if os.path.isfile(os.path.join(ROOT, "apps", d, "CMakeLists.txt"))
+    )
+    for rel in files:
+        path = os.path.join(ROOT, rel)
+        if not os.path.isfile(path):
+            continue
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+        for cmd, args, line in cmake_calls(text):
+            if cmd == "set" and args:
+                variables[args[0]] = expand(args[1:])
+            elif cmd == "sea_add_layer" and args:
+                t = Target("sea_" + args[0], "layer", args[0], rel, line)
+                declare(t, args[2:] if len(args) > 1 and args[1] == "DEPS" else [])
+                t.dirs = [os.path.join("src/sea", args[0])]
+                targets[t.name] = t
+            elif cmd == "sea_add_tool" and args:
+                t = Target(args[0], "tool", None, rel, line)
+                declare(t, args[2:] if len(args) > 1 and args[1] == "DEPS" else [])
+                t.dirs = [os.path.dirname(rel)]
+                targets[t.name] = t
+            elif cmd == "add_library" and args and rel.startswith("apps/") and "ALIAS" not in args:
+                t = Target(args[0], "common", None, rel, line)
+                t.dirs = [os.path.dirname(rel)]
+                targets[t.name] = t
+            elif cmd == "target_link_libraries" and args and args[0] in targets:
+                declare(targets[args[0]], args[1:])
+    return targets
+
+
+def includes(path):
+    """(line number, '<' or '"', name) for each #include of a file."""
+    out = []
+    with open(os.path.join(ROOT, path), encoding="utf-8", errors="replace") as f:
+        for n, line in enumerate(f, 1):
+            m = INCLUDE_RE.match(line)
+            if m:
+                out.append((n, m.group(1), m.group(2)))
+    return out
+
+
+def sources(d):
+    full = os.path.join(ROOT, d)
+    if not os.path.isdir(full):
+        return []
+    return sorted(os.path.join(d, f) for f in os.listdir(full) if f.endswith(SOURCE_EXT))
+
+
+def use(target, dep, where):
+    if dep != target.layer and dep not in target.used:
+        target.used[dep] = where
+
+
+def scan_uses(targets):
+    common = next((t for t in targets.values() if t.kind == "common"), None)
+    common_dir = "apps/common"
+    # A header of apps/common with a .cpp beside it belongs to the library; a header-only one is compiled into
+    # the tool that includes it, so its includes count for that tool.
+    compiled = {os.path.splitext(f)[0] for f in sources(common_dir) if f.endswith(".cpp")}
+
+    def scan_file(t, path, seen):
+        if path in seen:
+            return
+        seen.add(path)
+        for n, kind, name in includes(path):
+            where = f"{path}:{n}"
+            if kind == '"':
+                m = re.match(r"^sea/([a-z_]+)/", name)
+                if m:
+                    use(t, m.group(1), where)
+                elif name.startswith("common/") and t.kind == "tool":
+                    header = os.path.join("apps", name)
+                    if os.path.splitext(header)[0] in compiled and common is not None:
+                        use(t, common.name[len("sea_"):], where)
+                    elif os.path.isfile(os.path.join(ROOT, header)):
+                        scan_file(t, header, seen)
+            else:
+                for pattern, short in INCLUDE_PACKAGES:
+                    if pattern.search(name):
+                        use(t, short, where)
+
+    for t in targets.values():
+        seen = set()
+        files = []
+        for d in t.dirs:
+            files += sources(d)
+        if t.kind == "common":
+            files = [f for f in files if os.path.splitext(f)[0] in compiled]
+        for f in files:
+            scan_file(t, f, seen)
+
+
+def check(targets, problems):
+    for t in targets.values():
+        for dep, where in sorted(t.used.items()):
+            if dep not in t.declared:
+                shown = f"sea::{dep}" if dep in ALLOWED else dep
+                problems.append(f"{where}: {t.name} includes {shown} but {t.cmake} does not link it")
+        for dep, text in sorted(t.declared.items()):
+            if dep not in t.used:
+                problems.append(f"{t.cmake}:{t.line}: {t.name} links {text} but includes nothing of it")
+        for dep, text in sorted(t.declared.items()):
+            if t.kind == "layer":
+                ok = dep in ALLOWED[t.layer] or any(dep in ALLOWED[d] for d in ALLOWED[t.layer] if d in ALLOWED)
+                if not ok:
+                    problems.append(
+                        f"{t.cmake}:{t.line}: {t.name} -> {text}: ARCHITECTURE.md's table does not let "
+                        f"{t.layer} depend on {dep}")
+            else:
+                ok = dep in ALLOWED or dep in TOOL_PACKAGES or (t.kind == "tool" and "sea_" + dep in targets)
+                if not ok:
+                    problems.append(f"{t.cmake}:{t.line}: {t.name} -> {text}: apps may use the layers, CLI11, "
+                                    f"nlohmann_json and apps/common only")
+
+
+def check_needed(build, problems):
+    for tool, banned in FORBIDDEN_NEEDED.items():
+        exe = os.path.join(build, "apps", tool, tool)
+        if not os.path.isfile(exe):
+            problems.append(f"{exe}: not built (the check needs it to read its shared libraries)")
+            continue
+        out = subprocess.run(["objdump", "-p", exe], capture_output=True, text=True, check=False).stdout
+        needed = re.findall(r"^\s*NEEDED\s+(\S+)", out, re.M)
+        for lib in needed:
+            if any(lib.startswith(b) for b in banned):
+                problems.append(f"{exe}: loads {lib} (DT_NEEDED), which {tool} must not link")
+
+
+def main():
+    problems = []
+    targets = read_targets(problems)
+    for layer in LAYERS:
+        if os.path.isdir(os.path.join(ROOT, "src/sea", layer)) and "sea_" + layer not in targets:
+            problems.append(f"src/sea/{layer}/CMakeLists.txt: no sea_add_layer({layer} ...) found")
+    scan_uses(targets)
+    check(targets, problems)
+    if len(sys.argv) > 1:
+        check_needed(sys.argv[1], problems)
+    for p in problems:
+        print(f"check-links: {p}")
+    if problems:
+        print(f"check-links: {len(problems)} violation(s)", file=sys.stderr)
+        return 1
+    print(f"check-links: {len(targets)} targets link exactly what they include, along ARCHITECTURE.md's table"
+          + (f"; {', '.join(FORBIDDEN_NEEDED)} load neither Ceres nor NLopt" if len(sys.argv) > 1 else ""))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
