@@ -1,0 +1,168 @@
+// apps/common: the gnuplot runner (no shell: any path plots; gnuplot's own error line comes back; a missing
+// gnuplot is named), the printf-to-string helper, the UTC time stamp, the tools' flag parse with CLI11's
+// version flag, and sea-design's flags (CLI11 parses the pole lists and numbers).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "common/exit_codes.hpp"
+#include "common/gnuplot.hpp"
+#include "common/text.hpp"
+#include "common/tool.hpp"
+#include "sea-design/flags.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+class Gnuplot : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // A quote, a space, a dollar and a semicolon: each would break (or run) a command built for a shell.
+    dir_ = fs::temp_directory_path() / ("sea apps_common " + std::to_string(::getpid())) / "it's $(x); a";
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_.parent_path()); }
+  fs::path write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return dir_ / name;
+  }
+  fs::path dir_;
+};
+
+TEST_F(Gnuplot, PlotsIntoADirectoryWhoseNameAShellWouldMisread) {
+  if (!sea::apps::gnuplot_available()) GTEST_SKIP() << "gnuplot is not installed";
+  // Run in the directory, names relative to it (as the tools' plot directories do).
+  const fs::path script = write("a.gp", "set terminal png size 200,100\nset output 'a.png'\nplot sin(x)\n");
+  auto r = sea::apps::run_gnuplot(script, dir_);
+  ASSERT_TRUE(r) << r.error();
+  EXPECT_TRUE(fs::exists(dir_ / "a.png"));
+  // From elsewhere, with the full path as a quoted gnuplot string.
+  const fs::path png = dir_ / "b's.png";
+  const fs::path script2 = write("b.gp", "set terminal png size 200,100\nset output " +
+                                             sea::apps::gnuplot_quote(png.string()) + "\nplot cos(x)\n");
+  auto r2 = sea::apps::run_gnuplot(script2);
+  ASSERT_TRUE(r2) << r2.error();
+  EXPECT_TRUE(fs::exists(png));
+}
+
+TEST_F(Gnuplot, ABadScriptGivesGnuplotsOwnErrorLine) {
+  if (!sea::apps::gnuplot_available()) GTEST_SKIP() << "gnuplot is not installed";
+  const fs::path script = write("bad.gp", "set terminal png\nset output 'c.png'\nset frobnicate\n");
+  auto r = sea::apps::run_gnuplot(script, dir_);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().rfind("gnuplot failed on " + script.string() + ": ", 0), 0u) << r.error();
+  EXPECT_NE(r.error().find("line 3: unrecognized option"), std::string::npos) << r.error();
+  EXPECT_EQ(r.error().find('\n'), std::string::npos) << r.error();
+}
+
+TEST_F(Gnuplot, AMissingGnuplotIsNamedNotMistakenForAFailedScript) {
+  const std::string path = std::getenv("PATH") != nullptr ? std::getenv("PATH") : "";
+  ::setenv("PATH", dir_.c_str(), 1);  // nothing called gnuplot in there
+  const bool available = sea::apps::gnuplot_available();
+  auto r = sea::apps::run_gnuplot(write("x.gp", "print 1\n"), dir_);
+  ::setenv("PATH", path.c_str(), 1);
+  EXPECT_FALSE(available);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().find("gnuplot is not installed"), std::string::npos) << r.error();
+}
+
+TEST(GnuplotQuote, DoublesTheQuoteInsideASingleQuotedString) {
+  EXPECT_EQ(sea::apps::gnuplot_quote("plain"), "'plain'");
+  EXPECT_EQ(sea::apps::gnuplot_quote("it's"), "'it''s'");
+  EXPECT_EQ(sea::apps::gnuplot_quote("a \"b\" $c"), "'a \"b\" $c'");
+}
+
+TEST(Strf, FormatsLikePrintfWithoutALengthLimit) {
+  EXPECT_EQ(sea::apps::strf("0x%08x", 0xbeefu), "0x0000beef");
+  EXPECT_EQ(sea::apps::strf("%.4g Hz", 1.23456), "1.235 Hz");
+  EXPECT_EQ(sea::apps::strf("%s", std::string(1000, 'x').c_str()).size(), 1000u);
+  EXPECT_EQ(sea::apps::strf("%s", ""), "");
+}
+
+TEST(UtcTimestamp, IsIso8601InUtc) {
+  EXPECT_TRUE(std::regex_match(sea::apps::utc_timestamp(), std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)")));
+}
+
+// Runs Tool::parse on argv (argv[0] = the tool's name).
+int parse(CLI::App& app, std::vector<std::string> args) {
+  args.insert(args.begin(), "sea-test");
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  testing::internal::CaptureStdout();
+  testing::internal::CaptureStderr();
+  const auto code = sea::apps::Tool("sea-test").parse(app, static_cast<int>(argv.size()), argv.data());
+  testing::internal::GetCapturedStdout();
+  testing::internal::GetCapturedStderr();
+  return code ? *code : -1;
+}
+
+TEST(Tool, VersionHelpAndBadFlagsGiveTheDocumentedExitCodes) {
+  CLI::App app;
+  sea::apps::Tool("sea-test").add_version_flag(app);
+  int n = 0;
+  app.add_option("--n", n);
+  EXPECT_EQ(parse(app, {"--n", "3"}), -1);  // go on
+  EXPECT_EQ(n, 3);
+  EXPECT_EQ(parse(app, {"--version"}), sea::apps::kExitOk);
+  EXPECT_EQ(parse(app, {"--help"}), sea::apps::kExitOk);
+  EXPECT_EQ(parse(app, {"--bogus"}), sea::apps::kExitUsage);
+  EXPECT_EQ(parse(app, {"--n", "x"}), sea::apps::kExitUsage);
+}
+
+sea::design_app::DesignFlags design_flags(const std::vector<std::string>& args, int* code) {
+  CLI::App app;
+  sea::design_app::DesignFlags f;
+  sea::design_app::add_design_flags(app, f);
+  *code = parse(app, args);
+  return f;
+}
+
+TEST(DesignFlags, PoleListsAreRealOrComplexPerItem) {
+  int code = 0;
+  auto f = design_flags({"--poles=-4,-5", "--observer-poles=-3+2i,-3-2i"}, &code);
+  ASSERT_EQ(code, -1);
+  ASSERT_EQ(f.poles.size(), 2u);  // two real poles, not the complex number -4-5i
+  EXPECT_EQ(f.poles[0], std::complex<double>(-4.0, 0.0));
+  EXPECT_EQ(f.poles[1], std::complex<double>(-5.0, 0.0));
+  ASSERT_EQ(f.observer_poles.size(), 2u);
+  EXPECT_EQ(f.observer_poles[0], std::complex<double>(-3.0, 2.0));
+  EXPECT_EQ(f.observer_poles[1], std::complex<double>(-3.0, -2.0));
+  design_flags({"--poles=-4,x"}, &code);
+  EXPECT_EQ(code, sea::apps::kExitUsage);
+}
+
+TEST(DesignFlags, NumberListsAndTheQCutoffAreChecked) {
+  int code = 0;
+  auto f = design_flags({"--num", "0.6945", "--den", "1,21.57,49.95", "--q-cutoff-hz", "auto"}, &code);
+  ASSERT_EQ(code, -1);
+  EXPECT_EQ(f.num, std::vector<double>({0.6945}));
+  EXPECT_EQ(f.den, std::vector<double>({1.0, 21.57, 49.95}));
+  sea::design::DesignOptions o;
+  o.q_auto = false;
+  ASSERT_TRUE(sea::design_app::apply_flags(f, o));
+  EXPECT_TRUE(o.q_auto);
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"--den", "1,a"}, {"--num", "inf"}, {"--q-cutoff-hz", "fast"}}) {
+    design_flags(bad, &code);
+    EXPECT_EQ(code, sea::apps::kExitUsage) << bad[0] << " " << bad[1];
+  }
+  f = design_flags({"--q-cutoff-hz", "7.5", "--dmax", "1", "--dob-ratio", "0.1"}, &code);
+  ASSERT_EQ(code, -1);
+  auto r = sea::design_app::apply_flags(f, o);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, sea::apps::kExitUsage);
+  f.dob_ratio.reset();
+  ASSERT_TRUE(sea::design_app::apply_flags(f, o));
+  EXPECT_FALSE(o.q_auto);
+  EXPECT_EQ(o.q_cutoff_hz, 7.5);
+  EXPECT_EQ(o.dmax_policy, sea::device::DmaxPolicy::kFixed);
+}
+
+}  // namespace
