@@ -17,7 +17,7 @@ CLI::Validator finite_number() {
         if (CLI::detail::lexical_cast(s, v) && std::isfinite(v)) return {};
         return "expected comma-separated numbers, got '" + s + "'";
       },
-      "NUMBER,...");
+      "");
 }
 
 std::optional<std::complex<double>> to_pole(const std::string& s) {
@@ -37,11 +37,12 @@ CLI::Option* add_poles(CLI::App& app, const std::string& name, std::vector<std::
           },
           help)
       ->delimiter(',')
+      ->type_name("POLE,...")
       ->check(CLI::Validator(
           [example](std::string& s) -> std::string {
             return to_pole(s) ? std::string() : "expected e.g. " + example + ", got '" + s + "'";
           },
-          "POLE,..."));
+          ""));
 }
 
 }  // namespace
@@ -50,9 +51,11 @@ void add_design_flags(CLI::App& app, DesignFlags& f) {
   app.add_option("MODEL.json", f.model_path, "the identified model (sea-identify's model.json)");
   app.add_option("--num", f.num, "instead of MODEL.json: numerator, descending powers, e.g. 0.6945")
       ->delimiter(',')
+      ->type_name("NUMBER,...")
       ->check(finite_number());
   app.add_option("--den", f.den, "instead of MODEL.json: denominator, e.g. 1,21.57,49.95")
       ->delimiter(',')
+      ->type_name("NUMBER,...")
       ->check(finite_number());
   app.add_option("--config", f.config_path, "design config (default: the paper's design; see configs/design.json)");
   add_poles(app, "--poles", f.poles, "closed-loop poles in rad/s, e.g. -4,-5 or -3+2i,-3-2i (default the paper's)",
@@ -68,7 +71,8 @@ void add_design_flags(CLI::App& app, DesignFlags& f) {
             if (s == "auto" || (CLI::detail::lexical_cast(s, v) && std::isfinite(v))) return {};
             return "expected a number of Hz or 'auto', got '" + s + "'";
           },
-          "HZ|auto"));
+          ""))
+      ->type_name("HZ|auto");
   app.add_option("--switching", f.switching, "switching law: sign (paper), saturation or implicit")
       ->check(CLI::IsMember({"sign", "saturation", "implicit"}));
   app.add_option("--observer", f.observer, "state estimate on the device: observer or derivative")

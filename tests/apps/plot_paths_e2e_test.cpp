@@ -24,7 +24,8 @@ class PlotPaths : public ::testing::Test {
  protected:
   void SetUp() override {
     if (!apps::gnuplot_available()) GTEST_SKIP() << "gnuplot is not installed";
-    dir_ = scratch_dir("plot_paths");  // the commands' own output files stay outside the odd name
+    // One directory per test (ctest runs them in parallel); the commands' own output stays outside the odd name.
+    dir_ = scratch_dir(std::string("plot_paths_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     odd_ = dir_ + "/it's a dir";
     fs::create_directories(odd_);
   }
