@@ -348,12 +348,9 @@ struct Recorded {
 int summarize(const ChirpFlags& f, const Plan& plan, sea::link::Session& session, const sea::device::InfoMsg& info,
               const sea::chirp_app::ChirpRecorder& recorder, const Recorded& rec);
 
-// Link, handshake, the log's metadata, CHIRP_START and the telemetry loop until the chirp ends.
-int record(ChirpFlags& f, const Plan& plan) {
-  const auto& cfg = plan.cfg;
-  const auto& p = cfg.chirp;
-  const uint64_t planned = plan.planned;
-  const std::string& decimate_auto = plan.decimate_auto;
+// The transport to the device: a serial port or PTY, or the in-process virtual SEA for --port sim.
+std::expected<std::unique_ptr<sea::link::Transport>, Failure> open_chirp_port(ChirpFlags& f,
+                                                                              const sea::io::ChirpConfig& cfg) {
   sea::link::PortOptions port_options;
   port_options.baud = cfg.baud;
   port_options.sim_seed = f.sim_seed;
@@ -364,15 +361,101 @@ int record(ChirpFlags& f, const Plan& plan) {
     const std::string found = sea::apps::default_config_path("sim.json");
     if (f.sim_config == "configs/sim.json" && !found.empty()) f.sim_config = found;
     auto sim = sea::io::read_sim_config(f.sim_config);
-    if (!sim) return kTool.fail(sim.error().message, kExitBadInput);
+    if (!sim) return std::unexpected(Failure{sim.error().message, kExitBadInput});
     port_options.sim_plant = sim->plant;
     port_options.sim_device = sea::apps::sim_device_config(*sim);
   }
   auto transport = sea::link::open_port(f.port, port_options);
   if (!transport) {
     const int code = transport.error().code == sea::link::ErrorCode::kInvalid ? kExitUsage : kExitLink;
-    return kTool.fail(transport.error().message, code);
+    return std::unexpected(Failure{transport.error().message, code});
   }
+  return std::move(*transport);
+}
+
+// Handshake; a device left busy is stopped, a latched fault cleared (a watchdog stop, or any with --clear-fault);
+// a rate above the device's maximum refused before anything moves.
+std::expected<sea::device::InfoMsg, Failure> prepare_device(sea::link::Session& session, const ChirpFlags& f,
+                                                            const sea::device::ChirpParams& p) {
+  auto fail = [](std::string m, int code) { return std::unexpected(Failure{std::move(m), code}); };
+  auto handshake = session.handshake();
+  if (!handshake) return fail(handshake.error().message, kExitLink);
+  const sea::device::InfoMsg info = *handshake;
+  if (info.state == sea::device::State::kExciting || info.state == sea::device::State::kRunning) {
+    if (auto r = session.stop(); !r) return fail(r.error().message, kExitLink);
+  }
+  if (info.fault != sea::device::Fault::kNone) {
+    if (info.fault != sea::device::Fault::kWatchdog && !f.clear_fault) {
+      return fail(std::string("the device has a latched fault (") + sea::device::to_string(info.fault) +
+                      "): check the actuator, then rerun with --clear-fault",
+                  kExitFault);
+    }
+    if (!f.quiet) {
+      std::cerr << "sea-chirp: clearing a latched " << sea::device::to_string(info.fault) << " fault from before\n";
+    }
+    if (auto r = session.command(sea::device::ClearFaultCmd{}); !r) {
+      return fail(r.error().message, kExitLink);
+    }
+  }
+  if (p.sample_rate_hz > info.max_sample_rate_hz) {
+    return fail("rate_hz " + std::to_string(p.sample_rate_hz) + " is above the device's maximum " +
+                    std::to_string(info.max_sample_rate_hz) + " Hz (nothing was sent)",
+                kExitBadInput);
+  }
+  if (std::abs(p.offset) + p.amplitude > info.u_max) {
+    std::cerr << "sea-chirp: warning: |offset| + amplitude = " << fmt(std::abs(p.offset) + p.amplitude)
+              << " exceeds the device's u_max " << fmt(info.u_max) << ": the peaks will saturate (lower --amplitude)\n";
+  }
+
+  return info;
+}
+
+// The log, its metadata (tool, device, chirp) and its header, before CHIRP_START.
+std::expected<sea::io::CsvWriter, Failure> open_log(const ChirpFlags& f, const Plan& plan,
+                                                    const sea::link::Session& session,
+                                                    const sea::device::InfoMsg& info) {
+  auto writer = sea::io::CsvWriter::create(f.output, {.overwrite = f.force});
+  if (!writer) {
+    return std::unexpected(Failure{writer.error().message,
+                                   writer.error().code == sea::io::ErrorCode::kInvalid ? kExitUsage : kExitBadInput});
+  }
+  (void)writer->meta("tool", std::string("sea-chirp ") + sea::kVersion);
+  (void)writer->meta("start_time_utc", sea::apps::utc_timestamp());
+  (void)writer->meta("port", session.port());
+  (void)writer->meta("device", device_name(info));
+  (void)writer->meta("firmware", std::to_string(info.fw_major) + "." + std::to_string(info.fw_minor) + "." +
+                                     std::to_string(info.fw_patch));
+  (void)writer->meta("protocol_version", std::to_string(info.protocol_version));
+  (void)writer->meta("schema_hash", strf("0x%08x", info.schema_hash));
+  (void)writer->meta("device_u_max", fmt_f(info.u_max));
+  (void)writer->meta("device_y_max", fmt_f(info.y_max));
+  if (f.port == "sim") {
+    (void)writer->meta("sim_config", f.sim_config);
+    (void)writer->meta("sim_seed", std::to_string(f.sim_seed));
+  }
+  write_chirp_meta(*writer, plan.cfg);
+  if (!plan.decimate_auto.empty()) (void)writer->meta("decimate_auto", plan.decimate_auto);
+  (void)writer->meta("columns",
+                     "seq: sample index; t: device time (s); u: applied input after "
+                     "saturation; y: measured output");
+  if (auto r = writer->header({{"seq", sea::io::CsvColumn::kInteger},
+                               {"t", sea::io::CsvColumn::kFloat64},
+                               {"u", sea::io::CsvColumn::kFloat32},
+                               {"y", sea::io::CsvColumn::kFloat32}});
+      !r) {
+    return std::unexpected(Failure{r.error().message, kExitBadInput});
+  }
+
+  return std::move(*writer);
+}
+
+// Link, device, log, CHIRP_START and the telemetry loop until the chirp ends.
+int record(ChirpFlags& f, const Plan& plan) {
+  const auto& cfg = plan.cfg;
+  const auto& p = cfg.chirp;
+  const uint64_t planned = plan.planned;
+  auto transport = open_chirp_port(f, cfg);
+  if (!transport) return kTool.fail(transport.error());
   sea::link::SessionOptions session_options;
   session_options.retries = f.retries;
   session_options.reply_timeout_s = f.reply_timeout_s;
@@ -385,66 +468,10 @@ int record(ChirpFlags& f, const Plan& plan) {
   sigaction(SIGTERM, &sa, nullptr);
   signal(SIGPIPE, SIG_IGN);
 
-  auto info = session.handshake();
-  if (!info) return kTool.fail(info.error().message, kExitLink);
-  if (info->state == sea::device::State::kExciting || info->state == sea::device::State::kRunning) {
-    if (auto r = session.stop(); !r) return kTool.fail(r.error().message, kExitLink);
-  }
-  if (info->fault != sea::device::Fault::kNone) {
-    if (info->fault != sea::device::Fault::kWatchdog && !f.clear_fault) {
-      return kTool.fail(std::string("the device has a latched fault (") + sea::device::to_string(info->fault) +
-                            "): check the actuator, then rerun with --clear-fault",
-                        kExitFault);
-    }
-    if (!f.quiet) {
-      std::cerr << "sea-chirp: clearing a latched " << sea::device::to_string(info->fault) << " fault from before\n";
-    }
-    if (auto r = session.command(sea::device::ClearFaultCmd{}); !r) {
-      return kTool.fail(r.error().message, kExitLink);
-    }
-  }
-  if (p.sample_rate_hz > info->max_sample_rate_hz) {
-    return kTool.fail("rate_hz " + std::to_string(p.sample_rate_hz) + " is above the device's maximum " +
-                          std::to_string(info->max_sample_rate_hz) + " Hz (nothing was sent)",
-                      kExitBadInput);
-  }
-  if (std::abs(p.offset) + p.amplitude > info->u_max) {
-    std::cerr << "sea-chirp: warning: |offset| + amplitude = " << fmt(std::abs(p.offset) + p.amplitude)
-              << " exceeds the device's u_max " << fmt(info->u_max)
-              << ": the peaks will saturate (lower --amplitude)\n";
-  }
-
-  // ---- the log ----------------------------------------------------------------------------------------
-  auto writer = sea::io::CsvWriter::create(f.output, {.overwrite = f.force});
-  if (!writer)
-    return kTool.fail(writer.error().message,
-                      writer.error().code == sea::io::ErrorCode::kInvalid ? kExitUsage : kExitBadInput);
-  (void)writer->meta("tool", std::string("sea-chirp ") + sea::kVersion);
-  (void)writer->meta("start_time_utc", sea::apps::utc_timestamp());
-  (void)writer->meta("port", session.port());
-  (void)writer->meta("device", device_name(*info));
-  (void)writer->meta("firmware", std::to_string(info->fw_major) + "." + std::to_string(info->fw_minor) + "." +
-                                     std::to_string(info->fw_patch));
-  (void)writer->meta("protocol_version", std::to_string(info->protocol_version));
-  (void)writer->meta("schema_hash", strf("0x%08x", info->schema_hash));
-  (void)writer->meta("device_u_max", fmt_f(info->u_max));
-  (void)writer->meta("device_y_max", fmt_f(info->y_max));
-  if (f.port == "sim") {
-    (void)writer->meta("sim_config", f.sim_config);
-    (void)writer->meta("sim_seed", std::to_string(f.sim_seed));
-  }
-  write_chirp_meta(*writer, cfg);
-  if (!decimate_auto.empty()) (void)writer->meta("decimate_auto", decimate_auto);
-  (void)writer->meta("columns",
-                     "seq: sample index; t: device time (s); u: applied input after "
-                     "saturation; y: measured output");
-  if (auto r = writer->header({{"seq", sea::io::CsvColumn::kInteger},
-                               {"t", sea::io::CsvColumn::kFloat64},
-                               {"u", sea::io::CsvColumn::kFloat32},
-                               {"y", sea::io::CsvColumn::kFloat32}});
-      !r) {
-    return kTool.fail(r.error().message, kExitBadInput);
-  }
+  const auto info = prepare_device(session, f, p);
+  if (!info) return kTool.fail(info.error());
+  auto writer = open_log(f, plan, session, *info);
+  if (!writer) return kTool.fail(writer.error());
 
   sea::chirp_app::ChirpRecorder recorder(&*writer, p);
   Progress progress(!f.quiet && ::isatty(STDERR_FILENO), planned, p.sample_rate_hz);
