@@ -16,6 +16,7 @@
 #include "common/text.hpp"
 #include "common/tool.hpp"
 #include "sea-design/flags.hpp"
+#include "sea-identify/flags.hpp"
 
 namespace {
 
@@ -163,6 +164,58 @@ TEST(DesignFlags, NumberListsAndTheQCutoffAreChecked) {
   EXPECT_FALSE(o.q_auto);
   EXPECT_EQ(o.q_cutoff_hz, 7.5);
   EXPECT_EQ(o.dmax_policy, sea::device::DmaxPolicy::kFixed);
+}
+
+}  // namespace
+
+namespace {
+
+sea::identify_app::IdentifyFlags identify_flags(const std::vector<std::string>& args, int* code) {
+  CLI::App app;
+  sea::identify_app::IdentifyFlags f;
+  sea::identify_app::add_identify_flags(app, f);
+  *code = parse(app, args);
+  return f;
+}
+
+TEST(IdentifyFlags, OrdersAreAPairParsedByCli11AndTheDelayAutoOrSamples) {
+  int code = 0;
+  auto f = identify_flags({"log.csv", "--orders", "1:4", "--delay", "3", "--offset", "mean"}, &code);
+  ASSERT_EQ(code, -1);
+  auto o = sea::identify_app::options_from(f);
+  ASSERT_TRUE(o) << o.error().message;
+  ASSERT_TRUE(o->orders);
+  EXPECT_EQ(o->orders->min_poles, 1);
+  EXPECT_EQ(o->orders->max_poles, 4);
+  EXPECT_EQ(o->fit.delay_samples, 3);
+  EXPECT_EQ(o->preprocess.offset, sea::identify::OffsetRemoval::kMean);
+  for (const std::vector<std::string>& bad : {std::vector<std::string>{"--orders", "4"},
+                                              {"--orders", "1:x"},
+                                              {"--orders", "1:2:3"},
+                                              {"--offset", "median"}}) {
+    identify_flags(bad, &code);
+    EXPECT_EQ(code, sea::apps::kExitUsage) << bad[0] << " " << bad[1];
+  }
+  f = identify_flags({"log.csv", "--delay", "soon"}, &code);
+  ASSERT_EQ(code, -1);
+  o = sea::identify_app::options_from(f);
+  ASSERT_FALSE(o);
+  EXPECT_EQ(o.error().code, sea::apps::kExitUsage);
+  EXPECT_EQ(o.error().message, "--delay: expected 'auto' or samples >= 0, got 'soon'");
+}
+
+TEST(IdentifyFlags, NoLogIsUsageAndAnOutputInAMissingDirectoryIsRefusedBeforeTheFit) {
+  int code = 0;
+  auto f = identify_flags({}, &code);
+  ASSERT_EQ(code, -1);
+  auto o = sea::identify_app::options_from(f);
+  ASSERT_FALSE(o);
+  EXPECT_EQ(o.error().code, sea::apps::kExitUsage);
+  f = identify_flags({"log.csv", "-o", "/nonexistent/dir/model.json"}, &code);
+  o = sea::identify_app::options_from(f);
+  ASSERT_FALSE(o);
+  EXPECT_EQ(o.error().code, sea::apps::kExitBadInput);
+  EXPECT_NE(o.error().message.find("'/nonexistent/dir' does not exist"), std::string::npos) << o.error().message;
 }
 
 }  // namespace
