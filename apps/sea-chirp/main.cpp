@@ -33,6 +33,7 @@
 #include "common/sim_device.hpp"
 #include "common/text.hpp"
 #include "common/tool.hpp"
+#include "flags.hpp"
 #include "sea/device/chirp.hpp"
 #include "sea/device/protocol.hpp"
 #include "sea/io/chirp_config_json.hpp"
@@ -45,6 +46,10 @@
 
 namespace {
 
+using sea::chirp_app::ChirpFlags;
+using sea::chirp_app::decimation_for_baud;
+using sea::chirp_app::fmt;
+using sea::chirp_app::Plan;
 using sea::apps::Failure;
 using sea::apps::kExitOk;
 using sea::apps::kExitUsage;
@@ -62,8 +67,6 @@ const sea::apps::Tool kTool("sea-chirp");
 
 double wall_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
-std::string fmt(double v, int precision = 4) { return strf("%.*g", precision, v); }
-
 // Shortest text that reads back as the same float (the device's parameters are float32).
 std::string fmt_f(float v) {
   char buf[32];
@@ -78,35 +81,6 @@ std::string device_name(const sea::device::InfoMsg& info) {
     s += c;
   }
   return s;
-}
-
-// What a user should read for a refused chirp, in the config's words.
-std::string chirp_problem(const sea::device::ChirpParams& p, sea::device::ChirpError e) {
-  using sea::device::ChirpError;
-  const std::string nyquist = fmt(p.sample_rate_hz / 2.0);
-  switch (e) {
-    case ChirpError::kOk: return "ok";
-    case ChirpError::kNonFinite: return "a chirp parameter is not a finite number";
-    case ChirpError::kBadSampleRate: return "rate_hz must be positive";
-    case ChirpError::kBadFrequency:
-      return "f0_hz " + fmt(p.f0_hz) + " and f1_hz " + fmt(p.f1_hz) +
-             " must be >= 0 and below Nyquist (rate_hz / 2 = " + nyquist + " Hz)";
-    case ChirpError::kBadDuration: return "duration_s " + fmt(p.duration_s) + " must be positive";
-    case ChirpError::kBadAmplitude: return "amplitude " + fmt(p.amplitude) + " must be >= 0";
-    case ChirpError::kBadFade: return "fade_s " + fmt(p.fade_s) + " must be between 0 and duration_s / 2";
-    case ChirpError::kBadSettle: return "settle_s " + fmt(p.settle_s) + " must be >= 0";
-    case ChirpError::kBadDecimate: return "decimate must be >= 1";
-    case ChirpError::kBadRepeat: return "repeat must be >= 1";
-    case ChirpError::kTooLong: return "the excitation is too long (more than 2^31 samples)";
-  }
-  return sea::device::to_string(e);
-}
-
-// The smallest decimation whose telemetry a serial link of `baud` carries: a chirp frame is at most 23 bytes,
-// 230 bits with start and stop bits, plus 5 % for replies and heartbeats.
-uint64_t decimation_for_baud(uint32_t rate_hz, uint32_t baud) {
-  const double bits_per_s = 230.0 * 1.05 * rate_hz;
-  return static_cast<uint64_t>(std::ceil(bits_per_s / baud));
 }
 
 void write_chirp_meta(sea::io::CsvWriter& w, const sea::io::ChirpConfig& cfg) {
@@ -196,115 +170,13 @@ class Progress {
   bool shown_ = false;
 };
 
-// ---- options from the flags ------------------------------------------------------------------------------
-
-struct ChirpFlags {
-  std::string port;
-  std::string config_path;
-  std::string output;
-  std::string sim_config = "configs/sim.json";
-  std::string plot_path;
-  bool force = false, list_ports = false, dry_run = false, quiet = false, strict = false;
-  bool clear_fault = false;
-  uint64_t sim_seed = 1;
-  std::optional<double> f0, f1, duration, amplitude, offset, fade, settle;
-  std::optional<uint32_t> rate, baud;
-  std::optional<uint16_t> repeat, decimate;
-  int retries = 3;
-  double reply_timeout_s = 0.1;
-  int sim_protocol_version = -1;
-};
-
-void add_chirp_flags(CLI::App& app, ChirpFlags& f) {
-  app.add_option("--port", f.port, "serial port (/dev/ttyACM0), a sea-sim PTY, or 'sim' (in-process)");
-  app.add_option("--config", f.config_path,
-                 "chirp config (default configs/chirp.json if present, else built-in defaults)");
-  app.add_option("-o,--output", f.output, "log file to write (CSV)");
-  app.add_flag("--force", f.force, "overwrite an existing output file");
-  app.add_flag("--list-ports", f.list_ports, "list serial ports (USB vendor/product/serial) and exit");
-  app.add_flag("--dry-run", f.dry_run, "write the planned excitation t,u to the output; no device");
-  app.add_option("--f0-hz", f.f0, "start frequency (Hz)");
-  app.add_option("--f1-hz", f.f1, "end frequency (Hz, below rate/2)");
-  app.add_option("--duration-s", f.duration, "length of one sweep (s)");
-  app.add_option("--amplitude", f.amplitude, "chirp amplitude (u units)");
-  app.add_option("--offset", f.offset, "constant added to u (u units)");
-  app.add_option("--rate-hz", f.rate, "device sample rate (Hz)");
-  app.add_option("--fade-s", f.fade, "raised-cosine fade at both ends of each sweep (s)");
-  app.add_option("--settle-s", f.settle, "time at offset before the sweep (s)");
-  app.add_option("--repeat", f.repeat, "number of sweeps");
-  app.add_option("--decimate", f.decimate,
-                 "log every N-th sample (slow links; without it, chosen automatically when --baud cannot "
-                 "carry every sample)");
-  app.add_option("--baud", f.baud, "serial baud rate (default from the config, 921600)");
-  app.add_option("--sim-config", f.sim_config, "virtual SEA config for --port sim")->capture_default_str();
-  app.add_option("--seed", f.sim_seed, "noise seed for --port sim")->capture_default_str();
-  app.add_option("--retries", f.retries, "command retries on timeout")->capture_default_str();
-  app.add_option("--reply-timeout-s", f.reply_timeout_s, "wait per command attempt (s)")->capture_default_str();
-  app.add_flag("--clear-fault", f.clear_fault,
-               "clear a latched device fault other than a watchdog stop before starting");
-  app.add_flag("-q,--quiet", f.quiet, "no progress bar");
-  app.add_flag("--strict", f.strict, "exit non-zero when samples are missing (4) or saturated (3)");
-  app.add_option("--plot", f.plot_path, "also draw u and y over t into this PNG (gnuplot)");
-  app.add_option("--sim-protocol-version", f.sim_protocol_version, "test hook")->group("");
-}
+// ---- options from the flags: flags.cpp ------------------------------------------------------------------
 
 int list_serial_ports() {
   const auto ports = sea::link::list_ports();
   if (ports.empty()) std::cout << "no serial ports found (a sea-sim PTY is not listed: use the path it prints)\n";
   for (const auto& p : ports) std::cout << p.describe() << "\n";
   return kExitOk;
-}
-
-// The chirp to run: the config file, then the flags over it, checked before anything is sent.
-struct Plan {
-  sea::io::ChirpConfig cfg;
-  std::string decimate_auto;  // why the log is decimated automatically ("" when it is not)
-  uint64_t planned = 0;       // samples of the whole excitation
-};
-
-std::expected<Plan, Failure> plan_from(ChirpFlags& f) {
-  Plan plan;
-  auto fail = [](std::string m, int code) { return std::unexpected(Failure{std::move(m), code}); };
-  sea::io::ChirpConfig& cfg = plan.cfg;
-  if (f.config_path.empty()) f.config_path = sea::apps::default_config_path("chirp.json");
-  if (!f.config_path.empty()) {
-    auto c = sea::io::read_chirp_config(f.config_path);
-    if (!c) return fail(c.error().message, kExitBadInput);
-    cfg = *c;
-  }
-  auto& p = cfg.chirp;
-  if (f.f0) p.f0_hz = static_cast<float>(*f.f0);
-  if (f.f1) p.f1_hz = static_cast<float>(*f.f1);
-  if (f.duration) p.duration_s = static_cast<float>(*f.duration);
-  if (f.amplitude) p.amplitude = static_cast<float>(*f.amplitude);
-  if (f.offset) p.offset = static_cast<float>(*f.offset);
-  if (f.fade) p.fade_s = static_cast<float>(*f.fade);
-  if (f.settle) p.settle_s = static_cast<float>(*f.settle);
-  if (f.rate) p.sample_rate_hz = *f.rate;
-  if (f.repeat) p.repeat = *f.repeat;
-  if (f.decimate) p.decimate = *f.decimate;
-  if (f.baud) cfg.baud = *f.baud;
-  // Automatic decimation: without --decimate, a serial link whose baud rate cannot carry one frame per sample
-  // gets the smallest decimation that fits instead of losing samples at random; the log's metadata says so.
-  // (At the default 921600 baud a 1 kHz chirp fits: sea-sim and the emulated board are not decimated.)
-  std::string& decimate_auto = plan.decimate_auto;
-  if (!f.decimate && p.decimate == 1 && f.port != "sim") {
-    if (const uint64_t needed = decimation_for_baud(p.sample_rate_hz, cfg.baud); needed > 1 && needed <= 65535) {
-      p.decimate = static_cast<uint16_t>(needed);
-      decimate_auto = std::to_string(needed) + " (" + std::to_string(p.sample_rate_hz) +
-                      " Hz of chirp frames does not fit " + std::to_string(cfg.baud) + " baud)";
-      std::cerr << "sea-chirp: logging 1 sample in " << needed << ": " << decimate_auto << "; --decimate overrides\n";
-    }
-  }
-  if (const auto e = sea::device::validate(p); e != sea::device::ChirpError::kOk) {
-    return fail("invalid chirp: " + chirp_problem(p, e) + " (nothing was sent)", kExitBadInput);
-  }
-  if (f.output.empty()) return fail("no output file: give -o LOG.csv", kExitUsage);
-  if (!f.force && std::filesystem::exists(f.output)) {
-    return fail(f.output + " exists (use --force to overwrite it)", kExitUsage);
-  }
-  plan.planned = sea::device::chirp_sample_count(p);
-  return plan;
 }
 
 // ---- run: the dry run, or the chirp on the device -----------------------------------------------------------
@@ -626,11 +498,11 @@ int main(int argc, char** argv) {
       "Excite the actuator with a linear chirp (generated by the device on its own clock) and log "
       "seq,t,u,y to a CSV."};
   ChirpFlags flags;
-  add_chirp_flags(app, flags);
+  sea::chirp_app::add_chirp_flags(app, flags);
   kTool.add_version_flag(app);
   if (const auto code = kTool.parse(app, argc, argv)) return *code;
   if (flags.list_ports) return list_serial_ports();
-  auto plan = plan_from(flags);
+  auto plan = sea::chirp_app::plan_from(flags);
   if (!plan) return kTool.fail(plan.error());
   if (flags.dry_run) return write_dry_run(flags, *plan);
   if (flags.port.empty()) return kTool.fail("no port: give --port PATH (or --port sim, or --list-ports)", kExitUsage);

@@ -15,6 +15,7 @@
 #include "common/gnuplot.hpp"
 #include "common/text.hpp"
 #include "common/tool.hpp"
+#include "sea-chirp/flags.hpp"
 #include "sea-design/flags.hpp"
 #include "sea-identify/flags.hpp"
 
@@ -216,6 +217,59 @@ TEST(IdentifyFlags, NoLogIsUsageAndAnOutputInAMissingDirectoryIsRefusedBeforeThe
   ASSERT_FALSE(o);
   EXPECT_EQ(o.error().code, sea::apps::kExitBadInput);
   EXPECT_NE(o.error().message.find("'/nonexistent/dir' does not exist"), std::string::npos) << o.error().message;
+}
+
+}  // namespace
+
+namespace {
+
+sea::chirp_app::ChirpFlags chirp_flags(const std::vector<std::string>& args, int* code) {
+  CLI::App app;
+  sea::chirp_app::ChirpFlags f;
+  sea::chirp_app::add_chirp_flags(app, f);
+  *code = parse(app, args);
+  return f;
+}
+
+// The tests run from the source root: configs/chirp.json is the default config (1 kHz, 921600 baud).
+TEST(ChirpFlags, ASlowSerialLinkIsDecimatedAutomaticallyUnlessDecimateIsGiven) {
+  const std::string out = (fs::temp_directory_path() / ("sea_chirp_flags_" + std::to_string(::getpid()))).string();
+  int code = 0;
+  auto f = chirp_flags({"--port", "/dev/ttyUSB9", "--baud", "115200", "-o", out}, &code);
+  ASSERT_EQ(code, -1);
+  testing::internal::CaptureStderr();
+  auto plan = sea::chirp_app::plan_from(f);
+  const std::string err = testing::internal::GetCapturedStderr();
+  ASSERT_TRUE(plan) << plan.error().message;
+  EXPECT_EQ(plan->cfg.chirp.decimate, 3);  // 1000 Hz * 230 bits * 1.05 = 241500 bit/s over 115200
+  EXPECT_EQ(plan->decimate_auto, "3 (1000 Hz of chirp frames does not fit 115200 baud)");
+  EXPECT_NE(err.find("logging 1 sample in 3"), std::string::npos) << err;
+  EXPECT_EQ(plan->planned, sea::device::chirp_sample_count(plan->cfg.chirp));
+
+  f = chirp_flags({"--port", "/dev/ttyUSB9", "--baud", "115200", "--decimate", "1", "-o", out}, &code);
+  plan = sea::chirp_app::plan_from(f);
+  ASSERT_TRUE(plan);
+  EXPECT_EQ(plan->cfg.chirp.decimate, 1);
+  EXPECT_TRUE(plan->decimate_auto.empty());
+  f = chirp_flags({"--port", "sim", "--baud", "115200", "-o", out}, &code);  // in-process: no serial link
+  plan = sea::chirp_app::plan_from(f);
+  ASSERT_TRUE(plan);
+  EXPECT_EQ(plan->cfg.chirp.decimate, 1);
+}
+
+TEST(ChirpFlags, ABadChirpIsBadInputAndAMissingOutputIsUsage) {
+  int code = 0;
+  auto f = chirp_flags({"--duration-s", "1", "--fade-s", "1", "-o", "x.csv"}, &code);
+  ASSERT_EQ(code, -1);
+  auto plan = sea::chirp_app::plan_from(f);
+  ASSERT_FALSE(plan);
+  EXPECT_EQ(plan.error().code, sea::apps::kExitBadInput);
+  EXPECT_EQ(plan.error().message, "invalid chirp: fade_s 1 must be between 0 and duration_s / 2 (nothing was sent)");
+  f = chirp_flags({}, &code);
+  plan = sea::chirp_app::plan_from(f);
+  ASSERT_FALSE(plan);
+  EXPECT_EQ(plan.error().code, sea::apps::kExitUsage);
+  EXPECT_EQ(plan.error().message, "no output file: give -o LOG.csv");
 }
 
 }  // namespace

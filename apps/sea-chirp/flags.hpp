@@ -1,0 +1,55 @@
+// sea-chirp's command line: the flags, and the chirp they describe (the config file, then the flags over it,
+// checked before anything is sent).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <expected>
+#include <optional>
+#include <string>
+
+#include "common/tool.hpp"
+#include "sea/device/chirp.hpp"
+#include "sea/io/chirp_config_json.hpp"
+
+namespace sea::chirp_app {
+
+struct ChirpFlags {
+  std::string port;
+  std::string config_path;
+  std::string output;
+  std::string sim_config = "configs/sim.json";
+  std::string plot_path;
+  bool force = false, list_ports = false, dry_run = false, quiet = false, strict = false;
+  bool clear_fault = false;
+  uint64_t sim_seed = 1;
+  std::optional<double> f0, f1, duration, amplitude, offset, fade, settle;
+  std::optional<uint32_t> rate, baud;
+  std::optional<uint16_t> repeat, decimate;
+  int retries = 3;
+  double reply_timeout_s = 0.1;
+  int sim_protocol_version = -1;
+};
+
+// Adds every flag to `app`, storing into `f` (which must outlive the parse).
+void add_chirp_flags(CLI::App& app, ChirpFlags& f);
+
+// The chirp to run: the config file, then the flags over it, checked before anything is sent.
+struct Plan {
+  sea::io::ChirpConfig cfg;
+  std::string decimate_auto;  // why the log is decimated automatically ("" when it is not)
+  uint64_t planned = 0;       // samples of the whole excitation
+};
+
+// Reads the config (the default one when none is named), applies the flags, decimates automatically when the
+// baud rate cannot carry every sample (and says so on stderr), validates the chirp and checks the output.
+// Errors: a bad config or chirp (exit 3), no output or one that exists without --force (exit 2).
+std::expected<Plan, apps::Failure> plan_from(ChirpFlags& f);
+
+// The smallest decimation whose telemetry a serial link of `baud` carries.
+uint64_t decimation_for_baud(uint32_t rate_hz, uint32_t baud);
+
+// "%.*g" of v (4 significant digits by default), for messages.
+std::string fmt(double v, int precision = 4);
+
+}  // namespace sea::chirp_app
