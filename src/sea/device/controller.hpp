@@ -30,6 +30,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "sea/device/wire_fields.hpp"
+
 namespace sea::device {
 
 inline constexpr int kMaxOrder = 4;
@@ -43,6 +45,10 @@ enum class DmaxPolicy : uint8_t { kFixed = 0, kDobRatio = 1 };
 // How the state X is obtained. kFullState is for host simulation only (the paper's simulation measures the
 // whole state): validate() refuses it, because a device measures y alone; use controller_step_full_state().
 enum class Estimator : uint8_t { kObserver = 0, kFilteredDerivative = 1, kFullState = 2 };
+// The largest value of each enum (decode() refuses a larger byte as kBadEnum; validate() as well).
+constexpr uint8_t enum_max(Switching) { return 2; }
+constexpr uint8_t enum_max(DmaxPolicy) { return 1; }
+constexpr uint8_t enum_max(Estimator) { return 2; }
 
 // One biquad, Direct Form II transposed: H(z) = (b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2).
 struct SecondOrderSection {
@@ -53,6 +59,21 @@ struct SosFilter {
   uint8_t n_sections = 0;  // 0: the filter is off (output 0)
   std::array<SecondOrderSection, kMaxSections> sections{};
 };
+
+template <class V, RecordOf<SecondOrderSection> S>
+constexpr void visit_fields(V& v, S& s) {
+  v("b0", s.b0);
+  v("b1", s.b1);
+  v("b2", s.b2);
+  v("a1", s.a1);
+  v("a2", s.a2);
+}
+// controller.json writes each section as one array [b0, b1, b2, a1, a2], hence the field's name.
+template <class V, RecordOf<SosFilter> F>
+constexpr void visit_fields(V& v, F& f) {
+  v("n_sections", f.n_sections, Range{0, kMaxSections});
+  v("sections_b0_b1_b2_a1_a2", f.sections);
+}
 
 struct ControllerParams {
   uint8_t order = 2;  // plant order n, 1..kMaxOrder
@@ -111,12 +132,42 @@ enum class ParamError : uint8_t {
 inline constexpr uint32_t kMinSampleRateHz = 50;
 inline constexpr uint32_t kMaxSampleRateHz = 50000;
 
-// Blob layout: magic "SC" (2 bytes), schema version u16, then every field above in order, little-endian,
-// floats as IEEE-754 binary32, arrays at their full fixed size. Always exactly kParamBytes long.
-inline constexpr size_t kParamBytes =
-    4 /*magic, version*/ + 1 /*order*/ + 4 /*rate*/ + 4 * (kMaxOrder * kMaxOrder + 5 * kMaxOrder) /*a_d b_d c k l w*/ +
-    4 /*feedforward*/ + 1 + 4 /*estimator, deriv_pole*/ + 1 + 1 + 4 /*ismc, switching, boundary*/ + 1 +
-    3 * 4 /*D policy*/ + 1 + 2 * (1 + kMaxSections * 5 * 4) /*DOB*/ + 2 * 4 /*limits*/;
+// The field list of ControllerParams, in blob order: the blob encoder/decoder, kParamBytes, validate()'s
+// finiteness check and controller.json's writer and reader all walk it (wire_fields.hpp). The names are
+// controller.json's keys; a Range is what its reader accepts for an integer.
+template <class V, RecordOf<ControllerParams> P>
+constexpr void visit_fields(V& v, P& p) {
+  v("order", p.order, Range{1, kMaxOrder});
+  v("sample_rate_hz", p.sample_rate_hz, Range{1, 10000000});
+  v("a_d", p.a_d);
+  v("b_d", p.b_d);
+  v("c", p.c);
+  v("k", p.k);
+  v("observer_l", p.observer_l);
+  v("s_weight", p.s_weight);
+  v("feedforward", p.feedforward);
+  v("estimator", p.estimator);
+  v("deriv_pole", p.deriv_pole);
+  v("ismc_enabled", p.ismc_enabled);
+  v("switching", p.switching);
+  v("boundary_layer", p.boundary_layer);
+  v("dmax_policy", p.dmax_policy);
+  v("d_max", p.d_max);
+  v("dob_ratio", p.dob_ratio);
+  v("d_floor", p.d_floor);
+  v("dob_enabled", p.dob_enabled);
+  v("q_u", p.q_u);
+  v("q_over_pn", p.q_over_pn);
+  v("u_max", p.u_max);
+  v("y_max", p.y_max);
+}
+
+// Blob layout: magic "SC" (2 bytes), schema version u16, then the fields of visit_fields in order,
+// little-endian, floats as IEEE-754 binary32, bools and enums as one byte, arrays at their full fixed size.
+// Always exactly kParamBytes long.
+inline constexpr size_t kParamHeaderBytes = 4;
+inline constexpr size_t kParamBytes = kParamHeaderBytes + wire_fixed_size<ControllerParams>();
+static_assert(kParamBytes == 272, "the blob layout changed: bump kParamSchemaVersion and the spec");
 inline constexpr size_t kMaxParamBytes = 512;
 static_assert(kParamBytes <= kMaxParamBytes);
 

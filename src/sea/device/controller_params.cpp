@@ -1,5 +1,7 @@
 // encode / decode / validate of ControllerParams (declared in controller.hpp).
 #include <cmath>
+#include <concepts>
+#include <string_view>
 
 #include "sea/device/controller.hpp"
 #include "sea/device/controller_sos.hpp"
@@ -12,44 +14,26 @@ namespace {
 constexpr uint8_t kMagic0 = 'S';
 constexpr uint8_t kMagic1 = 'C';
 
-void put_filter(WireWriter& w, const SosFilter& f) {
-  w.u8(f.n_sections);
-  for (const auto& s : f.sections) {
-    w.f32(s.b0);
-    w.f32(s.b1);
-    w.f32(s.b2);
-    w.f32(s.a1);
-    w.f32(s.a2);
+// True while every float field visited is finite.
+struct AllFinite {
+  bool ok = true;
+  template <class T>
+  void operator()(std::string_view, const T& f, Range = {}) {
+    check(f);
   }
-}
 
-void get_filter(WireReader& r, SosFilter* f) {
-  f->n_sections = r.u8();
-  for (auto& s : f->sections) {
-    s.b0 = r.f32();
-    s.b1 = r.f32();
-    s.b2 = r.f32();
-    s.a1 = r.f32();
-    s.a2 = r.f32();
+ private:
+  template <class T>
+  void check(const T& f) {
+    if constexpr (std::same_as<T, float>) {
+      if (!std::isfinite(f)) ok = false;
+    } else if constexpr (WireArray<T>) {
+      for (const auto& e : f) check(e);
+    } else if constexpr (!WireScalar<T>) {
+      visit_fields(*this, f);
+    }
   }
-}
-
-bool finite(float v) { return std::isfinite(v); }
-
-template <size_t N>
-bool finite(const std::array<float, N>& a) {
-  for (float v : a) {
-    if (!std::isfinite(v)) return false;
-  }
-  return true;
-}
-
-bool finite(const SosFilter& f) {
-  for (const auto& s : f.sections) {
-    if (!finite(s.b0) || !finite(s.b1) || !finite(s.b2) || !finite(s.a1) || !finite(s.a2)) return false;
-  }
-  return true;
-}
+};
 
 bool filter_ok(const SosFilter& f) {
   if (f.n_sections < 1 || f.n_sections > kMaxSections) return false;
@@ -87,29 +71,8 @@ size_t encode(const ControllerParams& p, uint8_t* buf, size_t cap) {
   w.u8(kMagic0);
   w.u8(kMagic1);
   w.u16(kParamSchemaVersion);
-  w.u8(p.order);
-  w.u32(p.sample_rate_hz);
-  for (const auto& row : p.a_d) {
-    for (float v : row) w.f32(v);
-  }
-  for (const auto* arr : {&p.b_d, &p.c, &p.k, &p.observer_l, &p.s_weight}) {
-    for (float v : *arr) w.f32(v);
-  }
-  w.f32(p.feedforward);
-  w.u8(static_cast<uint8_t>(p.estimator));
-  w.f32(p.deriv_pole);
-  w.u8(p.ismc_enabled ? 1 : 0);
-  w.u8(static_cast<uint8_t>(p.switching));
-  w.f32(p.boundary_layer);
-  w.u8(static_cast<uint8_t>(p.dmax_policy));
-  w.f32(p.d_max);
-  w.f32(p.dob_ratio);
-  w.f32(p.d_floor);
-  w.u8(p.dob_enabled ? 1 : 0);
-  put_filter(w, p.q_u);
-  put_filter(w, p.q_over_pn);
-  w.f32(p.u_max);
-  w.f32(p.y_max);
+  FieldWriter fields(&w);
+  visit_fields(fields, p);
   return w.size();
 }
 
@@ -119,35 +82,9 @@ ParamError decode(const uint8_t* buf, size_t n, ControllerParams* out) {
   if (r.u8() != kMagic0 || r.u8() != kMagic1) return ParamError::kBadMagic;
   if (r.u16() != kParamSchemaVersion) return ParamError::kBadVersion;
   ControllerParams p;
-  p.order = r.u8();
-  p.sample_rate_hz = r.u32();
-  for (auto& row : p.a_d) {
-    for (float& v : row) v = r.f32();
-  }
-  for (auto* arr : {&p.b_d, &p.c, &p.k, &p.observer_l, &p.s_weight}) {
-    for (float& v : *arr) v = r.f32();
-  }
-  p.feedforward = r.f32();
-  const uint8_t estimator = r.u8();
-  p.deriv_pole = r.f32();
-  const uint8_t ismc = r.u8();
-  const uint8_t switching = r.u8();
-  p.boundary_layer = r.f32();
-  const uint8_t policy = r.u8();
-  p.d_max = r.f32();
-  p.dob_ratio = r.f32();
-  p.d_floor = r.f32();
-  const uint8_t dob = r.u8();
-  get_filter(r, &p.q_u);
-  get_filter(r, &p.q_over_pn);
-  p.u_max = r.f32();
-  p.y_max = r.f32();
-  if (estimator > 2 || ismc > 1 || switching > 2 || policy > 1 || dob > 1) return ParamError::kBadEnum;
-  p.estimator = static_cast<Estimator>(estimator);
-  p.ismc_enabled = ismc == 1;
-  p.switching = static_cast<Switching>(switching);
-  p.dmax_policy = static_cast<DmaxPolicy>(policy);
-  p.dob_enabled = dob == 1;
+  FieldReader fields(&r);
+  visit_fields(fields, p);
+  if (fields.bad_enum()) return ParamError::kBadEnum;
   *out = p;
   return ParamError::kOk;
 }
@@ -155,19 +92,14 @@ ParamError decode(const uint8_t* buf, size_t n, ControllerParams* out) {
 ParamError validate(const ControllerParams& p) {
   if (p.order < 1 || p.order > kMaxOrder) return ParamError::kBadOrder;
   const int n = p.order;
-  if (static_cast<uint8_t>(p.estimator) > 2 || static_cast<uint8_t>(p.switching) > 2 ||
-      static_cast<uint8_t>(p.dmax_policy) > 1) {
+  if (static_cast<uint8_t>(p.estimator) > enum_max(p.estimator) ||
+      static_cast<uint8_t>(p.switching) > enum_max(p.switching) ||
+      static_cast<uint8_t>(p.dmax_policy) > enum_max(p.dmax_policy)) {
     return ParamError::kBadEnum;
   }
-  for (const auto& row : p.a_d) {
-    if (!finite(row)) return ParamError::kNonFinite;
-  }
-  if (!finite(p.b_d) || !finite(p.c) || !finite(p.k) || !finite(p.observer_l) || !finite(p.s_weight) ||
-      !finite(p.feedforward) || !finite(p.deriv_pole) || !finite(p.boundary_layer) || !finite(p.d_max) ||
-      !finite(p.dob_ratio) || !finite(p.d_floor) || !finite(p.q_u) || !finite(p.q_over_pn) || !finite(p.u_max) ||
-      !finite(p.y_max)) {
-    return ParamError::kNonFinite;
-  }
+  AllFinite finite;
+  visit_fields(finite, p);
+  if (!finite.ok) return ParamError::kNonFinite;
   if (p.sample_rate_hz < kMinSampleRateHz || p.sample_rate_hz > kMaxSampleRateHz) {
     return ParamError::kUnsupportedRate;
   }

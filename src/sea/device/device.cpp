@@ -158,17 +158,7 @@ void Device::handle_clear_fault(const Frame& f) {
 void Device::handle_stats_read(const Frame& f) {
   StatsReadCmd m;
   if (!decode_or_nack(f, &m)) return;
-  StatsMsg st;
-  st.frames_received = stats_.frames_received;
-  st.frames_rejected = stats_.frames_rejected;
-  st.replays = stats_.replays;
-  st.frames_sent = stats_.frames_sent;
-  st.replies_dropped = stats_.replies_dropped;
-  st.telemetry_dropped = stats_.telemetry_dropped;
-  st.overruns = stats_.overruns;
-  st.worst_tick_us = stats_.worst_tick_us;
-  st.ticks = stats_.ticks;
-  reply(f, st);
+  reply(f, static_cast<const StatsMsg&>(stats_));
 }
 
 void Device::handle_set_limits(const Frame& f) {

@@ -49,21 +49,14 @@ struct DeviceConfig {
   uint32_t default_sample_rate_hz = 1000;  // the Hal's sample timer starts at this rate
 };
 
-// Counters for link quality and diagnostics (never reset while the device runs).
-struct DeviceStats {
-  uint32_t sessions = 0;         // HELLOs answered (each starts a host session)
-  uint32_t activities = 0;       // chirps and runs started
-  uint32_t frames_received = 0;  // good frames (CRC ok)
-  uint32_t frames_rejected = 0;  // bad COBS, bad CRC, too short or oversize
-  uint32_t replays = 0;          // repeated (id, seq) answered from the reply cache
-  uint32_t frames_sent = 0;
-  uint32_t frames_dropped = 0;     // transmit() did not accept the whole frame (the two below)
-  uint32_t replies_dropped = 0;    // ... of which answers to commands (ACK, NACK, INFO, ...)
-  uint32_t telemetry_dropped = 0;  // ... of which device-originated frames (telemetry, FAULT)
-  uint32_t ticks = 0;
-  uint32_t saturated_samples = 0;
-  uint32_t overruns = 0;       // late sample ticks, as the sample timer reported (note_overrun)
-  uint32_t worst_tick_us = 0;  // longest tick() the board measured (note_tick_us)
+// Counters for link quality and diagnostics (never reset while the device runs). The StatsMsg part (frames
+// received/rejected/sent, replays, replies and telemetry dropped, overruns, worst tick, ticks; protocol.hpp)
+// is what STATS_READ sends; the rest stays on the device.
+struct DeviceStats : StatsMsg {
+  uint32_t sessions = 0;           // HELLOs answered (each starts a host session)
+  uint32_t activities = 0;         // chirps and runs started
+  uint32_t frames_dropped = 0;     // transmit() did not accept the whole frame (replies + telemetry dropped)
+  uint32_t saturated_samples = 0;  // samples where the command hit u_max
 };
 
 class Device {

@@ -1,28 +1,32 @@
 // The wire protocol's messages, shared by the device and the host (the full spec is README.md
 // beside this file).
 //
-// Every message is a plain struct with its id (kId) and payload size (kSize, or kMinSize/kMaxSize
-// when it carries a byte run), and a pair of free functions:
+// Every message is a plain struct with its id (kId), its schema name (kName) and a field list in wire
+// order (visit_fields, wire_fields.hpp) from which everything else follows: the payload size (kSize, or
+// kMinSize/kMaxSize when it carries a byte run), the pair of free functions
 //   size_t encode(const M&, uint8_t* out, size_t cap)  // payload bytes; 0 if cap is too small
 //   bool decode(const uint8_t* in, size_t n, M* out)    // false if n is not a valid length for M
-// Fields are little-endian and written byte by byte (wire_bytes.hpp); enum fields are carried as
-// their u8 value and decoded without checking their range (the receiver validates).
+// and the schema text. Fields are little-endian and written byte by byte (wire_bytes.hpp); enum fields
+// are carried as their u8 value and decoded without checking their range (the receiver validates).
 // encode_message() wraps a message into a complete wire frame (frame.hpp).
 //
-// kSchema lists every message's fields in order; kSchemaHash (FNV-1a of kSchema) is sent in INFO
-// and must match the host's. The static_asserts below check that each struct's kSize equals the
-// size kSchema gives, so the hash changes whenever a layout does. Change kProtocolVersion for any
-// incompatible change.
+// kSchema lists every message's fields in order, generated from the same field lists; kSchemaHash
+// (FNV-1a of kSchema) is sent in INFO and must match the host's, so the hash changes whenever a layout
+// does. The static_asserts below parse the generated text back and check each size against it. Change
+// kProtocolVersion for any incompatible change.
 #pragma once
 
 #include <array>
+#include <concepts>
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
+#include <type_traits>
 
 #include "sea/device/chirp.hpp"
 #include "sea/device/frame.hpp"
 #include "sea/device/reference.hpp"
+#include "sea/device/wire_fields.hpp"
 
 namespace sea::device {
 
@@ -87,80 +91,182 @@ inline constexpr uint8_t kFlagFault = 0x04;
 inline constexpr size_t kMaxParamChunk = 48;
 inline constexpr size_t kDeviceNameSize = 16;
 
+// ---- records nested in messages ------------------------------------------------------------------
+// Their fields appear in the message in this order (the schema lists them without a prefix).
+template <class V, RecordOf<ChirpParams> C>
+constexpr void visit_fields(V& v, C& c) {
+  v("f0_hz", c.f0_hz);
+  v("f1_hz", c.f1_hz);
+  v("duration_s", c.duration_s);
+  v("amplitude", c.amplitude);
+  v("offset", c.offset);
+  v("fade_s", c.fade_s);
+  v("settle_s", c.settle_s);
+  v("sample_rate_hz", c.sample_rate_hz);
+  v("decimate", c.decimate);
+  v("repeat", c.repeat);
+}
+template <class V, RecordOf<ReferenceParams> R>
+constexpr void visit_fields(V& v, R& r) {
+  v("kind", r.kind);
+  v("amplitude", r.amplitude);
+  v("frequency_hz", r.frequency_hz);
+  v("start_s", r.start_s);
+  v("offset", r.offset);
+  v("duration_s", r.duration_s);
+}
+
 // ---- host -> device -----------------------------------------------------------------------------
+// Each message: its id, its schema name, its fields, and (below the struct) its field list in wire order
+// and its payload size computed from that list.
 struct HelloCmd {
   static constexpr MsgId kId = MsgId::kHello;
-  static constexpr size_t kSize = 0;
+  static constexpr const char* kName = "HELLO";
+  static const size_t kSize;
 };
 struct PingCmd {
   static constexpr MsgId kId = MsgId::kPing;
-  static constexpr size_t kSize = 0;
+  static constexpr const char* kName = "PING";
+  static const size_t kSize;
 };
 struct StopCmd {
   static constexpr MsgId kId = MsgId::kStop;
-  static constexpr size_t kSize = 0;
+  static constexpr const char* kName = "STOP";
+  static const size_t kSize;
 };
 struct ClearFaultCmd {
   static constexpr MsgId kId = MsgId::kClearFault;
-  static constexpr size_t kSize = 0;
+  static constexpr const char* kName = "CLEAR_FAULT";
+  static const size_t kSize;
 };
+struct StatsReadCmd {
+  static constexpr MsgId kId = MsgId::kStatsRead;
+  static constexpr const char* kName = "STATS_READ";
+  static const size_t kSize;
+};
+template <class V, class M>
+  requires RecordOf<M, HelloCmd> || RecordOf<M, PingCmd> || RecordOf<M, StopCmd> || RecordOf<M, ClearFaultCmd> ||
+           RecordOf<M, StatsReadCmd>
+constexpr void visit_fields(V&, M&) {}
+inline constexpr size_t HelloCmd::kSize = wire_fixed_size<HelloCmd>();
+inline constexpr size_t PingCmd::kSize = wire_fixed_size<PingCmd>();
+inline constexpr size_t StopCmd::kSize = wire_fixed_size<StopCmd>();
+inline constexpr size_t ClearFaultCmd::kSize = wire_fixed_size<ClearFaultCmd>();
+inline constexpr size_t StatsReadCmd::kSize = wire_fixed_size<StatsReadCmd>();
+
 struct SetLimitsCmd {
   static constexpr MsgId kId = MsgId::kSetLimits;
-  static constexpr size_t kSize = 10;
+  static constexpr const char* kName = "SET_LIMITS";
+  static const size_t kSize;
   float u_max = 0.0f;
   float y_max = 0.0f;
   uint16_t watchdog_ms = 100;
 };
-struct StatsReadCmd {
-  static constexpr MsgId kId = MsgId::kStatsRead;
-  static constexpr size_t kSize = 0;
-};
+template <class V, RecordOf<SetLimitsCmd> M>
+constexpr void visit_fields(V& v, M& m) {
+  v("u_max", m.u_max);
+  v("y_max", m.y_max);
+  v("watchdog_ms", m.watchdog_ms);
+}
+inline constexpr size_t SetLimitsCmd::kSize = wire_fixed_size<SetLimitsCmd>();
+
 struct ChirpStartCmd {
   static constexpr MsgId kId = MsgId::kChirpStart;
-  static constexpr size_t kSize = 36;
+  static constexpr const char* kName = "CHIRP_START";
+  static const size_t kSize;
   ChirpParams chirp{};
 };
+template <class V, RecordOf<ChirpStartCmd> M>
+constexpr void visit_fields(V& v, M& m) {
+  v("chirp", m.chirp);
+}
+inline constexpr size_t ChirpStartCmd::kSize = wire_fixed_size<ChirpStartCmd>();
+
 struct ParamWriteCmd {
   static constexpr MsgId kId = MsgId::kParamWrite;
-  static constexpr size_t kMinSize = 3;
-  static constexpr size_t kMaxSize = 3 + kMaxParamChunk;
+  static constexpr const char* kName = "PARAM_WRITE";
+  static const size_t kMinSize;
+  static const size_t kMaxSize;
   uint16_t offset = 0;
   uint8_t n = 0;  // <= kMaxParamChunk; the payload is exactly 3 + n bytes
   std::array<uint8_t, kMaxParamChunk> bytes{};
 };
+template <class V, RecordOf<ParamWriteCmd> M>
+constexpr void visit_fields(V& v, M& m) {
+  v("offset", m.offset);
+  v("n", m.n);
+  v("bytes", byte_run(m.bytes, m.n));
+}
+inline constexpr size_t ParamWriteCmd::kMinSize = wire_min_size<ParamWriteCmd>();
+inline constexpr size_t ParamWriteCmd::kMaxSize = wire_max_size<ParamWriteCmd>();
+
 struct ParamCommitCmd {
   static constexpr MsgId kId = MsgId::kParamCommit;
-  static constexpr size_t kSize = 6;
+  static constexpr const char* kName = "PARAM_COMMIT";
+  static const size_t kSize;
   uint16_t total_length = 0;
   uint32_t expected_hash = 0;  // CRC-32/IEEE of the blob
 };
+template <class V, RecordOf<ParamCommitCmd> M>
+constexpr void visit_fields(V& v, M& m) {
+  v("total_length", m.total_length);
+  v("expected_hash", m.expected_hash);
+}
+inline constexpr size_t ParamCommitCmd::kSize = wire_fixed_size<ParamCommitCmd>();
+
 struct ParamReadCmd {
   static constexpr MsgId kId = MsgId::kParamRead;
-  static constexpr size_t kSize = 3;
+  static constexpr const char* kName = "PARAM_READ";
+  static const size_t kSize;
   uint16_t offset = 0;
   uint8_t n = 0;
 };
+template <class V, RecordOf<ParamReadCmd> M>
+constexpr void visit_fields(V& v, M& m) {
+  v("offset", m.offset);
+  v("n", m.n);
+}
+inline constexpr size_t ParamReadCmd::kSize = wire_fixed_size<ParamReadCmd>();
+
 struct RefPointCmd {
   static constexpr MsgId kId = MsgId::kRefPoint;
-  static constexpr size_t kSize = 10;
+  static constexpr const char* kName = "REF_POINT";
+  static const size_t kSize;
   uint8_t index = 0;
   uint8_t count = 0;  // total points in the table
   float t_s = 0.0f;
   float r = 0.0f;
 };
+template <class V, RecordOf<RefPointCmd> M>
+constexpr void visit_fields(V& v, M& m) {
+  v("index", m.index);
+  v("count", m.count);
+  v("t_s", m.t_s);
+  v("r", m.r);
+}
+inline constexpr size_t RefPointCmd::kSize = wire_fixed_size<RefPointCmd>();
+
 struct RunStartCmd {
   static constexpr MsgId kId = MsgId::kRunStart;
-  static constexpr size_t kSize = 27;
+  static constexpr const char* kName = "RUN_START";
+  static const size_t kSize;
   uint32_t param_hash = 0;
-  // Wire order: kind u8, amplitude, frequency_hz, start_s, offset, duration_s.
   ReferenceParams reference{};
   uint16_t decimate = 1;
 };
+template <class V, RecordOf<RunStartCmd> M>
+constexpr void visit_fields(V& v, M& m) {
+  v("param_hash", m.param_hash);
+  v("reference", m.reference);
+  v("decimate", m.decimate);
+}
+inline constexpr size_t RunStartCmd::kSize = wire_fixed_size<RunStartCmd>();
 
 // ---- device -> host -----------------------------------------------------------------------------
 struct InfoMsg {
   static constexpr MsgId kId = MsgId::kInfo;
-  static constexpr size_t kSize = 45;
+  static constexpr const char* kName = "INFO";
+  static const size_t kSize;
   std::array<char, kDeviceNameSize> name{};  // zero padded, not necessarily zero terminated
   uint8_t fw_major = 0;
   uint8_t fw_minor = 0;
@@ -175,29 +281,74 @@ struct InfoMsg {
   Fault fault = Fault::kNone;
   uint32_t sample_rate_hz = 0;  // current sample rate (an addition to the contract's INFO)
 };
+template <class V, RecordOf<InfoMsg> M>
+constexpr void visit_fields(V& v, M& m) {
+  v("name", m.name);
+  v("fw_major", m.fw_major);
+  v("fw_minor", m.fw_minor);
+  v("fw_patch", m.fw_patch);
+  v("protocol_version", m.protocol_version);
+  v("schema_hash", m.schema_hash);
+  v("max_sample_rate_hz", m.max_sample_rate_hz);
+  v("u_max", m.u_max);
+  v("y_max", m.y_max);
+  v("watchdog_ms", m.watchdog_ms);
+  v("state", m.state);
+  v("fault", m.fault);
+  v("sample_rate_hz", m.sample_rate_hz);
+}
+inline constexpr size_t InfoMsg::kSize = wire_fixed_size<InfoMsg>();
+
 struct AckMsg {
   static constexpr MsgId kId = MsgId::kAck;
-  static constexpr size_t kSize = 5;
+  static constexpr const char* kName = "ACK";
+  static const size_t kSize;
   MsgId msg_id{};
   uint32_t value = 0;  // PARAM_COMMIT: the CRC-32 of the set; PING: state | fault << 8; else 0
 };
+template <class V, RecordOf<AckMsg> M>
+constexpr void visit_fields(V& v, M& m) {
+  v("msg_id", m.msg_id);
+  v("value", m.value);
+}
+inline constexpr size_t AckMsg::kSize = wire_fixed_size<AckMsg>();
+
 struct NackMsg {
   static constexpr MsgId kId = MsgId::kNack;
-  static constexpr size_t kSize = 3;
+  static constexpr const char* kName = "NACK";
+  static const size_t kSize;
   MsgId msg_id{};
   Nack reason = Nack::kOk;
   uint8_t detail = 0;
 };
+template <class V, RecordOf<NackMsg> M>
+constexpr void visit_fields(V& v, M& m) {
+  v("msg_id", m.msg_id);
+  v("reason", m.reason);
+  v("detail", m.detail);
+}
+inline constexpr size_t NackMsg::kSize = wire_fixed_size<NackMsg>();
+
 struct FaultMsg {
   static constexpr MsgId kId = MsgId::kFault;
-  static constexpr size_t kSize = 5;
+  static constexpr const char* kName = "FAULT";
+  static const size_t kSize;
   Fault code = Fault::kNone;
   uint32_t t_us = 0;  // since the start of the activity
 };
-// The device's counters (DeviceStats), all since power-up (never reset while the device runs).
+template <class V, RecordOf<FaultMsg> M>
+constexpr void visit_fields(V& v, M& m) {
+  v("code", m.code);
+  v("t_us", m.t_us);
+}
+inline constexpr size_t FaultMsg::kSize = wire_fixed_size<FaultMsg>();
+
+// The device's link and timing counters, all since power-up (never reset while the device runs). The
+// device keeps them as the StatsMsg part of its DeviceStats (device.hpp), so STATS sends that part as is.
 struct StatsMsg {
   static constexpr MsgId kId = MsgId::kStats;
-  static constexpr size_t kSize = 36;
+  static constexpr const char* kName = "STATS";
+  static const size_t kSize;
   uint32_t frames_received = 0;    // good frames (CRC ok)
   uint32_t frames_rejected = 0;    // bad COBS, bad CRC, too short or oversize: dropped unanswered
   uint32_t replays = 0;            // retries answered from the reply cache
@@ -208,26 +359,62 @@ struct StatsMsg {
   uint32_t worst_tick_us = 0;      // longest Device::tick() measured by the board (0: not measured)
   uint32_t ticks = 0;              // sample ticks
 };
+template <class V, RecordOf<StatsMsg> M>
+constexpr void visit_fields(V& v, M& m) {
+  v("frames_received", m.frames_received);
+  v("frames_rejected", m.frames_rejected);
+  v("replays", m.replays);
+  v("frames_sent", m.frames_sent);
+  v("replies_dropped", m.replies_dropped);
+  v("telemetry_dropped", m.telemetry_dropped);
+  v("overruns", m.overruns);
+  v("worst_tick_us", m.worst_tick_us);
+  v("ticks", m.ticks);
+}
+inline constexpr size_t StatsMsg::kSize = wire_fixed_size<StatsMsg>();
+
 struct ParamDataMsg {
   static constexpr MsgId kId = MsgId::kParamData;
-  static constexpr size_t kMinSize = 3;
-  static constexpr size_t kMaxSize = 3 + kMaxParamChunk;
+  static constexpr const char* kName = "PARAM_DATA";
+  static const size_t kMinSize;
+  static const size_t kMaxSize;
   uint16_t offset = 0;
   uint8_t n = 0;
   std::array<uint8_t, kMaxParamChunk> bytes{};
 };
+template <class V, RecordOf<ParamDataMsg> M>
+constexpr void visit_fields(V& v, M& m) {
+  v("offset", m.offset);
+  v("n", m.n);
+  v("bytes", byte_run(m.bytes, m.n));
+}
+inline constexpr size_t ParamDataMsg::kMinSize = wire_min_size<ParamDataMsg>();
+inline constexpr size_t ParamDataMsg::kMaxSize = wire_max_size<ParamDataMsg>();
+
 struct TelemetryChirpMsg {
   static constexpr MsgId kId = MsgId::kTelemetryChirp;
-  static constexpr size_t kSize = 17;
+  static constexpr const char* kName = "TELEMETRY_CHIRP";
+  static const size_t kSize;
   uint32_t seq = 0;   // sample index since the start of the activity
   uint32_t t_us = 0;  // device clock since the start of the activity (wraps after ~71.6 min)
   float u = 0.0f;     // applied (after saturation)
   float y = 0.0f;
   uint8_t flags = 0;
 };
+template <class V, RecordOf<TelemetryChirpMsg> M>
+constexpr void visit_fields(V& v, M& m) {
+  v("seq", m.seq);
+  v("t_us", m.t_us);
+  v("u", m.u);
+  v("y", m.y);
+  v("flags", m.flags);
+}
+inline constexpr size_t TelemetryChirpMsg::kSize = wire_fixed_size<TelemetryChirpMsg>();
+
 struct TelemetryRunMsg {
   static constexpr MsgId kId = MsgId::kTelemetryRun;
-  static constexpr size_t kSize = 41;
+  static constexpr const char* kName = "TELEMETRY_RUN";
+  static const size_t kSize;
   uint32_t seq = 0;
   uint32_t t_us = 0;
   float r = 0.0f;
@@ -240,7 +427,31 @@ struct TelemetryRunMsg {
   uint8_t flags = 0;
   uint32_t param_hash = 0;
 };
+template <class V, RecordOf<TelemetryRunMsg> M>
+constexpr void visit_fields(V& v, M& m) {
+  v("seq", m.seq);
+  v("t_us", m.t_us);
+  v("r", m.r);
+  v("y", m.y);
+  v("u", m.u);
+  v("u0", m.u0);
+  v("u_d", m.u_d);
+  v("d_e", m.d_e);
+  v("s2", m.s2);
+  v("flags", m.flags);
+  v("param_hash", m.param_hash);
+}
+inline constexpr size_t TelemetryRunMsg::kSize = wire_fixed_size<TelemetryRunMsg>();
 
+// Every message, in schema order (kSchema lists them so; to_string(MsgId) looks names up here).
+template <class... Ms>
+struct MessageList {};
+using WireMessages = MessageList<HelloCmd, PingCmd, StopCmd, ClearFaultCmd, SetLimitsCmd, StatsReadCmd, ChirpStartCmd,
+                                 ParamWriteCmd, ParamCommitCmd, ParamReadCmd, RefPointCmd, RunStartCmd, InfoMsg, AckMsg,
+                                 NackMsg, FaultMsg, StatsMsg, ParamDataMsg, TelemetryChirpMsg, TelemetryRunMsg>;
+
+// encode(): the payload bytes (0 if cap is too small); decode(): false if n is not a valid length for M.
+// Defined in protocol.cpp from the field lists (encode_fields / decode_fields of wire_fields.hpp).
 #define SEA_DEVICE_MESSAGE_CODEC(M)                    \
   size_t encode(const M& m, uint8_t* out, size_t cap); \
   bool decode(const uint8_t* in, size_t n, M* out);
@@ -277,37 +488,78 @@ size_t encode_message(const M& m, uint8_t seq, uint8_t* out, size_t cap) {
 }
 
 // ---- schema -------------------------------------------------------------------------------------
-// One entry per message, "NAME field:type ...;", in wire order. Types: u8 u16 u32 f32 char16, and
-// u8[n] for a byte run of variable length (counted as 0 in the fixed size).
-inline constexpr std::string_view kSchema =
-    "HELLO;"
-    "PING;"
-    "STOP;"
-    "CLEAR_FAULT;"
-    "SET_LIMITS u_max:f32 y_max:f32 watchdog_ms:u16;"
-    "STATS_READ;"
-    "CHIRP_START f0_hz:f32 f1_hz:f32 duration_s:f32 amplitude:f32 offset:f32 fade_s:f32 "
-    "settle_s:f32 "
-    "sample_rate_hz:u32 decimate:u16 repeat:u16;"
-    "PARAM_WRITE offset:u16 n:u8 bytes:u8[n];"
-    "PARAM_COMMIT total_length:u16 expected_hash:u32;"
-    "PARAM_READ offset:u16 n:u8;"
-    "REF_POINT index:u8 count:u8 t_s:f32 r:f32;"
-    "RUN_START param_hash:u32 kind:u8 amplitude:f32 frequency_hz:f32 start_s:f32 offset:f32 "
-    "duration_s:f32 "
-    "decimate:u16;"
-    "INFO name:char16 fw_major:u8 fw_minor:u8 fw_patch:u8 protocol_version:u16 schema_hash:u32 "
-    "max_sample_rate_hz:u32 u_max:f32 y_max:f32 watchdog_ms:u16 state:u8 fault:u8 "
-    "sample_rate_hz:u32;"
-    "ACK msg_id:u8 value:u32;"
-    "NACK msg_id:u8 reason:u8 detail:u8;"
-    "FAULT code:u8 t_us:u32;"
-    "STATS frames_received:u32 frames_rejected:u32 replays:u32 frames_sent:u32 replies_dropped:u32 "
-    "telemetry_dropped:u32 overruns:u32 worst_tick_us:u32 ticks:u32;"
-    "PARAM_DATA offset:u16 n:u8 bytes:u8[n];"
-    "TELEMETRY_CHIRP seq:u32 t_us:u32 u:f32 y:f32 flags:u8;"
-    "TELEMETRY_RUN seq:u32 t_us:u32 r:f32 y:f32 u:f32 u0:f32 u_d:f32 d_e:f32 s2:f32 flags:u8 "
-    "param_hash:u32;";
+// One entry per message, "NAME field:type ...;", in wire order, generated at compile time from the field
+// lists above (the fields of a nested record are listed in place, without a prefix). Types: u8 (also bools
+// and enums) u16 u32 f32 char16, and u8[n] for a byte run of variable length (counted as 0 in the fixed size).
+namespace schema_detail {
+// Appends the schema text to out, or only counts its characters when out is null.
+class SchemaText {
+ public:
+  constexpr explicit SchemaText(char* out) : out_(out) {}
+  constexpr size_t size() const { return n_; }
+  constexpr void put(std::string_view s) {
+    for (const char c : s) {
+      if (out_ != nullptr) out_[n_] = c;
+      ++n_;
+    }
+  }
+  template <class T>
+  constexpr void operator()(std::string_view name, const T& f, Range = {}) {
+    if constexpr (WireScalar<T> || WireArray<T>) {
+      put(" ");
+      put(name);
+      put(":");
+      put(type_name<T>());
+    } else {
+      visit_fields(*this, f);
+    }
+  }
+  template <class A, class N>
+  constexpr void operator()(std::string_view name, ByteRun<A, N>, Range = {}) {
+    put(" ");
+    put(name);
+    put(":u8[n]");
+  }
+
+ private:
+  template <class T>
+  static constexpr std::string_view type_name() {
+    if constexpr (std::same_as<T, std::array<char, kDeviceNameSize>>) {
+      return "char16";
+    } else {
+      static_assert(WireScalar<T>, "no schema type for this array");
+      if constexpr (std::same_as<T, uint16_t>) return "u16";
+      if constexpr (std::same_as<T, uint32_t>) return "u32";
+      if constexpr (std::same_as<T, float>) return "f32";
+      return "u8";
+    }
+  }
+
+  char* out_;
+  size_t n_ = 0;
+};
+
+template <class... Ms>
+constexpr size_t schema_text(char* out, MessageList<Ms...>) {
+  SchemaText t(out);
+  auto entry = [&t](const auto& m) {
+    t.put(std::remove_cvref_t<decltype(m)>::kName);
+    visit_fields(t, m);
+    t.put(";");
+  };
+  (entry(Ms{}), ...);
+  return t.size();
+}
+
+inline constexpr size_t kSchemaLength = schema_text(nullptr, WireMessages{});
+inline constexpr std::array<char, kSchemaLength> kSchemaChars = [] {
+  std::array<char, kSchemaLength> a{};
+  schema_text(a.data(), WireMessages{});
+  return a;
+}();
+}  // namespace schema_detail
+
+inline constexpr std::string_view kSchema{schema_detail::kSchemaChars.data(), schema_detail::kSchemaChars.size()};
 
 namespace schema_detail {
 constexpr size_t type_size(std::string_view t) {
