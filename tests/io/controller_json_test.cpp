@@ -119,6 +119,102 @@ TEST(ControllerJson, ReportsNotJsonAndMissingFiles) {
   EXPECT_EQ(m.error().code, ErrorCode::kFileNotFound);
 }
 
+// A hand-made parameter set the device accepts (every field set, exact binary32 values where it matters).
+device::ControllerParams golden_params() {
+  device::ControllerParams p;
+  p.order = 2;
+  p.sample_rate_hz = 1000;
+  p.a_d[0] = {1.0f, 0.001f, 0.0f, 0.0f};
+  p.a_d[1] = {-0.05f, 0.978f, 0.0f, 0.0f};
+  p.b_d = {0.0f, 0.001f, 0.0f, 0.0f};
+  p.c = {0.6945f, 0.0f, 0.0f, 0.0f};
+  p.k = {29.95f, 12.57f, 0.0f, 0.0f};
+  p.feedforward = 28.8f;
+  p.estimator = device::Estimator::kObserver;
+  p.observer_l = {0.05f, 2.0f, 0.0f, 0.0f};
+  p.deriv_pole = 0.25f;
+  p.ismc_enabled = true;
+  p.switching = device::Switching::kSaturation;
+  p.s_weight = {0.0f, 1.0f, 0.0f, 0.0f};
+  p.boundary_layer = 0.5f;
+  p.dmax_policy = device::DmaxPolicy::kDobRatio;
+  p.d_max = 250.0f;
+  p.dob_ratio = 0.15f;
+  p.d_floor = 12.5f;
+  p.dob_enabled = true;
+  p.q_u.n_sections = 1;
+  p.q_u.sections[0] = {0.0f, 0.0005f, 0.0f, -1.95f, 0.9505f};
+  p.q_over_pn.n_sections = 2;
+  p.q_over_pn.sections[0] = {0.1f, -0.19f, 0.0903f, -1.95f, 0.9505f};
+  p.q_over_pn.sections[1] = {1.0f, 0.25f, -0.125f, 0.5f, 0.0625f};
+  p.u_max = 1000.0f;
+  p.y_max = 10.0f;
+  return p;
+}
+
+// The device_params object exactly as written before the field visitor took over (keys, names of the enums,
+// numbers), and read back to the same blob.
+TEST(ControllerJson, DeviceParamsHaveTheirGoldenText) {
+  ControllerDocument doc;
+  doc.params = golden_params();
+  ASSERT_EQ(device::validate(doc.params), device::ParamError::kOk);
+  const std::string text = to_json_text(doc);
+  EXPECT_EQ(nlohmann::json::parse(text)["device_params"].dump(),
+            R"({"a_d":[[1.0,0.0010000000474974513,0.0,0.0],[-0.05000000074505806,0.9779999852180481,0.0,0.0],[0.0,0)"
+            R"(.0,0.0,0.0],[0.0,0.0,0.0,0.0]],"b_d":[0.0,0.0010000000474974513,0.0,0.0],"boundary_layer":0.5,"c":[0)"
+            R"(.6945000290870667,0.0,0.0,0.0],"d_floor":12.5,"d_max":250.0,"deriv_pole":0.25,"dmax_policy":"dob-rat)"
+            R"(io","dob_enabled":true,"dob_ratio":0.15000000596046448,"estimator":"observer","feedforward":28.79999)"
+            R"(9237060547,"ismc_enabled":true,"k":[29.950000762939453,12.569999694824219,0.0,0.0],"observer_l":[0.0)"
+            R"(5000000074505806,2.0,0.0,0.0],"order":2,"q_over_pn":{"n_sections":2,"sections_b0_b1_b2_a1_a2":[[0.10)"
+            R"(000000149011612,-0.1899999976158142,0.09030000120401382,-1.9500000476837158,0.9505000114440918],[1.0)"
+            R"(,0.25,-0.125,0.5,0.0625]]},"q_u":{"n_sections":1,"sections_b0_b1_b2_a1_a2":[[0.0,0.00050000002374872)"
+            R"(57,0.0,-1.9500000476837158,0.9505000114440918],[1.0,0.0,0.0,0.0,0.0]]},"s_weight":[0.0,1.0,0.0,0.0],)"
+            R"("sample_rate_hz":1000,"schema_version":1,"switching":"saturation","u_max":1000.0,"y_max":10.0})");
+  auto back = parse_controller(text, "golden.json");
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_EQ(blob(back->params), blob(doc.params));
+}
+
+// One refusal of each kind names the dotted field and says what was expected.
+TEST(ControllerJson, DeviceParamErrorsNameTheFieldAndWhatWasExpected) {
+  ControllerDocument doc;
+  doc.params = golden_params();
+  const nlohmann::json good = nlohmann::json::parse(to_json_text(doc));
+  auto refusal = [&](auto mutate) {
+    nlohmann::json j = good;
+    mutate(j["device_params"]);
+    auto r = parse_controller(j.dump(), "g.json");
+    EXPECT_FALSE(r);
+    return r ? std::string("accepted") : r.error().message;
+  };
+  EXPECT_EQ(refusal([](nlohmann::json& p) { p["estimator"] = "full-state"; }),
+            "g.json: field 'device_params.estimator': expected \"observer\" or \"derivative\", got \"full-state\"");
+  EXPECT_EQ(refusal([](nlohmann::json& p) { p["switching"] = "bang"; }),
+            "g.json: field 'device_params.switching': expected \"sign\", \"saturation\" or \"implicit\", got \"bang\"");
+  EXPECT_EQ(refusal([](nlohmann::json& p) { p["dmax_policy"] = 3; }),
+            "g.json: field 'device_params.dmax_policy': expected a string, got 3");
+  EXPECT_EQ(refusal([](nlohmann::json& p) { p["order"] = 2.5; }),
+            "g.json: field 'device_params.order': expected an integer 1..4");
+  EXPECT_EQ(refusal([](nlohmann::json& p) {
+              p["b_d"] = {1, 2};
+            }),
+            "g.json: field 'device_params.b_d': expected 4 numbers, got 2");
+  EXPECT_EQ(refusal([](nlohmann::json& p) { p["c"][2] = true; }),
+            "g.json: field 'device_params.c[2]': expected a number, got true");
+  EXPECT_EQ(refusal([](nlohmann::json& p) { p["dob_enabled"] = 1; }),
+            "g.json: field 'device_params.dob_enabled': expected true or false, got 1");
+  EXPECT_EQ(refusal([](nlohmann::json& p) { p.erase("y_max"); }), "g.json: field 'device_params.y_max': missing");
+  EXPECT_EQ(refusal([](nlohmann::json& p) { p["q_u"]["n_sections"] = 3; }),
+            "g.json: field 'device_params.q_u.n_sections': expected an integer 0..2");
+  EXPECT_EQ(refusal([](nlohmann::json& p) {
+              p["q_over_pn"]["sections_b0_b1_b2_a1_a2"][1] = {1, 2};
+            }),
+            "g.json: field 'device_params.q_over_pn.sections_b0_b1_b2_a1_a2[1]': expected [b0, b1, b2, a1, a2]");
+  EXPECT_EQ(refusal([](nlohmann::json& p) { p["schema_version"] = 2; }),
+            "g.json: field 'device_params.schema_version': expected 1");
+  EXPECT_NE(refusal([](nlohmann::json& p) { p["a_d"][1][0] = "x"; }).find("'device_params.a_d[1]"), std::string::npos);
+}
+
 // Regression (found by tests/fuzz/controller_json_fuzz): a number too large for a double aborted sea-run
 // (an uncaught nlohmann out_of_range) instead of exit 3.
 TEST(ControllerJson, RefusesANumberTooLargeForADouble) {
