@@ -1,9 +1,14 @@
 #include "sea/io/controller_json.hpp"
 
+#include <array>
 #include <cmath>
+#include <concepts>
 #include <cstdio>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <string_view>
+#include <type_traits>
 
 #include "sea/device/device.hpp"
 #include "sea/io/atomic_file.hpp"
@@ -14,46 +19,10 @@ namespace {
 
 using nlohmann::json;
 
-const char* switching_name(device::Switching s) {
-  switch (s) {
-    case device::Switching::kSign: return "sign";
-    case device::Switching::kSaturation: return "saturation";
-    case device::Switching::kImplicit: return "implicit";
-  }
-  return "?";
-}
-
-const char* estimator_name(device::Estimator e) {
-  switch (e) {
-    case device::Estimator::kObserver: return "observer";
-    case device::Estimator::kFilteredDerivative: return "derivative";
-    case device::Estimator::kFullState: return "full-state";
-  }
-  return "?";
-}
-
-const char* policy_name(device::DmaxPolicy p) { return p == device::DmaxPolicy::kFixed ? "fixed" : "dob-ratio"; }
-
 json pairs(const std::vector<ComplexPair>& v) {
   json a = json::array();
   for (const auto& p : v) a.push_back({p[0], p[1]});
   return a;
-}
-
-template <size_t N>
-json floats(const std::array<float, N>& a) {
-  json out = json::array();
-  for (float v : a) out.push_back(static_cast<double>(v));
-  return out;
-}
-
-json filter_json(const device::SosFilter& f) {
-  json sections = json::array();
-  for (const auto& s : f.sections) {
-    sections.push_back({static_cast<double>(s.b0), static_cast<double>(s.b1), static_cast<double>(s.b2),
-                        static_cast<double>(s.a1), static_cast<double>(s.a2)});
-  }
-  return {{"n_sections", f.n_sections}, {"sections_b0_b1_b2_a1_a2", sections}};
 }
 
 json metrics_json(const design::Metrics& m) {
@@ -62,35 +31,6 @@ json metrics_json(const design::Metrics& m) {
   const auto values = design::metric_values(m);
   for (size_t i = 0; i < names.size(); ++i) j[names[i]] = values[i];
   return j;
-}
-
-json params_json(const device::ControllerParams& p) {
-  json a_d = json::array();
-  for (const auto& row : p.a_d) a_d.push_back(floats(row));
-  return {{"schema_version", device::kParamSchemaVersion},
-          {"order", p.order},
-          {"sample_rate_hz", p.sample_rate_hz},
-          {"a_d", a_d},
-          {"b_d", floats(p.b_d)},
-          {"c", floats(p.c)},
-          {"k", floats(p.k)},
-          {"feedforward", static_cast<double>(p.feedforward)},
-          {"estimator", estimator_name(p.estimator)},
-          {"observer_l", floats(p.observer_l)},
-          {"deriv_pole", static_cast<double>(p.deriv_pole)},
-          {"ismc_enabled", p.ismc_enabled},
-          {"switching", switching_name(p.switching)},
-          {"s_weight", floats(p.s_weight)},
-          {"boundary_layer", static_cast<double>(p.boundary_layer)},
-          {"dmax_policy", policy_name(p.dmax_policy)},
-          {"d_max", static_cast<double>(p.d_max)},
-          {"dob_ratio", static_cast<double>(p.dob_ratio)},
-          {"d_floor", static_cast<double>(p.d_floor)},
-          {"dob_enabled", p.dob_enabled},
-          {"q_u", filter_json(p.q_u)},
-          {"q_over_pn", filter_json(p.q_over_pn)},
-          {"u_max", static_cast<double>(p.u_max)},
-          {"y_max", static_cast<double>(p.y_max)}};
 }
 
 // Reading: the first problem is kept (with its field) and every later read is a no-op.
@@ -182,51 +122,11 @@ class Reader {
     }
     return out;
   }
-  template <size_t N>
-  void float_array(const json& obj, const std::string& key, const std::string& prefix, std::array<float, N>* out) {
-    const auto v = numbers(obj, key, prefix, true, N);
-    for (size_t i = 0; i < v.size() && i < N; ++i) (*out)[i] = static_cast<float>(v[i]);
-  }
-  float f32(const json& obj, const std::string& key, const std::string& prefix) {
-    return static_cast<float>(number(obj, key, prefix, true));
-  }
 
  private:
   std::string path_;
   std::optional<Error> error_;
 };
-
-void read_filter(Reader& r, const json& obj, const std::string& key, const std::string& prefix, device::SosFilter* f) {
-  const json* j = r.child(obj, key, prefix + key, true);
-  if (j == nullptr) return;
-  const std::string pre = prefix + key + ".";
-  const double n = r.number(*j, "n_sections", pre, true);
-  if (r.ok() && (n < 0 || n > device::kMaxSections || n != std::floor(n))) {
-    r.fail_field(pre + "n_sections", "expected an integer 0.." + std::to_string(device::kMaxSections));
-  }
-  f->n_sections = static_cast<uint8_t>(n);
-  const json* secs = r.child(*j, "sections_b0_b1_b2_a1_a2", pre + "sections_b0_b1_b2_a1_a2", true);
-  if (secs == nullptr) return;
-  if (!secs->is_array() || secs->size() != static_cast<size_t>(device::kMaxSections)) {
-    r.fail_field(pre + "sections_b0_b1_b2_a1_a2",
-                 "expected " + std::to_string(device::kMaxSections) + " sections of 5 numbers");
-    return;
-  }
-  for (size_t i = 0; i < secs->size(); ++i) {
-    const std::string fld = pre + "sections_b0_b1_b2_a1_a2[" + std::to_string(i) + "]";
-    const json& s = (*secs)[i];
-    if (!s.is_array() || s.size() != 5) {
-      r.fail_field(fld, "expected [b0, b1, b2, a1, a2]");
-      return;
-    }
-    auto& sec = f->sections[i];
-    sec.b0 = static_cast<float>(r.number_value(s[0], fld + "[0]"));
-    sec.b1 = static_cast<float>(r.number_value(s[1], fld + "[1]"));
-    sec.b2 = static_cast<float>(r.number_value(s[2], fld + "[2]"));
-    sec.a1 = static_cast<float>(r.number_value(s[3], fld + "[3]"));
-    sec.a2 = static_cast<float>(r.number_value(s[4], fld + "[4]"));
-  }
-}
 
 design::Metrics read_metrics(Reader& r, const json& obj, const std::string& key, const std::string& prefix) {
   design::Metrics m;
@@ -244,77 +144,203 @@ design::Metrics read_metrics(Reader& r, const json& obj, const std::string& key,
   return m;
 }
 
-device::ControllerParams read_params(Reader& r, const json& j) {
-  device::ControllerParams p;
-  const std::string pre = "device_params.";
-  const double version = r.number(j, "schema_version", pre, true);
-  if (r.ok() && version != device::kParamSchemaVersion) {
-    r.fail_field(pre + "schema_version", "expected " + std::to_string(device::kParamSchemaVersion));
-  }
-  const double order = r.number(j, "order", pre, true);
-  if (r.ok() && (order < 1 || order > device::kMaxOrder || order != std::floor(order))) {
-    r.fail_field(pre + "order", "expected an integer 1.." + std::to_string(device::kMaxOrder));
-  }
-  if (r.ok()) p.order = static_cast<uint8_t>(order);  // only once in range (800 does not fit a byte)
-  const double rate = r.number(j, "sample_rate_hz", pre, true);
-  if (r.ok() && (rate < 1 || rate > 1e7 || rate != std::floor(rate))) {
-    r.fail_field(pre + "sample_rate_hz", "expected a whole number of Hz");
-  }
-  if (r.ok()) p.sample_rate_hz = static_cast<uint32_t>(rate);
-  const json* a = r.child(j, "a_d", pre + "a_d", true);
-  if (a != nullptr) {
-    if (!a->is_array() || a->size() != static_cast<size_t>(device::kMaxOrder)) {
-      r.fail_field(pre + "a_d", "expected " + std::to_string(device::kMaxOrder) + " rows");
+// ---- device_params: written and read through device::visit_fields ---------------------------------------
+// Every field of ControllerParams under its visit_fields name: floats as numbers (printed exactly), integers
+// as numbers (in the field's Range when it has one), bools as true/false, enums by name, arrays as arrays,
+// nested records as objects, and a record inside an array (a filter section) as one array of its fields
+// ([b0, b1, b2, a1, a2]).
+
+template <class E>
+struct EnumName {
+  E value;
+  const char* name;
+  bool readable;  // false: written (for a report of a host simulation) but refused by the reader
+};
+constexpr std::array<EnumName<device::Estimator>, 3> kEstimatorNames{
+    {{device::Estimator::kObserver, "observer", true},
+     {device::Estimator::kFilteredDerivative, "derivative", true},
+     {device::Estimator::kFullState, "full-state", false}}};
+constexpr std::array<EnumName<device::Switching>, 3> kSwitchingNames{
+    {{device::Switching::kSign, "sign", true},
+     {device::Switching::kSaturation, "saturation", true},
+     {device::Switching::kImplicit, "implicit", true}}};
+constexpr std::array<EnumName<device::DmaxPolicy>, 2> kDmaxPolicyNames{
+    {{device::DmaxPolicy::kFixed, "fixed", true}, {device::DmaxPolicy::kDobRatio, "dob-ratio", true}}};
+const auto& names_of(device::Estimator) { return kEstimatorNames; }
+const auto& names_of(device::Switching) { return kSwitchingNames; }
+const auto& names_of(device::DmaxPolicy) { return kDmaxPolicyNames; }
+
+template <class T>
+concept Record = !device::WireScalar<T> && !device::WireArray<T>;
+
+template <class T>
+json value_json(const T& f);
+
+// Writes the fields of a record into an object (by name) or an array (in order).
+struct JsonFieldWriter {
+  json* out;
+  bool as_array;
+  template <class T>
+  void operator()(std::string_view name, const T& f, device::Range = {}) {
+    if (as_array) {
+      out->push_back(value_json(f));
     } else {
-      for (size_t i = 0; i < a->size(); ++i) {
-        json holder = {{"row", (*a)[i]}};
-        r.float_array(holder, "row", pre + "a_d[" + std::to_string(i) + "].", &p.a_d[i]);
-      }
+      (*out)[std::string(name)] = value_json(f);
     }
   }
-  r.float_array(j, "b_d", pre, &p.b_d);
-  r.float_array(j, "c", pre, &p.c);
-  r.float_array(j, "k", pre, &p.k);
-  p.feedforward = r.f32(j, "feedforward", pre);
-  const std::string est = r.text(j, "estimator", pre, true);
-  if (est == "observer") {
-    p.estimator = device::Estimator::kObserver;
-  } else if (est == "derivative") {
-    p.estimator = device::Estimator::kFilteredDerivative;
-  } else if (r.ok()) {
-    r.fail_field(pre + "estimator", "expected \"observer\" or \"derivative\", got \"" + est + "\"");
+};
+
+template <class T>
+json value_json(const T& f) {
+  if constexpr (std::same_as<T, float>) {
+    return static_cast<double>(f);
+  } else if constexpr (std::is_enum_v<T>) {
+    for (const auto& n : names_of(f)) {
+      if (n.value == f) return n.name;
+    }
+    return "?";
+  } else if constexpr (device::WireScalar<T>) {  // bool, integers
+    return f;
+  } else if constexpr (device::WireArray<T>) {
+    json a = json::array();
+    for (const auto& e : f) {
+      if constexpr (Record<std::remove_cvref_t<decltype(e)>>) {
+        json tuple = json::array();
+        JsonFieldWriter w{&tuple, true};
+        device::visit_fields(w, e);
+        a.push_back(std::move(tuple));
+      } else {
+        a.push_back(value_json(e));
+      }
+    }
+    return a;
+  } else {
+    json o = json::object();
+    JsonFieldWriter w{&o, false};
+    device::visit_fields(w, f);
+    return o;
   }
-  r.float_array(j, "observer_l", pre, &p.observer_l);
-  p.deriv_pole = r.f32(j, "deriv_pole", pre);
-  p.ismc_enabled = r.boolean(j, "ismc_enabled", pre, true);
-  const std::string sw = r.text(j, "switching", pre, true);
-  if (sw == "sign") {
-    p.switching = device::Switching::kSign;
-  } else if (sw == "saturation") {
-    p.switching = device::Switching::kSaturation;
-  } else if (sw == "implicit") {
-    p.switching = device::Switching::kImplicit;
-  } else if (r.ok()) {
-    r.fail_field(pre + "switching", "expected \"sign\", \"saturation\" or \"implicit\", got \"" + sw + "\"");
+}
+
+json params_json(const device::ControllerParams& p) {
+  json j = value_json(p);
+  j["schema_version"] = device::kParamSchemaVersion;
+  return j;
+}
+
+// "[b0, b1, b2, a1, a2]": a record's field names, for the message about its array form.
+struct FieldNames {
+  std::string text;
+  template <class T>
+  void operator()(std::string_view name, const T&, device::Range = {}) {
+    text += (text.empty() ? "" : ", ") + std::string(name);
   }
-  r.float_array(j, "s_weight", pre, &p.s_weight);
-  p.boundary_layer = r.f32(j, "boundary_layer", pre);
-  const std::string pol = r.text(j, "dmax_policy", pre, true);
-  if (pol == "fixed") {
-    p.dmax_policy = device::DmaxPolicy::kFixed;
-  } else if (pol == "dob-ratio") {
-    p.dmax_policy = device::DmaxPolicy::kDobRatio;
-  } else if (r.ok()) {
-    r.fail_field(pre + "dmax_policy", "expected \"fixed\" or \"dob-ratio\", got \"" + pol + "\"");
+};
+
+template <class T>
+void read_value(Reader& r, const json& v, const std::string& field, T* f, device::Range range = {});
+
+// Reads the fields of a record from an object (by name, each required) or from an array (in order).
+struct JsonFieldReader {
+  Reader* r;
+  const json* in;
+  std::string field;  // the record's dotted name
+  bool as_array = false;
+  size_t index = 0;
+  template <class T>
+  void operator()(std::string_view name, T& f, device::Range range = {}) {
+    if (as_array) {
+      const std::string at = field + "[" + std::to_string(index) + "]";
+      read_value(*r, (*in)[index++], at, &f, range);
+      return;
+    }
+    const std::string key(name);
+    const std::string at = field + "." + key;
+    if (const json* v = r->child(*in, key, at, true)) read_value(*r, *v, at, &f, range);
   }
-  p.d_max = r.f32(j, "d_max", pre);
-  p.dob_ratio = r.f32(j, "dob_ratio", pre);
-  p.d_floor = r.f32(j, "d_floor", pre);
-  p.dob_enabled = r.boolean(j, "dob_enabled", pre, true);
-  read_filter(r, j, "q_u", pre, &p.q_u);
-  read_filter(r, j, "q_over_pn", pre, &p.q_over_pn);
-  p.u_max = r.f32(j, "u_max", pre);
-  p.y_max = r.f32(j, "y_max", pre);
+};
+
+template <class T>
+void read_value(Reader& r, const json& v, const std::string& field, T* f, device::Range range) {
+  if (!r.ok()) return;
+  if constexpr (std::same_as<T, float>) {
+    *f = static_cast<float>(r.number_value(v, field));
+  } else if constexpr (std::same_as<T, bool>) {
+    if (!v.is_boolean()) {
+      r.fail_field(field, "expected true or false, got " + v.dump());
+      return;
+    }
+    *f = v.get<bool>();
+  } else if constexpr (std::is_enum_v<T>) {
+    if (!v.is_string()) {
+      r.fail_field(field, "expected a string, got " + v.dump());
+      return;
+    }
+    const std::string text = v.get<std::string>();
+    std::vector<std::string> readable;
+    for (const auto& n : names_of(T{})) {
+      if (!n.readable) continue;
+      if (text == n.name) {
+        *f = n.value;
+        return;
+      }
+      readable.push_back(std::string("\"") + n.name + "\"");
+    }
+    std::string expected = readable.front();
+    for (size_t i = 1; i < readable.size(); ++i) expected += (i + 1 == readable.size() ? " or " : ", ") + readable[i];
+    r.fail_field(field, "expected " + expected + ", got \"" + text + "\"");
+  } else if constexpr (device::WireScalar<T>) {  // an unsigned integer
+    const double d = r.number_value(v, field);
+    const int64_t lo = range.given() ? range.lo : 0;
+    const int64_t hi = range.given() ? range.hi : static_cast<int64_t>(std::numeric_limits<T>::max());
+    if (r.ok() && !(d >= static_cast<double>(lo) && d <= static_cast<double>(hi) && d == std::floor(d))) {
+      r.fail_field(field, "expected an integer " + std::to_string(lo) + ".." + std::to_string(hi));
+    }
+    if (r.ok()) *f = static_cast<T>(d);  // only once in range (800 does not fit a byte)
+  } else if constexpr (device::WireArray<T>) {
+    using E = std::remove_cvref_t<decltype((*f)[0])>;
+    const size_t n = f->size();
+    if constexpr (device::WireScalar<E>) {
+      if (!v.is_array()) {
+        r.fail_field(field, "expected an array of numbers");
+        return;
+      }
+      if (v.size() != n) {
+        r.fail_field(field, "expected " + std::to_string(n) + " numbers, got " + std::to_string(v.size()));
+        return;
+      }
+    } else if (!v.is_array() || v.size() != n) {
+      r.fail_field(field, "expected " + std::to_string(n) + (device::WireArray<E> ? " rows" : " arrays"));
+      return;
+    }
+    for (size_t i = 0; i < n; ++i) {
+      const std::string at = field + "[" + std::to_string(i) + "]";
+      if constexpr (Record<E>) {  // in its array form
+        if (!v[i].is_array() || v[i].size() != device::field_count<E>()) {
+          FieldNames names;
+          device::visit_fields(names, (*f)[i]);
+          r.fail_field(at, "expected [" + names.text + "]");
+          return;
+        }
+        JsonFieldReader fields{&r, &v[i], at, true};
+        device::visit_fields(fields, (*f)[i]);
+      } else {
+        read_value(r, v[i], at, &(*f)[i]);
+      }
+    }
+  } else {
+    JsonFieldReader fields{&r, &v, field};
+    device::visit_fields(fields, *f);
+  }
+}
+
+device::ControllerParams read_params(Reader& r, const json& j) {
+  device::ControllerParams p;
+  const double version = r.number(j, "schema_version", "device_params.", true);
+  if (r.ok() && version != device::kParamSchemaVersion) {
+    r.fail_field("device_params.schema_version", "expected " + std::to_string(device::kParamSchemaVersion));
+  }
+  read_value(r, j, "device_params", &p);
   return p;
 }
 
