@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cmath>
@@ -293,6 +294,209 @@ TEST(ControllerStep, EnablingAtRestCausesNoTransient) {
   EXPECT_NEAR(st.x[0], y / 0.6945f, 1e-5f);
   EXPECT_NEAR(st.x[1], 0.0f, 1e-5f);
   EXPECT_EQ(out.s2, 0.0f);
+}
+
+// ---- the signs and terms of the control law, one behaviour each -------------------------------------------
+// (Each of these failed when the term it names was mutated in controller.cpp / controller_sos.hpp by hand; the
+// tests above did not notice: DOB sign, saturation-law sign, S accumulation, the nominal input driving Z, the
+// lower saturation bound, the observer correction and prediction, the DOB filters' state update, the D policy.)
+
+// First-order plant x+ = 0.9 x + 0.1 (u + d), y = x, with u0 = -x + 2 r (unit DC gain), observer gain 0.5, and
+// an exact first-order DOB: Q_d(z) = (1 - a) / (z - a), so q_u = z Q_d and q_over_pn = Q_d / P_d with
+// P_d = 0.1 / (z - 0.9). Then d_e = Q_d d: a constant input disturbance is estimated exactly in steady state.
+ControllerParams first_order_dob_params() {
+  constexpr float kA = 0.9f;
+  ControllerParams p;
+  p.order = 1;
+  p.sample_rate_hz = 1000;
+  p.a_d[0][0] = 0.9f;
+  p.b_d[0] = 0.1f;
+  p.c[0] = 1.0f;
+  p.k[0] = -1.0f;
+  p.feedforward = 2.0f;
+  p.estimator = Estimator::kObserver;
+  p.observer_l[0] = 0.5f;
+  p.s_weight[0] = 1.0f;
+  p.dob_enabled = true;
+  p.q_u.n_sections = 1;
+  p.q_u.sections[0] = {1.0f - kA, 0.0f, 0.0f, -kA, 0.0f};
+  p.q_over_pn.n_sections = 1;
+  p.q_over_pn.sections[0] = {10.0f * (1.0f - kA), -9.0f * (1.0f - kA), 0.0f, -kA, 0.0f};
+  p.u_max = 10.0f;
+  p.y_max = 5.0f;
+  return p;
+}
+
+struct LoopEnd {
+  float y = 0.0f;
+  ControllerOutput out;
+  ControllerState st;
+};
+
+// Runs the loop on the first-order plant with a constant input disturbance d from rest (y = 0, u = 0).
+LoopEnd run_first_order_loop(const ControllerParams& p, float r, float d, int steps) {
+  LoopEnd e;
+  controller_reset(p, &e.st, 0.0f, 0.0f);
+  float x = 0.0f;
+  for (int k = 0; k < steps; ++k) {
+    e.y = x;
+    e.out = controller_step(p, &e.st, r, e.y);
+    x = 0.9f * x + 0.1f * (e.out.u + d);
+  }
+  return e;
+}
+
+TEST(ControllerDob, ASubtractedDisturbanceEstimateLowersTheCommand) {
+  const ControllerParams p = first_order_dob_params();
+  ASSERT_EQ(validate(p), ParamError::kOk);
+  // A load of +2 pushing the plant: after a while d_e > 0, and the command is the nominal input minus d_e.
+  const LoopEnd e = run_first_order_loop(p, 1.0f, 2.0f, 50);
+  ASSERT_GT(e.out.d_e, 0.5f);
+  EXPECT_EQ(e.out.u_d, 0.0f);
+  EXPECT_FLOAT_EQ(e.out.u, e.out.u0 - e.out.d_e);
+  EXPECT_LT(e.out.u, e.out.u0);
+}
+
+TEST(ControllerDob, RejectsAConstantInputDisturbanceAndKeepsTheEstimateUnbiased) {
+  const ControllerParams p = first_order_dob_params();
+  // Without the DOB the load leaves y = r + 6 d / 11 (the estimate is biased too); with it, y settles on r, d_e
+  // on d and the observer on y.
+  for (const float d : {2.0f, -3.0f}) {
+    const LoopEnd e = run_first_order_loop(p, 1.0f, d, 400);
+    EXPECT_NEAR(e.y, 1.0f, 1e-3f) << d;
+    EXPECT_NEAR(e.out.d_e, d, 1e-3f) << d;
+    EXPECT_NEAR(e.st.x[0], e.y, 1e-3f) << d;
+    ControllerParams off = p;
+    off.dob_enabled = false;
+    EXPECT_GT(std::fabs(run_first_order_loop(off, 1.0f, d, 400).y - 1.0f), 0.5f * std::fabs(d)) << d;
+  }
+}
+
+TEST(ControllerObserver, TheEstimateConvergesOnTheMeasuredOutput) {
+  ControllerParams p = first_order_dob_params();
+  p.dob_enabled = false;
+  // Reset claims y = 0 but the plant sits at x = 1 with u = 0: the estimate must catch up, then track.
+  ControllerState st;
+  controller_reset(p, &st, 0.0f, 0.0f);
+  float x = 1.0f;
+  float first_error = 0.0f;
+  for (int k = 0; k < 60; ++k) {
+    const ControllerOutput out = controller_step(p, &st, 0.0f, x);
+    if (k == 0) first_error = std::fabs(st.x[0] - x);
+    x = 0.9f * x + 0.1f * out.u;
+  }
+  EXPECT_GT(first_error, 0.1f);
+  EXPECT_NEAR(st.x[0], x, 1e-4f);
+}
+
+TEST(ControllerSos, StepIsTheCascadeOfDifferenceEquations) {
+  // Two sections with every coefficient nonzero against y_k = b0 x_k + b1 x_k-1 + b2 x_k-2 - a1 y_k-1 - a2 y_k-2.
+  SosFilter f;
+  f.n_sections = 2;
+  f.sections[0] = {0.2f, -0.3f, 0.15f, -1.2f, 0.5f};
+  f.sections[1] = {1.0f, 0.4f, -0.2f, 0.3f, 0.1f};
+  SosState st;
+  float x1[2] = {}, y1[2] = {}, y2[2] = {};
+  for (int k = 0; k < 40; ++k) {
+    const float x = std::sin(0.37f * static_cast<float>(k)) + (k % 7 == 0 ? 1.0f : 0.0f);
+    const float out = sos_step(f, &st, x);
+    const auto& a = f.sections[0];
+    const auto& b = f.sections[1];
+    const float v = a.b0 * x + a.b1 * x1[0] + a.b2 * x1[1] - a.a1 * y1[0] - a.a2 * y1[1];
+    const float w = b.b0 * v + b.b1 * y1[0] + b.b2 * y1[1] - b.a1 * y2[0] - b.a2 * y2[1];
+    x1[1] = x1[0];
+    x1[0] = x;
+    y1[1] = y1[0];
+    y1[0] = v;
+    y2[1] = y2[0];
+    y2[0] = w;
+    ASSERT_NEAR(out, w, 1e-4) << k;
+  }
+}
+
+TEST(ControllerStep, SaturationLawPushesAgainstS2InProportionInsideTheBoundaryLayer) {
+  ControllerParams p = paper_params();
+  p.dob_enabled = false;
+  p.switching = Switching::kSaturation;
+  p.boundary_layer = 0.5f;
+  ControllerState st;
+  controller_reset(p, &st, 0.0f, 0.0f);
+  const float x0[2] = {0.0f, 0.0f};
+  controller_step_full_state(p, &st, 0.0f, 0.0f, x0);
+  const float x1[2] = {0.0f, 0.2f};
+  const ControllerOutput in = controller_step_full_state(p, &st, 0.0f, 0.0f, x1);
+  ASSERT_GT(in.s2, 0.0f);
+  ASSERT_LT(in.s2, p.boundary_layer);
+  EXPECT_FLOAT_EQ(in.u_d, -p.d_max * in.s2 / p.boundary_layer);
+  const float x2[2] = {0.0f, -1.0f};  // far below the nominal prediction: s2 < -boundary layer, u_d = +D
+  const ControllerOutput out = controller_step_full_state(p, &st, 0.0f, 0.0f, x2);
+  ASSERT_LT(out.s2, -p.boundary_layer);
+  EXPECT_EQ(out.u_d, p.d_max);
+}
+
+TEST(ControllerStep, TheSlidingVariableIntegratesTheDeviationFromTheNominalModel) {
+  // S_k = S_{k-1} + X_k - (a_d X_{k-1} + b_d u0_{k-1}): the nominal input u0, not the applied u0 + u_d.
+  ControllerParams p = paper_params();
+  p.dob_enabled = false;
+  ControllerState st;
+  controller_reset(p, &st, 0.0f, 0.0f);
+  const std::array<std::array<float, 2>, 4> xs{{{0.0f, 0.0f}, {0.0f, 0.2f}, {0.01f, 0.25f}, {0.02f, 0.1f}}};
+  std::array<float, 2> s{};
+  std::array<float, 2> x_prev{};
+  float u0_prev = 0.0f;
+  for (size_t k = 0; k < xs.size(); ++k) {
+    const ControllerOutput out = controller_step_full_state(p, &st, 0.0f, 0.0f, xs[k].data());
+    if (k > 0) {
+      for (size_t i = 0; i < 2; ++i) {
+        const float nominal = p.a_d[i][0] * x_prev[0] + p.a_d[i][1] * x_prev[1] + p.b_d[i] * u0_prev;
+        s[i] += xs[k][i] - nominal;
+      }
+    }
+    if (k > 0) {
+      ASSERT_NE(out.u_d, 0.0f) << "the applied input must differ from u0 for this test to see it, " << k;
+    }
+    EXPECT_NEAR(out.s2, s[1], 1e-5) << k;
+    x_prev = xs[k];
+    u0_prev = out.u0;
+  }
+}
+
+TEST(ControllerStep, SaturatesBothWays) {
+  ControllerParams p = paper_params();
+  p.ismc_enabled = false;
+  p.dob_enabled = false;
+  p.u_max = 1.0f;
+  for (const float r : {10.0f, -10.0f}) {
+    ControllerState st;
+    controller_reset(p, &st, 0.0f, 0.0f);
+    const ControllerOutput out = controller_step(p, &st, r, 0.0f);
+    EXPECT_TRUE(out.saturated) << r;
+    EXPECT_EQ(out.u, r > 0 ? 1.0f : -1.0f);
+    EXPECT_EQ(st.u, out.u);
+  }
+}
+
+TEST(ControllerStep, DobRatioPolicyIsTheLargerOfRatioTimesDeAndTheFloor) {
+  // At rest under a load d = 10 (as in EnablingAtRestCausesNoTransient) d_e ~ 10: D = max(0.15 |d_e|, floor).
+  ControllerParams p = paper_params();
+  p.dmax_policy = DmaxPolicy::kDobRatio;
+  p.dob_ratio = 0.15f;
+  p.q_u.sections[0] = {0.0f, 0.0005f, 0.0f, -1.95f, 0.9505f};
+  p.q_over_pn.sections[0] = {0.0005f * 49.95f / 0.6945f, 0.0f, 0.0f, -1.95f, 0.9505f};
+  const float u_prev = 3.4695f;
+  const float y = 0.6945f * (u_prev + 10.0f) / 49.95f;
+  for (const float floor : {1.0f, 5.0f}) {
+    p.d_floor = floor;
+    ControllerState st;
+    controller_reset(p, &st, y, u_prev);
+    const float x0[2] = {y / 0.6945f, 0.0f};
+    controller_step_full_state(p, &st, 0.0f, y, x0);
+    const float x1[2] = {y / 0.6945f, 0.2f};
+    const ControllerOutput out = controller_step_full_state(p, &st, 0.0f, y, x1);
+    ASSERT_GT(out.s2, 0.0f);
+    ASSERT_NEAR(out.d_e, 10.0f, 0.1f);
+    EXPECT_FLOAT_EQ(out.u_d, -std::max(0.15f * std::fabs(out.d_e), floor)) << floor;
+  }
 }
 
 TEST(ControllerStep, AllocatesNothing) {
