@@ -66,5 +66,13 @@ TEST(ChirpConfig, IgnoresDocumentationKeys) {
   EXPECT_EQ(cfg->chirp.f1_hz, 5.0f);
 }
 
+// Showing a 100000-deep value in the message used nlohmann's recursive dump(), which overflowed the stack.
+TEST(ChirpConfig, RefusesAVeryDeeplyNestedValueWithoutCrashing) {
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  auto cfg = parse_chirp_config("{\"chirp\": {\"f0_hz\": " + deep + "}}", "c.json");
+  ASSERT_FALSE(cfg.has_value());
+  EXPECT_EQ(cfg.error().message, "c.json: key 'chirp.f0_hz': expected a number, got [[[...]]]");
+}
+
 }  // namespace
 }  // namespace sea::io

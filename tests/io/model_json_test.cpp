@@ -118,6 +118,14 @@ TEST(ModelJson, RejectsMissingOrNonNumericCoefficients) {
   EXPECT_TRUE(contains(improper.error().message, "proper"));
 }
 
+// Showing a 100000-deep value in the message used nlohmann's recursive dump(), which overflowed the stack.
+TEST(ModelJson, RejectsAVeryDeeplyNestedValueWithoutCrashing) {
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  auto r = parse_model(R"({"format": "sea-model", "version": 1, "den": [1], "num": )" + deep + "}", "m.json");
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().message, "m.json: field 'num[0]': expected a number, got [[[...]]]");
+}
+
 TEST(ModelJson, RejectsACovarianceOfTheWrongSize) {
   ModelDocument m = paper_model();
   m.covariance.pop_back();

@@ -204,6 +204,13 @@ TEST(PlantConfigJson, RefusesANumberTooLargeForADouble) {
   expect_error("{\"sensor\": {\"noise_std_y\": -4e4000}}", ErrorCode::kParse, "not valid JSON");
 }
 
+// Showing a 100000-deep value in the message used nlohmann's recursive dump(), which overflowed the stack.
+TEST(PlantConfigJson, RefusesAVeryDeeplyNestedValueWithoutCrashing) {
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  expect_error("{\"sensor\": {\"noise_std_y\": " + deep + "}}", ErrorCode::kInvalid,
+               "key 'sensor.noise_std_y': expected a number >= 0, got [[[...]]]");
+}
+
 TEST(PlantConfigJson, MissingFileIsFileNotFoundNamingThePath) {
   const auto r = read_plant_config("/nonexistent/dir/sim.json");
   ASSERT_FALSE(r);

@@ -25,7 +25,10 @@ std::string number_text(double v) {
   return std::string(buf, r.ptr);
 }
 
-std::string scalar_text(const json& v) { return v.dump(-1, ' ', false, json::error_handler_t::replace); }
+std::string scalar_text(const json& v) {
+  if (v.is_number_float() && !std::isfinite(v.get<double>())) return number_text(v.get<double>());  // not "null"
+  return v.dump(-1, ' ', false, json::error_handler_t::replace);
+}
 
 void put_shown(const json& v, int depth, std::string& out) {
   if (!v.is_structured()) {
@@ -56,16 +59,19 @@ void put_shown(const json& v, int depth, std::string& out) {
   out += object ? '}' : ']';
 }
 
+// Cuts s after about `bytes` bytes (not inside a UTF-8 character), marking the cut with "...".
+std::string shortened(std::string s, std::size_t bytes) {
+  if (s.size() <= bytes + 8) return s;
+  std::size_t cut = bytes;
+  while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;
+  s.resize(cut);
+  return s + "...";
+}
+
 std::string shown_value(const json& v) {
   std::string out;
   put_shown(v, kShownDepth, out);
-  if (out.size() > kShownBytes + 8) {
-    std::size_t cut = kShownBytes;
-    while (cut > 0 && (static_cast<unsigned char>(out[cut]) & 0xC0) == 0x80) --cut;  // not inside a UTF-8 char
-    out.resize(cut);
-    out += "...";
-  }
-  return out;
+  return shortened(std::move(out), kShownBytes);
 }
 
 // "line 4, column 3" of the byte at `offset` (0-based).
@@ -92,7 +98,7 @@ std::string parse_reason(const std::string& what) {
   if (s.starts_with("parse error")) {
     if (const auto colon = s.find(": "); colon != std::string::npos) s.erase(0, colon + 2);
   }
-  return s;
+  return shortened(std::move(s), 2 * kShownBytes);  // nlohmann quotes the whole token: a 5000-digit number
 }
 
 std::string or_list(const char* const* names, std::size_t n) {
@@ -135,8 +141,8 @@ JsonReader::JsonReader(const std::string& text, std::string origin, const char* 
   }
 }
 
-JsonReader::JsonReader(const json& doc, std::string origin, const char* noun)
-    : doc_(&doc), origin_(std::move(origin)), noun_(noun) {}
+JsonReader::JsonReader(const json* doc, std::string origin, const char* noun)
+    : doc_(doc), origin_(std::move(origin)), noun_(noun) {}
 
 JsonReader::~JsonReader() = default;
 
@@ -202,6 +208,8 @@ std::size_t JsonNode::size(const char* elements) const {
 
 bool JsonNode::is_array() const { return value_ != nullptr && value_->is_array(); }
 
+bool JsonNode::is_string() const { return reader_->ok() && value_ != nullptr && value_->is_string(); }
+
 JsonNode JsonNode::required() const {
   JsonNode n(reader_, value_, path_, state_);
   n.required_ = true;
@@ -260,11 +268,11 @@ bool JsonNode::read(double* out, Range range) {
 }
 
 bool JsonNode::read(float* out, Range range) {
-  constexpr double kMax = std::numeric_limits<float>::max();
-  range.lo = std::max(range.lo, -kMax);
-  range.hi = std::min(range.hi, kMax);
   double x = 0.0;
   if (!read(&x, range)) return false;
+  if (std::abs(x) > static_cast<double>(std::numeric_limits<float>::max())) {
+    return wrong("a number" + range.text() + " that fits a float (|x| <= 3.4e+38)");
+  }
   *out = static_cast<float>(x);
   return true;
 }

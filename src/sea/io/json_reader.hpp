@@ -75,8 +75,8 @@ class JsonReader {
   // Parses `text`; `origin` names it in every message (a path, or e.g. "--sim-config"); `noun` is how a
   // message names a place: "key" for configs a person edits, "field" for documents a tool writes.
   JsonReader(const std::string& text, std::string origin, const char* noun = "key");
-  // Reads a document already in memory (it must outlive the reader).
-  JsonReader(const nlohmann::json& doc, std::string origin, const char* noun = "key");
+  // Reads a document already in memory (*doc must outlive the reader).
+  JsonReader(const nlohmann::json* doc, std::string origin, const char* noun = "key");
   ~JsonReader();
   JsonReader(const JsonReader&) = delete;
   JsonReader& operator=(const JsonReader&) = delete;
@@ -115,6 +115,7 @@ class JsonNode {
   std::size_t size(const char* elements = "values") const;  // of an array; 0 when absent or not an array
 
   bool present() const { return value_ != nullptr; }
+  bool is_string() const;     // present and a string (for a key that takes a word or a number)
   JsonNode required() const;  // the same place, where absent is an error ("missing (expected ...)")
   const std::string& path() const { return path_; }
   std::string shown() const;  // the value for a message, shortened ("" when absent)

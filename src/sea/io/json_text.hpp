@@ -1,8 +1,7 @@
-// Parsing JSON text without exceptions: the one place the io readers (and sea-design's config reader) turn
-// text into an nlohmann::json. A syntax error or a number too large for a double comes back as a value,
-// with the same text nlohmann's exception would carry, instead of being thrown: a bad file is an expected
-// outcome of a reader, and a thrown exception costs more than the parse itself (the fuzz targets feed
-// mostly bad text).
+// Parsing JSON text without exceptions: where io's readers (JsonReader, json_reader.hpp) turn text into an
+// nlohmann::json. A syntax error or a number too large for a double comes back as a value, with the same text
+// nlohmann's exception would carry, instead of being thrown: a bad file is an expected outcome of a reader,
+// and a thrown exception costs more than the parse itself (the fuzz targets feed mostly bad text).
 #pragma once
 
 #include <cstddef>

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sea/io/atomic_file.hpp"
+#include "sea/io/json_reader.hpp"
 
 namespace sea::io {
 namespace {
@@ -18,71 +19,12 @@ constexpr double kLeadingOneTolerance = 1e-9;
 constexpr double kSymmetryTolerance = 1e-6;
 
 std::unexpected<Error> bad(const std::string& path, const std::string& field, const std::string& what) {
-  return fail(ErrorCode::kInvalid, path + ": field '" + field + "': " + what);
+  return std::unexpected(field_error(path, "field", field, what));
 }
 
 std::string num_text(double v) {
   json j = v;
   return j.dump();
-}
-
-// Reads a JSON number into *out. Absent: keeps *out unless required.
-Result<void> get_number(const json& obj, const char* key, const std::string& prefix, const std::string& path,
-                        bool required, double* out) {
-  const std::string field = prefix + key;
-  if (!obj.contains(key)) {
-    if (required) return bad(path, field, "missing (expected a number)");
-    return {};
-  }
-  const json& v = obj.at(key);
-  if (!v.is_number()) return bad(path, field, "expected a number, got " + v.dump());
-  *out = v.get<double>();
-  if (!std::isfinite(*out)) return bad(path, field, "not finite");
-  return {};
-}
-
-Result<void> get_bool(const json& obj, const char* key, const std::string& prefix, const std::string& path, bool* out) {
-  if (!obj.contains(key)) return {};
-  const json& v = obj.at(key);
-  if (!v.is_boolean()) return bad(path, prefix + key, "expected true or false, got " + v.dump());
-  *out = v.get<bool>();
-  return {};
-}
-
-Result<void> get_string(const json& obj, const char* key, const std::string& prefix, const std::string& path,
-                        std::string* out) {
-  if (!obj.contains(key)) return {};
-  const json& v = obj.at(key);
-  if (!v.is_string()) return bad(path, prefix + key, "expected a string, got " + v.dump());
-  *out = v.get<std::string>();
-  return {};
-}
-
-Result<void> get_int(const json& obj, const char* key, const std::string& prefix, const std::string& path,
-                     std::int64_t* out) {
-  if (!obj.contains(key)) return {};
-  const json& v = obj.at(key);
-  if (!v.is_number_integer()) return bad(path, prefix + key, "expected an integer, got " + v.dump());
-  *out = v.get<std::int64_t>();
-  return {};
-}
-
-Result<void> get_vector(const json& obj, const char* key, const std::string& path, bool required,
-                        std::vector<double>* out) {
-  if (!obj.contains(key)) {
-    if (required) return bad(path, key, "missing (expected an array of numbers)");
-    return {};
-  }
-  const json& v = obj.at(key);
-  if (!v.is_array()) return bad(path, key, "expected an array of numbers, got " + v.dump());
-  out->clear();
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    if (!v[i].is_number()) {
-      return bad(path, std::string(key) + "[" + std::to_string(i) + "]", "expected a number, got " + v[i].dump());
-    }
-    out->push_back(v[i].get<double>());
-  }
-  return {};
 }
 
 #define SEA_TRY(expr)                                              \
@@ -231,12 +173,49 @@ json to_json(const ModelDocument& m) {
   return j;
 }
 
-Result<void> object_field(const json& j, const char* key, const std::string& path, const json** out) {
-  *out = nullptr;
-  if (!j.contains(key)) return {};
-  if (!j.at(key).is_object()) return bad(path, key, "expected an object, got " + j.at(key).dump());
-  *out = &j.at(key);
-  return {};
+void read_residuals(JsonNode r, ModelResidualTests* out) {
+  r["max_lag"].read(&out->max_lag);
+  r["confidence"].read(&out->confidence);
+  r["bound"].read(&out->bound);
+  r["autocorrelation_max"].read(&out->autocorrelation_max);
+  r["autocorrelation_pass"].read(&out->autocorrelation_pass);
+  r["cross_correlation_max"].read(&out->cross_correlation_max);
+  r["cross_correlation_pass"].read(&out->cross_correlation_pass);
+}
+
+void read_metrics(JsonNode r, ModelMetrics* out) {
+  r["fit_percent"].read(&out->fit_percent);
+  r["mse"].read(&out->mse);
+  r["fpe"].read(&out->fpe);
+  r["aic"].read(&out->aic);
+  r["aicc"].read(&out->aicc);
+  r["bic"].read(&out->bic);
+  read_residuals(r["residuals"], &out->residuals);
+  JsonNode v = r["validation"];
+  std::string file;
+  if (v["file"].read(&file)) out->validation_file = file;
+  double x = 0.0;
+  if (v["fit_percent"].read(&x)) out->validation_fit_percent = x;
+  if (v["mse"].read(&x)) out->validation_mse = x;
+}
+
+void read_data(JsonNode r, ModelData* out) {
+  r["file"].read(&out->file);
+  r["samples"].read(&out->samples);
+  JsonNode p = r["preprocessing"];
+  ModelPreprocessing& pp = out->preprocessing;
+  p["offset"].read(&pp.offset);
+  p["u_offset"].read(&pp.u_offset);
+  p["y_offset"].read(&pp.y_offset);
+  p["u_offset_std"].read(&pp.u_offset_std);
+  p["y_offset_std"].read(&pp.y_offset_std);
+  p["trim_s"].read(&pp.trim_s);
+  JsonNode is = r["initial_state"];
+  ModelInitialState& s = out->initial_state;
+  is["estimated"].read(&s.estimated);
+  is["x0"].read(&s.x0);
+  is["file"].read(&s.file);
+  is["decision"].read(&s.decision);
 }
 
 }  // namespace
@@ -244,131 +223,36 @@ Result<void> object_field(const json& j, const char* key, const std::string& pat
 std::string to_json_text(const ModelDocument& model) { return to_json(model).dump(2) + "\n"; }
 
 Result<ModelDocument> parse_model(const std::string& text, const std::string& path) {
-  const json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded()) return fail(ErrorCode::kParse, path + ": not valid JSON");
-  if (!j.is_object()) return fail(ErrorCode::kParse, path + ": expected a JSON object at the top level");
-  if (!j.contains("format") || j.at("format") != kModelFormat) {
-    return bad(path, "format",
-               std::string("expected \"") + kModelFormat + "\", got " +
-                   (j.contains("format") ? j.at("format").dump() : std::string("nothing")));
-  }
-  if (!j.contains("version") || !j.at("version").is_number_integer() || j.at("version").get<int>() != kModelVersion) {
-    return bad(path, "version",
-               "expected " + std::to_string(kModelVersion) + ", got " +
-                   (j.contains("version") ? j.at("version").dump() : std::string("nothing")));
-  }
+  // Unknown keys are not checked: model.json may come from another tool or a later version of this one, and
+  // everything a later step relies on is required and validated below.
+  JsonReader r(text, path, "field");
+  JsonNode j = r.root();
+  j["format"].required().expect(kModelFormat);
+  j["version"].required().expect_version(kModelVersion);
   ModelDocument m;
-  SEA_TRY(get_string(j, "tool_version", "", path, &m.tool_version));
-  SEA_TRY(get_vector(j, "num", path, true, &m.num));
-  SEA_TRY(get_vector(j, "den", path, true, &m.den));
-  SEA_TRY(get_number(j, "input_delay_s", "", path, false, &m.input_delay_s));
-  SEA_TRY(get_number(j, "sample_time_s", "", path, false, &m.sample_time_s));
-  SEA_TRY(get_number(j, "noise_std", "", path, false, &m.noise_std));
-  if (j.contains("parameters")) {
-    const json& ps = j.at("parameters");
-    if (!ps.is_array()) return bad(path, "parameters", "expected an array of {name, value, std}");
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-      const std::string prefix = "parameters[" + std::to_string(i) + "].";
-      if (!ps[i].is_object()) return bad(path, prefix.substr(0, prefix.size() - 1), "expected an object");
-      ModelParameter p;
-      SEA_TRY(get_string(ps[i], "name", prefix, path, &p.name));
-      SEA_TRY(get_number(ps[i], "value", prefix, path, true, &p.value));
-      SEA_TRY(get_number(ps[i], "std", prefix, path, false, &p.std));
-      m.parameters.push_back(p);
-    }
+  j["tool_version"].read(&m.tool_version);
+  j["num"].required().read(&m.num);
+  j["den"].required().read(&m.den);
+  j["input_delay_s"].read(&m.input_delay_s);
+  j["sample_time_s"].read(&m.sample_time_s);
+  j["noise_std"].read(&m.noise_std);
+  JsonNode ps = j["parameters"];
+  const std::size_t n = ps.size("{name, value, std} objects");
+  for (std::size_t i = 0; i < n && r.ok(); ++i) {
+    JsonNode p = ps[i];
+    ModelParameter& q = m.parameters.emplace_back();
+    p["name"].read(&q.name);
+    p["value"].required().read(&q.value);
+    p["std"].read(&q.std);
   }
-  if (j.contains("covariance")) {
-    const json& c = j.at("covariance");
-    if (!c.is_array()) return bad(path, "covariance", "expected an array of rows");
-    for (std::size_t r = 0; r < c.size(); ++r) {
-      const std::string f = "covariance[" + std::to_string(r) + "]";
-      if (!c[r].is_array()) return bad(path, f, "expected an array of numbers");
-      std::vector<double> row;
-      for (std::size_t k = 0; k < c[r].size(); ++k) {
-        if (!c[r][k].is_number()) return bad(path, f + "[" + std::to_string(k) + "]", "expected a number");
-        row.push_back(c[r][k].get<double>());
-      }
-      m.covariance.push_back(std::move(row));
-    }
-  }
-  const json* metrics = nullptr;
-  SEA_TRY(object_field(j, "metrics", path, &metrics));
-  if (metrics) {
-    const std::string pre = "metrics.";
-    SEA_TRY(get_number(*metrics, "fit_percent", pre, path, false, &m.metrics.fit_percent));
-    SEA_TRY(get_number(*metrics, "mse", pre, path, false, &m.metrics.mse));
-    SEA_TRY(get_number(*metrics, "fpe", pre, path, false, &m.metrics.fpe));
-    SEA_TRY(get_number(*metrics, "aic", pre, path, false, &m.metrics.aic));
-    SEA_TRY(get_number(*metrics, "aicc", pre, path, false, &m.metrics.aicc));
-    SEA_TRY(get_number(*metrics, "bic", pre, path, false, &m.metrics.bic));
-    if (metrics->contains("residuals") && metrics->at("residuals").is_object()) {
-      const json& r = metrics->at("residuals");
-      const std::string rp = "metrics.residuals.";
-      auto& out = m.metrics.residuals;
-      std::int64_t max_lag = out.max_lag;
-      SEA_TRY(get_int(r, "max_lag", rp, path, &max_lag));
-      out.max_lag = static_cast<int>(max_lag);
-      SEA_TRY(get_number(r, "confidence", rp, path, false, &out.confidence));
-      SEA_TRY(get_number(r, "bound", rp, path, false, &out.bound));
-      SEA_TRY(get_number(r, "autocorrelation_max", rp, path, false, &out.autocorrelation_max));
-      SEA_TRY(get_bool(r, "autocorrelation_pass", rp, path, &out.autocorrelation_pass));
-      SEA_TRY(get_number(r, "cross_correlation_max", rp, path, false, &out.cross_correlation_max));
-      SEA_TRY(get_bool(r, "cross_correlation_pass", rp, path, &out.cross_correlation_pass));
-    }
-    if (metrics->contains("validation") && metrics->at("validation").is_object()) {
-      const json& v = metrics->at("validation");
-      const std::string vp = "metrics.validation.";
-      std::string file;
-      if (v.contains("file")) {
-        SEA_TRY(get_string(v, "file", vp, path, &file));
-        m.metrics.validation_file = file;
-      }
-      double x = 0.0;
-      if (v.contains("fit_percent")) {
-        SEA_TRY(get_number(v, "fit_percent", vp, path, true, &x));
-        m.metrics.validation_fit_percent = x;
-      }
-      if (v.contains("mse")) {
-        SEA_TRY(get_number(v, "mse", vp, path, true, &x));
-        m.metrics.validation_mse = x;
-      }
-    }
-  }
-  const json* data = nullptr;
-  SEA_TRY(object_field(j, "data", path, &data));
-  if (data) {
-    SEA_TRY(get_string(*data, "file", "data.", path, &m.data.file));
-    SEA_TRY(get_int(*data, "samples", "data.", path, &m.data.samples));
-    if (data->contains("preprocessing") && data->at("preprocessing").is_object()) {
-      const json& p = data->at("preprocessing");
-      const std::string pp = "data.preprocessing.";
-      auto& out = m.data.preprocessing;
-      SEA_TRY(get_string(p, "offset", pp, path, &out.offset));
-      SEA_TRY(get_number(p, "u_offset", pp, path, false, &out.u_offset));
-      SEA_TRY(get_number(p, "y_offset", pp, path, false, &out.y_offset));
-      SEA_TRY(get_number(p, "u_offset_std", pp, path, false, &out.u_offset_std));
-      SEA_TRY(get_number(p, "y_offset_std", pp, path, false, &out.y_offset_std));
-      SEA_TRY(get_number(p, "trim_s", pp, path, false, &out.trim_s));
-    }
-    const json* is = nullptr;
-    SEA_TRY(object_field(*data, "initial_state", path, &is));
-    if (is) {
-      auto& out = m.data.initial_state;
-      SEA_TRY(get_bool(*is, "estimated", "data.initial_state.", path, &out.estimated));
-      SEA_TRY(get_vector(*is, "x0", path, false, &out.x0));
-      SEA_TRY(get_string(*is, "file", "data.initial_state.", path, &out.file));
-      SEA_TRY(get_string(*is, "decision", "data.initial_state.", path, &out.decision));
-    }
-  }
-  const json* method = nullptr;
-  SEA_TRY(object_field(j, "method", path, &method));
-  if (method) {
-    SEA_TRY(get_string(*method, "name", "method.", path, &m.method.name));
-    std::int64_t it = 0;
-    SEA_TRY(get_int(*method, "iterations", "method.", path, &it));
-    m.method.iterations = static_cast<int>(it);
-    SEA_TRY(get_bool(*method, "converged", "method.", path, &m.method.converged));
-  }
+  j["covariance"].read(&m.covariance);
+  read_metrics(j["metrics"], &m.metrics);
+  read_data(j["data"], &m.data);
+  JsonNode method = j["method"];
+  method["name"].read(&m.method.name);
+  method["iterations"].read(&m.method.iterations);
+  method["converged"].read(&m.method.converged);
+  if (!r.ok()) return std::unexpected(r.status().error());
   SEA_TRY(validate(m, path));
   return m;
 }
