@@ -14,7 +14,6 @@
 #include <vector>
 
 #include "common/exit_codes.hpp"
-#include "design_config.hpp"
 #include "plots.hpp"
 #include "report.hpp"
 #include "sea/design/design.hpp"
@@ -22,6 +21,7 @@
 #include "sea/design/tune.hpp"
 #include "sea/io/atomic_file.hpp"
 #include "sea/io/controller_json.hpp"
+#include "sea/io/design_config_json.hpp"
 #include "sea/io/model_json.hpp"
 #include "sea/lti/transfer_function.hpp"
 #include "sea/version.hpp"
@@ -166,10 +166,10 @@ int main(int argc, char** argv) {
   if (!g) return error((model_path.empty() ? "--num/--den" : model_path) + ": " + g.error().message, kExitBadInput);
 
   // Config, then flags over it.
-  design_app::DesignConfig cfg = design_app::default_design_config();
+  io::DesignConfig cfg = io::default_design_config();
   if (!config_path.empty()) {
-    auto c = design_app::read_design_config(config_path);
-    if (!c) return error(c.error(), kExitBadInput);
+    auto c = io::read_design_config(config_path);
+    if (!c) return error(c.error().message, kExitBadInput);
     cfg = *c;
   }
   design::DesignOptions& o = cfg.options;

@@ -17,10 +17,7 @@ sea_add_fuzzer(model_json_fuzz DEPS sea::io)
 sea_add_fuzzer(controller_json_fuzz DEPS sea::io)
 sea_add_fuzzer(chirp_config_fuzz DEPS sea::io)
 sea_add_fuzzer(sim_config_fuzz DEPS sea::io)
-# configs/design.json is read by sea-design itself (apps/sea-design/design_config.cpp).
-sea_add_fuzzer(design_config_fuzz SOURCES ${PROJECT_SOURCE_DIR}/apps/sea-design/design_config.cpp
-  DEPS sea::design sea::io)
-target_include_directories(design_config_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/apps)
+sea_add_fuzzer(design_config_fuzz DEPS sea::io)
 
 # The seed generator (a plain program, not a fuzzer): `make_corpus OUT_DIR` rewrites corpus/.
 add_executable(make_corpus make_corpus.cpp)

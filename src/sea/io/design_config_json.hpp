@@ -3,7 +3,11 @@
 // Convention (as configs/sim.json): every object documents its keys in a "_doc" object beside them and may have an
 // "_about" string; keys starting with '_' are ignored; any other unknown key is an error; every key is optional
 // and a missing key keeps the default named in its _doc ({} is the paper's design). Units are in the key names.
-// Flags on the command line override the file. What it does not do: read the model (model.json is io's).
+// Flags on the command line override the file (sea-design applies them). What it does not do: read the model
+// (model_json.hpp) or judge the design (sea::design does).
+//
+// Errors: kFileNotFound, kParse (line and column), kInvalid (the file and the dotted key, e.g.
+// "configs/design.json: key 'dob.q_order': expected an integer 0..4, got 7").
 #pragma once
 
 #include <string>
@@ -11,8 +15,12 @@
 
 #include "sea/design/design.hpp"
 #include "sea/design/prediction.hpp"
+#include "sea/io/error.hpp"
 
-namespace sea::design_app {
+namespace sea::io {
+
+inline constexpr const char* kDesignConfigFormat = "sea-design";
+inline constexpr int kDesignConfigVersion = 1;
 
 struct DesignConfig {
   design::DesignOptions options;
@@ -30,8 +38,9 @@ struct DesignConfig {
 // The paper's design and the default scenarios (full state as in the paper's simulation, then y measured).
 DesignConfig default_design_config();
 
-// Errors: one line naming the file and the dotted key.
-std::expected<DesignConfig, std::string> read_design_config(const std::string& path);
-std::expected<DesignConfig, std::string> parse_design_config(const std::string& text, const std::string& origin);
+// Reads path over default_design_config(): a missing key keeps its default.
+Result<DesignConfig> read_design_config(const std::string& path);
+// The same from text in memory; `origin` names it in messages.
+Result<DesignConfig> parse_design_config(const std::string& text, const std::string& origin);
 
-}  // namespace sea::design_app
+}  // namespace sea::io
