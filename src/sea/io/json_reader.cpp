@@ -177,6 +177,7 @@ JsonNode JsonNode::operator[](std::string_view key) {
     wrong("an object {...}");
     return JsonNode(reader_, nullptr, std::move(path), State::kSilent);
   }
+  if (asked_.empty()) asked_.reserve(16);  // the keys of one object: one allocation, not five
   if (std::find(asked_.begin(), asked_.end(), key) == asked_.end()) asked_.emplace_back(key);
   const auto it = value_->find(key);
   if (it == value_->end()) return JsonNode(reader_, nullptr, std::move(path), State::kMissing);
@@ -197,10 +198,10 @@ JsonNode JsonNode::operator[](std::size_t index) const {
 }
 
 std::size_t JsonNode::size(const char* elements) const {
-  const std::string what = std::string("an array of ") + elements;
-  if (begin_lazy([&] { return what; }) == nullptr) return 0;
+  const auto what = [&] { return std::string("an array of ") + elements; };
+  if (begin_lazy(what) == nullptr) return 0;
   if (!value_->is_array()) {
-    wrong(what);
+    wrong(what());
     return 0;
   }
   return value_->size();
@@ -325,8 +326,8 @@ bool JsonNode::read(std::string* out) {
 }
 
 bool JsonNode::read(std::complex<double>* out) {
-  const std::string what = "a number or [re, im]";
-  const json* v = begin_lazy([&] { return what; });
+  const char* what = "a number or [re, im]";
+  const json* v = begin_lazy([&] { return std::string(what); });
   if (v == nullptr) return false;
   const auto finite_number = [](const json& x) { return x.is_number() && std::isfinite(x.get<double>()); };
   if (finite_number(*v)) {
@@ -356,10 +357,10 @@ bool JsonNode::read_choice(const char* const* names, std::size_t n, std::size_t*
 }
 
 bool JsonNode::expect(std::string_view text) {
-  const std::string what = scalar_text(json(std::string(text)));
-  const json* v = begin_lazy([&] { return what; });
+  const auto what = [&] { return scalar_text(json(std::string(text))); };
+  const json* v = begin_lazy(what);
   if (v == nullptr) return false;
-  if (!v->is_string() || v->get_ref<const std::string&>() != text) return wrong(what);
+  if (!v->is_string() || v->get_ref<const std::string&>() != text) return wrong(what());
   return true;
 }
 

@@ -212,9 +212,9 @@ bool JsonNode::read(E* out, std::initializer_list<Choice<E>> choices) {
 
 template <class T, class... A>
 bool JsonNode::read(std::vector<T>* out, const A&... element_args) {
-  const std::string what = "an array of " + plural(static_cast<const T*>(nullptr));
-  if (begin_lazy([&] { return what; }) == nullptr) return false;
-  if (!is_array()) return wrong(what);
+  const auto what = [] { return "an array of " + plural(static_cast<const T*>(nullptr)); };
+  if (begin_lazy(what) == nullptr) return false;
+  if (!is_array()) return wrong(what());
   std::vector<T> values(size());
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (!(*this)[i].read(&values[i], element_args...)) return false;
@@ -225,9 +225,9 @@ bool JsonNode::read(std::vector<T>* out, const A&... element_args) {
 
 template <class T, std::size_t N, class... A>
 bool JsonNode::read(std::array<T, N>* out, const A&... element_args) {
-  const std::string what = "an array of " + std::to_string(N) + " " + plural(static_cast<const T*>(nullptr));
-  if (begin_lazy([&] { return what; }) == nullptr) return false;
-  if (!is_array() || size() != N) return wrong(what);
+  const auto what = [] { return "an array of " + std::to_string(N) + " " + plural(static_cast<const T*>(nullptr)); };
+  if (begin_lazy(what) == nullptr) return false;
+  if (!is_array() || size() != N) return wrong(what());
   std::array<T, N> values{};
   for (std::size_t i = 0; i < N; ++i) {
     if (!(*this)[i].read(&values[i], element_args...)) return false;
