@@ -17,7 +17,6 @@
 #include "common/exit_codes.hpp"
 #include "common/text.hpp"
 #include "common/tool.hpp"
-#include "design_config.hpp"
 #include "flags.hpp"
 #include "plots.hpp"
 #include "report.hpp"
@@ -26,6 +25,7 @@
 #include "sea/design/tune.hpp"
 #include "sea/io/atomic_file.hpp"
 #include "sea/io/controller_json.hpp"
+#include "sea/io/design_config_json.hpp"
 #include "sea/io/model_json.hpp"
 #include "sea/lti/transfer_function.hpp"
 #include "sea/version.hpp"
@@ -75,7 +75,7 @@ std::expected<ModelInput, Failure> load_model(const design_app::DesignFlags& f) 
 
 // Parameter uncertainty for the perturbed plants: model.json's standard deviations, else the configured
 // relative one.
-void add_parameter_sigmas(const ModelInput& m, const design_app::DesignConfig& cfg, design::DesignOptions& o) {
+void add_parameter_sigmas(const ModelInput& m, const io::DesignConfig& cfg, design::DesignOptions& o) {
   if (o.noise_std == 0.0) o.noise_std = m.doc.noise_std;
   for (const auto& p : m.doc.parameters) {
     if (p.std > 0.0) o.sigmas.push_back({p.name, p.std});
@@ -94,7 +94,7 @@ void add_parameter_sigmas(const ModelInput& m, const design_app::DesignConfig& c
 }
 
 // --tune: NLopt over the Q cutoff and the D_max floor; prints before/after and the tuned design.
-std::expected<void, Failure> tune(const ModelInput& m, const design_app::DesignConfig& cfg,
+std::expected<void, Failure> tune(const ModelInput& m, const io::DesignConfig& cfg,
                                   const std::vector<design::PlantCase>& plants, const design::Scenario& stored,
                                   design::DesignOptions& o, design::Design& d) {
   design::TuneOptions t;
@@ -116,7 +116,7 @@ std::expected<void, Failure> tune(const ModelInput& m, const design_app::DesignC
 }
 
 // The prediction stored in controller.json: the selected controller, y measured, on the nominal plant.
-void store_prediction(const design::Design& d, const design_app::DesignConfig& cfg,
+void store_prediction(const design::Design& d, const io::DesignConfig& cfg,
                       const std::vector<design::PlantCase>& plants, const design::Scenario& stored,
                       io::ControllerDocument& doc) {
   const design::Trace tr = design::simulate_loop(d.params, plants[0].config, stored);
@@ -157,10 +157,10 @@ int run(const design_app::DesignFlags& flags) {
   // ---- options: the model, the config, the flags over it ----------------------------------------------
   auto model = load_model(flags);
   if (!model) return kTool.fail(model.error());
-  design_app::DesignConfig cfg = design_app::default_design_config();
+  io::DesignConfig cfg = io::default_design_config();
   if (!flags.config_path.empty()) {
-    auto c = design_app::read_design_config(flags.config_path);
-    if (!c) return kTool.fail(c.error(), kExitBadInput);
+    auto c = io::read_design_config(flags.config_path);
+    if (!c) return kTool.fail(c.error().message, kExitBadInput);
     cfg = *c;
   }
   design::DesignOptions& o = cfg.options;
