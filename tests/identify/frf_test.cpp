@@ -10,6 +10,19 @@
 namespace sea::identify {
 namespace {
 
+// A reproducible noise record on every standard library: mt19937's output sequence is fixed by the standard,
+// std::normal_distribution's is not.
+Eigen::VectorXd uniform_noise(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  Eigen::VectorXd x(n);
+  for (int k = 0; k < n; ++k) x(k) = static_cast<double>(rng()) / 4294967296.0 - 0.5;
+  return x;
+}
+
+double relative_error(std::complex<double> got, std::complex<double> want) {
+  return std::abs(got - want) / std::abs(want);
+}
+
 TEST(Fft, MatchesTheDirectDft) {
   std::vector<std::complex<double>> a(64);
   std::mt19937 rng(42);
@@ -78,6 +91,48 @@ TEST(Frf, RejectsBadOptionsAndShortData) {
   o.segment_length = 128;
   EXPECT_EQ(estimate_frf(u, y, 0.001, o).error().code, ErrorCode::kTooFewSamples);
   EXPECT_EQ(estimate_frf(u, y.head(50), 0.001).error().code, ErrorCode::kBadData);
+}
+
+// The values below were printed by the hand-written radix-2 FFT this file used until the switch to Eigen's FFT:
+// the estimate must not move by more than rounding (a resonant second-order filter with 5 % output noise, 5000
+// samples, so 18 segments of 512).
+TEST(Frf, ReproducesTheRadix2ResultsToRounding) {
+  const int n = 5000;
+  const Eigen::VectorXd u = uniform_noise(n, 5), v = uniform_noise(n, 6);
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(n);
+  for (int k = 2; k < n; ++k) y(k) = 1.6 * y(k - 1) - 0.8 * y(k - 2) + 0.3 * u(k - 1) + 0.1 * u(k - 2) + 0.05 * v(k);
+  auto r = estimate_frf(u, y, 1e-3);
+  ASSERT_TRUE(r) << r.error().message;
+  ASSERT_EQ(r->segment_length, 512);
+  ASSERT_EQ(r->segments, 18);
+  struct Pinned {
+    int bin;
+    double h_re, h_im, coherence, suu, syy;
+  };
+  const Pinned pinned[] = {
+      {0, 2.0132726644145227, 0.0076541481484877086, 0.9829961830202727, 0.00014239358292498047,
+       0.00058715134145040566},
+      {9, 2.0368950106924872, -0.25948814440560097, 0.98735119288476803, 0.00019462673074235011,
+       0.00083111247482926158},
+      {40, -1.3913506907277029, -3.7710139793169937, 0.98184446341076936, 0.00019375828179197231,
+       0.0031883226275973204},
+      {100, -0.34071223611316781, 0.03379798492765574, 0.97936455297269631, 0.0001433672761097914,
+       1.7160652277902848e-05},
+      {255, -0.057196819093019616, 0.0, 0.91960550141445718, 7.7539110670114245e-05, 2.7584366132629298e-07},
+  };
+  for (const Pinned& p : pinned) {
+    EXPECT_LT(relative_error(r->h(p.bin), {p.h_re, p.h_im}), 1e-12) << p.bin;
+    EXPECT_NEAR(r->coherence(p.bin), p.coherence, 1e-12 * p.coherence) << p.bin;
+    EXPECT_NEAR(r->suu(p.bin), p.suu, 1e-12 * p.suu) << p.bin;
+    EXPECT_NEAR(r->syy(p.bin), p.syy, 1e-12 * p.syy) << p.bin;
+  }
+  const Eigen::VectorXd psd = welch_psd(u, 1e-3, 256);
+  ASSERT_EQ(psd.size(), 129);
+  const std::pair<int, double> pinned_psd[] = {{0, 3.1166838309548203e-05},
+                                               {1, 0.00016363180906686487},
+                                               {64, 0.00016755696220103634},
+                                               {128, 8.1853415295964031e-05}};
+  for (const auto& [bin, value] : pinned_psd) EXPECT_NEAR(psd(bin), value, 1e-12 * value) << bin;
 }
 
 TEST(WelchPsd, IntegratesToTheVariance) {

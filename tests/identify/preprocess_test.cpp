@@ -138,6 +138,24 @@ TEST(Preprocess, RejectsASingleSineButAcceptsNoise) {
   EXPECT_TRUE(preprocess(s, {}));
 }
 
+// Printed by the hand-written radix-2 FFT before the switch to Eigen's FFT: the excitation check of a record
+// whose length (3001) is not a power of two (zero padded to 4096) must not move by more than rounding.
+TEST(Excitation, ReproducesTheRadix2ResultsToRounding) {
+  const int n = 3001;
+  std::mt19937 rng(9);  // its raw output is fixed by the standard
+  Eigen::VectorXd u(n);
+  for (int k = 0; k < n; ++k) {
+    const double t = k * 1e-3;
+    const double noise = static_cast<double>(rng()) / 4294967296.0 - 0.5;
+    u(k) = std::sin(2.0 * std::numbers::pi * (1.0 * t + 0.5 * 13.0 * t * t)) + 0.01 * noise;
+  }
+  const Excitation e = excitation(u, 1e-3);
+  EXPECT_NEAR(e.peak_fraction, 0.14934049818526568, 1e-12 * 0.14934049818526568);
+  EXPECT_DOUBLE_EQ(e.peak_hz, 20.5078125);  // bin 84 of 4096 at 1 kHz
+  EXPECT_DOUBLE_EQ(e.band_lo_hz, 11.474609375);
+  EXPECT_DOUBLE_EQ(e.band_hi_hz, 29.541015625);
+}
+
 TEST(Preprocess, RejectsNonFiniteValuesAndUnequalLengths) {
   Signals s = chirp_log(500);
   s.y[10] = std::nan("");
