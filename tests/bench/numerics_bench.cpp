@@ -4,9 +4,7 @@
 // Run: <builddir>/tests/bench/numerics_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
-#include <complex>
 #include <random>
-#include <vector>
 
 #include "sea/identify/frf.hpp"
 #include "sea/lti/discretize.hpp"
@@ -37,12 +35,11 @@ void BM_WelchPsd(benchmark::State& state) {
 }
 
 void BM_Fft(benchmark::State& state) {
-  std::vector<std::complex<double>> a(static_cast<std::size_t>(state.range(0)));
   const Eigen::VectorXd x = uniform_noise(state.range(0), 4);
+  Eigen::VectorXcd spectrum;
   for (auto _ : state) {
-    for (std::size_t k = 0; k < a.size(); ++k) a[k] = {x(static_cast<Eigen::Index>(k)), 0.0};
-    sea::identify::fft_radix2(&a);
-    benchmark::DoNotOptimize(a.data());
+    sea::identify::fft_real(x, &spectrum);
+    benchmark::DoNotOptimize(spectrum.data());
   }
 }
 
@@ -64,7 +61,7 @@ void BM_Expm(benchmark::State& state) {
 
 BENCHMARK(BM_EstimateFrf)->Arg(30000)->Arg(60000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WelchPsd)->Arg(30000)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Fft)->Arg(2048)->Arg(4096)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Fft)->Arg(2048)->Arg(4096)->Arg(3000)->Arg(4099)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Expm)->Arg(3)->Arg(6)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

@@ -23,20 +23,22 @@ double relative_error(std::complex<double> got, std::complex<double> want) {
   return std::abs(got - want) / std::abs(want);
 }
 
-TEST(Fft, MatchesTheDirectDft) {
-  std::vector<std::complex<double>> a(64);
-  std::mt19937 rng(42);
-  std::normal_distribution<double> g(0.0, 1.0);
-  for (auto& v : a) v = {g(rng), g(rng)};
-  auto f = a;
-  fft_radix2(&f);
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    std::complex<double> sum = 0.0;
-    for (std::size_t n = 0; n < a.size(); ++n) {
-      sum += a[n] * std::polar(1.0, -2.0 * std::numbers::pi * static_cast<double>(k * n) / 64.0);
+// Any length: a power of two, one with factors 3 and 5, and a prime (kissfft's generic butterfly).
+TEST(Fft, MatchesTheDirectDftAtAnyLength) {
+  for (int n : {64, 60, 97}) {
+    const Eigen::VectorXd x = uniform_noise(n, static_cast<unsigned>(n));
+    Eigen::VectorXcd f;
+    fft_real(x, &f);
+    ASSERT_EQ(f.size(), n / 2 + 1) << n;
+    for (int k = 0; k <= n / 2; ++k) {
+      std::complex<double> sum = 0.0;
+      for (int m = 0; m < n; ++m) sum += x(m) * std::polar(1.0, -2.0 * std::numbers::pi * k * m / n);
+      EXPECT_NEAR(std::abs(f(k) - sum), 0.0, 1e-12) << n << " bin " << k;
     }
-    EXPECT_NEAR(std::abs(f[k] - sum), 0.0, 1e-10);
   }
+  Eigen::VectorXcd empty;
+  fft_real(Eigen::VectorXd(), &empty);
+  EXPECT_EQ(empty.size(), 0);
 }
 
 // y[k] = a y[k-1] + b u[k-1] driven by white noise: H(e^{jw}) = b e^{-jw} / (1 - a e^{-jw}).

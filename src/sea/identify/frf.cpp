@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <unsupported/Eigen/FFT>
 
 namespace sea::identify {
 namespace {
@@ -18,63 +19,32 @@ Eigen::VectorXd hann(int n) {
   return w;
 }
 
-// Windowed, mean-removed segment -> FFT bins 0..L/2.
-void segment_spectrum(const Eigen::VectorXd& x, Eigen::Index start, const Eigen::VectorXd& w,
-                      std::vector<std::complex<double>>* buf) {
+// One FFT engine per thread: Eigen's (kissfft) keeps its twiddles and factorization per length, so the Welch
+// loop, one length and many segments, computes them once.
+Eigen::FFT<double>& fft_engine() {
+  thread_local Eigen::FFT<double> engine(Eigen::FFT<double>::impl_type(), Eigen::FFT<double>::HalfSpectrum);
+  return engine;
+}
+
+// Windowed, mean-removed segment -> FFT bins 0..L/2. seg is scratch.
+void segment_spectrum(const Eigen::VectorXd& x, Eigen::Index start, const Eigen::VectorXd& w, Eigen::VectorXd* seg,
+                      Eigen::VectorXcd* spectrum) {
   const Eigen::Index n = w.size();
   const double mean = x.segment(start, n).mean();
-  buf->assign(static_cast<std::size_t>(n), {0.0, 0.0});
-  for (Eigen::Index k = 0; k < n; ++k) {
-    (*buf)[static_cast<std::size_t>(k)] = {(x(start + k) - mean) * w(k), 0.0};
-  }
-  fft_radix2(buf);
+  *seg = (x.segment(start, n).array() - mean) * w.array();
+  fft_real(*seg, spectrum);
 }
 
 int segment_count(Eigen::Index n, int len, int step) { return n < len ? 0 : static_cast<int>((n - len) / step) + 1; }
 
 }  // namespace
 
-void fft_radix2(std::vector<std::complex<double>>* a) {
-  auto& v = *a;
-  const std::size_t n = v.size();
-  for (std::size_t i = 1, j = 0; i < n; ++i) {
-    std::size_t bit = n >> 1;
-    for (; j & bit; bit >>= 1) j ^= bit;
-    j ^= bit;
-    if (i < j) std::swap(v[i], v[j]);
+void fft_real(const Eigen::VectorXd& x, Eigen::VectorXcd* spectrum) {
+  if (x.size() == 0) {
+    spectrum->resize(0);
+    return;
   }
-  // Twiddles from one table (computed directly, no accumulated rotation error), and the butterflies in
-  // real arithmetic: std::complex's operator* checks for inf/NaN through a library call (C99 Annex G)
-  // unless -ffast-math, which made the Welch FRF of 60 000 samples five times slower.
-  // The Welch loop calls this for every segment at one size, so the table is kept per thread.
-  thread_local std::vector<double> wr, wi;
-  if (wr.size() != n / 2) {
-    wr.resize(n / 2);
-    wi.resize(n / 2);
-    for (std::size_t k = 0; k < n / 2; ++k) {
-      const double angle = -2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(n);
-      wr[k] = std::cos(angle);
-      wi[k] = std::sin(angle);
-    }
-  }
-  double* d = reinterpret_cast<double*>(v.data());  // std::complex<double> is layout-compatible with double[2]
-  for (std::size_t len = 2; len <= n; len <<= 1) {
-    const std::size_t half = len / 2;
-    const std::size_t stride = n / len;
-    for (std::size_t i = 0; i < n; i += len) {
-      for (std::size_t k = 0; k < half; ++k) {
-        const double c = wr[k * stride], s = wi[k * stride];
-        double* e = d + 2 * (i + k);
-        double* o = d + 2 * (i + k + half);
-        const double tr = o[0] * c - o[1] * s;
-        const double ti = o[0] * s + o[1] * c;
-        o[0] = e[0] - tr;
-        o[1] = e[1] - ti;
-        e[0] += tr;
-        e[1] += ti;
-      }
-    }
-  }
+  fft_engine().fwd(*spectrum, x);
 }
 
 int default_segment_length(Eigen::Index n) {
@@ -89,10 +59,11 @@ Eigen::VectorXd welch_psd(const Eigen::VectorXd& x, double sample_time_s, int se
   const int step = std::max(1, static_cast<int>(std::lround(len * (1.0 - overlap))));
   const int segs = segment_count(x.size(), len, step);
   Eigen::VectorXd p = Eigen::VectorXd::Zero(len / 2 + 1);
-  std::vector<std::complex<double>> buf;
+  Eigen::VectorXd seg;
+  Eigen::VectorXcd spectrum;
   for (int s = 0; s < segs; ++s) {
-    segment_spectrum(x, static_cast<Eigen::Index>(s) * step, w, &buf);
-    for (int k = 0; k <= len / 2; ++k) p(k) += std::norm(buf[static_cast<std::size_t>(k)]);
+    segment_spectrum(x, static_cast<Eigen::Index>(s) * step, w, &seg, &spectrum);
+    p += spectrum.cwiseAbs2();
   }
   // Scale to a one-sided density: 2 / (fs sum w^2) per segment, averaged.
   const double scale = 2.0 * sample_time_s / (w.squaredNorm() * std::max(1, segs));
@@ -128,19 +99,19 @@ Result<FrequencyResponseEstimate> estimate_frf(const Eigen::VectorXd& u, const E
   Eigen::VectorXd suu = Eigen::VectorXd::Zero(bins);
   Eigen::VectorXd syy = Eigen::VectorXd::Zero(bins);
   Eigen::VectorXcd syu = Eigen::VectorXcd::Zero(bins);
-  std::vector<std::complex<double>> bu, by;
+  Eigen::VectorXd seg;
+  Eigen::VectorXcd bu, by;
   for (int s = 0; s < segs; ++s) {
     const Eigen::Index start = static_cast<Eigen::Index>(s) * step;
-    segment_spectrum(u, start, w, &bu);
-    segment_spectrum(y, start, w, &by);
-    for (int k = 1; k <= bins; ++k) {
-      const auto& uk = bu[static_cast<std::size_t>(k)];
-      const auto& yk = by[static_cast<std::size_t>(k)];
-      suu(k - 1) += std::norm(uk);
-      syy(k - 1) += std::norm(yk);
-      syu(k - 1) += std::complex<double>(uk.real() * yk.real() + uk.imag() * yk.imag(),
-                                         uk.real() * yk.imag() - uk.imag() * yk.real());  // conj(u) y
-    }
+    segment_spectrum(u, start, w, &seg, &bu);
+    segment_spectrum(y, start, w, &seg, &by);
+    // Whole-vector sums (Eigen vectorizes them; an element loop over std::complex spilled each value through
+    // the stack and took as long as the FFTs).
+    const auto uk = bu.segment(1, bins).array();
+    const auto yk = by.segment(1, bins).array();
+    suu.array() += uk.abs2();
+    syy.array() += yk.abs2();
+    syu.array() += uk.conjugate() * yk;
   }
   FrequencyResponseEstimate out;
   out.segment_length = len;

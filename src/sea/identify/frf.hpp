@@ -12,7 +12,6 @@
 
 #include <Eigen/Dense>
 #include <complex>
-#include <vector>
 
 #include "sea/identify/error.hpp"
 
@@ -45,7 +44,10 @@ Eigen::VectorXd welch_psd(const Eigen::VectorXd& x, double sample_time_s, int se
 // The automatic segment length for n samples.
 int default_segment_length(Eigen::Index n);
 
-// In-place radix-2 complex FFT (forward, no scaling); a.size() must be a power of two.
-void fft_radix2(std::vector<std::complex<double>>* a);
+// Forward DFT of a real sequence, X_k = sum_n x_n e^{-2 pi i k n / N} (unscaled), for k = 0 .. N/2 (the other
+// bins are their conjugates); *spectrum is resized to N/2 + 1. Any length N: Eigen's FFT (kissfft) factors N
+// into 2, 3, 4 and 5 and is O(N log N) for such lengths, but O(N p) for a large prime factor p, so callers
+// that choose the length take a power of two.
+void fft_real(const Eigen::VectorXd& x, Eigen::VectorXcd* spectrum);
 
 }  // namespace sea::identify

@@ -2,10 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <complex>
 #include <cstdio>
 #include <numbers>
-#include <vector>
 
 #include "sea/identify/frf.hpp"
 
@@ -62,21 +60,22 @@ Excitation excitation(const Eigen::VectorXd& u, double sample_time_s) {
   // One Hann-windowed periodogram of the whole record, zero padded to a power of two: the finest
   // resolution the data allows (fs / N), so a chirp spreads over many bins even in a short record while
   // a sine stays in the window's main lobe. Welch averaging would trade that resolution for variance,
-  // which a share-of-power test does not need.
+  // which a share-of-power test does not need. The padding keeps the FFT O(N log N) whatever the log's length
+  // (a prime length costs O(N^2), see fft_real()).
   std::size_t len = 1;
   while (len < static_cast<std::size_t>(u.size())) len <<= 1;
   const double mean = u.mean();
-  std::vector<std::complex<double>> buf(len, {0.0, 0.0});
+  Eigen::VectorXd windowed = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(len));
   const double n = static_cast<double>(u.size());
   for (Eigen::Index k = 0; k < u.size(); ++k) {
     const double w = 0.5 * (1.0 - std::cos(2.0 * std::numbers::pi * static_cast<double>(k) / n));
-    buf[static_cast<std::size_t>(k)] = {(u(k) - mean) * w, 0.0};
+    windowed(k) = (u(k) - mean) * w;
   }
-  fft_radix2(&buf);
+  Eigen::VectorXcd spectrum;
+  fft_real(windowed, &spectrum);
   // Bin 0 (DC) is left out; bins 1..len/2.
-  const std::size_t bins = len / 2;
-  Eigen::VectorXd ac(static_cast<Eigen::Index>(bins));
-  for (std::size_t k = 1; k <= bins; ++k) ac(static_cast<Eigen::Index>(k - 1)) = std::norm(buf[k]);
+  const Eigen::Index bins = static_cast<Eigen::Index>(len / 2);
+  const Eigen::VectorXd ac = spectrum.tail(bins).cwiseAbs2();
   const double total = ac.sum();
   if (!(total > 0.0)) return e;
   const double df = 1.0 / (sample_time_s * static_cast<double>(len));
