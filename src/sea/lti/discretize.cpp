@@ -1,7 +1,7 @@
 #include "sea/lti/discretize.hpp"
 
 #include <cassert>
-#include <cmath>
+#include <unsupported/Eigen/MatrixFunctions>
 
 #include "sea/lti/realization.hpp"
 
@@ -9,48 +9,8 @@ namespace sea::lti {
 
 Eigen::MatrixXd expm(const Eigen::MatrixXd& m) {
   assert(m.rows() == m.cols());
-  const Eigen::Index n = m.rows();
-  if (n == 0) {
-    return m;
-  }
-  // Scaling and squaring with the [13/13] Pade approximant (Higham, SIAM J. Matrix Anal. Appl.
-  // 26(4), 2005): scale so ||A/2^s||_1 <= theta_13, where that approximant is accurate to unit
-  // roundoff.
-  constexpr double kTheta13 = 5.371920351148152;
-  constexpr double kB[] = {64764752532480000.0,
-                           32382376266240000.0,
-                           7771770303897600.0,
-                           1187353796428800.0,
-                           129060195264000.0,
-                           10559470521600.0,
-                           670442572800.0,
-                           33522128640.0,
-                           1323241920.0,
-                           40840800.0,
-                           960960.0,
-                           16380.0,
-                           182.0,
-                           1.0};
-  const double norm1 = m.cwiseAbs().colwise().sum().maxCoeff();
-  int squarings = 0;
-  if (norm1 > kTheta13) {
-    squarings = static_cast<int>(std::ceil(std::log2(norm1 / kTheta13)));
-  }
-  const Eigen::MatrixXd a = m / std::ldexp(1.0, squarings);
-  const Eigen::MatrixXd id = Eigen::MatrixXd::Identity(n, n);
-  const Eigen::MatrixXd a2 = a * a;
-  const Eigen::MatrixXd a4 = a2 * a2;
-  const Eigen::MatrixXd a6 = a4 * a2;
-  const Eigen::MatrixXd u_inner =
-      a6 * (kB[13] * a6 + kB[11] * a4 + kB[9] * a2) + kB[7] * a6 + kB[5] * a4 + kB[3] * a2 + kB[1] * id;
-  const Eigen::MatrixXd u = a * u_inner;
-  const Eigen::MatrixXd v =
-      a6 * (kB[12] * a6 + kB[10] * a4 + kB[8] * a2) + kB[6] * a6 + kB[4] * a4 + kB[2] * a2 + kB[0] * id;
-  Eigen::MatrixXd r = (v - u).partialPivLu().solve(v + u);
-  for (int i = 0; i < squarings; ++i) {
-    r = r * r;
-  }
-  return r;
+  if (m.rows() == 0) return m;
+  return m.exp();
 }
 
 DiscreteStateSpace c2d_zoh(const StateSpace& sys, double sample_time_s) {

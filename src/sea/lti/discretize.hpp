@@ -1,8 +1,8 @@
 // Continuous -> discrete conversion.
 //
-// expm(): matrix exponential by scaling and squaring with a [13/13] Pade approximant (Higham
-// 2005), the same method as MATLAB's expm; accurate to ~1e-15 relative for the well-scaled
-// matrices of this project.
+// expm(): the matrix exponential, Eigen's MatrixFunctions exp(): scaling and squaring with a Pade
+// approximant of degree 3 to 13 chosen by the norm (Higham 2005, the method of MATLAB's expm); accurate to
+// ~1e-15 relative for the well-scaled matrices of this project. The one name the layers above call.
 // c2d_zoh(): EXACT zero-order-hold discretization, exp([[A B];[0 0]] T) = [[Ad Bd];[0 I]], so the
 // discrete model reproduces the continuous one exactly at the sample instants when the input is
 // held constant between them (what a DAC and a microcontroller do). Any number of inputs.
