@@ -24,6 +24,7 @@ include(cmake/SeaTargets.cmake)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
 find_package(NLopt REQUIRED)
+find_package(Boost 1.74 REQUIRED CONFIG)  # headers only: Boost.Math in sea_identify
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)

@@ -3,7 +3,7 @@
 # Sourced by scripts/test.sh and scripts/quickstart.sh; safe to run again.
 set -euo pipefail
 SEA_PACKAGES=(cmake ninja-build g++ pkg-config libeigen3-dev libceres-dev libnlopt-cxx-dev libnlopt-dev
-  libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev googletest libbenchmark-dev gnuplot-nox
+  libboost-dev libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev googletest libbenchmark-dev gnuplot-nox
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
   help2man dpkg-dev file bash-completion clang-16 libclang-rt-16-dev)
 missing=()

@@ -16,6 +16,23 @@ Eigen::VectorXd white(int n, unsigned seed) {
   return x;
 }
 
+// Table values (e.g. NIST/SEMATECH e-Handbook 1.3.6.7.4) and chi^2(2)'s closed form, -2 ln(1 - p).
+TEST(ChiSquaredQuantile, MatchesTableValues) {
+  EXPECT_NEAR(chi_squared_quantile(0.99, 1), 6.634896601, 1e-9);
+  EXPECT_NEAR(chi_squared_quantile(0.99, 10), 23.20925116, 1e-8);
+  EXPECT_NEAR(chi_squared_quantile(0.99, 25), 44.314, 5e-4);
+  EXPECT_NEAR(chi_squared_quantile(0.95, 2), -2.0 * std::log(0.05), 1e-12);
+}
+
+TEST(ResidualTests, ThePortmanteauLimitIsTheExactChiSquaredPoint) {
+  ResidualTestOptions o;
+  o.max_lag = 10;
+  const ResidualTestResult r = test_residuals(white(5000, 7), white(5000, 8), o);
+  EXPECT_NEAR(r.portmanteau_limit, 23.20925116, 1e-8);
+  EXPECT_GE(r.cross_chi2_dof, 1);
+  EXPECT_DOUBLE_EQ(r.cross_chi2_limit, chi_squared_quantile(0.99, r.cross_chi2_dof));
+}
+
 TEST(ResidualTests, WhiteIndependentResidualsPass) {
   const Eigen::VectorXd e = white(20000, 1), u = white(20000, 2);
   const ResidualTestResult r = test_residuals(e, u);

@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <boost/math/distributions/chi_squared.hpp>
 #include <cassert>
 #include <cmath>
 #include <cstdio>
@@ -13,13 +14,8 @@ namespace {
 // are at the level of the estimation noise of r_uu itself for records of 10^3 - 10^5 samples.
 constexpr double kRankTolerance = 1e-6;
 
-// Upper 99 % point of chi^2(k) by the Wilson-Hilferty cube approximation (within 0.1 % for k >= 10).
-double chi2_99(int k) {
-  const double z = 2.3263;  // one-sided 99 % normal quantile
-  const double a = 2.0 / (9.0 * k);
-  const double c = 1.0 - a + z * std::sqrt(a);
-  return k * c * c * c;
-}
+// Both chi^2 tests reject at the 99 % point.
+constexpr double kLevel = 0.99;
 
 // sum_t a(t) b(t - k) over the overlap, for k >= 0 or < 0.
 double lagged_dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b, int k) {
@@ -35,7 +31,20 @@ std::string fmt(double v) {
   return buf;
 }
 
+// Boost.Math reports a domain, pole, overflow or evaluation error by throwing unless told otherwise; a host
+// library returns its errors instead (STYLE.md 6), and the arguments here are checked first, so none arises.
+using NoThrow =
+    boost::math::policies::policy<boost::math::policies::domain_error<boost::math::policies::errno_on_error>,
+                                  boost::math::policies::pole_error<boost::math::policies::errno_on_error>,
+                                  boost::math::policies::overflow_error<boost::math::policies::errno_on_error>,
+                                  boost::math::policies::evaluation_error<boost::math::policies::errno_on_error>>;
+
 }  // namespace
+
+double chi_squared_quantile(double p, int dof) {
+  assert(p > 0.0 && p < 1.0 && dof >= 1);
+  return boost::math::quantile(boost::math::chi_squared_distribution<double, NoThrow>(dof), p);
+}
 
 ResidualTestResult test_residuals(const Eigen::VectorXd& e_in, const Eigen::VectorXd& u_in,
                                   const ResidualTestOptions& options) {
@@ -68,7 +77,7 @@ ResidualTestResult test_residuals(const Eigen::VectorXd& e_in, const Eigen::Vect
     if (a > r.bound) ++r.cross_correlation_outside;
   }
   r.portmanteau_q = static_cast<double>(e.size()) * r.autocorrelation.tail(lags).squaredNorm();
-  r.portmanteau_limit = chi2_99(lags);
+  r.portmanteau_limit = chi_squared_quantile(kLevel, lags);
   r.autocorrelation_pass = r.autocorrelation_outside <= 1 && r.portmanteau_q <= r.portmanteau_limit;
   // Independence: Ljung's chi^2 test on the whole cross-correlation vector. Under the hypothesis
   // (e white, independent of u) sqrt(N) r_eu ~ N(0, R_u) with R_u the Toeplitz matrix of u's normalized
@@ -98,7 +107,7 @@ ResidualTestResult test_residuals(const Eigen::VectorXd& e_in, const Eigen::Vect
     }
     r.cross_chi2 = static_cast<double>(e.size()) * xi;
     r.cross_chi2_dof = dof;
-    r.cross_chi2_limit = chi2_99(std::max(dof, 1));
+    r.cross_chi2_limit = chi_squared_quantile(kLevel, std::max(dof, 1));
   }
   r.cross_correlation_pass = r.cross_chi2 <= r.cross_chi2_limit;
   return r;

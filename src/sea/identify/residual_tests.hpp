@@ -52,6 +52,10 @@ struct ResidualTestResult {
   std::string verdict() const;
 };
 
+// The p quantile of chi^2(dof), x with P(X <= x) = p (Boost.Math, to double rounding): 6.6349 for p = 0.99 and
+// dof = 1. p in (0, 1), dof >= 1 (asserted).
+double chi_squared_quantile(double p, int dof);
+
 // e and u have the same length N > 2 max_lag (asserted).
 ResidualTestResult test_residuals(const Eigen::VectorXd& e, const Eigen::VectorXd& u,
                                   const ResidualTestOptions& options = {});
