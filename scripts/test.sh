@@ -8,6 +8,7 @@ cd "$(dirname "$0")/.."
 bash scripts/deps.sh
 preset=${SEA_PRESET:-ci}
 jobs=${SEA_JOBS:-$(nproc)}
+bash scripts/test-lint.sh "build/$preset" format  # clang-format-16 on every tracked C/C++ file
 cmake --preset "$preset" >/dev/null
 cmake --build --preset "$preset" -j "$jobs"
 bash scripts/cross-build-device.sh
