@@ -93,7 +93,7 @@ ResidualTestResult test_residuals(const Eigen::VectorXd& e_in, const Eigen::Vect
       for (int j = 0; j < m; ++j) ru(i, j) = ruu(std::abs(i - j));
     }
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(ru);
-    const Eigen::VectorXd lambda = eig.eigenvalues();
+    const Eigen::VectorXd& lambda = eig.eigenvalues();
     double lmax = 0.0;  // a loop, not maxCoeff(): GCC 12 at -O3 warns inside Eigen's reduction here
     for (int k = 0; k < m; ++k) lmax = std::max(lmax, lambda(k));
     const Eigen::VectorXd proj = eig.eigenvectors().transpose() * r.cross_correlation;
