@@ -49,7 +49,7 @@ void fft_real(const Eigen::VectorXd& x, Eigen::VectorXcd* spectrum) {
 
 int default_segment_length(Eigen::Index n) {
   int len = 16;
-  while (len * 2 <= n / 8 && len < 16384) len *= 2;
+  while (2 * static_cast<Eigen::Index>(len) <= n / 8 && len < 16384) len *= 2;
   return len;
 }
 
