@@ -6,7 +6,7 @@
 
 #include "common/default_config.hpp"
 #include "common/exit_codes.hpp"
-#include "common/text.hpp"
+#include "sea/lti/strf.hpp"
 
 namespace sea::chirp_app {
 namespace {
@@ -45,7 +45,7 @@ uint64_t decimation_for_baud(uint32_t rate_hz, uint32_t baud) {
   return static_cast<uint64_t>(std::ceil(bits_per_s / baud));
 }
 
-std::string fmt(double v, int precision) { return apps::strf("%.*g", precision, v); }
+std::string fmt(double v, int precision) { return sea::strf("%.*g", precision, v); }
 
 void add_chirp_flags(CLI::App& app, ChirpFlags& f) {
   app.add_option("--port", f.port, "serial port (/dev/ttyACM0), a sea-sim PTY, or 'sim' (in-process)");

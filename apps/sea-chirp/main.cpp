@@ -31,7 +31,6 @@
 #include "common/gnuplot.hpp"
 #include "common/link_summary.hpp"
 #include "common/sim_device.hpp"
-#include "common/text.hpp"
 #include "common/tool.hpp"
 #include "flags.hpp"
 #include "sea/device/chirp.hpp"
@@ -42,6 +41,7 @@
 #include "sea/link/open_port.hpp"
 #include "sea/link/port_list.hpp"
 #include "sea/link/session.hpp"
+#include "sea/lti/strf.hpp"
 #include "sea/version.hpp"
 
 namespace {
@@ -61,7 +61,7 @@ using sea::apps::kExitInterrupted;
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint(int) { g_interrupted.store(true); }
 
-using sea::apps::strf;
+using sea::strf;
 
 const sea::apps::Tool kTool("sea-chirp");
 

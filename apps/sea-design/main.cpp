@@ -15,7 +15,6 @@
 #include <vector>
 
 #include "common/exit_codes.hpp"
-#include "common/text.hpp"
 #include "common/tool.hpp"
 #include "flags.hpp"
 #include "plots.hpp"
@@ -27,6 +26,7 @@
 #include "sea/io/controller_json.hpp"
 #include "sea/io/design_config_json.hpp"
 #include "sea/io/model_json.hpp"
+#include "sea/lti/strf.hpp"
 #include "sea/lti/transfer_function.hpp"
 #include "sea/version.hpp"
 
@@ -106,9 +106,9 @@ std::expected<void, Failure> tune(const ModelInput& m, const io::DesignConfig& c
   if (!tuned) return std::unexpected(Failure{tuned.error().message, kExitBadInput});
   std::cout << "\nTune (NLopt " << tuned->evaluations << " evaluations; cost = sum of max|e1| + " << t.chatter_weight
             << " HF rms u over " << plants.size() << " plants, " << stored.name << "):\n";
-  std::cout << apps::strf(
-      "  before: Q %.4g Hz, floor %.4g -> cost %.5g\n  after:  Q %.4g Hz, floor %.4g -> cost %.5g\n",
-      tuned->before_q_hz, tuned->before_floor, tuned->before_cost, tuned->q_hz, tuned->floor, tuned->cost);
+  std::cout << sea::strf("  before: Q %.4g Hz, floor %.4g -> cost %.5g\n  after:  Q %.4g Hz, floor %.4g -> cost %.5g\n",
+                         tuned->before_q_hz, tuned->before_floor, tuned->before_cost, tuned->q_hz, tuned->floor,
+                         tuned->cost);
   o = tuned->design.options;
   d = tuned->design;
   std::cout << "\nTuned design:\n" << design_app::design_report(d);

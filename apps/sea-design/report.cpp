@@ -2,12 +2,12 @@
 
 #include <string>
 
-#include "common/text.hpp"
+#include "sea/lti/strf.hpp"
 
 namespace sea::design_app {
 namespace {
 
-using apps::strf;
+using sea::strf;
 
 std::string complex_text(std::complex<double> c) {
   return c.imag() == 0.0 ? strf("%.6g", c.real()) : strf("%.6g%+.6gi", c.real(), c.imag());

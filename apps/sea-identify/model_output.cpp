@@ -3,7 +3,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "common/text.hpp"
+#include "sea/lti/strf.hpp"
 #include "sea/version.hpp"
 
 namespace sea::apps {

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "common/text.hpp"
 #include "sea/io/controller_json.hpp"
+#include "sea/lti/strf.hpp"
 
 namespace sea::run {
 namespace {
@@ -17,7 +17,7 @@ plant::DisturbanceKind kind_from(const std::string& s) {
 
 bool close(double a, double b) { return std::fabs(a - b) <= 1e-6 * std::max(1.0, std::fabs(b)); }
 
-std::string num(double v) { return apps::strf("%g", v); }
+std::string num(double v) { return sea::strf("%g", v); }
 
 }  // namespace
 

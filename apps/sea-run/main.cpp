@@ -20,7 +20,6 @@
 #include "common/exit_codes.hpp"
 #include "common/link_summary.hpp"
 #include "common/sim_device.hpp"
-#include "common/text.hpp"
 #include "common/tool.hpp"
 #include "controller_input.hpp"
 #include "run_loop.hpp"
@@ -35,6 +34,7 @@
 #include "sea/link/reference_spec.hpp"
 #include "sea/link/session.hpp"
 #include "sea/link/sim_transport.hpp"
+#include "sea/lti/strf.hpp"
 #include "sea/version.hpp"
 
 namespace {
@@ -49,7 +49,7 @@ using sea::apps::kExitLink;
 using sea::apps::kExitFault;
 using sea::apps::kExitInterrupted;
 
-using sea::apps::strf;
+using sea::strf;
 
 const sea::apps::Tool kTool("sea-run");
 

@@ -4,7 +4,7 @@
 #include <fstream>
 
 #include "common/gnuplot.hpp"
-#include "common/text.hpp"
+#include "sea/lti/strf.hpp"
 
 namespace sea::run {
 namespace {
@@ -59,9 +59,9 @@ PlotResult write_run_plots(const std::vector<RunSample>& samples, const std::vec
     for (size_t k = 0; k < samples.size(); ++k) {
       const RunSample& s = samples[k];
       const double yn = k < nominal_y.size() ? nominal_y[k] : 0.0;
-      data << apps::strf("%.6f %.7g %.7g %.7g %.7g %.7g %.7g %.7g %.7g\n", s.t_s, static_cast<double>(s.r),
-                         static_cast<double>(s.y), static_cast<double>(s.u), static_cast<double>(s.u0),
-                         static_cast<double>(s.u_d), static_cast<double>(s.d_e), static_cast<double>(s.s2), yn);
+      data << sea::strf("%.6f %.7g %.7g %.7g %.7g %.7g %.7g %.7g %.7g\n", s.t_s, static_cast<double>(s.r),
+                        static_cast<double>(s.y), static_cast<double>(s.u), static_cast<double>(s.u0),
+                        static_cast<double>(s.u_d), static_cast<double>(s.d_e), static_cast<double>(s.s2), yn);
     }
     std::ofstream script(base / "plots.gp");
     script << kScript;

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "common/text.hpp"
+#include "sea/lti/strf.hpp"
 
 namespace sea::run {
 
@@ -110,7 +110,7 @@ Comparison compare(const RunMetrics& run, const std::optional<Prediction>& predi
 
 std::vector<std::string> format_summary(const RunMetrics& run, const Comparison& cmp,
                                         const std::optional<Prediction>& prediction) {
-  using apps::strf;
+  using sea::strf;
   std::vector<std::string> lines;
   lines.push_back(strf("summary over %zu samples (%.3f s), e = x1 - x1_nominal%s", run.samples,
                        static_cast<double>(run.samples) * run.sample_time_s,

@@ -13,11 +13,11 @@
 
 #include "common/exit_codes.hpp"
 #include "common/gnuplot.hpp"
-#include "common/text.hpp"
 #include "common/tool.hpp"
 #include "sea-chirp/flags.hpp"
 #include "sea-design/flags.hpp"
 #include "sea-identify/flags.hpp"
+#include "sea/lti/strf.hpp"
 
 namespace {
 
@@ -82,10 +82,10 @@ TEST(GnuplotQuote, DoublesTheQuoteInsideASingleQuotedString) {
 }
 
 TEST(Strf, FormatsLikePrintfWithoutALengthLimit) {
-  EXPECT_EQ(sea::apps::strf("0x%08x", 0xbeefu), "0x0000beef");
-  EXPECT_EQ(sea::apps::strf("%.4g Hz", 1.23456), "1.235 Hz");
-  EXPECT_EQ(sea::apps::strf("%s", std::string(1000, 'x').c_str()).size(), 1000u);
-  EXPECT_EQ(sea::apps::strf("%s", ""), "");
+  EXPECT_EQ(sea::strf("0x%08x", 0xbeefu), "0x0000beef");
+  EXPECT_EQ(sea::strf("%.4g Hz", 1.23456), "1.235 Hz");
+  EXPECT_EQ(sea::strf("%s", std::string(1000, 'x').c_str()).size(), 1000u);
+  EXPECT_EQ(sea::strf("%s", ""), "");
 }
 
 TEST(UtcTimestamp, IsIso8601InUtc) {

@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "sea/design/observer.hpp"
-#include "sea/design/text.hpp"
 #include "sea/lti/discretize.hpp"
+#include "sea/lti/strf.hpp"
 
 namespace sea::design {
 namespace {

@@ -5,10 +5,10 @@
 #include <numbers>
 #include <vector>
 
-#include "sea/design/text.hpp"
 #include "sea/lti/discretize.hpp"
 #include "sea/lti/polynomial.hpp"
 #include "sea/lti/realization.hpp"
+#include "sea/lti/strf.hpp"
 
 namespace sea::design {
 namespace {

@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "sea/design/text.hpp"
 #include "sea/lti/polynomial.hpp"
 #include "sea/lti/realization.hpp"
+#include "sea/lti/strf.hpp"
 
 namespace sea::design {
 

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "sea/design/text.hpp"
 #include "sea/lti/polynomial.hpp"
+#include "sea/lti/strf.hpp"
 
 namespace sea::design {
 

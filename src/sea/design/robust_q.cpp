@@ -8,8 +8,8 @@
 #include <numbers>
 
 #include "sea/design/dob_filter.hpp"
-#include "sea/design/text.hpp"
 #include "sea/lti/polynomial.hpp"
+#include "sea/lti/strf.hpp"
 
 namespace sea::design {
 namespace {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <nlopt.hpp>
 
-#include "sea/design/text.hpp"
+#include "sea/lti/strf.hpp"
 
 namespace sea::design {
 namespace {

@@ -6,21 +6,10 @@
 
 #include "sea/device/crc.hpp"
 #include "sea/device/protocol.hpp"
+#include "sea/lti/strf.hpp"
 
 namespace sea::link {
 namespace {
-
-std::string hex32(uint32_t v) {
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "0x%08x", v);
-  return buf;
-}
-
-std::string hex8(uint8_t v) {
-  char buf[8];
-  std::snprintf(buf, sizeof buf, "0x%02x", v);
-  return buf;
-}
 
 // Writes every chunk and commits. Returns the device's ACKed hash, or the error of the step that failed.
 Result<uint32_t> write_and_commit(Session& session, std::span<const uint8_t> blob, std::size_t chunk,
@@ -87,8 +76,8 @@ Result<VerifiedSet> upload_blob(Session& session, std::span<const uint8_t> blob,
       if (corrupted) {
         if (attempt < attempts) continue;
         return fail(ErrorCode::kProtocol, "upload corrupted on " + session.port() +
-                                              ": the staged parameter bytes do not hash to " + hex32(host_hash) +
-                                              " after " + std::to_string(attempts) +
+                                              ": the staged parameter bytes do not hash to " +
+                                              strf("0x%08x", host_hash) + " after " + std::to_string(attempts) +
                                               " attempts (the device refused to commit them)");
       }
       if (e.code == ErrorCode::kNack &&
@@ -99,8 +88,8 @@ Result<VerifiedSet> upload_blob(Session& session, std::span<const uint8_t> blob,
     }
     if (*device_hash != host_hash) {
       retire_set(session);
-      return fail(ErrorCode::kProtocol, "the device acknowledged parameter hash " + hex32(*device_hash) +
-                                            ", the host computed " + hex32(host_hash));
+      return fail(ErrorCode::kProtocol, "the device acknowledged parameter hash " + strf("0x%08x", *device_hash) +
+                                            ", the host computed " + strf("0x%08x", host_hash));
     }
     committed = true;
   }
@@ -120,8 +109,9 @@ Result<VerifiedSet> upload_blob(Session& session, std::span<const uint8_t> blob,
       if (data->bytes[i] != blob[offset + i]) {
         retire_set(session);
         return fail(ErrorCode::kFault, "readback mismatch: byte " + std::to_string(offset + i) + " of " +
-                                           std::to_string(blob.size()) + " reads " + hex8(data->bytes[i]) +
-                                           " on the device, " + hex8(blob[offset + i]) + " was sent (set retired)");
+                                           std::to_string(blob.size()) + " reads " + strf("0x%02x", data->bytes[i]) +
+                                           " on the device, " + strf("0x%02x", blob[offset + i]) +
+                                           " was sent (set retired)");
       }
     }
   }

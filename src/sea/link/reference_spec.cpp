@@ -7,6 +7,8 @@
 #include <optional>
 #include <string_view>
 
+#include "sea/lti/strf.hpp"
+
 namespace sea::link {
 namespace {
 
@@ -19,12 +21,6 @@ std::optional<double> parse_number(std::string_view s) {
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (ec != std::errc() || ptr != s.data() + s.size()) return std::nullopt;
   return v;
-}
-
-std::string format_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
 }
 
 std::unexpected<Error> bad(const std::string& text, const std::string& why) {
@@ -159,18 +155,18 @@ Result<ReferenceTableFit> fit_reference_table(std::span<const double> t_s, std::
 }
 
 std::string describe(const device::ReferenceParams& p, const device::ReferenceTable& table) {
-  const std::string from = p.start_s > 0.0f ? " from " + format_number(static_cast<double>(p.start_s)) + " s" : "";
+  const std::string from = p.start_s > 0.0f ? " from " + strf("%g", static_cast<double>(p.start_s)) + " s" : "";
   switch (p.kind) {
     case device::ReferenceKind::kZero: return "zero";
     case device::ReferenceKind::kStep:
-      return "step " + format_number(static_cast<double>(p.amplitude)) + " at " +
-             format_number(static_cast<double>(p.start_s)) + " s";
+      return "step " + strf("%g", static_cast<double>(p.amplitude)) + " at " +
+             strf("%g", static_cast<double>(p.start_s)) + " s";
     case device::ReferenceKind::kSine:
-      return "sine " + format_number(static_cast<double>(p.amplitude)) + " at " +
-             format_number(static_cast<double>(p.frequency_hz)) + " Hz" + from;
+      return "sine " + strf("%g", static_cast<double>(p.amplitude)) + " at " +
+             strf("%g", static_cast<double>(p.frequency_hz)) + " Hz" + from;
     case device::ReferenceKind::kSquare:
-      return "square " + format_number(static_cast<double>(p.amplitude)) + " at " +
-             format_number(static_cast<double>(p.frequency_hz)) + " Hz" + from;
+      return "square " + strf("%g", static_cast<double>(p.amplitude)) + " at " +
+             strf("%g", static_cast<double>(p.frequency_hz)) + " Hz" + from;
     case device::ReferenceKind::kTable: return "table of " + std::to_string(table.count) + " points" + from;
   }
   return "unknown";

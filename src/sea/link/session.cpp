@@ -4,18 +4,13 @@
 #include <cstdio>
 
 #include "sea/device/controller.hpp"
+#include "sea/lti/strf.hpp"
 
 namespace sea::link {
 
 namespace {
 
 using device::MsgId;
-
-std::string hex32(uint32_t v) {
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "0x%08x", v);
-  return buf;
-}
 
 const char* limits_error_name(uint8_t d) {
   switch (static_cast<device::LimitsError>(d)) {
@@ -245,9 +240,9 @@ Result<device::InfoMsg> Session::handshake() {
   }
   if (info_.schema_hash != options_.schema_hash) {
     return fail(ErrorCode::kProtocol, "protocol mismatch on " + transport_->describe() + ": message schema hash " +
-                                          hex32(info_.schema_hash) + " on the device, " + hex32(options_.schema_hash) +
-                                          " on the host (protocol version " + std::to_string(info_.protocol_version) +
-                                          " on both; the builds differ)");
+                                          strf("0x%08x", info_.schema_hash) + " on the device, " +
+                                          strf("0x%08x", options_.schema_hash) + " on the host (protocol version " +
+                                          std::to_string(info_.protocol_version) + " on both; the builds differ)");
   }
   return info_;
 }

@@ -4,14 +4,10 @@
 #include <cstdio>
 #include <string>
 
+#include "sea/lti/strf.hpp"
+
 namespace sea::plant {
 namespace {
-
-std::string str(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 // Returns a message if v is not finite or below lo (or not above lo when strict).
 Result<void> check(const char* name, double v, double lo, bool strict) {
@@ -19,8 +15,8 @@ Result<void> check(const char* name, double v, double lo, bool strict) {
     return fail(ErrorCode::kInvalid, std::string(name) + " is not a finite number");
   }
   if (strict ? !(v > lo) : !(v >= lo)) {
-    return fail(ErrorCode::kInvalid,
-                std::string(name) + " is " + str(v) + ": expected a value " + (strict ? "> " : ">= ") + str(lo));
+    return fail(ErrorCode::kInvalid, std::string(name) + " is " + strf("%.6g", v) + ": expected a value " +
+                                         (strict ? "> " : ">= ") + strf("%.6g", lo));
   }
   return {};
 }
