@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
   sea::io::LogColumns cols;
   app.add_option("LOG.csv", log_path, "log with columns t, u, y (and seq) after `#` comment lines");
   app.add_option("-o,--output", output_path, "write the model here (model.json; written whole or not at all)");
-  app.add_option("--poles", poles, "number of poles n (1-4, default 2)")->check(CLI::Range(1, 4));
+  app.add_option("--poles", poles, "number of poles n (1-8, default 2)")->check(CLI::Range(1, 8));
   app.add_option("--zeros", zeros, "number of zeros m (0..n; m = n is a direct feedthrough, default 0)")
       ->check(CLI::Range(0, 4));
   app.add_option("--delay", delay, "input delay: 'auto' (search 0..--max-delay samples) or N samples (default auto)");

@@ -171,7 +171,7 @@ TEST_F(SeaIdentify, RejectsASequenceGap) {
 
 TEST_F(SeaIdentify, BadUsageExitsWithTwo) {
   const std::string path = write("ok.csv", kHeader + good_rows(500));
-  EXPECT_EQ(run("'" + path + "' --poles 7").code, 2);
+  EXPECT_EQ(run("'" + path + "' --poles 9").code, 2);
   EXPECT_EQ(run("'" + path + "' --delay soon").code, 2);
   EXPECT_EQ(run("'" + path + "' --orders 4").code, 2);
   EXPECT_EQ(run("--no-such-flag").code, 2);

@@ -258,7 +258,7 @@ TEST(FitOptions, RefusesEveryOutOfRangeOption) {
   const Dataset d = make_data(paper_plant(), u, 1e-3, 0, 0.0, 1);
   std::vector<FitOptions> bad(6);
   bad[0].poles = 0;
-  bad[1].poles = 5;
+  bad[1].poles = 9;  // kMaxPoles is 8
   bad[2].zeros = 3;  // more zeros than poles: improper (2 zeros, a feedthrough, is allowed)
   bad[3].delay_samples = -1;
   bad[4].max_delay_samples = -3;

@@ -57,7 +57,7 @@ TEST(OrderSelection, RejectsARangeOutsideTheSupportedOrders) {
   const Dataset est = paper_dataset(4, 2.0);
   EXPECT_EQ(select_order(est, nullptr, no_delay(), OrderRange{0, 2}).error().code, ErrorCode::kInvalidOptions);
   EXPECT_EQ(select_order(est, nullptr, no_delay(), OrderRange{3, 2}).error().code, ErrorCode::kInvalidOptions);
-  EXPECT_EQ(select_order(est, nullptr, no_delay(), OrderRange{1, 5}).error().code, ErrorCode::kInvalidOptions);
+  EXPECT_EQ(select_order(est, nullptr, no_delay(), OrderRange{1, 9}).error().code, ErrorCode::kInvalidOptions);
 }
 
 TEST(OrderSelection, SimulatesAFitOnOtherDataWithItsDelay) {

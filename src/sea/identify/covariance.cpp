@@ -49,6 +49,13 @@ Result<ParameterCovariance> parameter_covariance(const Eigen::MatrixXd& jtj, dou
   return out;
 }
 
+ParameterCovariance map_covariance(ParameterCovariance c, const Eigen::MatrixXd& t) {
+  c.covariance = t * c.covariance * t.transpose();
+  c.covariance = 0.5 * (c.covariance + c.covariance.transpose());
+  c.std = c.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
+  return c;
+}
+
 Result<ParameterCovariance> sandwich_covariance(const Eigen::MatrixXd& jac, const Eigen::VectorXd& e, int lags) {
   const Eigen::Index n = jac.rows();
   const Eigen::Index p = jac.cols();

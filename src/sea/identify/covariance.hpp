@@ -35,6 +35,10 @@ Result<ParameterCovariance> parameter_covariance(const Eigen::MatrixXd& jtj, dou
 // residuals, lags: L >= 0. Errors: those of parameter_covariance (it checks J^T J the same way).
 Result<ParameterCovariance> sandwich_covariance(const Eigen::MatrixXd& jac, const Eigen::VectorXd& e, int lags);
 
+// The covariance of theta = f(phi) from phi's by the delta method: T C T^T with T = d theta / d phi
+// (p x p); std follows, noise_std and reciprocal_condition (of phi's J^T J) stay.
+ParameterCovariance map_covariance(ParameterCovariance c, const Eigen::MatrixXd& t);
+
 // A lag window for sandwich_covariance(): twice the lag at which the residual autocorrelation first
 // falls inside +-bound, within [max_lag, 200] (the correlation length of the residuals, generously).
 int sandwich_lags(const Eigen::VectorXd& e, double bound, int max_lag);

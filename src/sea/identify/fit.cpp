@@ -28,6 +28,11 @@ namespace {
 // resonance the search could improve on.
 constexpr double kGlobalFitPercent = 90.0;
 constexpr double kResonantDamping = 0.3;
+// Above this many poles a lightly damped but good, converged fit gets no global stage as a check:
+// DIRECT in 5-8 dimensions costs seconds (a 6-pole fit of 40 000 samples: 7.6 s of 8.3) and, with
+// its budget of 100 evaluations per dimension, samples that space too thinly to beat an SRIVC start
+// that already fits. A poor fit still runs it (after the extra starts, see more_starts()).
+constexpr int kGlobalCheckMaxPoles = 4;
 
 double fit_percent(const Eigen::VectorXd& y, const Eigen::VectorXd& y_sim) {
   const double spread = (y.array() - y.mean()).matrix().norm();
@@ -150,14 +155,7 @@ class Fitter {
             "the instrumental-variable start had unstable poles; they were mirrored "
             "into the left half plane before the output-error fit");
       }
-      // 0.9 of the Nyquist frequency: inside the simulator's bound with room for the first steps.
-      Eigen::VectorXd theta0 = tf_to_theta(st, start->tf);
-      Eigen::VectorXd den(st.poles + 1);
-      den(0) = 1.0;
-      den.tail(st.poles) = theta0.segment(st.num_b(), st.poles);
-      den = limit_poles(den, 0.9 * std::numbers::pi / data_.sample_time_s);
-      theta0.segment(st.num_b(), st.poles) = den.tail(st.poles);
-      auto fit = fit_output_error(sim, data_.y, theta0, oe_options_);
+      auto fit = fit_output_error(sim, data_.y, start_theta(st, start->tf), oe_options_);
       if (fit)
         local = std::move(*fit);
       else
@@ -166,6 +164,12 @@ class Fitter {
       return std::unexpected(start.error());
     } else {
       local_error = start.error().message;
+    }
+
+    if (st.poles >= 3 && local_is_poor(local, st)) {
+      if (auto other = more_starts(sim, st)) {
+        if (!local || better(*other, *local)) local = std::move(*other);
+      }
     }
 
     std::string reason;
@@ -186,7 +190,7 @@ class Fitter {
           pinned && fp >= kGlobalFitPercent && options_.cost_to_beat && local->cost > *options_.cost_to_beat;
       if (pinned && !over_parametrized)
         reason = "a pole at the Nyquist bound (" + format_g(w_max) + " rad/s)";
-      else if (zeta < kResonantDamping && zeta >= GlobalOptions{}.min_damping)
+      else if (st.poles <= kGlobalCheckMaxPoles && zeta < kResonantDamping && zeta >= GlobalOptions{}.min_damping)
         reason = "lightly damped poles (zeta " + format_g(zeta) + ")";
       else if (fp < kGlobalFitPercent)
         reason = "a poor local fit (" + format_g(fp) + " %)";
@@ -238,6 +242,91 @@ class Fitter {
   }
 
  private:
+  // theta of a start model with its poles inside 0.9 of the Nyquist frequency (the simulator's bound
+  // with room for the first steps).
+  Eigen::VectorXd start_theta(const OeStructure& st, const lti::TransferFunction& g) const {
+    Eigen::VectorXd theta0 = tf_to_theta(st, g);
+    Eigen::VectorXd den(st.poles + 1);
+    den(0) = 1.0;
+    den.tail(st.poles) = theta0.segment(st.num_b(), st.poles);
+    den = limit_poles(den, 0.9 * std::numbers::pi / data_.sample_time_s);
+    theta0.segment(st.num_b(), st.poles) = den.tail(st.poles);
+    return theta0;
+  }
+
+  // A converged fit beats one that is not; otherwise the lower cost wins.
+  static bool better(const OeFitResult& a, const OeFitResult& b) {
+    if (a.converged != b.converged) return a.converged;
+    return a.cost < b.cost;
+  }
+
+  // The first start's fit is poor: missing, not converged, below kGlobalFitPercent, or a pole
+  // pressed against the Nyquist bound.
+  bool local_is_poor(const std::optional<OeFitResult>& local, const OeStructure& st) const {
+    if (!local || !local->converged) return true;
+    if (fit_percent(data_.y, local->y_sim) < kGlobalFitPercent) return true;
+    Eigen::VectorXd den(st.poles + 1);
+    den(0) = 1.0;
+    den.tail(st.poles) = local->theta.segment(st.num_b(), st.poles);
+    return lti::poly_roots(den).cwiseAbs().maxCoeff() > 0.99 * std::numbers::pi / data_.sample_time_s;
+  }
+
+  // The other starts of a higher-order structure whose first start fitted poorly (each refined by
+  // the output-error fit, the best kept, see better()):
+  //  - SRIVC with its first filter a decade below and above the default (the least-squares pass
+  //    that seeds the IV iterations, and so the basin they end in, depends on it);
+  //  - a spread of sections over the excited band: n/2 pole pairs at damping 0.2, log-spaced
+  //    between a fifth of the input's RMS frequency and three times it (within half the Nyquist
+  //    frequency), a real pole at the RMS frequency for odd n, and the numerator (with the level and
+  //    a free response, when estimated) by linear least squares for those poles.
+  std::optional<OeFitResult> more_starts(const OeSimulator& sim, const OeStructure& st) const {
+    std::optional<OeFitResult> best;
+    auto consider = [&](const Eigen::VectorXd& theta0) {
+      auto fit = fit_output_error(sim, data_.y, theta0, oe_options_);
+      if (fit && (!best || better(*fit, *best))) best = std::move(*fit);
+    };
+    const double w_rms = default_filter_cutoff_rad_s(data_);
+    for (const double f : {0.1, 10.0}) {
+      SrivcOptions so;
+      so.filter_cutoff_rad_s = f * w_rms;
+      auto start = srivc(data_, st.poles, std::min(st.zeros, st.poles - 1), st.delay_samples, so);
+      if (start) consider(start_theta(st, start->tf));
+    }
+    const double nyquist = std::numbers::pi / data_.sample_time_s;
+    const double w_hi = std::min(3.0 * w_rms, 0.5 * nyquist);
+    const double w_lo = std::min(w_rms / 5.0, 0.5 * w_hi);
+    const int pairs = st.poles / 2;
+    Eigen::VectorXd den = Eigen::VectorXd::Ones(1);
+    for (int k = 0; k < pairs; ++k) {
+      const double x = pairs > 1 ? static_cast<double>(k) / (pairs - 1) : 0.5;
+      const double w = w_lo * std::pow(w_hi / w_lo, x);
+      Eigen::VectorXd sec(3);
+      sec << 1.0, 2.0 * 0.2 * w, w * w;
+      den = lti::poly_mul(den, sec);
+    }
+    if (st.poles % 2 == 1) {
+      Eigen::VectorXd sec(2);
+      sec << 1.0, w_rms;
+      den = lti::poly_mul(den, sec);
+    }
+    Eigen::MatrixXd xtx;
+    Eigen::VectorXd xty;
+    if (sim.basis_normal_equations(den, data_.y, &xtx, &xty)) {
+      const Eigen::VectorXd sc = xtx.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+      const Eigen::LDLT<Eigen::MatrixXd> ldlt(sc.asDiagonal() * xtx * sc.asDiagonal());
+      if (ldlt.info() == Eigen::Success) {
+        const Eigen::VectorXd sol = sc.asDiagonal() * ldlt.solve(sc.asDiagonal() * xty);
+        const int nb = st.num_b();
+        Eigen::VectorXd theta0 = Eigen::VectorXd::Zero(st.num_parameters());
+        for (int j = 0; j < nb; ++j) theta0(j) = sol(nb - 1 - j);
+        theta0.segment(nb, st.poles) = den.tail(st.poles);
+        if (st.estimate_output_level) theta0(st.output_level_index()) = sol(nb);
+        if (sol.allFinite()) consider(theta0);
+      }
+    }
+    return best;
+  }
+
   const Dataset& data_;
   const FitOptions& options_;
   OeStructure base_;
@@ -539,7 +628,9 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
                          std::to_string(options.max_iterations) + ") before converging");
   }
   const int p_final = c.structure.num_parameters();
-  auto cov = parameter_covariance(c.fit.jtj, c.fit.ssr, data.size());
+  // In the search coordinates (sections.hpp), where J^T J is well conditioned, then mapped.
+  auto cov = parameter_covariance(c.fit.jtj_search, c.fit.ssr, data.size());
+  if (cov) cov = map_covariance(std::move(*cov), c.fit.search_jacobian);
   if (cov) {
     r.covariance = cov->covariance;
     r.std = cov->std;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sea/identify/covariance.hpp"
+#include "sea/identify/sections.hpp"
 #include "sea/lti/transfer_function.hpp"
 
 namespace sea::identify {
@@ -253,7 +254,10 @@ Result<IdentifyResult> identify(const Signals& estimation, const Signals* valida
     if (sim.simulate(r.fit.theta.data(), ys.data(), jr.data())) {
       const Eigen::VectorXd e = data.y - ys;
       const int lags = sandwich_lags(e, r.residuals.bound, options.residuals.max_lag);
-      auto sw = sandwich_covariance(Eigen::MatrixXd(jr), e, lags);
+      // In the search coordinates (sections.hpp), mapped back by the delta method.
+      const Eigen::MatrixXd t = search_jacobian(r.fit.structure, r.fit.theta);
+      auto sw = sandwich_covariance(Eigen::MatrixXd(jr) * t, e, lags);
+      if (sw) sw = map_covariance(std::move(*sw), t);
       if (sw) {
         r.fit.covariance = sw->covariance;
         r.fit.std = sw->std;

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <memory>
 
+#include "sea/identify/sections.hpp"
+
 namespace sea::identify {
 namespace {
 
@@ -20,6 +22,8 @@ namespace {
 // r, J^T J with exact derivatives. Evaluations without a Jacobian only need the cost: r~ = [0 ...
 // 0, |r|]. R is the symmetric square root Lambda^1/2 V^T D^-1 of the Jacobi-scaled J^T J = D^-1 V
 // Lambda V^T D^-1 (eigenvalues floored at 1e-14 of the largest, for a nearly singular J^T J).
+// The parameters Ceres moves are the search coordinates phi of sections.hpp (the den as a product of
+// sections); J^T J and J^T r are mapped to them by T = d theta / d phi: T^T J^T J T and T^T J^T r.
 class OutputErrorCost final : public ceres::CostFunction {
  public:
   OutputErrorCost(const OeSimulator* sim, const Eigen::VectorXd* y) : sim_(sim), y_(y) {
@@ -32,15 +36,23 @@ class OutputErrorCost final : public ceres::CostFunction {
     const int p = sim_->structure().num_parameters();
     const bool want_jac = jacobians != nullptr && jacobians[0] != nullptr;
     double ssr = 0.0;
+    const OeStructure& st = sim_->structure();
+    const Eigen::Map<const Eigen::VectorXd> phi(parameters[0], p);
+    Eigen::MatrixXd t;
+    const Eigen::VectorXd theta = search_to_theta(st, phi, want_jac ? &t : nullptr);
     if (!want_jac) {
-      if (!sim_->accumulate(parameters[0], *y_, &ssr, nullptr, nullptr)) return false;
+      if (!sim_->accumulate(theta.data(), *y_, &ssr, nullptr, nullptr)) return false;
       for (int i = 0; i < p; ++i) residuals[i] = 0.0;
       residuals[p] = std::sqrt(ssr);
       return true;
     }
     Eigen::MatrixXd jtj;
     Eigen::VectorXd jtr;
-    if (!sim_->accumulate(parameters[0], *y_, &ssr, &jtj, &jtr)) return false;
+    if (!sim_->accumulate(theta.data(), *y_, &ssr, &jtj, &jtr)) return false;
+    if (st.poles > 2) {
+      jtj = t.transpose() * jtj * t;
+      jtr = t.transpose() * jtr;
+    }
     Eigen::VectorXd d(p);  // Jacobi scaling
     for (int i = 0; i < p; ++i) d(i) = jtj(i, i) > 0.0 ? 1.0 / std::sqrt(jtj(i, i)) : 1.0;
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(d.asDiagonal() * jtj * d.asDiagonal());
@@ -74,17 +86,20 @@ Result<OeFitResult> fit_output_error(const OeSimulator& sim, const Eigen::Vector
   if (theta0.size() != p || !theta0.allFinite()) {
     return fail(ErrorCode::kDidNotConverge, "output-error fit: the start is not finite");
   }
-  Eigen::VectorXd theta = theta0;
   {
     double ssr = 0.0;
-    if (!sim.accumulate(theta.data(), y, &ssr, nullptr, nullptr)) {
+    if (!sim.accumulate(theta0.data(), y, &ssr, nullptr, nullptr)) {
       return fail(ErrorCode::kDidNotConverge, "output-error fit: the start has unstable poles");
     }
   }
+  const OeStructure& st = sim.structure();
+  auto phi0 = theta_to_search(st, theta0);
+  if (!phi0) return fail(ErrorCode::kDidNotConverge, "output-error fit: the start has unstable poles");
+  Eigen::VectorXd phi = *phi0;
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
-  problem.AddResidualBlock(new OutputErrorCost(&sim, &y), nullptr, theta.data());
+  problem.AddResidualBlock(new OutputErrorCost(&sim, &y), nullptr, phi.data());
 
   ceres::Solver::Options so;
   so.minimizer_type = ceres::TRUST_REGION;
@@ -99,11 +114,12 @@ Result<OeFitResult> fit_output_error(const OeSimulator& sim, const Eigen::Vector
   so.minimizer_progress_to_stdout = false;
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
-  if (summary.termination_type == ceres::FAILURE || !theta.allFinite()) {
+  if (summary.termination_type == ceres::FAILURE || !phi.allFinite()) {
     return fail(ErrorCode::kDidNotConverge, "output-error fit: " + summary.message);
   }
 
   OeFitResult out;
+  const Eigen::VectorXd theta = search_to_theta(st, phi, &out.search_jacobian);
   out.theta = theta;
   out.y_sim = sim.simulate(theta);
   Eigen::VectorXd jtr;
@@ -111,6 +127,7 @@ Result<OeFitResult> fit_output_error(const OeSimulator& sim, const Eigen::Vector
     return fail(ErrorCode::kDidNotConverge, "output-error fit: the result is not stable");
   }
   out.cost = 0.5 * out.ssr;
+  out.jtj_search = out.search_jacobian.transpose() * out.jtj * out.search_jacobian;
   out.iterations = static_cast<int>(summary.iterations.size()) - 1;
   out.converged = summary.termination_type == ceres::CONVERGENCE;
   return out;

@@ -3,11 +3,11 @@
 // simulation of oe_model.hpp; the whole record is ONE residual block of N residuals whose Jacobian
 // comes from the exact sensitivity simulation (analytic derivatives, not numeric differences), so
 // one evaluation costs one pass over the data with the discrete matrices computed once per
-// evaluation. Stable poles are enforced by rejection: a trial theta whose den is not Hurwitz makes
-// the evaluation fail, which Ceres treats as an unsuccessful step (it shrinks the trust region and
-// tries a shorter one), so every accepted iterate, and the result, is stable. The start must be
-// stable (callers stabilize it first). What it does not do: choose the start, the delay or the
-// structure (fit.hpp does).
+// evaluation. The search runs in the section coordinates of sections.hpp (well conditioned at 6-8
+// poles), converted to theta for every evaluation and for the result. Stable poles are enforced by rejection: a trial
+// theta whose den is not Hurwitz makes the evaluation fail, which Ceres treats as an unsuccessful step (it shrinks the
+// trust region and tries a shorter one), so every accepted iterate, and the result, is stable. The start must be stable
+// (callers stabilize it first). What it does not do: choose the start, the delay or the structure (fit.hpp does).
 #pragma once
 
 #include <Eigen/Dense>
@@ -28,9 +28,13 @@ struct OeFitOptions {
 struct OeFitResult {
   Eigen::VectorXd theta;
   Eigen::VectorXd y_sim;
-  Eigen::MatrixXd jtj;  // J^T J at theta (for the covariance)
-  double ssr = 0.0;     // sum of squared residuals
-  double cost = 0.0;    // ssr / 2
+  Eigen::MatrixXd jtj;  // J^T J at theta
+  // T = d theta / d phi at the result (sections.hpp; identity for n <= 2) and J^T J in phi, T^T J^T
+  // J T: the covariance is inverted from it and mapped back, cov_theta = T cov_phi T^T.
+  Eigen::MatrixXd search_jacobian;
+  Eigen::MatrixXd jtj_search;
+  double ssr = 0.0;   // sum of squared residuals
+  double cost = 0.0;  // ssr / 2
   int iterations = 0;
   bool converged = false;
 };

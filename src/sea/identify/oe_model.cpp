@@ -43,7 +43,7 @@ Discretization discretize(const double* a_ascending, int n, double t_s, bool sen
       m(r + n - 1, i) = -1.0;
     }
   }
-  const Eigen::MatrixXd e = lti::expm(m * t_s);
+  const Eigen::MatrixXd e = expm_balanced(m * t_s);
   Discretization d;
   d.ad = e.block(0, 0, n, n);
   d.bd = e.block(0, nz, n, 1);
@@ -55,6 +55,20 @@ Discretization discretize(const double* a_ascending, int n, double t_s, bool sen
     }
   }
   return d;
+}
+
+// x <- Ad x + v u for a compile-time order N (Ad row-major): the one state update of every loop
+// here (the state, its step response, the states of 1/A).
+template <int N>
+inline void advance(const std::array<double, N * N>& ad, const std::array<double, N>& v, double u,
+                    std::array<double, N>* x) {
+  std::array<double, N> xn;
+  for (int r = 0; r < N; ++r) {
+    double s = v[r] * u;
+    for (int c = 0; c < N; ++c) s += ad[r * N + c] * (*x)[c];
+    xn[r] = s;
+  }
+  *x = xn;
 }
 
 // The nuisance parameters of one evaluation: initial state and levels (see OeStructure).
@@ -102,13 +116,7 @@ bool run(const Discretization& disc, const double* b, int nb, const Nuisance& nu
       double yk = y_level + bn * uk;
       for (int j = 0; j < N; ++j) yk += cv[j] * x[j];
       sink(k, yk, nullptr);
-      Vec xn;
-      for (int r = 0; r < N; ++r) {
-        double s = bd[r] * uk;
-        for (int c = 0; c < N; ++c) s += ad[r * N + c] * x[c];
-        xn[r] = s;
-      }
-      x = xn;
+      advance<N>(ad, bd, uk, &x);
     }
     for (int r = 0; r < N; ++r) check += x[r];
     return std::isfinite(check);
@@ -167,34 +175,21 @@ bool run(const Discretization& disc, const double* b, int nb, const Nuisance& nu
       }
     }
     sink(k, yk, row.data());
+    // sens_i <- Ad sens_i + g_i u + F_i x (with x before its own update).
     for (int i = 0; i < N; ++i) {
-      Vec sn;
+      Vec fx;
       for (int r = 0; r < N; ++r) {
-        double s = g[i][r] * uk;
-        for (int c = 0; c < N; ++c) s += ad[r * N + c] * sens[i][c] + f[i][r * N + c] * x[c];
-        sn[r] = s;
+        double s = 0.0;
+        for (int c = 0; c < N; ++c) s += f[i][r * N + c] * x[c];
+        fx[r] = s;
       }
-      sens[i] = sn;
+      advance<N>(ad, g[i], uk, &sens[i]);
+      for (int r = 0; r < N; ++r) sens[i][r] += fx[r];
     }
-    if (nu.has_u_level) {
-      // d sens_i / d u_level is not needed: the rows above are exact because x, sens and the
-      // step state are all driven by the same shifted input, and the Jacobian is first order.
-      const double one = k >= delay ? 1.0 : 0.0;
-      Vec sn;
-      for (int r = 0; r < N; ++r) {
-        double s = bd[r] * one;
-        for (int c = 0; c < N; ++c) s += ad[r * N + c] * step[c];
-        sn[r] = s;
-      }
-      step = sn;
-    }
-    Vec xn;
-    for (int r = 0; r < N; ++r) {
-      double s = bd[r] * uk;
-      for (int c = 0; c < N; ++c) s += ad[r * N + c] * x[c];
-      xn[r] = s;
-    }
-    x = xn;
+    // d sens_i / d u_level is not needed: the rows above are exact because x, sens and the step
+    // state are all driven by the same shifted input, and the Jacobian is first order.
+    if (nu.has_u_level) advance<N>(ad, bd, k >= delay ? 1.0 : 0.0, &step);
+    advance<N>(ad, bd, uk, &x);
     if (with_x0) {
       Mat wn;
       for (int r = 0; r < N; ++r) {
@@ -222,7 +217,11 @@ bool run_any(int n, const Discretization& disc, const double* b, int nb, const N
     case 1: return run<1>(disc, b, nb, x0, u, delay, with_jac, sink);
     case 2: return run<2>(disc, b, nb, x0, u, delay, with_jac, sink);
     case 3: return run<3>(disc, b, nb, x0, u, delay, with_jac, sink);
-    default: return run<4>(disc, b, nb, x0, u, delay, with_jac, sink);
+    case 4: return run<4>(disc, b, nb, x0, u, delay, with_jac, sink);
+    case 5: return run<5>(disc, b, nb, x0, u, delay, with_jac, sink);
+    case 6: return run<6>(disc, b, nb, x0, u, delay, with_jac, sink);
+    case 7: return run<7>(disc, b, nb, x0, u, delay, with_jac, sink);
+    default: return run<8>(disc, b, nb, x0, u, delay, with_jac, sink);
   }
 }
 
@@ -239,14 +238,7 @@ void run_states(const Discretization& disc, const Eigen::VectorXd& u, int delay,
   const Eigen::Index len = u.size();
   for (Eigen::Index k = 0; k < len; ++k) {
     sink(k, x.data());
-    const double uk = k >= delay ? u[k - delay] : 0.0;
-    std::array<double, N> xn;
-    for (int r = 0; r < N; ++r) {
-      double s = bd[r] * uk;
-      for (int c = 0; c < N; ++c) s += ad[r * N + c] * x[c];
-      xn[r] = s;
-    }
-    x = xn;
+    advance<N>(ad, bd, k >= delay ? u[k - delay] : 0.0, &x);
   }
 }
 
@@ -256,19 +248,31 @@ void run_states_any(int n, const Discretization& disc, const Eigen::VectorXd& u,
     case 1: run_states<1>(disc, u, delay, sink); break;
     case 2: run_states<2>(disc, u, delay, sink); break;
     case 3: run_states<3>(disc, u, delay, sink); break;
-    default: run_states<4>(disc, u, delay, sink); break;
+    case 4: run_states<4>(disc, u, delay, sink); break;
+    case 5: run_states<5>(disc, u, delay, sink); break;
+    case 6: run_states<6>(disc, u, delay, sink); break;
+    case 7: run_states<7>(disc, u, delay, sink); break;
+    default: run_states<8>(disc, u, delay, sink); break;
   }
 }
 
-// Routh-Hurwitz for a monic den[0..n] = [1 a_{n-1} ... a_0], n <= 4.
+// Stability of a monic den[0..n] = [1 a_{n-1} ... a_0]: Routh-Hurwitz in closed form for n <= 4,
+// the roots beyond (every coefficient of a stable polynomial is positive, a cheap first screen).
 bool hurwitz(const double* den, int n) {
   for (int i = 1; i <= n; ++i) {
     if (!(den[i] > 0.0)) return false;  // also rejects NaN
   }
   if (n <= 2) return true;
   if (n == 3) return den[1] * den[2] > den[3];
-  const double a3 = den[1], a2 = den[2], a1 = den[3], a0 = den[4];
-  return a3 * a2 > a1 && a3 * a2 * a1 > a1 * a1 + a3 * a3 * a0;
+  if (n == 4) {
+    const double a3 = den[1], a2 = den[2], a1 = den[3], a0 = den[4];
+    return a3 * a2 > a1 && a3 * a2 * a1 > a1 * a1 + a3 * a3 * a0;
+  }
+  const Eigen::VectorXcd r = lti::poly_roots(Eigen::Map<const Eigen::VectorXd>(den, n + 1));
+  for (Eigen::Index i = 0; i < r.size(); ++i) {
+    if (!(r(i).real() < 0.0)) return false;
+  }
+  return true;
 }
 
 // Every root of the monic den[0..n] within the Nyquist frequency pi / T. The sampled data cannot
@@ -283,6 +287,46 @@ bool within_nyquist(const double* den, int n, double t_s) {
 }
 
 }  // namespace
+
+Eigen::MatrixXd expm_balanced(const Eigen::MatrixXd& m) {
+  const Eigen::Index n = m.rows();
+  assert(m.cols() == n);
+  // Osborne's iteration (as LAPACK's gebal): scale row and column i by a power of two until their
+  // off-diagonal 1-norms are within a factor 2 of each other. Powers of two keep the similarity
+  // exact; a zero row or column is left alone.
+  Eigen::VectorXd d = Eigen::VectorXd::Ones(n);
+  Eigen::MatrixXd b = m;
+  if (!b.allFinite()) return lti::expm(m);
+  for (int sweep = 0; sweep < 32; ++sweep) {
+    bool changed = false;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double c = b.col(i).cwiseAbs().sum() - std::abs(b(i, i));
+      const double r = b.row(i).cwiseAbs().sum() - std::abs(b(i, i));
+      if (c == 0.0 || r == 0.0) continue;
+      double f = 1.0;
+      double cc = c, rr = r;
+      while (cc < rr / 2.0) {
+        cc *= 2.0;
+        rr /= 2.0;
+        f *= 2.0;
+      }
+      while (cc >= rr * 2.0) {
+        cc /= 2.0;
+        rr *= 2.0;
+        f /= 2.0;
+      }
+      if ((cc + rr) < 0.95 * (c + r)) {
+        d(i) *= f;
+        b.col(i) *= f;
+        b.row(i) /= f;
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+  // b = D^-1 m D, so exp(m) = D exp(b) D^-1.
+  return d.asDiagonal() * lti::expm(b) * d.cwiseInverse().asDiagonal();
+}
 
 Eigen::VectorXd limit_poles(const Eigen::VectorXd& den_monic, double max_rad_s) {
   Eigen::VectorXcd r = lti::poly_roots(den_monic);
@@ -332,7 +376,7 @@ Eigen::VectorXd tf_to_theta(const OeStructure& s, const lti::TransferFunction& g
 
 bool is_stable(const Eigen::VectorXd& den) {
   const Eigen::Index n = den.size() - 1;
-  if (n <= 4) return hurwitz(den.data(), static_cast<int>(n));
+  if (n >= 1 && den(0) == 1.0) return hurwitz(den.data(), static_cast<int>(n));
   const Eigen::VectorXcd r = lti::poly_roots(den);
   for (Eigen::Index i = 0; i < r.size(); ++i) {
     if (!(r(i).real() < 0.0)) return false;
@@ -352,15 +396,15 @@ Eigen::VectorXd stabilize(const Eigen::VectorXd& den, double min_rate_rad_s) {
 
 OeSimulator::OeSimulator(const OeStructure& structure, const Eigen::VectorXd& u, double sample_time_s)
     : structure_(structure), u_(&u), sample_time_s_(sample_time_s) {
-  assert(structure_.poles >= 1 && structure_.poles <= 4);
+  assert(structure_.poles >= 1 && structure_.poles <= kMaxOrder);
   assert(structure_.zeros >= 0 && structure_.zeros <= structure_.poles);
   assert(sample_time_s_ > 0.0);
 }
 
 // Everything one evaluation needs from theta: stability, b ascending, x0, the discretization.
 struct OeSimulator::Prepared {
-  std::array<double, 5> b_asc{};
-  std::array<double, 4> a_asc{};
+  std::array<double, kMaxOrder + 1> b_asc{};
+  std::array<double, kMaxOrder> a_asc{};
   Nuisance nuisance;
   Discretization disc;
 };
@@ -368,12 +412,21 @@ struct OeSimulator::Prepared {
 bool OeSimulator::prepare(const double* theta, bool with_jac, Prepared* prep) const {
   const int n = structure_.poles;
   const int nb = structure_.num_b();
-  std::array<double, 5> den{};
+  std::array<double, kMaxOrder + 1> den{};
   den[0] = 1.0;
   for (int j = 0; j < n; ++j) den[static_cast<size_t>(1 + j)] = theta[nb + j];
-  if (!hurwitz(den.data(), n)) return false;
-  if (!within_nyquist(den.data(), n, sample_time_s_)) return false;
-  std::array<double, 4>& a_asc = prep->a_asc;
+  if (n <= 4) {
+    if (!hurwitz(den.data(), n) || !within_nyquist(den.data(), n, sample_time_s_)) return false;
+  } else {  // one root computation for both checks
+    for (int i = 1; i <= n; ++i) {
+      if (!(den[static_cast<size_t>(i)] > 0.0)) return false;
+    }
+    const Eigen::VectorXcd r = lti::poly_roots(Eigen::Map<const Eigen::VectorXd>(den.data(), n + 1));
+    for (Eigen::Index i = 0; i < r.size(); ++i) {
+      if (!(r(i).real() < 0.0) || !(std::abs(r(i)) <= std::numbers::pi / sample_time_s_)) return false;
+    }
+  }
+  std::array<double, kMaxOrder>& a_asc = prep->a_asc;
   for (int i = 0; i < n; ++i) a_asc[static_cast<size_t>(i)] = den[static_cast<size_t>(n - i)];
   for (int j = 0; j < nb; ++j) prep->b_asc[static_cast<size_t>(j)] = theta[nb - 1 - j];
   Nuisance& nu = prep->nuisance;
@@ -415,7 +468,7 @@ bool OeSimulator::accumulate(const double* theta, const Eigen::VectorXd& y, doub
   const int p = structure_.num_parameters();
   double sum = 0.0;
   // Upper triangle of J^T J accumulated in a fixed array (p <= kMaxP), mirrored at the end.
-  constexpr int kMaxP = 16;
+  constexpr int kMaxP = 3 * kMaxOrder + 3;
   std::array<double, kMaxP * kMaxP> h{};
   std::array<double, kMaxP> gr{};
   const double* yy = y.data();
@@ -461,7 +514,7 @@ Eigen::VectorXd OeSimulator::simulate(const Eigen::VectorXd& theta) const {
 namespace {
 Discretization discretize_den(const Eigen::VectorXd& den, double t_s) {
   const int n = static_cast<int>(den.size()) - 1;
-  std::array<double, 4> a_asc{};
+  std::array<double, kMaxOrder> a_asc{};
   for (int i = 0; i < n; ++i) a_asc[static_cast<size_t>(i)] = den(n - i) / den(0);
   return discretize(a_asc.data(), n, t_s, false);
 }
@@ -489,15 +542,15 @@ bool OeSimulator::basis_normal_equations(const Eigen::VectorXd& den, const Eigen
   // nuisance parameters: a constant column (y_level) and n columns spanning the free response
   // (the first row of Ad^k: every mode of the poles), so the least squares also absorbs the
   // output level and a start away from rest.
-  std::array<double, 4> a_asc{};
+  std::array<double, kMaxOrder> a_asc{};
   for (int i = 0; i < n; ++i) a_asc[static_cast<size_t>(i)] = den(n - i) / den(0);
-  constexpr int kW = 10;
+  constexpr int kW = 2 * kMaxOrder + 2;
   const int nl = structure_.estimate_output_level ? 1 : 0;
   const int nx = structure_.estimate_initial_state ? n : 0;
   const int nc = nb + nl + nx;
   std::array<double, kW * kW> h{};
   std::array<double, kW> g{};
-  std::array<double, 4> free_row{};  // first row of Ad^k
+  std::array<double, kMaxOrder> free_row{};  // first row of Ad^k
   free_row[0] = 1.0;
   const double* yy = y.data();
   const Eigen::VectorXd& u = *u_;
@@ -519,7 +572,7 @@ bool OeSimulator::basis_normal_equations(const Eigen::VectorXd& den, const Eigen
       }
     }
     if (nx) {
-      std::array<double, 4> next{};
+      std::array<double, kMaxOrder> next{};
       for (int c = 0; c < n; ++c) {
         for (int q = 0; q < n; ++q) next[static_cast<size_t>(c)] += free_row[static_cast<size_t>(q)] * disc.ad(q, c);
       }

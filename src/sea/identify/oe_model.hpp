@@ -8,7 +8,7 @@
 // exact Jacobian d y_sim / d theta: the sensitivities dx/da_i obey a continuous linear system
 // driven by the same held input, so discretizing the state together with its sensitivities by one
 // matrix exponential gives the derivative of the sampled simulation itself (not an approximation of
-// it). The loop is templated on n (1..4) and keeps everything in fixed-size arrays.
+// it). The loop is templated on n (1..8) and keeps everything in fixed-size arrays.
 // Levels: with estimate_output_level the model output is y_sim = C x + y_level (the output's level,
 // which a log rarely has at exactly zero); with estimate_input_level the system rested at the input
 // u_level before the record (u_level, not u[0], is its equilibrium: a log that starts with the
@@ -24,6 +24,9 @@
 #include "sea/lti/transfer_function.hpp"
 
 namespace sea::identify {
+
+// The highest order the simulator (and so the fit) handles.
+inline constexpr int kMaxOrder = 8;
 
 struct OeStructure {
   int poles = 2;
@@ -68,10 +71,15 @@ Eigen::VectorXd stabilize(const Eigen::VectorXd& den_monic, double min_rate_rad_
 // kept): a start for a simulator, which refuses poles beyond the Nyquist frequency.
 Eigen::VectorXd limit_poles(const Eigen::VectorXd& den_monic, double max_rad_s);
 
+// exp(m) of a diagonally balanced copy (Osborne's scaling by powers of two, exact), undone after:
+// a companion matrix at 8 poles and 1e3 rad/s has entries from 1 to 1e24, on which scaling and
+// squaring loses accuracy; balanced, its entries are all of the poles' size.
+Eigen::MatrixXd expm_balanced(const Eigen::MatrixXd& m);
+
 class OeSimulator {
  public:
   // u is NOT copied (a 60 000-sample copy per simulator costs more than a fit): it must outlive the
-  // simulator. sample_time_s > 0; 1 <= poles <= 4, 0 <= zeros <= poles (asserted).
+  // simulator. sample_time_s > 0; 1 <= poles <= kMaxOrder, 0 <= zeros <= poles (asserted).
   OeSimulator(const OeStructure& structure, const Eigen::VectorXd& u, double sample_time_s);
   OeSimulator(const OeStructure&, Eigen::VectorXd&&, double) = delete;  // no temporaries
 

@@ -17,7 +17,8 @@ namespace {
 
 // (s + lambda)^n, descending powers.
 Eigen::VectorXd binomial_den(int n, double lambda) {
-  std::array<double, 5> c{1.0, 0.0, 0.0, 0.0, 0.0};
+  std::array<double, kMaxOrder + 1> c{};
+  c[0] = 1.0;
   for (int k = 0; k < n; ++k) {  // multiply by (s + lambda)
     for (int i = k + 1; i >= 1; --i) {
       c[static_cast<size_t>(i)] += lambda * c[static_cast<size_t>(i - 1)];
@@ -29,9 +30,9 @@ Eigen::VectorXd binomial_den(int n, double lambda) {
 // Exact discretization of the state-variable filter 1/A(s) for a held input (phi, g0: ZOH) and for
 // a linearly interpolated one (g1 multiplies w_k, g2 the increment w_{k+1} - w_k: FOH).
 struct FilterMatrices {
-  std::array<double, 16> phi{};  // row-major n x n (stride 4)
-  std::array<double, 4> g0{}, g1{}, g2{};
-  std::array<double, 4> a{};  // a[i]: coefficient of s^i in A
+  std::array<double, kMaxOrder * kMaxOrder> phi{};  // row-major n x n (stride kMaxOrder)
+  std::array<double, kMaxOrder> g0{}, g1{}, g2{};
+  std::array<double, kMaxOrder> a{};  // a[i]: coefficient of s^i in A
 };
 
 FilterMatrices filter_matrices(const Eigen::VectorXd& den, double t) {
@@ -47,9 +48,9 @@ FilterMatrices filter_matrices(const Eigen::VectorXd& den, double t) {
   m(n, n + 1) = 1.0 / t;
   // exp of the (n+2) FOH block: its top-left (n+1) block is the ZOH exponential, so one expm gives
   // both.
-  const Eigen::MatrixXd e = lti::expm(m * t);
+  const Eigen::MatrixXd e = expm_balanced(m * t);
   for (int r = 0; r < n; ++r) {
-    for (int c = 0; c < n; ++c) f.phi[static_cast<size_t>(r * 4 + c)] = e(r, c);
+    for (int c = 0; c < n; ++c) f.phi[static_cast<size_t>(r * kMaxOrder + c)] = e(r, c);
     f.g0[static_cast<size_t>(r)] = e(r, n);
     f.g1[static_cast<size_t>(r)] = e(r, n);
     f.g2[static_cast<size_t>(r)] = e(r, n + 1);
@@ -62,7 +63,7 @@ inline void step_filter(const FilterMatrices& f, std::array<double, N>* z, doubl
   std::array<double, N> zn;
   for (int r = 0; r < N; ++r) {
     double s = zoh ? f.g0[r] * w : f.g1[r] * w + f.g2[r] * dw;
-    for (int c = 0; c < N; ++c) s += f.phi[r * 4 + c] * (*z)[c];
+    for (int c = 0; c < N; ++c) s += f.phi[r * kMaxOrder + c] * (*z)[c];
     zn[r] = s;
   }
   *z = zn;
@@ -84,7 +85,7 @@ Normal accumulate(const FilterMatrices& f, const Eigen::VectorXd& y, const Eigen
   const int p = N + m + 1;
   const bool iv = b_asc != nullptr;
   std::array<double, N> zy{}, zu{}, zx{}, xs{};
-  std::array<double, 8> phi{}, zeta{};
+  std::array<double, 2 * kMaxOrder> phi{}, zeta{};
   Eigen::MatrixXd lhs = Eigen::MatrixXd::Zero(p, p);
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(p);
   Eigen::VectorXd norm2 = Eigen::VectorXd::Zero(p);
@@ -100,7 +101,7 @@ Normal accumulate(const FilterMatrices& f, const Eigen::VectorXd& y, const Eigen
       for (int j = 0; j <= m; ++j) zeta[j] = phi[j];
       for (int j = 0; j < N; ++j) zeta[m + 1 + j] = -zx[N - 1 - j];
     }
-    const std::array<double, 8>& z = iv ? zeta : phi;
+    const std::array<double, 2 * kMaxOrder>& z = iv ? zeta : phi;
     for (int r = 0; r < p; ++r) {
       rhs(r) += z[r] * t;
       norm2(r) += phi[r] * phi[r];
@@ -127,7 +128,11 @@ Normal accumulate_n(int n, const FilterMatrices& f, const Eigen::VectorXd& y, co
     case 1: return accumulate<1>(f, y, u, delay, m, b_asc);
     case 2: return accumulate<2>(f, y, u, delay, m, b_asc);
     case 3: return accumulate<3>(f, y, u, delay, m, b_asc);
-    default: return accumulate<4>(f, y, u, delay, m, b_asc);
+    case 4: return accumulate<4>(f, y, u, delay, m, b_asc);
+    case 5: return accumulate<5>(f, y, u, delay, m, b_asc);
+    case 6: return accumulate<6>(f, y, u, delay, m, b_asc);
+    case 7: return accumulate<7>(f, y, u, delay, m, b_asc);
+    default: return accumulate<8>(f, y, u, delay, m, b_asc);
   }
 }
 
@@ -169,7 +174,7 @@ Eigen::VectorXd den_of(const Eigen::VectorXd& theta, int n, int m) {
 }
 
 std::optional<Error> check_sizes(const Dataset& data, int poles, int zeros, int delay) {
-  assert(poles >= 1 && poles <= 4 && zeros >= 0 && zeros < poles && delay >= 0);
+  assert(poles >= 1 && poles <= kMaxOrder && zeros >= 0 && zeros < poles && delay >= 0);
   assert(data.u.size() == data.y.size() && data.sample_time_s > 0.0);
   const Eigen::Index need = 10 * static_cast<Eigen::Index>(poles + zeros + 1);
   if (data.size() - delay < need) {
@@ -205,28 +210,28 @@ double default_filter_cutoff_rad_s(const Dataset& data) {
 Eigen::MatrixXd state_variable_filter(const Eigen::VectorXd& w, const Eigen::VectorXd& den, double sample_time_s,
                                       bool zoh) {
   const int n = static_cast<int>(den.size()) - 1;
-  assert(n >= 1 && n <= 4 && den(0) == 1.0);
+  assert(n >= 1 && n <= kMaxOrder && den(0) == 1.0);
   const int size = zoh ? n + 1 : n + 2;
   Eigen::MatrixXd m = Eigen::MatrixXd::Zero(size, size);
   for (int i = 0; i + 1 < n; ++i) m(i, i + 1) = 1.0;
-  std::array<double, 4> a{};  // a[i]: coefficient of s^i
+  std::array<double, kMaxOrder> a{};  // a[i]: coefficient of s^i
   for (int i = 0; i < n; ++i) {
     a[static_cast<size_t>(i)] = den(n - i);
     m(n - 1, i) = -den(n - i);
   }
   m(n - 1, n) = 1.0;
   if (!zoh) m(n, n + 1) = 1.0 / sample_time_s;
-  const Eigen::MatrixXd e = lti::expm(m * sample_time_s);
-  std::array<double, 16> phi{};
-  std::array<double, 4> g1{}, g2{};
+  const Eigen::MatrixXd e = expm_balanced(m * sample_time_s);
+  std::array<double, kMaxOrder * kMaxOrder> phi{};
+  std::array<double, kMaxOrder> g1{}, g2{};
   for (int r = 0; r < n; ++r) {
-    for (int c = 0; c < n; ++c) phi[static_cast<size_t>(r * 4 + c)] = e(r, c);
+    for (int c = 0; c < n; ++c) phi[static_cast<size_t>(r * kMaxOrder + c)] = e(r, c);
     g1[static_cast<size_t>(r)] = e(r, n);
     g2[static_cast<size_t>(r)] = zoh ? 0.0 : e(r, n + 1);
   }
   const Eigen::Index len = w.size();
   Eigen::MatrixXd out(len, n + 1);
-  std::array<double, 4> x{};
+  std::array<double, kMaxOrder> x{};
   for (Eigen::Index k = 0; k < len; ++k) {
     const double wk = w(k);
     double top = wk;
@@ -236,10 +241,10 @@ Eigen::MatrixXd state_variable_filter(const Eigen::VectorXd& w, const Eigen::Vec
     }
     out(k, n) = top;
     const double dw = k + 1 < len ? w(k + 1) - wk : 0.0;
-    std::array<double, 4> xn{};
+    std::array<double, kMaxOrder> xn{};
     for (int r = 0; r < n; ++r) {
       double s = g1[static_cast<size_t>(r)] * wk + g2[static_cast<size_t>(r)] * dw;
-      for (int c = 0; c < n; ++c) s += phi[static_cast<size_t>(r * 4 + c)] * x[static_cast<size_t>(c)];
+      for (int c = 0; c < n; ++c) s += phi[static_cast<size_t>(r * kMaxOrder + c)] * x[static_cast<size_t>(c)];
       xn[static_cast<size_t>(r)] = s;
     }
     x = xn;
@@ -272,7 +277,7 @@ Result<SrivcResult> srivc(const Dataset& data, int poles, int zeros, int delay_s
       theta.segment(m + 1, n) = den.tail(n);
       result.stabilized = true;
     }
-    std::array<double, 4> b_asc{};
+    std::array<double, kMaxOrder + 1> b_asc{};
     for (int j = 0; j <= m; ++j) b_asc[static_cast<size_t>(j)] = theta(m - j);
     auto iv = solve_normal(accumulate_n(n, filter_matrices(den, t), data.y, data.u, delay_samples, m, b_asc.data()));
     if (!iv) break;  // keep the last good estimate
@@ -317,7 +322,7 @@ Result<int> estimate_delay_svf(const Dataset& data, int poles, int zeros, int ma
   // uf_l(k-d).
   Eigen::MatrixXd ytu = Eigen::MatrixXd::Zero(n + 1, (m + 1) * lags);
   Eigen::MatrixXd utu = Eigen::MatrixXd::Zero((m + 1) * (m + 1), lags);
-  std::array<double, 5> yrow{};
+  std::array<double, kMaxOrder + 1> yrow{};
   auto run = [&]<int N>() {
     std::array<double, N> zz{};
     for (Eigen::Index k = 0; k < len; ++k) {
@@ -349,7 +354,11 @@ Result<int> estimate_delay_svf(const Dataset& data, int poles, int zeros, int ma
     case 1: run.template operator()<1>(); break;
     case 2: run.template operator()<2>(); break;
     case 3: run.template operator()<3>(); break;
-    default: run.template operator()<4>(); break;
+    case 4: run.template operator()<4>(); break;
+    case 5: run.template operator()<5>(); break;
+    case 6: run.template operator()<6>(); break;
+    case 7: run.template operator()<7>(); break;
+    default: run.template operator()<8>(); break;
   }
 
   int best = 0;
