@@ -66,27 +66,28 @@ TEST(Sections, JacobianMatchesCentralDifferences) {
 
 TEST(Sections, SearchCoordinatesKeepTheNumeratorAndNuisanceAndMapTheDen) {
   OeStructure s;
-  s.poles = 4;
+  s.poles = 5;
   s.zeros = 1;
   s.estimate_output_level = true;
   using C = std::complex<double>;
-  const Eigen::VectorXd den = from_roots({C(-1.0, 5.0), C(-1.0, -5.0), C(-2.0, 0.0), C(-7.0, 0.0)});
+  const Eigen::VectorXd den = from_roots({C(-1.0, 5.0), C(-1.0, -5.0), C(-2.0, 0.0), C(-7.0, 0.0), C(-9.0, 0.0)});
   Eigen::VectorXd theta(s.num_parameters());
-  theta << 3.0, 4.0, den.tail(4), 0.25;
+  theta << 3.0, 4.0, den.tail(5), 0.25;
   const auto phi = theta_to_search(s, theta);
   ASSERT_TRUE(phi.has_value());
   EXPECT_EQ((*phi)(0), 3.0);
   EXPECT_EQ((*phi)(1), 4.0);
-  EXPECT_EQ((*phi)(6), 0.25);
+  EXPECT_EQ((*phi)(7), 0.25);
   Eigen::MatrixXd t;
   const Eigen::VectorXd back = search_to_theta(s, *phi, &t);
   EXPECT_LT((back - theta).cwiseAbs().maxCoeff(), 1e-10 * theta.cwiseAbs().maxCoeff());
   EXPECT_EQ(t(0, 0), 1.0);
-  EXPECT_EQ(t(6, 6), 1.0);
-  EXPECT_EQ(t.block(2, 0, 4, 2).cwiseAbs().maxCoeff(), 0.0);
-  // n <= 2: the sections are the polynomial itself.
+  EXPECT_EQ(t(7, 7), 1.0);
+  EXPECT_EQ(t.block(2, 0, 5, 2).cwiseAbs().maxCoeff(), 0.0);
+  // Below kSectionsFromPoles the search runs in theta itself.
   OeStructure s2;
-  const Eigen::Vector3d th2(1.0, 2.0, 3.0);
+  s2.poles = kSectionsFromPoles - 1;
+  const Eigen::VectorXd th2 = Eigen::VectorXd::LinSpaced(s2.num_parameters(), 1.0, 2.0);
   EXPECT_EQ(*theta_to_search(s2, th2), th2);
   EXPECT_TRUE(search_jacobian(s2, th2).isIdentity(0.0));
 }
@@ -94,19 +95,20 @@ TEST(Sections, SearchCoordinatesKeepTheNumeratorAndNuisanceAndMapTheDen) {
 TEST(Sections, DeltaMethodCovarianceEqualsTheDirectOneWhenBothAreWellConditioned) {
   // J in theta and in phi = J T: sigma^2 (J^T J)^-1 == T sigma^2 (T^T J^T J T)^-1 T^T.
   OeStructure s;
-  s.poles = 3;
+  s.poles = 5;
   using C = std::complex<double>;
-  const Eigen::VectorXd den = from_roots({C(-1.0, 3.0), C(-1.0, -3.0), C(-4.0, 0.0)});
-  Eigen::VectorXd theta(4);
-  theta << 2.0, den.tail(3);
+  const Eigen::VectorXd den = from_roots({C(-1.0, 3.0), C(-1.0, -3.0), C(-4.0, 0.0), C(-0.5, 1.0), C(-0.5, -1.0)});
+  Eigen::VectorXd theta(6);
+  theta << 2.0, den.tail(5);
   const Eigen::MatrixXd t = search_jacobian(s, theta);
-  Eigen::MatrixXd j(200, 4);
-  for (int k = 0; k < 200; ++k) {
-    for (int c = 0; c < 4; ++c) j(k, c) = std::sin(0.05 * (k + 1) * (c + 1)) + 0.1 * c;
+  EXPECT_FALSE(t.isIdentity(0.0));
+  Eigen::MatrixXd j(400, 6);
+  for (int k = 0; k < 400; ++k) {
+    for (int c = 0; c < 6; ++c) j(k, c) = std::sin(0.031 * (k + 1) * (c + 1) + 0.3 * c);
   }
-  const auto direct = parameter_covariance(j.transpose() * j, 3.0, 200);
+  const auto direct = parameter_covariance(j.transpose() * j, 3.0, 400);
   const Eigen::MatrixXd jp = j * t;
-  auto mapped = parameter_covariance(jp.transpose() * jp, 3.0, 200);
+  auto mapped = parameter_covariance(jp.transpose() * jp, 3.0, 400);
   ASSERT_TRUE(direct.has_value() && mapped.has_value());
   const ParameterCovariance m = map_covariance(*mapped, t);
   EXPECT_LT((m.covariance - direct->covariance).cwiseAbs().maxCoeff(), 1e-8 * direct->covariance.cwiseAbs().maxCoeff());

@@ -254,17 +254,18 @@ class Fitter {
     return theta0;
   }
 
-  // A converged fit beats one that is not; otherwise the lower cost wins.
-  static bool better(const OeFitResult& a, const OeFitResult& b) {
-    if (a.converged != b.converged) return a.converged;
-    return a.cost < b.cost;
-  }
+  // The lower cost wins, converged or not: a start that stopped at the iteration limit below
+  // another's optimum is the better basin (and a fit that did not converge gets the global stage).
+  static bool better(const OeFitResult& a, const OeFitResult& b) { return a.cost < b.cost; }
 
   // The first start's fit is poor: missing, not converged, below kGlobalFitPercent, or a pole
   // pressed against the Nyquist bound.
   bool local_is_poor(const std::optional<OeFitResult>& local, const OeStructure& st) const {
     if (!local || !local->converged) return true;
     if (fit_percent(data_.y, local->y_sim) < kGlobalFitPercent) return true;
+    // A pole pinned at the bound on a good fit above the caller's bar is an over-parametrized
+    // structure (as for the global stage below): more starts cannot bring it below the bar.
+    if (options_.cost_to_beat && local->cost > *options_.cost_to_beat) return false;
     Eigen::VectorXd den(st.poles + 1);
     den(0) = 1.0;
     den.tail(st.poles) = local->theta.segment(st.num_b(), st.poles);

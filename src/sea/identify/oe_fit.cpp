@@ -49,7 +49,7 @@ class OutputErrorCost final : public ceres::CostFunction {
     Eigen::MatrixXd jtj;
     Eigen::VectorXd jtr;
     if (!sim_->accumulate(theta.data(), *y_, &ssr, &jtj, &jtr)) return false;
-    if (st.poles > 2) {
+    if (uses_sections(st)) {
       jtj = t.transpose() * jtj * t;
       jtr = t.transpose() * jtr;
     }

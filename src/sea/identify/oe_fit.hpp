@@ -29,7 +29,7 @@ struct OeFitResult {
   Eigen::VectorXd theta;
   Eigen::VectorXd y_sim;
   Eigen::MatrixXd jtj;  // J^T J at theta
-  // T = d theta / d phi at the result (sections.hpp; identity for n <= 2) and J^T J in phi, T^T J^T
+  // T = d theta / d phi at the result (sections.hpp; identity below kSectionsFromPoles) and J^T J in phi, T^T J^T
   // J T: the covariance is inverted from it and mapped back, cov_theta = T cov_phi T^T.
   Eigen::MatrixXd search_jacobian;
   Eigen::MatrixXd jtj_search;

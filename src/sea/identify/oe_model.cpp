@@ -43,7 +43,7 @@ Discretization discretize(const double* a_ascending, int n, double t_s, bool sen
       m(r + n - 1, i) = -1.0;
     }
   }
-  const Eigen::MatrixXd e = expm_balanced(m * t_s);
+  const Eigen::MatrixXd e = expm_balanced(m * t_s, n);
   Discretization d;
   d.ad = e.block(0, 0, n, n);
   d.bd = e.block(0, nz, n, 1);
@@ -288,7 +288,8 @@ bool within_nyquist(const double* den, int n, double t_s) {
 
 }  // namespace
 
-Eigen::MatrixXd expm_balanced(const Eigen::MatrixXd& m) {
+Eigen::MatrixXd expm_balanced(const Eigen::MatrixXd& m, int order) {
+  if (order <= kBalanceAboveOrder) return lti::expm(m);
   const Eigen::Index n = m.rows();
   assert(m.cols() == n);
   // Osborne's iteration (as LAPACK's gebal): scale row and column i by a power of two until their

@@ -73,8 +73,11 @@ Eigen::VectorXd limit_poles(const Eigen::VectorXd& den_monic, double max_rad_s);
 
 // exp(m) of a diagonally balanced copy (Osborne's scaling by powers of two, exact), undone after:
 // a companion matrix at 8 poles and 1e3 rad/s has entries from 1 to 1e24, on which scaling and
-// squaring loses accuracy; balanced, its entries are all of the poles' size.
-Eigen::MatrixXd expm_balanced(const Eigen::MatrixXd& m);
+// squaring loses accuracy; balanced, its entries are all of the poles' size. `order` is the
+// companion's n: up to kBalanceAboveOrder the plain expm is used (accurate there, and the balancing
+// cost ~20 % of an --orders 1:4 run, which evaluates thousands of exponentials).
+inline constexpr int kBalanceAboveOrder = 4;
+Eigen::MatrixXd expm_balanced(const Eigen::MatrixXd& m, int order);
 
 class OeSimulator {
  public:

@@ -99,7 +99,7 @@ std::optional<Eigen::VectorXd> den_to_sections(const Eigen::VectorXd& den) {
 }
 
 std::optional<Eigen::VectorXd> theta_to_search(const OeStructure& s, const Eigen::VectorXd& theta) {
-  if (s.poles <= 2) return theta;
+  if (!uses_sections(s)) return theta;
   Eigen::VectorXd den(s.poles + 1);
   den(0) = 1.0;
   den.tail(s.poles) = theta.segment(s.num_b(), s.poles);
@@ -112,7 +112,7 @@ std::optional<Eigen::VectorXd> theta_to_search(const OeStructure& s, const Eigen
 
 Eigen::VectorXd search_to_theta(const OeStructure& s, const Eigen::VectorXd& phi, Eigen::MatrixXd* t) {
   const int p = static_cast<int>(phi.size());
-  if (s.poles <= 2) {
+  if (!uses_sections(s)) {
     if (t != nullptr) t->setIdentity(p, p);
     return phi;
   }

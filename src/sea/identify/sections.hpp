@@ -6,10 +6,12 @@
 // poles the polynomial coefficients are nearly collinear directions of the cost (a root moves by
 // 1e-3 of its size when a_0 moves by 1e-12 of its), so a Gauss-Newton step in them is ill-posed
 // and J^T J's reciprocal condition falls below what a covariance can be inverted from; each
-// section's pair moves its two poles alone. For n <= 2 the sections are the polynomial itself (phi
-// = theta). Results, model.json and the covariance stay polynomial: the covariance is computed in
-// phi and mapped by the delta method, cov_theta = T cov_phi T^T with T = d theta / d phi (exact for
-// this linearization, and well defined where T is invertible, i.e. no two sections share a pole).
+// section's pair moves its two poles alone. The search uses them from kSectionsFromPoles poles on;
+// below, phi = theta: at 3-4 poles the polynomial search reaches the same optima, and in sections an
+// over-parametrized structure (a pole-zero pair cancelling on second-order data) wandered longer
+// (--orders 1:4 on 60 000 samples: 3.9 s instead of 2.6 s CPU). Results, model.json and the covariance stay polynomial:
+// the covariance is computed in phi and mapped by the delta method, cov_theta = T cov_phi T^T with T = d theta / d phi
+// (exact for this linearization, and well defined where T is invertible, i.e. no two sections share a pole).
 #pragma once
 
 #include <Eigen/Dense>
@@ -18,6 +20,9 @@
 #include "sea/identify/oe_model.hpp"
 
 namespace sea::identify {
+
+inline constexpr int kSectionsFromPoles = 5;
+inline bool uses_sections(const OeStructure& s) { return s.poles >= kSectionsFromPoles; }
 
 // Monic den [1 a_{n-1} .. a_0] from the section coefficients c (n values, the layout above); with
 // jacobian != nullptr also d [a_{n-1} .. a_0] / d c (n x n).
@@ -33,7 +38,7 @@ std::optional<Eigen::VectorXd> den_to_sections(const Eigen::VectorXd& den_monic)
 std::optional<Eigen::VectorXd> theta_to_search(const OeStructure& s, const Eigen::VectorXd& theta);
 Eigen::VectorXd search_to_theta(const OeStructure& s, const Eigen::VectorXd& phi, Eigen::MatrixXd* t = nullptr);
 
-// T = d theta / d phi at theta (identity for n <= 2 or an unstable den).
+// T = d theta / d phi at theta (identity below kSectionsFromPoles or for an unstable den).
 Eigen::MatrixXd search_jacobian(const OeStructure& s, const Eigen::VectorXd& theta);
 
 }  // namespace sea::identify

@@ -48,7 +48,7 @@ FilterMatrices filter_matrices(const Eigen::VectorXd& den, double t) {
   m(n, n + 1) = 1.0 / t;
   // exp of the (n+2) FOH block: its top-left (n+1) block is the ZOH exponential, so one expm gives
   // both.
-  const Eigen::MatrixXd e = expm_balanced(m * t);
+  const Eigen::MatrixXd e = expm_balanced(m * t, n);
   for (int r = 0; r < n; ++r) {
     for (int c = 0; c < n; ++c) f.phi[static_cast<size_t>(r * kMaxOrder + c)] = e(r, c);
     f.g0[static_cast<size_t>(r)] = e(r, n);
@@ -221,7 +221,7 @@ Eigen::MatrixXd state_variable_filter(const Eigen::VectorXd& w, const Eigen::Vec
   }
   m(n - 1, n) = 1.0;
   if (!zoh) m(n, n + 1) = 1.0 / sample_time_s;
-  const Eigen::MatrixXd e = expm_balanced(m * sample_time_s);
+  const Eigen::MatrixXd e = expm_balanced(m * sample_time_s, n);
   std::array<double, kMaxOrder * kMaxOrder> phi{};
   std::array<double, kMaxOrder> g1{}, g2{};
   for (int r = 0; r < n; ++r) {
