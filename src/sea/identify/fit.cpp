@@ -261,11 +261,14 @@ class Fitter {
   // The first start's fit is poor: missing, not converged, below kGlobalFitPercent, or a pole
   // pressed against the Nyquist bound.
   bool local_is_poor(const std::optional<OeFitResult>& local, const OeStructure& st) const {
-    if (!local || !local->converged) return true;
-    if (fit_percent(data_.y, local->y_sim) < kGlobalFitPercent) return true;
-    // A pole pinned at the bound on a good fit above the caller's bar is an over-parametrized
-    // structure (as for the global stage below): more starts cannot bring it below the bar.
+    if (!local) return true;
+    // Above the caller's bar (cost_to_beat: select_order's BIC tie with the best structure so far)
+    // no extra starts, as the delay search takes no second starts there: on --orders 1:4 the
+    // over-parametrized 3- and 4-pole structures stop at the iteration limit and paid ~0.6 s of
+    // 2.6 s for starts that stayed above it.
     if (options_.cost_to_beat && local->cost > *options_.cost_to_beat) return false;
+    if (!local->converged) return true;
+    if (fit_percent(data_.y, local->y_sim) < kGlobalFitPercent) return true;
     Eigen::VectorXd den(st.poles + 1);
     den(0) = 1.0;
     den.tail(st.poles) = local->theta.segment(st.num_b(), st.poles);

@@ -17,13 +17,14 @@
 // neighbours are no better (delay_costs is the table). Levels (y_level, u_level) and the initial state are
 // parameters of the same fit (oe_model.hpp); with auto_initial_state the initial state is estimated
 // when the data ask for it: when adding it lowers BIC (the log does not start at rest).
-// Model: G(s) = (b_m s^m + ... + b_0) / (s^n + a_{n-1} s^{n-1} + ... + a_0), den monic, m <= n, n <=
-// 8 (the search runs over the den as a product of second-order sections, sections.hpp; for n >= 3 a
-// poor first fit gets more starts: SRIVC with other filters and sections spread over the excited
-// band, the best converged one kept, before the global stage); theta = [b_m ... b_0, a_{n-1} ... a_0] followed by the
-// initial state x0 (n values, controllable canonical coordinates of lti::controllable_canonical) when it is estimated.
-// The result is always stable. What it does not do: data checks, offsets, metrics beyond the cost, residual tests (see
-// preprocess.hpp, metrics.hpp, residual_tests.hpp); it never prints.
+// Model: G(s) = (b_m s^m + ... + b_0) / (s^n + a_{n-1} s^{n-1} + ... + a_0), den monic, m <= n, n <= 8.
+// From 5 poles on the search runs over the den as a product of second-order sections (sections.hpp).
+// For n >= 3 a poor first fit gets more starts (SRIVC with other filters, sections spread over the
+// excited band; the lowest cost kept) before the global stage. theta = [b_m ... b_0, a_{n-1} ... a_0]
+// followed by the initial state x0 (n values, controllable canonical coordinates of
+// lti::controllable_canonical) when it is estimated. The result is always stable. What it does not
+// do: data checks, offsets, metrics beyond the cost, residual tests (see preprocess.hpp, metrics.hpp,
+// residual_tests.hpp); it never prints.
 #pragma once
 
 #include <Eigen/Dense>

@@ -1,5 +1,6 @@
 #include "sea/identify/oe_model.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cassert>
 #include <cmath>
@@ -175,16 +176,15 @@ bool run(const Discretization& disc, const double* b, int nb, const Nuisance& nu
       }
     }
     sink(k, yk, row.data());
-    // sens_i <- Ad sens_i + g_i u + F_i x (with x before its own update).
+    // sens_i <- Ad sens_i + g_i u + F_i x (with x before its own update), fused in one pass.
     for (int i = 0; i < N; ++i) {
-      Vec fx;
+      Vec sn;
       for (int r = 0; r < N; ++r) {
-        double s = 0.0;
-        for (int c = 0; c < N; ++c) s += f[i][r * N + c] * x[c];
-        fx[r] = s;
+        double s = g[i][r] * uk;
+        for (int c = 0; c < N; ++c) s += ad[r * N + c] * sens[i][c] + f[i][r * N + c] * x[c];
+        sn[r] = s;
       }
-      advance<N>(ad, g[i], uk, &sens[i]);
-      for (int r = 0; r < N; ++r) sens[i][r] += fx[r];
+      sens[i] = sn;
     }
     // d sens_i / d u_level is not needed: the rows above are exact because x, sens and the step
     // state are all driven by the same shifted input, and the Jacobian is first order.
@@ -468,10 +468,14 @@ bool OeSimulator::accumulate(const double* theta, const Eigen::VectorXd& y, doub
   if (!prepare(theta, with_jac, &prep)) return false;
   const int p = structure_.num_parameters();
   double sum = 0.0;
-  // Upper triangle of J^T J accumulated in a fixed array (p <= kMaxP), mirrored at the end.
+  // Upper triangle of J^T J accumulated in a fixed array (p <= kMaxP) with stride p (only the p x p
+  // corner is cleared and touched: at 3 kMaxOrder + 3 = 27 a full clear cost ~5 % of a fit),
+  // mirrored at the end.
   constexpr int kMaxP = 3 * kMaxOrder + 3;
-  std::array<double, kMaxP * kMaxP> h{};
-  std::array<double, kMaxP> gr{};
+  std::array<double, kMaxP * kMaxP> h;
+  std::array<double, kMaxP> gr;
+  std::fill_n(h.begin(), p * p, 0.0);
+  std::fill_n(gr.begin(), p, 0.0);
   const double* yy = y.data();
   auto sink = [&](Eigen::Index k, double yk, const double* row) {
     const double r = yk - yy[k];
@@ -480,7 +484,7 @@ bool OeSimulator::accumulate(const double* theta, const Eigen::VectorXd& y, doub
       for (int i = 0; i < p; ++i) {
         const double ri = row[i];
         gr[static_cast<size_t>(i)] += ri * r;
-        for (int j = i; j < p; ++j) h[static_cast<size_t>(i * kMaxP + j)] += ri * row[j];
+        for (int j = i; j < p; ++j) h[static_cast<size_t>(i * p + j)] += ri * row[j];
       }
     }
   };
@@ -496,8 +500,8 @@ bool OeSimulator::accumulate(const double* theta, const Eigen::VectorXd& y, doub
     for (int i = 0; i < p; ++i) {
       (*jtr)(i) = gr[static_cast<size_t>(i)];
       for (int j = i; j < p; ++j) {
-        (*jtj)(i, j) = h[static_cast<size_t>(i * kMaxP + j)];
-        (*jtj)(j, i) = h[static_cast<size_t>(i * kMaxP + j)];
+        (*jtj)(i, j) = h[static_cast<size_t>(i * p + j)];
+        (*jtj)(j, i) = h[static_cast<size_t>(i * p + j)];
       }
     }
     if (!jtj->allFinite() || !jtr->allFinite()) return false;
@@ -557,7 +561,8 @@ bool OeSimulator::basis_normal_equations(const Eigen::VectorXd& den, const Eigen
   const Eigen::VectorXd& u = *u_;
   const int delay = structure_.delay_samples;
   run_states_any(n, disc, u, delay, [&](Eigen::Index k, const double* x) {
-    std::array<double, kW> col{};
+    std::array<double, kW> col;  // only the nc used entries are cleared (once per sample)
+    std::fill_n(col.begin(), nc, 0.0);
     for (int i = 0; i < n && i < nb; ++i) col[static_cast<size_t>(i)] = x[i];
     if (nb == n + 1) {
       double v = k >= delay ? u[k - delay] : 0.0;
@@ -573,7 +578,8 @@ bool OeSimulator::basis_normal_equations(const Eigen::VectorXd& den, const Eigen
       }
     }
     if (nx) {
-      std::array<double, kMaxOrder> next{};
+      std::array<double, kMaxOrder> next;
+      std::fill_n(next.begin(), n, 0.0);
       for (int c = 0; c < n; ++c) {
         for (int q = 0; q < n; ++q) next[static_cast<size_t>(c)] += free_row[static_cast<size_t>(q)] * disc.ad(q, c);
       }
