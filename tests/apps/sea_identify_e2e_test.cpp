@@ -372,7 +372,7 @@ TEST_F(SeaIdentify, ReachesTheReferenceFitOnRealMeasuredLogs) {
   // Not reached yet (measured, see the issue 9 notes). Cantilever (2,1): the delay search over
   // 0..50 finds delay 40 (five periods of the 100 Hz drive) with a better estimation fit than the
   // reference's delay 0 (74.7 vs 73.8 %) but a worse validation fit (66.9 vs 76.4 %).
-  // Cantilever (4,4): 74.8 / 75.9 % (delay 1) vs the reference's 80.0 / 80.3 % (was 78.4 / 72.9 %);
+  // Cantilever (4,4): 74.7 / 76.0 % (delay 1) vs the reference's 80.0 / 80.3 % (was 78.4 / 72.9 %);
   // searched in sections (sections.hpp, used from 5 poles on) it reaches 82.4 / 74.9 % at delay 37,
   // a better estimation cost that validates worse (again a shift by periods of the drive).
   const std::vector<std::string> known_short = {"cantilever_accel 2 1", "cantilever_accel 4 4"};
