@@ -22,9 +22,9 @@ bool parse_int(const std::string& s, int* out) {
 void add_identify_flags(CLI::App& app, IdentifyFlags& f) {
   app.add_option("LOG.csv", f.log_path, "log with columns t, u, y (and seq) after `#` comment lines");
   app.add_option("-o,--output", f.output_path, "write the model here (model.json; written whole or not at all)");
-  app.add_option("--poles", f.poles, "number of poles n (1-4, default 2)")->check(CLI::Range(1, 4));
+  app.add_option("--poles", f.poles, "number of poles n (1-8, default 2)")->check(CLI::Range(1, 8));
   app.add_option("--zeros", f.zeros, "number of zeros m (0..n; m = n is a direct feedthrough, default 0)")
-      ->check(CLI::Range(0, 4));
+      ->check(CLI::Range(0, 8));
   app.add_option("--delay", f.delay, "input delay: 'auto' (search 0..--max-delay samples) or N samples (default auto)");
   app.add_option("--max-delay", f.max_delay, "largest delay searched by --delay auto, in samples (default 50)")
       ->check(CLI::Range(0, 10000));
