@@ -13,6 +13,7 @@
 #include "sea/identify/oe_model.hpp"
 #include "sea/identify/srivc.hpp"
 #include "sea/lti/polynomial.hpp"
+#include "sea/lti/strf.hpp"
 
 namespace sea::identify {
 namespace {
@@ -50,12 +51,6 @@ double min_damping(const Eigen::VectorXd& den) {
     }
   }
   return zmin;
-}
-
-std::string format_g(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
 }
 
 // The global search only has to find the right basin, so it may run on fewer samples: every r-th
@@ -189,11 +184,11 @@ class Fitter {
       const bool over_parametrized =
           pinned && fp >= kGlobalFitPercent && options_.cost_to_beat && local->cost > *options_.cost_to_beat;
       if (pinned && !over_parametrized)
-        reason = "a pole at the Nyquist bound (" + format_g(w_max) + " rad/s)";
+        reason = "a pole at the Nyquist bound (" + strf("%.3g", w_max) + " rad/s)";
       else if (st.poles <= kGlobalCheckMaxPoles && zeta < kResonantDamping && zeta >= GlobalOptions{}.min_damping)
-        reason = "lightly damped poles (zeta " + format_g(zeta) + ")";
+        reason = "lightly damped poles (zeta " + strf("%.3g", zeta) + ")";
       else if (fp < kGlobalFitPercent)
-        reason = "a poor local fit (" + format_g(fp) + " %)";
+        reason = "a poor local fit (" + strf("%.3g", fp) + " %)";
     }
     if (reason.empty() || !options_.allow_global || !global_allowed) {
       if (!local) {
@@ -229,8 +224,8 @@ class Fitter {
     }
     const bool global_wins = global && (!local || global->cost < local->cost * (1.0 - 1e-9));
     if (global_wins && local) {
-      warnings.push_back("the local start converged to a worse optimum (cost " + format_g(local->cost) + " vs " +
-                         format_g(global->cost) + "); the global search result is kept");
+      warnings.push_back("the local start converged to a worse optimum (cost " + strf("%.3g", local->cost) + " vs " +
+                         strf("%.3g", global->cost) + "); the global search result is kept");
     }
     Candidate c{global_wins ? std::move(*global) : std::move(*local),
                 st,
@@ -585,8 +580,8 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
       auto fresh = fitter.full(sx);
       if (fresh && (!c || fresh->fit.cost < c->fit.cost)) c = std::move(fresh);
       if (c && bic_drop(c->fit.cost) > price) {
-        x0_note = "estimated: the log does not start at rest (BIC drops by " + format_g(bic_drop(c->fit.cost) - price) +
-                  " with x0 free)";
+        x0_note = "estimated: the log does not start at rest (BIC drops by " +
+                  strf("%.3g", bic_drop(c->fit.cost) - price) + " with x0 free)";
         best = std::move(c);
         fitter.set_base(sx);
         taken = true;

@@ -9,6 +9,7 @@
 
 #include "sea/identify/covariance.hpp"
 #include "sea/identify/sections.hpp"
+#include "sea/lti/strf.hpp"
 #include "sea/lti/transfer_function.hpp"
 
 namespace sea::identify {
@@ -21,16 +22,8 @@ constexpr double kMinCoherence = 0.5;
 constexpr double kMinFitPercent = 50.0;
 
 // v with `digits` significant digits (%g) or `decimals` after the point (%f).
-std::string sig(int digits, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
-std::string fixed(int decimals, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
+std::string sig(int digits, double v) { return strf("%.*g", digits, v); }
+std::string fixed(int decimals, double v) { return strf("%.*f", decimals, v); }
 
 std::string g(double v) { return sig(6, v); }
 

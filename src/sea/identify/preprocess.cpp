@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "sea/identify/frf.hpp"
+#include "sea/lti/strf.hpp"
 
 namespace sea::identify {
 namespace {
@@ -13,12 +14,6 @@ namespace {
 // A single sine leaves ~all of its power in the main lobe of the Hann window. A chirp or noise spreads it:
 // a 60 s 0.1-20 Hz chirp puts well under 5 % in any main lobe, a 1 s chirp over 1-15 Hz under 40 %.
 constexpr double kSingleFrequencyFraction = 0.9;
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
 
 // "log.csv line 57" or "log.csv sample 55".
 std::string at(const Signals& s, std::size_t i) {
@@ -46,9 +41,9 @@ const char* offset_name(OffsetRemoval offset) {
 }
 
 std::optional<std::string> PreprocessOptions::validate() const {
-  if (!std::isfinite(trim_s) || trim_s < 0.0) return "trim: must be >= 0 s, got " + num(trim_s);
+  if (!std::isfinite(trim_s) || trim_s < 0.0) return "trim: must be >= 0 s, got " + strf("%.9g", trim_s);
   if (!(time_tolerance > 0.0 && time_tolerance < 0.5)) {
-    return "time tolerance: must be in (0, 0.5), got " + num(time_tolerance);
+    return "time tolerance: must be in (0, 0.5), got " + strf("%.9g", time_tolerance);
   }
   if (min_samples < 16) return "min samples: must be >= 16, got " + std::to_string(min_samples);
   return std::nullopt;
@@ -129,7 +124,8 @@ Result<PreprocessResult> preprocess(const Signals& s, const PreprocessOptions& o
   for (std::size_t i = 1; i < n; ++i) {
     if (!(s.t[i] > s.t[i - 1])) {
       return fail(ErrorCode::kBadData, at(s, i) + ": time " + (s.t[i] == s.t[i - 1] ? "repeats" : "goes backwards") +
-                                           " (t = " + num(s.t[i]) + " after " + num(s.t[i - 1]) + ")");
+                                           " (t = " + strf("%.9g", s.t[i]) + " after " + strf("%.9g", s.t[i - 1]) +
+                                           ")");
     }
   }
   // 2. Sequence gaps before uniformity: a lost sample also breaks uniform time, and "3 samples lost" says
@@ -137,18 +133,19 @@ Result<PreprocessResult> preprocess(const Signals& s, const PreprocessOptions& o
   if (!s.seq.empty()) {
     const double step = s.seq[1] - s.seq[0];
     if (!(step >= 1.0)) {
-      return fail(ErrorCode::kBadData,
-                  at(s, 1) + ": seq does not increase (" + num(s.seq[1]) + " after " + num(s.seq[0]) + ")");
+      return fail(ErrorCode::kBadData, at(s, 1) + ": seq does not increase (" + strf("%.9g", s.seq[1]) + " after " +
+                                           strf("%.9g", s.seq[0]) + ")");
     }
     for (std::size_t i = 1; i < n; ++i) {
       const double d = s.seq[i] - s.seq[i - 1];
       if (d != step) {
         if (d > step) {
-          return fail(ErrorCode::kBadData, at(s, i) + ": sequence gap, seq jumps from " + num(s.seq[i - 1]) + " to " +
-                                               num(s.seq[i]) + " (" + num(d / step - 1.0) + " samples lost)");
+          return fail(ErrorCode::kBadData, at(s, i) + ": sequence gap, seq jumps from " + strf("%.9g", s.seq[i - 1]) +
+                                               " to " + strf("%.9g", s.seq[i]) + " (" + strf("%.9g", d / step - 1.0) +
+                                               " samples lost)");
         }
-        return fail(ErrorCode::kBadData,
-                    at(s, i) + ": seq out of order (" + num(s.seq[i]) + " after " + num(s.seq[i - 1]) + ")");
+        return fail(ErrorCode::kBadData, at(s, i) + ": seq out of order (" + strf("%.9g", s.seq[i]) + " after " +
+                                             strf("%.9g", s.seq[i - 1]) + ")");
       }
     }
   }
@@ -157,8 +154,9 @@ Result<PreprocessResult> preprocess(const Signals& s, const PreprocessOptions& o
   for (std::size_t i = 1; i < n; ++i) {
     const double step = s.t[i] - s.t[i - 1];
     if (std::abs(step - dt) > options.time_tolerance * dt) {
-      return fail(ErrorCode::kBadData, at(s, i) + ": non-uniform time step " + num(step) + " s (mean step " + num(dt) +
-                                           " s, tolerance " + num(100.0 * options.time_tolerance) + " %)");
+      return fail(ErrorCode::kBadData, at(s, i) + ": non-uniform time step " + strf("%.9g", step) + " s (mean step " +
+                                           strf("%.9g", dt) + " s, tolerance " +
+                                           strf("%.9g", 100.0 * options.time_tolerance) + " %)");
     }
   }
   // 4. Trim, then enough samples.
@@ -168,8 +166,8 @@ Result<PreprocessResult> preprocess(const Signals& s, const PreprocessOptions& o
   if (kept < static_cast<std::size_t>(options.min_samples)) {
     return fail(ErrorCode::kTooFewSamples,
                 at(s, n - 1) + ": the log ends after " + std::to_string(kept) + " samples" +
-                    (first > 0 ? " (after trimming " + num(options.trim_s) + " s)" : std::string()) + "; at least " +
-                    std::to_string(options.min_samples) + " are needed");
+                    (first > 0 ? " (after trimming " + strf("%.9g", options.trim_s) + " s)" : std::string()) +
+                    "; at least " + std::to_string(options.min_samples) + " are needed");
   }
   PreprocessResult out;
   out.first_sample = static_cast<int>(first);
@@ -183,14 +181,14 @@ Result<PreprocessResult> preprocess(const Signals& s, const PreprocessOptions& o
   const double umax = d.u.maxCoeff();
   const double umin = d.u.minCoeff();
   if (umax - umin <= 1e-12 * std::max(1.0, std::abs(umax))) {
-    return fail(ErrorCode::kNotExcited,
-                at(s, first) + ": input u is constant (" + num(umin) + ") over the whole record; nothing to identify");
+    return fail(ErrorCode::kNotExcited, at(s, first) + ": input u is constant (" + strf("%.9g", umin) +
+                                            ") over the whole record; nothing to identify");
   }
   out.excitation = excitation(d.u, dt);
   if (out.excitation.peak_fraction > kSingleFrequencyFraction) {
     return fail(ErrorCode::kNotExcited,
-                at(s, first) + ": input u has " + num(std::round(100.0 * out.excitation.peak_fraction)) +
-                    " % of its power near " + num(out.excitation.peak_hz) +
+                at(s, first) + ": input u has " + strf("%.9g", std::round(100.0 * out.excitation.peak_fraction)) +
+                    " % of its power near " + strf("%.9g", out.excitation.peak_hz) +
                     " Hz; a single frequency cannot identify a transfer function (use a chirp or noise)");
   }
   // Offsets.

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "sea/lti/strf.hpp"
+
 namespace sea::identify {
 namespace {
 
@@ -23,12 +25,6 @@ double lagged_dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b, int k) {
   const Eigen::Index len = n - std::abs(k);
   if (k >= 0) return a.segment(k, len).dot(b.head(len));
   return a.head(len).dot(b.segment(-k, len));
-}
-
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
 }
 
 // Boost.Math reports a domain, pole, overflow or evaluation error by throwing unless told otherwise; a host
@@ -114,13 +110,13 @@ ResidualTestResult test_residuals(const Eigen::VectorXd& e_in, const Eigen::Vect
 }
 
 std::string ResidualTestResult::verdict() const {
-  std::string s = "residuals (lags " + std::to_string(max_lag) + ", 99 % band +-" + fmt(bound) + "): ";
+  std::string s = "residuals (lags " + std::to_string(max_lag) + ", 99 % band +-" + strf("%.3g", bound) + "): ";
   s += autocorrelation_pass ? "white" : "NOT white";
-  s += " (max |r_ee| " + fmt(autocorrelation_max) + ", " + std::to_string(autocorrelation_outside) +
-       " lags outside, Q " + fmt(portmanteau_q) + " vs " + fmt(portmanteau_limit) + "), ";
+  s += " (max |r_ee| " + strf("%.3g", autocorrelation_max) + ", " + std::to_string(autocorrelation_outside) +
+       " lags outside, Q " + strf("%.3g", portmanteau_q) + " vs " + strf("%.3g", portmanteau_limit) + "), ";
   s += cross_correlation_pass ? "independent of u" : "CORRELATED with u";
-  s += " (max |r_eu| " + fmt(cross_correlation_max) + ", " + std::to_string(cross_correlation_outside) +
-       " lags outside, chi2 " + fmt(cross_chi2) + " vs " + fmt(cross_chi2_limit) + " at " +
+  s += " (max |r_eu| " + strf("%.3g", cross_correlation_max) + ", " + std::to_string(cross_correlation_outside) +
+       " lags outside, chi2 " + strf("%.3g", cross_chi2) + " vs " + strf("%.3g", cross_chi2_limit) + " at " +
        std::to_string(cross_chi2_dof) + " dof): ";
   s += pass() ? "PASS" : "FAIL";
   return s;
