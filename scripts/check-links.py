@@ -26,10 +26,10 @@ ALLOWED = {
     "device": set(),
     "lti": {"eigen"},
     "plant": {"lti"},
-    "identify": {"lti", "ceres", "nlopt"},
+    "identify": {"lti", "ceres", "nlopt", "boost"},  # Boost.Math (chi^2 quantiles), build-only
     "design": {"lti", "plant", "device", "nlopt"},
     "sim": {"device", "plant", "threads"},
-    "link": {"device", "plant", "sim", "threads"},
+    "link": {"device", "lti", "plant", "sim", "threads"},  # lti: rows above may be used (sea::strf)
     "io": {"device", "lti", "plant", "design", "nlohmann_json"},
 }
 LAYERS = list(ALLOWED)  # in the table's order
@@ -49,6 +49,7 @@ EXTERNAL = {
     "nlohmann_json::nlohmann_json": "nlohmann_json",
     "CLI11::CLI11": "cli11",
     "Threads::Threads": "threads",
+    "Boost::headers": "boost",
     "sea::warnings": None,
 }
 # #include <...> prefix -> short name.
@@ -58,6 +59,7 @@ INCLUDE_PACKAGES = [
     (re.compile(r"^nlopt\.hp?p?$"), "nlopt"),
     (re.compile(r"^nlohmann/"), "nlohmann_json"),
     (re.compile(r"^CLI/"), "cli11"),
+    (re.compile(r"^boost/"), "boost"),
     (re.compile(r"^(thread|future|pthread\.h)$"), "threads"),
 ]
 INCLUDE_RE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
@@ -71,8 +73,9 @@ def strip_comments(text):
 def cmake_calls(text):
     """(command, [args]) for each call in a CMakeLists, comments removed (no nested parentheses needed)."""
     calls = []
-    for m in re.finditer(r"([A-Za-z_][A-Za-z0-9_]*)\s*\(([^()]*(?:\([^()]*\)[^()]*)*)\)", strip_comments(text)):
-        calls.append((m.group(1).lower(), m.group(2).split(), text.count("\n", 0, m.start()) + 1))
+    stripped = strip_comments(text)  # same newlines as text, so line numbers count in it
+    for m in re.finditer(r"([A-Za-z_][A-Za-z0-9_]*)\s*\(([^()]*(?:\([^()]*\)[^()]*)*)\)", stripped):
+        calls.append((m.group(1).lower(), m.group(2).split(), stripped.count("\n", 0, m.start()) + 1))
     return calls
 
 
@@ -85,7 +88,7 @@ class Target:
 
 def dep_name(item):
     """Short name of a declared dependency, '' to skip it, None if unknown."""
-    item = re.sub(r"^\$<LINK_ONLY:(.*)>$", r"\1", item)
+    item = re.sub(r"^\$<(?:LINK_ONLY|BUILD_INTERFACE):(.*)>$", r"\1", item)
     if item in ("PUBLIC", "PRIVATE", "INTERFACE"):
         return ""
     m = re.match(r"^sea(?:::|_)([a-z_]+)$", item)

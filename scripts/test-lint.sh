@@ -16,6 +16,10 @@ root=$PWD
 lint_format() {
   local files
   mapfile -t files < <(git ls-files '*.cpp' '*.hpp' '*.h' '*.c')
+  if [[ ${#files[@]} -eq 0 ]]; then
+    echo "lint: git ls-files found no C/C++ files (run it in a git checkout of sea-toolchain)" >&2
+    return 2
+  fi
   if ! clang-format-16 --dry-run -Werror "${files[@]}"; then
     echo "lint: the files above are not formatted as .clang-format says; fix with: clang-format-16 -i FILE" >&2
     return 1

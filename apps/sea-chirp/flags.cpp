@@ -67,7 +67,8 @@ void add_chirp_flags(CLI::App& app, ChirpFlags& f) {
   app.add_option("--decimate", f.decimate,
                  "log every N-th sample (slow links; without it, chosen automatically when --baud cannot "
                  "carry every sample)");
-  app.add_option("--baud", f.baud, "serial baud rate (default from the config, 921600)");
+  app.add_option("--baud", f.baud, "serial baud rate (default from the config, 921600)")
+      ->check(CLI::Range(1u, 100000000u));
   app.add_option("--sim-config", f.sim_config, "virtual SEA config for --port sim")->capture_default_str();
   app.add_option("--seed", f.sim_seed, "noise seed for --port sim")->capture_default_str();
   app.add_option("--retries", f.retries, "command retries on timeout")->capture_default_str();

@@ -37,6 +37,7 @@ CLI::Option* add_poles(CLI::App& app, const std::string& name, std::vector<std::
           },
           help)
       ->delimiter(',')
+      ->allow_extra_args(false)  // one argument: `--poles -4,-5 model.json` leaves model.json positional
       ->type_name("POLE,...")
       ->check(CLI::Validator(
           [example](std::string& s) -> std::string {
@@ -51,10 +52,12 @@ void add_design_flags(CLI::App& app, DesignFlags& f) {
   app.add_option("MODEL.json", f.model_path, "the identified model (sea-identify's model.json)");
   app.add_option("--num", f.num, "instead of MODEL.json: numerator, descending powers, e.g. 0.6945")
       ->delimiter(',')
+      ->allow_extra_args(false)
       ->type_name("NUMBER,...")
       ->check(finite_number());
   app.add_option("--den", f.den, "instead of MODEL.json: denominator, e.g. 1,21.57,49.95")
       ->delimiter(',')
+      ->allow_extra_args(false)
       ->type_name("NUMBER,...")
       ->check(finite_number());
   app.add_option("--config", f.config_path, "design config (default: the paper's design; see configs/design.json)");

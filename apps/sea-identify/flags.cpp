@@ -56,6 +56,7 @@ void add_identify_flags(CLI::App& app, IdentifyFlags& f) {
                  "fit n = A..B poles with 0..n-1 zeros each; rank the converged, stable ones by BIC (of the "
                  "--validate log's residuals when given, with its own level and x0), e.g. 1:4")
       ->delimiter(':')
+      ->allow_extra_args(false)  // one argument A:B: `--orders 2 log.csv` is refused, log.csv is not taken
       ->type_name("A:B");
   app.add_option("--export", f.export_lang, "also give the model as code: matlab or python (next to -o, else stdout)")
       ->check(CLI::IsMember({"matlab", "python"}));

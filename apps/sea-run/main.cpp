@@ -128,7 +128,7 @@ void add_run_flags(CLI::App& app, RunFlags& f) {
   app.add_option("--sim-config", f.sim_config_path,
                  "--port sim: the virtual SEA's config (default configs/sim.json, else the ideal paper plant)");
   app.add_option("--seed", f.sim_seed, "--port sim: seed of the sensor noise and random disturbance");
-  app.add_option("--baud", f.baud, "serial baud rate (a PTY and USB CDC ignore it)");
+  app.add_option("--baud", f.baud, "serial baud rate (a PTY and USB CDC ignore it)")->check(CLI::Range(1u, 100000000u));
   app.add_option("--decimate", f.decimate,
                  "log every n-th sample (default 1: every sample, or automatic when --baud cannot carry it)")
       ->check(CLI::Range(1, 1000))

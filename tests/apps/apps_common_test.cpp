@@ -140,6 +140,19 @@ TEST(DesignFlags, PoleListsAreRealOrComplexPerItem) {
   EXPECT_EQ(code, sea::apps::kExitUsage);
 }
 
+TEST(DesignFlags, AListFlagTakesOneArgumentSoTheModelAfterItStaysTheModel) {
+  int code = 0;
+  auto f = design_flags({"--poles", "-4,-5", "model.json", "--observer-poles", "-40,-50"}, &code);
+  ASSERT_EQ(code, -1);
+  EXPECT_EQ(f.model_path, "model.json");
+  EXPECT_EQ(f.poles.size(), 2u);
+  EXPECT_EQ(f.observer_poles.size(), 2u);
+  f = design_flags({"--den", "1,2,3", "m.json"}, &code);
+  ASSERT_EQ(code, -1);
+  EXPECT_EQ(f.model_path, "m.json");
+  EXPECT_EQ(f.den.size(), 3u);
+}
+
 TEST(DesignFlags, NumberListsAndTheQCutoffAreChecked) {
   int code = 0;
   auto f = design_flags({"--num", "0.6945", "--den", "1,21.57,49.95", "--q-cutoff-hz", "auto"}, &code);
@@ -197,6 +210,12 @@ TEST(IdentifyFlags, OrdersAreAPairParsedByCli11AndTheDelayAutoOrSamples) {
     identify_flags(bad, &code);
     EXPECT_EQ(code, sea::apps::kExitUsage) << bad[0] << " " << bad[1];
   }
+  // The pair takes one argument: the log after it is not read as the pair's second number.
+  f = identify_flags({"--orders", "2", "log.csv"}, &code);
+  EXPECT_EQ(code, sea::apps::kExitUsage);
+  f = identify_flags({"--orders", "1:3", "log.csv"}, &code);
+  ASSERT_EQ(code, -1);
+  EXPECT_EQ(f.log_path, "log.csv");
   f = identify_flags({"log.csv", "--delay", "soon"}, &code);
   ASSERT_EQ(code, -1);
   o = sea::identify_app::options_from(f);

@@ -630,6 +630,11 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
   // In the search coordinates (sections.hpp), where J^T J is well conditioned, then mapped.
   auto cov = parameter_covariance(c.fit.jtj_search, c.fit.ssr, data.size());
   if (cov) cov = map_covariance(std::move(*cov), c.fit.search_jacobian);
+  // Two sections with the same pole make the map from sections to coefficients singular although J^T J in the
+  // coefficients may still be invertible: then the coefficients' own J^T J is used.
+  if (!cov) {
+    if (auto direct = parameter_covariance(c.fit.jtj, c.fit.ssr, data.size())) cov = std::move(direct);
+  }
   if (cov) {
     r.covariance = cov->covariance;
     r.std = cov->std;

@@ -251,6 +251,9 @@ Result<IdentifyResult> identify(const Signals& estimation, const Signals* valida
       const Eigen::MatrixXd t = search_jacobian(r.fit.structure, r.fit.theta);
       auto sw = sandwich_covariance(Eigen::MatrixXd(jr) * t, e, lags);
       if (sw) sw = map_covariance(std::move(*sw), t);
+      if (!sw) {  // a singular map from sections (a repeated pole): the coefficients' own form
+        if (auto direct = sandwich_covariance(Eigen::MatrixXd(jr), e, lags)) sw = std::move(direct);
+      }
       if (sw) {
         r.fit.covariance = sw->covariance;
         r.fit.std = sw->std;
