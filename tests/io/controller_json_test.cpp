@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "sea/design/design.hpp"
@@ -192,26 +194,28 @@ TEST(ControllerJson, DeviceParamErrorsNameTheFieldAndWhatWasExpected) {
   EXPECT_EQ(refusal([](nlohmann::json& p) { p["switching"] = "bang"; }),
             "g.json: field 'device_params.switching': expected \"sign\", \"saturation\" or \"implicit\", got \"bang\"");
   EXPECT_EQ(refusal([](nlohmann::json& p) { p["dmax_policy"] = 3; }),
-            "g.json: field 'device_params.dmax_policy': expected a string, got 3");
+            "g.json: field 'device_params.dmax_policy': expected \"fixed\" or \"dob-ratio\", got 3");
   EXPECT_EQ(refusal([](nlohmann::json& p) { p["order"] = 2.5; }),
-            "g.json: field 'device_params.order': expected an integer 1..4");
+            "g.json: field 'device_params.order': expected an integer 1..4, got 2.5");
   EXPECT_EQ(refusal([](nlohmann::json& p) {
               p["b_d"] = {1, 2};
             }),
-            "g.json: field 'device_params.b_d': expected 4 numbers, got 2");
+            "g.json: field 'device_params.b_d': expected an array of 4 numbers, got [1, 2]");
   EXPECT_EQ(refusal([](nlohmann::json& p) { p["c"][2] = true; }),
             "g.json: field 'device_params.c[2]': expected a number, got true");
   EXPECT_EQ(refusal([](nlohmann::json& p) { p["dob_enabled"] = 1; }),
             "g.json: field 'device_params.dob_enabled': expected true or false, got 1");
-  EXPECT_EQ(refusal([](nlohmann::json& p) { p.erase("y_max"); }), "g.json: field 'device_params.y_max': missing");
+  EXPECT_EQ(refusal([](nlohmann::json& p) { p.erase("y_max"); }),
+            "g.json: field 'device_params.y_max': missing (expected a number)");
   EXPECT_EQ(refusal([](nlohmann::json& p) { p["q_u"]["n_sections"] = 3; }),
-            "g.json: field 'device_params.q_u.n_sections': expected an integer 0..2");
-  EXPECT_EQ(refusal([](nlohmann::json& p) {
-              p["q_over_pn"]["sections_b0_b1_b2_a1_a2"][1] = {1, 2};
-            }),
-            "g.json: field 'device_params.q_over_pn.sections_b0_b1_b2_a1_a2[1]': expected [b0, b1, b2, a1, a2]");
+            "g.json: field 'device_params.q_u.n_sections': expected an integer 0..2, got 3");
+  EXPECT_EQ(
+      refusal([](nlohmann::json& p) {
+        p["q_over_pn"]["sections_b0_b1_b2_a1_a2"][1] = {1, 2};
+      }),
+      "g.json: field 'device_params.q_over_pn.sections_b0_b1_b2_a1_a2[1]': expected [b0, b1, b2, a1, a2], got [1, 2]");
   EXPECT_EQ(refusal([](nlohmann::json& p) { p["schema_version"] = 2; }),
-            "g.json: field 'device_params.schema_version': expected 1");
+            "g.json: field 'device_params.schema_version': this tool reads version 1, got 2");
   EXPECT_NE(refusal([](nlohmann::json& p) { p["a_d"][1][0] = "x"; }).find("'device_params.a_d[1]"), std::string::npos);
 }
 
@@ -235,6 +239,68 @@ TEST(ControllerJson, RefusesAnOrderOutOfRangeByName) {
     ASSERT_FALSE(r) << order;
     EXPECT_NE(r.error().message.find("device_params.order"), std::string::npos) << r.error().message;
   }
+}
+
+// The parameter set goes to the device as it is read: a key it does not know (a typo, another schema) is
+// refused by name, not dropped.
+TEST(ControllerJson, RefusesAnUnknownDeviceParamsKeyByName) {
+  ControllerDocument doc;
+  doc.params = golden_params();
+  nlohmann::json j = nlohmann::json::parse(to_json_text(doc));
+  j["device_params"]["q_u"]["gain"] = 2;
+  auto r = parse_controller(j.dump(), "g.json");
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().message.rfind("g.json: field 'device_params.q_u.gain': unknown key (expected one of: ", 0), 0u)
+      << r.error().message;
+  j = nlohmann::json::parse(to_json_text(doc));
+  j["device_params"]["_doc"] = "notes";  // documentation keys stay allowed
+  auto ok = parse_controller(j.dump(), "g.json");
+  ASSERT_TRUE(ok) << ok.error().message;
+  EXPECT_EQ(blob(ok->params), blob(doc.params));
+}
+
+// A 100000-deep value anywhere in controller.json is one error line (the old reader's dump() of the value
+// in its message overflowed the stack), or, where nothing reads it, is ignored.
+TEST(ControllerJson, RefusesAVeryDeeplyNestedValueAnywhereWithoutCrashing) {
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  const std::string good = to_json_text(paper_document());
+  const auto with_deep = [&](const std::string& pointer) {
+    nlohmann::json j = nlohmann::json::parse(good);
+    j[nlohmann::json::json_pointer(pointer)] = "@DEEP@";
+    std::string text = j.dump();
+    text.replace(text.find("\"@DEEP@\""), 8, deep);
+    return parse_controller(text, "g.json");
+  };
+  const std::vector<std::pair<std::string, std::string>> places = {
+      {"/format", "format"},
+      {"/version", "version"},
+      {"/model/num", "model.num[0]"},
+      {"/design/poles_rad_s", "design.poles_rad_s[0]"},
+      {"/design/q/order", "design.q.order"},
+      {"/device_params", "device_params"},
+      {"/device_params/k", "device_params.k"},
+      {"/device_params/a_d/1", "device_params.a_d[1]"},
+      {"/device_params/estimator", "device_params.estimator"},
+      {"/device_params/q_u", "device_params.q_u"},
+      {"/device_params/q_u/sections_b0_b1_b2_a1_a2", "device_params.q_u.sections_b0_b1_b2_a1_a2"},
+      {"/device_params/q_u/sections_b0_b1_b2_a1_a2/0", "device_params.q_u.sections_b0_b1_b2_a1_a2[0]"},
+      {"/device_params/q_u/sections_b0_b1_b2_a1_a2/0/2", "device_params.q_u.sections_b0_b1_b2_a1_a2[0][2]"},
+      {"/device_params/extra", "device_params.extra"},
+      {"/limits/watchdog_ms", "limits.watchdog_ms"},
+      {"/predicted/metrics", "predicted.metrics"},
+      {"/predicted/scenario/name", "predicted.scenario.name"},
+  };
+  for (const auto& [pointer, field] : places) {
+    auto r = with_deep(pointer);
+    ASSERT_FALSE(r) << pointer;
+    EXPECT_EQ(r.error().code, ErrorCode::kInvalid) << r.error().message;
+    EXPECT_EQ(r.error().message.rfind("g.json: field '" + field + "': ", 0), 0u) << r.error().message;
+    EXPECT_EQ(r.error().message.find('\n'), std::string::npos) << pointer;
+  }
+  EXPECT_EQ(with_deep("/device_params/k").error().message,
+            "g.json: field 'device_params.k': expected an array of 4 numbers, got [[[...]]]");
+  auto ignored = with_deep("/notes");  // a key of the document nothing reads
+  ASSERT_TRUE(ignored) << ignored.error().message;
 }
 
 }  // namespace

@@ -1,18 +1,18 @@
 #include "sea/io/controller_json.hpp"
 
 #include <array>
-#include <cmath>
 #include <concepts>
 #include <cstdio>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <optional>
+#include <span>
 #include <string_view>
 #include <type_traits>
+#include <vector>
 
 #include "sea/device/device.hpp"
 #include "sea/io/atomic_file.hpp"
-#include "sea/io/json_text.hpp"
+#include "sea/io/json_reader.hpp"
 
 namespace sea::io {
 namespace {
@@ -33,115 +33,15 @@ json metrics_json(const design::Metrics& m) {
   return j;
 }
 
-// Reading: the first problem is kept (with its field) and every later read is a no-op.
-class Reader {
- public:
-  explicit Reader(std::string path) : path_(std::move(path)) {}
-  bool ok() const { return !error_; }
-  Error error() const { return *error_; }
-  void fail_field(const std::string& field, const std::string& what) {
-    if (!error_) error_ = Error{ErrorCode::kInvalid, path_ + ": field '" + field + "': " + what};
-  }
-  const json* child(const json& obj, const std::string& key, const std::string& field, bool required) {
-    if (!ok()) return nullptr;
-    if (!obj.is_object() || !obj.contains(key)) {
-      if (required) fail_field(field, "missing");
-      return nullptr;
-    }
-    return &obj.at(key);
-  }
-  double number(const json& obj, const std::string& key, const std::string& prefix, bool required,
-                double fallback = 0.0) {
-    const json* v = child(obj, key, prefix + key, required);
-    if (v == nullptr) return fallback;
-    return number_value(*v, prefix + key);
-  }
-  double number_value(const json& v, const std::string& field) {
-    if (!v.is_number()) {
-      fail_field(field, "expected a number, got " + v.dump());
-      return 0.0;
-    }
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) fail_field(field, "not finite");
-    return d;
-  }
-  bool boolean(const json& obj, const std::string& key, const std::string& prefix, bool required,
-               bool fallback = false) {
-    const json* v = child(obj, key, prefix + key, required);
-    if (v == nullptr) return fallback;
-    if (!v->is_boolean()) {
-      fail_field(prefix + key, "expected true or false, got " + v->dump());
-      return fallback;
-    }
-    return v->get<bool>();
-  }
-  std::string text(const json& obj, const std::string& key, const std::string& prefix, bool required,
-                   const std::string& fallback = "") {
-    const json* v = child(obj, key, prefix + key, required);
-    if (v == nullptr) return fallback;
-    if (!v->is_string()) {
-      fail_field(prefix + key, "expected a string, got " + v->dump());
-      return fallback;
-    }
-    return v->get<std::string>();
-  }
-  std::vector<double> numbers(const json& obj, const std::string& key, const std::string& prefix, bool required,
-                              size_t exact_size = 0) {
-    std::vector<double> out;
-    const json* v = child(obj, key, prefix + key, required);
-    if (v == nullptr) return out;
-    if (!v->is_array()) {
-      fail_field(prefix + key, "expected an array of numbers");
-      return out;
-    }
-    if (exact_size != 0 && v->size() != exact_size) {
-      fail_field(prefix + key, "expected " + std::to_string(exact_size) + " numbers, got " + std::to_string(v->size()));
-      return out;
-    }
-    for (size_t i = 0; i < v->size(); ++i) {
-      out.push_back(number_value((*v)[i], prefix + key + "[" + std::to_string(i) + "]"));
-    }
-    return out;
-  }
-  std::vector<ComplexPair> complex_pairs(const json& obj, const std::string& key, const std::string& prefix) {
-    std::vector<ComplexPair> out;
-    const json* v = child(obj, key, prefix + key, false);
-    if (v == nullptr) return out;
-    if (!v->is_array()) {
-      fail_field(prefix + key, "expected an array of [re, im] pairs");
-      return out;
-    }
-    for (size_t i = 0; i < v->size(); ++i) {
-      const std::string f = prefix + key + "[" + std::to_string(i) + "]";
-      const json& p = (*v)[i];
-      if (!p.is_array() || p.size() != 2) {
-        fail_field(f, "expected [re, im]");
-        return out;
-      }
-      out.push_back({number_value(p[0], f + "[0]"), number_value(p[1], f + "[1]")});
-    }
-    return out;
-  }
-
- private:
-  std::string path_;
-  std::optional<Error> error_;
-};
-
-design::Metrics read_metrics(Reader& r, const json& obj, const std::string& key, const std::string& prefix) {
-  design::Metrics m;
-  const json* j = r.child(obj, key, prefix + key, false);
-  if (j == nullptr) return m;
-  const std::string pre = prefix + key + ".";
-  m.max_abs_e = r.number(*j, "max_abs_e", pre, true);
-  m.rms_e = r.number(*j, "rms_e", pre, true);
-  m.steady_state_e = r.number(*j, "steady_state_e", pre, true);
-  m.tv_u_per_s = r.number(*j, "tv_u_per_s", pre, true);
-  m.hf_rms_u = r.number(*j, "hf_rms_u", pre, true);
-  m.p2p_u = r.number(*j, "p2p_u", pre, true);
-  m.s2_band = r.number(*j, "s2_band", pre, true);
-  m.saturation_time_s = r.number(*j, "saturation_time_s", pre, true);
-  return m;
+void read_metrics(JsonNode m, design::Metrics* out) {  // each key required when the object is there
+  m["max_abs_e"].required().read(&out->max_abs_e);
+  m["rms_e"].required().read(&out->rms_e);
+  m["steady_state_e"].required().read(&out->steady_state_e);
+  m["tv_u_per_s"].required().read(&out->tv_u_per_s);
+  m["hf_rms_u"].required().read(&out->hf_rms_u);
+  m["p2p_u"].required().read(&out->p2p_u);
+  m["s2_band"].required().read(&out->s2_band);
+  m["saturation_time_s"].required().read(&out->saturation_time_s);
 }
 
 // ---- device_params: written and read through device::visit_fields ---------------------------------------
@@ -238,110 +138,74 @@ struct FieldNames {
 };
 
 template <class T>
-void read_value(Reader& r, const json& v, const std::string& field, T* f, device::Range range = {});
+void read_field(JsonNode node, T* f, device::Range range = {});
 
 // Reads the fields of a record from an object (by name, each required) or from an array (in order).
 struct JsonFieldReader {
-  Reader* r;
-  const json* in;
-  std::string field;  // the record's dotted name
+  JsonNode* in;
   bool as_array = false;
-  size_t index = 0;
+  std::size_t index = 0;
   template <class T>
   void operator()(std::string_view name, T& f, device::Range range = {}) {
     if (as_array) {
-      const std::string at = field + "[" + std::to_string(index) + "]";
-      read_value(*r, (*in)[index++], at, &f, range);
-      return;
+      read_field((*in)[index++], &f, range);
+    } else {
+      read_field((*in)[name].required(), &f, range);
     }
-    const std::string key(name);
-    const std::string at = field + "." + key;
-    if (const json* v = r->child(*in, key, at, true)) read_value(*r, *v, at, &f, range);
   }
 };
 
+// An enum by the names of its table that the reader accepts.
+template <class E>
+bool read_enum(JsonNode& node, E* f) {
+  std::vector<Choice<E>> choices;
+  for (const auto& n : names_of(E{})) {
+    if (n.readable) choices.push_back({n.name, n.value});
+  }
+  return node.read(f, std::span<const Choice<E>>(choices));
+}
+
 template <class T>
-void read_value(Reader& r, const json& v, const std::string& field, T* f, device::Range range) {
-  if (!r.ok()) return;
-  if constexpr (std::same_as<T, float>) {
-    *f = static_cast<float>(r.number_value(v, field));
-  } else if constexpr (std::same_as<T, bool>) {
-    if (!v.is_boolean()) {
-      r.fail_field(field, "expected true or false, got " + v.dump());
-      return;
-    }
-    *f = v.get<bool>();
-  } else if constexpr (std::is_enum_v<T>) {
-    if (!v.is_string()) {
-      r.fail_field(field, "expected a string, got " + v.dump());
-      return;
-    }
-    const std::string text = v.get<std::string>();
-    std::vector<std::string> readable;
-    for (const auto& n : names_of(T{})) {
-      if (!n.readable) continue;
-      if (text == n.name) {
-        *f = n.value;
-        return;
-      }
-      readable.push_back(std::string("\"") + n.name + "\"");
-    }
-    std::string expected = readable.front();
-    for (size_t i = 1; i < readable.size(); ++i) expected += (i + 1 == readable.size() ? " or " : ", ") + readable[i];
-    r.fail_field(field, "expected " + expected + ", got \"" + text + "\"");
-  } else if constexpr (device::WireScalar<T>) {  // an unsigned integer
-    const double d = r.number_value(v, field);
-    const int64_t lo = range.given() ? range.lo : 0;
-    const int64_t hi = range.given() ? range.hi : static_cast<int64_t>(std::numeric_limits<T>::max());
-    if (r.ok() && !(d >= static_cast<double>(lo) && d <= static_cast<double>(hi) && d == std::floor(d))) {
-      r.fail_field(field, "expected an integer " + std::to_string(lo) + ".." + std::to_string(hi));
-    }
-    if (r.ok()) *f = static_cast<T>(d);  // only once in range (800 does not fit a byte)
+void read_field(JsonNode node, T* f, device::Range range) {
+  if constexpr (std::is_enum_v<T>) {
+    read_enum(node, f);
+  } else if constexpr (std::same_as<T, float> || std::same_as<T, bool>) {
+    node.read(f);
+  } else if constexpr (device::WireScalar<T>) {  // an unsigned integer, in its Range or its type's
+    node.read(f, range.given() ? IntRange{range.lo, range.hi} : IntRange{0, std::numeric_limits<T>::max()});
   } else if constexpr (device::WireArray<T>) {
     using E = std::remove_cvref_t<decltype((*f)[0])>;
-    const size_t n = f->size();
-    if constexpr (device::WireScalar<E>) {
-      if (!v.is_array()) {
-        r.fail_field(field, "expected an array of numbers");
+    if constexpr (Record<E>) {  // each element in its array form, [b0, b1, b2, a1, a2]
+      FieldNames names;
+      device::visit_fields(names, (*f)[0]);
+      const std::string tuple = "[" + names.text + "]";
+      const std::size_t n = node.size(tuple.c_str());
+      if (node.present() && n != f->size()) {
+        node.fail("expected an array of " + std::to_string(f->size()) + " " + tuple + ", got " + node.shown());
         return;
       }
-      if (v.size() != n) {
-        r.fail_field(field, "expected " + std::to_string(n) + " numbers, got " + std::to_string(v.size()));
-        return;
-      }
-    } else if (!v.is_array() || v.size() != n) {
-      r.fail_field(field, "expected " + std::to_string(n) + (device::WireArray<E> ? " rows" : " arrays"));
-      return;
-    }
-    for (size_t i = 0; i < n; ++i) {
-      const std::string at = field + "[" + std::to_string(i) + "]";
-      if constexpr (Record<E>) {  // in its array form
-        if (!v[i].is_array() || v[i].size() != device::field_count<E>()) {
-          FieldNames names;
-          device::visit_fields(names, (*f)[i]);
-          r.fail_field(at, "expected [" + names.text + "]");
+      for (std::size_t i = 0; i < n && i < f->size(); ++i) {
+        JsonNode e = node[i];
+        if (!e.is_array() || e.size() != device::field_count<E>()) {
+          e.fail("expected " + tuple + ", got " + e.shown());
           return;
         }
-        JsonFieldReader fields{&r, &v[i], at, true};
+        JsonFieldReader fields{&e, true};
         device::visit_fields(fields, (*f)[i]);
-      } else {
-        read_value(r, v[i], at, &(*f)[i]);
       }
+    } else {
+      node.read(f);  // numbers, or rows of numbers: exactly as many as the array holds
     }
-  } else {
-    JsonFieldReader fields{&r, &v, field};
+  } else {  // a nested record, as an object of exactly its fields
+    JsonFieldReader fields{&node};
     device::visit_fields(fields, *f);
+    node.done();
   }
 }
 
-device::ControllerParams read_params(Reader& r, const json& j) {
-  device::ControllerParams p;
-  const double version = r.number(j, "schema_version", "device_params.", true);
-  if (r.ok() && version != device::kParamSchemaVersion) {
-    r.fail_field("device_params.schema_version", "expected " + std::to_string(device::kParamSchemaVersion));
-  }
-  read_value(r, j, "device_params", &p);
-  return p;
+void read_params(JsonNode node, device::ControllerParams* p) {
+  node["schema_version"].required().expect_version(device::kParamSchemaVersion);
+  read_field(node, p);
 }
 
 }  // namespace
@@ -458,102 +322,78 @@ std::string to_json_text(const ControllerDocument& doc) {
 }
 
 Result<ControllerDocument> parse_controller(const std::string& text, const std::string& path) {
-  json j;
-  if (const auto e = parse_json_text(text, j)) {  // also a number too large for a double (1e99999)
-    return fail(ErrorCode::kParse, path + ": not valid JSON: " + e->what);
-  }
-  if (!j.is_object()) return fail(ErrorCode::kInvalid, path + ": expected a JSON object");
-  Reader r(path);
+  JsonReader r(text, path, "field");  // not JSON, or a number too large for a double (1e99999): kParse
+  JsonNode root = r.root();
   ControllerDocument doc;
-  const std::string format = r.text(j, "format", "", true);
-  if (r.ok() && format != kControllerFormat) {
-    r.fail_field("format", std::string("expected \"") + kControllerFormat + "\", got \"" + format + "\"");
-  }
-  const double version = r.number(j, "version", "", true);
-  if (r.ok() && version != kControllerVersion) {
-    r.fail_field("version",
-                 "expected " + std::to_string(kControllerVersion) + " (this tool's), got " + json(version).dump());
-  }
-  doc.tool_version = r.text(j, "tool_version", "", false);
-  if (const json* m = r.child(j, "model", "model", false)) {
-    doc.model_file = r.text(*m, "file", "model.", false);
-    doc.model_fnv1a64 = r.text(*m, "fnv1a64", "model.", false);
-    doc.model_num = r.numbers(*m, "num", "model.", false);
-    doc.model_den = r.numbers(*m, "den", "model.", false);
-  }
-  if (const json* d = r.child(j, "design", "design", false)) {
-    const std::string pre = "design.";
-    ControllerDesignSummary& s = doc.design;
-    s.sample_rate_hz = r.number(*d, "sample_rate_hz", pre, false);
-    s.poles_rad_s = r.complex_pairs(*d, "poles_rad_s", pre);
-    s.k = r.numbers(*d, "k", pre, false);
-    s.feedforward = r.number(*d, "feedforward", pre, false);
-    s.discrete_loop_eigenvalues = r.complex_pairs(*d, "discrete_loop_eigenvalues", pre);
-    s.estimator = r.text(*d, "estimator", pre, false);
-    s.observer_poles_rad_s = r.complex_pairs(*d, "observer_poles_rad_s", pre);
-    s.ismc = r.boolean(*d, "ismc", pre, false);
-    s.switching = r.text(*d, "switching", pre, false);
-    s.dmax_policy = r.text(*d, "dmax_policy", pre, false);
-    s.d_max = r.number(*d, "d_max", pre, false);
-    s.dob_ratio = r.number(*d, "dob_ratio", pre, false);
-    s.d_floor = r.number(*d, "d_floor", pre, false);
-    s.boundary_layer = r.number(*d, "boundary_layer", pre, false);
-    s.dob = r.boolean(*d, "dob", pre, false);
-    if (const json* q = r.child(*d, "q", pre + "q", false)) {
-      const std::string qp = pre + "q.";
-      s.q_order = static_cast<int>(r.number(*q, "order", qp, false));
-      s.q_cutoff_hz = r.number(*q, "cutoff_hz", qp, false);
-      s.q_num = r.numbers(*q, "num", qp, false);
-      s.q_den = r.numbers(*q, "den", qp, false);
-      s.peak_delta_q = r.number(*q, "peak_delta_q", qp, false);
-      s.peak_frequency_hz = r.number(*q, "peak_frequency_hz", qp, false);
-      s.robust_margin = r.number(*q, "robust_margin", qp, false);
-      s.noise_gain = r.number(*q, "noise_gain", qp, false);
-      s.noise_d_e = r.number(*q, "noise_d_e", qp, false);
-    }
-  }
-  const json* params = r.child(j, "device_params", "device_params", true);
-  if (params != nullptr) doc.params = read_params(r, *params);
-  if (const json* l = r.child(j, "limits", "limits", false)) {
-    doc.limits.u_max = r.number(*l, "u_max", "limits.", false, static_cast<double>(doc.params.u_max));
-    doc.limits.y_max = r.number(*l, "y_max", "limits.", false, static_cast<double>(doc.params.y_max));
-    const double wd = r.number(*l, "watchdog_ms", "limits.", false, 100.0);
-    if (r.ok() && (wd < device::kMinWatchdogMs || wd > device::kMaxWatchdogMs || wd != std::floor(wd))) {
-      // The range SET_LIMITS accepts.
-      r.fail_field("limits.watchdog_ms", "expected an integer " + std::to_string(device::kMinWatchdogMs) + ".." +
-                                             std::to_string(device::kMaxWatchdogMs));
-    }
-    doc.limits.watchdog_ms = static_cast<int>(wd);
-  } else {
-    doc.limits.u_max = static_cast<double>(doc.params.u_max);
-    doc.limits.y_max = static_cast<double>(doc.params.y_max);
-  }
-  if (const json* p = r.child(j, "predicted", "predicted", false)) {
-    doc.has_prediction = true;
-    PredictedRun& pr = doc.predicted;
-    if (const json* s = r.child(*p, "scenario", "predicted.scenario", false)) {
-      const std::string sp = "predicted.scenario.";
-      pr.scenario = r.text(*s, "name", sp, false, pr.scenario);
-      pr.duration_s = r.number(*s, "duration_s", sp, false);
-      pr.disturbance = r.text(*s, "disturbance", sp, false, pr.disturbance);
-      pr.disturbance_amplitude = r.number(*s, "disturbance_amplitude", sp, false);
-      pr.disturbance_start_s = r.number(*s, "disturbance_start_s", sp, false);
-      pr.disturbance_frequency_hz = r.number(*s, "disturbance_frequency_hz", sp, false);
-      pr.reference_amplitude = r.number(*s, "reference_amplitude", sp, false);
-      pr.reference_start_s = r.number(*s, "reference_start_s", sp, false);
-    }
-    pr.plant = r.text(*p, "plant", "predicted.", false, pr.plant);
-    pr.measurement = r.text(*p, "measurement", "predicted.", false, pr.measurement);
-    pr.metrics = read_metrics(r, *p, "metrics", "predicted.");
-    pr.full_state_metrics = read_metrics(r, *p, "full_state_metrics", "predicted.");
-    pr.mean_d_e = r.number(*p, "mean_d_e", "predicted.", false);
-    pr.mean_d_e_steady = r.number(*p, "mean_d_e_steady", "predicted.", false);
-  }
-  if (!r.ok()) return std::unexpected(r.error());
+  root["format"].required().expect(kControllerFormat);
+  root["version"].required().expect_version(kControllerVersion);
+  root["tool_version"].read(&doc.tool_version);
+  JsonNode m = root["model"];
+  m["file"].read(&doc.model_file);
+  m["fnv1a64"].read(&doc.model_fnv1a64);
+  m["num"].read(&doc.model_num);
+  m["den"].read(&doc.model_den);
+
+  JsonNode d = root["design"];
+  ControllerDesignSummary& s = doc.design;
+  d["sample_rate_hz"].read(&s.sample_rate_hz);
+  d["poles_rad_s"].read(&s.poles_rad_s);
+  d["k"].read(&s.k);
+  d["feedforward"].read(&s.feedforward);
+  d["discrete_loop_eigenvalues"].read(&s.discrete_loop_eigenvalues);
+  d["estimator"].read(&s.estimator);
+  d["observer_poles_rad_s"].read(&s.observer_poles_rad_s);
+  d["ismc"].read(&s.ismc);
+  d["switching"].read(&s.switching);
+  d["dmax_policy"].read(&s.dmax_policy);
+  d["d_max"].read(&s.d_max);
+  d["dob_ratio"].read(&s.dob_ratio);
+  d["d_floor"].read(&s.d_floor);
+  d["boundary_layer"].read(&s.boundary_layer);
+  d["dob"].read(&s.dob);
+  JsonNode q = d["q"];
+  q["order"].read(&s.q_order);
+  q["cutoff_hz"].read(&s.q_cutoff_hz);
+  q["num"].read(&s.q_num);
+  q["den"].read(&s.q_den);
+  q["peak_delta_q"].read(&s.peak_delta_q);
+  q["peak_frequency_hz"].read(&s.peak_frequency_hz);
+  q["robust_margin"].read(&s.robust_margin);
+  q["noise_gain"].read(&s.noise_gain);
+  q["noise_d_e"].read(&s.noise_d_e);
+
+  read_params(root["device_params"].required(), &doc.params);
+  doc.limits.u_max = static_cast<double>(doc.params.u_max);  // what an absent limits.u_max / y_max means
+  doc.limits.y_max = static_cast<double>(doc.params.y_max);
+  JsonNode l = root["limits"];
+  l["u_max"].read(&doc.limits.u_max);
+  l["y_max"].read(&doc.limits.y_max);
+  l["watchdog_ms"].read(&doc.limits.watchdog_ms,
+                        IntRange{device::kMinWatchdogMs, device::kMaxWatchdogMs});  // what SET_LIMITS accepts
+
+  JsonNode p = root["predicted"];
+  doc.has_prediction = p.present();
+  PredictedRun& pr = doc.predicted;
+  JsonNode sc = p["scenario"];
+  sc["name"].read(&pr.scenario);
+  sc["duration_s"].read(&pr.duration_s);
+  sc["disturbance"].read(&pr.disturbance);
+  sc["disturbance_amplitude"].read(&pr.disturbance_amplitude);
+  sc["disturbance_start_s"].read(&pr.disturbance_start_s);
+  sc["disturbance_frequency_hz"].read(&pr.disturbance_frequency_hz);
+  sc["reference_amplitude"].read(&pr.reference_amplitude);
+  sc["reference_start_s"].read(&pr.reference_start_s);
+  p["plant"].read(&pr.plant);
+  p["measurement"].read(&pr.measurement);
+  read_metrics(p["metrics"], &pr.metrics);
+  read_metrics(p["full_state_metrics"], &pr.full_state_metrics);
+  p["mean_d_e"].read(&pr.mean_d_e);
+  p["mean_d_e_steady"].read(&pr.mean_d_e_steady);
+  if (!r.ok()) return r.result(std::move(doc));
   const device::ParamError pe = device::validate(doc.params);
   if (pe != device::ParamError::kOk) {
-    return fail(ErrorCode::kInvalid,
-                path + ": field 'device_params': the device would refuse this set: " + device::to_string(pe));
+    return std::unexpected(field_error(path, "field", "device_params",
+                                       std::string("the device would refuse this set: ") + device::to_string(pe)));
   }
   return doc;
 }

@@ -33,6 +33,7 @@
 #include <memory>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -116,6 +117,7 @@ class JsonNode {
 
   bool present() const { return value_ != nullptr; }
   bool is_string() const;     // present and a string (for a key that takes a word or a number)
+  bool is_array() const;      // present and an array (for a value read element by element)
   JsonNode required() const;  // the same place, where absent is an error ("missing (expected ...)")
   const std::string& path() const { return path_; }
   std::string shown() const;  // the value for a message, shortened ("" when absent)
@@ -145,6 +147,8 @@ class JsonNode {
   bool read(std::complex<double>* out);  // a number (real) or [re, im]
   template <class E>
   bool read(E* out, std::initializer_list<Choice<E>> choices);
+  template <class E>
+  bool read(E* out, std::span<const Choice<E>> choices);  // a table built at run time
   template <class T, class... A>
   bool read(std::vector<T>* out, const A&... element_args);
   template <class T, std::size_t N, class... A>
@@ -170,7 +174,6 @@ class JsonNode {
     return value_;
   }
   bool wrong(const std::string& expected) const;  // reports "expected E, got V"; returns false
-  bool is_array() const;
   bool read_integer(std::int64_t* out, IntRange range);
   bool read_choice(const char* const* names, std::size_t n, std::size_t* index);
 
@@ -201,12 +204,17 @@ class JsonNode {
 
 template <class E>
 bool JsonNode::read(E* out, std::initializer_list<Choice<E>> choices) {
+  return read(out, std::span<const Choice<E>>(choices.begin(), choices.size()));
+}
+
+template <class E>
+bool JsonNode::read(E* out, std::span<const Choice<E>> choices) {
   std::vector<const char*> names;
   names.reserve(choices.size());
   for (const auto& c : choices) names.push_back(c.name);
   std::size_t index = 0;
   if (!read_choice(names.data(), names.size(), &index)) return false;
-  *out = choices.begin()[index].value;
+  *out = choices[index].value;
   return true;
 }
 
