@@ -21,7 +21,9 @@ built=$(date +%s)
 echo "test-sanitize: built the debug preset in $((built - start)) s"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:detect_stack_use_after_return=1:strict_string_checks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-ctest --preset debug -j "$jobs" --timeout 600 -L unit
+# The 6-pole recovery (several starts and a global search of an 8-parameter fit) runs for minutes at -O0 under
+# ASan; the release suite runs it, as it runs sea-identify's e2e fits.
+ctest --preset debug -j "$jobs" --timeout 600 -L unit -E 'HighOrder\.RecoversASixPole'
 unit=$(date +%s)
 echo "test-sanitize: unit suite in $((unit - built)) s"
 e2e=${SEA_SANITIZE_E2E:-subset}
