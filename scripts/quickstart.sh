@@ -2,11 +2,13 @@
 # The whole pipeline on the virtual SEA, end to end:
 #   sea-sim (a virtual actuator on a pseudo-terminal) <- sea-chirp -> out/chirp.csv
 #   sea-identify out/chirp.csv -> out/model.json
-#   sea-design out/model.json -> out/controller.json
-#   sea-run --port <pty> out/controller.json -> out/run.csv
+#   sea-design out/model.json -> out/controller.json (the paper's design, configs/design.json)
+#                              -> out/controller-recommended.json (configs/design-recommended.json, with the front)
+#   sea-run --port <pty> out/controller.json -> out/run.csv, out/controller-recommended.json -> out/run-recommended.csv
 # SEA_DEVICE=qemu bash scripts/quickstart.sh runs it on the STM32F405 firmware under QEMU (scripts/sea-qemu.sh).
 # Installs what is missing, builds the tools (release preset), writes every file, plot and tool output to out/
-# and prints a short report: the identified G(s) against the simulator's true one, the gains, the closed loop.
+# and prints a short report: the identified G(s) against the simulator's true one, the gains, the closed loop, and
+# the two designs side by side (same chirp, same model, same virtual SEA).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/deps.sh
@@ -57,8 +59,12 @@ step sea-identify "$bin"/sea-identify/sea-identify "$out/chirp.csv" -o "$out/mod
   --plot-dir "$out/identify"
 step sea-design "$bin"/sea-design/sea-design "$out/model.json" --config configs/design.json \
   -o "$out/controller.json" --plot-dir "$out/design"
+step sea-design-recommended "$bin"/sea-design/sea-design "$out/model.json" --config configs/design-recommended.json \
+  -o "$out/controller-recommended.json" --plot-dir "$out/design-recommended" --front
 step sea-run "$bin"/sea-run/sea-run --port "$port" "$out/controller.json" -o "$out/run.csv" --force \
   --plot-dir "$out/run" --quiet
+step sea-run-recommended "$bin"/sea-run/sea-run --port "$port" "$out/controller-recommended.json" \
+  -o "$out/run-recommended.csv" --force --plot-dir "$out/run-recommended" --quiet
 end=$(date +%s.%N)
 
 # The simulator's true plant, from the "model" block of configs/sim.json.
@@ -88,5 +94,19 @@ sed -n '/^  metric /,/^tolerance/p' "$out/sea-run.txt"
 grep -m1 '^run ' "$out/sea-run.txt" || true
 grep -i 'warning' "$out/sea-run.txt" || true
 echo
+
+# The two designs side by side: "run (predicted)" of each metric from sea-run's summary.
+metric() { awk -v m="$2" -v f="$3" '$1 == m { printf f " (" f ")", $2, $3 }' "$out/$1.txt"; }
+ratio() { awk -v m="$1" '$1 == m { v[FILENAME] = $2 } END { printf "%.2f", v[ARGV[1]] / v[ARGV[2]] }' \
+  "$out/sea-run.txt" "$out/sea-run-recommended.txt"; }
+row() { printf '  %-46s %-18s %-18s %s\n' "$1" "$(metric "$2" max_abs_e %.4g)" "$(metric "$2" hf_rms_u %.4g)" \
+  "$(metric "$2" tv_u_per_s %.0f)"; }
+echo "two designs on the virtual SEA (d = 200 step at 1 s, y measured): run (sea-design's prediction)"
+printf '  %-46s %-18s %-18s %s\n' design 'max|e1|' 'HF rms u' 'TV u /s'
+row "paper's ISMC + DOB (configs/design.json)" sea-run
+row "recommended (configs/design-recommended.json)" sea-run-recommended
+echo "recommended vs paper's: max|e1| $(ratio max_abs_e)x lower, HF rms u $(ratio hf_rms_u)x lower"
+grep -i 'warning' "$out/sea-run-recommended.txt" || true
+echo
 awk -v a="$start" -v b="$end" -v o="$out" \
-  'BEGIN { printf "pipeline (chirp, identify, design, run) took %.1f s; logs, models, plots and each tool'"'"'s output are in %s/\n", b - a, o }'
+  'BEGIN { printf "pipeline (chirp, identify, two designs, two runs) took %.1f s; logs, models, plots and each tool'"'"'s output are in %s/\n", b - a, o }'

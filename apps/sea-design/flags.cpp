@@ -86,6 +86,9 @@ void add_design_flags(CLI::App& app, DesignFlags& f) {
   app.add_flag("--no-ismc", f.no_ismc, "design without the switching input");
   app.add_flag("--force", f.force, "accept a Q cutoff at or above a tenth of the sample rate");
   app.add_flag("--tune", f.tune, "choose the Q cutoff and the D_max floor with NLopt (cost: tracking + chattering)");
+  app.add_flag("--front", f.front,
+               "sweep each design family over its knob and print (and with --plot-dir plot) the front of max|e1| "
+               "against HF rms u");
   app.add_option("-o,--output", f.output_path, "write controller.json here (whole or not at all)");
   app.add_option("--plot-dir", f.plot_dir, "write PNG plots (gnuplot) and their data here");
 }

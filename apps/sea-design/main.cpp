@@ -8,6 +8,7 @@
 // main reads as the three steps: options from the flags (flags.cpp, over the config), the design, the report.
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <expected>
 #include <iostream>
@@ -20,6 +21,7 @@
 #include "plots.hpp"
 #include "report.hpp"
 #include "sea/design/design.hpp"
+#include "sea/design/front.hpp"
 #include "sea/design/prediction.hpp"
 #include "sea/design/tune.hpp"
 #include "sea/io/atomic_file.hpp"
@@ -153,6 +155,43 @@ void store_prediction(const design::Design& d, const io::DesignConfig& cfg,
   p.mean_d_e_steady = tail / static_cast<double>(tail_n);
 }
 
+// The implicit family's D floor when the selected design has none: what `--tune --switching implicit` chooses
+// for the quickstart's model (61), rounded.
+constexpr double kImplicitFamilyFloor = 60.0;
+// The Q cutoffs each family is swept over (log-spaced).
+constexpr double kFrontQMinHz = 0.5;
+constexpr double kFrontQMaxHz = 30.0;
+constexpr int kFrontPoints = 16;
+
+// --front: every family over its knob on the nominal plant and the stored scenario; the table, and the plot
+// with --plot-dir.
+void front(const ModelInput& m, const design::Design& d, const design::PlantCase& nominal,
+           const design::Scenario& stored, const std::string& plot_dir) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const design::DesignOptions& base = d.options;
+  const auto qs = design::log_spaced(kFrontQMinHz, std::min(kFrontQMaxHz, 0.0999 * base.sample_rate_hz), kFrontPoints);
+  const bool implicit_floor = base.switching == device::Switching::kImplicit && base.d_floor > 0.0;
+  std::vector<design::FrontFamily> families{
+      design::paper_family(base, qs),
+      design::implicit_family(base, implicit_floor ? base.d_floor : kImplicitFamilyFloor, qs)};
+  const design::Front f = design::compute_front(m.g, families, nominal.config, stored);
+  design::FrontPoint paper;
+  const auto& pf = f.families.front();
+  if (auto pd = design::design_controller(m.g, pf.apply(pf.base, design::DesignOptions{}.q_cutoff_hz))) {
+    paper = design::evaluate_design(*pd, nominal.config, stored);
+  } else {
+    paper.error = pd.error().message;
+  }
+  const design::FrontPoint selected = design::evaluate_design(d, nominal.config, stored);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << "\nFront (" << design_app::scenario_title(stored) << "; " << nominal.name << " plant; "
+            << f.points.size() + 2 << " designs in " << sea::strf("%.2f", secs) << " s):\n"
+            << design_app::front_table_text(f, paper, selected);
+  if (plot_dir.empty()) return;
+  const auto pr = design_app::write_front_plot(plot_dir, f, paper, selected);
+  if (!pr.ok) kTool.warn(pr.message);
+}
+
 int run(const design_app::DesignFlags& flags) {
   // ---- options: the model, the config, the flags over it ----------------------------------------------
   auto model = load_model(flags);
@@ -192,6 +231,12 @@ int run(const design_app::DesignFlags& flags) {
     std::cout << "\nPrediction (" << design_app::scenario_title(sc) << "; e1 = x1 - nominal x1):\n";
     std::cout << design_app::prediction_table_text(design::prediction_table(*d, plants, sc));
   }
+  if (plants.size() > 1) {
+    std::cout << "\nSelected design on plants that are not the model (" << design_app::scenario_title(stored)
+              << "; 1-|dQ|pk: robust-stability margin of Q on that plant):\n"
+              << design_app::plant_margins_text(design::plant_margins(*d, plants, stored));
+  }
+  if (flags.front && !plants.empty()) front(*model, *d, plants.front(), stored, flags.plot_dir);
   for (const auto& w : d->warnings) kTool.warn(w);
 
   if (!flags.plot_dir.empty() && !plants.empty()) {

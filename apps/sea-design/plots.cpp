@@ -1,5 +1,6 @@
 #include "plots.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -133,6 +134,62 @@ PlotResult write_plots(const std::string& dir, const design::Design& d,
     }
     res.files.push_back(base + ".png");
   }
+  return res;
+}
+
+PlotResult write_front_plot(const std::string& dir, const design::Front& front, const design::FrontPoint& paper,
+                            const design::FrontPoint& selected) {
+  PlotResult res;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return {false, dir + ": cannot create: " + ec.message(), {}};
+  const std::filesystem::path root(dir);
+  const std::string base = (root / "front").string();
+  {
+    std::ofstream dat(base + ".dat");
+    dat << "# blocks (gnuplot index): one per family, then the overall front, the paper's design, the selected "
+           "design\n# hf_rms_u max_abs_e1 tv_u_per_s knob\n";
+    auto row = [&](const design::FrontPoint& p) {
+      dat << p.metrics.hf_rms_u << ' ' << p.metrics.max_abs_e << ' ' << p.metrics.tv_u_per_s << ' ' << p.value << '\n';
+    };
+    for (size_t f = 0; f < front.families.size(); ++f) {
+      dat << "# " << front.families[f].name << '\n';
+      for (const auto& p : front.points)
+        if (p.family == f && p.feasible) row(p);
+      dat << "\n\n";
+    }
+    std::vector<design::FrontPoint> best;
+    for (const auto& p : front.points)
+      if (p.overall_front) best.push_back(p);
+    std::sort(best.begin(), best.end(),
+              [](const auto& a, const auto& b) { return a.metrics.hf_rms_u < b.metrics.hf_rms_u; });
+    dat << "# overall front\n";
+    for (const auto& p : best) row(p);
+    dat << "\n\n# paper's design\n";
+    row(paper);
+    dat << "\n\n# selected design\n";
+    row(selected);
+    if (!dat) return {false, base + ".dat: cannot write", {}};
+  }
+  {
+    std::ofstream gp(base + ".gp");
+    const size_t nf = front.families.size();
+    gp << "set terminal pngcairo size 900,650\nset output 'front.png'\nset logscale xy\nset grid\n"
+       << "set xlabel 'HF rms of u (above 20 Hz)'\nset ylabel 'max |e1|'\nset key top right\n"
+       << "set title 'Trade-off front (nominal plant, y measured, identified noise)'\nplot ";
+    for (size_t f = 0; f < nf; ++f) {
+      gp << "'front.dat' index " << f << " u 1:2 w lp pt 7 ps 0.8 t " << apps::gnuplot_quote(front.families[f].name)
+         << ", ";
+    }
+    gp << "'front.dat' index " << nf << " u 1:2 w l lw 3 lc rgb 'black' t 'front (all families)', "
+       << "'front.dat' index " << nf + 1 << " u 1:2 w p pt 5 ps 2.5 lc rgb 'red' t \"paper's design\", "
+       << "'front.dat' index " << nf + 2 << " u 1:2 w p pt 9 ps 3 lc rgb 'dark-green' t 'selected design'\n";
+  }
+  if (!plot(root, "front", &res.message)) {
+    res.ok = false;
+    return res;
+  }
+  res.files.push_back(base + ".png");
   return res;
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sea/design/design.hpp"
+#include "sea/design/front.hpp"
 #include "sea/design/prediction.hpp"
 
 namespace sea::design_app {
@@ -20,5 +21,10 @@ struct PlotResult {
 
 PlotResult write_plots(const std::string& dir, const design::Design& d,
                        const std::vector<std::pair<std::string, design::Trace>>& traces);
+
+// front.png: max|e1| against HF rms u (log axes), one curve per family (feasible points), the overall front, the
+// paper's and the selected design's points; front.dat (one block per family, then the front, paper, selected).
+PlotResult write_front_plot(const std::string& dir, const design::Front& front, const design::FrontPoint& paper,
+                            const design::FrontPoint& selected);
 
 }  // namespace sea::design_app

@@ -138,4 +138,53 @@ std::string prediction_table_text(const std::vector<design::PredictionRow>& rows
   return r;
 }
 
+namespace {
+
+std::string point_state(const design::FrontPoint& p) {
+  if (!p.designed) return "no design: " + p.error;
+  if (!p.robust_ok) return "x not robust";
+  if (!p.bounded) return "x unbounded";
+  if (p.metrics.saturation_time_s > 0.0) return "x saturates";
+  if (p.overall_front) return "** front";
+  return p.family_front ? "*  family front" : "";
+}
+
+std::string point_row(const std::string& family, const std::string& knob, const design::FrontPoint& p) {
+  if (!p.designed) return strf("  %-22s %12s  %s\n", family.c_str(), knob.c_str(), point_state(p).c_str());
+  const auto& m = p.metrics;
+  return strf("  %-22s %12s %9.4g %9.4g %10.4g %9.3f  %s\n", family.c_str(), knob.c_str(), m.max_abs_e, m.hf_rms_u,
+              m.tv_u_per_s, p.peak_delta_q, point_state(p).c_str());
+}
+
+}  // namespace
+
+std::string front_table_text(const design::Front& front, const design::FrontPoint& paper,
+                             const design::FrontPoint& selected) {
+  std::string r = strf("  %-22s %12s %9s %9s %10s %9s  %s\n", "family", "knob", "max|e1|", "HF rms u", "TV u /s",
+                       "peak|dQ|", "front (** overall, * family; x infeasible)");
+  for (const auto& p : front.points) {
+    const auto& fam = front.families[p.family];
+    r += point_row(fam.name, strf("%.3g", p.value) + " " + fam.knob.substr(fam.knob.rfind(' ') + 1), p);
+  }
+  r += point_row("paper's design", "", paper);
+  r += point_row("selected design", "", selected);
+  r += "  selected design: " +
+       std::string(selected.designed && design::dominated_by_front(front, selected.metrics, 1e-3)
+                       ? "dominated by a front point (better on both axes by > 0.1 %)"
+                       : "on the front (no swept point beats it on both axes by > 0.1 %)") +
+       "\n";
+  return r;
+}
+
+std::string plant_margins_text(const std::vector<design::PlantMargin>& margins) {
+  std::string r =
+      strf("  %-18s %-8s %9s %9s %9s %10s\n", "plant", "bounded", "max|e1|", "x nominal", "HF rms u", "1-|dQ|pk");
+  for (const auto& m : margins) {
+    r += strf("  %-18s %-8s %9.4g %9.3g %9.4g %10.3f%s\n", m.plant.c_str(), m.bounded ? "yes" : "NO",
+              m.metrics.max_abs_e, m.e_ratio, m.metrics.hf_rms_u, 1.0 - m.peak_delta_q,
+              m.nonlinear ? "  (linear part; friction not in Delta)" : "");
+  }
+  return r;
+}
+
 }  // namespace sea::design_app

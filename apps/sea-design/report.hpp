@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "sea/design/design.hpp"
+#include "sea/design/front.hpp"
 #include "sea/design/prediction.hpp"
 
 namespace sea::design_app {
@@ -13,5 +14,11 @@ namespace sea::design_app {
 std::string design_report(const design::Design& d);
 std::string scenario_title(const design::Scenario& s);
 std::string prediction_table_text(const std::vector<design::PredictionRow>& rows);
+// The front: one row per point (family, knob, max|e1|, HF rms u, TV u, peak |Delta Q|, whether on the family's
+// and the overall front, or why infeasible), then the paper's and the selected design's points.
+std::string front_table_text(const design::Front& front, const design::FrontPoint& paper,
+                             const design::FrontPoint& selected);
+// The selected design on the plants that are not the model: bounded, max|e1| and its ratio to nominal, margin.
+std::string plant_margins_text(const std::vector<design::PlantMargin>& margins);
 
 }  // namespace sea::design_app

@@ -1,7 +1,10 @@
 #include "sea/design/prediction.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 
+#include "sea/lti/strf.hpp"
 #include "sea/plant/plant.hpp"
 
 namespace sea::design {
@@ -95,6 +98,21 @@ Metrics trace_metrics(const Trace& trace) {
   return compute_metrics(trace.e1, trace.u, trace.s2, trace.saturated, trace.sample_time_s);
 }
 
+bool trace_bounded(const Trace& tr, double y_max) {
+  const size_t n = tr.e1.size();
+  for (size_t k = 0; k < n; ++k) {
+    if (!std::isfinite(tr.e1[k]) || !std::isfinite(tr.u[k]) || !std::isfinite(tr.y[k])) return false;
+    if (std::fabs(tr.y[k]) >= y_max) return false;
+  }
+  const auto per_s = static_cast<size_t>(std::llround(1.0 / tr.sample_time_s));
+  if (n < 2 * per_s) return true;  // too short to judge growth: finite and within the limit is all we can say
+  double last = 0.0;
+  double before = 0.0;
+  for (size_t k = n - 2 * per_s; k < n - per_s; ++k) before = std::max(before, std::fabs(tr.e1[k]));
+  for (size_t k = n - per_s; k < n; ++k) last = std::max(last, std::fabs(tr.e1[k]));
+  return last <= 2.0 * before + 1e-3;
+}
+
 std::vector<PlantCase> prediction_plants(const Design& d) {
   std::vector<PlantCase> out;
   const auto nominal = plant_from_model(d.nominal.plant);
@@ -104,9 +122,62 @@ std::vector<PlantCase> prediction_plants(const Design& d) {
     const auto cfg = plant_from_model(g);
     if (cfg) out.push_back({name, *cfg});
   }
+  for (double sign : {1.0, -1.0}) {
+    plant::PlantConfig p = *nominal;
+    p.stiffness_n_per_m *= 1.0 + sign * kStiffnessChange;
+    out.push_back({strf("k %+.0f %%", sign * kStiffnessChange * 100.0), p});
+  }
+  plant::PlantConfig friction = *nominal;
+  friction.coulomb_friction_n = kCoulombFriction;
+  out.push_back({strf("friction %g", kCoulombFriction), friction});
+  plant::PlantConfig mode = *nominal;
+  mode.fast_mode_hz = kFastModeHz;
+  mode.fast_mode_damping = kFastModeDamping;
+  out.push_back({strf("mode %g Hz z %g", kFastModeHz, kFastModeDamping), mode});
   plant::PlantConfig delayed = *nominal;
   delayed.one_sample_delay = true;
   out.push_back({"+1 sample delay", delayed});
+  return out;
+}
+
+double plant_peak_delta_q(const Design& d, const plant::PlantConfig& p) {
+  const double t = 1.0 / d.options.sample_rate_hz;
+  Uncertainty unc;
+  lti::TransferFunction g;
+  g.num = Eigen::VectorXd::Constant(1, p.b0());
+  g.den = Eigen::Vector3d(1.0, p.a1(), p.a0());
+  unc.plants.push_back(g);
+  unc.delay_s = d.uncertainty.delay_s + (p.one_sample_delay ? t : 0.0);
+  unc.extra_dynamics = d.uncertainty.extra_dynamics;
+  if (p.fast_mode_hz > 0.0) {
+    const double wn = 2.0 * std::numbers::pi * p.fast_mode_hz;
+    lti::TransferFunction mode;
+    mode.num = Eigen::VectorXd::Constant(1, wn * wn);
+    mode.den = Eigen::Vector3d(1.0, 2.0 * p.fast_mode_damping * wn, wn * wn);
+    unc.extra_dynamics = unc.extra_dynamics.num.size() > 0 ? lti::series(unc.extra_dynamics, mode) : mode;
+  }
+  QRequirements req;
+  req.required_margin = d.options.required_margin;
+  req.sample_time_s = t;
+  return evaluate_q(d.nominal.plant, d.q_order, d.q_margins.cutoff_hz, unc, req).peak_delta_q;
+}
+
+std::vector<PlantMargin> plant_margins(const Design& d, const std::vector<PlantCase>& plants,
+                                       const Scenario& scenario) {
+  std::vector<PlantMargin> out;
+  for (const auto& pc : plants) {
+    const Trace tr = simulate_loop(d.params, pc.config, scenario);
+    PlantMargin m;
+    m.plant = pc.name;
+    m.metrics = trace_metrics(tr);
+    m.bounded = trace_bounded(tr, d.options.y_max);
+    m.e_ratio = out.empty() || !(out.front().metrics.max_abs_e > 0.0)
+                    ? 1.0
+                    : m.metrics.max_abs_e / out.front().metrics.max_abs_e;
+    m.peak_delta_q = plant_peak_delta_q(d, pc.config);
+    m.nonlinear = pc.config.coulomb_friction_n > 0.0;
+    out.push_back(m);
+  }
   return out;
 }
 

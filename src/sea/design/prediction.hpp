@@ -48,6 +48,10 @@ Trace simulate_loop(const device::ControllerParams& params, const plant::PlantCo
 
 Metrics trace_metrics(const Trace& trace);
 
+// Whether a trace stayed bounded: every sample finite, |y| below y_max, and the last second's max |e1| no more
+// than twice the second before it plus 1e-3 (not diverging; records shorter than 2 s are judged on the first two).
+bool trace_bounded(const Trace& trace, double y_max);
+
 struct PlantCase {
   std::string name;
   plant::PlantConfig config;
@@ -59,9 +63,37 @@ struct PredictionRow {
   Metrics metrics;
 };
 
-// Nominal plant, the +-k sigma corners of the design's uncertainty and the nominal plant with one extra sample
-// of delay; empty for a model the Plant cannot represent.
+// Plants that are not the model (each the nominal plant with one change; the keys of configs/sim.json):
+// stiffness +-30 % (a0 +-30 %: the spring the model was identified with has changed), Coulomb friction of 10 u
+// units (5 % of the paper's d = 200 load; uncompensated it would hold y off by 10 b0 / a0 = 0.14 at DC, the size
+// of the errors the designs fight over), an unmodelled actuator mode at 35 Hz with zeta 0.2 (lightly damped,
+// inside the band of a fast Q) and one sample of sensor delay.
+inline constexpr double kStiffnessChange = 0.3;
+inline constexpr double kCoulombFriction = 10.0;
+inline constexpr double kFastModeHz = 35.0;
+inline constexpr double kFastModeDamping = 0.2;
+
+// Nominal plant, the +-k sigma corners of the design's uncertainty, then the plants that are not the model
+// above: stiffness +30 % and -30 %, Coulomb friction, the fast mode, one extra sample of delay; empty for a model
+// the Plant cannot represent.
 std::vector<PlantCase> prediction_plants(const Design& d);
+
+// Peak |Delta Q| of the design's Q(s) against the linear part of one plant: Delta = G_true e^{-s tau} / Pn - 1
+// with G_true the plant's b0 / (s^2 + a1 s + a0) times its fast mode, tau the design's T/2 plus computation and
+// extra delay plus T for a one-sample sensor delay. Friction is not linear: not counted (the caller says so).
+double plant_peak_delta_q(const Design& d, const plant::PlantConfig& plant);
+
+// The selected design on each plant: stable and bounded, max |e1| and its ratio to the first (nominal) plant's,
+// and the robust-stability margin 1 - peak |Delta Q| it keeps there.
+struct PlantMargin {
+  std::string plant;
+  Metrics metrics;
+  bool bounded = false;
+  double e_ratio = 0.0;       // max |e1| / nominal max |e1|
+  double peak_delta_q = 0.0;  // plant_peak_delta_q
+  bool nonlinear = false;     // friction on: peak_delta_q covers the linear part only
+};
+std::vector<PlantMargin> plant_margins(const Design& d, const std::vector<PlantCase>& plants, const Scenario& scenario);
 
 // Every variant of comparison_variants() plus the selected design, on every plant.
 std::vector<PredictionRow> prediction_table(const Design& d, const std::vector<PlantCase>& plants,

@@ -1,0 +1,109 @@
+#include "sea/design/front.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sea::design {
+namespace {
+
+// a dominates b: no worse on both axes and strictly better on one (rel: by more than this fraction).
+bool dominates(const Metrics& a, const Metrics& b, double rel) {
+  const bool no_worse = a.max_abs_e <= b.max_abs_e * (1.0 + rel) && a.hf_rms_u <= b.hf_rms_u * (1.0 + rel);
+  const bool better = a.max_abs_e < b.max_abs_e * (1.0 - rel) || a.hf_rms_u < b.hf_rms_u * (1.0 - rel);
+  return no_worse && better;
+}
+
+DesignOptions with_q(DesignOptions o, double hz) {
+  o.dob = true;
+  o.q_auto = false;
+  o.q_cutoff_hz = hz;
+  return o;
+}
+
+}  // namespace
+
+std::vector<double> log_spaced(double lo, double hi, int n) {
+  std::vector<double> v;
+  if (n <= 1) return n == 1 ? std::vector<double>{lo} : v;
+  for (int i = 0; i < n; ++i) v.push_back(lo * std::pow(hi / lo, static_cast<double>(i) / (n - 1)));
+  return v;
+}
+
+FrontFamily paper_family(const DesignOptions& base, std::vector<double> q_cutoffs_hz) {
+  DesignOptions b = base;
+  b.ismc = true;
+  b.switching = device::Switching::kSign;
+  b.boundary_layer = 0.0;
+  b.dmax_policy = device::DmaxPolicy::kDobRatio;
+  b.dob_ratio = 0.15;
+  b.d_floor = 0.0;
+  b.q_order = 0;
+  return {"paper ISMC+DOB", "Q cutoff Hz", b, with_q, std::move(q_cutoffs_hz)};
+}
+
+FrontFamily implicit_family(const DesignOptions& base, double d_floor, std::vector<double> q_cutoffs_hz) {
+  DesignOptions b = base;
+  b.ismc = true;
+  b.switching = device::Switching::kImplicit;
+  b.dmax_policy = device::DmaxPolicy::kDobRatio;
+  b.d_floor = d_floor;
+  return {"implicit, D floor " + std::to_string(static_cast<int>(std::lround(d_floor))), "Q cutoff Hz", b, with_q,
+          std::move(q_cutoffs_hz)};
+}
+
+FrontPoint evaluate_design(const Design& d, const plant::PlantConfig& plant, const Scenario& scenario) {
+  FrontPoint p;
+  p.designed = true;
+  // Robust stability of the DOB loop is a constraint only where a DOB is in the loop.
+  p.robust_ok = !d.options.dob || d.q_margins.robust_ok;
+  p.peak_delta_q = d.options.dob ? d.q_margins.peak_delta_q : 0.0;
+  const Trace tr = simulate_loop(d.params, plant, scenario);
+  p.metrics = trace_metrics(tr);
+  p.bounded = trace_bounded(tr, d.options.y_max);
+  p.feasible = p.robust_ok && p.bounded && p.metrics.saturation_time_s == 0.0;
+  return p;
+}
+
+void mark_non_dominated(Front& front) {
+  auto& pts = front.points;
+  for (auto& p : pts) {
+    p.family_front = p.feasible;
+    p.overall_front = p.feasible;
+    if (!p.feasible) continue;
+    for (const auto& q : pts) {
+      if (&q == &p || !q.feasible || !dominates(q.metrics, p.metrics, 0.0)) continue;
+      p.overall_front = false;
+      if (q.family == p.family) p.family_front = false;
+    }
+  }
+}
+
+Front compute_front(const lti::TransferFunction& g, std::vector<FrontFamily> families, const plant::PlantConfig& plant,
+                    const Scenario& scenario) {
+  Front front;
+  front.families = std::move(families);
+  for (size_t f = 0; f < front.families.size(); ++f) {
+    const FrontFamily& fam = front.families[f];
+    for (double v : fam.values) {
+      auto d = design_controller(g, fam.apply(fam.base, v));
+      FrontPoint p;
+      if (d) {
+        p = evaluate_design(*d, plant, scenario);
+      } else {
+        p.error = d.error().message;
+      }
+      p.family = f;
+      p.value = v;
+      front.points.push_back(std::move(p));
+    }
+  }
+  mark_non_dominated(front);
+  return front;
+}
+
+bool dominated_by_front(const Front& front, const Metrics& m, double rel) {
+  return std::any_of(front.points.begin(), front.points.end(),
+                     [&](const FrontPoint& p) { return p.feasible && dominates(p.metrics, m, rel); });
+}
+
+}  // namespace sea::design

@@ -1,0 +1,74 @@
+// The trade-off front: disturbance rejection (max |e1|) against input noise (HF RMS of u, and TV of u), per
+// design family and over all of them, under the closed-loop prediction (prediction.hpp).
+//
+// A family is a DesignOptions base plus one swept knob: a function (base, value) -> DesignOptions and the values
+// to visit. Each point is designed (design_controller) and simulated (simulate_loop) on one plant and one
+// scenario (sea-design: the nominal plant, the first scenario with y measured and the identified noise_std).
+// A point is feasible when it designs, keeps robust stability (peak |Delta Q| <= 1 - required margin over the
+// +-k sigma plants and the delay), stays bounded and never saturates. Among the feasible points, a point is on
+// the front (non-dominated) when no other point has both a smaller-or-equal max |e1| and a smaller-or-equal HF RMS
+// of u, one of them strictly (the two axes of the plot; TV of u is reported beside them). Adding a family (e.g.
+// another estimator over its own knob) is one more FrontFamily. It does not print or plot (apps do).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "sea/design/design.hpp"
+#include "sea/design/metrics.hpp"
+#include "sea/design/prediction.hpp"
+
+namespace sea::design {
+
+struct FrontFamily {
+  std::string name;  // "paper ISMC+DOB", ...
+  std::string knob;  // what `values` are, with units: "Q cutoff Hz"
+  DesignOptions base;
+  std::function<DesignOptions(const DesignOptions& base, double value)> apply;
+  std::vector<double> values;
+};
+
+struct FrontPoint {
+  size_t family = 0;  // index into the families given to compute_front
+  double value = 0.0;
+  bool designed = false;  // design_controller accepted it (else `error` says why)
+  std::string error;
+  bool robust_ok = false;
+  double peak_delta_q = 0.0;
+  bool bounded = false;
+  Metrics metrics;
+  bool feasible = false;
+  bool family_front = false;   // non-dominated within its family
+  bool overall_front = false;  // non-dominated over every family
+};
+
+struct Front {
+  std::vector<FrontFamily> families;
+  std::vector<FrontPoint> points;
+};
+
+// n values from lo to hi, equally spaced in log (n >= 2; n == 1 gives lo).
+std::vector<double> log_spaced(double lo, double hi, int n);
+
+// The paper's ISMC+DOB (sign law, D = 0.15 |d_e| with no floor) over the Q cutoff; base's model-side options
+// (poles, rate, estimator, robustness, noise, limits) are kept.
+FrontFamily paper_family(const DesignOptions& base, std::vector<double> q_cutoffs_hz);
+// --tune's family: the implicit law with D = max(0.15 |d_e|, floor) over the Q cutoff.
+FrontFamily implicit_family(const DesignOptions& base, double d_floor, std::vector<double> q_cutoffs_hz);
+
+// The point of one design (designed = true) on the plant and scenario, with its feasibility.
+FrontPoint evaluate_design(const Design& d, const plant::PlantConfig& plant, const Scenario& scenario);
+
+// Every family's every value, then the two non-dominated sets.
+Front compute_front(const lti::TransferFunction& g, std::vector<FrontFamily> families, const plant::PlantConfig& plant,
+                    const Scenario& scenario);
+
+// Marks family_front and overall_front (feasible points only).
+void mark_non_dominated(Front& front);
+
+// Whether a (max |e1|, HF RMS u) point is dominated by a feasible point of the front (a design "on the front"
+// is not; tolerance rel: a front point must be better by more than this fraction on one axis).
+bool dominated_by_front(const Front& front, const Metrics& m, double rel = 1e-9);
+
+}  // namespace sea::design
