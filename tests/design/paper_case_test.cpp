@@ -78,7 +78,8 @@ TEST(PaperCase, PredictionTableCoversEveryControllerOnEveryPlant) {
   auto d = design_controller(testing::paper_plant(), o);
   ASSERT_TRUE(d);
   const auto plants = prediction_plants(*d);
-  ASSERT_EQ(plants.size(), 4u);  // nominal, -3 sigma, +3 sigma, +1 sample delay
+  // nominal, -3 sigma, +3 sigma, stiffness +-30 %, friction, fast mode, +1 sample delay
+  ASSERT_EQ(plants.size(), 8u);
   const auto rows = prediction_table(*d, plants, paper_scenario());
   EXPECT_EQ(rows.size(), plants.size() * (comparison_variants().size() + 1));
 }
