@@ -148,6 +148,54 @@ TEST_F(SeaDesign, ShippedConfigIsTheDefaultDesign) {
   EXPECT_EQ(a.out, b.out);
 }
 
+TEST_F(SeaDesign, FrontPrintsEveryFamilyPointAndPlotsThemWithThePapersAndTheSelectedDesign) {
+  const fs::path model = write_paper_model();
+  const fs::path plots = dir_ / "plots";
+  const ToolRun r =
+      run(model.string() + " --config " SEA_SOURCE_DIR "/configs/design-recommended.json --front --plot-dir " +
+          plots.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const size_t at = r.out.find("\nFront (");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const std::string table = r.out.substr(at);
+  size_t paper_rows = 0;
+  size_t implicit_rows = 0;
+  for (size_t p = table.find("paper ISMC+DOB"); p != std::string::npos; p = table.find("paper ISMC+DOB", p + 1))
+    ++paper_rows;
+  for (size_t p = table.find("implicit, D floor 57"); p != std::string::npos;
+       p = table.find("implicit, D floor 57", p + 1))
+    ++implicit_rows;
+  EXPECT_EQ(paper_rows, 16u);
+  EXPECT_EQ(implicit_rows, 16u);
+  EXPECT_NE(table.find("** front"), std::string::npos);
+  EXPECT_NE(table.find("paper's design"), std::string::npos);
+  // The recommended design is one of the implicit family's points between the swept ones: on the front.
+  EXPECT_NE(table.find("selected design: on the front"), std::string::npos) << table;
+  const std::string dat = slurp(plots / "front.dat");
+  EXPECT_NE(dat.find("# overall front"), std::string::npos);
+  EXPECT_NE(dat.find("# paper's design"), std::string::npos);
+  EXPECT_TRUE(fs::exists(plots / "front.gp"));
+  if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
+    EXPECT_TRUE(fs::exists(plots / "front.png"));
+  }
+
+  // The paper's own design is not on it: the implicit family beats it on both axes.
+  const ToolRun p = run(model.string() + " --config " SEA_SOURCE_DIR "/configs/design.json --front");
+  ASSERT_EQ(p.code, 0) << p.err;
+  EXPECT_NE(p.out.find("selected design: dominated"), std::string::npos) << p.out;
+}
+
+TEST_F(SeaDesign, ThePredictionCoversPlantsThatAreNotTheModelAndTheMarginsKept) {
+  const ToolRun r = run(write_paper_model().string() + " --config " SEA_SOURCE_DIR "/configs/design-recommended.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* plant : {"k +30 %", "k -30 %", "friction 10", "mode 35 Hz z 0.2", "+1 sample delay"}) {
+    EXPECT_NE(r.out.find(std::string("\n  ") + plant), std::string::npos) << plant;
+  }
+  const size_t at = r.out.find("Selected design on plants that are not the model");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find(" NO ", at), std::string::npos) << r.out.substr(at);  // every plant bounded
+}
+
 TEST_F(SeaDesign, TuneImprovesItsCost) {
   const ToolRun r = run("--num 0.6945 --den 1,21.57,49.95 --tune");
   ASSERT_EQ(r.code, 0) << r.err;

@@ -7,6 +7,8 @@
 #include <complex>
 #include <string>
 
+#include "sea/design/design.hpp"
+
 namespace sea::io {
 namespace {
 
@@ -33,6 +35,33 @@ TEST(DesignConfigJson, TheShippedConfigIsThePapersDesign) {
   EXPECT_EQ(o.y_max, d.options.y_max);
   ASSERT_FALSE(c->scenarios.empty());
   EXPECT_EQ(c->watchdog_ms, 100);
+}
+
+TEST(DesignConfigJson, TheRecommendedConfigParsesAndDesignsThePapersPlant) {
+  const auto c = read_design_config("configs/design-recommended.json");
+  ASSERT_TRUE(c) << c.error().message;
+  const design::DesignOptions& o = c->options;
+  // What it changes against the paper's design: the implicit law with a D floor, Q at 8.3 Hz.
+  EXPECT_EQ(o.switching, device::Switching::kImplicit);
+  EXPECT_EQ(o.dmax_policy, device::DmaxPolicy::kDobRatio);
+  EXPECT_DOUBLE_EQ(o.d_floor, 57.0);
+  EXPECT_DOUBLE_EQ(o.q_cutoff_hz, 8.3);
+  EXPECT_FALSE(o.q_auto);
+  // The rest is the paper's.
+  const auto paper = read_design_config("configs/design.json");
+  ASSERT_TRUE(paper) << paper.error().message;
+  EXPECT_EQ(o.poles, paper->options.poles);
+  EXPECT_EQ(o.sample_rate_hz, paper->options.sample_rate_hz);
+  EXPECT_DOUBLE_EQ(o.dob_ratio, paper->options.dob_ratio);
+  EXPECT_EQ(c->scenarios.size(), paper->scenarios.size());
+  lti::TransferFunction g;
+  g.num = Eigen::VectorXd::Constant(1, 0.6945);
+  g.den = Eigen::Vector3d(1.0, 21.57, 49.95);
+  const auto d = design::design_controller(g, o);
+  ASSERT_TRUE(d) << d.error().message;
+  EXPECT_TRUE(d->q_margins.robust_ok);
+  EXPECT_EQ(d->params.switching, device::Switching::kImplicit);
+  EXPECT_FLOAT_EQ(d->params.d_floor, 57.0f);
 }
 
 TEST(DesignConfigJson, AnEmptyObjectIsTheDefaults) {
