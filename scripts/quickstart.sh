@@ -57,10 +57,11 @@ step sea-chirp "$bin"/sea-chirp/sea-chirp --port "$port" --config configs/chirp.
   --force --quiet --plot "$out/chirp.png"
 step sea-identify "$bin"/sea-identify/sea-identify "$out/chirp.csv" -o "$out/model.json" \
   --plot-dir "$out/identify"
+# Both designs predict with the device's sensor (configs/sim.json: its noise and 12-bit ADC).
 step sea-design "$bin"/sea-design/sea-design "$out/model.json" --config configs/design.json \
-  -o "$out/controller.json" --plot-dir "$out/design"
+  --sim-config configs/sim.json -o "$out/controller.json" --plot-dir "$out/design"
 step sea-design-recommended "$bin"/sea-design/sea-design "$out/model.json" --config configs/design-recommended.json \
-  -o "$out/controller-recommended.json" --plot-dir "$out/design-recommended" --front
+  --sim-config configs/sim.json -o "$out/controller-recommended.json" --plot-dir "$out/design-recommended" --front
 step sea-run "$bin"/sea-run/sea-run --port "$port" "$out/controller.json" -o "$out/run.csv" --force \
   --plot-dir "$out/run" --quiet
 step sea-run-recommended "$bin"/sea-run/sea-run --port "$port" "$out/controller-recommended.json" \

@@ -17,7 +17,7 @@ namespace sea::design_app {
 struct DesignFlags {
   std::string model_path;  // MODEL.json, or empty with num/den
   std::vector<double> num, den;
-  std::string config_path, output_path, plot_dir;
+  std::string config_path, output_path, plot_dir, sim_config_path;
   std::vector<std::complex<double>> poles, observer_poles;  // empty: the config's
   std::string q_cutoff;                                     // "auto", a number of Hz, or empty
   std::string switching, observer;

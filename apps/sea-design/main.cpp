@@ -28,6 +28,7 @@
 #include "sea/io/controller_json.hpp"
 #include "sea/io/design_config_json.hpp"
 #include "sea/io/model_json.hpp"
+#include "sea/io/plant_config_json.hpp"
 #include "sea/lti/strf.hpp"
 #include "sea/lti/transfer_function.hpp"
 #include "sea/version.hpp"
@@ -221,6 +222,14 @@ int run(const design_app::DesignFlags& flags) {
   design::Scenario stored = cfg.scenarios.front();
   stored.full_state = false;
   stored.noise_std = std::max(stored.noise_std, model->doc.noise_std);
+  if (!flags.sim_config_path.empty()) {
+    auto sim = io::read_sim_config(flags.sim_config_path);
+    if (!sim) return kTool.fail(sim.error().message, kExitBadInput);
+    // The sim's sensor as it is: its own noise and ADC (model.json's noise_std already holds the quantization).
+    stored.noise_std = sim->plant.noise_std;
+    stored.adc_bits = sim->plant.adc_bits;
+    stored.adc_range = sim->plant.adc_range;
+  }
   if (flags.tune && !plants.empty()) {
     if (auto r = tune(*model, cfg, plants, stored, o, *d); !r) return kTool.fail(r.error());
   }

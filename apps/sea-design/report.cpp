@@ -123,6 +123,7 @@ std::string scenario_title(const design::Scenario& s) {
                   (s.full_state ? "full state measured" : "y measured (estimator)");
   if (s.reference_amplitude != 0.0) r += ", r step " + strf("%g", s.reference_amplitude);
   if (s.noise_std > 0.0) r += ", noise " + strf("%g", s.noise_std);
+  if (s.adc_bits > 0) r += strf(", %d-bit ADC over %g", s.adc_bits, s.adc_range);
   return r;
 }
 

@@ -1,11 +1,13 @@
 // The recommended design (configs/design-recommended.json, designed by the built sea-design) run by the built
 // sea-run on the virtual SEA (--port sim) whose plant is not the model: stiffness +-30 %, Coulomb friction, an
 // unmodelled 35 Hz mode with zeta 0.2, one sample of sensor delay. Each run must complete, stay bounded and
-// keep max|e1| within 2x of the nominal plant's.
+// keep max|e1| within 2x of the nominal plant's. And sea-design --sim-config: a prediction with the virtual SEA's
+// own sensor (noise, ADC) that the run then matches.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include "sea_run_support.hpp"
@@ -97,6 +99,41 @@ TEST(SeaRunPerturbed, TheRecommendedDesignStaysBoundedWithinTwiceItsNominalError
     EXPECT_LT(o.max_abs_e, 2.0 * nominal.max_abs_e) << name;
     RecordProperty("max_abs_e_" + name, std::to_string(o.max_abs_e));
   }
+}
+
+TEST(SeaRunPerturbed, WithTheSimsSensorThePredictionOfTheInputNoiseIsTheRunsWithinAFewPercent) {
+  const std::string dir = scratch_dir("sim_sensor_prediction");
+  const std::string sim = SEA_SOURCE_DIR "/configs/sim.json";
+  const std::string design = tool("sea-design") + " --num 0.6945 --den 1,21.57,49.95 --config " SEA_SOURCE_DIR
+                                                  "/configs/design-recommended.json -o ";
+  const Exec with = run_command(design + dir + "/with.json --sim-config " + sim, dir);
+  ASSERT_EQ(with.exit_code, 0) << with.err;
+  EXPECT_NE(with.out.find("12-bit ADC over 20"), std::string::npos) << with.out;
+  const Exec without = run_command(design + dir + "/without.json", dir);
+  ASSERT_EQ(without.exit_code, 0) << without.err;
+  auto tv = [&](const std::string& controller, bool predicted) {
+    const Exec e = run_command(tool("sea-run") + " --port sim " + controller + " --sim-config " + sim +
+                                   " --seed 1 --quiet --force -o " + dir + "/run.csv",
+                               dir);
+    EXPECT_EQ(e.exit_code, 0) << e.err;
+    const size_t at = e.out.find("\n  tv_u_per_s ");
+    if (at == std::string::npos) return -1.0;
+    std::istringstream line(e.out.substr(at + 14));
+    double run = 0.0, pred = 0.0;
+    line >> run >> pred;
+    return predicted ? pred : run;
+  };
+  const double run = tv(dir + "/with.json", false);
+  ASSERT_GT(run, 0.0);
+  // The ADC's codes are part of what u sees: modelled, the predicted TV of u is the run's (a few %); with the
+  // model's white noise alone it is not (about 30 % off on this sensor).
+  EXPECT_NEAR(tv(dir + "/with.json", true), run, 0.05 * run);
+  EXPECT_GT(std::fabs(tv(dir + "/without.json", true) - run), 0.1 * run);
+
+  const Exec bad = run_command(design + dir + "/bad.json --sim-config " + dir + "/missing.json", dir);
+  EXPECT_EQ(bad.exit_code, 3);
+  EXPECT_NE(bad.err.find("missing.json"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/bad.json"));
 }
 
 }  // namespace

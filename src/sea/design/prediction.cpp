@@ -22,6 +22,10 @@ Trace simulate_loop(const device::ControllerParams& params, const plant::PlantCo
   plant::PlantConfig cfg = plant_config;
   cfg.disturbance = scenario.disturbance;
   if (scenario.noise_std > 0.0) cfg.noise_std = scenario.noise_std;
+  if (scenario.adc_bits > 0) {
+    cfg.adc_bits = scenario.adc_bits;
+    cfg.adc_range = scenario.adc_range;
+  }
   plant::Plant plant(cfg, scenario.seed);
   const double t_s = 1.0 / static_cast<double>(params.sample_rate_hz);
   const auto steps = static_cast<size_t>(std::llround(scenario.duration_s / t_s));

@@ -27,6 +27,8 @@ struct Scenario {
   double reference_amplitude = 0.0;  // r step (y units) ...
   double reference_start_s = 0.0;    // ... from this time
   double noise_std = 0.0;            // added sensor noise (y units)
+  int adc_bits = 0;                  // the sensor's ADC (0: none): codes over [-adc_range/2, adc_range/2)
+  double adc_range = 0.0;            // y units (as plant::PlantConfig's adc_bits / adc_range)
   bool full_state = true;            // the paper's simulation measures the whole state
   uint64_t seed = 1;
 };
