@@ -2,7 +2,8 @@
 // Designs the paper's ISMC + DOB controller (or the variant the flags ask for), prints the design report and a
 // closed-loop prediction table that runs the device's own controller code against the simulated plant (state
 // feedback alone, ISMC per law, DOB alone, ISMC+DOB per law; nominal and perturbed plants), and writes
-// controller.json (-o, whole or not at all) and plots (--plot-dir).
+// controller.json (-o, whole or not at all) and plots (--plot-dir). Also: the selected design's margins on the plants
+// that are not the model, and with --front the trade-off front of each design family (front.hpp).
 // Exit codes: 0 ok, 2 bad usage, 3 bad input file, config or design request (one line naming what and where).
 //
 // main reads as the three steps: options from the flags (flags.cpp, over the config), the design, the report.
@@ -172,6 +173,7 @@ void front(const ModelInput& m, const design::Design& d, const design::PlantCase
   const design::DesignOptions& base = d.options;
   const auto qs = design::log_spaced(kFrontQMinHz, std::min(kFrontQMaxHz, 0.0999 * base.sample_rate_hz), kFrontPoints);
   const bool implicit_floor = base.switching == device::Switching::kImplicit && base.d_floor > 0.0;
+  // One entry per family: a DesignOptions base and one swept knob (front.hpp).
   std::vector<design::FrontFamily> families{
       design::paper_family(base, qs),
       design::implicit_family(base, implicit_floor ? base.d_floor : kImplicitFamilyFloor, qs)};

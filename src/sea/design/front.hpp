@@ -3,7 +3,8 @@
 //
 // A family is a DesignOptions base plus one swept knob: a function (base, value) -> DesignOptions and the values
 // to visit. Each point is designed (design_controller) and simulated (simulate_loop) on one plant and one
-// scenario (sea-design: the nominal plant, the first scenario with y measured and the identified noise_std).
+// scenario (sea-design: the nominal plant, the first scenario with y measured and the identified noise_std, or
+// with --sim-config the virtual SEA's noise and ADC).
 // A point is feasible when it designs, keeps robust stability (peak |Delta Q| <= 1 - required margin over the
 // +-k sigma plants and the delay), stays bounded and never saturates. Among the feasible points, a point is on
 // the front (non-dominated) when no other point has both a smaller-or-equal max |e1| and a smaller-or-equal HF RMS
