@@ -110,7 +110,7 @@ echo "recommended vs paper's: max|e1| $(ratio max_abs_e)x lower, HF rms u $(rati
 # And in the paper's simulation: sea-design's first prediction table (state measured, no noise), nominal plant.
 sim_row() { awk -v l="$1" -v c="$3" '$1 == "nominal" && index($0, c) && !n++ {
   printf "  %-46s %-18.4g %-18.4g %.0f\n", l, $(NF - 7), $(NF - 3), $(NF - 4) }' "$out/$2.txt"; }
-echo "the same designs in the paper's simulation (sea-design's prediction: state measured, no noise)"
+echo "the same designs in the paper's simulation (sea-design's prediction: state measured, no noise; same columns)"
 sim_row "paper's ISMC + DOB" sea-design "ISMC+DOB sign"
 sim_row "recommended" sea-design-recommended selected
 grep -i 'warning' "$out/sea-run-recommended.txt" || true
