@@ -169,11 +169,13 @@ std::string front_table_text(const design::Front& front, const design::FrontPoin
   }
   r += point_row("paper's design", "", paper);
   r += point_row("selected design", "", selected);
-  r += "  selected design: " +
-       std::string(selected.designed && design::dominated_by_front(front, selected.metrics, 1e-3)
-                       ? "dominated by a front point (better on both axes by > 0.1 %)"
-                       : "on the front (no swept point beats it on both axes by > 0.1 %)") +
-       "\n";
+  std::string verdict = "on the front (no swept point beats it on both axes by > 0.1 %)";
+  if (!selected.feasible) {
+    verdict = "infeasible (see its row): not on the front";
+  } else if (design::dominated_by_front(front, selected.metrics, 1e-3)) {
+    verdict = "dominated by a front point (better on both axes by > 0.1 %)";
+  }
+  r += "  selected design: " + verdict + "\n";
   return r;
 }
 
