@@ -369,13 +369,13 @@ TEST_F(SeaIdentify, ReachesTheReferenceFitOnRealMeasuredLogs) {
   if (!fs::exists(dir / "expected.json")) GTEST_SKIP() << "data/real not there";
   const auto expected = nlohmann::json::parse(slurp(dir / "expected.json"));
   const std::regex fit_line(R"(fit:\s+(-?[0-9.]+) % \(estimation\), (-?[0-9.]+) % \(validation)");
-  // Not reached yet (measured, see the issue 9 notes). Cantilever (2,1): the delay search over
-  // 0..50 finds delay 40 (five periods of the 100 Hz drive) with a better estimation fit than the
-  // reference's delay 0 (74.7 vs 73.8 %) but a worse validation fit (66.9 vs 76.4 %).
-  // Cantilever (4,4): 74.7 / 76.0 % (delay 1) vs the reference's 80.0 / 80.3 % (was 78.4 / 72.9 %);
-  // searched in sections (sections.hpp, used from 5 poles on) it reaches 82.4 / 74.9 % at delay 37,
-  // a better estimation cost that validates worse (again a shift by periods of the drive).
-  const std::vector<std::string> known_short = {"cantilever_accel 2 1", "cantilever_accel 4 4"};
+  // Every structure is reached. Two of them were not (issue 9): cantilever (2,1), whose delay search
+  // found delay 40 (five periods of the 100 Hz drive; 74.7 / 66.9 % against the reference's 73.8 /
+  // 76.4 % at delay 0) until a delay had to be significantly better than none; and cantilever
+  // (4,4), 74.7 / 76.0 % against 80.0 / 80.3 % until a poor fit got the start "two poles lower
+  // plus one section". A structure the tool stops reaching goes in here with what it gets (it is
+  // then checked to run and to be reported, not to reach).
+  const std::vector<std::string> known_short = {};
   int checked = 0;
   for (const auto& d : expected.at("datasets")) {
     const std::string est = (dir / d.at("files").at("estimation").get<std::string>()).string();
@@ -409,7 +409,7 @@ TEST_F(SeaIdentify, ReachesTheReferenceFitOnRealMeasuredLogs) {
       ++checked;
     }
   }
-  EXPECT_GE(checked, 12);
+  EXPECT_GE(checked, 14);
 }
 
 }  // namespace

@@ -2,10 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <numbers>
+#include <utility>
 
 #include "sea/lti/discretize.hpp"
+#include "sea/lti/polynomial.hpp"
 
 namespace sea::lti {
 namespace {
@@ -39,6 +43,52 @@ TEST(SimulateZoh, InputDelayShiftsTheOutputByWholeSamples) {
   const Eigen::VectorXd y3 = simulate_zoh(g, u, 1e-3, 3);
   for (Eigen::Index k = 0; k < 3; ++k) EXPECT_EQ(y3(k), 0.0);
   for (Eigen::Index k = 3; k < u.size(); ++k) ASSERT_NEAR(y3(k), y0(k - 3), 1e-15);
+}
+
+// Eight poles (modes at 1, 4, 12 and 30 Hz, unit DC gain): the companion form's entries span 1e0 to
+// 1e20 and, unbalanced, its ZOH exponential and simulation were not finite. The exact unit-step
+// response at the sample instants, by partial fractions in complex arithmetic (no exponential of a
+// matrix): y(t) = sum_i r_i / p_i (exp(p_i t) - 1), r_i the residue of G at the pole p_i.
+TEST(SimulateZoh, AnEightPolePlantMatchesItsPartialFractionStepResponse) {
+  TransferFunction g;
+  g.den = Eigen::VectorXd::Ones(1);
+  double gain = 1.0;
+  for (const auto& [hz, zeta] : {std::pair{1.0, 0.08}, {4.0, 0.1}, {12.0, 0.15}, {30.0, 0.3}}) {
+    const double w = 2.0 * std::numbers::pi * hz;
+    g.den = poly_mul(g.den, Eigen::Vector3d(1.0, 2.0 * zeta * w, w * w));
+    gain *= w * w;
+  }
+  g.num = Eigen::VectorXd::Constant(1, gain);
+  ASSERT_GT(g.den(8) / g.den(1), 1e10);  // badly scaled: a0 = 5e12, a7 = 1.4e2
+  const Eigen::Index n = 8;
+  Eigen::VectorXd den_d(n);  // A'(s)
+  for (Eigen::Index i = 0; i < n; ++i) den_d(i) = g.den(i) * static_cast<double>(n - i);
+  const Eigen::VectorXcd p = poly_roots(g.den);
+  ASSERT_EQ(p.size(), 8);
+  const double t = 1e-3;
+  const Eigen::VectorXd u = Eigen::VectorXd::Ones(20000);
+  const Eigen::VectorXd y = simulate_zoh(g, u, t);
+  ASSERT_TRUE(y.allFinite());
+  double worst = 0.0;
+  for (Eigen::Index k = 0; k < y.size(); ++k) {
+    std::complex<double> exact = 0.0;
+    for (Eigen::Index i = 0; i < p.size(); ++i) {
+      const std::complex<double> r = poly_eval(g.num, p(i)) / poly_eval(den_d, p(i));
+      exact += r / p(i) * (std::exp(p(i) * (static_cast<double>(k) * t)) - 1.0);
+    }
+    worst = std::max(worst, std::abs(y(k) - exact.real()));
+  }
+  EXPECT_LT(worst, 1e-8);                   // of a response that peaks near 1.2
+  EXPECT_NEAR(y(y.size() - 1), 1.0, 1e-3);  // unit DC gain, settled within 20 s
+}
+
+TEST(ExpmBalanced, EqualsThePlainExponentialOnAWellScaledMatrixAndStaysFiniteOnACompanion) {
+  Eigen::MatrixXd m(2, 2);
+  m << 0.0, 1.0, -49.95, -21.57;
+  m *= 1e-3;
+  EXPECT_LT((expm_balanced(m) - expm(m)).cwiseAbs().maxCoeff(), 1e-15);
+  const Eigen::VectorXd d = balancing_scaling(m);
+  for (Eigen::Index i = 0; i < d.size(); ++i) EXPECT_EQ(std::exp2(std::round(std::log2(d(i)))), d(i));  // powers of 2
 }
 
 TEST(Simulate, StartsFromTheGivenInitialStateAndUsesDirectFeedthrough) {

@@ -1,11 +1,14 @@
 #include "sea/identify/fit.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include "sea/identify/covariance.hpp"
 #include "sea/identify/global.hpp"
@@ -270,6 +273,27 @@ class Fitter {
     return lti::poly_roots(den).cwiseAbs().maxCoeff() > 0.99 * std::numbers::pi / data_.sample_time_s;
   }
 
+  // theta for the poles of `den` with the numerator (and the level and a free response, when
+  // estimated) by linear least squares, and the cost 1/2 |y - X sol|^2 of that linear fit; nullopt
+  // when the normal equations are singular or not finite.
+  std::optional<std::pair<Eigen::VectorXd, double>> linear_start(const OeSimulator& sim, const OeStructure& st,
+                                                                 const Eigen::VectorXd& den) const {
+    Eigen::MatrixXd xtx;
+    Eigen::VectorXd xty;
+    if (!sim.basis_normal_equations(den, data_.y, &xtx, &xty)) return std::nullopt;
+    const Eigen::VectorXd sc = xtx.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(sc.asDiagonal() * xtx * sc.asDiagonal());
+    if (ldlt.info() != Eigen::Success) return std::nullopt;
+    const Eigen::VectorXd sol = sc.asDiagonal() * ldlt.solve(sc.asDiagonal() * xty);
+    if (!sol.allFinite()) return std::nullopt;
+    const int nb = st.num_b();
+    Eigen::VectorXd theta0 = Eigen::VectorXd::Zero(st.num_parameters());
+    for (int j = 0; j < nb; ++j) theta0(j) = sol(nb - 1 - j);
+    theta0.segment(nb, st.poles) = den.tail(st.poles);
+    if (st.estimate_output_level) theta0(st.output_level_index()) = sol(nb);
+    return std::pair{theta0, 0.5 * std::max(0.0, data_.y.squaredNorm() - sol.dot(xty))};
+  }
+
   // The other starts of a higher-order structure whose first start fitted poorly (each refined by
   // the output-error fit, the best kept, see better()):
   //  - SRIVC with its first filter a decade below and above the default (the least-squares pass
@@ -308,19 +332,33 @@ class Fitter {
       sec << 1.0, w_rms;
       den = lti::poly_mul(den, sec);
     }
-    Eigen::MatrixXd xtx;
-    Eigen::VectorXd xty;
-    if (sim.basis_normal_equations(den, data_.y, &xtx, &xty)) {
-      const Eigen::VectorXd sc = xtx.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
-      const Eigen::LDLT<Eigen::MatrixXd> ldlt(sc.asDiagonal() * xtx * sc.asDiagonal());
-      if (ldlt.info() == Eigen::Success) {
-        const Eigen::VectorXd sol = sc.asDiagonal() * ldlt.solve(sc.asDiagonal() * xty);
-        const int nb = st.num_b();
-        Eigen::VectorXd theta0 = Eigen::VectorXd::Zero(st.num_parameters());
-        for (int j = 0; j < nb; ++j) theta0(j) = sol(nb - 1 - j);
-        theta0.segment(nb, st.poles) = den.tail(st.poles);
-        if (st.estimate_output_level) theta0(st.output_level_index()) = sol(nb);
-        if (sol.allFinite()) consider(theta0);
+    if (auto theta0 = linear_start(sim, st, den)) consider(theta0->first);
+    // The structure two poles lower (fitted at this delay without starts of its own beyond its
+    // first) times one more section: the modes the lower order found stay where they are and the
+    // new pair goes where the linear least-squares numerator fits best (screened over a grid of
+    // frequencies and dampings, the best two refined). The reference fits of data/real start
+    // their higher orders so; here it turned the cantilever's 4-pole, 4-zero fit from 74.5 % to
+    // the reference's optimum.
+    if (st.poles >= 4) {
+      OeStructure low = st;
+      low.poles = st.poles - 2;
+      low.zeros = std::min(st.zeros, low.poles);
+      if (auto lower = full(low, false)) {
+        const Eigen::VectorXd den_low = theta_to_tf(low, lower->fit.theta).den;
+        std::vector<std::pair<double, Eigen::VectorXd>> screened;
+        const double w_top = std::min(5.0 * w_rms, 0.8 * nyquist);
+        const double w_bottom = std::min(w_rms / 5.0, 0.5 * w_top);
+        constexpr int kGrid = 24;
+        for (int k = 0; k < kGrid; ++k) {
+          const double w = w_bottom * std::pow(w_top / w_bottom, static_cast<double>(k) / (kGrid - 1));
+          for (const double zeta : {0.03, 0.3}) {
+            Eigen::VectorXd sec(3);
+            sec << 1.0, 2.0 * zeta * w, w * w;
+            if (auto t = linear_start(sim, st, lti::poly_mul(den_low, sec))) screened.push_back({t->second, t->first});
+          }
+        }
+        std::sort(screened.begin(), screened.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+        for (std::size_t i = 0; i < screened.size() && i < 4; ++i) consider(screened[i].second);
       }
     }
     return best;
@@ -461,6 +499,43 @@ Result<Candidate> search_delay(const Fitter& fitter, const Dataset& data, int ma
   return best;
 }
 
+// Is the delayed model `best` significantly better than `none`, the same structure at delay 0? The
+// test of Diebold and Mariano on the loss differential l[k] = e_none[k]^2 - e_best[k]^2 with a
+// batch-means standard error: the record cut into kDelayTestBatches consecutive blocks, t = mean of
+// the block means / (their standard deviation / sqrt(blocks)), against Student's t with blocks - 1
+// degrees of freedom, one-sided (the question is only whether the delay is better). Block means are as many independent
+// samples as the residuals really hold: on a periodic drive (the cantilever's 100 + 120 + 150 Hz sines) a delay of
+// whole periods changes the residuals only in phase, their losses are correlated over the record, and the 1/N of a
+// white-noise criterion would call a cost difference decisive that the data do not support (delay
+// 40 there: 0.9 points better on the estimation log, 9.5 worse on validation). A lag the data
+// resolve (a true delay, or a neighbour of it) passes it by far.
+constexpr int kDelayTestBatches = 10;
+constexpr double kDelayTestT = 1.833;  // Student's t, 9 degrees of freedom, one-sided 5 %
+double loss_differential_t(const Eigen::VectorXd& y, const Eigen::VectorXd& sim_none, const Eigen::VectorXd& sim_best) {
+  const Eigen::Index n = y.size();
+  const Eigen::Index len = n / kDelayTestBatches;
+  if (len < 2) return std::numeric_limits<double>::infinity();
+  std::array<double, kDelayTestBatches> means{};
+  for (int b = 0; b < kDelayTestBatches; ++b) {
+    const Eigen::Index lo = b * len;
+    const Eigen::Index hi = b + 1 == kDelayTestBatches ? n : lo + len;
+    double sum = 0.0;
+    for (Eigen::Index k = lo; k < hi; ++k) {
+      const double en = y(k) - sim_none(k), eb = y(k) - sim_best(k);
+      sum += en * en - eb * eb;
+    }
+    means[static_cast<size_t>(b)] = sum / static_cast<double>(hi - lo);
+  }
+  double mu = 0.0;
+  for (const double m : means) mu += m;
+  mu /= kDelayTestBatches;
+  double var = 0.0;
+  for (const double m : means) var += (m - mu) * (m - mu);
+  var /= kDelayTestBatches - 1;
+  if (!(var > 0.0)) return mu > 0.0 ? std::numeric_limits<double>::infinity() : 0.0;
+  return mu / std::sqrt(var / kDelayTestBatches);
+}
+
 }  // namespace
 
 std::optional<std::string> FitOptions::validate() const {
@@ -513,6 +588,7 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
   Fitter fitter(data, options, base);
   std::vector<std::string> warnings;
   std::vector<DelayCost> table;
+  std::string delay_note;
   int d0 = options.delay_samples ? *options.delay_samples : 0;
   if (!options.delay_samples && options.start_delay_samples) {
     d0 = std::clamp(*options.start_delay_samples, 0, options.max_delay_samples);
@@ -595,6 +671,38 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
   if (!options.delay_samples) {
     best = search_delay(fitter, data, options.max_delay_samples, options.cost_to_beat, std::move(*best), &table);
     if (!best) return std::unexpected(best.error());
+    // No delay unless the data show one (see loss_differential_t): the delay-0 model of the final
+    // structure, from its own start and from the chosen model moved there, against the chosen one.
+    const bool losing = options.cost_to_beat && best->fit.cost > *options.cost_to_beat;
+    if (best->structure.delay_samples > 0 && !losing) {
+      auto none = fitter.full(0);
+      if (auto moved = fitter.refit(0, best->fit.theta); moved && (!none || moved->fit.cost < none->fit.cost)) {
+        none = std::move(moved);
+      }
+      if (none) {
+        const double t = loss_differential_t(data.y, none->fit.y_sim, best->fit.y_sim);
+        const int d = best->structure.delay_samples;
+        for (auto& row : table) {
+          if (row.delay_samples == 0 && (!row.refitted || none->fit.cost < row.cost))
+            row = DelayCost{0, none->fit.cost, true};
+        }
+        const std::string test = "t = " + strf("%.2f", t) + (t < kDelayTestT ? " < " : " >= ") +
+                                 strf("%.3f", kDelayTestT) +
+                                 ", one-sided Diebold-Mariano on 10 block means of the squared-residual difference";
+        if (none->fit.cost <= best->fit.cost || t < kDelayTestT) {
+          delay_note = none->fit.cost <= best->fit.cost
+                           ? "delay 0 kept: refitted from its own start it is cheaper than delay " + std::to_string(d)
+                           : "delay 0 kept: delay " + std::to_string(d) + " has a lower cost but not significantly (" +
+                                 test + ")";
+          none->method = best->method;
+          none->global_ran = none->global_ran || best->global_ran;
+          if (none->global_reason.empty()) none->global_reason = best->global_reason;
+          best = std::move(*none);
+        } else {
+          delay_note = "delay " + std::to_string(d) + " is significantly better than none (" + test + ")";
+        }
+      }
+    }
     if (best->structure.delay_samples == options.max_delay_samples && options.max_delay_samples > 0) {
       warnings.push_back("the delay is at the edge of the search range (" + std::to_string(options.max_delay_samples) +
                          " samples): the true delay may be longer; widen max_delay_samples");
@@ -618,6 +726,7 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
   r.fit_percent = fit_percent(data.y, c.fit.y_sim);
   r.structure = c.structure;
   r.delay_costs = std::move(table);
+  r.delay_note = std::move(delay_note);
   r.initial_state_estimated = c.structure.estimate_initial_state;
   r.initial_state_note = x0_note;
   r.warnings = c.warnings;

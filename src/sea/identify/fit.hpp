@@ -14,7 +14,10 @@
 // in the range is screened with the best model so far moved there (an upper bound of its refitted
 // cost, O(N) per delay); the screen's best and the best's neighbours are refitted, and the search
 // repeats from the new best until no delay improves, so it ends only at a delay whose refitted
-// neighbours are no better (delay_costs is the table). Levels (y_level, u_level) and the initial state are
+// neighbours are no better (delay_costs is the table). A delay > 0 found so is kept only when it is
+// significantly better than none (a batch-means Diebold-Mariano test on the squared residuals, which
+// counts only as many independent samples as the residuals hold): on a periodic drive a shift by
+// whole periods lowers the cost a little and validates far worse. Levels (y_level, u_level) and the initial state are
 // parameters of the same fit (oe_model.hpp); with auto_initial_state the initial state is estimated
 // when the data ask for it: when adding it lowers BIC (the log does not start at rest).
 // Model: G(s) = (b_m s^m + ... + b_0) / (s^n + a_{n-1} s^{n-1} + ... + a_0), den monic, m <= n, n <= 8.
@@ -95,6 +98,7 @@ struct FitResult {
   std::string global_reason;           // why it ran ("lightly damped poles (zeta 0.12)", ...), else empty
   double fit_percent = 0.0;            // 100 (1 - |y - y_sim| / |y - mean(y)|), as MATLAB's compare
   std::vector<DelayCost> delay_costs;  // delay searched: one row per delay, ascending; else empty
+  std::string delay_note;              // the search found a delay > 0: whether the data show it (else empty)
   bool initial_state_estimated = false;
   std::string initial_state_note;     // the automatic decision and its reason (empty when forced)
   OeStructure structure;              // what theta holds: poles, zeros, delay, x0 and levels

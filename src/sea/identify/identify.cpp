@@ -161,6 +161,7 @@ std::string delay_table(const FitResult& fit, const Dataset& d) {
     s += line;
   }
   if (skipped > 0) s += "  (" + std::to_string(skipped) + " more rows in --plot-dir's delay.dat)\n";
+  if (!fit.delay_note.empty()) s += "  " + fit.delay_note + "\n";
   return s;
 }
 

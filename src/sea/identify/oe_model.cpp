@@ -289,44 +289,7 @@ bool within_nyquist(const double* den, int n, double t_s) {
 }  // namespace
 
 Eigen::MatrixXd expm_balanced(const Eigen::MatrixXd& m, int order) {
-  if (order <= kBalanceAboveOrder) return lti::expm(m);
-  const Eigen::Index n = m.rows();
-  assert(m.cols() == n);
-  // Osborne's iteration (as LAPACK's gebal): scale row and column i by a power of two until their
-  // off-diagonal 1-norms are within a factor 2 of each other. Powers of two keep the similarity
-  // exact; a zero row or column is left alone.
-  Eigen::VectorXd d = Eigen::VectorXd::Ones(n);
-  Eigen::MatrixXd b = m;
-  if (!b.allFinite()) return lti::expm(m);
-  for (int sweep = 0; sweep < 32; ++sweep) {
-    bool changed = false;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double c = b.col(i).cwiseAbs().sum() - std::abs(b(i, i));
-      const double r = b.row(i).cwiseAbs().sum() - std::abs(b(i, i));
-      if (c == 0.0 || r == 0.0) continue;
-      double f = 1.0;
-      double cc = c, rr = r;
-      while (cc < rr / 2.0) {
-        cc *= 2.0;
-        rr /= 2.0;
-        f *= 2.0;
-      }
-      while (cc >= rr * 2.0) {
-        cc /= 2.0;
-        rr *= 2.0;
-        f /= 2.0;
-      }
-      if ((cc + rr) < 0.95 * (c + r)) {
-        d(i) *= f;
-        b.col(i) *= f;
-        b.row(i) /= f;
-        changed = true;
-      }
-    }
-    if (!changed) break;
-  }
-  // b = D^-1 m D, so exp(m) = D exp(b) D^-1.
-  return d.asDiagonal() * lti::expm(b) * d.cwiseInverse().asDiagonal();
+  return order <= kBalanceAboveOrder ? lti::expm(m) : lti::expm_balanced(m);
 }
 
 Eigen::VectorXd limit_poles(const Eigen::VectorXd& den_monic, double max_rad_s) {

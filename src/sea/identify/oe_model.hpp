@@ -71,9 +71,9 @@ Eigen::VectorXd stabilize(const Eigen::VectorXd& den_monic, double min_rate_rad_
 // kept): a start for a simulator, which refuses poles beyond the Nyquist frequency.
 Eigen::VectorXd limit_poles(const Eigen::VectorXd& den_monic, double max_rad_s);
 
-// exp(m) of a diagonally balanced copy (Osborne's scaling by powers of two, exact), undone after:
-// a companion matrix at 8 poles and 1e3 rad/s has entries from 1 to 1e24, on which scaling and
-// squaring loses accuracy; balanced, its entries are all of the poles' size. `order` is the
+// lti::expm_balanced (Osborne's balancing, exact powers of two) above kBalanceAboveOrder: a companion
+// matrix at 8 poles and 1e3 rad/s has entries from 1 to 1e24, on which scaling and squaring loses
+// accuracy; balanced, its entries are all of the poles' size. `order` is the
 // companion's n: up to kBalanceAboveOrder the plain expm is used (accurate there, and the balancing
 // cost ~20 % of an --orders 1:4 run, which evaluates thousands of exponentials).
 inline constexpr int kBalanceAboveOrder = 4;

@@ -1,6 +1,7 @@
 #include "sea/lti/discretize.hpp"
 
 #include <cassert>
+#include <cmath>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "sea/lti/realization.hpp"
@@ -13,6 +14,56 @@ Eigen::MatrixXd expm(const Eigen::MatrixXd& m) {
   return m.exp();
 }
 
+Eigen::VectorXd balancing_scaling(const Eigen::MatrixXd& m) {
+  assert(m.rows() == m.cols());
+  const Eigen::Index n = m.rows();
+  Eigen::VectorXd d = Eigen::VectorXd::Ones(n);
+  if (!m.allFinite()) return d;
+  Eigen::MatrixXd b = m;
+  for (int sweep = 0; sweep < 32; ++sweep) {
+    bool changed = false;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double c = b.col(i).cwiseAbs().sum() - std::abs(b(i, i));
+      const double r = b.row(i).cwiseAbs().sum() - std::abs(b(i, i));
+      if (c == 0.0 || r == 0.0) continue;
+      double f = 1.0;
+      double cc = c, rr = r;
+      while (cc < rr / 2.0) {
+        cc *= 2.0;
+        rr /= 2.0;
+        f *= 2.0;
+      }
+      while (cc >= rr * 2.0) {
+        cc /= 2.0;
+        rr *= 2.0;
+        f /= 2.0;
+      }
+      if ((cc + rr) < 0.95 * (c + r)) {
+        d(i) *= f;
+        b.col(i) *= f;
+        b.row(i) /= f;
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+  return d;
+}
+
+Eigen::MatrixXd expm_balanced(const Eigen::MatrixXd& m) {
+  const Eigen::VectorXd d = balancing_scaling(m);
+  const Eigen::VectorXd inv = d.cwiseInverse();
+  // D^-1 m D, exp of it, then D exp D^-1.
+  const Eigen::MatrixXd b = inv.asDiagonal() * m * d.asDiagonal();
+  return d.asDiagonal() * expm(b) * inv.asDiagonal();
+}
+
+StateSpace balanced_realization(const StateSpace& sys) {
+  const Eigen::VectorXd d = balancing_scaling(sys.A);
+  const Eigen::VectorXd inv = d.cwiseInverse();
+  return StateSpace{inv.asDiagonal() * sys.A * d.asDiagonal(), inv.asDiagonal() * sys.B, sys.C * d.asDiagonal(), sys.D};
+}
+
 DiscreteStateSpace c2d_zoh(const StateSpace& sys, double sample_time_s) {
   assert(sample_time_s > 0.0);
   const Eigen::Index n = sys.A.rows();
@@ -21,7 +72,7 @@ DiscreteStateSpace c2d_zoh(const StateSpace& sys, double sample_time_s) {
   Eigen::MatrixXd aug = Eigen::MatrixXd::Zero(n + m, n + m);
   aug.topLeftCorner(n, n) = sys.A * sample_time_s;
   aug.topRightCorner(n, m) = sys.B * sample_time_s;
-  const Eigen::MatrixXd e = expm(aug);
+  const Eigen::MatrixXd e = expm_balanced(aug);
   return DiscreteStateSpace{e.topLeftCorner(n, n), e.topRightCorner(n, m), sys.C, sys.D, sample_time_s};
 }
 

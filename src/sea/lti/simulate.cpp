@@ -3,6 +3,7 @@
 #include <cassert>
 
 #include "sea/lti/discretize.hpp"
+#include "sea/lti/realization.hpp"
 
 namespace sea::lti {
 
@@ -33,7 +34,9 @@ Eigen::VectorXd simulate_zoh(const TransferFunction& g, const Eigen::VectorXd& u
   if (delay < u.size()) {
     shifted.tail(u.size() - delay) = u.head(u.size() - delay);
   }
-  return simulate(c2d_zoh(g, sample_time_s), shifted);
+  // In balanced coordinates: the companion form of a high-order G has states and entries that span
+  // many decades (an 8-pole plant with modes up to 30 Hz: 1e20), which the simulation does not survive.
+  return simulate(c2d_zoh(balanced_realization(controllable_canonical(g)), sample_time_s), shifted);
 }
 
 }  // namespace sea::lti

@@ -2,8 +2,8 @@
 // simulate(): y[k] = C x[k] + D u[k], then x[k+1] = A x[k] + B u[k]; y has the length of u. For a
 // strictly proper plant y[0] = C x0, i.e. y[k] depends on u[0..k-1]: the order "measure, compute,
 // apply, wait" that a sampled controller and plant::Plant follow. simulate_zoh(): a continuous G(s)
-// driven by u held over each period T (exact, via c2d_zoh), with an optional integer input delay:
-// the input acting during period k is u[k - input_delay_samples] (0 before).
+// driven by u held over each period T (exact, via c2d_zoh of its balanced companion realization), with an optional
+// integer input delay: the input acting during period k is u[k - input_delay_samples] (0 before).
 #pragma once
 
 #include <Eigen/Dense>
