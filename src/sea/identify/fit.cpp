@@ -601,9 +601,15 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
   // A second start at delay 0 when the equation-error estimate says otherwise: that estimate was
   // seen to land in a poor basin (a DC motor log: 1 where 0 is right, 78 vs 81 %; a cantilever's
   // force -> acceleration log: 4 where 1 is right, 63 vs 75 %), and no delay is the common case.
+  // Kept for the test of the chosen delay against none below, when the structure stays the same.
+  std::optional<Candidate> zero_start;
   if (!options.delay_samples && d0 != 0) {
     auto zero = fitter.full(0);
-    if (zero && (!best || zero->fit.cost < best->fit.cost)) best = std::move(zero);
+    if (zero && (!best || zero->fit.cost < best->fit.cost)) {
+      best = std::move(zero);
+    } else if (zero) {
+      zero_start = std::move(*zero);
+    }
   }
   if (!best) return std::unexpected(best.error());
 
@@ -675,9 +681,16 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
     // structure, from its own start and from the chosen model moved there, against the chosen one.
     const bool losing = options.cost_to_beat && best->fit.cost > *options.cost_to_beat;
     if (best->structure.delay_samples > 0 && !losing) {
-      auto none = fitter.full(0);
-      if (auto moved = fitter.refit(0, best->fit.theta); moved && (!none || moved->fit.cost < none->fit.cost)) {
-        none = std::move(moved);
+      // The delay-0 fit of the start when the initial-state decision kept its structure (one full
+      // fit less: on --orders 1:4 of 60 000 samples the 1-pole structure at delay 29 paid 90 ms for it).
+      const bool same = zero_start &&
+                        zero_start->structure.estimate_initial_state == fitter.structure(0).estimate_initial_state &&
+                        zero_start->structure.estimate_input_level == fitter.structure(0).estimate_input_level;
+      Result<Candidate> none = same ? Result<Candidate>(std::move(*zero_start)) : fitter.full(0);
+      if (!same) {
+        if (auto moved = fitter.refit(0, best->fit.theta); moved && (!none || moved->fit.cost < none->fit.cost)) {
+          none = std::move(moved);
+        }
       }
       if (none) {
         const double t = loss_differential_t(data.y, none->fit.y_sim, best->fit.y_sim);
