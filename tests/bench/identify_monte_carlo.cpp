@@ -15,7 +15,10 @@
 //   mean std the mean reported 1-sigma, which should match the observed spread,
 //   in 1 sigma the share of runs whose truth lies within theta_hat +- reported sigma (aim 60-76 %),
 // and the share of runs that found delay 0, converged, and estimated x0.
-// Run: build/<dir>/tests/bench/identify_monte_carlo [runs=50] [first-sample|level|mid-motion|all]
+// Run: build/<dir>/tests/bench/identify_monte_carlo [runs=50] [first-sample|level|mid-motion|all] [first_seed=1000]
+// (run r uses noise seed first_seed + r: another first_seed gives an independent batch of runs). With R
+// runs the RMSE itself has a relative standard error of about 1/sqrt(2 R): 13 % at 30 runs, 4 % at 300,
+// so a ratio of 1.12 at 30 runs does not tell a bias from chance; the bias column does.
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
@@ -56,7 +59,7 @@ Signals cut(const Signals& s, std::size_t cut) {
   return o;
 }
 
-int run_case(const Case& cs, int runs) {
+int run_case(const Case& cs, int runs, unsigned first_seed) {
   const Eigen::Vector3d truth(0.6945, 21.57, 49.95);
   ChirpLog c;  // 60 s, 0.1-20 Hz, 1 kHz, 5 % noise
   c.settle_s = 0.0;
@@ -112,7 +115,7 @@ int run_case(const Case& cs, int runs) {
   Eigen::Vector4i inside = Eigen::Vector4i::Zero();
   int ok = 0, delay0 = 0, converged = 0, x0_estimated = 0;
   for (int r = 0; r < runs; ++r) {
-    c.seed = 1000u + static_cast<unsigned>(r);
+    c.seed = first_seed + static_cast<unsigned>(r);
     const Signals s = cut(make_chirp_log(paper_plant(), c), n_cut);
     const sea::identify::IdentifyOptions options;  // sea-identify's defaults
     auto res = sea::identify::identify(s, nullptr, options);
@@ -164,15 +167,17 @@ int run_case(const Case& cs, int runs) {
 int main(int argc, char** argv) {
   const int runs = argc > 1 ? std::max(2, std::atoi(argv[1])) : 50;
   const std::string which = argc > 2 ? argv[2] : "all";
+  const unsigned first_seed = argc > 3 ? static_cast<unsigned>(std::strtoul(argv[3], nullptr, 10)) : 1000u;
   const Case cases[] = {{"first-sample", 0.0, 0.0}, {"level", 3.7, 0.0}, {"mid-motion", 3.7, 2.0}};
   int rc = 0;
   for (const Case& cs : cases) {
     if (which != "all" && which != cs.name) continue;
-    rc |= run_case(cs, runs);
+    rc |= run_case(cs, runs, first_seed);
   }
   std::printf(
       "(aims: RMSE/CRB <= 1.1; 60-76 %% of runs within 1 sigma; with %d runs the 68 %% share has a "
-      "standard error of %.0f %%)\n",
-      runs, 100.0 * std::sqrt(0.68 * 0.32 / runs));
+      "standard error of %.0f %%, an RMSE one of about %.0f %%; seeds %u..%u)\n",
+      runs, 100.0 * std::sqrt(0.68 * 0.32 / runs), 100.0 / std::sqrt(2.0 * runs), first_seed,
+      first_seed + static_cast<unsigned>(runs) - 1u);
   return rc;
 }

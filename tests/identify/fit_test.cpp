@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "sea/identify/oe_model.hpp"
 #include "zoh_test_data.hpp"
 
@@ -157,6 +159,9 @@ TEST(FitTransferFunction, ChoosesTheDelayByTheRefittedCostAndShowsTheTable) {
   const auto r = fit_transfer_function(d, o);
   ASSERT_TRUE(r.has_value()) << r.error().message;
   EXPECT_EQ(r->delay_samples, 12);
+  // A true delay passes the test against none by far (a shift by periods of a periodic drive does not:
+  // the cantilever log of the e2e suite).
+  EXPECT_NE(r->delay_note.find("delay 12 is significantly better than none"), std::string::npos) << r->delay_note;
   ASSERT_EQ(r->delay_costs.size(), 31U);
   const auto& chosen = r->delay_costs[12];
   EXPECT_TRUE(chosen.refitted);

@@ -10,6 +10,7 @@
 #include "chirp_data.hpp"
 #include "sea/identify/identify.hpp"
 #include "sea/lti/polynomial.hpp"
+#include "sea/lti/simulate.hpp"
 
 namespace sea::identify {
 namespace {
@@ -73,31 +74,6 @@ TEST(HighOrder, RecoversASixPolePlantWithThreeResonancesWithinItsSigmas) {
   EXPECT_TRUE(r->residuals.autocorrelation_pass);
 }
 
-// y = G u under exact ZOH, computed as the sum of G's partial fractions (each a first- or
-// second-order branch driven by the same held input, so the sum is exact): lti::simulate_zoh's
-// single 8th-order exponential is not finite for this plant (entries of its companion span 1e20).
-Eigen::VectorXd simulate_parallel(const lti::TransferFunction& g, const Eigen::VectorXd& u, double t_s) {
-  Eigen::VectorXd den_d(g.den.size() - 1);  // the derivative of den
-  const Eigen::Index n = g.den.size() - 1;
-  for (Eigen::Index i = 0; i < n; ++i) den_d(i) = g.den(i) * static_cast<double>(n - i);
-  const Eigen::VectorXcd p = lti::poly_roots(g.den);
-  Eigen::VectorXd y = Eigen::VectorXd::Zero(u.size());
-  for (Eigen::Index i = 0; i < p.size(); ++i) {
-    if (p(i).imag() < 0.0) continue;
-    const std::complex<double> r = lti::poly_eval(g.num, p(i)) / lti::poly_eval(den_d, p(i));
-    lti::TransferFunction branch;
-    if (p(i).imag() == 0.0) {
-      branch.num = Eigen::VectorXd::Constant(1, r.real());
-      branch.den = Eigen::Vector2d(1.0, -p(i).real());
-    } else {
-      branch.num = Eigen::Vector2d(2.0 * r.real(), -2.0 * (r * std::conj(p(i))).real());
-      branch.den = Eigen::Vector3d(1.0, -2.0 * p(i).real(), std::norm(p(i)));
-    }
-    y += lti::simulate_zoh(branch, u, t_s, 0);
-  }
-  return y;
-}
-
 // Four modes and 8 poles: the search in sections and the balanced discretization keep it
 // well posed; it converges, reports every coefficient with a finite sigma, and fits.
 TEST(HighOrder, AnEightPoleFitRunsConvergesAndReports) {
@@ -108,7 +84,7 @@ TEST(HighOrder, AnEightPoleFitRunsConvergesAndReports) {
     const double t = static_cast<double>(k) * t_s;
     u(k) = std::sin(2.0 * std::numbers::pi * (0.1 * t + (60.0 - 0.1) * t * t / (2.0 * 30.0)));
   }
-  const Eigen::VectorXd y0 = simulate_parallel(g, u, t_s);
+  const Eigen::VectorXd y0 = lti::simulate_zoh(g, u, t_s);  // balanced (tests/lti/simulate_test.cpp)
   ASSERT_TRUE(y0.allFinite());
   const double sd = std::sqrt((y0.array() - y0.mean()).square().mean());
   std::mt19937 rng(8);
