@@ -170,29 +170,7 @@ class Fitter {
       }
     }
 
-    std::string reason;
-    if (!local) {
-      reason = "the local path failed (" + local_error + ")";
-    } else if (!local->converged) {
-      reason = "the local fit did not converge";
-    } else {
-      const double fp = fit_percent(data_.y, local->y_sim);
-      const lti::TransferFunction g_local = theta_to_tf(st, local->theta);
-      const double zeta = min_damping(g_local.den);
-      const double w_max = lti::poly_roots(g_local.den).cwiseAbs().maxCoeff();
-      // A good converged fit with its extra pole pinned at the bound and a cost above the caller's
-      // bar (cost_to_beat: it gains nothing on the best simpler structure) is an over-parametrized
-      // structure, not a poor basin: no global stage for it.
-      const bool pinned = w_max > 0.99 * std::numbers::pi / data_.sample_time_s;
-      const bool over_parametrized =
-          pinned && fp >= kGlobalFitPercent && options_.cost_to_beat && local->cost > *options_.cost_to_beat;
-      if (pinned && !over_parametrized)
-        reason = "a pole at the Nyquist bound (" + strf("%.3g", w_max) + " rad/s)";
-      else if (st.poles <= kGlobalCheckMaxPoles && zeta < kResonantDamping && zeta >= GlobalOptions{}.min_damping)
-        reason = "lightly damped poles (zeta " + strf("%.3g", zeta) + ")";
-      else if (fp < kGlobalFitPercent)
-        reason = "a poor local fit (" + strf("%.3g", fp) + " %)";
-    }
+    const std::string reason = global_reason(local, st, local_error);
     if (reason.empty() || !options_.allow_global || !global_allowed) {
       if (!local) {
         return fail(ErrorCode::kDidNotConverge, "no stable model found: " + local_error);
@@ -237,6 +215,48 @@ class Fitter {
                 reason,
                 std::move(warnings)};
     return c;
+  }
+
+  // Why the global stage should run after the local path (empty: it should not): the local path
+  // failed or did not converge, a pole pressed against the Nyquist bound, lightly damped poles (a
+  // check, up to kGlobalCheckMaxPoles), or a poor fit; see the comments inside for the exceptions.
+  std::string global_reason(const std::optional<OeFitResult>& local, const OeStructure& st,
+                            const std::string& local_error) const {
+    std::string reason;
+    if (!local) {
+      reason = "the local path failed (" + local_error + ")";
+    } else if (!local->converged) {
+      reason = "the local fit did not converge";
+    } else {
+      const double fp = fit_percent(data_.y, local->y_sim);
+      const lti::TransferFunction g_local = theta_to_tf(st, local->theta);
+      const double zeta = min_damping(g_local.den);
+      const double w_max = lti::poly_roots(g_local.den).cwiseAbs().maxCoeff();
+      // A good converged fit with its extra pole pinned at the bound and a cost above the caller's
+      // bar (cost_to_beat: it gains nothing on the best simpler structure) is an over-parametrized
+      // structure, not a poor basin: no global stage for it.
+      const bool pinned = w_max > 0.99 * std::numbers::pi / data_.sample_time_s;
+      const bool good_above_bar =
+          fp >= kGlobalFitPercent && options_.cost_to_beat && local->cost > *options_.cost_to_beat;
+      const bool over_parametrized = pinned && good_above_bar;
+      // The same for the check of a lightly damped fit: a good converged fit that cannot beat the
+      // best simpler structure (above the bar) gets no global stage as a check (on --orders 1:4 the
+      // 4-pole, 3-zero fit of second-order data, a pole-zero pair cancelling at zeta 0.007, paid
+      // ~0.1 s of 1.2 s for a check that stayed above its bar).
+      if (pinned && !over_parametrized)
+        reason = "a pole at the Nyquist bound (" + strf("%.3g", w_max) + " rad/s)";
+      else if (st.poles <= kGlobalCheckMaxPoles && zeta < kResonantDamping && zeta >= GlobalOptions{}.min_damping &&
+               !good_above_bar)
+        reason = "lightly damped poles (zeta " + strf("%.3g", zeta) + ")";
+      else if (fp < kGlobalFitPercent)
+        reason = "a poor local fit (" + strf("%.3g", fp) + " %)";
+    }
+    return reason;
+  }
+
+  // Whether the global stage would run for this candidate (fitted at a delay without it).
+  bool wants_global(const Candidate& c) const {
+    return options_.allow_global && !c.global_ran && !global_reason(c.fit, c.structure, {}).empty();
   }
 
  private:
@@ -597,19 +617,24 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
     if (!d) return std::unexpected(d.error());
     d0 = *d;
   }
-  Result<Candidate> best = fitter.full(d0);
+  // With two starts (d0 and 0, below) the global stage runs only for the better one, when its path
+  // asks for it: on --orders 1:4 the 2-pole structure started at the 1-pole's delay 29 paid ~70 ms
+  // for a global search at a delay that then lost to the zero start.
+  const bool two_starts = !options.delay_samples && d0 != 0;
+  Result<Candidate> best = fitter.full(d0, !two_starts);
   // A second start at delay 0 when the equation-error estimate says otherwise: that estimate was
   // seen to land in a poor basin (a DC motor log: 1 where 0 is right, 78 vs 81 %; a cantilever's
   // force -> acceleration log: 4 where 1 is right, 63 vs 75 %), and no delay is the common case.
   // Kept for the test of the chosen delay against none below, when the structure stays the same.
   std::optional<Candidate> zero_start;
   if (!options.delay_samples && d0 != 0) {
-    auto zero = fitter.full(0);
-    if (zero && (!best || zero->fit.cost < best->fit.cost)) {
-      best = std::move(zero);
-    } else if (zero) {
-      zero_start = std::move(*zero);
+    auto zero = fitter.full(0, false);
+    if (zero && (!best || zero->fit.cost < best->fit.cost)) std::swap(best, zero);
+    if (best && fitter.wants_global(*best)) {
+      auto g = fitter.full(best->structure, true);
+      if (g && g->fit.cost < best->fit.cost) best = std::move(g);
     }
+    if (zero && zero->structure.delay_samples == 0) zero_start = std::move(*zero);
   }
   if (!best) return std::unexpected(best.error());
 
