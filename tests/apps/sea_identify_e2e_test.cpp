@@ -402,6 +402,10 @@ TEST_F(SeaIdentify, ReachesTheReferenceFitOnRealMeasuredLogs) {
       ASSERT_EQ(r.code, 0) << name << ": " << r.err;
       std::smatch fit;
       ASSERT_TRUE(std::regex_search(r.out, fit, fit_line)) << name << "\n" << r.out;
+      if (name == "cantilever_accel 2 1") {  // the search's delay 40 is rejected by the test against none
+        EXPECT_NE(r.out.find("delay 0 kept: delay 40 has a lower cost but not significantly"), std::string::npos)
+            << r.out;
+      }
       const double est_fit = std::stod(fit[1].str());
       const double val_fit = std::stod(fit[2].str());
       EXPECT_GE(est_fit, m.at("est_fit_pct").get<double>() - 0.5) << name << "\n" << r.out;

@@ -23,7 +23,8 @@
 // Model: G(s) = (b_m s^m + ... + b_0) / (s^n + a_{n-1} s^{n-1} + ... + a_0), den monic, m <= n, n <= 8.
 // From 5 poles on the search runs over the den as a product of second-order sections (sections.hpp).
 // For n >= 3 a poor first fit gets more starts (SRIVC with other filters, sections spread over the
-// excited band; the lowest cost kept) before the global stage. theta = [b_m ... b_0, a_{n-1} ... a_0]
+// excited band, for n >= 4 the structure two poles lower times one screened section; the lowest
+// cost kept) before the global stage. theta = [b_m ... b_0, a_{n-1} ... a_0]
 // followed by the initial state x0 (n values, controllable canonical coordinates of
 // lti::controllable_canonical) when it is estimated. The result is always stable. What it does not
 // do: data checks, offsets, metrics beyond the cost, residual tests (see preprocess.hpp, metrics.hpp,
