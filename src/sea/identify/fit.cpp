@@ -165,7 +165,11 @@ class Fitter {
     }
 
     if (st.poles >= 3 && local_is_poor(local, st)) {
-      if (auto other = more_starts(sim, st)) {
+      // The nested start (see more_starts) only for a fit that is poor in itself, not merely pressed
+      // against the Nyquist bound (an over-parametrized structure: --orders 1:4 --validate on 60 000
+      // samples paid 0.9 s of 6 s for it).
+      const bool poor_fit = !local || !local->converged || fit_percent(data_.y, local->y_sim) < kGlobalFitPercent;
+      if (auto other = more_starts(sim, st, poor_fit)) {
         if (!local || better(*other, *local)) local = std::move(*other);
       }
     }
@@ -322,7 +326,7 @@ class Fitter {
   //    between a fifth of the input's RMS frequency and three times it (within half the Nyquist
   //    frequency), a real pole at the RMS frequency for odd n, and the numerator (with the level and
   //    a free response, when estimated) by linear least squares for those poles.
-  std::optional<OeFitResult> more_starts(const OeSimulator& sim, const OeStructure& st) const {
+  std::optional<OeFitResult> more_starts(const OeSimulator& sim, const OeStructure& st, bool nested) const {
     std::optional<OeFitResult> best;
     auto consider = [&](const Eigen::VectorXd& theta0) {
       auto fit = fit_output_error(sim, data_.y, theta0, oe_options_);
@@ -356,10 +360,10 @@ class Fitter {
     // The structure two poles lower (fitted at this delay without starts of its own beyond its
     // first) times one more section: the modes the lower order found stay where they are and the
     // new pair goes where the linear least-squares numerator fits best (screened over a grid of
-    // frequencies and dampings, the best two refined). The reference fits of data/real start
+    // frequencies and dampings, the best four refined). The reference fits of data/real start
     // their higher orders so; here it turned the cantilever's 4-pole, 4-zero fit from 74.5 % to
-    // the reference's optimum.
-    if (st.poles >= 4) {
+    // the reference's optimum. Only when `nested` (the first fit is poor in itself).
+    if (nested && st.poles >= 4) {
       OeStructure low = st;
       low.poles = st.poles - 2;
       low.zeros = std::min(st.zeros, low.poles);
