@@ -325,7 +325,9 @@ class Fitter {
   //  - a spread of sections over the excited band: n/2 pole pairs at damping 0.2, log-spaced
   //    between a fifth of the input's RMS frequency and three times it (within half the Nyquist
   //    frequency), a real pole at the RMS frequency for odd n, and the numerator (with the level and
-  //    a free response, when estimated) by linear least squares for those poles.
+  //    a free response, when estimated) by linear least squares for those poles;
+  //  - with `nested`, from 4 poles on: the structure two poles lower times one screened section
+  //    (below).
   std::optional<OeFitResult> more_starts(const OeSimulator& sim, const OeStructure& st, bool nested) const {
     std::optional<OeFitResult> best;
     auto consider = [&](const Eigen::VectorXd& theta0) {
