@@ -1,11 +1,14 @@
 #include "sea/identify/fit.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include "sea/identify/covariance.hpp"
 #include "sea/identify/global.hpp"
@@ -162,34 +165,16 @@ class Fitter {
     }
 
     if (st.poles >= 3 && local_is_poor(local, st)) {
-      if (auto other = more_starts(sim, st)) {
+      // The nested start (see more_starts) only for a fit that is poor in itself, not merely pressed
+      // against the Nyquist bound (an over-parametrized structure: --orders 1:4 --validate on 60 000
+      // samples paid 0.9 s of 6 s for it).
+      const bool poor_fit = !local || !local->converged || fit_percent(data_.y, local->y_sim) < kGlobalFitPercent;
+      if (auto other = more_starts(sim, st, poor_fit)) {
         if (!local || better(*other, *local)) local = std::move(*other);
       }
     }
 
-    std::string reason;
-    if (!local) {
-      reason = "the local path failed (" + local_error + ")";
-    } else if (!local->converged) {
-      reason = "the local fit did not converge";
-    } else {
-      const double fp = fit_percent(data_.y, local->y_sim);
-      const lti::TransferFunction g_local = theta_to_tf(st, local->theta);
-      const double zeta = min_damping(g_local.den);
-      const double w_max = lti::poly_roots(g_local.den).cwiseAbs().maxCoeff();
-      // A good converged fit with its extra pole pinned at the bound and a cost above the caller's
-      // bar (cost_to_beat: it gains nothing on the best simpler structure) is an over-parametrized
-      // structure, not a poor basin: no global stage for it.
-      const bool pinned = w_max > 0.99 * std::numbers::pi / data_.sample_time_s;
-      const bool over_parametrized =
-          pinned && fp >= kGlobalFitPercent && options_.cost_to_beat && local->cost > *options_.cost_to_beat;
-      if (pinned && !over_parametrized)
-        reason = "a pole at the Nyquist bound (" + strf("%.3g", w_max) + " rad/s)";
-      else if (st.poles <= kGlobalCheckMaxPoles && zeta < kResonantDamping && zeta >= GlobalOptions{}.min_damping)
-        reason = "lightly damped poles (zeta " + strf("%.3g", zeta) + ")";
-      else if (fp < kGlobalFitPercent)
-        reason = "a poor local fit (" + strf("%.3g", fp) + " %)";
-    }
+    const std::string reason = global_reason(local, st, local_error);
     if (reason.empty() || !options_.allow_global || !global_allowed) {
       if (!local) {
         return fail(ErrorCode::kDidNotConverge, "no stable model found: " + local_error);
@@ -236,6 +221,48 @@ class Fitter {
     return c;
   }
 
+  // Why the global stage should run after the local path (empty: it should not): the local path
+  // failed or did not converge, a pole pressed against the Nyquist bound, lightly damped poles (a
+  // check, up to kGlobalCheckMaxPoles), or a poor fit; see the comments inside for the exceptions.
+  std::string global_reason(const std::optional<OeFitResult>& local, const OeStructure& st,
+                            const std::string& local_error) const {
+    std::string reason;
+    if (!local) {
+      reason = "the local path failed (" + local_error + ")";
+    } else if (!local->converged) {
+      reason = "the local fit did not converge";
+    } else {
+      const double fp = fit_percent(data_.y, local->y_sim);
+      const lti::TransferFunction g_local = theta_to_tf(st, local->theta);
+      const double zeta = min_damping(g_local.den);
+      const double w_max = lti::poly_roots(g_local.den).cwiseAbs().maxCoeff();
+      // A good converged fit with its extra pole pinned at the bound and a cost above the caller's
+      // bar (cost_to_beat: it gains nothing on the best simpler structure) is an over-parametrized
+      // structure, not a poor basin: no global stage for it.
+      const bool pinned = w_max > 0.99 * std::numbers::pi / data_.sample_time_s;
+      const bool good_above_bar =
+          fp >= kGlobalFitPercent && options_.cost_to_beat && local->cost > *options_.cost_to_beat;
+      const bool over_parametrized = pinned && good_above_bar;
+      // The same for the check of a lightly damped fit: a good converged fit that cannot beat the
+      // best simpler structure (above the bar) gets no global stage as a check (on --orders 1:4 the
+      // 4-pole, 3-zero fit of second-order data, a pole-zero pair cancelling at zeta 0.007, paid
+      // ~0.1 s of 1.2 s for a check that stayed above its bar).
+      if (pinned && !over_parametrized)
+        reason = "a pole at the Nyquist bound (" + strf("%.3g", w_max) + " rad/s)";
+      else if (st.poles <= kGlobalCheckMaxPoles && zeta < kResonantDamping && zeta >= GlobalOptions{}.min_damping &&
+               !good_above_bar)
+        reason = "lightly damped poles (zeta " + strf("%.3g", zeta) + ")";
+      else if (fp < kGlobalFitPercent)
+        reason = "a poor local fit (" + strf("%.3g", fp) + " %)";
+    }
+    return reason;
+  }
+
+  // Whether the global stage would run for this candidate (fitted at a delay without it).
+  bool wants_global(const Candidate& c) const {
+    return options_.allow_global && !c.global_ran && !global_reason(c.fit, c.structure, {}).empty();
+  }
+
  private:
   // theta of a start model with its poles inside 0.9 of the Nyquist frequency (the simulator's bound
   // with room for the first steps).
@@ -270,6 +297,27 @@ class Fitter {
     return lti::poly_roots(den).cwiseAbs().maxCoeff() > 0.99 * std::numbers::pi / data_.sample_time_s;
   }
 
+  // theta for the poles of `den` with the numerator (and the level and a free response, when
+  // estimated) by linear least squares, and the cost 1/2 |y - X sol|^2 of that linear fit; nullopt
+  // when the normal equations are singular or not finite.
+  std::optional<std::pair<Eigen::VectorXd, double>> linear_start(const OeSimulator& sim, const OeStructure& st,
+                                                                 const Eigen::VectorXd& den) const {
+    Eigen::MatrixXd xtx;
+    Eigen::VectorXd xty;
+    if (!sim.basis_normal_equations(den, data_.y, &xtx, &xty)) return std::nullopt;
+    const Eigen::VectorXd sc = xtx.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(sc.asDiagonal() * xtx * sc.asDiagonal());
+    if (ldlt.info() != Eigen::Success) return std::nullopt;
+    const Eigen::VectorXd sol = sc.asDiagonal() * ldlt.solve(sc.asDiagonal() * xty);
+    if (!sol.allFinite()) return std::nullopt;
+    const int nb = st.num_b();
+    Eigen::VectorXd theta0 = Eigen::VectorXd::Zero(st.num_parameters());
+    for (int j = 0; j < nb; ++j) theta0(j) = sol(nb - 1 - j);
+    theta0.segment(nb, st.poles) = den.tail(st.poles);
+    if (st.estimate_output_level) theta0(st.output_level_index()) = sol(nb);
+    return std::pair{theta0, 0.5 * std::max(0.0, data_.y.squaredNorm() - sol.dot(xty))};
+  }
+
   // The other starts of a higher-order structure whose first start fitted poorly (each refined by
   // the output-error fit, the best kept, see better()):
   //  - SRIVC with its first filter a decade below and above the default (the least-squares pass
@@ -277,8 +325,10 @@ class Fitter {
   //  - a spread of sections over the excited band: n/2 pole pairs at damping 0.2, log-spaced
   //    between a fifth of the input's RMS frequency and three times it (within half the Nyquist
   //    frequency), a real pole at the RMS frequency for odd n, and the numerator (with the level and
-  //    a free response, when estimated) by linear least squares for those poles.
-  std::optional<OeFitResult> more_starts(const OeSimulator& sim, const OeStructure& st) const {
+  //    a free response, when estimated) by linear least squares for those poles;
+  //  - with `nested`, from 4 poles on: the structure two poles lower times one screened section
+  //    (below).
+  std::optional<OeFitResult> more_starts(const OeSimulator& sim, const OeStructure& st, bool nested) const {
     std::optional<OeFitResult> best;
     auto consider = [&](const Eigen::VectorXd& theta0) {
       auto fit = fit_output_error(sim, data_.y, theta0, oe_options_);
@@ -308,19 +358,33 @@ class Fitter {
       sec << 1.0, w_rms;
       den = lti::poly_mul(den, sec);
     }
-    Eigen::MatrixXd xtx;
-    Eigen::VectorXd xty;
-    if (sim.basis_normal_equations(den, data_.y, &xtx, &xty)) {
-      const Eigen::VectorXd sc = xtx.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
-      const Eigen::LDLT<Eigen::MatrixXd> ldlt(sc.asDiagonal() * xtx * sc.asDiagonal());
-      if (ldlt.info() == Eigen::Success) {
-        const Eigen::VectorXd sol = sc.asDiagonal() * ldlt.solve(sc.asDiagonal() * xty);
-        const int nb = st.num_b();
-        Eigen::VectorXd theta0 = Eigen::VectorXd::Zero(st.num_parameters());
-        for (int j = 0; j < nb; ++j) theta0(j) = sol(nb - 1 - j);
-        theta0.segment(nb, st.poles) = den.tail(st.poles);
-        if (st.estimate_output_level) theta0(st.output_level_index()) = sol(nb);
-        if (sol.allFinite()) consider(theta0);
+    if (auto theta0 = linear_start(sim, st, den)) consider(theta0->first);
+    // The structure two poles lower (fitted at this delay without starts of its own beyond its
+    // first) times one more section: the modes the lower order found stay where they are and the
+    // new pair goes where the linear least-squares numerator fits best (screened over a grid of
+    // frequencies and dampings, the best four refined). The reference fits of data/real start
+    // their higher orders so; here it turned the cantilever's 4-pole, 4-zero fit from 74.5 % to
+    // the reference's optimum. Only when `nested` (the first fit is poor in itself).
+    if (nested && st.poles >= 4) {
+      OeStructure low = st;
+      low.poles = st.poles - 2;
+      low.zeros = std::min(st.zeros, low.poles);
+      if (auto lower = full(low, false)) {
+        const Eigen::VectorXd den_low = theta_to_tf(low, lower->fit.theta).den;
+        std::vector<std::pair<double, Eigen::VectorXd>> screened;
+        const double w_top = std::min(5.0 * w_rms, 0.8 * nyquist);
+        const double w_bottom = std::min(w_rms / 5.0, 0.5 * w_top);
+        constexpr int kGrid = 24;
+        for (int k = 0; k < kGrid; ++k) {
+          const double w = w_bottom * std::pow(w_top / w_bottom, static_cast<double>(k) / (kGrid - 1));
+          for (const double zeta : {0.03, 0.3}) {
+            Eigen::VectorXd sec(3);
+            sec << 1.0, 2.0 * zeta * w, w * w;
+            if (auto t = linear_start(sim, st, lti::poly_mul(den_low, sec))) screened.push_back({t->second, t->first});
+          }
+        }
+        std::sort(screened.begin(), screened.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+        for (std::size_t i = 0; i < screened.size() && i < 4; ++i) consider(screened[i].second);
       }
     }
     return best;
@@ -461,6 +525,43 @@ Result<Candidate> search_delay(const Fitter& fitter, const Dataset& data, int ma
   return best;
 }
 
+// Is the delayed model `best` significantly better than `none`, the same structure at delay 0? The
+// test of Diebold and Mariano on the loss differential l[k] = e_none[k]^2 - e_best[k]^2 with a
+// batch-means standard error: the record cut into kDelayTestBatches consecutive blocks, t = mean of
+// the block means / (their standard deviation / sqrt(blocks)), against Student's t with blocks - 1
+// degrees of freedom, one-sided (the question is only whether the delay is better). Block means are as many independent
+// samples as the residuals really hold: on a periodic drive (the cantilever's 100 + 120 + 150 Hz sines) a delay of
+// whole periods changes the residuals only in phase, their losses are correlated over the record, and the 1/N of a
+// white-noise criterion would call a cost difference decisive that the data do not support (delay
+// 40 there: 0.9 points better on the estimation log, 9.5 worse on validation). A lag the data
+// resolve (a true delay, or a neighbour of it) passes it by far.
+constexpr int kDelayTestBatches = 10;
+constexpr double kDelayTestT = 1.833;  // Student's t, 9 degrees of freedom, one-sided 5 %
+double loss_differential_t(const Eigen::VectorXd& y, const Eigen::VectorXd& sim_none, const Eigen::VectorXd& sim_best) {
+  const Eigen::Index n = y.size();
+  const Eigen::Index len = n / kDelayTestBatches;
+  if (len < 2) return std::numeric_limits<double>::infinity();
+  std::array<double, kDelayTestBatches> means{};
+  for (int b = 0; b < kDelayTestBatches; ++b) {
+    const Eigen::Index lo = b * len;
+    const Eigen::Index hi = b + 1 == kDelayTestBatches ? n : lo + len;
+    double sum = 0.0;
+    for (Eigen::Index k = lo; k < hi; ++k) {
+      const double en = y(k) - sim_none(k), eb = y(k) - sim_best(k);
+      sum += en * en - eb * eb;
+    }
+    means[static_cast<size_t>(b)] = sum / static_cast<double>(hi - lo);
+  }
+  double mu = 0.0;
+  for (const double m : means) mu += m;
+  mu /= kDelayTestBatches;
+  double var = 0.0;
+  for (const double m : means) var += (m - mu) * (m - mu);
+  var /= kDelayTestBatches - 1;
+  if (!(var > 0.0)) return mu > 0.0 ? std::numeric_limits<double>::infinity() : 0.0;
+  return mu / std::sqrt(var / kDelayTestBatches);
+}
+
 }  // namespace
 
 std::optional<std::string> FitOptions::validate() const {
@@ -513,6 +614,7 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
   Fitter fitter(data, options, base);
   std::vector<std::string> warnings;
   std::vector<DelayCost> table;
+  std::string delay_note;
   int d0 = options.delay_samples ? *options.delay_samples : 0;
   if (!options.delay_samples && options.start_delay_samples) {
     d0 = std::clamp(*options.start_delay_samples, 0, options.max_delay_samples);
@@ -521,13 +623,24 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
     if (!d) return std::unexpected(d.error());
     d0 = *d;
   }
-  Result<Candidate> best = fitter.full(d0);
+  // With two starts (d0 and 0, below) the global stage runs only for the better one, when its path
+  // asks for it: on --orders 1:4 the 2-pole structure started at the 1-pole's delay 29 paid ~70 ms
+  // for a global search at a delay that then lost to the zero start.
+  const bool two_starts = !options.delay_samples && d0 != 0;
+  Result<Candidate> best = fitter.full(d0, !two_starts);
   // A second start at delay 0 when the equation-error estimate says otherwise: that estimate was
   // seen to land in a poor basin (a DC motor log: 1 where 0 is right, 78 vs 81 %; a cantilever's
   // force -> acceleration log: 4 where 1 is right, 63 vs 75 %), and no delay is the common case.
+  // Kept for the test of the chosen delay against none below, when the structure stays the same.
+  std::optional<Candidate> zero_start;
   if (!options.delay_samples && d0 != 0) {
-    auto zero = fitter.full(0);
-    if (zero && (!best || zero->fit.cost < best->fit.cost)) best = std::move(zero);
+    auto zero = fitter.full(0, false);
+    if (zero && (!best || zero->fit.cost < best->fit.cost)) std::swap(best, zero);
+    if (best && fitter.wants_global(*best)) {
+      auto g = fitter.full(best->structure, true);
+      if (g && g->fit.cost < best->fit.cost) best = std::move(g);
+    }
+    if (zero && zero->structure.delay_samples == 0) zero_start = std::move(*zero);
   }
   if (!best) return std::unexpected(best.error());
 
@@ -595,6 +708,45 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
   if (!options.delay_samples) {
     best = search_delay(fitter, data, options.max_delay_samples, options.cost_to_beat, std::move(*best), &table);
     if (!best) return std::unexpected(best.error());
+    // No delay unless the data show one (see loss_differential_t): the delay-0 model of the final
+    // structure, from its own start and from the chosen model moved there, against the chosen one.
+    const bool losing = options.cost_to_beat && best->fit.cost > *options.cost_to_beat;
+    if (best->structure.delay_samples > 0 && !losing) {
+      // The delay-0 fit of the start when the initial-state decision kept its structure (one full
+      // fit less: on --orders 1:4 of 60 000 samples the 1-pole structure at delay 29 paid 90 ms for it).
+      const bool same = zero_start &&
+                        zero_start->structure.estimate_initial_state == fitter.structure(0).estimate_initial_state &&
+                        zero_start->structure.estimate_input_level == fitter.structure(0).estimate_input_level;
+      Result<Candidate> none = same ? Result<Candidate>(std::move(*zero_start)) : fitter.full(0);
+      if (!same) {
+        if (auto moved = fitter.refit(0, best->fit.theta); moved && (!none || moved->fit.cost < none->fit.cost)) {
+          none = std::move(moved);
+        }
+      }
+      if (none) {
+        const double t = loss_differential_t(data.y, none->fit.y_sim, best->fit.y_sim);
+        const int d = best->structure.delay_samples;
+        for (auto& row : table) {
+          if (row.delay_samples == 0 && (!row.refitted || none->fit.cost < row.cost))
+            row = DelayCost{0, none->fit.cost, true};
+        }
+        const std::string test = "t = " + strf("%.2f", t) + (t < kDelayTestT ? " < " : " >= ") +
+                                 strf("%.3f", kDelayTestT) +
+                                 ", one-sided Diebold-Mariano on 10 block means of the squared-residual difference";
+        if (none->fit.cost <= best->fit.cost || t < kDelayTestT) {
+          delay_note = none->fit.cost <= best->fit.cost
+                           ? "delay 0 kept: refitted from its own start it is cheaper than delay " + std::to_string(d)
+                           : "delay 0 kept: delay " + std::to_string(d) + " has a lower cost but not significantly (" +
+                                 test + ")";
+          none->method = best->method;
+          none->global_ran = none->global_ran || best->global_ran;
+          if (none->global_reason.empty()) none->global_reason = best->global_reason;
+          best = std::move(*none);
+        } else {
+          delay_note = "delay " + std::to_string(d) + " is significantly better than none (" + test + ")";
+        }
+      }
+    }
     if (best->structure.delay_samples == options.max_delay_samples && options.max_delay_samples > 0) {
       warnings.push_back("the delay is at the edge of the search range (" + std::to_string(options.max_delay_samples) +
                          " samples): the true delay may be longer; widen max_delay_samples");
@@ -618,6 +770,7 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
   r.fit_percent = fit_percent(data.y, c.fit.y_sim);
   r.structure = c.structure;
   r.delay_costs = std::move(table);
+  r.delay_note = std::move(delay_note);
   r.initial_state_estimated = c.structure.estimate_initial_state;
   r.initial_state_note = x0_note;
   r.warnings = c.warnings;
