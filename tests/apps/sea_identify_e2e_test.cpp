@@ -405,6 +405,10 @@ TEST_F(SeaIdentify, ReachesTheReferenceFitOnRealMeasuredLogs) {
       if (name == "cantilever_accel 2 1") {  // the search's delay 40 is rejected by the test against none
         EXPECT_NE(r.out.find("delay 0 kept: delay 40 has a lower cost but not significantly"), std::string::npos)
             << r.out;
+        // The table reads as that note: delay 0 chosen, delay 40 marked as the cheaper one not taken.
+        EXPECT_TRUE(std::regex_search(r.out, std::regex("\\n  0 +[^\\n]*<- chosen\\n"))) << r.out;
+        EXPECT_TRUE(std::regex_search(r.out, std::regex("\\n  40 +[^\\n]*<- lowest cost, not significantly better\\n")))
+            << r.out;
       }
       const double est_fit = std::stod(fit[1].str());
       const double val_fit = std::stod(fit[2].str());

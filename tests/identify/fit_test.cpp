@@ -64,6 +64,31 @@ TEST(FitTransferFunction, FindsAnInputDelayWhenAskedToSearch) {
   EXPECT_FALSE(contains(r->warnings, "edge"));
 }
 
+// An output that is exactly zero (a disconnected sensor): the instrumental-variable regression is singular
+// at every delay, so the local path finds no model. The global stage then runs, with the delay searched
+// from two starts as with it fixed, and both say the same thing.
+TEST(FitTransferFunction, RunsTheGlobalStageWhenTheLocalPathFailsAtBothStarts) {
+  const Eigen::VectorXd u = linear_chirp(4000, 1e-3, 0.1, 20.0, 1.0);
+  Dataset d;
+  d.u = u;
+  d.y = Eigen::VectorXd::Zero(u.size());
+  d.sample_time_s = 1e-3;
+  FitOptions o;
+  o.delay_samples = 3;
+  const auto fixed = fit_transfer_function(d, o);
+  ASSERT_TRUE(fixed.has_value()) << fixed.error().message;
+  EXPECT_TRUE(fixed->global_ran);
+  o.delay_samples.reset();
+  o.max_delay_samples = 5;
+  o.start_delay_samples = 3;
+  const auto searched = fit_transfer_function(d, o);
+  ASSERT_TRUE(searched.has_value()) << searched.error().message;
+  EXPECT_TRUE(searched->global_ran);
+  EXPECT_NE(searched->global_reason.find("the local path failed"), std::string::npos) << searched->global_reason;
+  EXPECT_EQ(searched->global_reason.find("no stable model found"), std::string::npos) << searched->global_reason;
+  EXPECT_LT(searched->cost, 1e-12);  // it explains the zero output
+}
+
 TEST(FitTransferFunction, WarnsWhenTheDelayIsAtTheEdgeOfTheSearch) {
   const Eigen::VectorXd u = linear_chirp(6000, 1e-3, 0.1, 20.0, 100.0);
   const Dataset d = make_data(paper_plant(), u, 1e-3, 12, 0.02, 4);

@@ -24,6 +24,37 @@ TEST(ChiSquaredQuantile, MatchesTableValues) {
   EXPECT_NEAR(chi_squared_quantile(0.95, 2), -2.0 * std::log(0.05), 1e-12);
 }
 
+// Student's t table values (one-sided 5 %: 6.314 at 1 degree of freedom, 1.833 at 9, 1.645 in the limit).
+TEST(StudentsTQuantile, MatchesTableValues) {
+  EXPECT_NEAR(students_t_quantile(0.95, 1), 6.313751515, 1e-8);
+  EXPECT_NEAR(students_t_quantile(0.95, 9), 1.833112933, 1e-8);
+  EXPECT_NEAR(students_t_quantile(0.95, 100000), 1.644853627, 1e-4);
+  EXPECT_NEAR(students_t_quantile(0.5, 4), 0.0, 1e-12);
+}
+
+// The delay test's loss differential: a model that removes a clear error passes; the same model against
+// itself, or on a record too short for two samples per block, has no evidence (t = 0), never a pass.
+TEST(LossDifferentialTest, PassesAClearGainAndCountsTooShortARecordAsNoEvidence) {
+  const Eigen::VectorXd y = white(2000, 3);
+  const Eigen::VectorXd good = y + 0.1 * white(2000, 4);
+  const Eigen::VectorXd poor = y + 0.5 * white(2000, 5);
+  const LossDifferentialTest clear = loss_differential_test(y, poor, good, 10, 0.05);
+  EXPECT_EQ(clear.batches, 10);
+  EXPECT_NEAR(clear.critical, 1.833112933, 1e-8);
+  EXPECT_GT(clear.t, 10.0);
+  EXPECT_TRUE(clear.significant());
+  // The other way round: the loss differential is negative, t far below the critical value.
+  EXPECT_LT(loss_differential_test(y, good, poor, 10, 0.05).t, -10.0);
+  EXPECT_EQ(loss_differential_test(y, good, good, 10, 0.05).t, 0.0);
+  EXPECT_FALSE(loss_differential_test(y, good, good, 10, 0.05).significant());
+  // The critical value follows the block count: 4 blocks, 3 degrees of freedom.
+  EXPECT_NEAR(loss_differential_test(y, poor, good, 4, 0.05).critical, 2.353363435, 1e-8);
+  // 19 samples in 10 blocks: one sample per block, no evidence however much better the model is.
+  const LossDifferentialTest short_record = loss_differential_test(y.head(19), poor.head(19), good.head(19), 10, 0.05);
+  EXPECT_EQ(short_record.t, 0.0);
+  EXPECT_FALSE(short_record.significant());
+}
+
 TEST(ResidualTests, ThePortmanteauLimitIsTheExactChiSquaredPoint) {
   ResidualTestOptions o;
   o.max_lag = 10;

@@ -89,6 +89,27 @@ TEST(ExpmBalanced, EqualsThePlainExponentialOnAWellScaledMatrixAndStaysFiniteOnA
   EXPECT_LT((expm_balanced(m) - expm(m)).cwiseAbs().maxCoeff(), 1e-15);
   const Eigen::VectorXd d = balancing_scaling(m);
   for (Eigen::Index i = 0; i < d.size(); ++i) EXPECT_EQ(std::exp2(std::round(std::log2(d(i)))), d(i));  // powers of 2
+  // The eight-pole companion of AnEightPolePlantMatchesItsPartialFractionStepResponse (entries 1 to 5e12)
+  // times T = 1 ms: the exponential is finite and has the right spectrum, by two invariants that need
+  // no exponential of a matrix: trace(exp(M)) = sum_i exp(p_i T) and det(exp(M)) = exp(trace(M)).
+  Eigen::VectorXd den = Eigen::VectorXd::Ones(1);
+  for (const auto& [hz, zeta] : {std::pair{1.0, 0.08}, {4.0, 0.1}, {12.0, 0.15}, {30.0, 0.3}}) {
+    const double w = 2.0 * std::numbers::pi * hz;
+    den = poly_mul(den, Eigen::Vector3d(1.0, 2.0 * zeta * w, w * w));
+  }
+  const Eigen::Index n = 8;
+  Eigen::MatrixXd c = Eigen::MatrixXd::Zero(n, n);
+  for (Eigen::Index i = 0; i + 1 < n; ++i) c(i, i + 1) = 1.0;
+  for (Eigen::Index j = 0; j < n; ++j) c(n - 1, j) = -den(n - j);
+  ASSERT_GT(c.cwiseAbs().maxCoeff(), 1e12);
+  const double t = 1e-3;
+  const Eigen::MatrixXd e = expm_balanced(c * t);
+  ASSERT_TRUE(e.allFinite());
+  const Eigen::VectorXcd p = poly_roots(den);
+  std::complex<double> trace = 0.0;
+  for (Eigen::Index i = 0; i < p.size(); ++i) trace += std::exp(p(i) * t);
+  EXPECT_NEAR(e.trace(), trace.real(), 1e-9 * n);
+  EXPECT_NEAR(e.determinant(), std::exp(c.trace() * t), 1e-9);
 }
 
 TEST(Simulate, StartsFromTheGivenInitialStateAndUsesDirectFeedthrough) {

@@ -1,12 +1,12 @@
 #include "sea/identify/fit.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <complex>
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -14,6 +14,7 @@
 #include "sea/identify/global.hpp"
 #include "sea/identify/oe_fit.hpp"
 #include "sea/identify/oe_model.hpp"
+#include "sea/identify/residual_tests.hpp"
 #include "sea/identify/srivc.hpp"
 #include "sea/lti/polynomial.hpp"
 #include "sea/lti/strf.hpp"
@@ -84,6 +85,9 @@ Dataset coarse_copy(const Dataset& data, int r) {
   }
   return c;
 }
+
+// The message of full()'s failure without the global stage, before the local path's own error.
+constexpr std::string_view kNoLocalModel = "no stable model found: ";
 
 struct Candidate {
   OeFitResult fit;
@@ -177,11 +181,41 @@ class Fitter {
     const std::string reason = global_reason(local, st, local_error);
     if (reason.empty() || !options_.allow_global || !global_allowed) {
       if (!local) {
-        return fail(ErrorCode::kDidNotConverge, "no stable model found: " + local_error);
+        return fail(ErrorCode::kDidNotConverge, std::string(kNoLocalModel) + local_error);
       }
       return Candidate{std::move(*local), st, "srivc+oe(ceres)", false, {}, std::move(warnings)};
     }
+    return global_stage(st, std::move(local), local_error, reason, std::move(warnings));
+  }
 
+  // The global stage for a structure whose local path (full(st, false)) already ran: `local` is its result,
+  // or its error when it found no model. Without a reason for the stage (global_reason) or with it
+  // disallowed, the local result as it is.
+  Result<Candidate> with_global(const OeStructure& st, Result<Candidate> local) const {
+    if (!local && local.error().code != ErrorCode::kDidNotConverge) return local;
+    if (local && (local->global_ran || !wants_global(*local))) return local;
+    if (!options_.allow_global) return local;
+    std::optional<OeFitResult> fit;
+    std::string local_error;
+    std::vector<std::string> warnings;
+    if (local) {
+      fit = std::move(local->fit);
+      warnings = std::move(local->warnings);
+    } else {
+      local_error = local.error().message;
+      if (local_error.rfind(kNoLocalModel, 0) == 0) local_error.erase(0, kNoLocalModel.size());
+    }
+    const std::string reason = global_reason(fit, st, local_error);
+    return global_stage(st, std::move(fit), local_error, reason, std::move(warnings));
+  }
+
+  // The global search (on a coarser copy, see coarse_copy()) refined at the full rate, against the local
+  // path's result `local` (nullopt: it failed with local_error); `reason` why the stage runs.
+  Result<Candidate> global_stage(const OeStructure& st, std::optional<OeFitResult> local,
+                                 const std::string& local_error, const std::string& reason,
+                                 std::vector<std::string> warnings) const {
+    const int delay = st.delay_samples;
+    const OeSimulator sim(st, data_.u, data_.sample_time_s);
     // The search runs on a coarser copy of the record (see coarse_copy()); its continuous-time
     // result is a start at the full rate as it is, and the refinement below uses every sample.
     OeStructure st0 = st;
@@ -368,7 +402,7 @@ class Fitter {
     if (nested && st.poles >= 4) {
       OeStructure low = st;
       low.poles = st.poles - 2;
-      low.zeros = std::min(st.zeros, low.poles);
+      low.zeros = std::max(0, st.zeros - 2);  // the same relative degree (4/3 -> 2/1, not a biproper 2/2)
       if (auto lower = full(low, false)) {
         const Eigen::VectorXd den_low = theta_to_tf(low, lower->fit.theta).den;
         std::vector<std::pair<double, Eigen::VectorXd>> screened;
@@ -526,41 +560,17 @@ Result<Candidate> search_delay(const Fitter& fitter, const Dataset& data, int ma
 }
 
 // Is the delayed model `best` significantly better than `none`, the same structure at delay 0? The
-// test of Diebold and Mariano on the loss differential l[k] = e_none[k]^2 - e_best[k]^2 with a
-// batch-means standard error: the record cut into kDelayTestBatches consecutive blocks, t = mean of
-// the block means / (their standard deviation / sqrt(blocks)), against Student's t with blocks - 1
-// degrees of freedom, one-sided (the question is only whether the delay is better). Block means are as many independent
-// samples as the residuals really hold: on a periodic drive (the cantilever's 100 + 120 + 150 Hz sines) a delay of
-// whole periods changes the residuals only in phase, their losses are correlated over the record, and the 1/N of a
-// white-noise criterion would call a cost difference decisive that the data do not support (delay
-// 40 there: 0.9 points better on the estimation log, 9.5 worse on validation). A lag the data
-// resolve (a true delay, or a neighbour of it) passes it by far.
+// loss-differential test of residual_tests.hpp on kDelayTestBatches block means, one-sided at 5 %. Block
+// means are as many independent samples as the residuals really hold: on a periodic drive (the cantilever's
+// 100 + 120 + 150 Hz sines) a delay of whole periods changes the residuals only in phase, their losses are
+// correlated over the record, and the 1/N of a white-noise criterion would call a cost difference decisive that
+// the data do not support (delay 40 there: 0.9 points better on the estimation log, 9.5 worse on validation). A
+// lag the data resolve (a true delay, or a neighbour of it) passes it by far. The test is in-sample (both models
+// fitted to the same record) and the delay is the minimum over the searched range, not chosen in advance: its
+// nominal 5 % understates how often a delay with no effect passes, so it is a screen against wandering delays,
+// not an exact level.
 constexpr int kDelayTestBatches = 10;
-constexpr double kDelayTestT = 1.833;  // Student's t, 9 degrees of freedom, one-sided 5 %
-double loss_differential_t(const Eigen::VectorXd& y, const Eigen::VectorXd& sim_none, const Eigen::VectorXd& sim_best) {
-  const Eigen::Index n = y.size();
-  const Eigen::Index len = n / kDelayTestBatches;
-  if (len < 2) return std::numeric_limits<double>::infinity();
-  std::array<double, kDelayTestBatches> means{};
-  for (int b = 0; b < kDelayTestBatches; ++b) {
-    const Eigen::Index lo = b * len;
-    const Eigen::Index hi = b + 1 == kDelayTestBatches ? n : lo + len;
-    double sum = 0.0;
-    for (Eigen::Index k = lo; k < hi; ++k) {
-      const double en = y(k) - sim_none(k), eb = y(k) - sim_best(k);
-      sum += en * en - eb * eb;
-    }
-    means[static_cast<size_t>(b)] = sum / static_cast<double>(hi - lo);
-  }
-  double mu = 0.0;
-  for (const double m : means) mu += m;
-  mu /= kDelayTestBatches;
-  double var = 0.0;
-  for (const double m : means) var += (m - mu) * (m - mu);
-  var /= kDelayTestBatches - 1;
-  if (!(var > 0.0)) return mu > 0.0 ? std::numeric_limits<double>::infinity() : 0.0;
-  return mu / std::sqrt(var / kDelayTestBatches);
-}
+constexpr double kDelayTestLevel = 0.05;
 
 }  // namespace
 
@@ -636,9 +646,13 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
   if (!options.delay_samples && d0 != 0) {
     auto zero = fitter.full(0, false);
     if (zero && (!best || zero->fit.cost < best->fit.cost)) std::swap(best, zero);
-    if (best && fitter.wants_global(*best)) {
-      auto g = fitter.full(best->structure, true);
-      if (g && g->fit.cost < best->fit.cost) best = std::move(g);
+    // The global stage for the better start, from its local result (not its local path again); when
+    // neither start found a model, at the start delay d0, as the one-start path does.
+    if (best) {
+      const OeStructure st = best->structure;
+      best = fitter.with_global(st, std::move(best));
+    } else {
+      best = fitter.with_global(fitter.structure(d0), std::move(best));
     }
     if (zero && zero->structure.delay_samples == 0) zero_start = std::move(*zero);
   }
@@ -718,29 +732,33 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
                         zero_start->structure.estimate_initial_state == fitter.structure(0).estimate_initial_state &&
                         zero_start->structure.estimate_input_level == fitter.structure(0).estimate_input_level;
       Result<Candidate> none = same ? Result<Candidate>(std::move(*zero_start)) : fitter.full(0);
-      if (!same) {
-        if (auto moved = fitter.refit(0, best->fit.theta); moved && (!none || moved->fit.cost < none->fit.cost)) {
-          none = std::move(moved);
-        }
+      // And the chosen model moved to delay 0 and refitted (one output-error fit): the start's zero fit ran
+      // without the global stage and may sit in a poorer basin, which would favour keeping the delay.
+      // That model carries the chosen one's provenance (method, global stage, warnings); delay 0 from its
+      // own start keeps its own.
+      if (auto moved = fitter.refit(0, best->fit.theta); moved && (!none || moved->fit.cost < none->fit.cost)) {
+        moved->method = best->method;
+        moved->global_ran = best->global_ran;
+        moved->global_reason = best->global_reason;
+        moved->warnings = best->warnings;
+        none = std::move(moved);
       }
       if (none) {
-        const double t = loss_differential_t(data.y, none->fit.y_sim, best->fit.y_sim);
+        const LossDifferentialTest dm =
+            loss_differential_test(data.y, none->fit.y_sim, best->fit.y_sim, kDelayTestBatches, kDelayTestLevel);
         const int d = best->structure.delay_samples;
         for (auto& row : table) {
           if (row.delay_samples == 0 && (!row.refitted || none->fit.cost < row.cost))
             row = DelayCost{0, none->fit.cost, true};
         }
-        const std::string test = "t = " + strf("%.2f", t) + (t < kDelayTestT ? " < " : " >= ") +
-                                 strf("%.3f", kDelayTestT) +
-                                 ", one-sided Diebold-Mariano on 10 block means of the squared-residual difference";
-        if (none->fit.cost <= best->fit.cost || t < kDelayTestT) {
+        const std::string test = "t = " + strf("%.2f", dm.t) + (dm.significant() ? " >= " : " < ") +
+                                 strf("%.3f", dm.critical) + ", one-sided Diebold-Mariano on " +
+                                 std::to_string(dm.batches) + " block means of the squared-residual difference";
+        if (none->fit.cost <= best->fit.cost || !dm.significant()) {
           delay_note = none->fit.cost <= best->fit.cost
-                           ? "delay 0 kept: refitted from its own start it is cheaper than delay " + std::to_string(d)
+                           ? "delay 0 kept: refitted it is cheaper than delay " + std::to_string(d)
                            : "delay 0 kept: delay " + std::to_string(d) + " has a lower cost but not significantly (" +
                                  test + ")";
-          none->method = best->method;
-          none->global_ran = none->global_ran || best->global_ran;
-          if (none->global_reason.empty()) none->global_reason = best->global_reason;
           best = std::move(*none);
         } else {
           delay_note = "delay " + std::to_string(d) + " is significantly better than none (" + test + ")";

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -148,6 +149,13 @@ std::string delay_table(const FitResult& fit, const Dataset& d) {
   char line[120];
   std::snprintf(line, sizeof line, "  %-6s %14s %9s\n", "delay", "cost", "fit %");
   s += line;
+  // The cheapest delay when another was kept (by the test against none, or a gain below the price of a
+  // parameter, fit.hpp): marked so the table reads as the note under it.
+  int cheapest = -1;
+  double cheapest_cost = std::numeric_limits<double>::infinity();
+  for (const auto& row : fit.delay_costs) {
+    if (row.cost < cheapest_cost) cheapest = row.delay_samples, cheapest_cost = row.cost;
+  }
   int skipped = 0;
   for (const auto& row : fit.delay_costs) {
     if (!all && !row.refitted && row.cost > fifth && row.delay_samples % 10 != 0) {
@@ -156,8 +164,11 @@ std::string delay_table(const FitResult& fit, const Dataset& d) {
     }
     const double fp =
         spread > 0.0 && std::isfinite(row.cost) ? 100.0 * (1.0 - std::sqrt(2.0 * row.cost) / spread) : 0.0;
+    const char* mark = row.delay_samples == fit.delay_samples ? "  <- chosen"
+                       : row.delay_samples == cheapest        ? "  <- lowest cost, not significantly better"
+                                                              : "";
     std::snprintf(line, sizeof line, "  %-6d %13.6g%s %9.2f%s\n", row.delay_samples, row.cost, row.refitted ? " " : "~",
-                  fp, row.delay_samples == fit.delay_samples ? "  <- chosen" : "");
+                  fp, mark);
     s += line;
   }
   if (skipped > 0) s += "  (" + std::to_string(skipped) + " more rows in --plot-dir's delay.dat)\n";

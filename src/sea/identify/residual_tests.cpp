@@ -3,9 +3,12 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/distributions/students_t.hpp>
 #include <cassert>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <vector>
 
 #include "sea/lti/strf.hpp"
 
@@ -40,6 +43,46 @@ using NoThrow =
 double chi_squared_quantile(double p, int dof) {
   assert(p > 0.0 && p < 1.0 && dof >= 1);
   return boost::math::quantile(boost::math::chi_squared_distribution<double, NoThrow>(dof), p);
+}
+
+double students_t_quantile(double p, int dof) {
+  assert(p > 0.0 && p < 1.0 && dof >= 1);
+  return boost::math::quantile(boost::math::students_t_distribution<double, NoThrow>(dof), p);
+}
+
+LossDifferentialTest loss_differential_test(const Eigen::VectorXd& y, const Eigen::VectorXd& sim_none,
+                                            const Eigen::VectorXd& sim_best, int batches, double level) {
+  assert(batches >= 2 && level > 0.0 && level < 1.0);
+  assert(sim_none.size() == y.size() && sim_best.size() == y.size());
+  LossDifferentialTest r;
+  r.batches = batches;
+  r.critical = students_t_quantile(1.0 - level, batches - 1);
+  const Eigen::Index n = y.size();
+  const Eigen::Index len = n / batches;
+  if (len < 2) return r;
+  std::vector<double> means(static_cast<size_t>(batches));
+  for (int b = 0; b < batches; ++b) {
+    const Eigen::Index lo = b * len;
+    const Eigen::Index hi = b + 1 == batches ? n : lo + len;
+    double sum = 0.0;
+    for (Eigen::Index k = lo; k < hi; ++k) {
+      const double en = y(k) - sim_none(k), eb = y(k) - sim_best(k);
+      sum += en * en - eb * eb;
+    }
+    means[static_cast<size_t>(b)] = sum / static_cast<double>(hi - lo);
+  }
+  double mu = 0.0;
+  for (const double m : means) mu += m;
+  mu /= batches;
+  double var = 0.0;
+  for (const double m : means) var += (m - mu) * (m - mu);
+  var /= batches - 1;
+  if (!(var > 0.0)) {
+    r.t = mu > 0.0 ? std::numeric_limits<double>::infinity() : 0.0;
+  } else {
+    r.t = mu / std::sqrt(var / batches);
+  }
+  return r;
 }
 
 ResidualTestResult test_residuals(const Eigen::VectorXd& e_in, const Eigen::VectorXd& u_in,

@@ -55,6 +55,26 @@ struct ResidualTestResult {
 // The p quantile of chi^2(dof), x with P(X <= x) = p (Boost.Math, to double rounding): 6.6349 for p = 0.99 and
 // dof = 1. p in (0, 1), dof >= 1 (asserted).
 double chi_squared_quantile(double p, int dof);
+// The p quantile of Student's t with dof degrees of freedom (Boost.Math): 1.833 for p = 0.95 and dof = 9.
+// p in (0, 1), dof >= 1 (asserted).
+double students_t_quantile(double p, int dof);
+
+// Is the model simulation sim_best significantly better than sim_none on the record y? The test of Diebold and
+// Mariano on the loss differential l[k] = (y[k] - sim_none[k])^2 - (y[k] - sim_best[k])^2 with a batch-means
+// standard error: the record cut into `batches` consecutive blocks (the last takes the remainder),
+// t = mean of the block means / (their standard deviation / sqrt(batches)), against Student's t with batches - 1
+// degrees of freedom, one-sided (only whether sim_best is better). Block means are as many independent samples
+// as correlated residuals really hold. In-sample: both models were fitted to y.
+struct LossDifferentialTest {
+  double t = 0.0;         // 0 when the record is too short for the test (no evidence)
+  double critical = 0.0;  // students_t_quantile(1 - level, batches - 1)
+  int batches = 0;
+  bool significant() const { return t >= critical; }
+};
+// y, sim_none and sim_best have the same length; batches >= 2 and level in (0, 1) (asserted). Fewer than two
+// samples per block: t = 0 (no evidence). Blocks that all agree exactly: t = +inf when sim_best is better, else 0.
+LossDifferentialTest loss_differential_test(const Eigen::VectorXd& y, const Eigen::VectorXd& sim_none,
+                                            const Eigen::VectorXd& sim_best, int batches, double level);
 
 // e and u have the same length N > 2 max_lag (asserted).
 ResidualTestResult test_residuals(const Eigen::VectorXd& e, const Eigen::VectorXd& u,
