@@ -722,7 +722,7 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
   if (!options.delay_samples) {
     best = search_delay(fitter, data, options.max_delay_samples, options.cost_to_beat, std::move(*best), &table);
     if (!best) return std::unexpected(best.error());
-    // No delay unless the data show one (see loss_differential_t): the delay-0 model of the final
+    // No delay unless the data show one (see kDelayTestBatches): the delay-0 model of the final
     // structure, from its own start and from the chosen model moved there, against the chosen one.
     const bool losing = options.cost_to_beat && best->fit.cost > *options.cost_to_beat;
     if (best->structure.delay_samples > 0 && !losing) {
@@ -756,7 +756,7 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
                                  std::to_string(dm.batches) + " block means of the squared-residual difference";
         if (none->fit.cost <= best->fit.cost || !dm.significant()) {
           delay_note = none->fit.cost <= best->fit.cost
-                           ? "delay 0 kept: refitted it is cheaper than delay " + std::to_string(d)
+                           ? "delay 0 kept: its refitted model is cheaper than delay " + std::to_string(d) + "'s"
                            : "delay 0 kept: delay " + std::to_string(d) + " has a lower cost but not significantly (" +
                                  test + ")";
           best = std::move(*none);

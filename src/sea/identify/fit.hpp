@@ -15,7 +15,8 @@
 // cost, O(N) per delay); the screen's best and the best's neighbours are refitted, and the search
 // repeats from the new best until no delay improves, so it ends only at a delay whose refitted
 // neighbours are no better (delay_costs is the table). A delay > 0 found so is kept only when it is
-// significantly better than none (a batch-means Diebold-Mariano test on the squared residuals, which
+// significantly better than none, the better of delay 0 from its own start and the chosen model refitted
+// at delay 0 (a batch-means Diebold-Mariano test on the squared residuals, residual_tests.hpp, which
 // counts only as many independent samples as the residuals hold): on a periodic drive a shift by
 // whole periods lowers the cost a little and validates far worse. Levels (y_level, u_level) and the initial state are
 // parameters of the same fit (oe_model.hpp); with auto_initial_state the initial state is estimated
