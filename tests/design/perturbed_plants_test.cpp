@@ -3,9 +3,13 @@
 // law, D floor, Q at 8.3 Hz) stays bounded on all of them with max|e1| within 2x of its nominal value.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
+#include <numbers>
 
 #include "design_test_support.hpp"
+#include "sea/design/dob_filter.hpp"
 #include "sea/design/prediction.hpp"
 
 namespace sea::design {
@@ -59,6 +63,44 @@ TEST(PerturbedPlants, TheMarginOnTheNominalPlantIsTheDesignsAndShrinksOnEachLine
   // A softer spring is the largest change to |Pn| at low frequency: |Delta| = 0.3 a0 / |s^2 + a1 s + 0.7 a0|.
   EXPECT_GT(plant_peak_delta_q(*d, find(plants, "k -30 %").config),
             plant_peak_delta_q(*d, find(plants, "k +30 %").config));
+}
+
+// The plant's own Delta = G_true e^{-s tau} / Pn - 1 times Q, on a grid five times finer than the tool's.
+double reference_peak(const Design& d, const plant::PlantConfig& p) {
+  const double t = 1.0 / d.options.sample_rate_hz;
+  const double tau = 0.5 * t + (p.one_sample_delay ? t : 0.0);
+  const auto q = butterworth_q(d.q_order, d.q_margins.cutoff_hz);
+  double peak = 0.0;
+  for (double f : log_spaced(0.01, 0.5 / t, 2000)) {
+    const std::complex<double> s(0.0, 2.0 * std::numbers::pi * f);
+    std::complex<double> g = p.b0() / (s * s + p.a1() * s + p.a0());
+    if (p.fast_mode_hz > 0.0) {
+      const double wn = 2.0 * std::numbers::pi * p.fast_mode_hz;
+      g *= wn * wn / (s * s + 2.0 * p.fast_mode_damping * wn * s + wn * wn);
+    }
+    peak = std::max(peak, std::abs((g * std::exp(-s * tau) / d.nominal.plant.eval(s) - 1.0) * q.eval(s)));
+  }
+  return peak;
+}
+
+TEST(PerturbedPlants, TheMarginOnAPlantIsThatPlantsOwnDeltaNotTheDesignsCoveringMode) {
+  // A covering mode in the design's Delta (configs' extra_mode_hz) that none of the plants has: it lowers the
+  // design's margin, not the margin on a plant without it.
+  DesignOptions o = recommended();
+  const double wn = 2.0 * std::numbers::pi * 40.0;
+  o.extra_dynamics.num = Eigen::VectorXd::Constant(1, wn * wn);
+  o.extra_dynamics.den = Eigen::Vector3d(1.0, 2.0 * 0.1 * wn, wn * wn);
+  auto covered = design_controller(testing::paper_plant(), o);
+  auto plain = design_controller(testing::paper_plant(), recommended());
+  ASSERT_TRUE(covered && plain);
+  const auto plants = prediction_plants(*covered);
+  EXPECT_GT(covered->q_margins.peak_delta_q, plain->q_margins.peak_delta_q + 0.05);
+  EXPECT_NEAR(plant_peak_delta_q(*covered, plants.front().config), plain->q_margins.peak_delta_q, 1e-3);
+  for (const auto& pc : plants) {
+    if (pc.config.coulomb_friction_n > 0.0) continue;
+    const double ref = reference_peak(*covered, pc.config);
+    EXPECT_NEAR(plant_peak_delta_q(*covered, pc.config), ref, 0.01 * ref) << pc.name;
+  }
 }
 
 TEST(PerturbedPlants, TheRecommendedDesignStaysBoundedWithinTwiceItsNominalErrorOnEveryPlant) {

@@ -22,13 +22,6 @@ DesignOptions with_q(DesignOptions o, double hz) {
 
 }  // namespace
 
-std::vector<double> log_spaced(double lo, double hi, int n) {
-  std::vector<double> v;
-  if (n <= 1) return n == 1 ? std::vector<double>{lo} : v;
-  for (int i = 0; i < n; ++i) v.push_back(lo * std::pow(hi / lo, static_cast<double>(i) / (n - 1)));
-  return v;
-}
-
 FrontFamily paper_family(const DesignOptions& base, std::vector<double> q_cutoffs_hz) {
   DesignOptions b = base;
   b.ismc = true;

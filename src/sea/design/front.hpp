@@ -49,13 +49,11 @@ struct Front {
   std::vector<FrontPoint> points;
 };
 
-// n values from lo to hi, equally spaced in log (n >= 2; n == 1 gives lo).
-std::vector<double> log_spaced(double lo, double hi, int n);
-
 // The paper's ISMC+DOB (sign law, D = 0.15 |d_e| with no floor) over the Q cutoff; base's model-side options
 // (poles, rate, estimator, robustness, noise, limits) are kept.
 FrontFamily paper_family(const DesignOptions& base, std::vector<double> q_cutoffs_hz);
-// --tune's family: the implicit law with D = max(0.15 |d_e|, floor) over the Q cutoff.
+// --tune's family: the implicit law with D = max(dob_ratio |d_e|, floor) over the Q cutoff, base's dob_ratio
+// (0.15 unless the config changes it) and the given floor.
 FrontFamily implicit_family(const DesignOptions& base, double d_floor, std::vector<double> q_cutoffs_hz);
 
 // The point of one design (designed = true) on the plant and scenario, with its feasibility.
@@ -69,7 +67,9 @@ Front compute_front(const lti::TransferFunction& g, std::vector<FrontFamily> fam
 void mark_non_dominated(Front& front);
 
 // Whether a (max |e1|, HF RMS u) point is dominated by a feasible point of the front (a design "on the front"
-// is not; tolerance rel: a front point must be better by more than this fraction on one axis).
+// is not). With tolerance rel, a front point dominates when it is no more than the fraction rel worse on either
+// axis and more than rel better on at least one (sea-design's rel = 1e-3: within 0.1 % on both, better by
+// more than 0.1 % on one); it need not be better on both axes.
 bool dominated_by_front(const Front& front, const Metrics& m, double rel = 1e-9);
 
 }  // namespace sea::design

@@ -2,14 +2,30 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <numbers>
 
+#include "sea/design/dob_filter.hpp"
 #include "sea/lti/strf.hpp"
 #include "sea/plant/plant.hpp"
 
 namespace sea::design {
 
+namespace {
+
+// As many frequencies as evaluate_q's grid (robust_q.cpp).
+constexpr int kMarginGridPoints = 400;
+
+}  // namespace
+
 Scenario paper_scenario() { return Scenario{}; }
+
+std::vector<double> log_spaced(double lo, double hi, int n) {
+  std::vector<double> v;
+  if (n <= 1) return n == 1 ? std::vector<double>{lo} : v;
+  for (int i = 0; i < n; ++i) v.push_back(lo * std::pow(hi / lo, static_cast<double>(i) / (n - 1)));
+  return v;
+}
 
 std::optional<plant::PlantConfig> plant_from_model(const lti::TransferFunction& g_in) {
   const lti::TransferFunction g = g_in.normalized();
@@ -146,24 +162,19 @@ std::vector<PlantCase> prediction_plants(const Design& d) {
 
 double plant_peak_delta_q(const Design& d, const plant::PlantConfig& p) {
   const double t = 1.0 / d.options.sample_rate_hz;
-  Uncertainty unc;
-  lti::TransferFunction g;
-  g.num = Eigen::VectorXd::Constant(1, p.b0());
-  g.den = Eigen::Vector3d(1.0, p.a1(), p.a0());
-  unc.plants.push_back(g);
-  unc.delay_s = d.uncertainty.delay_s + (p.one_sample_delay ? t : 0.0);
-  unc.extra_dynamics = d.uncertainty.extra_dynamics;
-  if (p.fast_mode_hz > 0.0) {
-    const double wn = 2.0 * std::numbers::pi * p.fast_mode_hz;
-    lti::TransferFunction mode;
-    mode.num = Eigen::VectorXd::Constant(1, wn * wn);
-    mode.den = Eigen::Vector3d(1.0, 2.0 * p.fast_mode_damping * wn, wn * wn);
-    unc.extra_dynamics = unc.extra_dynamics.num.size() > 0 ? lti::series(unc.extra_dynamics, mode) : mode;
+  const lti::TransferFunction g_true = plant::Plant(p).ideal_transfer_function();
+  const lti::TransferFunction pn = d.nominal.plant.normalized();
+  const lti::TransferFunction q = butterworth_q(d.q_order, d.q_margins.cutoff_hz);
+  const double tau = d.uncertainty.delay_s + (p.one_sample_delay ? t : 0.0);
+  // The frequencies evaluate_q judges the design on: 0.01 Hz to Nyquist, log-spaced.
+  const auto f_hz = log_spaced(0.01, 0.5 / t, kMarginGridPoints);
+  double peak = 0.0;
+  for (double f : f_hz) {
+    const std::complex<double> s(0.0, 2.0 * std::numbers::pi * f);
+    const std::complex<double> delta = g_true.eval(s) * std::exp(-s * tau) / pn.eval(s) - 1.0;
+    peak = std::max(peak, std::abs(delta * q.eval(s)));
   }
-  QRequirements req;
-  req.required_margin = d.options.required_margin;
-  req.sample_time_s = t;
-  return evaluate_q(d.nominal.plant, d.q_order, d.q_margins.cutoff_hz, unc, req).peak_delta_q;
+  return peak;
 }
 
 std::vector<PlantMargin> plant_margins(const Design& d, const std::vector<PlantCase>& plants,

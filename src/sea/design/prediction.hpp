@@ -80,9 +80,15 @@ inline constexpr double kFastModeDamping = 0.2;
 // the Plant cannot represent.
 std::vector<PlantCase> prediction_plants(const Design& d);
 
-// Peak |Delta Q| of the design's Q(s) against the linear part of one plant: Delta = G_true e^{-s tau} / Pn - 1
-// with G_true the plant's b0 / (s^2 + a1 s + a0) times its fast mode, tau the design's T/2 plus computation and
-// extra delay plus T for a one-sample sensor delay. Friction is not linear: not counted (the caller says so).
+// n values from lo to hi, equally spaced in log (n >= 2; n == 1 gives lo).
+std::vector<double> log_spaced(double lo, double hi, int n);
+
+// Peak |Delta Q| of the design's Q(s) against the linear part of one plant: that plant's own Delta alone,
+// Delta = G_true e^{-s tau} / Pn - 1 with G_true = plant::Plant::ideal_transfer_function() (its b0 / (s^2 + a1 s
+// + a0) times its fast mode, if it has one), tau the design's T/2 plus computation and extra delay plus T for a
+// one-sample sensor delay, over 0.01 Hz to Nyquist. Not the design's Delta: the config's covering extra dynamics
+// and the +-k sigma plants are not this plant's, and it is not maxed with the nominal's delay term. Friction is not
+// linear: not counted (the caller says so).
 double plant_peak_delta_q(const Design& d, const plant::PlantConfig& plant);
 
 // The selected design on each plant: stable and bounded, max |e1| and its ratio to the first (nominal) plant's,
