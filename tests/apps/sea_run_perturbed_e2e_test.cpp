@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "sea/io/model_json.hpp"
 #include "sea_run_support.hpp"
 
 namespace sea::run_test {
@@ -109,7 +110,20 @@ TEST(SeaRunPerturbed, WithTheSimsSensorThePredictionOfTheInputNoiseIsTheRunsWith
   const Exec with = run_command(design + dir + "/with.json --sim-config " + sim, dir);
   ASSERT_EQ(with.exit_code, 0) << with.err;
   EXPECT_NE(with.out.find("12-bit ADC over 20"), std::string::npos) << with.out;
-  const Exec without = run_command(design + dir + "/without.json", dir);
+  // The same plant as a model.json whose noise_std is what identifying this sim gives: the sim's 0.002 of noise
+  // and its 12-bit ADC over 20 (step 20 / 4096, std step / sqrt(12)) as one white noise, which a design without
+  // --sim-config predicts with.
+  sea::io::ModelDocument model;
+  model.num = {0.6945};
+  model.den = {1.0, 21.57, 49.95};
+  model.noise_std = std::hypot(0.002, 20.0 / 4096.0 / std::sqrt(12.0));
+  ASSERT_TRUE(sea::io::write_model(model, dir + "/model.json"));
+  const Exec without = run_command(tool("sea-design") + " " + dir +
+                                       "/model.json --config " SEA_SOURCE_DIR "/configs/design-recommended.json -o " +
+                                       dir + "/without.json",
+                                   dir);
+  EXPECT_NE(without.out.find("noise 0.00244"), std::string::npos) << without.out;
+  EXPECT_EQ(without.out.find("ADC"), std::string::npos) << without.out;
   ASSERT_EQ(without.exit_code, 0) << without.err;
   auto tv = [&](const std::string& controller, bool predicted) {
     const Exec e = run_command(tool("sea-run") + " --port sim " + controller + " --sim-config " + sim +
@@ -126,9 +140,9 @@ TEST(SeaRunPerturbed, WithTheSimsSensorThePredictionOfTheInputNoiseIsTheRunsWith
   const double run = tv(dir + "/with.json", false);
   ASSERT_GT(run, 0.0);
   // The ADC's codes are part of what u sees: modelled, the predicted TV of u is the run's (a few %); with the
-  // model's white noise alone it is not (about 30 % off on this sensor).
+  // model's white noise of the same std alone it is not (about 28 % high on this sensor).
   EXPECT_NEAR(tv(dir + "/with.json", true), run, 0.05 * run);
-  EXPECT_GT(std::fabs(tv(dir + "/without.json", true) - run), 0.1 * run);
+  EXPECT_GT(tv(dir + "/without.json", true) - run, 0.2 * run);
 
   const Exec bad = run_command(design + dir + "/bad.json --sim-config " + dir + "/missing.json", dir);
   EXPECT_EQ(bad.exit_code, 3);
