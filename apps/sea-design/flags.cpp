@@ -87,8 +87,9 @@ void add_design_flags(CLI::App& app, DesignFlags& f) {
   app.add_flag("--force", f.force, "accept a Q cutoff at or above a tenth of the sample rate");
   app.add_flag("--tune", f.tune, "choose the Q cutoff and the D_max floor with NLopt (cost: tracking + chattering)");
   app.add_option("--sim-config", f.sim_config_path,
-                 "predict (stored prediction, --tune, --front) with this virtual SEA's sensor, its noise and ADC, "
-                 "instead of the model's noise_std (see configs/sim.json)");
+                 "predict (stored prediction, --tune, --front) with this virtual SEA's sensor noise and ADC "
+                 "instead of the model's noise_std (see configs/sim.json); its one_sample_delay is not applied "
+                 "(the prediction's '+1 sample delay' plant is that case)");
   app.add_flag("--front", f.front,
                "sweep each design family over its knob and print (and with --plot-dir plot) the front of max|e1| "
                "against HF rms u");

@@ -157,8 +157,8 @@ void store_prediction(const design::Design& d, const io::DesignConfig& cfg,
   p.mean_d_e_steady = tail / static_cast<double>(tail_n);
 }
 
-// The implicit family's D floor when the selected design has none: what `--tune --switching implicit` chooses
-// for the quickstart's model (61), rounded.
+// The implicit family's D floor when the selected design has none: a round value near what
+// `--tune --switching implicit` chooses for the paper's model (57, configs/design-recommended.json's d_floor).
 constexpr double kImplicitFamilyFloor = 60.0;
 // The Q cutoffs each family is swept over (log-spaced).
 constexpr double kFrontQMinHz = 0.5;
@@ -180,18 +180,20 @@ void front(const ModelInput& m, const design::Design& d, const design::PlantCase
   const design::Front f = design::compute_front(m.g, families, nominal.config, stored);
   design::FrontPoint paper;
   const auto& pf = f.families.front();
-  if (auto pd = design::design_controller(m.g, pf.apply(pf.base, design::DesignOptions{}.q_cutoff_hz))) {
+  const double paper_q_hz = design::DesignOptions{}.q_cutoff_hz;
+  if (auto pd = design::design_controller(m.g, pf.apply(pf.base, paper_q_hz))) {
     paper = design::evaluate_design(*pd, nominal.config, stored);
   } else {
     paper.error = pd.error().message;
   }
+  paper.value = paper_q_hz;
   const design::FrontPoint selected = design::evaluate_design(d, nominal.config, stored);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << "\nFront (" << design_app::scenario_title(stored) << "; " << nominal.name << " plant; "
             << f.points.size() + 2 << " designs in " << sea::strf("%.2f", secs) << " s):\n"
             << design_app::front_table_text(f, paper, selected);
   if (plot_dir.empty()) return;
-  const auto pr = design_app::write_front_plot(plot_dir, f, paper, selected);
+  const auto pr = design_app::write_front_plot(plot_dir, f, paper, selected, design_app::scenario_title(stored));
   if (!pr.ok) kTool.warn(pr.message);
 }
 
@@ -227,7 +229,8 @@ int run(const design_app::DesignFlags& flags) {
   if (!flags.sim_config_path.empty()) {
     auto sim = io::read_sim_config(flags.sim_config_path);
     if (!sim) return kTool.fail(sim.error().message, kExitBadInput);
-    // The sim's sensor as it is: its own noise and ADC (model.json's noise_std already holds the quantization).
+    // The sim's sensor noise and ADC (model.json's noise_std already holds the quantization). Not its
+    // one_sample_delay: the prediction plants keep the model's timing, and the "+1 sample delay" plant is that case.
     stored.noise_std = sim->plant.noise_std;
     stored.adc_bits = sim->plant.adc_bits;
     stored.adc_range = sim->plant.adc_range;
@@ -243,8 +246,9 @@ int run(const design_app::DesignFlags& flags) {
     std::cout << design_app::prediction_table_text(design::prediction_table(*d, plants, sc));
   }
   if (plants.size() > 1) {
-    std::cout << "\nSelected design on plants that are not the model (" << design_app::scenario_title(stored)
-              << "; 1-|dQ|pk: robust-stability margin of Q on that plant):\n"
+    std::cout << "\nSelected design on every prediction plant: the nominal, the +-k sigma corners and the plants "
+                 "that are not the model ("
+              << design_app::scenario_title(stored) << "; 1-|dQ|pk: robust-stability margin of Q on that plant):\n"
               << design_app::plant_margins_text(design::plant_margins(*d, plants, stored));
   }
   if (flags.front && !plants.empty()) front(*model, *d, plants.front(), stored, flags.plot_dir);

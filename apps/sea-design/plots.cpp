@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "common/gnuplot.hpp"
+#include "report.hpp"
 #include "sea/design/dob_filter.hpp"
 
 namespace sea::design_app {
@@ -138,25 +139,36 @@ PlotResult write_plots(const std::string& dir, const design::Design& d,
 }
 
 PlotResult write_front_plot(const std::string& dir, const design::Front& front, const design::FrontPoint& paper,
-                            const design::FrontPoint& selected) {
+                            const design::FrontPoint& selected, const std::string& title) {
   PlotResult res;
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return {false, dir + ": cannot create: " + ec.message(), {}};
   const std::filesystem::path root(dir);
   const std::string base = (root / "front").string();
+  const std::string paper_label = paper_design_label(paper);
   {
     std::ofstream dat(base + ".dat");
     dat << "# blocks (gnuplot index): one per family, then the overall front, the paper's design, the selected "
-           "design\n# hf_rms_u max_abs_e1 tv_u_per_s knob\n";
+           "design (NaN: an empty block)\n# hf_rms_u max_abs_e1 tv_u_per_s knob\n";
     auto row = [&](const design::FrontPoint& p) {
       dat << p.metrics.hf_rms_u << ' ' << p.metrics.max_abs_e << ' ' << p.metrics.tv_u_per_s << ' ' << p.value << '\n';
     };
+    // gnuplot merges consecutive blank-line pairs, so an empty block would shift every later index (and give the
+    // curves the wrong legend): a block without a point holds one NaN row, which gnuplot reads and does not draw.
+    auto end_block = [&](size_t rows) {
+      if (rows == 0) dat << "NaN NaN NaN NaN\n";
+      dat << "\n\n";
+    };
     for (size_t f = 0; f < front.families.size(); ++f) {
       dat << "# " << front.families[f].name << '\n';
-      for (const auto& p : front.points)
-        if (p.family == f && p.feasible) row(p);
-      dat << "\n\n";
+      size_t rows = 0;
+      for (const auto& p : front.points) {
+        if (p.family != f || !p.feasible) continue;
+        row(p);
+        ++rows;
+      }
+      end_block(rows);
     }
     std::vector<design::FrontPoint> best;
     for (const auto& p : front.points)
@@ -165,7 +177,8 @@ PlotResult write_front_plot(const std::string& dir, const design::Front& front, 
               [](const auto& a, const auto& b) { return a.metrics.hf_rms_u < b.metrics.hf_rms_u; });
     dat << "# overall front\n";
     for (const auto& p : best) row(p);
-    dat << "\n\n# paper's design\n";
+    end_block(best.size());
+    dat << "# " << paper_label << "\n";
     row(paper);
     dat << "\n\n# selected design\n";
     row(selected);
@@ -176,13 +189,14 @@ PlotResult write_front_plot(const std::string& dir, const design::Front& front, 
     const size_t nf = front.families.size();
     gp << "set terminal pngcairo size 900,650\nset output 'front.png'\nset logscale xy\nset grid\n"
        << "set xlabel 'HF rms of u (above 20 Hz)'\nset ylabel 'max |e1|'\nset key top right\n"
-       << "set title 'Trade-off front (nominal plant, y measured, identified noise)'\nplot ";
+       << "set title " << apps::gnuplot_quote("Trade-off front (nominal plant; " + title + ")") << "\nplot ";
     for (size_t f = 0; f < nf; ++f) {
       gp << "'front.dat' index " << f << " u 1:2 w lp pt 7 ps 0.8 t " << apps::gnuplot_quote(front.families[f].name)
          << ", ";
     }
     gp << "'front.dat' index " << nf << " u 1:2 w l lw 3 lc rgb 'black' t 'front (all families)', "
-       << "'front.dat' index " << nf + 1 << " u 1:2 w p pt 5 ps 2.5 lc rgb 'red' t \"paper's design\", "
+       << "'front.dat' index " << nf + 1 << " u 1:2 w p pt 5 ps 2.5 lc rgb 'red' t " << apps::gnuplot_quote(paper_label)
+       << ", "
        << "'front.dat' index " << nf + 2 << " u 1:2 w p pt 9 ps 3 lc rgb 'dark-green' t 'selected design'\n";
   }
   if (!plot(root, "front", &res.message)) {

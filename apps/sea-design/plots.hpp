@@ -23,8 +23,10 @@ PlotResult write_plots(const std::string& dir, const design::Design& d,
                        const std::vector<std::pair<std::string, design::Trace>>& traces);
 
 // front.png: max|e1| against HF rms u (log axes), one curve per family (feasible points), the overall front, the
-// paper's and the selected design's points; front.dat (one block per family, then the front, paper, selected).
+// paper's and the selected design's points; front.dat (one block per family, then the front, paper, selected; a
+// block without a feasible point holds one NaN row so gnuplot's index numbering stays one block per curve).
+// title: the scenario the points were simulated under (scenario_title).
 PlotResult write_front_plot(const std::string& dir, const design::Front& front, const design::FrontPoint& paper,
-                            const design::FrontPoint& selected);
+                            const design::FrontPoint& selected, const std::string& title);
 
 }  // namespace sea::design_app

@@ -159,6 +159,8 @@ std::string point_row(const std::string& family, const std::string& knob, const 
 
 }  // namespace
 
+std::string paper_design_label(const design::FrontPoint& paper) { return strf("paper's design, Q %g Hz", paper.value); }
+
 std::string front_table_text(const design::Front& front, const design::FrontPoint& paper,
                              const design::FrontPoint& selected) {
   std::string r = strf("  %-22s %12s %9s %9s %10s %9s  %s\n", "family", "knob", "max|e1|", "HF rms u", "TV u /s",
@@ -167,13 +169,17 @@ std::string front_table_text(const design::Front& front, const design::FrontPoin
     const auto& fam = front.families[p.family];
     r += point_row(fam.name, strf("%.3g", p.value) + " " + fam.knob.substr(fam.knob.rfind(' ') + 1), p);
   }
-  r += point_row("paper's design", "", paper);
+  r += point_row(paper_design_label(paper), "", paper);
   r += point_row("selected design", "", selected);
-  std::string verdict = "on the front (no swept point beats it on both axes by > 0.1 %)";
+  // dominated_by_front with rel = 1e-3: a swept point at most 0.1 % worse on either axis and more than 0.1 % better
+  // on at least one.
+  std::string verdict =
+      "on the front (no swept point is better by > 0.1 % on one axis and no more than 0.1 % worse "
+      "on the other)";
   if (!selected.feasible) {
     verdict = "infeasible (see its row): not on the front";
   } else if (design::dominated_by_front(front, selected.metrics, 1e-3)) {
-    verdict = "dominated by a front point (better on both axes by > 0.1 %)";
+    verdict = "dominated by a front point (better by > 0.1 % on one axis, no more than 0.1 % worse on the other)";
   }
   r += "  selected design: " + verdict + "\n";
   return r;

@@ -14,6 +14,10 @@ namespace sea::design_app {
 std::string design_report(const design::Design& d);
 std::string scenario_title(const design::Scenario& s);
 std::string prediction_table_text(const std::vector<design::PredictionRow>& rows);
+// The front's reference point: the paper's design (sign law, D = 0.15 |d_e|) at the paper's Q cutoff, its
+// `value`; named with that cutoff, unlike the prediction table's "ISMC+DOB sign" row, which is the selected
+// design's Q with the paper's law.
+std::string paper_design_label(const design::FrontPoint& paper);
 // The front: one row per point (family, knob, max|e1|, HF rms u, TV u, peak |Delta Q|, whether on the family's
 // and the overall front, or why infeasible), then the paper's and the selected design's points.
 std::string front_table_text(const design::Front& front, const design::FrontPoint& paper,

@@ -4,11 +4,13 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "sea/io/controller_json.hpp"
 #include "sea/io/model_json.hpp"
@@ -185,13 +187,56 @@ TEST_F(SeaDesign, FrontPrintsEveryFamilyPointAndPlotsThemWithThePapersAndTheSele
   EXPECT_NE(p.out.find("selected design: dominated"), std::string::npos) << p.out;
 }
 
+TEST_F(SeaDesign, FrontDataKeepsOneBlockPerCurveWhenAFamilyHasNoFeasiblePointAndTheTitleNamesTheScenario) {
+  // u_max 230: the paper's family saturates at every Q (no feasible point): its block must still be there, or
+  // gnuplot's index numbering shifts and the curves get each other's legends.
+  std::string cfg = slurp(SEA_SOURCE_DIR "/configs/design-recommended.json");
+  const size_t at = cfg.find("\"u_max\": 800.0");
+  ASSERT_NE(at, std::string::npos);
+  cfg.replace(at, std::string("\"u_max\": 800.0").size(), "\"u_max\": 230.0");
+  const fs::path config = dir_ / "design-u230.json";
+  std::ofstream(config) << cfg;
+  const fs::path plots = dir_ / "plots";
+  const ToolRun r =
+      run("--num 0.6945 --den 1,21.57,49.95 --config " + config.string() + " --front --plot-dir " + plots.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string dat = slurp(plots / "front.dat");
+  // gnuplot's data sets: separated by two blank lines; a set of comment lines alone is no set at all.
+  std::vector<std::string> sets;
+  for (size_t from = 0; from < dat.size();) {
+    const size_t end = std::min(dat.find("\n\n\n", from), dat.size());
+    sets.push_back(dat.substr(from, end - from));
+    from = end + 3;
+  }
+  ASSERT_EQ(sets.size(), 2u + 3u) << dat;  // two families, the overall front, the paper's and the selected design
+  bool some_empty = false;
+  for (const auto& set : sets) {
+    bool data = false;
+    std::istringstream lines(set);
+    for (std::string line; std::getline(lines, line);) data |= !line.empty() && line[0] != '#';
+    EXPECT_TRUE(data) << set;
+    some_empty |= set.find("NaN") != std::string::npos;
+  }
+  EXPECT_TRUE(some_empty) << dat;  // the case this test is about did happen
+  EXPECT_EQ(sets[0].rfind("# blocks", 0), 0u);
+  EXPECT_NE(sets[0].find("# paper ISMC+DOB"), std::string::npos);
+  EXPECT_EQ(sets[3].rfind("# paper's design, Q 5 Hz", 0), 0u) << sets[3];
+  EXPECT_EQ(sets[4].rfind("# selected design", 0), 0u) << sets[4];
+  // The title is the scenario's: --num/--den has no noise, so it names none.
+  const std::string gp = slurp(plots / "front.gp");
+  EXPECT_NE(gp.find("paper: d = 200 step at 1 s, 6 s, y measured (estimator)"), std::string::npos) << gp;
+  EXPECT_EQ(gp.find("noise"), std::string::npos) << gp;
+}
+
 TEST_F(SeaDesign, ThePredictionCoversPlantsThatAreNotTheModelAndTheMarginsKept) {
   const ToolRun r = run(write_paper_model().string() + " --config " SEA_SOURCE_DIR "/configs/design-recommended.json");
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* plant : {"k +30 %", "k -30 %", "friction 10", "mode 35 Hz z 0.2", "+1 sample delay"}) {
     EXPECT_NE(r.out.find(std::string("\n  ") + plant), std::string::npos) << plant;
   }
-  const size_t at = r.out.find("Selected design on plants that are not the model");
+  const size_t at = r.out.find(
+      "Selected design on every prediction plant: the nominal, the +-k sigma corners and the "
+      "plants that are not the model");
   ASSERT_NE(at, std::string::npos) << r.out;
   EXPECT_EQ(r.out.find(" NO ", at), std::string::npos) << r.out.substr(at);  // every plant bounded
 }
