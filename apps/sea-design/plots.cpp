@@ -191,8 +191,10 @@ PlotResult write_front_plot(const std::string& dir, const design::Front& front, 
        << "set xlabel 'HF rms of u (above 20 Hz)'\nset ylabel 'max |e1|'\nset key top right\n"
        << "set title " << apps::gnuplot_quote("Trade-off front (nominal plant; " + title + ")") << "\nplot ";
     for (size_t f = 0; f < nf; ++f) {
-      gp << "'front.dat' index " << f << " u 1:2 w lp pt 7 ps 0.8 t " << apps::gnuplot_quote(front.families[f].name)
-         << ", ";
+      const bool any = std::any_of(front.points.begin(), front.points.end(),
+                                   [&](const design::FrontPoint& p) { return p.family == f && p.feasible; });
+      const std::string name = front.families[f].name + (any ? "" : " (no feasible point)");
+      gp << "'front.dat' index " << f << " u 1:2 w lp pt 7 ps 0.8 t " << apps::gnuplot_quote(name) << ", ";
     }
     gp << "'front.dat' index " << nf << " u 1:2 w l lw 3 lc rgb 'black' t 'front (all families)', "
        << "'front.dat' index " << nf + 1 << " u 1:2 w p pt 5 ps 2.5 lc rgb 'red' t " << apps::gnuplot_quote(paper_label)

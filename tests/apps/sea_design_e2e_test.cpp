@@ -226,6 +226,8 @@ TEST_F(SeaDesign, FrontDataKeepsOneBlockPerCurveWhenAFamilyHasNoFeasiblePointAnd
   const std::string gp = slurp(plots / "front.gp");
   EXPECT_NE(gp.find("paper: d = 200 step at 1 s, 6 s, y measured (estimator)"), std::string::npos) << gp;
   EXPECT_EQ(gp.find("noise"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("index 0 u 1:2 w lp pt 7 ps 0.8 t 'paper ISMC+DOB (no feasible point)'"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("index 1 u 1:2 w lp pt 7 ps 0.8 t 'implicit, D floor 57'"), std::string::npos) << gp;
 }
 
 TEST_F(SeaDesign, ThePredictionCoversPlantsThatAreNotTheModelAndTheMarginsKept) {
