@@ -115,6 +115,54 @@ ControllerParams test_controller() {
   return p;
 }
 
+// The paper's plant A = [0 1; -49.95 -21.57], B = [0; 1] discretized (ZOH) at 1 kHz by a Taylor series of the
+// augmented exponential (converges fast: ||A T|| ~ 0.05).
+ControllerParams paper_controller() {
+  const double t = 1e-3;
+  double m[3][3] = {{0, 1, 0}, {-49.95, -21.57, 1}, {0, 0, 0}};
+  double e[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  double term[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  for (int k = 1; k < 20; ++k) {
+    double next[3][3] = {};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        for (int l = 0; l < 3; ++l) next[i][j] += term[i][l] * m[l][j] * t / k;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        term[i][j] = next[i][j];
+        e[i][j] += next[i][j];
+      }
+  }
+  ControllerParams p;
+  p.order = 2;
+  p.sample_rate_hz = 1000;
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < 2; ++j) p.a_d[i][j] = static_cast<float>(e[i][j]);
+    p.b_d[i] = static_cast<float>(e[i][2]);
+  }
+  p.c = {0.6945f, 0.0f, 0.0f, 0.0f};
+  p.k = {29.95f, 12.57f, 0.0f, 0.0f};
+  p.feedforward = 28.8f;
+  p.estimator = Estimator::kObserver;
+  p.observer_l = {0.05f, 2.0f, 0.0f, 0.0f};
+  p.ismc_enabled = true;
+  p.switching = Switching::kSign;
+  p.s_weight = {0.0f, 1.0f, 0.0f, 0.0f};
+  p.dmax_policy = DmaxPolicy::kFixed;
+  p.d_max = 250.0f;
+  p.dob_ratio = 0.15f;
+  p.boundary_layer = 0.5f;
+  p.dob_enabled = true;
+  // A stable low-pass pair standing in for Q (the filters' exact values do not matter to these tests).
+  p.q_u.n_sections = 1;
+  p.q_u.sections[0] = {0.0f, 0.0005f, 0.0f, -1.95f, 0.9505f};
+  p.q_over_pn.n_sections = 1;
+  p.q_over_pn.sections[0] = {0.1f, -0.19f, 0.0903f, -1.95f, 0.9505f};
+  p.u_max = 1000.0f;
+  p.y_max = 10.0f;
+  return p;
+}
+
 std::vector<uint8_t> test_controller_blob() {
   std::vector<uint8_t> blob(kMaxParamBytes);
   blob.resize(encode(test_controller(), blob.data(), blob.size()));

@@ -63,6 +63,12 @@ ControllerParams golden_params() {
   p.estimator = Estimator::kFilteredDerivative;
   p.observer_l = {0.05f, 2.0f, 3.0f, -4.0f};
   p.deriv_pole = 0.3f;
+  p.eso_l_d = 0.0125f;
+  p.glr_enabled = true;
+  p.glr_window = 48;
+  p.glr_min_onset = 9;
+  p.glr_threshold = 34.5f;
+  p.glr_innovation_var = 7.5e-6f;
   p.ismc_enabled = true;
   p.switching = Switching::kImplicit;
   p.s_weight = {0.0f, 1.0f, 0.5f, -0.5f};
@@ -85,16 +91,16 @@ ControllerParams golden_params() {
 
 TEST(WireGolden, ControllerParameterBlob) {
   const std::string golden =
-      "5343010003c4090000000060bf000040bf000020bf000000bf0000c0be000080be000000be000000000000003e000080"
+      "5343020003c4090000000060bf000040bf000020bf000000bf0000c0be000080be000000be000000000000003e000080"
       "3e0000c03e0000003f0000203f0000403f0000603f0000803f0000003f000080be0000403f0000c03fc1ca313f000000"
       "40000040c0000080409a99ef41b81e4941000080bf0000003fcdcc4c3d0000004000004040000080c000000000000080"
-      "3f0000003f000000bf6666e641019a99993e01028fc2753d0100007a439a99193e000048410102000000006f12033a00"
-      "0000009a99f9bff853733f0000803f0000803e000000be0000003f0000803d01cdcccc3d5c8f42be35efb83d9a99f9bf"
-      "f853733f00000040000000c000008040000000bf0000803e00007a4400002041";
+      "3f0000003f000000bf6666e641019a99993ecdcc4c3c01300900000a4282a8fb3601028fc2753d0100007a439a99193e"
+      "000048410102000000006f12033a000000009a99f9bff853733f0000803f0000803e000000be0000003f0000803d01cd"
+      "cccc3d5c8f42be35efb83d9a99f9bff853733f00000040000000c000008040000000bf0000803e00007a4400002041";
   uint8_t buf[kMaxParamBytes];
   const size_t n = encode(golden_params(), buf, sizeof buf);
-  ASSERT_EQ(n, 272u);
-  EXPECT_EQ(kParamBytes, 272u);
+  ASSERT_EQ(n, 287u);
+  EXPECT_EQ(kParamBytes, 287u);
   EXPECT_EQ(hex(buf, n), golden);
   const std::vector<uint8_t> g = unhex(golden);
   ControllerParams back;

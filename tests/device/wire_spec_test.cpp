@@ -186,6 +186,12 @@ ControllerParams distinct_params() {
   p.feedforward = 70.5f;
   p.estimator = Estimator::kFilteredDerivative;
   p.deriv_pole = 0.375f;
+  p.eso_l_d = 0.4375f;
+  p.glr_enabled = true;
+  p.glr_window = 33;
+  p.glr_min_onset = 7;
+  p.glr_threshold = 36.5f;
+  p.glr_innovation_var = 0.125f;
   p.ismc_enabled = true;
   p.switching = Switching::kImplicit;
   p.boundary_layer = 0.0625f;
@@ -230,6 +236,12 @@ std::map<std::string, std::vector<double>> expected_values(const ControllerParam
   m["feedforward"] = {p.feedforward};
   m["estimator"] = {static_cast<double>(p.estimator)};
   m["deriv_pole"] = {p.deriv_pole};
+  m["eso_l_d"] = {p.eso_l_d};
+  m["glr_enabled"] = {p.glr_enabled ? 1.0 : 0.0};
+  m["glr_window"] = {static_cast<double>(p.glr_window)};
+  m["glr_min_onset"] = {static_cast<double>(p.glr_min_onset)};
+  m["glr_threshold"] = {p.glr_threshold};
+  m["glr_innovation_var"] = {p.glr_innovation_var};
   m["ismc_enabled"] = {p.ismc_enabled ? 1.0 : 0.0};
   m["switching"] = {static_cast<double>(p.switching)};
   m["boundary_layer"] = {p.boundary_layer};

@@ -35,6 +35,7 @@ const char* to_string(device::Estimator e) {
     case device::Estimator::kObserver: return "observer";
     case device::Estimator::kFilteredDerivative: return "derivative";
     case device::Estimator::kFullState: return "full-state";
+    case device::Estimator::kKalmanEso: return "kalman-eso";
   }
   return "?";
 }
@@ -99,6 +100,38 @@ Result<Design> design_controller(const lti::TransferFunction& g, const DesignOpt
     return fail(ErrorCode::kInvalidOption, "observer: the filtered derivative needs a 2nd-order model");
   }
   d.derivative_pole = derivative_pole(o.derivative_cutoff_hz, t);
+  if (!(o.glr_window >= 2 && o.glr_window <= device::kMaxGlrWindow)) {
+    return fail(ErrorCode::kInvalidOption,
+                strf("estimator.jump_detector.window: %d is outside 2..%d", o.glr_window, device::kMaxGlrWindow));
+  }
+  if (!(o.glr_false_alarms_per_hour > 0.0) || !std::isfinite(o.glr_false_alarms_per_hour)) {
+    return fail(ErrorCode::kInvalidOption,
+                strf("estimator.jump_detector.false_alarms_per_hour: %g must be > 0", o.glr_false_alarms_per_hour));
+  }
+  if (!(o.adc_step >= 0.0) || !std::isfinite(o.adc_step)) {
+    return fail(ErrorCode::kInvalidOption, strf("estimator.adc_step_y: %g must be >= 0", o.adc_step));
+  }
+  const bool eso_selected = o.estimator == device::Estimator::kKalmanEso;
+  if (eso_selected && o.dob) {
+    return fail(ErrorCode::kInvalidOption,
+                "estimator.kind: kalman-eso estimates the disturbance itself; set dob.enabled to false");
+  }
+  {
+    double r = o.noise_std * o.noise_std + o.adc_step * o.adc_step / 12.0;
+    if (!(r > 0.0)) {
+      if (eso_selected) {
+        return fail(ErrorCode::kInvalidOption,
+                    "estimator.kind: kalman-eso needs the sensor noise (model.json's noise_std, "
+                    "robust.noise_std_y or estimator.adc_step_y)");
+      }
+      d.eso_assumed_noise = true;
+      r = 1e-8;
+    }
+    auto eso = kalman_eso(d.plant_d, r, o.eso_intensity);
+    if (!eso) return std::unexpected(eso.error());
+    d.eso = *eso;
+    d.glr_threshold = glr_threshold(o.glr_false_alarms_per_hour, o.glr_window, o.sample_rate_hz);
+  }
 
   // DOB.
   const int rel = d.nominal.plant.relative_degree();
@@ -146,17 +179,21 @@ Result<Design> design_controller(const lti::TransferFunction& g, const DesignOpt
   if (!dob) return std::unexpected(dob.error());
   d.dob = *dob;
 
-  if (o.ismc && o.dmax_policy == device::DmaxPolicy::kDobRatio && !o.dob) {
-    return fail(ErrorCode::kInvalidOption, "d_max: the DOB-scaled D_max needs the DOB (dob.enabled)");
+  if (o.ismc && o.dmax_policy == device::DmaxPolicy::kDobRatio && !o.dob && !eso_selected) {
+    return fail(ErrorCode::kInvalidOption,
+                "d_max: the DOB-scaled D_max needs a disturbance estimate (dob.enabled or estimator.kind kalman-eso)");
   }
   d.boundary_layer = o.boundary_layer > 0.0 ? o.boundary_layer : auto_boundary_layer(o, o.dmax_policy, t);
 
-  VariantSpec selected{"selected", o.ismc, o.dob, o.switching, o.dmax_policy};
+  VariantSpec selected{"selected", o.ismc, o.dob, o.switching, o.dmax_policy, eso_selected, eso_selected && o.glr};
   d.params = variant_params(d, selected);
   const device::ParamError pe = device::validate(d.params);
   if (pe != device::ParamError::kOk) {
     return fail(ErrorCode::kUnstableDesign,
                 strf("design: the device refuses the parameters: %s", device::to_string(pe)));
+  }
+  if (d.eso_assumed_noise) {
+    d.warnings.push_back("no sensor noise given: the Kalman ESO rows assume noise_std = 1e-4");
   }
   if (o.ismc && o.dmax_policy == device::DmaxPolicy::kDobRatio && o.d_floor == 0.0) {
     d.warnings.push_back(
@@ -177,6 +214,9 @@ std::vector<VariantSpec> comparison_variants() {
       {"ISMC+DOB sign", true, true, Switching::kSign, DmaxPolicy::kDobRatio},
       {"ISMC+DOB saturation", true, true, Switching::kSaturation, DmaxPolicy::kDobRatio},
       {"ISMC+DOB implicit", true, true, Switching::kImplicit, DmaxPolicy::kDobRatio},
+      {"ESO", false, false, Switching::kSign, DmaxPolicy::kFixed, true, false},
+      {"ESO+GLR", false, false, Switching::kSign, DmaxPolicy::kFixed, true, true},
+      {"ESO+GLR+ISMC implicit", true, false, Switching::kImplicit, DmaxPolicy::kDobRatio, true, true},
   };
 }
 
@@ -196,7 +236,17 @@ device::ControllerParams variant_params(const Design& d, const VariantSpec& v) {
   }
   p.s_weight[static_cast<size_t>(n - 1)] = 1.0f;  // s2 = the last component (B = [0 ... 1]')
   p.feedforward = static_cast<float>(d.feedforward_d);
-  p.estimator = o.estimator;
+  // The paper's rows keep the observer when the selected design is the ESO (they carry their own DOB).
+  p.estimator = v.eso ? device::Estimator::kKalmanEso
+                      : (o.estimator == device::Estimator::kKalmanEso ? device::Estimator::kObserver : o.estimator);
+  if (v.eso) {
+    for (int i = 0; i < n; ++i) p.observer_l[static_cast<size_t>(i)] = static_cast<float>(d.eso.l(i));
+    p.eso_l_d = static_cast<float>(d.eso.l(n));
+    p.glr_enabled = v.glr;
+    p.glr_window = static_cast<uint8_t>(o.glr_window);
+    p.glr_threshold = static_cast<float>(d.glr_threshold);
+    p.glr_innovation_var = static_cast<float>(d.eso.innovation_var);
+  }
   p.deriv_pole = static_cast<float>(d.derivative_pole);
   p.ismc_enabled = v.ismc;
   p.switching = v.switching;
@@ -209,7 +259,7 @@ device::ControllerParams variant_params(const Design& d, const VariantSpec& v) {
           ? (o.boundary_layer > 0.0 ? o.boundary_layer : auto_boundary_layer(o, v.dmax_policy, 1.0 / o.sample_rate_hz))
           : d.boundary_layer;
   p.boundary_layer = static_cast<float>(layer);
-  p.dob_enabled = v.dob;
+  p.dob_enabled = v.dob && !v.eso;
   p.q_u = d.dob.q_u;
   p.q_over_pn = d.dob.q_over_pn;
   p.u_max = static_cast<float>(o.u_max);

@@ -17,6 +17,7 @@
 
 #include "sea/design/dob_filter.hpp"
 #include "sea/design/error.hpp"
+#include "sea/design/kalman.hpp"
 #include "sea/design/nominal_design.hpp"
 #include "sea/design/robust_q.hpp"
 #include "sea/device/controller.hpp"
@@ -32,6 +33,15 @@ struct DesignOptions {
   std::vector<std::complex<double>> observer_poles;  // rad/s; empty: poles * observer_pole_factor
   double observer_pole_factor = 10.0;
   double derivative_cutoff_hz = 50.0;
+  // Kalman ESO (kalman.hpp): the disturbance-rate intensity q (u^2/s) and the ADC step (y units, 0: none;
+  // its step^2 / 12 adds to noise_std^2). The ESO rows of the comparison table use it too.
+  double eso_intensity = 1e4;
+  double adc_step = 0.0;
+  // Jump detector on the ESO's innovations: window M (2..64) and the false alarms per hour the threshold
+  // allows at the identified noise (Bonferroni bound, kalman.hpp).
+  bool glr = true;
+  int glr_window = 64;
+  double glr_false_alarms_per_hour = 0.1;
   // ISMC.
   bool ismc = true;
   device::Switching switching = device::Switching::kSign;          // the paper's
@@ -70,6 +80,9 @@ struct Design {
   std::vector<std::complex<double>> observer_poles;
   Eigen::VectorXd observer_l;
   double derivative_pole = 0.0;
+  KalmanEso eso;                   // the ESO's gains (designed whenever the noise is known; see eso_assumed_noise)
+  bool eso_assumed_noise = false;  // no noise_std / adc_step: the ESO rows assume noise_std = 1e-4
+  double glr_threshold = 0.0;      // chi-square(1) level
   int q_order = 0;
   lti::TransferFunction q;  // continuous Q(s)
   QMargins q_margins;
@@ -92,9 +105,13 @@ struct VariantSpec {
   bool dob = false;
   device::Switching switching = device::Switching::kSign;
   device::DmaxPolicy dmax_policy = device::DmaxPolicy::kFixed;
+  // The Kalman ESO instead of the design's estimator (dob must be false), with or without the jump detector.
+  bool eso = false;
+  bool glr = false;
 };
 
-// State feedback, ISMC (fixed D) sign / saturation / implicit, DOB alone, ISMC+DOB (ratio policy) per law.
+// State feedback, ISMC (fixed D) sign / saturation / implicit, DOB alone, ISMC+DOB (ratio policy) per law,
+// then the Kalman ESO alone, ESO + jump detector, and ESO + jump detector + ISMC implicit (D from |dhat|).
 std::vector<VariantSpec> comparison_variants();
 
 device::ControllerParams variant_params(const Design& d, const VariantSpec& v);

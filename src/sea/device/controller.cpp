@@ -34,8 +34,9 @@ int order_of(const ControllerParams& p) {
   return p.order < 1 ? 1 : (p.order > kMaxOrder ? kMaxOrder : static_cast<int>(p.order));
 }
 
-// The state estimate from y (observer or filtered derivative).
-Vec estimate(const ControllerParams& p, ControllerState* st, float y, int n) {
+// The state estimate from y (observer or filtered derivative). *d_hat: the ESO's disturbance estimate (else
+// untouched); *jump: whether the jump detector corrected the estimate.
+Vec estimate(const ControllerParams& p, ControllerState* st, float y, int n, float* d_hat, bool* jump) {
   Vec x{};
   if (p.estimator == Estimator::kFilteredDerivative) {
     const float x1 = p.c[0] != 0.0f ? y / p.c[0] : 0.0f;
@@ -48,21 +49,99 @@ Vec estimate(const ControllerParams& p, ControllerState* st, float y, int n) {
     if (n > 1) x[1] = st->deriv;
     return x;
   }
-  // Current estimator: predict with the input the plant really gets, the applied u plus (with the DOB) the
-  // estimated input disturbance (without it, a constant d biases the estimate by a full step response), then
-  // correct with this sample's y.
-  const float u_plant = p.dob_enabled ? st->u + st->d_e : st->u;
+  // Current estimator: predict with the input the plant really gets, the applied u plus (with the DOB or the
+  // ESO) the estimated input disturbance (without it, a constant d biases the estimate by a full step response),
+  // then correct with this sample's y.
+  const bool eso = p.estimator == Estimator::kKalmanEso;
+  const float u_plant = p.dob_enabled || eso ? st->u + st->d_e : st->u;
   const Vec xbar = st->started ? predict(p, st->x, u_plant, n) : st->x;
   const float innovation = y - dot(p.c, xbar, n);
   for (int i = 0; i < n; ++i) {
     x[static_cast<size_t>(i)] = xbar[static_cast<size_t>(i)] + p.observer_l[static_cast<size_t>(i)] * innovation;
   }
+  if (!eso) return x;
+  float d = st->d_e + p.eso_l_d * innovation;
+  if (p.glr_enabled && st->started) {
+    // sums[j] (onset j samples ago) = sums[j-1] of the previous sample + rho_j e_k; rho_0 = 0.
+    const int m = p.glr_window;
+    for (int j = m - 1; j >= 1; --j) {
+      const size_t jj = static_cast<size_t>(j);
+      st->glr_sums[jj] = st->glr_sums[jj - 1] + st->glr_rho[jj] * innovation;
+    }
+    st->glr_sums[0] = st->glr_rho[0] * innovation;
+    if (st->glr_count < m) ++st->glr_count;
+    float best = 0.0f;
+    int best_j = -1;
+    for (int j = p.glr_min_onset; j < st->glr_count; ++j) {
+      const size_t jj = static_cast<size_t>(j);
+      const float l = st->glr_sums[jj] * st->glr_sums[jj] * st->glr_inv_energy[jj];
+      if (l > best) {
+        best = l;
+        best_j = j;
+      }
+    }
+    if (best_j >= 0 && best > p.glr_threshold * p.glr_innovation_var) {
+      const size_t jj = static_cast<size_t>(best_j);
+      const float nu = st->glr_sums[jj] * st->glr_inv_energy[jj];  // ML step size
+      for (int i = 0; i < n; ++i) x[static_cast<size_t>(i)] += nu * st->glr_mu[jj][static_cast<size_t>(i)];
+      d += nu * st->glr_mu[jj][static_cast<size_t>(n)];
+      // Take the corrected step out of the window's data: each past innovation e_t loses nu rho_{t - onset},
+      // so sums[j] loses nu sum_i rho_i rho_{i + best_j - j} (the signature's correlation at that lag) and the
+      // chosen hypothesis drops to 0. A residual of a misjudged size or onset is then seen with its true,
+      // older onset (restarting the window instead makes a young hypothesis fit it, with a larger opposite
+      // size, and the corrections alternate and grow). O(M^2), at a detection only.
+      for (int j = 0; j < st->glr_count; ++j) {
+        const int lag = best_j - j;
+        float corr = 0.0f;
+        for (int i = lag >= 0 ? 0 : -lag; i <= j; ++i) {
+          corr += st->glr_rho[static_cast<size_t>(i)] * st->glr_rho[static_cast<size_t>(i + lag)];
+        }
+        st->glr_sums[static_cast<size_t>(j)] -= nu * corr;
+      }
+      ++st->glr_detections;
+      st->glr_last_size = nu;
+      st->glr_last_onset = static_cast<uint16_t>(best_j);
+      *jump = true;
+    }
+  }
+  *d_hat = d;
   return x;
 }
 
-ControllerOutput step_with_state(const ControllerParams& p, ControllerState* st, float r, float y, const Vec& x,
-                                 int n) {
+// The jump detector's tables: g_0 = (0, 1) (the prior error of (x, d) at the onset of a unit step in d),
+// rho_i = c . g_i (rho_0 = 0: y does not see d at once), m_i = g_i - (l, l_d) rho_i (after the update),
+// g_{i+1} = A_a m_i with A_a = [[a_d, b_d], [0, 1]].
+void glr_tables(const ControllerParams& p, ControllerState* st, int n) {
+  std::array<float, kMaxOrder + 1> g{};
+  g[static_cast<size_t>(n)] = 1.0f;
+  float energy = 0.0f;
+  const int m = p.glr_window > kMaxGlrWindow ? kMaxGlrWindow : p.glr_window;
+  for (int i = 0; i < m; ++i) {
+    const size_t ii = static_cast<size_t>(i);
+    float rho = 0.0f;
+    for (int j = 0; j < n; ++j) rho += p.c[static_cast<size_t>(j)] * g[static_cast<size_t>(j)];
+    std::array<float, kMaxOrder + 1> mu{};
+    for (int j = 0; j < n; ++j) {
+      const size_t jj = static_cast<size_t>(j);
+      mu[jj] = g[jj] - p.observer_l[jj] * rho;
+    }
+    mu[static_cast<size_t>(n)] = g[static_cast<size_t>(n)] - p.eso_l_d * rho;
+    energy += rho * rho;
+    st->glr_rho[ii] = rho;
+    st->glr_inv_energy[ii] = energy > 0.0f ? 1.0f / energy : 0.0f;
+    st->glr_mu[ii] = mu;
+    Vec mx{};
+    for (int j = 0; j < n; ++j) mx[static_cast<size_t>(j)] = mu[static_cast<size_t>(j)];
+    const Vec next = predict(p, mx, mu[static_cast<size_t>(n)], n);
+    for (int j = 0; j < n; ++j) g[static_cast<size_t>(j)] = next[static_cast<size_t>(j)];
+    g[static_cast<size_t>(n)] = mu[static_cast<size_t>(n)];
+  }
+}
+
+ControllerOutput step_with_state(const ControllerParams& p, ControllerState* st, float r, float y, const Vec& x, int n,
+                                 float d_hat) {
   ControllerOutput out;
+  out.d_e = d_hat;
   out.u0 = dot(p.k, x, n) + p.feedforward * r;
 
   // S_k = S_{k-1} + X_k - (a_d X_{k-1} + b_d u0_{k-1}); S = 0 at the first step (Z(0) = X(0)).
@@ -119,20 +198,36 @@ void controller_reset(const ControllerParams& p, ControllerState* st, float y, f
   *st = ControllerState{};
   // At rest in the companion (paper) form only x1 is nonzero: y = c[0] x1.
   st->x[0] = p.c[0] != 0.0f ? y / p.c[0] : 0.0f;
-  (void)n;
   st->u = u_prev;
   st->u0 = u_prev;
   st->y = y;
   if (p.dob_enabled) {
     st->d_e = sos_preload(p.q_over_pn, &st->q_over_pn, y) - sos_preload(p.q_u, &st->q_u, u_prev);
   }
+  if (p.estimator == Estimator::kKalmanEso) {
+    // At rest x = a_d x + b_d (u + d): the input that holds x is ((I - a_d) x)_i / b_d[i], read on the row with
+    // the largest |b_d[i]|; dhat is that input minus the applied u_prev.
+    int row = 0;
+    for (int i = 1; i < n; ++i) {
+      if (std::fabs(p.b_d[static_cast<size_t>(i)]) > std::fabs(p.b_d[static_cast<size_t>(row)])) row = i;
+    }
+    const size_t rr = static_cast<size_t>(row);
+    float rest = st->x[rr];
+    for (int j = 0; j < n; ++j) rest -= p.a_d[rr][static_cast<size_t>(j)] * st->x[static_cast<size_t>(j)];
+    st->d_e = p.b_d[rr] != 0.0f ? rest / p.b_d[rr] - u_prev : 0.0f;
+    if (p.glr_enabled) glr_tables(p, st, n);
+  }
   st->started = false;
 }
 
 ControllerOutput controller_step(const ControllerParams& p, ControllerState* st, float r, float y) {
   const int n = order_of(p);
-  const Vec x = estimate(p, st, y, n);
-  return step_with_state(p, st, r, y, x, n);
+  float d_hat = 0.0f;
+  bool jump = false;
+  const Vec x = estimate(p, st, y, n, &d_hat, &jump);
+  ControllerOutput out = step_with_state(p, st, r, y, x, n, d_hat);
+  out.jump = jump;
+  return out;
 }
 
 ControllerOutput controller_step_full_state(const ControllerParams& p, ControllerState* st, float r, float y,
@@ -140,7 +235,7 @@ ControllerOutput controller_step_full_state(const ControllerParams& p, Controlle
   const int n = order_of(p);
   Vec x{};
   for (int i = 0; i < n; ++i) x[static_cast<size_t>(i)] = x_measured[i];
-  return step_with_state(p, st, r, y, x, n);
+  return step_with_state(p, st, r, y, x, n, 0.0f);
 }
 
 void controller_set_applied(ControllerState* st, float u_applied) { st->u = u_applied; }

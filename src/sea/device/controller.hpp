@@ -19,6 +19,8 @@
 //   - DOB estimate of the INPUT disturbance d (plant input is u + d):
 //                     d_e_k = [Q_d/P_d](y)_k - [Q_d](u)_k, Q_d strictly proper, so it uses u up to k-1.
 //     Q_d = q_u filter times one sample delay (q_u is fed the applied u of the previous sample).
+//   - or (Estimator::kKalmanEso) d_e = dhat of the extended-state estimator (see eso_l_d), corrected at once
+//     by the jump detector when it sees a step in d in the innovations (see glr_enabled).
 //   - u = u0 + u_d - d_e, then clamped to |u| <= u_max; the APPLIED (clamped) u feeds the DOB, the observer
 //     and S at the next sample.
 //
@@ -38,17 +40,21 @@ inline constexpr int kMaxOrder = 4;
 // A filter of up to 4th order: two second-order sections.
 inline constexpr int kMaxSections = 2;
 // Version of the parameter blob layout; decode() refuses any other.
-inline constexpr uint16_t kParamSchemaVersion = 1;
+inline constexpr uint16_t kParamSchemaVersion = 2;
+// The jump detector's largest window M (its tables live in ControllerState, sized by this).
+inline constexpr int kMaxGlrWindow = 64;
 
 enum class Switching : uint8_t { kSign = 0, kSaturation = 1, kImplicit = 2 };
 enum class DmaxPolicy : uint8_t { kFixed = 0, kDobRatio = 1 };
 // How the state X is obtained. kFullState is for host simulation only (the paper's simulation measures the
 // whole state): validate() refuses it, because a device measures y alone; use controller_step_full_state().
-enum class Estimator : uint8_t { kObserver = 0, kFilteredDerivative = 1, kFullState = 2 };
+// kKalmanEso: the current estimator with the input disturbance d as an extra state (gains observer_l, eso_l_d);
+// its estimate is the d_e that u = u0 + u_d - d_e subtracts (the DOB must be off).
+enum class Estimator : uint8_t { kObserver = 0, kFilteredDerivative = 1, kFullState = 2, kKalmanEso = 3 };
 // The largest value of each enum (decode() refuses a larger byte as kBadEnum; validate() as well).
 constexpr uint8_t enum_max(Switching) { return 2; }
 constexpr uint8_t enum_max(DmaxPolicy) { return 1; }
-constexpr uint8_t enum_max(Estimator) { return 2; }
+constexpr uint8_t enum_max(Estimator) { return 3; }
 
 // One biquad, Direct Form II transposed: H(z) = (b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2).
 struct SecondOrderSection {
@@ -94,6 +100,19 @@ struct ControllerParams {
   // Filtered derivative (n = 2 only): x1 = y / c[0]; x2 = derivative of x1 through a first-order low-pass
   // with pole deriv_pole (0 <= pole < 1 in z; 0 = plain backward difference).
   float deriv_pole = 0.0f;
+  // Extended-state estimator (kKalmanEso), augmented state (x, d):
+  //   xbar = a_d xhat + b_d (u_prev + dhat), dbar = dhat; e = y - c xbar;
+  //   xhat = xbar + observer_l e, dhat = dbar + eso_l_d e;   d_e = dhat.
+  float eso_l_d = 0.0f;
+  // Jump detector (GLR, kKalmanEso only) on the innovations e: for each onset j = 0..glr_window-1 samples ago,
+  // l_j = (sum_i rho_i e_{k-j+i})^2 / (glr_innovation_var sum_i rho_i^2), rho_i the innovation i samples after
+  // a unit step in d the estimator did not see. When max_j l_j > glr_threshold, (xhat, dhat) += nu_j mu_j
+  // (nu_j the step's ML size, mu_j the estimate's error j samples after a unit step) and the window restarts.
+  bool glr_enabled = false;
+  uint8_t glr_window = 0;           // M, 2..kMaxGlrWindow when enabled
+  uint8_t glr_min_onset = 0;        // j_min: only onsets j_min..M-1 samples ago are tested (1..M-1 when enabled)
+  float glr_threshold = 0.0f;       // chi-square(1) level h, > 0
+  float glr_innovation_var = 0.0f;  // steady-state innovation variance S = c P c' + R (y^2), > 0
   // ISMC.
   bool ismc_enabled = false;
   Switching switching = Switching::kSign;
@@ -114,19 +133,21 @@ struct ControllerParams {
 
 enum class ParamError : uint8_t {
   kOk = 0,
-  kBadLength,         // decode: blob size is not kParamBytes
-  kBadMagic,          // decode: not a controller blob
-  kBadVersion,        // decode: schema version != kParamSchemaVersion
-  kBadEnum,           // an enum field or bool out of range
-  kNonFinite,         // a NaN or infinity
-  kBadOrder,          // order outside 1..kMaxOrder
-  kUnsupportedRate,   // sample rate outside [kMinSampleRateHz, kMaxSampleRateHz]
-  kUnstableLoop,      // eigenvalues of a_d + b_d k not strictly inside the unit circle
-  kUnstableObserver,  // (I - l c) a_d not strictly inside the unit circle
-  kBadFilter,         // a DOB section unstable or n_sections > kMaxSections, or DOB on without filters
-  kBadGain,           // negative or zero where a positive value is needed (d_max, ratio, boundary layer...)
-  kBadLimits,         // u_max or y_max not positive
-  kNotMeasurable,     // Estimator::kFullState (host simulation only) or a derivative for n != 2
+  kBadLength,          // decode: blob size is not kParamBytes
+  kBadMagic,           // decode: not a controller blob
+  kBadVersion,         // decode: schema version != kParamSchemaVersion
+  kBadEnum,            // an enum field or bool out of range
+  kNonFinite,          // a NaN or infinity
+  kBadOrder,           // order outside 1..kMaxOrder
+  kUnsupportedRate,    // sample rate outside [kMinSampleRateHz, kMaxSampleRateHz]
+  kUnstableLoop,       // eigenvalues of a_d + b_d k not strictly inside the unit circle
+  kUnstableObserver,   // (I - l c) a_d not strictly inside the unit circle
+  kBadFilter,          // a DOB section unstable or n_sections > kMaxSections, or DOB on without filters
+  kBadGain,            // negative or zero where a positive value is needed (d_max, ratio, boundary layer...)
+  kBadLimits,          // u_max or y_max not positive
+  kNotMeasurable,      // Estimator::kFullState (host simulation only) or a derivative for n != 2
+  kEstimatorConflict,  // the DOB on with the ESO (both would estimate d), or the jump detector without the ESO
+  kBadDetector,        // jump detector: window outside 2..kMaxGlrWindow, threshold or variance not > 0
 };
 
 inline constexpr uint32_t kMinSampleRateHz = 50;
@@ -148,6 +169,12 @@ constexpr void visit_fields(V& v, P& p) {
   v("feedforward", p.feedforward);
   v("estimator", p.estimator);
   v("deriv_pole", p.deriv_pole);
+  v("eso_l_d", p.eso_l_d);
+  v("glr_enabled", p.glr_enabled);
+  v("glr_window", p.glr_window, Range{0, kMaxGlrWindow});
+  v("glr_min_onset", p.glr_min_onset, Range{0, kMaxGlrWindow});
+  v("glr_threshold", p.glr_threshold);
+  v("glr_innovation_var", p.glr_innovation_var);
   v("ismc_enabled", p.ismc_enabled);
   v("switching", p.switching);
   v("boundary_layer", p.boundary_layer);
@@ -167,7 +194,7 @@ constexpr void visit_fields(V& v, P& p) {
 // Always exactly kParamBytes long.
 inline constexpr size_t kParamHeaderBytes = 4;
 inline constexpr size_t kParamBytes = kParamHeaderBytes + wire_fixed_size<ControllerParams>();
-static_assert(kParamBytes == 272, "the blob layout changed: bump kParamSchemaVersion and the spec");
+static_assert(kParamBytes == 287, "the blob layout changed: bump kParamSchemaVersion and the spec");
 inline constexpr size_t kMaxParamBytes = 512;
 static_assert(kParamBytes <= kMaxParamBytes);
 
@@ -189,24 +216,38 @@ struct ControllerState {
   std::array<float, kMaxOrder> s{};  // sliding variable S_k
   float u0 = 0.0f;                   // nominal input of the last step
   float u = 0.0f;                    // applied input of the last step (after saturation)
-  float d_e = 0.0f;                  // last disturbance estimate
+  float d_e = 0.0f;                  // last disturbance estimate (DOB, or the ESO's dhat)
   float y = 0.0f;                    // last measured y (filtered derivative)
   float deriv = 0.0f;                // filtered derivative memory
   SosState q_u{};
   SosState q_over_pn{};
-  bool started = false;  // false until the first step after reset (Z(0) = X(0))
+  // Jump detector (kKalmanEso with glr_enabled). Tables filled by controller_reset() from a_d, b_d, c and the
+  // gains: rho[i] innovation signature, inv_energy[j] = 1 / sum_{i<=j} rho_i^2 (0 where the sum is 0),
+  // mu[j] the error of (x, d) after the update j samples after a unit step. sums[j] = sum_{i<=j} rho_i
+  // e_{k-j+i}, over the glr_count innovations since the last restart.
+  std::array<float, kMaxGlrWindow> glr_rho{};
+  std::array<float, kMaxGlrWindow> glr_inv_energy{};
+  std::array<std::array<float, kMaxOrder + 1>, kMaxGlrWindow> glr_mu{};
+  std::array<float, kMaxGlrWindow> glr_sums{};
+  uint16_t glr_count = 0;
+  uint32_t glr_detections = 0;  // jumps corrected since reset
+  float glr_last_size = 0.0f;   // the last correction's step size nu (input units)
+  uint16_t glr_last_onset = 0;  // and its onset, samples before the detection
+  bool started = false;         // false until the first step after reset (Z(0) = X(0))
 };
 
 struct ControllerOutput {
   float u = 0.0f;    // command after saturation (what the actuator should get)
   float u0 = 0.0f;   // nominal (state feedback + feedforward)
   float u_d = 0.0f;  // switching part
-  float d_e = 0.0f;  // DOB estimate of the input disturbance (subtracted: u = u0 + u_d - d_e)
+  float d_e = 0.0f;  // DOB or ESO estimate of the input disturbance (subtracted: u = u0 + u_d - d_e)
   float s2 = 0.0f;   // s_weight . S
   bool saturated = false;
+  bool jump = false;  // the jump detector corrected the estimate at this sample
 };
 
-// Enable: the plant is assumed at rest at output y with u_prev applied; filters, estimate and S start there.
+// Enable: the plant is assumed at rest at output y with u_prev applied; filters, estimate and S start there
+// (the ESO's dhat = the input that holds y at rest minus u_prev). Fills the jump detector's tables: O(M n^2).
 void controller_reset(const ControllerParams& p, ControllerState* st, float y, float u_prev);
 ControllerOutput controller_step(const ControllerParams& p, ControllerState* st, float r, float y);
 // Host simulation of the paper's case: the whole state x (n entries) is measured; everything else identical.

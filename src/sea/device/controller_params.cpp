@@ -61,6 +61,8 @@ const char* to_string(ParamError e) {
     case ParamError::kBadGain: return "bad gain";
     case ParamError::kBadLimits: return "bad limits";
     case ParamError::kNotMeasurable: return "state estimate not realizable from y";
+    case ParamError::kEstimatorConflict: return "DOB and ESO together, or the jump detector without the ESO";
+    case ParamError::kBadDetector: return "bad jump detector (window, threshold or variance)";
   }
   return "unknown";
 }
@@ -139,12 +141,54 @@ ParamError validate(const ControllerParams& p) {
       if (!matrix_schur_stable(err, n)) return ParamError::kUnstableObserver;
       break;
     }
+    case Estimator::kKalmanEso: {
+      if (p.dob_enabled) return ParamError::kEstimatorConflict;
+      // Augmented error dynamics e+ = (I - L_a c_a) A_a e, A_a = [[a_d, b_d], [0, 1]], c_a = [c, 0],
+      // L_a = [observer_l; eso_l_d].
+      const int na = n + 1;
+      SmallMatrix aa{};
+      for (int i = 0; i < n; ++i) {
+        const size_t ii = static_cast<size_t>(i);
+        for (int j = 0; j < n; ++j)
+          aa[ii][static_cast<size_t>(j)] = static_cast<double>(p.a_d[ii][static_cast<size_t>(j)]);
+        aa[ii][static_cast<size_t>(n)] = static_cast<double>(p.b_d[ii]);
+      }
+      aa[static_cast<size_t>(n)][static_cast<size_t>(n)] = 1.0;
+      std::array<double, kMaxMatrixOrder> la{};
+      std::array<double, kMaxMatrixOrder> ca{};
+      for (int i = 0; i < n; ++i) {
+        la[static_cast<size_t>(i)] = static_cast<double>(p.observer_l[static_cast<size_t>(i)]);
+        ca[static_cast<size_t>(i)] = static_cast<double>(p.c[static_cast<size_t>(i)]);
+      }
+      la[static_cast<size_t>(n)] = static_cast<double>(p.eso_l_d);
+      SmallMatrix err{};
+      for (int i = 0; i < na; ++i) {
+        for (int j = 0; j < na; ++j) {
+          double acc = 0.0;
+          for (int l = 0; l < na; ++l) {
+            const double ilc = (i == l ? 1.0 : 0.0) - la[static_cast<size_t>(i)] * ca[static_cast<size_t>(l)];
+            acc += ilc * aa[static_cast<size_t>(l)][static_cast<size_t>(j)];
+          }
+          err[static_cast<size_t>(i)][static_cast<size_t>(j)] = acc;
+        }
+      }
+      if (!matrix_schur_stable(err, na)) return ParamError::kUnstableObserver;
+      break;
+    }
+  }
+  if (p.glr_enabled) {
+    if (p.estimator != Estimator::kKalmanEso) return ParamError::kEstimatorConflict;
+    if (p.glr_window < 2 || p.glr_window > kMaxGlrWindow || p.glr_min_onset < 1 || p.glr_min_onset >= p.glr_window ||
+        !(p.glr_threshold > 0.0f) || !(p.glr_innovation_var > 0.0f)) {
+      return ParamError::kBadDetector;
+    }
   }
 
   if (p.ismc_enabled) {
     if (p.d_max < 0.0f || p.dob_ratio < 0.0f || p.d_floor < 0.0f) return ParamError::kBadGain;
     if (p.dmax_policy == DmaxPolicy::kFixed && !(p.d_max > 0.0f)) return ParamError::kBadGain;
-    if (p.dmax_policy == DmaxPolicy::kDobRatio && (!p.dob_enabled || !(p.dob_ratio > 0.0f))) {
+    const bool estimates_d = p.dob_enabled || p.estimator == Estimator::kKalmanEso;
+    if (p.dmax_policy == DmaxPolicy::kDobRatio && (!estimates_d || !(p.dob_ratio > 0.0f))) {
       return ParamError::kBadGain;
     }
     if (p.switching == Switching::kSaturation && !(p.boundary_layer > 0.0f)) return ParamError::kBadGain;

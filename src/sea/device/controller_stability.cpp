@@ -4,9 +4,9 @@
 
 namespace sea::device {
 
-std::array<double, kMaxOrder + 1> characteristic_polynomial(const SmallMatrix& m, int n) {
+SmallPolynomial characteristic_polynomial(const SmallMatrix& m, int n) {
   // Faddeev-LeVerrier: M_1 = I, c_k = -tr(A M_k) / k, M_{k+1} = A M_k + c_k I.
-  std::array<double, kMaxOrder + 1> c{};
+  SmallPolynomial c{};
   c[0] = 1.0;
   SmallMatrix mk{};
   for (int i = 0; i < n; ++i) mk[static_cast<size_t>(i)][static_cast<size_t>(i)] = 1.0;
@@ -34,13 +34,13 @@ std::array<double, kMaxOrder + 1> characteristic_polynomial(const SmallMatrix& m
   return c;
 }
 
-bool schur_stable(const std::array<double, kMaxOrder + 1>& c, int n, double margin) {
-  std::array<double, kMaxOrder + 1> a = c;
+bool schur_stable(const SmallPolynomial& c, int n, double margin) {
+  SmallPolynomial a = c;
   for (int m = n; m >= 1; --m) {
     if (!std::isfinite(a[0]) || a[0] == 0.0) return false;
     const double k = a[static_cast<size_t>(m)] / a[0];
     if (!std::isfinite(k) || std::fabs(k) >= 1.0 - margin) return false;
-    std::array<double, kMaxOrder + 1> b{};
+    SmallPolynomial b{};
     for (int i = 0; i < m; ++i) {
       b[static_cast<size_t>(i)] = (a[static_cast<size_t>(i)] - k * a[static_cast<size_t>(m - i)]) / (1.0 - k * k);
     }

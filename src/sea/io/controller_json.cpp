@@ -56,10 +56,11 @@ struct EnumName {
   const char* name;
   bool readable;  // false: written (for a report of a host simulation) but refused by the reader
 };
-constexpr std::array<EnumName<device::Estimator>, 3> kEstimatorNames{
+constexpr std::array<EnumName<device::Estimator>, 4> kEstimatorNames{
     {{device::Estimator::kObserver, "observer", true},
      {device::Estimator::kFilteredDerivative, "derivative", true},
-     {device::Estimator::kFullState, "full-state", false}}};
+     {device::Estimator::kFullState, "full-state", false},
+     {device::Estimator::kKalmanEso, "kalman-eso", true}}};
 constexpr std::array<EnumName<device::Switching>, 3> kSwitchingNames{
     {{device::Switching::kSign, "sign", true},
      {device::Switching::kSaturation, "saturation", true},

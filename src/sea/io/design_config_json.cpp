@@ -44,11 +44,19 @@ void read_nominal(JsonNode n, design::DesignOptions* o) {
 }
 
 void read_estimator(JsonNode e, design::DesignOptions* o) {
-  e["kind"].read(&o->estimator,
-                 {{"observer", device::Estimator::kObserver}, {"derivative", device::Estimator::kFilteredDerivative}});
+  e["kind"].read(&o->estimator, {{"observer", device::Estimator::kObserver},
+                                 {"derivative", device::Estimator::kFilteredDerivative},
+                                 {"kalman-eso", device::Estimator::kKalmanEso}});
   e["observer_poles_rad_s"].read(&o->observer_poles);
   e["observer_pole_factor"].read(&o->observer_pole_factor, Range::between(1.0, 1000.0));
   e["derivative_cutoff_hz"].read(&o->derivative_cutoff_hz, Range::at_least(1e-3));
+  e["disturbance_intensity"].read(&o->eso_intensity, Range::between(1e-12, 1e15));
+  e["adc_step_y"].read(&o->adc_step, Range::at_least(0));
+  JsonNode j = e["jump_detector"];
+  j["enabled"].read(&o->glr);
+  j["window"].read(&o->glr_window, IntRange{2, device::kMaxGlrWindow});
+  j["false_alarms_per_hour"].read(&o->glr_false_alarms_per_hour, Range::between(1e-12, 1e9));
+  j.done();
   e.done();
 }
 
