@@ -104,9 +104,17 @@ Result<Design> design_controller(const lti::TransferFunction& g, const DesignOpt
     return fail(ErrorCode::kInvalidOption,
                 strf("estimator.jump_detector.window: %d is outside 2..%d", o.glr_window, device::kMaxGlrWindow));
   }
+  if (!(o.glr_min_onset >= 1 && o.glr_min_onset < o.glr_window)) {
+    return fail(ErrorCode::kInvalidOption,
+                strf("estimator.jump_detector.min_onset: %d is outside 1..%d", o.glr_min_onset, o.glr_window - 1));
+  }
   if (!(o.glr_false_alarms_per_hour > 0.0) || !std::isfinite(o.glr_false_alarms_per_hour)) {
     return fail(ErrorCode::kInvalidOption,
                 strf("estimator.jump_detector.false_alarms_per_hour: %g must be > 0", o.glr_false_alarms_per_hour));
+  }
+  if (!(o.glr_size_precision > 0.0) || !std::isfinite(o.glr_size_precision)) {
+    return fail(ErrorCode::kInvalidOption,
+                strf("estimator.jump_detector.size_precision: %g must be > 0", o.glr_size_precision));
   }
   if (!(o.adc_step >= 0.0) || !std::isfinite(o.adc_step)) {
     return fail(ErrorCode::kInvalidOption, strf("estimator.adc_step_y: %g must be >= 0", o.adc_step));
@@ -130,7 +138,9 @@ Result<Design> design_controller(const lti::TransferFunction& g, const DesignOpt
     auto eso = kalman_eso(d.plant_d, r, o.eso_intensity);
     if (!eso) return std::unexpected(eso.error());
     d.eso = *eso;
-    d.glr_threshold = glr_threshold(o.glr_false_alarms_per_hour, o.glr_window, o.sample_rate_hz);
+    d.glr_threshold =
+        std::max(glr_threshold(o.glr_false_alarms_per_hour, o.glr_window - o.glr_min_onset, o.sample_rate_hz),
+                 1.0 / (o.glr_size_precision * o.glr_size_precision));
   }
 
   // DOB.
@@ -244,6 +254,7 @@ device::ControllerParams variant_params(const Design& d, const VariantSpec& v) {
     p.eso_l_d = static_cast<float>(d.eso.l(n));
     p.glr_enabled = v.glr;
     p.glr_window = static_cast<uint8_t>(o.glr_window);
+    p.glr_min_onset = static_cast<uint8_t>(o.glr_min_onset);
     p.glr_threshold = static_cast<float>(d.glr_threshold);
     p.glr_innovation_var = static_cast<float>(d.eso.innovation_var);
   }

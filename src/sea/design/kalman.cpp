@@ -106,15 +106,16 @@ Result<KalmanEso> kalman_eso(const lti::DiscreteStateSpace& plant_d, double meas
   e.p = sol->p;
   e.innovation_var = (e.c_aug * e.p * e.c_aug.transpose())(0, 0) + measurement_var;
   e.l = e.p * e.c_aug.transpose() / e.innovation_var;
-  const Eigen::MatrixXd err = (Eigen::MatrixXd::Identity(n + 1, n + 1) - e.l * e.c_aug) * e.a_aug;
+  const Eigen::MatrixXd ilc = Eigen::MatrixXd::Identity(n + 1, n + 1) - e.l * e.c_aug;
+  const Eigen::MatrixXd err = ilc * e.a_aug;
   e.error_eigs = err.eigenvalues();
   return e;
 }
 
 double chi2_1_tail(double h) { return h <= 0.0 ? 1.0 : std::erfc(std::sqrt(0.5 * h)); }
 
-double glr_threshold(double false_alarms_per_hour, int window, double sample_rate_hz) {
-  const double tests_per_hour = 3600.0 * sample_rate_hz * static_cast<double>(window - 1);
+double glr_threshold(double false_alarms_per_hour, int tested_onsets, double sample_rate_hz) {
+  const double tests_per_hour = 3600.0 * sample_rate_hz * static_cast<double>(tested_onsets);
   const double alpha = false_alarms_per_hour / tests_per_hour;
   // chi2_1_tail is decreasing: bisect on log(alpha) between h = 0 (tail 1) and a level with a smaller tail.
   double lo = 0.0;

@@ -9,9 +9,10 @@
 //     P = A P A' - A P C' (C P C' + R)^-1 C P A' + Q
 // by the structured doubling algorithm (quadratic convergence, then a residual check); kalman_eso() gives the
 // current-estimator gain L = P C_a' / S with S = C_a P C_a' + R, the innovation variance. glr_threshold() is
-// the chi-square(1) level h of the matched-filter test: with M - 1 informative onsets per sample (rho_0 = 0)
-// and fs samples per second, a union (Bonferroni) bound over onsets and samples gives at most
-// 3600 fs (M - 1) P(chi2_1 > h) false alarms per hour; h makes that equal to the requested rate.
+// the chi-square(1) level h of the matched-filter test: each onset's statistic is chi-square(1) under noise
+// alone (white innovations of variance S); with m onsets tested per sample (j_min..M-1) and fs samples per
+// second, a union (Bonferroni) bound over onsets and samples gives at most 3600 fs m P(chi2_1 > h) false
+// alarms per hour (whatever the correlation between them); h makes that equal to the requested rate.
 // It does not simulate or choose q (design.cpp and the tune do).
 #pragma once
 
@@ -53,7 +54,7 @@ Result<KalmanEso> kalman_eso(const lti::DiscreteStateSpace& plant_d, double meas
 
 // P(chi2_1 > h) = erfc(sqrt(h / 2)).
 double chi2_1_tail(double h);
-// The h with 3600 fs (window - 1) chi2_1_tail(h) = false_alarms_per_hour (window >= 2, rate and fs > 0).
-double glr_threshold(double false_alarms_per_hour, int window, double sample_rate_hz);
+// The h with 3600 fs tested_onsets chi2_1_tail(h) = false_alarms_per_hour (tested_onsets >= 1, rate, fs > 0).
+double glr_threshold(double false_alarms_per_hour, int tested_onsets, double sample_rate_hz);
 
 }  // namespace sea::design
