@@ -1,7 +1,7 @@
 // Speed of the device controller on the host: ns per controller_step (observer, ISMC sign, DOB: the paper's
-// selected design) and per full-state step, a check that a step allocates nothing (counted operator new; the
-// program exits 1 if it does), and the prediction's speed: the four-controller table (state feedback, ISMC, DOB,
-// ISMC+DOB) for 6 s at 1 kHz, which the issue aims at under 50 ms.
+// selected design; and the Kalman ESO with its jump detector) and per full-state step, a check that a step allocates
+// nothing (counted operator new; the program exits 1 if it does), and the prediction's speed: the four-controller table
+// (state feedback, ISMC, DOB, ISMC+DOB) for 6 s at 1 kHz, which the issue aims at under 50 ms.
 #include <benchmark/benchmark.h>
 
 #include <atomic>
@@ -58,6 +58,36 @@ void BM_ControllerStep(benchmark::State& state) {
   state.counters["allocations"] = static_cast<double>(g_allocations.load() - before);
 }
 BENCHMARK(BM_ControllerStep);
+
+// The Kalman ESO with the jump detector (window 64), ISMC saturation: issue 11's estimator, aimed under 100 ns.
+// The crude plant sees a load of 200 switched on and off every 2000 samples, so detections happen.
+void BM_ControllerStepKalmanEsoGlr(benchmark::State& state) {
+  sea::design::DesignOptions o;
+  o.estimator = sea::device::Estimator::kKalmanEso;
+  o.dob = false;
+  o.noise_std = 0.002;
+  o.eso_intensity = 10.0;
+  o.switching = sea::device::Switching::kSaturation;
+  o.dmax_policy = sea::device::DmaxPolicy::kFixed;
+  o.d_max = 60.0;
+  const sea::device::ControllerParams p = sea::design::design_controller(paper(), o)->params;
+  sea::device::ControllerState st;
+  sea::device::controller_reset(p, &st, 0.0f, 0.0f);
+  float x[2] = {0.0f, 0.0f};
+  long k = 0;
+  const long before = g_allocations.load();
+  for (auto _ : state) {
+    const auto out = sea::device::controller_step(p, &st, 0.0f, 0.6945f * x[0]);
+    const float load = (k++ / 2000) % 2 == 1 ? 200.0f : 0.0f;
+    x[1] += 1e-3f * (-49.95f * x[0] - 21.57f * x[1] + out.u + load);
+    x[0] += 1e-3f * x[1];
+    benchmark::DoNotOptimize(out);
+  }
+  if (g_allocations.load() != before) state.SkipWithError("controller_step allocated");
+  state.counters["allocations"] = static_cast<double>(g_allocations.load() - before);
+  state.counters["detections"] = static_cast<double>(st.glr_detections);
+}
+BENCHMARK(BM_ControllerStepKalmanEsoGlr);
 
 void BM_ControllerStepFullState(benchmark::State& state) {
   const sea::device::ControllerParams p = paper_design().params;

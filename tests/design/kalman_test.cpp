@@ -103,12 +103,12 @@ TEST(KalmanEsoDesign, TheSelectedEsoCarriesItsGainsAndTheDetectorAndValidates) {
   EXPECT_NEAR(d->eso.measurement_var, 0.002 * 0.002 + std::pow(20.0 / 4096.0, 2) / 12.0, 1e-15);
   EXPECT_TRUE(p.glr_enabled);
   EXPECT_EQ(p.glr_window, 64);
-  EXPECT_EQ(p.glr_min_onset, 10);
+  EXPECT_EQ(p.glr_min_onset, 15);
   // The larger of the false-alarm level (about 36) and the size-precision level 1 / 0.12^2.
   EXPECT_FLOAT_EQ(p.glr_threshold, static_cast<float>(1.0 / (0.12 * 0.12)));
   o.glr_size_precision = 0.5;
   EXPECT_FLOAT_EQ(design_controller(testing::paper_plant(), o)->params.glr_threshold,
-                  static_cast<float>(glr_threshold(0.1, 54, 1000.0)));
+                  static_cast<float>(glr_threshold(0.1, 49, 1000.0)));
   EXPECT_FLOAT_EQ(p.glr_innovation_var, static_cast<float>(d->eso.innovation_var));
   // The paper's rows of the table keep their observer and DOB.
   for (const auto& v : comparison_variants()) {

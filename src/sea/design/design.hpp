@@ -41,7 +41,7 @@ struct DesignOptions {
   // allows at the identified noise (Bonferroni bound, kalman.hpp).
   bool glr = true;
   int glr_window = 64;
-  int glr_min_onset = 10;  // youngest onset tested (samples, 1..window-1)
+  int glr_min_onset = 15;  // youngest onset tested (samples, 1..window-1): younger ones fit a step too loosely
   double glr_false_alarms_per_hour = 0.1;
   // ... and at least 1 / precision^2: a correction is made once the step's size is known to this relative
   // standard deviation (at the threshold, std(nu) / nu = 1 / sqrt(h)); a lower level corrects earlier but by a

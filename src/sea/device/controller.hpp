@@ -107,7 +107,8 @@ struct ControllerParams {
   // Jump detector (GLR, kKalmanEso only) on the innovations e: for each onset j = 0..glr_window-1 samples ago,
   // l_j = (sum_i rho_i e_{k-j+i})^2 / (glr_innovation_var sum_i rho_i^2), rho_i the innovation i samples after
   // a unit step in d the estimator did not see. When max_j l_j > glr_threshold, (xhat, dhat) += nu_j mu_j
-  // (nu_j the step's ML size, mu_j the estimate's error j samples after a unit step) and the window restarts.
+  // (nu_j the step's ML size, mu_j the estimate's error j samples after a unit step) and the corrected step is
+  // taken out of the window's data (see src/sea/device/README.md). Onsets j < glr_min_onset are not tested.
   bool glr_enabled = false;
   uint8_t glr_window = 0;           // M, 2..kMaxGlrWindow when enabled
   uint8_t glr_min_onset = 0;        // j_min: only onsets j_min..M-1 samples ago are tested (1..M-1 when enabled)
@@ -147,7 +148,8 @@ enum class ParamError : uint8_t {
   kBadLimits,          // u_max or y_max not positive
   kNotMeasurable,      // Estimator::kFullState (host simulation only) or a derivative for n != 2
   kEstimatorConflict,  // the DOB on with the ESO (both would estimate d), or the jump detector without the ESO
-  kBadDetector,        // jump detector: window outside 2..kMaxGlrWindow, threshold or variance not > 0
+  kBadDetector,        // jump detector: window outside 2..kMaxGlrWindow, min onset outside 1..window-1,
+                       // threshold or variance not > 0
 };
 
 inline constexpr uint32_t kMinSampleRateHz = 50;
