@@ -38,6 +38,14 @@ def spec_constants(text):
     return int(version.group(1)), int(schema.group(1), 16), int(blob.group(1))
 
 
+def blob_version(text):
+    """The parameter blob's layout version the spec's table states (`kParamSchemaVersion`)."""
+    m = re.search(r"blob layout version, (\d+) \(`kParamSchemaVersion`\)", text)
+    if not m:
+        raise SystemExit("spec_client: cannot find the blob layout version in the spec")
+    return int(m.group(1))
+
+
 def blob_table(text):
     """The controller parameter blob table: [(offset, field, type)]."""
     part = text[text.index("### The controller parameter blob"):]
@@ -315,7 +323,7 @@ def build_blob(table, size, values):
     return bytes(blob)
 
 
-def run_checks(link, c, version, schema, blob_size, table):
+def run_checks(link, c, version, schema, blob_size, table, param_version):
     # CRC check values the spec publishes.
     c.check(crc16_ccitt_false(b"123456789") == 0x29B1, "CRC-16/CCITT-FALSE check value")
     c.check(crc32_ieee(b"123456789") == 0xCBF43926, "CRC-32/IEEE check value")
@@ -407,7 +415,7 @@ def run_checks(link, c, version, schema, blob_size, table):
 
     # ---- an upload with readback -----------------------------------------------------------------------
     values = {
-        "magic": [0x53, 0x43], "version": 1, "order": 1, "sample_rate_hz": 1000,
+        "magic": [0x53, 0x43], "version": param_version, "order": 1, "sample_rate_hz": 1000,
         "a_d": [0.9], "b_d": [0.1], "c": [1.0], "k": [-1.0], "observer_l": [0.5], "feedforward": 10.0,
         "estimator": 0, "u_max": 100.0, "y_max": 9.0,
     }
@@ -513,6 +521,7 @@ def main():
     text = open(args.spec, encoding="utf-8").read()
     version, schema, blob_size = spec_constants(text)
     table = blob_table(text)
+    param_version = blob_version(text)
 
     cmd = [args.sim, "--seed", "3"] + (["--config", args.config] if args.config else [])
     sim = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -524,7 +533,7 @@ def main():
             return 1
         link = Link(path)
         try:
-            run_checks(link, c, version, schema, blob_size, table)
+            run_checks(link, c, version, schema, blob_size, table, param_version)
         finally:
             link.close()
     finally:
