@@ -78,8 +78,10 @@ void add_design_flags(CLI::App& app, DesignFlags& f) {
       ->type_name("HZ|auto");
   app.add_option("--switching", f.switching, "switching law: sign (paper), saturation or implicit")
       ->check(CLI::IsMember({"sign", "saturation", "implicit"}));
-  app.add_option("--observer", f.observer, "state estimate on the device: observer or derivative")
-      ->check(CLI::IsMember({"observer", "derivative"}));
+  app.add_option("--observer", f.observer,
+                 "state estimate on the device: observer, derivative or kalman-eso (with the jump detector; "
+                 "needs --no-dob)")
+      ->check(CLI::IsMember({"observer", "derivative", "kalman-eso"}));
   add_poles(app, "--observer-poles", f.observer_poles, "observer poles in rad/s (default 10x the controller's)",
             "-40,-50");
   app.add_flag("--no-dob", f.no_dob, "design without the DOB");
@@ -119,7 +121,9 @@ std::expected<void, apps::Failure> apply_flags(const DesignFlags& f, design::Des
                                                 : device::Switching::kImplicit;
   }
   if (!f.observer.empty()) {
-    o.estimator = f.observer == "observer" ? device::Estimator::kObserver : device::Estimator::kFilteredDerivative;
+    o.estimator = f.observer == "observer"     ? device::Estimator::kObserver
+                  : f.observer == "derivative" ? device::Estimator::kFilteredDerivative
+                                               : device::Estimator::kKalmanEso;
   }
   if (f.no_dob) {
     o.dob = false;

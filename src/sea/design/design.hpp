@@ -35,7 +35,7 @@ struct DesignOptions {
   double derivative_cutoff_hz = 50.0;
   // Kalman ESO (kalman.hpp): the disturbance-rate intensity q (u^2/s) and the ADC step (y units, 0: none;
   // its step^2 / 12 adds to noise_std^2). The ESO rows of the comparison table use it too.
-  double eso_intensity = 1e4;
+  double eso_intensity = 10.0;
   double adc_step = 0.0;
   // Jump detector on the ESO's innovations: window M (2..64) and the false alarms per hour the threshold
   // allows at the identified noise (Bonferroni bound, kalman.hpp).
