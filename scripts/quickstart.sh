@@ -4,6 +4,7 @@
 #   sea-identify out/chirp.csv -> out/model.json
 #   sea-design out/model.json -> out/controller.json (the paper's design, configs/design.json)
 #                              -> out/controller-recommended.json (configs/design-recommended.json, with the front)
+#                              -> out/controller-full-state.json (the best design when the whole state is measured)
 #   sea-run --port <pty> out/controller.json -> out/run.csv, out/controller-recommended.json -> out/run-recommended.csv
 # SEA_DEVICE=qemu bash scripts/quickstart.sh runs it on the STM32F405 firmware under QEMU (scripts/sea-qemu.sh).
 # Installs what is missing, builds the tools (release preset), writes every file, plot and tool output to out/
@@ -34,6 +35,8 @@ step() {
 # stays exact; nothing is dropped). SEA_DEVICE=qemu: the STM32F405 firmware (plant in the loop, built from the
 # same configs/sim.json) on an emulated board, in real time (scripts/sea-qemu.sh; the chirp then takes its 62 s).
 device=${SEA_DEVICE:-sim}
+# A PTY path left by an earlier run must not be read as this run's.
+rm -f "$out/sea-sim.stdout"
 case $device in
   sim)
     "$bin"/sea-sim/sea-sim --config configs/sim.json --fast --seed 1 > "$out/sea-sim.stdout" 2> "$out/sea-sim.txt" &
@@ -62,6 +65,10 @@ step sea-design "$bin"/sea-design/sea-design "$out/model.json" --config configs/
   --sim-config configs/sim.json -o "$out/controller.json" --plot-dir "$out/design"
 step sea-design-recommended "$bin"/sea-design/sea-design "$out/model.json" --config configs/design-recommended.json \
   --sim-config configs/sim.json -o "$out/controller-recommended.json" --plot-dir "$out/design-recommended" --front
+# The paper's own simulation measures the whole state, where no estimator is in the loop: there the best design
+# keeps the paper's DOB and uses the implicit switching law with the fixed D of 250 (prediction only).
+step sea-design-full-state "$bin"/sea-design/sea-design "$out/model.json" --config configs/design.json \
+  --switching implicit --dmax 250 -o "$out/controller-full-state.json"
 step sea-run "$bin"/sea-run/sea-run --port "$port" "$out/controller.json" -o "$out/run.csv" --force \
   --plot-dir "$out/run" --quiet
 step sea-run-recommended "$bin"/sea-run/sea-run --port "$port" "$out/controller-recommended.json" \
@@ -110,10 +117,11 @@ echo "recommended vs paper's: max|e1| $(ratio max_abs_e)x lower, HF rms u $(rati
 # And in the paper's simulation: sea-design's first prediction table (state measured, no noise), nominal plant.
 sim_row() { awk -v l="$1" -v c="$3" '$1 == "nominal" && index($0, c) && !n++ {
   printf "  %-46s %-18.4g %-18.4g %.0f\n", l, $(NF - 7), $(NF - 3), $(NF - 4) }' "$out/$2.txt"; }
-echo "the same designs in the paper's simulation (sea-design's prediction: state measured, no noise; same columns)"
+echo "in the paper's simulation (sea-design's prediction: state measured, no noise, no estimator; same columns)"
+sim_row "paper's ISMC (sign law, D 250)" sea-design "ISMC sign"
 sim_row "paper's ISMC + DOB" sea-design "ISMC+DOB sign"
-sim_row "recommended" sea-design-recommended selected
+sim_row "ISMC + DOB, implicit law, D 250 (full state)" sea-design-full-state selected
 grep -i 'warning' "$out/sea-run-recommended.txt" || true
 echo
 awk -v a="$start" -v b="$end" -v o="$out" \
-  'BEGIN { printf "pipeline (chirp, identify, two designs, two runs) took %.1f s; logs, models, plots and each tool'"'"'s output are in %s/\n", b - a, o }'
+  'BEGIN { printf "pipeline (chirp, identify, three designs, two runs) took %.1f s; logs, models, plots and each tool'"'"'s output are in %s/\n", b - a, o }'

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <expected>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -164,6 +165,9 @@ constexpr double kImplicitFamilyFloor = 60.0;
 constexpr double kFrontQMinHz = 0.5;
 constexpr double kFrontQMaxHz = 30.0;
 constexpr int kFrontPoints = 16;
+// The Kalman ESO families' disturbance-rate intensities (u^2/s, log-spaced; the recommended design's is 10).
+constexpr double kFrontEsoMin = 0.1;
+constexpr double kFrontEsoMax = 1e5;
 
 // --front: every family over its knob on the nominal plant and the stored scenario; the table, and the plot
 // with --plot-dir.
@@ -176,7 +180,9 @@ void front(const ModelInput& m, const design::Design& d, const design::PlantCase
   // One entry per family: a DesignOptions base and one swept knob (front.hpp).
   std::vector<design::FrontFamily> families{
       design::paper_family(base, qs),
-      design::implicit_family(base, implicit_floor ? base.d_floor : kImplicitFamilyFloor, qs)};
+      design::implicit_family(base, implicit_floor ? base.d_floor : kImplicitFamilyFloor, qs),
+      design::eso_family(base, true, design::log_spaced(kFrontEsoMin, kFrontEsoMax, kFrontPoints)),
+      design::eso_family(base, false, design::log_spaced(kFrontEsoMin, kFrontEsoMax, kFrontPoints))};
   const design::Front f = design::compute_front(m.g, families, nominal.config, stored);
   design::FrontPoint paper;
   const auto& pf = f.families.front();
@@ -210,6 +216,18 @@ int run(const design_app::DesignFlags& flags) {
   design::DesignOptions& o = cfg.options;
   if (auto r = design_app::apply_flags(flags, o); !r) return kTool.fail(r.error());
   add_parameter_sigmas(*model, cfg, o);
+  std::optional<io::SimConfig> sim;
+  if (!flags.sim_config_path.empty()) {
+    auto read = io::read_sim_config(flags.sim_config_path);
+    if (!read) return kTool.fail(read.error().message, kExitBadInput);
+    sim = *read;
+    // A model without a noise figure (--num/--den, a hand-written model.json): the design takes the sim's sensor,
+    // its noise and its ADC step (step^2 / 12 adds to the measurement variance).
+    if (o.noise_std == 0.0 && o.adc_step == 0.0) {
+      o.noise_std = sim->plant.noise_std;
+      if (sim->plant.adc_bits > 0) o.adc_step = sim->plant.adc_range / std::ldexp(1.0, sim->plant.adc_bits);
+    }
+  }
 
   // ---- the design and its prediction -----------------------------------------------------------------
   auto d = design::design_controller(model->g, o);
@@ -226,9 +244,7 @@ int run(const design_app::DesignFlags& flags) {
   design::Scenario stored = cfg.scenarios.front();
   stored.full_state = false;
   stored.noise_std = std::max(stored.noise_std, model->doc.noise_std);
-  if (!flags.sim_config_path.empty()) {
-    auto sim = io::read_sim_config(flags.sim_config_path);
-    if (!sim) return kTool.fail(sim.error().message, kExitBadInput);
+  if (sim) {
     // The sim's sensor noise and ADC (model.json's noise_std already holds the quantization). Not its
     // one_sample_delay: the prediction plants keep the model's timing, and the "+1 sample delay" plant is that case.
     stored.noise_std = sim->plant.noise_std;

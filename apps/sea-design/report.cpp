@@ -80,6 +80,21 @@ std::string design_report(const design::Design& d) {
     for (size_t i = 0; i < d.observer_poles.size(); ++i) op += (i ? ", " : "") + complex_text(d.observer_poles[i]);
     r += "Estimator:  current observer (predicts with u + d_e), poles " + op + " rad/s, L = " + vec_text(d.observer_l) +
          "\n";
+  } else if (o.estimator == device::Estimator::kKalmanEso) {
+    double eso_mag = 0.0;
+    for (Eigen::Index i = 0; i < d.eso.error_eigs.size(); ++i)
+      eso_mag = std::max(eso_mag, std::abs(d.eso.error_eigs(i)));
+    r += "Estimator:  Kalman ESO (x, d), intensity q = " + strf("%g", d.eso.intensity) +
+         " u^2/s, R = " + strf("%.4g", d.eso.measurement_var) + ", L = " + vec_text(d.eso.l) + ", innovation var " +
+         strf("%.4g", d.eso.innovation_var) + ", max |eig| " + strf("%.6f", eso_mag) + "\n";
+    if (o.glr) {
+      r += "            jump detector: onsets " + std::to_string(o.glr_min_onset) + ".." +
+           std::to_string(o.glr_window - 1) + " samples old, threshold h = " + strf("%.4g", d.glr_threshold) + " (" +
+           strf("%g", o.glr_false_alarms_per_hour) + " false alarms per hour, size known to " +
+           strf("%g", 100.0 * o.glr_size_precision) + " %)\n";
+    } else {
+      r += "            jump detector: off\n";
+    }
   } else {
     r += "Estimator:  filtered derivative, pole z = " + strf("%.6g", d.derivative_pole) + " (" +
          strf("%g", o.derivative_cutoff_hz) + " Hz)\n";
@@ -94,8 +109,10 @@ std::string design_report(const design::Design& d) {
     r += "D_max:      " + strf("%g", o.dob_ratio) + " |d_e|, floor " + strf("%g", o.d_floor) +
          " (fixed rows of the table: " + strf("%g", o.d_max) + ")\n";
   }
-  r += "DOB:        " + std::string(o.dob ? "on" : "off") + "; d_e = Q/Pn y - Q u, u = u0 + u_d - d_e; Q(s) = (" +
-       poly_text(d.q.num) + ") / (" + poly_text(d.q.den) + ")\n";
+  const bool eso_d_e = !o.dob && o.estimator == device::Estimator::kKalmanEso;
+  r += "DOB:        " +
+       std::string(o.dob ? "on" : (eso_d_e ? "off (d_e is the Kalman ESO's estimate); the table's DOB rows" : "off")) +
+       "; d_e = Q/Pn y - Q u, u = u0 + u_d - d_e; Q(s) = (" + poly_text(d.q.num) + ") / (" + poly_text(d.q.den) + ")\n";
   r += "            order " + std::to_string(d.q_order) + ", cutoff " + strf("%.4g", d.q_margins.cutoff_hz) + " Hz" +
        (o.q_auto ? " (auto)" : "") + "\n";
   r += "            robust: peak |Delta Q| = " + strf("%.4f", d.q_margins.peak_delta_q) + " at " +
@@ -151,9 +168,9 @@ std::string point_state(const design::FrontPoint& p) {
 }
 
 std::string point_row(const std::string& family, const std::string& knob, const design::FrontPoint& p) {
-  if (!p.designed) return strf("  %-22s %12s  %s\n", family.c_str(), knob.c_str(), point_state(p).c_str());
+  if (!p.designed) return strf("  %-24s %16s  %s\n", family.c_str(), knob.c_str(), point_state(p).c_str());
   const auto& m = p.metrics;
-  return strf("  %-22s %12s %9.4g %9.4g %10.4g %9.3f  %s\n", family.c_str(), knob.c_str(), m.max_abs_e, m.hf_rms_u,
+  return strf("  %-24s %16s %9.4g %9.4g %10.4g %9.3f  %s\n", family.c_str(), knob.c_str(), m.max_abs_e, m.hf_rms_u,
               m.tv_u_per_s, p.peak_delta_q, point_state(p).c_str());
 }
 
@@ -163,7 +180,7 @@ std::string paper_design_label(const design::FrontPoint& paper) { return strf("p
 
 std::string front_table_text(const design::Front& front, const design::FrontPoint& paper,
                              const design::FrontPoint& selected) {
-  std::string r = strf("  %-22s %12s %9s %9s %10s %9s  %s\n", "family", "knob", "max|e1|", "HF rms u", "TV u /s",
+  std::string r = strf("  %-24s %16s %9s %9s %10s %9s  %s\n", "family", "knob", "max|e1|", "HF rms u", "TV u /s",
                        "peak|dQ|", "front (** overall, * family; x infeasible)");
   for (const auto& p : front.points) {
     const auto& fam = front.families[p.family];

@@ -160,19 +160,32 @@ TEST_F(SeaDesign, FrontPrintsEveryFamilyPointAndPlotsThemWithThePapersAndTheSele
   const size_t at = r.out.find("\nFront (");
   ASSERT_NE(at, std::string::npos) << r.out;
   const std::string table = r.out.substr(at);
-  size_t paper_rows = 0;
-  size_t implicit_rows = 0;
-  for (size_t p = table.find("paper ISMC+DOB"); p != std::string::npos; p = table.find("paper ISMC+DOB", p + 1))
-    ++paper_rows;
-  for (size_t p = table.find("implicit, D floor 57"); p != std::string::npos;
-       p = table.find("implicit, D floor 57", p + 1))
-    ++implicit_rows;
-  EXPECT_EQ(paper_rows, 16u);
-  EXPECT_EQ(implicit_rows, 16u);
+  const auto rows = [&](const std::string& family) {
+    size_t n = 0;
+    for (size_t p = table.find(family); p != std::string::npos; p = table.find(family, p + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(rows("paper ISMC+DOB"), 16u);
+  EXPECT_EQ(rows("implicit, D floor 60"), 16u);  // the selected design has no floor: the family's default
+  EXPECT_EQ(rows("ESO+jump detector, D 60"), 16u);
+  EXPECT_EQ(rows("ESO (linear), D 60"), 16u);
+  EXPECT_EQ(table.find("no design"), std::string::npos) << table;
   EXPECT_NE(table.find("** front"), std::string::npos);
   EXPECT_NE(table.find("paper's design"), std::string::npos);
-  // The recommended design is one of the implicit family's points between the swept ones: on the front.
-  EXPECT_NE(table.find("selected design: on the front"), std::string::npos) << table;
+  // The recommended design (the ESO with the jump detector) beats the paper's design by 2.5x on both axes.
+  const auto axes = [&](const std::string& label) {
+    const size_t row = table.find("\n  " + label);
+    EXPECT_NE(row, std::string::npos) << label << "\n" << table;
+    std::istringstream in(row == std::string::npos ? "" : table.substr(row + 3 + label.size()));
+    double e1 = 0.0, hf = 0.0;
+    in >> e1 >> hf;
+    return std::pair{e1, hf};
+  };
+  const auto [paper_e1, paper_hf] = axes("paper's design, Q 5 Hz");
+  const auto [sel_e1, sel_hf] = axes("selected design   ");
+  EXPECT_GT(sel_e1, 0.0);
+  EXPECT_LT(2.5 * sel_e1, paper_e1) << table;
+  EXPECT_LT(2.5 * sel_hf, paper_hf) << table;
   const std::string dat = slurp(plots / "front.dat");
   EXPECT_NE(dat.find("# overall front"), std::string::npos);
   EXPECT_NE(dat.find("# paper's design"), std::string::npos);
@@ -190,15 +203,17 @@ TEST_F(SeaDesign, FrontPrintsEveryFamilyPointAndPlotsThemWithThePapersAndTheSele
 TEST_F(SeaDesign, FrontDataKeepsOneBlockPerCurveWhenAFamilyHasNoFeasiblePointAndTheTitleNamesTheScenario) {
   // u_max 230: the paper's family saturates at every Q (no feasible point): its block must still be there, or
   // gnuplot's index numbering shifts and the curves get each other's legends.
-  std::string cfg = slurp(SEA_SOURCE_DIR "/configs/design-recommended.json");
+  // The paper's config with the implicit law and a floor of 57 (the best DOB design); the ESO families cannot be
+  // designed without a noise figure (--num/--den), so their blocks are empty too.
+  std::string cfg = slurp(SEA_SOURCE_DIR "/configs/design.json");
   const size_t at = cfg.find("\"u_max\": 800.0");
   ASSERT_NE(at, std::string::npos);
   cfg.replace(at, std::string("\"u_max\": 800.0").size(), "\"u_max\": 230.0");
   const fs::path config = dir_ / "design-u230.json";
   std::ofstream(config) << cfg;
   const fs::path plots = dir_ / "plots";
-  const ToolRun r =
-      run("--num 0.6945 --den 1,21.57,49.95 --config " + config.string() + " --front --plot-dir " + plots.string());
+  const ToolRun r = run("--num 0.6945 --den 1,21.57,49.95 --config " + config.string() +
+                        " --switching implicit --dmax-floor 57 --q-cutoff-hz 8.3 --front --plot-dir " + plots.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string dat = slurp(plots / "front.dat");
   // gnuplot's data sets: separated by two blank lines; a set of comment lines alone is no set at all.
@@ -208,7 +223,7 @@ TEST_F(SeaDesign, FrontDataKeepsOneBlockPerCurveWhenAFamilyHasNoFeasiblePointAnd
     sets.push_back(dat.substr(from, end - from));
     from = end + 3;
   }
-  ASSERT_EQ(sets.size(), 2u + 3u) << dat;  // two families, the overall front, the paper's and the selected design
+  ASSERT_EQ(sets.size(), 4u + 3u) << dat;  // four families, the overall front, the paper's and the selected design
   bool some_empty = false;
   for (const auto& set : sets) {
     bool data = false;
@@ -220,8 +235,8 @@ TEST_F(SeaDesign, FrontDataKeepsOneBlockPerCurveWhenAFamilyHasNoFeasiblePointAnd
   EXPECT_TRUE(some_empty) << dat;  // the case this test is about did happen
   EXPECT_EQ(sets[0].rfind("# blocks", 0), 0u);
   EXPECT_NE(sets[0].find("# paper ISMC+DOB"), std::string::npos);
-  EXPECT_EQ(sets[3].rfind("# paper's design, Q 5 Hz", 0), 0u) << sets[3];
-  EXPECT_EQ(sets[4].rfind("# selected design", 0), 0u) << sets[4];
+  EXPECT_EQ(sets[5].rfind("# paper's design, Q 5 Hz", 0), 0u) << sets[5];
+  EXPECT_EQ(sets[6].rfind("# selected design", 0), 0u) << sets[6];
   // The title is the scenario's: --num/--den has no noise, so it names none.
   const std::string gp = slurp(plots / "front.gp");
   EXPECT_NE(gp.find("paper: d = 200 step at 1 s, 6 s, y measured (estimator)"), std::string::npos) << gp;

@@ -69,11 +69,12 @@ Outcome run_on(const std::string& dir, const std::string& controller, const std:
 TEST(SeaRunPerturbed, TheRecommendedDesignStaysBoundedWithinTwiceItsNominalErrorOnPlantsThatAreNotTheModel) {
   const std::string dir = scratch_dir("perturbed_recommended");
   const std::string controller = dir + "/controller.json";
-  const Exec d = run_command(tool("sea-design") +
-                                 " --num 0.6945 --den 1,21.57,49.95 --config " SEA_SOURCE_DIR
-                                 "/configs/design-recommended.json -o " +
-                                 controller,
-                             dir);
+  const Exec d =
+      run_command(tool("sea-design") +
+                      " --num 0.6945 --den 1,21.57,49.95 --config " SEA_SOURCE_DIR
+                      "/configs/design-recommended.json --sim-config " SEA_SOURCE_DIR "/configs/sim.json -o " +
+                      controller,
+                  dir);
   ASSERT_EQ(d.exit_code, 0) << d.err;
 
   const double a0 = 49.95;
@@ -105,8 +106,11 @@ TEST(SeaRunPerturbed, TheRecommendedDesignStaysBoundedWithinTwiceItsNominalError
 TEST(SeaRunPerturbed, WithTheSimsSensorThePredictionOfTheInputNoiseIsTheRunsWithinAFewPercent) {
   const std::string dir = scratch_dir("sim_sensor_prediction");
   const std::string sim = SEA_SOURCE_DIR "/configs/sim.json";
-  const std::string design = tool("sea-design") + " --num 0.6945 --den 1,21.57,49.95 --config " SEA_SOURCE_DIR
-                                                  "/configs/design-recommended.json -o ";
+  // The best design with the paper's DOB (the implicit law, floor 57, Q 8.3 Hz): its u carries the sensor's noise
+  // through Q/Pn, where the ADC's codes show most.
+  const std::string dob_design =
+      " --config " SEA_SOURCE_DIR "/configs/design.json --switching implicit --dmax-floor 57 --q-cutoff-hz 8.3";
+  const std::string design = tool("sea-design") + " --num 0.6945 --den 1,21.57,49.95" + dob_design + " -o ";
   const Exec with = run_command(design + dir + "/with.json --sim-config " + sim, dir);
   ASSERT_EQ(with.exit_code, 0) << with.err;
   EXPECT_NE(with.out.find("12-bit ADC over 20"), std::string::npos) << with.out;
@@ -118,10 +122,8 @@ TEST(SeaRunPerturbed, WithTheSimsSensorThePredictionOfTheInputNoiseIsTheRunsWith
   model.den = {1.0, 21.57, 49.95};
   model.noise_std = std::hypot(0.002, 20.0 / 4096.0 / std::sqrt(12.0));
   ASSERT_TRUE(sea::io::write_model(model, dir + "/model.json"));
-  const Exec without = run_command(tool("sea-design") + " " + dir +
-                                       "/model.json --config " SEA_SOURCE_DIR "/configs/design-recommended.json -o " +
-                                       dir + "/without.json",
-                                   dir);
+  const Exec without =
+      run_command(tool("sea-design") + " " + dir + "/model.json" + dob_design + " -o " + dir + "/without.json", dir);
   EXPECT_NE(without.out.find("noise 0.00244"), std::string::npos) << without.out;
   EXPECT_EQ(without.out.find("ADC"), std::string::npos) << without.out;
   ASSERT_EQ(without.exit_code, 0) << without.err;

@@ -102,6 +102,47 @@ TEST(Front, TheFamiliesTradeRejectionAgainstNoiseAndTheImplicitLawDominatesThePa
   }
 }
 
+TEST(Front, TheJumpDetectorMovesTheEsoFrontBelowTheLinearOnesAndTheDobFamiliesKeepTheirObserver) {
+  const auto g = testing::paper_plant();
+  DesignOptions base;  // an ESO design as the base: the DOB families must still design with the observer
+  base.noise_std = 0.002;
+  base.estimator = device::Estimator::kKalmanEso;
+  base.dob = false;
+  base.ismc = true;
+  base.dmax_policy = device::DmaxPolicy::kFixed;
+  base.d_max = 70.0;
+  const auto plant = *plant_from_model(g);
+  const Scenario sc = noisy_y_scenario();
+  const auto qs = log_spaced(1.0, 20.0, 3);
+  const auto intensities = log_spaced(1.0, 1000.0, 4);
+  const FrontFamily jump = eso_family(base, true, intensities);
+  const FrontFamily linear = eso_family(base, false, intensities);
+  EXPECT_EQ(jump.base.estimator, device::Estimator::kKalmanEso);
+  EXPECT_FALSE(jump.base.dob);
+  EXPECT_TRUE(jump.base.glr);
+  EXPECT_FALSE(linear.base.glr);
+  EXPECT_DOUBLE_EQ(jump.base.d_max, 70.0);  // the base's D, since the base is such a design
+  DesignOptions dob_base;
+  EXPECT_DOUBLE_EQ(eso_family(dob_base, true, {}).base.d_max, 60.0);
+  const Front f = compute_front(g, {paper_family(base, qs), jump, linear}, plant, sc);
+  ASSERT_EQ(f.points.size(), 3u + 4u + 4u);
+  for (const auto& p : f.points) {
+    ASSERT_TRUE(p.designed) << f.families[p.family].name << " at " << p.value << ": " << p.error;
+    EXPECT_TRUE(p.feasible) << f.families[p.family].name << " at " << p.value;
+  }
+  // Along the linear ESO a larger intensity follows the step faster and lets more noise in.
+  for (size_t k = 1; k < 4; ++k) {
+    EXPECT_LT(f.points[7 + k].metrics.max_abs_e, f.points[7 + k - 1].metrics.max_abs_e);
+    EXPECT_GT(f.points[7 + k].metrics.hf_rms_u, f.points[7 + k - 1].metrics.hf_rms_u);
+  }
+  // At the slow intensities the detector does what the linear estimator cannot: a small error with a quiet u.
+  for (size_t k = 0; k < 2; ++k) {
+    EXPECT_LT(f.points[3 + k].metrics.max_abs_e, 0.5 * f.points[7 + k].metrics.max_abs_e) << k;
+    EXPECT_LT(f.points[3 + k].metrics.max_abs_e, 0.1) << k;
+    EXPECT_LT(f.points[3 + k].metrics.hf_rms_u, 11.0) << k;
+  }
+}
+
 TEST(Front, AValueThatDoesNotDesignIsAnInfeasiblePointWithTheReason) {
   const auto g = testing::paper_plant();
   const auto plant = *plant_from_model(g);

@@ -48,6 +48,20 @@ TEST(PaperCase, ImplicitLawKeepsAccuracyWithoutChattering) {
   EXPECT_LT(m.tv_u_per_s, 100.0);
 }
 
+// Issue 11's full-state aim: one design beats both paper variants at once (ISMC sign 0.0145 / 136, ISMC+DOB with
+// the 0.15 rule 0.545 / 26). The implicit law with the fixed D of 250 plus the paper's DOB: the DOB takes the
+// step out of the sliding variable's offset (s2 = (B_d)_n (d - d_e) under the implicit law alone), so the error
+// the one-sample lag leaves decays instead of staying.
+TEST(PaperCase, ImplicitLawWithTheDobAndAFixedDBeatsBothPaperVariantsWithTheStateMeasured) {
+  const Metrics m = run({"ismc+dob implicit, D 250", true, true, Switching::kImplicit, DmaxPolicy::kFixed});
+  const Metrics sign = run({"ismc", true, false, Switching::kSign, DmaxPolicy::kFixed});
+  const Metrics paper = run({"ismc+dob", true, true, Switching::kSign, DmaxPolicy::kDobRatio});
+  EXPECT_LE(m.max_abs_e, 0.016);
+  EXPECT_LE(m.hf_rms_u, 5.0);
+  EXPECT_LT(m.max_abs_e, sign.max_abs_e);
+  EXPECT_LT(m.hf_rms_u, paper.hf_rms_u);
+}
+
 TEST(PaperCase, AFloorOnDmaxRestoresSlidingAtTheCostOfChattering) {
   DesignOptions o;
   o.d_floor = 250.0;

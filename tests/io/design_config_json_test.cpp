@@ -41,12 +41,15 @@ TEST(DesignConfigJson, TheRecommendedConfigParsesAndDesignsThePapersPlant) {
   const auto c = read_design_config("configs/design-recommended.json");
   ASSERT_TRUE(c) << c.error().message;
   const design::DesignOptions& o = c->options;
-  // What it changes against the paper's design: the implicit law with a D floor, Q at 8.3 Hz.
-  EXPECT_EQ(o.switching, device::Switching::kImplicit);
-  EXPECT_EQ(o.dmax_policy, device::DmaxPolicy::kDobRatio);
-  EXPECT_DOUBLE_EQ(o.d_floor, 57.0);
-  EXPECT_DOUBLE_EQ(o.q_cutoff_hz, 8.3);
-  EXPECT_FALSE(o.q_auto);
+  // What it changes against the paper's design: the Kalman ESO with the jump detector instead of the DOB, ISMC
+  // with the saturation law and a fixed D of 60.
+  EXPECT_EQ(o.estimator, device::Estimator::kKalmanEso);
+  EXPECT_FALSE(o.dob);
+  EXPECT_TRUE(o.glr);
+  EXPECT_DOUBLE_EQ(o.eso_intensity, 10.0);
+  EXPECT_EQ(o.switching, device::Switching::kSaturation);
+  EXPECT_EQ(o.dmax_policy, device::DmaxPolicy::kFixed);
+  EXPECT_DOUBLE_EQ(o.d_max, 60.0);
   // The rest is the paper's.
   const auto paper = read_design_config("configs/design.json");
   ASSERT_TRUE(paper) << paper.error().message;
@@ -57,11 +60,16 @@ TEST(DesignConfigJson, TheRecommendedConfigParsesAndDesignsThePapersPlant) {
   lti::TransferFunction g;
   g.num = Eigen::VectorXd::Constant(1, 0.6945);
   g.den = Eigen::Vector3d(1.0, 21.57, 49.95);
-  const auto d = design::design_controller(g, o);
+  // The ESO needs the sensor noise: the virtual SEA's identified noise_std.
+  design::DesignOptions with_noise = o;
+  with_noise.noise_std = 0.00245;
+  const auto d = design::design_controller(g, with_noise);
   ASSERT_TRUE(d) << d.error().message;
-  EXPECT_TRUE(d->q_margins.robust_ok);
-  EXPECT_EQ(d->params.switching, device::Switching::kImplicit);
-  EXPECT_FLOAT_EQ(d->params.d_floor, 57.0f);
+  EXPECT_EQ(d->params.estimator, device::Estimator::kKalmanEso);
+  EXPECT_FALSE(d->params.dob_enabled);
+  EXPECT_EQ(d->params.switching, device::Switching::kSaturation);
+  EXPECT_FLOAT_EQ(d->params.d_max, 60.0f);
+  EXPECT_FALSE(design::design_controller(g, o)) << "no noise figure: the ESO cannot be designed";
 }
 
 TEST(DesignConfigJson, AnEmptyObjectIsTheDefaults) {

@@ -14,6 +14,8 @@ bool dominates(const Metrics& a, const Metrics& b, double rel) {
 }
 
 DesignOptions with_q(DesignOptions o, double hz) {
+  // The Butterworth DOB families estimate the state with the observer: the Kalman ESO is its own family.
+  if (o.estimator == device::Estimator::kKalmanEso) o.estimator = device::Estimator::kObserver;
   o.dob = true;
   o.q_auto = false;
   o.q_cutoff_hz = hz;
@@ -42,6 +44,28 @@ FrontFamily implicit_family(const DesignOptions& base, double d_floor, std::vect
   b.d_floor = d_floor;
   return {"implicit, D floor " + std::to_string(static_cast<int>(std::lround(d_floor))), "Q cutoff Hz", b, with_q,
           std::move(q_cutoffs_hz)};
+}
+
+FrontFamily eso_family(const DesignOptions& base, bool jump_detector, std::vector<double> intensities) {
+  constexpr double kDefaultEsoD = 60.0;
+  const bool base_is_eso = base.estimator == device::Estimator::kKalmanEso && !base.dob && base.ismc &&
+                           base.dmax_policy == device::DmaxPolicy::kFixed;
+  DesignOptions b = base;
+  b.estimator = device::Estimator::kKalmanEso;
+  b.dob = false;
+  b.glr = jump_detector;
+  b.ismc = true;
+  b.switching = device::Switching::kSaturation;
+  b.boundary_layer = 0.0;
+  b.dmax_policy = device::DmaxPolicy::kFixed;
+  b.d_max = base_is_eso ? base.d_max : kDefaultEsoD;
+  auto with_intensity = [](DesignOptions o, double q) {
+    o.eso_intensity = q;
+    return o;
+  };
+  const std::string d_text = std::to_string(static_cast<int>(std::lround(b.d_max)));
+  return {jump_detector ? "ESO+jump detector, D " + d_text : "ESO (linear), D " + d_text, "intensity u^2/s", b,
+          with_intensity, std::move(intensities)};
 }
 
 FrontPoint evaluate_design(const Design& d, const plant::PlantConfig& plant, const Scenario& scenario) {

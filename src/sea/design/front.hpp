@@ -56,6 +56,11 @@ FrontFamily paper_family(const DesignOptions& base, std::vector<double> q_cutoff
 // (0.15 unless the config changes it) and the given floor.
 FrontFamily implicit_family(const DesignOptions& base, double d_floor, std::vector<double> q_cutoffs_hz);
 
+// The Kalman ESO (kalman.hpp) over its disturbance-rate intensity (u^2/s), the Butterworth DOB off, with or without
+// the jump detector (base's window, onset and false-alarm settings), ISMC with the saturation law and a fixed D
+// (d_max: base's when base is such an ESO design, else 60, the recommended config's).
+FrontFamily eso_family(const DesignOptions& base, bool jump_detector, std::vector<double> intensities);
+
 // The point of one design (designed = true) on the plant and scenario, with its feasibility.
 FrontPoint evaluate_design(const Design& d, const plant::PlantConfig& plant, const Scenario& scenario);
 
