@@ -7,6 +7,8 @@
 # tick against the budget of 20 000 instructions (12 % of a 168 MHz tick), and the double-precision soft-float
 # routines (__aeabi_d*) the tick path still calls.
 #   scripts/bench-firmware.sh [host build dir with the tools, default build/ci]
+# SEA_BENCH_DESIGN=configs/design-recommended.json runs the recommended design (the Kalman ESO and its jump
+# detector) instead of the paper's.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build/ci}
@@ -39,7 +41,7 @@ tool() {
 tool "$work/chirp.txt" "$bin"/sea-chirp/sea-chirp --port "$pty" --config configs/chirp.json --duration-s 20 \
   -o "$work/chirp.csv" --force --quiet
 tool "$work/identify.txt" "$bin"/sea-identify/sea-identify "$work/chirp.csv" -o "$work/model.json"
-tool "$work/design.txt" "$bin"/sea-design/sea-design "$work/model.json" --config configs/design.json \
+tool "$work/design.txt" "$bin"/sea-design/sea-design "$work/model.json" --config "${SEA_BENCH_DESIGN:-configs/design.json}" \
   -o "$work/controller.json"
 "$bin"/sea-run/sea-run --port "$pty" "$work/controller.json" -o "$work/run.csv" --force --quiet \
   >"$work/run.txt" 2>&1 || true
