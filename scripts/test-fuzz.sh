@@ -6,8 +6,8 @@
 # The CI campaign has a fixed budget: a set number of inputs per target from a fixed libFuzzer seed, so a faster
 # machine does not explore further than the campaigns that passed before the change landed. (libFuzzer is not
 # strictly deterministic: two runs with one seed reach slightly different coverage. A finding is reproduced from
-# the artifact it keeps.) The count per target is what it does in about 60 s on one idle core, 10^6 where faster. New ground is covered by longer
-# campaigns by hand, with another seed or a time budget:
+# the artifact it keeps.) The count per target is what it does in about 60 s of a CI run, 10^6 where faster.
+# New ground is covered by longer campaigns by hand, with another seed or a time budget:
 #   scripts/test-fuzz.sh                 every target, the CI campaign
 #   scripts/test-fuzz.sh csv_reader      one target (name without _fuzz)
 #   SEA_FUZZ_SEED=7 SEA_FUZZ_RUNS=-1 SEA_FUZZ_SECONDS=600 scripts/test-fuzz.sh device_receive   a longer campaign
@@ -22,10 +22,12 @@ build=build/fuzz
 command -v "$cxx" >/dev/null || { echo "test-fuzz: $cxx not found (scripts/deps.sh installs clang-16)" >&2; exit 2; }
 
 # The maximum input length per target: a few frames, one blob plus its drive bytes, a log or config of a few KB.
-# Inputs per target in CI (about 60 s of one idle core, at most 10^6; measured rates in the README).
+# Inputs per target in CI: at most 10^6, and about 60 s wall each in a fresh CI run on the 2-core machine (two
+# targets at once beside nothing else). The JSON targets were cut to that from a run that took 85-145 s each
+# (model_json 700000, controller_json 350000, chirp_config 10^6, sim_config 800000, design_config 600000).
 declare -A ci_runs=([frame_reader]=1000000 [device_receive]=100000 [controller_params]=1000000
-  [csv_reader]=1000000 [model_json]=700000 [controller_json]=350000 [chirp_config]=1000000 [sim_config]=800000
-  [design_config]=600000)
+  [csv_reader]=1000000 [model_json]=350000 [controller_json]=150000 [chirp_config]=700000 [sim_config]=500000
+  [design_config]=375000)
 declare -A max_len=([frame_reader]=512 [device_receive]=512 [controller_params]=1024 [csv_reader]=4096
   [model_json]=2048 [controller_json]=4096 [chirp_config]=1024 [sim_config]=1024 [design_config]=2048)
 targets=("$@")

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <system_error>
@@ -108,12 +109,34 @@ bool gnuplot_available() {
 }
 
 std::string gnuplot_quote(std::string_view text) {
-  std::string out = "'";
-  for (const char c : text) {
-    out += c;
-    if (c == '\'') out += '\'';
+  const bool control =
+      std::any_of(text.begin(), text.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20; });
+  if (!control) {
+    std::string out = "'";
+    for (const char c : text) {
+      out += c;
+      if (c == '\'') out += '\'';
+    }
+    return out + "'";
   }
-  return out + "'";
+  // A single-quoted string cannot hold a newline (the command ends there): double quotes, where gnuplot reads
+  // C-style escapes; \ooo (three octal digits) for every control character.
+  std::string out = "\"";
+  for (const char c : text) {
+    const auto b = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (b < 0x20) {
+      out += '\\';
+      out += static_cast<char>('0' + (b >> 6));
+      out += static_cast<char>('0' + ((b >> 3) & 7));
+      out += static_cast<char>('0' + (b & 7));
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
 }
 
 }  // namespace sea::apps

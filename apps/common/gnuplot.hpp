@@ -21,8 +21,9 @@ std::expected<void, std::string> run_gnuplot(const std::filesystem::path& script
 // Whether `gnuplot --version` runs (found on PATH and exits 0), started the same way.
 bool gnuplot_available();
 
-// `text` as a gnuplot single-quoted string literal: 'it''s' (gnuplot doubles a quote inside one; nothing
-// else is special there).
+// `text` as a gnuplot string literal that reads back as exactly `text`: single-quoted, 'it''s' (gnuplot
+// doubles a quote inside one; nothing else is special there), unless `text` has a control character (a
+// newline would end the command): then double-quoted, with \" \\ and \ooo (octal) escapes: "N\012m".
 std::string gnuplot_quote(std::string_view text);
 
 }  // namespace sea::apps

@@ -14,10 +14,12 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <expected>
 #include <filesystem>
 #include <iostream>
@@ -101,38 +103,41 @@ void write_chirp_meta(sea::io::CsvWriter& w, const sea::io::ChirpConfig& cfg) {
   (void)w.meta("y_unit", cfg.y_unit);
 }
 
-// Draws u and y over t with gnuplot. Returns an error message, empty on success.
+// Draws u and y over t with gnuplot, from a script PNG.gp deleted once the plot is drawn. If gnuplot fails, the
+// script stays for a look (the message names it). Returns an error message, empty on success.
 std::string plot(const std::string& csv, const std::string& png, const sea::io::ChirpConfig& cfg, bool dry_run) {
   using sea::apps::gnuplot_quote;
-  const std::string script_path = png + ".gp.tmp";
-  {
-    std::FILE* f = std::fopen(script_path.c_str(), "w");
-    if (f == nullptr) return "cannot write " + script_path;
-    auto label = [](const std::string& name, const std::string& unit) {
-      return gnuplot_quote(unit.empty() ? name : name + " [" + unit + "]");
-    };
-    const std::string data = gnuplot_quote(csv);
-    std::string s;
-    s += "set terminal pngcairo size 1200,800\n";
-    s += "set output " + gnuplot_quote(png) + "\n";
-    s += "set datafile separator ','\nset key autotitle columnhead\nset grid\n";
-    s += dry_run ? "set multiplot layout 1,1 title 'planned chirp'\n"
-                 : "set multiplot layout 2,1 title 'sea-chirp log'\n";
-    s += "set ylabel " + label(cfg.u_name, cfg.u_unit) + "\n";
-    if (dry_run) {
-      s += "set xlabel 't [s]'\nplot " + data + " using 1:2 with lines lw 1 title 'u planned'\n";
-    } else {
-      s += "plot " + data + " using 2:3 with lines lw 1 title 'u'\n";
-      s += "set xlabel 't [s]'\nset ylabel " + label(cfg.y_name, cfg.y_unit) + "\n";
-      s += "plot " + data + " using 2:4 with lines lw 1 lc rgb '#c03030' title 'y'\n";
-    }
-    s += "unset multiplot\n";
-    std::fputs(s.c_str(), f);
-    std::fclose(f);
+  const std::string script_path = png + ".gp";
+  auto label = [](const std::string& name, const std::string& unit) {
+    return gnuplot_quote(unit.empty() ? name : name + " [" + unit + "]");
+  };
+  const std::string data = gnuplot_quote(csv);
+  std::string s;
+  s += "set terminal pngcairo size 1200,800\n";
+  s += "set output " + gnuplot_quote(png) + "\n";
+  s += "set datafile separator ','\nset key autotitle columnhead\nset grid\n";
+  s +=
+      dry_run ? "set multiplot layout 1,1 title 'planned chirp'\n" : "set multiplot layout 2,1 title 'sea-chirp log'\n";
+  s += "set ylabel " + label(cfg.u_name, cfg.u_unit) + "\n";
+  if (dry_run) {
+    s += "set xlabel 't [s]'\nplot " + data + " using 1:2 with lines lw 1 title 'u planned'\n";
+  } else {
+    s += "plot " + data + " using 2:3 with lines lw 1 title 'u'\n";
+    s += "set xlabel 't [s]'\nset ylabel " + label(cfg.y_name, cfg.y_unit) + "\n";
+    s += "plot " + data + " using 2:4 with lines lw 1 lc rgb '#c03030' title 'y'\n";
+  }
+  s += "unset multiplot\n";
+  std::FILE* f = std::fopen(script_path.c_str(), "w");
+  if (f == nullptr) return "cannot write " + script_path + ": " + std::strerror(errno);
+  const bool written = std::fputs(s.c_str(), f) >= 0;
+  if (std::fclose(f) != 0 || !written) {
+    std::remove(script_path.c_str());
+    return "cannot write " + script_path + " (disk full?)";
   }
   auto ran = sea::apps::run_gnuplot(script_path);
+  if (!ran) return ran.error() + " (the script is kept there)";
   std::remove(script_path.c_str());
-  return ran ? std::string() : ran.error();
+  return {};
 }
 
 class Progress {

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -79,6 +80,30 @@ TEST(GnuplotQuote, DoublesTheQuoteInsideASingleQuotedString) {
   EXPECT_EQ(sea::apps::gnuplot_quote("plain"), "'plain'");
   EXPECT_EQ(sea::apps::gnuplot_quote("it's"), "'it''s'");
   EXPECT_EQ(sea::apps::gnuplot_quote("a \"b\" $c"), "'a \"b\" $c'");
+}
+
+TEST(GnuplotQuote, WritesAControlCharacterAsAnEscapeInADoubleQuotedString) {
+  // A newline inside '...' would end gnuplot's command (a unit "N\nm" in chirp.json broke the plot script).
+  EXPECT_EQ(sea::apps::gnuplot_quote("N\nm"), "\"N\\012m\"");
+  EXPECT_EQ(sea::apps::gnuplot_quote("a\t\"b\\'"), "\"a\\011\\\"b\\\\'\"");
+}
+
+TEST_F(Gnuplot, EveryQuotedStringReadsBackAsItsText) {
+  if (!sea::apps::gnuplot_available()) GTEST_SKIP() << "gnuplot is not installed";
+  const std::vector<std::string> texts = {
+      "plain", "it's", "a \"b\" $c @d", "N\nm", "two\r\nlines\\ and a tab\t.", std::string("\x01\x1f") + "'\"\\"};
+  std::string script = "set print " + sea::apps::gnuplot_quote((dir_ / "printed.txt").string()) + "\n";
+  std::string expected;
+  for (const std::string& t : texts) {
+    script += "print " + sea::apps::gnuplot_quote(t) + "\n";
+    expected += t + "\n";
+  }
+  auto r = sea::apps::run_gnuplot(write("print.gp", script), dir_);
+  ASSERT_TRUE(r) << r.error();
+  std::ifstream in(dir_ / "printed.txt", std::ios::binary);
+  std::ostringstream printed;
+  printed << in.rdbuf();
+  EXPECT_EQ(printed.str(), expected);
 }
 
 TEST(Strf, FormatsLikePrintfWithoutALengthLimit) {

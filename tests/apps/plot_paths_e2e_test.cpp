@@ -42,6 +42,33 @@ TEST_F(PlotPaths, SeaChirpPlotsTheDryRunIntoAQuotedPath) {
   EXPECT_GT(fs::file_size(png), 1000u);
 }
 
+TEST_F(PlotPaths, SeaChirpPlotsAUnitWithANewline) {
+  // chirp.json's strings may hold a newline; the label must stay one gnuplot string.
+  const std::string cfg =
+      write_text(dir_ + "/chirp.json", R"({"signals": {"u_name": "force\ncommand", "u_unit": "N\n'm'"}})");
+  const std::string png = odd_ + "/unit.png";
+  const Exec e = run_command(tool("sea-chirp") + " --dry-run --duration-s 2 --fade-s 0.5 --config " + sh(cfg) + " -o " +
+                                 sh(odd_ + "/log.csv") + " --plot " + sh(png),
+                             dir_);
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  EXPECT_EQ(e.err.find("warning"), std::string::npos) << e.err;
+  EXPECT_GT(fs::file_size(png), 1000u);
+  EXPECT_FALSE(fs::exists(png + ".gp"));  // the script goes once the plot is drawn
+}
+
+TEST_F(PlotPaths, SeaChirpKeepsTheScriptItNamesWhenGnuplotFails) {
+  const std::string png = odd_ + "/a directory.png";  // gnuplot cannot open it for writing
+  fs::create_directories(png);
+  const Exec e = run_command(
+      tool("sea-chirp") + " --dry-run --duration-s 2 --fade-s 0.5 -o " + sh(odd_ + "/log.csv") + " --plot " + sh(png),
+      dir_);
+  EXPECT_EQ(e.exit_code, 0) << e.err;  // the log is written; the plot is a warning
+  const std::string named = "gnuplot failed on " + png + ".gp: ";
+  ASSERT_NE(e.err.find(named), std::string::npos) << e.err;
+  EXPECT_NE(e.err.find("Is a directory"), std::string::npos) << e.err;  // gnuplot's last line
+  EXPECT_TRUE(fs::is_regular_file(png + ".gp")) << "the message names a script that is not there";
+}
+
 TEST_F(PlotPaths, SeaDesignSeaRunAndSeaIdentifyPlotIntoAQuotedDirectory) {
   const std::string controller = odd_ + "/controller.json";
   const Exec d = run_command(tool("sea-design") + " --num 0.6945 --den 1,21.57,49.95 -o " + sh(controller) +

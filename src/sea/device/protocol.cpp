@@ -15,29 +15,12 @@ const char* message_name(MsgId id, MessageList<Ms...>) {
 }  // namespace
 
 // ---- every message: from its field list ---------------------------------------------------------
+// NOLINTBEGIN(bugprone-macro-parentheses): M is a type name, which cannot be parenthesized.
 #define SEA_DEVICE_MESSAGE_CODEC(M)                                                          \
   size_t encode(const M& m, uint8_t* out, size_t cap) { return encode_fields(m, out, cap); } \
   bool decode(const uint8_t* in, size_t n, M* out) { return decode_fields(in, n, out); }
-SEA_DEVICE_MESSAGE_CODEC(HelloCmd)
-SEA_DEVICE_MESSAGE_CODEC(PingCmd)
-SEA_DEVICE_MESSAGE_CODEC(StopCmd)
-SEA_DEVICE_MESSAGE_CODEC(ClearFaultCmd)
-SEA_DEVICE_MESSAGE_CODEC(SetLimitsCmd)
-SEA_DEVICE_MESSAGE_CODEC(StatsReadCmd)
-SEA_DEVICE_MESSAGE_CODEC(ChirpStartCmd)
-SEA_DEVICE_MESSAGE_CODEC(ParamWriteCmd)
-SEA_DEVICE_MESSAGE_CODEC(ParamCommitCmd)
-SEA_DEVICE_MESSAGE_CODEC(ParamReadCmd)
-SEA_DEVICE_MESSAGE_CODEC(RefPointCmd)
-SEA_DEVICE_MESSAGE_CODEC(RunStartCmd)
-SEA_DEVICE_MESSAGE_CODEC(InfoMsg)
-SEA_DEVICE_MESSAGE_CODEC(AckMsg)
-SEA_DEVICE_MESSAGE_CODEC(NackMsg)
-SEA_DEVICE_MESSAGE_CODEC(FaultMsg)
-SEA_DEVICE_MESSAGE_CODEC(StatsMsg)
-SEA_DEVICE_MESSAGE_CODEC(ParamDataMsg)
-SEA_DEVICE_MESSAGE_CODEC(TelemetryChirpMsg)
-SEA_DEVICE_MESSAGE_CODEC(TelemetryRunMsg)
+// NOLINTEND(bugprone-macro-parentheses)
+SEA_DEVICE_WIRE_MESSAGES(SEA_DEVICE_MESSAGE_CODEC)
 #undef SEA_DEVICE_MESSAGE_CODEC
 
 // ---- names --------------------------------------------------------------------------------------

@@ -443,38 +443,53 @@ constexpr void visit_fields(V& v, M& m) {
 }
 inline constexpr size_t TelemetryRunMsg::kSize = wire_fixed_size<TelemetryRunMsg>();
 
-// Every message, in schema order (kSchema lists them so; to_string(MsgId) looks names up here).
+// Every message, in schema order, written once: X(M) per message. WireMessages (the schema below, and
+// to_string(MsgId)), the codec declarations here and their definitions in protocol.cpp expand it.
+#define SEA_DEVICE_WIRE_MESSAGES(X) \
+  X(HelloCmd)                       \
+  X(PingCmd)                        \
+  X(StopCmd)                        \
+  X(ClearFaultCmd)                  \
+  X(SetLimitsCmd)                   \
+  X(StatsReadCmd)                   \
+  X(ChirpStartCmd)                  \
+  X(ParamWriteCmd)                  \
+  X(ParamCommitCmd)                 \
+  X(ParamReadCmd)                   \
+  X(RefPointCmd)                    \
+  X(RunStartCmd)                    \
+  X(InfoMsg)                        \
+  X(AckMsg)                         \
+  X(NackMsg)                        \
+  X(FaultMsg)                       \
+  X(StatsMsg)                       \
+  X(ParamDataMsg)                   \
+  X(TelemetryChirpMsg)              \
+  X(TelemetryRunMsg)
+
 template <class... Ms>
 struct MessageList {};
-using WireMessages = MessageList<HelloCmd, PingCmd, StopCmd, ClearFaultCmd, SetLimitsCmd, StatsReadCmd, ChirpStartCmd,
-                                 ParamWriteCmd, ParamCommitCmd, ParamReadCmd, RefPointCmd, RunStartCmd, InfoMsg, AckMsg,
-                                 NackMsg, FaultMsg, StatsMsg, ParamDataMsg, TelemetryChirpMsg, TelemetryRunMsg>;
+namespace wire_detail {
+template <class L>
+struct DropFirst;
+template <class F, class... Ms>
+struct DropFirst<MessageList<F, Ms...>> {
+  using type = MessageList<Ms...>;
+};
+}  // namespace wire_detail
+// ", M" per message after a placeholder that DropFirst removes: a type list without a trailing comma.
+#define SEA_DEVICE_MESSAGE_TYPE(M) , M  // NOLINT(bugprone-macro-parentheses): M is a type name
+using WireMessages = wire_detail::DropFirst<MessageList<void SEA_DEVICE_WIRE_MESSAGES(SEA_DEVICE_MESSAGE_TYPE)>>::type;
+#undef SEA_DEVICE_MESSAGE_TYPE
 
 // encode(): the payload bytes (0 if cap is too small); decode(): false if n is not a valid length for M.
 // Defined in protocol.cpp from the field lists (encode_fields / decode_fields of wire_fields.hpp).
+// NOLINTBEGIN(bugprone-macro-parentheses): M is a type name, which cannot be parenthesized.
 #define SEA_DEVICE_MESSAGE_CODEC(M)                    \
   size_t encode(const M& m, uint8_t* out, size_t cap); \
   bool decode(const uint8_t* in, size_t n, M* out);
-SEA_DEVICE_MESSAGE_CODEC(HelloCmd)
-SEA_DEVICE_MESSAGE_CODEC(PingCmd)
-SEA_DEVICE_MESSAGE_CODEC(StopCmd)
-SEA_DEVICE_MESSAGE_CODEC(ClearFaultCmd)
-SEA_DEVICE_MESSAGE_CODEC(SetLimitsCmd)
-SEA_DEVICE_MESSAGE_CODEC(StatsReadCmd)
-SEA_DEVICE_MESSAGE_CODEC(ChirpStartCmd)
-SEA_DEVICE_MESSAGE_CODEC(ParamWriteCmd)
-SEA_DEVICE_MESSAGE_CODEC(ParamCommitCmd)
-SEA_DEVICE_MESSAGE_CODEC(ParamReadCmd)
-SEA_DEVICE_MESSAGE_CODEC(RefPointCmd)
-SEA_DEVICE_MESSAGE_CODEC(RunStartCmd)
-SEA_DEVICE_MESSAGE_CODEC(InfoMsg)
-SEA_DEVICE_MESSAGE_CODEC(AckMsg)
-SEA_DEVICE_MESSAGE_CODEC(NackMsg)
-SEA_DEVICE_MESSAGE_CODEC(FaultMsg)
-SEA_DEVICE_MESSAGE_CODEC(StatsMsg)
-SEA_DEVICE_MESSAGE_CODEC(ParamDataMsg)
-SEA_DEVICE_MESSAGE_CODEC(TelemetryChirpMsg)
-SEA_DEVICE_MESSAGE_CODEC(TelemetryRunMsg)
+// NOLINTEND(bugprone-macro-parentheses)
+SEA_DEVICE_WIRE_MESSAGES(SEA_DEVICE_MESSAGE_CODEC)
 #undef SEA_DEVICE_MESSAGE_CODEC
 
 // A whole wire frame for message m with sequence number seq (COBS + delimiter); 0 if cap is too

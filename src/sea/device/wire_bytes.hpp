@@ -38,7 +38,7 @@ class WireWriter {
 
  private:
   uint8_t* out_;
-  size_t cap_;
+  [[maybe_unused]] size_t cap_;  // read by the assert only (not in a release build)
   size_t pos_ = 0;
 };
 
