@@ -4,8 +4,8 @@
 # build's compile_commands.json (headers under src/ and apps/ included), in parallel; any warning fails, with
 # a count per check and per directory. Exits non-zero on any finding.
 #   scripts/test-lint.sh [BUILD_DIR] [format|tidy|all]     defaults: build/ci, all
-# The tidy part needs a configured build (cmake --preset ci; CMAKE_EXPORT_COMPILE_COMMANDS is on) and takes
-# long: see /work/notes/num-readme.md for its time on 2 cores.
+# The tidy part needs a configured build (cmake --preset ci; CMAKE_EXPORT_COMPILE_COMMANDS is on); .clang-tidy
+# says which checks it leaves out to fit the CI budget (README: the CI stage times).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build/ci}
@@ -35,11 +35,14 @@ lint_tidy() {
   local log=$build/clang-tidy.log findings=$build/clang-tidy.findings
   # The build is GCC's: clang 16 spells C++23 -std=c++2b and does not know some of GCC's warning flags, and
   # libstdc++ 12 offers <expected> only to a compiler reporting __cpp_concepts >= 202002L, which clang 16
-  # implements but does not report (see cmake/SeaTargets.cmake, SEA_FUZZ).
+  # implements but does not report (see cmake/SeaTargets.cmake, SEA_FUZZ). -Wno-double-promotion: clang's
+  # flags every float widened to double, also a lossless initialisation in host code (the tools print and sum
+  # float telemetry in double); the build's GCC -Wdouble-promotion, for the host and the MCU, keeps guarding
+  # float arithmetic that is promoted.
   local start=$SECONDS
   run-clang-tidy-16 -p "$build" -j "$jobs" -quiet -header-filter="^$root/(src|apps)/" \
     -extra-arg=-std=c++2b -extra-arg=-Wno-unknown-warning-option -extra-arg=-Wno-macro-redefined \
-    -extra-arg=-D__cpp_concepts=202002L "^$root/(src|apps)/" >"$log" 2>&1 || true
+    -extra-arg=-D__cpp_concepts=202002L -extra-arg=-Wno-double-promotion "^$root/(src|apps)/" >"$log" 2>&1 || true
   local secs=$((SECONDS - start))
   # One line per distinct finding (a header's finding is reported by every file that includes it).
   grep -E "^$root/[^ ]+:[0-9]+:[0-9]+: (warning|error): .* \[[^]]+\]$" "$log" | sort -u >"$findings" || true

@@ -21,9 +21,14 @@ built=$(date +%s)
 echo "test-sanitize: built the debug preset in $((built - start)) s"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:detect_stack_use_after_return=1:strict_string_checks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-# The 6-pole recovery (several starts and a global search of an 8-parameter fit) runs for minutes at -O0 under
-# ASan; the release suite runs it, as it runs sea-identify's e2e fits.
-ctest --preset debug -j "$jobs" --timeout 600 -L unit -E 'HighOrder\.RecoversASixPole'
+# The identify fits that run for more than ~15 s each at -O0 under ASan (several starts, global searches and
+# 3-8 pole structures; 83 s for the 8-pole fit on a loaded machine) go to the release suite, which runs them
+# all; the sanitizer still runs every other identify test, so each fitting path (OE fit, SRIVC, sections, levels,
+# x0, the global stage, order selection) runs under ASan + UBSan.
+slow_fits='HighOrder\.|FitsTheOutputAndInputLevelsAsParameters|FitsADirectFeedthroughAsAnAccelerometerNeeds'
+slow_fits+='|IsEstimatedWhenTheLogStartsInMotionAndNotWhenAtRest|PicksTwoPolesAndNoZeroForThePaperPlant'
+slow_fits+='|UsesTheSandwichFormWhenTheResidualsAreColoured|PassesTheResidualTestsForTheTrueStructure'
+ctest --preset debug -j "$jobs" --timeout 600 -L unit -E "$slow_fits"
 unit=$(date +%s)
 echo "test-sanitize: unit suite in $((unit - built)) s"
 e2e=${SEA_SANITIZE_E2E:-subset}

@@ -6,6 +6,7 @@
 namespace sea::apps {
 
 inline constexpr int kExitOk = 0;
+inline constexpr int kExitInternal = 1;       // an exception nothing else caught (a bug: the message says what)
 inline constexpr int kExitUsage = 2;          // bad flags or arguments
 inline constexpr int kExitBadInput = 3;       // bad input file or config (also: an output that cannot be written)
 inline constexpr int kExitLink = 4;           // link or device failure: port, handshake, protocol, no answer

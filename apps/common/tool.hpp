@@ -4,9 +4,12 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <exception>
 #include <optional>
 #include <string>
 #include <string_view>
+
+#include "common/exit_codes.hpp"
 
 namespace sea::apps {
 
@@ -39,6 +42,19 @@ class Tool {
   // Parses the flags. Empty: go on; else the exit code to return (0 after --help or --version, 2 after a bad
   // flag, whose message CLI11 has printed).
   std::optional<int> parse(CLI::App& app, int argc, char** argv) const;
+
+  // Runs a tool's main body: an exception that nothing in it caught (std::bad_alloc, a CLI11 or filesystem
+  // error) becomes the one error line and kExitInternal instead of std::terminate and a core dump.
+  template <class Body>
+  int guard(Body&& body) const {
+    try {
+      return body();
+    } catch (const std::exception& e) {
+      return fail(std::string("internal error: ") + e.what(), kExitInternal);
+    } catch (...) {
+      return fail("internal error: an unknown exception", kExitInternal);
+    }
+  }
 
  private:
   std::string name_;

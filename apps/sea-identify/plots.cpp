@@ -18,7 +18,7 @@ namespace {
 // More points than a 1000-pixel-wide PNG can show only slow gnuplot down.
 constexpr Eigen::Index kMaxTimePoints = 20000;
 
-const char* kScript = R"gp(# Written by sea-identify; rerun with `gnuplot plots.gp` in this directory.
+constexpr const char* kScript = R"gp(# Written by sea-identify; rerun with `gnuplot plots.gp` in this directory.
 if (strstrt(GPVAL_TERMINALS, "pngcairo") > 0) {
   set terminal pngcairo size 1100,800 noenhanced
 } else {
@@ -72,7 +72,7 @@ unset multiplot
 )gp";
 
 // Appended when the delay was searched: the output-error cost of the refitted model per delay.
-const char* kDelayScript = R"gp(
+constexpr const char* kDelayScript = R"gp(
 set output "delay.png"
 set title "delay search: output-error cost per delay (o refitted, + chosen model moved there)"
 set xlabel "input delay [samples]"

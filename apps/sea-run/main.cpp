@@ -200,8 +200,8 @@ std::string auto_decimate(RunFlags& f, uint32_t sample_rate_hz) {
   const auto needed = static_cast<int>(std::ceil(bits_per_s / f.baud));
   if (needed <= 1 || needed > 1000) return {};
   f.decimate = needed;
-  const std::string why = std::to_string(needed) + " (" + std::to_string(sample_rate_hz) +
-                          " Hz of run frames does not fit " + std::to_string(f.baud) + " baud)";
+  std::string why = std::to_string(needed) + " (" + std::to_string(sample_rate_hz) + " Hz of run frames does not fit " +
+                    std::to_string(f.baud) + " baud)";
   if (!f.quiet) kTool.note("logging 1 sample in " + std::to_string(needed) + ": " + why);
   return why;
 }
@@ -443,13 +443,15 @@ int run(RunFlags f) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "Deploy a controller to the SEA, verify it, run the closed loop and log it.\n"
-      "The device validates the parameter set, the host reads it back and compares it byte for "
-      "byte before the run may start."};
-  RunFlags flags;
-  add_run_flags(app, flags);
-  kTool.add_version_flag(app);
-  if (const auto code = kTool.parse(app, argc, argv)) return *code;
-  return run(flags);
+  return kTool.guard([&] {
+    CLI::App app{
+        "Deploy a controller to the SEA, verify it, run the closed loop and log it.\n"
+        "The device validates the parameter set, the host reads it back and compares it byte for "
+        "byte before the run may start."};
+    RunFlags flags;
+    add_run_flags(app, flags);
+    kTool.add_version_flag(app);
+    if (const auto code = kTool.parse(app, argc, argv)) return *code;
+    return run(flags);
+  });
 }

@@ -136,12 +136,14 @@ int serve(SimFlags f) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "The virtual SEA: the real device core driving a simulated plant, served on a pseudo-terminal.\n"
-      "Prints the PTY path as the first line of stdout; connect any sea tool to it with --port PATH."};
-  SimFlags flags;
-  add_sim_flags(app, flags);
-  kTool.add_version_flag(app);
-  if (const auto code = kTool.parse(app, argc, argv)) return *code;
-  return serve(flags);
+  return kTool.guard([&] {
+    CLI::App app{
+        "The virtual SEA: the real device core driving a simulated plant, served on a pseudo-terminal.\n"
+        "Prints the PTY path as the first line of stdout; connect any sea tool to it with --port PATH."};
+    SimFlags flags;
+    add_sim_flags(app, flags);
+    kTool.add_version_flag(app);
+    if (const auto code = kTool.parse(app, argc, argv)) return *code;
+    return serve(flags);
+  });
 }

@@ -163,7 +163,7 @@ Result<DiscreteDob> discretize_dob(const lti::TransferFunction& plant, int q_ord
   for (int i = 0; i < q_order; ++i) zp(i) = std::exp(qp(i) * sample_time_s);
   for (int i = q_order; i < n; ++i) zp(i) = 0.0;  // pure delays pad the order up to the plant's
   const Eigen::VectorXd dz = lti::poly_from_roots(zp);
-  if (dz.size() - 1 > 2 * device::kMaxSections) {
+  if (dz.size() - 1 > Eigen::Index{2} * device::kMaxSections) {
     return fail(ErrorCode::kInvalidOption, strf("dob: filter order %d exceeds the device's %d",
                                                 static_cast<int>(dz.size() - 1), 2 * device::kMaxSections));
   }

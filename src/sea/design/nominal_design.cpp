@@ -1,5 +1,6 @@
 #include "sea/design/nominal_design.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "sea/lti/polynomial.hpp"
@@ -122,6 +123,7 @@ Result<NominalDesign> design_nominal(const lti::TransferFunction& g_in,
 
 std::vector<std::complex<double>> default_poles(int order) {
   std::vector<std::complex<double>> p;
+  p.reserve(static_cast<size_t>(std::max(order, 0)));
   for (int i = 0; i < order; ++i) p.emplace_back(-4.0 - static_cast<double>(i), 0.0);
   return p;
 }

@@ -34,7 +34,7 @@ Result<void> write_file_atomic(const std::string& path, const std::string& conte
       const std::string reason = system_reason();
       ::close(fd);
       ::unlink(tmpl.c_str());
-      return fail(ErrorCode::kIo, path + ": write failed: " + reason);
+      return fail(ErrorCode::kIo, std::string(path).append(": write failed: ").append(reason));
     }
     written += static_cast<size_t>(n);
   }

@@ -128,7 +128,7 @@ Result<SimConfig> parse_sim_config(const std::string& text, const std::string& o
   if (r.ok()) {
     if (auto v = cfg.plant.validate(); !v) r.fail(v.error().message);
   }
-  return r.result(std::move(cfg));
+  return r.result(cfg);  // trivially copyable: a move would copy too
 }
 
 Result<SimConfig> read_sim_config(const std::string& path) {

@@ -38,7 +38,7 @@ std::vector<PortInfo> list_ports(const std::string& sys_class_tty) {
   std::vector<PortInfo> ports;
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(sys_class_tty, ec)) {
-    const fs::path tty = entry.path();
+    const fs::path& tty = entry.path();
     const fs::path device_link = tty / "device";
     if (!fs::exists(device_link, ec)) continue;  // virtual terminals, PTYs, console
     const std::string name = tty.filename().string();

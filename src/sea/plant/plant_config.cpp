@@ -36,41 +36,40 @@ PlantConfig PlantConfig::from_transfer_function(double b0, double a1, double a0)
 PlantConfig PlantConfig::paper() { return from_transfer_function(0.6945, 21.57, 49.95); }
 
 Result<void> PlantConfig::validate() const {
-  Result<void> r;
-  if (!(r = check("mass_kg", mass_kg, 0.0, true))) return r;
-  if (!(r = check("damping_n_s_per_m", damping_n_s_per_m, 0.0, false))) return r;
-  if (!(r = check("stiffness_n_per_m", stiffness_n_per_m, 0.0, false))) return r;
+  if (auto r = check("mass_kg", mass_kg, 0.0, true); !r) return r;
+  if (auto r = check("damping_n_s_per_m", damping_n_s_per_m, 0.0, false); !r) return r;
+  if (auto r = check("stiffness_n_per_m", stiffness_n_per_m, 0.0, false); !r) return r;
   if (!std::isfinite(input_gain) || input_gain == 0.0) {
     return fail(ErrorCode::kInvalid, "input_gain must be a finite non-zero number");
   }
   if (!std::isfinite(output_gain) || output_gain == 0.0) {
     return fail(ErrorCode::kInvalid, "output_gain must be a finite non-zero number");
   }
-  if (!(r = check("u_max", u_max, 0.0, false))) return r;
-  if (!(r = check("coulomb_friction_n", coulomb_friction_n, 0.0, false))) return r;
-  if (!(r = check("friction_substep_s", friction_substep_s, 0.0, true))) return r;
-  if (!(r = check("fast_mode_hz", fast_mode_hz, 0.0, false))) return r;
+  if (auto r = check("u_max", u_max, 0.0, false); !r) return r;
+  if (auto r = check("coulomb_friction_n", coulomb_friction_n, 0.0, false); !r) return r;
+  if (auto r = check("friction_substep_s", friction_substep_s, 0.0, true); !r) return r;
+  if (auto r = check("fast_mode_hz", fast_mode_hz, 0.0, false); !r) return r;
   if (fast_mode_hz > 0.0) {
-    if (!(r = check("fast_mode_damping", fast_mode_damping, 0.0, true))) return r;
+    if (auto r = check("fast_mode_damping", fast_mode_damping, 0.0, true); !r) return r;
   }
-  if (!(r = check("noise_std", noise_std, 0.0, false))) return r;
+  if (auto r = check("noise_std", noise_std, 0.0, false); !r) return r;
   if (adc_bits < 0 || adc_bits > 24) {
     return fail(ErrorCode::kInvalid, "adc_bits is " + std::to_string(adc_bits) + ": expected 0 (off) to 24");
   }
   if (adc_bits > 0) {
-    if (!(r = check("adc_range", adc_range, 0.0, true))) return r;
+    if (auto r = check("adc_range", adc_range, 0.0, true); !r) return r;
   }
   const DisturbanceConfig& d = disturbance;
   if (!std::isfinite(d.amplitude)) {
     return fail(ErrorCode::kInvalid, "disturbance.amplitude is not a finite number");
   }
-  if (!(r = check("disturbance.start_s", d.start_s, 0.0, false))) return r;
-  if (!(r = check("disturbance.duration_s", d.duration_s, 0.0, false))) return r;
+  if (auto r = check("disturbance.start_s", d.start_s, 0.0, false); !r) return r;
+  if (auto r = check("disturbance.duration_s", d.duration_s, 0.0, false); !r) return r;
   if (d.kind == DisturbanceKind::kSine) {
-    if (!(r = check("disturbance.frequency_hz", d.frequency_hz, 0.0, true))) return r;
+    if (auto r = check("disturbance.frequency_hz", d.frequency_hz, 0.0, true); !r) return r;
   }
   if (d.kind == DisturbanceKind::kRandom) {
-    if (!(r = check("disturbance.hold_s", d.hold_s, 0.0, true))) return r;
+    if (auto r = check("disturbance.hold_s", d.hold_s, 0.0, true); !r) return r;
   }
   return {};
 }

@@ -143,7 +143,7 @@ size_t VirtualSea::queue_rewritten_info(const uint8_t* data, size_t n) {
   // Decode the frame the device built, change the version, re-encode: only the test hook comes here.
   std::array<uint8_t, device::kMaxWireFrame> raw{};
   size_t raw_n = 0;
-  if (n < 2 || data[n - 1] != 0 ||
+  if (!reported_protocol_ || n < 2 || data[n - 1] != 0 ||
       device::cobs_decode(data, n - 1, raw.data(), raw.size(), &raw_n) != device::CobsError::kOk) {
     return queue(data, n);
   }
