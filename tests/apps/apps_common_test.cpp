@@ -9,6 +9,7 @@
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -128,6 +129,19 @@ int parse(CLI::App& app, std::vector<std::string> args) {
   testing::internal::GetCapturedStdout();
   testing::internal::GetCapturedStderr();
   return code ? *code : -1;
+}
+
+TEST(Tool, GuardTurnsAnEscapedExceptionIntoOneErrorLineAndExitOne) {
+  const sea::apps::Tool tool("sea-test");
+  EXPECT_EQ(tool.guard([] { return sea::apps::kExitNoResult; }), sea::apps::kExitNoResult);  // passes codes on
+  testing::internal::CaptureStderr();
+  const int code = tool.guard([]() -> int { throw std::runtime_error("boom"); });
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(code, sea::apps::kExitInternal);
+  EXPECT_EQ(err, "sea-test: error: internal error: boom\n");
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(tool.guard([]() -> int { throw 7; }), sea::apps::kExitInternal);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "sea-test: error: internal error: an unknown exception\n");
 }
 
 TEST(Tool, VersionHelpAndBadFlagsGiveTheDocumentedExitCodes) {
