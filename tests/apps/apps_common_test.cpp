@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -81,6 +83,30 @@ TEST(GnuplotQuote, DoublesTheQuoteInsideASingleQuotedString) {
   EXPECT_EQ(sea::apps::gnuplot_quote("a \"b\" $c"), "'a \"b\" $c'");
 }
 
+TEST(GnuplotQuote, WritesAControlCharacterAsAnEscapeInADoubleQuotedString) {
+  // A newline inside '...' would end gnuplot's command (a unit "N\nm" in chirp.json broke the plot script).
+  EXPECT_EQ(sea::apps::gnuplot_quote("N\nm"), "\"N\\012m\"");
+  EXPECT_EQ(sea::apps::gnuplot_quote("a\t\"b\\'"), "\"a\\011\\\"b\\\\'\"");
+}
+
+TEST_F(Gnuplot, EveryQuotedStringReadsBackAsItsText) {
+  if (!sea::apps::gnuplot_available()) GTEST_SKIP() << "gnuplot is not installed";
+  const std::vector<std::string> texts = {
+      "plain", "it's", "a \"b\" $c @d", "N\nm", "two\r\nlines\\ and a tab\t.", std::string("\x01\x1f") + "'\"\\"};
+  std::string script = "set print " + sea::apps::gnuplot_quote((dir_ / "printed.txt").string()) + "\n";
+  std::string expected;
+  for (const std::string& t : texts) {
+    script += "print " + sea::apps::gnuplot_quote(t) + "\n";
+    expected += t + "\n";
+  }
+  auto r = sea::apps::run_gnuplot(write("print.gp", script), dir_);
+  ASSERT_TRUE(r) << r.error();
+  std::ifstream in(dir_ / "printed.txt", std::ios::binary);
+  std::ostringstream printed;
+  printed << in.rdbuf();
+  EXPECT_EQ(printed.str(), expected);
+}
+
 TEST(Strf, FormatsLikePrintfWithoutALengthLimit) {
   EXPECT_EQ(sea::strf("0x%08x", 0xbeefu), "0x0000beef");
   EXPECT_EQ(sea::strf("%.4g Hz", 1.23456), "1.235 Hz");
@@ -103,6 +129,19 @@ int parse(CLI::App& app, std::vector<std::string> args) {
   testing::internal::GetCapturedStdout();
   testing::internal::GetCapturedStderr();
   return code ? *code : -1;
+}
+
+TEST(Tool, GuardTurnsAnEscapedExceptionIntoOneErrorLineAndExitOne) {
+  const sea::apps::Tool tool("sea-test");
+  EXPECT_EQ(tool.guard([] { return sea::apps::kExitNoResult; }), sea::apps::kExitNoResult);  // passes codes on
+  testing::internal::CaptureStderr();
+  const int code = tool.guard([]() -> int { throw std::runtime_error("boom"); });
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(code, sea::apps::kExitInternal);
+  EXPECT_EQ(err, "sea-test: error: internal error: boom\n");
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(tool.guard([]() -> int { throw 7; }), sea::apps::kExitInternal);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "sea-test: error: internal error: an unknown exception\n");
 }
 
 TEST(Tool, VersionHelpAndBadFlagsGiveTheDocumentedExitCodes) {
