@@ -98,7 +98,8 @@ void add_parameter_sigmas(const ModelInput& m, const io::DesignConfig& cfg, desi
   }
 }
 
-// --tune: NLopt over the Q cutoff and the D_max floor; prints before/after and the tuned design.
+// --tune: NLopt over the Q cutoff and the D_max floor, or for the Kalman ESO over its disturbance intensity and
+// the fixed D; prints the knobs before/after and the tuned design.
 std::expected<void, Failure> tune(const ModelInput& m, const io::DesignConfig& cfg,
                                   const std::vector<design::PlantCase>& plants, const design::Scenario& stored,
                                   design::DesignOptions& o, design::Design& d) {
@@ -107,13 +108,29 @@ std::expected<void, Failure> tune(const ModelInput& m, const io::DesignConfig& c
   t.q_max_hz = cfg.tune_q_max_hz;
   t.floor_max = cfg.tune_floor_max;
   t.chatter_weight = cfg.tune_chatter_weight;
+  const auto t0 = std::chrono::steady_clock::now();
   auto tuned = design::tune_design(m.g, o, plants, stored, t);
   if (!tuned) return std::unexpected(Failure{tuned.error().message, kExitBadInput});
-  std::cout << "\nTune (NLopt " << tuned->evaluations << " evaluations; cost = sum of max|e1| + " << t.chatter_weight
-            << " HF rms u over " << plants.size() << " plants, " << stored.name << "):\n";
-  std::cout << sea::strf("  before: Q %.4g Hz, floor %.4g -> cost %.5g\n  after:  Q %.4g Hz, floor %.4g -> cost %.5g\n",
-                         tuned->before_q_hz, tuned->before_floor, tuned->before_cost, tuned->q_hz, tuned->floor,
-                         tuned->cost);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << "\nTune (NLopt, " << tuned->evaluations << " evaluations in " << sea::strf("%.1f", secs)
+            << " s; cost = sum of max|e1| + " << t.chatter_weight << " HF rms u over " << plants.size() << " plants, "
+            << stored.name;
+  if (tuned->eso) {
+    std::cout << sea::strf(
+        ", mean of %d noise seeds; knobs: ESO disturbance intensity %g..%g u^2/s (log), fixed D "
+        "%g..%g; every plant bounded, unsaturated and within %gx the nominal's max|e1|; a %dx%d grid "
+        "then BOBYQA):\n",
+        std::max(1, t.eso_seeds), t.eso_intensity_min, t.eso_intensity_max, t.eso_d_min, t.eso_d_max, t.eso_spread,
+        t.eso_grid, t.eso_grid);
+    std::cout << sea::strf(
+        "  before: intensity %.4g u^2/s, D %.4g -> cost %.5g\n  after:  intensity %.4g u^2/s, D %.4g -> cost %.5g\n",
+        tuned->before_intensity, tuned->before_d, tuned->before_cost, tuned->intensity, tuned->d, tuned->cost);
+  } else {
+    std::cout << "; knobs: Q cutoff and D_max floor):\n";
+    std::cout << sea::strf(
+        "  before: Q %.4g Hz, floor %.4g -> cost %.5g\n  after:  Q %.4g Hz, floor %.4g -> cost %.5g\n",
+        tuned->before_q_hz, tuned->before_floor, tuned->before_cost, tuned->q_hz, tuned->floor, tuned->cost);
+  }
   o = tuned->design.options;
   d = tuned->design;
   std::cout << "\nTuned design:\n" << design_app::design_report(d);

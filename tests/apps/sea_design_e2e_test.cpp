@@ -270,4 +270,27 @@ TEST_F(SeaDesign, TuneImprovesItsCost) {
   EXPECT_LT(cost_after, cost_before);
 }
 
+TEST_F(SeaDesign, TuneOfTheRecommendedEsoDesignPrintsTheTunedIntensityAndD) {
+  const fs::path model = write_paper_model();
+  const ToolRun r = run(model.string() + " --config " SEA_SOURCE_DIR "/configs/design-recommended.json --tune");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("knobs: ESO disturbance intensity"), std::string::npos) << r.out;
+  const size_t before = r.out.find("before: intensity ");
+  const size_t after = r.out.find("after:  intensity ");
+  ASSERT_NE(before, std::string::npos) << r.out;
+  ASSERT_NE(after, std::string::npos) << r.out;
+  EXPECT_EQ(std::stod(r.out.substr(before + 18)), 10.0);  // the config's start
+  const double intensity = std::stod(r.out.substr(after + 18));
+  const double d = std::stod(r.out.substr(r.out.find(", D ", after) + 4));
+  EXPECT_GE(intensity, 0.1);
+  EXPECT_LE(intensity, 1e4);
+  EXPECT_GE(d, 20.0);
+  EXPECT_LE(d, 250.0);
+  const double cost_before = std::stod(r.out.substr(r.out.find("cost", before) + 5));
+  const double cost_after = std::stod(r.out.substr(r.out.find("cost", after) + 5));
+  EXPECT_LE(cost_after, cost_before);
+  EXPECT_LT(cost_after, 1e5);  // feasible: every plant bounded, unsaturated, within 2x the nominal's max|e1|
+  EXPECT_NE(r.out.find("Tuned design:"), std::string::npos);
+}
+
 }  // namespace

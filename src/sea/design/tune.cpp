@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <nlopt.hpp>
 
 #include "sea/lti/strf.hpp"
@@ -11,10 +12,147 @@ namespace {
 
 constexpr double kPenalty = 1e6;
 
+// One search: two knobs on the unit box, x -> the design's options, a design -> its cost. The best point seen
+// (and its x) is kept in `best` / `best_x`, starting from the start point's.
+struct Search {
+  const lti::TransferFunction* g = nullptr;
+  std::function<DesignOptions(double, double)> options;
+  std::function<double(const Design&)> cost;
+  TuneResult* best = nullptr;
+  std::vector<double> best_x;
+
+  double evaluate(const std::vector<double>& x) {
+    const double x0 = std::clamp(x[0], 0.0, 1.0);
+    const double x1 = std::clamp(x[1], 0.0, 1.0);
+    auto d = design_controller(*g, options(x0, x1));
+    ++best->evaluations;
+    if (!d) return 2.0 * kPenalty;
+    const double c = cost(*d);
+    if (c < best->cost) {
+      best->cost = c;
+      best->design = *d;
+      best_x = {x0, x1};
+    }
+    return c;
+  }
+
+  void run(std::vector<double> x, int max_evaluations) {
+    nlopt::opt opt(nlopt::LN_BOBYQA, 2);
+    opt.set_lower_bounds(std::vector<double>{0.0, 0.0});
+    opt.set_upper_bounds(std::vector<double>{1.0, 1.0});
+    opt.set_min_objective([](const std::vector<double>& v, std::vector<double>&,
+                             void* data) { return static_cast<Search*>(data)->evaluate(v); },
+                          this);
+    opt.set_maxeval(max_evaluations);
+    opt.set_xtol_abs(1e-3);
+    double f = 0.0;
+    try {
+      opt.optimize(x, f);
+    } catch (const std::exception&) {
+      // NLopt stops on roundoff or the evaluation limit; the best point seen is kept either way.
+    }
+  }
+};
+
+double lerp_log(double lo, double hi, double x) { return std::exp(std::log(lo) + x * (std::log(hi) - std::log(lo))); }
+double unlerp_log(double lo, double hi, double v) {
+  return std::clamp((std::log(std::clamp(v, lo, hi)) - std::log(lo)) / (std::log(hi) - std::log(lo)), 0.0, 1.0);
+}
+
+// The ESO's cost: the DOB-free constraints (bounded, no saturation, every plant within `spread` of the nominal's
+// max |e1|) on one seed.
+double eso_cost(const Design& d, const std::vector<PlantCase>& plants, const Scenario& scenario, double chatter_weight,
+                double spread) {
+  double cost = 0.0;
+  double nominal_e = 0.0;
+  for (size_t i = 0; i < plants.size(); ++i) {
+    const Trace tr = simulate_loop(d.params, plants[i].config, scenario);
+    const Metrics m = trace_metrics(tr);
+    cost += m.max_abs_e + chatter_weight * m.hf_rms_u;
+    if (i == 0) nominal_e = m.max_abs_e;
+    const bool ok = std::isfinite(m.max_abs_e) && trace_bounded(tr, d.options.y_max) && m.saturation_time_s == 0.0 &&
+                    m.max_abs_e <= spread * nominal_e;
+    if (!ok) cost += kPenalty;
+  }
+  return cost;
+}
+
+double eso_mean_cost(const Design& d, const std::vector<PlantCase>& plants, const Scenario& scenario,
+                     const TuneOptions& t) {
+  const int n = std::max(1, t.eso_seeds);
+  double sum = 0.0;
+  for (int s = 0; s < n; ++s) {
+    Scenario sc = scenario;
+    sc.seed = scenario.seed + static_cast<uint64_t>(s);
+    sum += eso_cost(d, plants, sc, t.chatter_weight, t.eso_spread);
+  }
+  return sum / n;
+}
+
+Result<TuneResult> tune_eso(const lti::TransferFunction& g, const DesignOptions& base,
+                            const std::vector<PlantCase>& plants, const Scenario& scenario, const TuneOptions& t) {
+  if (!(t.eso_intensity_min > 0.0) || !(t.eso_intensity_max > t.eso_intensity_min) || !(t.eso_d_min >= 0.0) ||
+      !(t.eso_d_max > t.eso_d_min) || !(t.eso_spread >= 1.0)) {
+    return fail(ErrorCode::kInvalidOption,
+                strf("tune: bad ESO bounds (intensity %g..%g u^2/s, D %g..%g, spread %g)", t.eso_intensity_min,
+                     t.eso_intensity_max, t.eso_d_min, t.eso_d_max, t.eso_spread));
+  }
+  auto start = design_controller(g, base);
+  if (!start) return std::unexpected(start.error());
+  TuneResult res;
+  res.eso = true;
+  res.before_intensity = base.eso_intensity;
+  res.before_d = base.dmax_policy == device::DmaxPolicy::kFixed ? base.d_max : base.d_floor;
+  res.before_cost = eso_mean_cost(*start, plants, scenario, t);
+  res.design = *start;
+  res.cost = res.before_cost;
+
+  Search s;
+  s.g = &g;
+  s.best = &res;
+  s.options = [&](double x0, double x1) {
+    DesignOptions o = base;
+    o.eso_intensity = lerp_log(t.eso_intensity_min, t.eso_intensity_max, x0);
+    o.dmax_policy = device::DmaxPolicy::kFixed;
+    o.d_max = t.eso_d_min + x1 * (t.eso_d_max - t.eso_d_min);
+    return o;
+  };
+  s.cost = [&](const Design& d) { return eso_mean_cost(d, plants, scenario, t); };
+  std::vector<double> x{unlerp_log(t.eso_intensity_min, t.eso_intensity_max, base.eso_intensity),
+                        std::clamp((res.before_d - t.eso_d_min) / (t.eso_d_max - t.eso_d_min), 0.0, 1.0)};
+  // The start is outside the box when its D or intensity is: the clamped start is the first point.
+  const bool start_in_box = base.dmax_policy == device::DmaxPolicy::kFixed &&
+                            base.eso_intensity >= t.eso_intensity_min && base.eso_intensity <= t.eso_intensity_max &&
+                            res.before_d >= t.eso_d_min && res.before_d <= t.eso_d_max;
+  if (start_in_box) s.best_x = x;
+  // A coarse grid first: the noisy cost has local dips BOBYQA's quadratic model would settle in.
+  const int n = std::max(0, t.eso_grid);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const double gi = n == 1 ? 0.5 : static_cast<double>(i) / (n - 1);
+      const double gj = n == 1 ? 0.5 : static_cast<double>(j) / (n - 1);
+      s.evaluate({gi, gj});
+    }
+  }
+  s.run(s.best_x.empty() ? x : s.best_x, t.max_evaluations);
+  if (s.best_x.empty()) {
+    // Nothing in the box beat an out-of-box start: keep the start as it is.
+    res.intensity = res.before_intensity;
+    res.d = res.before_d;
+  } else {
+    res.intensity = res.design.options.eso_intensity;
+    res.d = res.design.options.d_max;
+  }
+  return res;
+}
+
 }  // namespace
 
-double tune_cost(const Design& d, const std::vector<PlantCase>& plants, const Scenario& scenario,
-                 double chatter_weight) {
+double tune_cost(const Design& d, const std::vector<PlantCase>& plants, const Scenario& scenario, double chatter_weight,
+                 double eso_spread) {
+  if (d.options.estimator == device::Estimator::kKalmanEso) {
+    return eso_cost(d, plants, scenario, chatter_weight, eso_spread);
+  }
   double cost = 0.0;
   if (!d.q_margins.robust_ok || !d.q_margins.noise_ok) cost += kPenalty;
   for (const auto& pc : plants) {
@@ -29,6 +167,7 @@ double tune_cost(const Design& d, const std::vector<PlantCase>& plants, const Sc
 Result<TuneResult> tune_design(const lti::TransferFunction& g, const DesignOptions& base,
                                const std::vector<PlantCase>& plants, const Scenario& scenario, const TuneOptions& t) {
   if (plants.empty()) return fail(ErrorCode::kInvalidOption, "tune: no plants to predict on");
+  if (base.estimator == device::Estimator::kKalmanEso) return tune_eso(g, base, plants, scenario, t);
   const double q_cap = base.force ? 0.45 * base.sample_rate_hz : 0.0999 * base.sample_rate_hz;
   const double q_hi = std::min(t.q_max_hz, q_cap);
   if (!(t.q_min_hz > 0.0) || !(q_hi > t.q_min_hz) || t.floor_max < 0.0) {
@@ -43,53 +182,24 @@ Result<TuneResult> tune_design(const lti::TransferFunction& g, const DesignOptio
   res.before_floor = base.d_floor;
   res.before_cost = tune_cost(*start, plants, scenario, t.chatter_weight);
   res.design = *start;
-  res.q_hz = res.before_q_hz;
-  res.floor = res.before_floor;
   res.cost = res.before_cost;
 
-  struct Ctx {
-    const lti::TransferFunction* g;
-    const DesignOptions* base;
-    const std::vector<PlantCase>* plants;
-    const Scenario* scenario;
-    const TuneOptions* t;
-    TuneResult* best;
-    double lq0, lq1;
-  } ctx{&g, &base, &plants, &scenario, &t, &res, std::log(t.q_min_hz), std::log(q_hi)};
-
-  auto objective = [](const std::vector<double>& x, std::vector<double>&, void* data) -> double {
-    Ctx* c = static_cast<Ctx*>(data);
-    DesignOptions o = *c->base;
+  Search s;
+  s.g = &g;
+  s.best = &res;
+  s.options = [&](double x0, double x1) {
+    DesignOptions o = base;
     o.q_auto = false;
-    o.q_cutoff_hz = std::exp(c->lq0 + std::clamp(x[0], 0.0, 1.0) * (c->lq1 - c->lq0));
-    o.d_floor = std::clamp(x[1], 0.0, 1.0) * c->t->floor_max;
-    auto d = design_controller(*c->g, o);
-    ++c->best->evaluations;
-    if (!d) return 2.0 * kPenalty;
-    const double cost = tune_cost(*d, *c->plants, *c->scenario, c->t->chatter_weight);
-    if (cost < c->best->cost) {
-      c->best->cost = cost;
-      c->best->q_hz = o.q_cutoff_hz;
-      c->best->floor = o.d_floor;
-      c->best->design = *d;
-    }
-    return cost;
+    o.q_cutoff_hz = lerp_log(t.q_min_hz, q_hi, x0);
+    o.d_floor = x1 * t.floor_max;
+    return o;
   };
-  nlopt::opt opt(nlopt::LN_BOBYQA, 2);
-  opt.set_lower_bounds(std::vector<double>{0.0, 0.0});
-  opt.set_upper_bounds(std::vector<double>{1.0, 1.0});
-  opt.set_min_objective(objective, &ctx);
-  opt.set_maxeval(t.max_evaluations);
-  opt.set_xtol_abs(1e-3);
-  const double q0 = std::clamp(res.before_q_hz, t.q_min_hz, q_hi);
-  std::vector<double> x{(std::log(q0) - ctx.lq0) / (ctx.lq1 - ctx.lq0),
-                        t.floor_max > 0.0 ? std::clamp(base.d_floor / t.floor_max, 0.0, 1.0) : 0.0};
-  double f = 0.0;
-  try {
-    opt.optimize(x, f);
-  } catch (const std::exception&) {
-    // NLopt stops on roundoff or the evaluation limit; the best point seen is kept in res either way.
-  }
+  s.cost = [&](const Design& d) { return tune_cost(d, plants, scenario, t.chatter_weight); };
+  s.run({unlerp_log(t.q_min_hz, q_hi, res.before_q_hz),
+         t.floor_max > 0.0 ? std::clamp(base.d_floor / t.floor_max, 0.0, 1.0) : 0.0},
+        t.max_evaluations);
+  res.q_hz = s.best_x.empty() ? res.before_q_hz : res.design.options.q_cutoff_hz;
+  res.floor = s.best_x.empty() ? res.before_floor : res.design.options.d_floor;
   return res;
 }
 
