@@ -78,7 +78,7 @@ TEST(TuneEso, KeepsOrImprovesTheCostOfTheStartAndStaysInItsBox) {
 
 TEST(TuneEso, AStartOutsideTheBoxIsMovedIntoIt) {
   DesignOptions o = eso_options();
-  o.d_max = 400.0;  // above the box: saturates u on the +1 sample delay plant or not, the result is in the box
+  o.d_max = 400.0;  // above the box (20..250)
   auto start = design_controller(testing::paper_plant(), o);
   ASSERT_TRUE(start) << start.error().message;
   std::vector<PlantCase> plants = prediction_plants(*start);
@@ -88,11 +88,10 @@ TEST(TuneEso, AStartOutsideTheBoxIsMovedIntoIt) {
   t.eso_grid = 3;
   auto r = tune_design(testing::paper_plant(), o, plants, y_scenario(), t);
   ASSERT_TRUE(r) << r.error().message;
-  EXPECT_LE(r->cost, r->before_cost);
-  if (r->cost < r->before_cost) {
-    EXPECT_LE(r->d, t.eso_d_max);
-    EXPECT_GE(r->intensity, t.eso_intensity_min);
-  }
+  EXPECT_DOUBLE_EQ(r->before_d, 400.0);
+  EXPECT_LT(r->cost, r->before_cost);  // D 400 chatters more than any D of the box needs
+  EXPECT_LE(r->d, t.eso_d_max);
+  EXPECT_GE(r->d, t.eso_d_min);
 }
 
 TEST(TuneEso, RefusesAnEmptyBox) {
@@ -123,7 +122,7 @@ TEST(TuneEso, TheResultIsNotDominatedByTheEsoFrontAtItsD) {
   ASSERT_EQ(f.families.front().base.d_max, r->d);  // the family sweeps the intensity at the tuned D
   const FrontPoint p = evaluate_design(r->design, plants[0].config, y_scenario());
   ASSERT_TRUE(p.feasible);
-  EXPECT_FALSE(dominated_by_front(f, p.metrics, 0.02))
+  EXPECT_FALSE(dominated_by_front(f, p.metrics, 1e-3))  // sea-design's tolerance
       << "tuned: intensity " << r->intensity << ", D " << r->d << ": max|e1| " << p.metrics.max_abs_e << ", HF rms u "
       << p.metrics.hf_rms_u;
 }
