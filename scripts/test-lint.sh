@@ -39,8 +39,20 @@ lint_tidy() {
   # flags every float widened to double, also a lossless initialisation in host code (the tools print and sum
   # float telemetry in double); the build's GCC -Wdouble-promotion, for the host and the MCU, keeps guarding
   # float arithmetic that is promoted.
+  # Each translation unit gets at most SEA_TIDY_TIMEOUT_S seconds (default 300; the slowest takes about 15 s):
+  # clang-tidy once hung on one file under heavy load and could not be made to again; a hang must not hold the
+  # CI. A unit that times out is named as not checked (a warning, not a finding).
+  local bounded=$build/clang-tidy-bounded
+  cat >"$bounded" <<'WRAPPER'
+#!/usr/bin/env bash
+timeout "${SEA_TIDY_TIMEOUT_S:-300}" clang-tidy-16 "$@"
+rc=$?
+if ((rc == 124)); then echo "lint: clang-tidy-16 timed out, not checked: ${*: -1}"; fi
+exit "$rc"
+WRAPPER
+  chmod +x "$bounded"
   local start=$SECONDS
-  run-clang-tidy-16 -p "$build" -j "$jobs" -quiet -header-filter="^$root/(src|apps)/" \
+  run-clang-tidy-16 -clang-tidy-binary "$bounded" -p "$build" -j "$jobs" -quiet -header-filter="^$root/(src|apps)/" \
     -extra-arg=-std=c++2b -extra-arg=-Wno-unknown-warning-option -extra-arg=-Wno-macro-redefined \
     -extra-arg=-D__cpp_concepts=202002L -extra-arg=-Wno-double-promotion "^$root/(src|apps)/" >"$log" 2>&1 || true
   local secs=$((SECONDS - start))
@@ -49,6 +61,7 @@ lint_tidy() {
   local n
   n=$(wc -l <"$findings")
   echo "lint: clang-tidy-16: $n findings in ${secs} s ($jobs jobs); full output in $log"
+  grep -h '^lint: clang-tidy-16 timed out' "$log" | sort -u >&2 || true
   if ((n > 0)); then
     echo "  per check:"
     sed -E 's/.*\[([^]]+)\]$/\1/' "$findings" | sort | uniq -c | sort -rn

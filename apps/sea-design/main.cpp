@@ -317,13 +317,15 @@ int run(const design_app::DesignFlags& flags) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "Design the ISMC + DOB force controller of an SEA from its model and predict the closed loop.\n"
-      "Prints K, poles, observer, Z dynamics, D_max policy, Q(s) with its robust-stability and noise\n"
-      "margins, the discrete device coefficients and a prediction table; writes controller.json."};
-  sea::design_app::DesignFlags flags;
-  sea::design_app::add_design_flags(app, flags);
-  kTool.add_version_flag(app);
-  if (const auto code = kTool.parse(app, argc, argv)) return *code;
-  return run(flags);
+  return kTool.guard([&] {
+    CLI::App app{
+        "Design the ISMC + DOB force controller of an SEA from its model and predict the closed loop.\n"
+        "Prints K, poles, observer, Z dynamics, D_max policy, Q(s) with its robust-stability and noise\n"
+        "margins, the discrete device coefficients and a prediction table; writes controller.json."};
+    sea::design_app::DesignFlags flags;
+    sea::design_app::add_design_flags(app, flags);
+    kTool.add_version_flag(app);
+    if (const auto code = kTool.parse(app, argc, argv)) return *code;
+    return run(flags);
+  });
 }

@@ -18,9 +18,7 @@ std::string slug(const std::string& name) {
   for (char c : name) {
     if (std::isalnum(static_cast<unsigned char>(c))) {
       s += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    } else if (c == '+') {
-      s += "_";
-    } else if (!s.empty() && s.back() != '_') {
+    } else if (c == '+' || (!s.empty() && s.back() != '_')) {  // '+' always marks a word: "ismc+dob"
       s += "_";
     }
   }

@@ -142,6 +142,7 @@ std::string delay_table(const FitResult& fit, const Dataset& d) {
       "\ndelay search (output-error cost of the refitted model per delay; '~' = the chosen "
       "model moved to that delay, not refitted: an upper bound):\n";
   std::vector<double> costs;
+  costs.reserve(fit.delay_costs.size());
   for (const auto& row : fit.delay_costs) costs.push_back(row.cost);
   std::sort(costs.begin(), costs.end());
   const double fifth = costs.empty() ? 0.0 : costs[std::min<std::size_t>(4, costs.size() - 1)];

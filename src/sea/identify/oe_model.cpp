@@ -61,7 +61,7 @@ Discretization discretize(const double* a_ascending, int n, double t_s, bool sen
 // x <- Ad x + v u for a compile-time order N (Ad row-major): the one state update of every loop
 // here (the state, its step response, the states of 1/A).
 template <int N>
-inline void advance(const std::array<double, N * N>& ad, const std::array<double, N>& v, double u,
+inline void advance(const std::array<double, size_t{N} * N>& ad, const std::array<double, N>& v, double u,
                     std::array<double, N>* x) {
   std::array<double, N> xn;
   for (int r = 0; r < N; ++r) {
@@ -91,7 +91,7 @@ template <int N, class Sink>
 bool run(const Discretization& disc, const double* b, int nb, const Nuisance& nu, const Eigen::VectorXd& u, int delay,
          bool with_jac, Sink&& sink) {
   using Vec = std::array<double, N>;
-  using Mat = std::array<double, N * N>;  // row-major
+  using Mat = std::array<double, size_t{N} * N>;  // row-major
   Mat ad{};
   Vec bd{};
   for (int r = 0; r < N; ++r) {
@@ -228,7 +228,7 @@ bool run_any(int n, const Discretization& disc, const double* b, int nb, const N
 // States of 1/A(s) under ZOH for a compile-time order N; sink(k, x) gets the state at every sample.
 template <int N, class Sink>
 void run_states(const Discretization& disc, const Eigen::VectorXd& u, int delay, Sink&& sink) {
-  std::array<double, N * N> ad{};
+  std::array<double, size_t{N} * N> ad{};
   std::array<double, N> bd{};
   for (int r = 0; r < N; ++r) {
     bd[r] = disc.bd(r);
@@ -435,7 +435,7 @@ bool OeSimulator::accumulate(const double* theta, const Eigen::VectorXd& y, doub
   // corner is cleared and touched: at 3 kMaxOrder + 3 = 27 a full clear cost ~5 % of a fit),
   // mirrored at the end.
   constexpr int kMaxP = 3 * kMaxOrder + 3;
-  std::array<double, kMaxP * kMaxP> h;
+  std::array<double, size_t{kMaxP} * kMaxP> h;
   std::array<double, kMaxP> gr;
   std::fill_n(h.begin(), p * p, 0.0);
   std::fill_n(gr.begin(), p, 0.0);
@@ -516,7 +516,7 @@ bool OeSimulator::basis_normal_equations(const Eigen::VectorXd& den, const Eigen
   const int nl = structure_.estimate_output_level ? 1 : 0;
   const int nx = structure_.estimate_initial_state ? n : 0;
   const int nc = nb + nl + nx;
-  std::array<double, kW * kW> h{};
+  std::array<double, size_t{kW} * kW> h{};
   std::array<double, kW> g{};
   std::array<double, kMaxOrder> free_row{};  // first row of Ad^k
   free_row[0] = 1.0;

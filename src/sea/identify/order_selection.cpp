@@ -151,9 +151,10 @@ Result<OrderSelectionResult> select_order(const Dataset& estimation, const Datas
         s.estimate_initial_state = o.estimate_initial_state;
         s.estimate_output_level = o.estimate_output_level;
         s.estimate_input_level = o.estimate_input_level && !o.estimate_initial_state;
-        const double N = static_cast<double>(estimation.size());
-        const double gauss = N * (std::log(2.0 * std::numbers::pi) + 1.0);
-        o.cost_to_beat = 0.5 * N * std::exp((best_criterion - s.num_parameters() * std::log(N) - gauss) / N);
+        const double n_samples = static_cast<double>(estimation.size());
+        const double gauss = n_samples * (std::log(2.0 * std::numbers::pi) + 1.0);
+        o.cost_to_beat =
+            0.5 * n_samples * std::exp((best_criterion - s.num_parameters() * std::log(n_samples) - gauss) / n_samples);
       }
       if (auto bad = o.validate()) return fail(ErrorCode::kInvalidOptions, *bad);
       auto fit = fit_transfer_function(estimation, o);

@@ -17,7 +17,7 @@ int num_second_order(int n) { return n / 2; }
 Eigen::VectorXd section(const Eigen::VectorXd& c, int k, int n) {
   if (k < num_second_order(n)) {
     Eigen::VectorXd s(3);
-    s << 1.0, c(2 * k), c(2 * k + 1);
+    s << 1.0, c(2 * static_cast<Eigen::Index>(k)), c(2 * static_cast<Eigen::Index>(k) + 1);
     return s;
   }
   Eigen::VectorXd s(2);
@@ -85,15 +85,15 @@ std::optional<Eigen::VectorXd> den_to_sections(const Eigen::VectorXd& den) {
   Eigen::VectorXd c(n);
   int k = 0;
   for (const auto& p : pairs) {
-    c(2 * k) = -2.0 * p.real();
-    c(2 * k + 1) = std::norm(p);
+    c(2 * static_cast<Eigen::Index>(k)) = -2.0 * p.real();
+    c(2 * static_cast<Eigen::Index>(k) + 1) = std::norm(p);
     ++k;
   }
   size_t j = 0;
   if (n % 2 == 1) c(n - 1) = -reals[j++];
   for (; j + 1 < reals.size(); j += 2, ++k) {
-    c(2 * k) = -(reals[j] + reals[j + 1]);
-    c(2 * k + 1) = reals[j] * reals[j + 1];
+    c(2 * static_cast<Eigen::Index>(k)) = -(reals[j] + reals[j + 1]);
+    c(2 * static_cast<Eigen::Index>(k) + 1) = reals[j] * reals[j + 1];
   }
   return c;
 }

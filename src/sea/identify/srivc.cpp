@@ -30,7 +30,7 @@ Eigen::VectorXd binomial_den(int n, double lambda) {
 // Exact discretization of the state-variable filter 1/A(s) for a held input (phi, g0: ZOH) and for
 // a linearly interpolated one (g1 multiplies w_k, g2 the increment w_{k+1} - w_k: FOH).
 struct FilterMatrices {
-  std::array<double, kMaxOrder * kMaxOrder> phi{};  // row-major n x n (stride kMaxOrder)
+  std::array<double, size_t{kMaxOrder} * kMaxOrder> phi{};  // row-major n x n (stride kMaxOrder)
   std::array<double, kMaxOrder> g0{}, g1{}, g2{};
   std::array<double, kMaxOrder> a{};  // a[i]: coefficient of s^i in A
 };
@@ -85,7 +85,7 @@ Normal accumulate(const FilterMatrices& f, const Eigen::VectorXd& y, const Eigen
   const int p = N + m + 1;
   const bool iv = b_asc != nullptr;
   std::array<double, N> zy{}, zu{}, zx{}, xs{};
-  std::array<double, 2 * kMaxOrder> phi{}, zeta{};
+  std::array<double, size_t{2} * kMaxOrder> phi{}, zeta{};
   Eigen::MatrixXd lhs = Eigen::MatrixXd::Zero(p, p);
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(p);
   Eigen::VectorXd norm2 = Eigen::VectorXd::Zero(p);
@@ -101,7 +101,7 @@ Normal accumulate(const FilterMatrices& f, const Eigen::VectorXd& y, const Eigen
       for (int j = 0; j <= m; ++j) zeta[j] = phi[j];
       for (int j = 0; j < N; ++j) zeta[m + 1 + j] = -zx[N - 1 - j];
     }
-    const std::array<double, 2 * kMaxOrder>& z = iv ? zeta : phi;
+    const std::array<double, size_t{2}* kMaxOrder>& z = iv ? zeta : phi;
     for (int r = 0; r < p; ++r) {
       rhs(r) += z[r] * t;
       norm2(r) += phi[r] * phi[r];
@@ -222,7 +222,7 @@ Eigen::MatrixXd state_variable_filter(const Eigen::VectorXd& w, const Eigen::Vec
   m(n - 1, n) = 1.0;
   if (!zoh) m(n, n + 1) = 1.0 / sample_time_s;
   const Eigen::MatrixXd e = expm_balanced(m * sample_time_s, n);
-  std::array<double, kMaxOrder * kMaxOrder> phi{};
+  std::array<double, size_t{kMaxOrder} * kMaxOrder> phi{};
   std::array<double, kMaxOrder> g1{}, g2{};
   for (int r = 0; r < n; ++r) {
     for (int c = 0; c < n; ++c) phi[static_cast<size_t>(r * kMaxOrder + c)] = e(r, c);
@@ -320,8 +320,8 @@ Result<int> estimate_delay_svf(const Dataset& data, int poles, int zeros, int ma
   Eigen::MatrixXd yty = Eigen::MatrixXd::Zero(n + 1, n + 1);
   // ytu(i, j * lags + d) = sum yf_i(k) uf_j(k - d); utu(j * (m+1) + l, d) = sum uf_j(k-d)
   // uf_l(k-d).
-  Eigen::MatrixXd ytu = Eigen::MatrixXd::Zero(n + 1, (m + 1) * lags);
-  Eigen::MatrixXd utu = Eigen::MatrixXd::Zero((m + 1) * (m + 1), lags);
+  Eigen::MatrixXd ytu = Eigen::MatrixXd::Zero(n + 1, static_cast<Eigen::Index>(m + 1) * lags);
+  Eigen::MatrixXd utu = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(m + 1) * (m + 1), lags);
   std::array<double, kMaxOrder + 1> yrow{};
   auto run = [&]<int N>() {
     std::array<double, N> zz{};

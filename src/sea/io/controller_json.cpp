@@ -215,6 +215,7 @@ ControllerDocument make_controller_document(const design::Design& d, int watchdo
   ControllerDocument doc;
   auto to_pairs = [](const auto& v) {
     std::vector<ComplexPair> out;
+    out.reserve(static_cast<size_t>(v.size()));
     for (const auto& c : v) out.push_back({c.real(), c.imag()});
     return out;
   };
