@@ -88,10 +88,19 @@ std::string design_report(const design::Design& d) {
          " u^2/s, R = " + strf("%.4g", d.eso.measurement_var) + ", L = " + vec_text(d.eso.l) + ", innovation var " +
          strf("%.4g", d.eso.innovation_var) + ", max |eig| " + strf("%.6f", eso_mag) + "\n";
     if (o.glr) {
+      // Which of the two terms sets the threshold, and the false-alarm rate it implies (the same union bound).
+      const int onsets = o.glr_window - o.glr_min_onset;
+      const double h_rate = design::glr_threshold(o.glr_false_alarms_per_hour, onsets, o.sample_rate_hz);
+      const double implied = 3600.0 * o.sample_rate_hz * onsets * design::chi2_1_tail(d.glr_threshold);
       r += "            jump detector: onsets " + std::to_string(o.glr_min_onset) + ".." +
-           std::to_string(o.glr_window - 1) + " samples old, threshold h = " + strf("%.4g", d.glr_threshold) + " (" +
-           strf("%g", o.glr_false_alarms_per_hour) + " false alarms per hour, size known to " +
-           strf("%g", 100.0 * o.glr_size_precision) + " %)\n";
+           std::to_string(o.glr_window - 1) + " samples old, threshold h = " + strf("%.4g", d.glr_threshold) +
+           (d.glr_threshold > h_rate
+                ? strf(" (the size-precision floor 1/%g^2; %g false alarms per hour alone gives %.4g; implied rate "
+                       "%.2g per hour)",
+                       o.glr_size_precision, o.glr_false_alarms_per_hour, h_rate, implied)
+                : strf(" (%g false alarms per hour, union bound over onsets and samples)",
+                       o.glr_false_alarms_per_hour)) +
+           "\n";
     } else {
       r += "            jump detector: off\n";
     }
