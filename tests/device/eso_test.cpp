@@ -251,6 +251,9 @@ TEST(ControllerEso, ValidateRefusesWhatCannotRun) {
   expect([](ControllerParams& p) { p.glr_window = 1; }, ParamError::kBadDetector);
   expect([](ControllerParams& p) { p.glr_window = kMaxGlrWindow + 1; }, ParamError::kBadDetector);
   expect([](ControllerParams& p) { p.glr_threshold = 0.0f; }, ParamError::kBadDetector);
+  expect([](ControllerParams& p) { p.glr_threshold = 8.9f; }, ParamError::kBadDetector);  // fires on noise
+  expect([](ControllerParams& p) { p.glr_min_onset = 0; }, ParamError::kBadDetector);
+  expect([](ControllerParams& p) { p.glr_min_onset = p.glr_window; }, ParamError::kBadDetector);
   expect([](ControllerParams& p) { p.glr_innovation_var = -1.0f; }, ParamError::kBadDetector);
   // Without the detector its fields are not looked at; the D policy may use |dhat|.
   expect(

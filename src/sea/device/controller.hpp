@@ -43,6 +43,9 @@ inline constexpr int kMaxSections = 2;
 inline constexpr uint16_t kParamSchemaVersion = 2;
 // The jump detector's largest window M (its tables live in ControllerState, sized by this).
 inline constexpr int kMaxGlrWindow = 64;
+// The lowest detector threshold validate() accepts (a chi-square(1) level: 3 sigma in one look). Below it the
+// detector fires on noise every few samples, each time with the O(M^2) subtraction.
+inline constexpr float kMinGlrThreshold = 9.0f;
 
 enum class Switching : uint8_t { kSign = 0, kSaturation = 1, kImplicit = 2 };
 enum class DmaxPolicy : uint8_t { kFixed = 0, kDobRatio = 1 };
@@ -112,7 +115,7 @@ struct ControllerParams {
   bool glr_enabled = false;
   uint8_t glr_window = 0;           // M, 2..kMaxGlrWindow when enabled
   uint8_t glr_min_onset = 0;        // j_min: only onsets j_min..M-1 samples ago are tested (1..M-1 when enabled)
-  float glr_threshold = 0.0f;       // chi-square(1) level h, > 0
+  float glr_threshold = 0.0f;       // chi-square(1) level h, >= kMinGlrThreshold
   float glr_innovation_var = 0.0f;  // steady-state innovation variance S = c P c' + R (y^2), > 0
   // ISMC.
   bool ismc_enabled = false;
