@@ -93,7 +93,8 @@ void add_design_flags(CLI::App& app, DesignFlags& f) {
   app.add_option("--sim-config", f.sim_config_path,
                  "predict (stored prediction, --tune, --front) with this virtual SEA's sensor noise and ADC "
                  "instead of the model's noise_std (see configs/sim.json); its one_sample_delay is not applied "
-                 "(the prediction's '+1 sample delay' plant is that case)");
+                 "(the prediction's '+1 sample delay' plant is that case); a model without a noise figure is also "
+                 "designed for that sensor");
   app.add_flag("--front", f.front,
                "sweep each design family over its knob and print (and with --plot-dir plot) the front of max|e1| "
                "against HF rms u");
