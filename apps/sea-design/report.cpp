@@ -101,6 +101,12 @@ std::string design_report(const design::Design& d) {
                 : strf(" (%g false alarms per hour, union bound over onsets and samples)",
                        o.glr_false_alarms_per_hour)) +
            "\n";
+      const double min_size = design::glr_min_size(o, o.ismc, o.dmax_policy);
+      r += "            jump detector: corrects steps of |size| >= " + strf("%g", min_size) +
+           (o.glr_min_size >= 0.0 ? std::string(" (jump_detector.min_size_u)")
+                                  : std::string(o.ismc ? " (auto: the D ISMC guarantees; smaller errors are ISMC's)"
+                                                       : " (auto: no ISMC)")) +
+           "; innovations clipped at " + strf("%g", static_cast<double>(device::kGlrClipSigma)) + " sigma\n";
     } else {
       r += "            jump detector: off\n";
     }

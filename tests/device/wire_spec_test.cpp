@@ -192,6 +192,7 @@ ControllerParams distinct_params() {
   p.glr_min_onset = 7;
   p.glr_threshold = 36.5f;
   p.glr_innovation_var = 0.125f;
+  p.glr_min_size = 42.25f;
   p.ismc_enabled = true;
   p.switching = Switching::kImplicit;
   p.boundary_layer = 0.0625f;
@@ -242,6 +243,7 @@ std::map<std::string, std::vector<double>> expected_values(const ControllerParam
   m["glr_min_onset"] = {static_cast<double>(p.glr_min_onset)};
   m["glr_threshold"] = {p.glr_threshold};
   m["glr_innovation_var"] = {p.glr_innovation_var};
+  m["glr_min_size"] = {p.glr_min_size};
   m["ismc_enabled"] = {p.ismc_enabled ? 1.0 : 0.0};
   m["switching"] = {static_cast<double>(p.switching)};
   m["boundary_layer"] = {p.boundary_layer};

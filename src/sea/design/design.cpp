@@ -19,6 +19,12 @@ double auto_boundary_layer(const DesignOptions& o, device::DmaxPolicy policy, do
 
 }  // namespace
 
+double glr_min_size(const DesignOptions& o, bool ismc, device::DmaxPolicy policy) {
+  if (o.glr_min_size >= 0.0) return o.glr_min_size;
+  if (!ismc) return 0.0;
+  return policy == device::DmaxPolicy::kFixed ? o.d_max : o.d_floor;
+}
+
 const char* to_string(device::Switching s) {
   switch (s) {
     case device::Switching::kSign: return "sign";
@@ -257,6 +263,7 @@ device::ControllerParams variant_params(const Design& d, const VariantSpec& v) {
     p.glr_min_onset = static_cast<uint8_t>(o.glr_min_onset);
     p.glr_threshold = static_cast<float>(d.glr_threshold);
     p.glr_innovation_var = static_cast<float>(d.eso.innovation_var);
+    p.glr_min_size = static_cast<float>(glr_min_size(o, v.ismc, v.dmax_policy));
   }
   p.deriv_pole = static_cast<float>(d.derivative_pole);
   p.ismc_enabled = v.ismc;

@@ -47,6 +47,11 @@ struct DesignOptions {
   // standard deviation (at the threshold, std(nu) / nu = 1 / sqrt(h)); a lower level corrects earlier but by a
   // size that is off more, and the refinements that follow alternate.
   double glr_size_precision = 0.12;
+  // The smallest step size the detector corrects (u); a smaller one is left to the linear estimator and to ISMC.
+  // Negative: automatic, the D that ISMC's switching input guarantees (the fixed D, or the DOB-scaled policy's
+  // floor; 0 without ISMC). A smooth load the slow estimator lags then stays with ISMC, which covers an error up
+  // to D, instead of being followed by a staircase of corrections.
+  double glr_min_size = -1.0;
   // ISMC.
   bool ismc = true;
   device::Switching switching = device::Switching::kSign;          // the paper's
@@ -121,6 +126,9 @@ std::vector<VariantSpec> comparison_variants();
 
 device::ControllerParams variant_params(const Design& d, const VariantSpec& v);
 
+// The jump detector's smallest corrected step (DesignOptions::glr_min_size, or its automatic value for a
+// controller with or without ISMC and that D policy).
+double glr_min_size(const DesignOptions& o, bool ismc, device::DmaxPolicy policy);
 const char* to_string(device::Switching s);
 const char* to_string(device::DmaxPolicy p);
 const char* to_string(device::Estimator e);

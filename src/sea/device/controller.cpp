@@ -34,6 +34,13 @@ int order_of(const ControllerParams& p) {
   return p.order < 1 ? 1 : (p.order > kMaxOrder ? kMaxOrder : static_cast<int>(p.order));
 }
 
+// Index of the correlation of onsets j and b in ControllerState::glr_corr (symmetric: stored for j <= b).
+size_t glr_corr_index(int j, int b) {
+  const int lo = j < b ? j : b;
+  const int hi = j < b ? b : j;
+  return static_cast<size_t>(hi * (hi + 1) / 2 + lo);
+}
+
 // The state estimate from y (observer or filtered derivative). *d_hat: the ESO's disturbance estimate (else
 // untouched); *jump: whether the jump detector corrected the estimate.
 Vec estimate(const ControllerParams& p, ControllerState* st, float y, int n, float* d_hat, bool* jump) {
@@ -64,11 +71,12 @@ Vec estimate(const ControllerParams& p, ControllerState* st, float y, int n, flo
   if (p.glr_enabled && st->started) {
     // sums[j] (onset j samples ago) = sums[j-1] of the previous sample + rho_j e_k; rho_0 = 0.
     const int m = p.glr_window;
+    const float e = clampf(innovation, -st->glr_clip, st->glr_clip);
     for (int j = m - 1; j >= 1; --j) {
       const size_t jj = static_cast<size_t>(j);
-      st->glr_sums[jj] = st->glr_sums[jj - 1] + st->glr_rho[jj] * innovation;
+      st->glr_sums[jj] = st->glr_sums[jj - 1] + st->glr_rho[jj] * e;
     }
-    st->glr_sums[0] = st->glr_rho[0] * innovation;
+    st->glr_sums[0] = st->glr_rho[0] * e;
     if (st->glr_count < m) ++st->glr_count;
     float best = 0.0f;
     int best_j = -1;
@@ -80,23 +88,20 @@ Vec estimate(const ControllerParams& p, ControllerState* st, float y, int n, flo
         best_j = j;
       }
     }
-    if (best_j >= 0 && best > p.glr_threshold * p.glr_innovation_var) {
+    const float nu = best_j >= 0
+                         ? st->glr_sums[static_cast<size_t>(best_j)] * st->glr_inv_energy[static_cast<size_t>(best_j)]
+                         : 0.0f;  // ML step size
+    if (best_j >= 0 && best > p.glr_threshold * p.glr_innovation_var && std::fabs(nu) >= p.glr_min_size) {
       const size_t jj = static_cast<size_t>(best_j);
-      const float nu = st->glr_sums[jj] * st->glr_inv_energy[jj];  // ML step size
       for (int i = 0; i < n; ++i) x[static_cast<size_t>(i)] += nu * st->glr_mu[jj][static_cast<size_t>(i)];
       d += nu * st->glr_mu[jj][static_cast<size_t>(n)];
       // Take the corrected step out of the window's data: each past innovation e_t loses nu rho_{t - onset},
       // so sums[j] loses nu sum_i rho_i rho_{i + best_j - j} (the signature's correlation at that lag) and the
       // chosen hypothesis drops to 0. A residual of a misjudged size or onset is then seen with its true,
       // older onset (restarting the window instead makes a young hypothesis fit it, with a larger opposite
-      // size, and the corrections alternate and grow). O(M^2), at a detection only.
+      // size, and the corrections alternate and grow). O(M) with the correlation table.
       for (int j = 0; j < st->glr_count; ++j) {
-        const int lag = best_j - j;
-        float corr = 0.0f;
-        for (int i = lag >= 0 ? 0 : -lag; i <= j; ++i) {
-          corr += st->glr_rho[static_cast<size_t>(i)] * st->glr_rho[static_cast<size_t>(i + lag)];
-        }
-        st->glr_sums[static_cast<size_t>(j)] -= nu * corr;
+        st->glr_sums[static_cast<size_t>(j)] -= nu * st->glr_corr[glr_corr_index(j, best_j)];
       }
       ++st->glr_detections;
       st->glr_last_size = nu;
@@ -136,6 +141,15 @@ void glr_tables(const ControllerParams& p, ControllerState* st, int n) {
     for (int j = 0; j < n; ++j) g[static_cast<size_t>(j)] = next[static_cast<size_t>(j)];
     g[static_cast<size_t>(n)] = mu[static_cast<size_t>(n)];
   }
+  // corr(j, b) = sum_{a <= min(j, b)} rho_{j-a} rho_{b-a} = corr(j - 1, b - 1) + rho_j rho_b.
+  for (int b = 0; b < m; ++b) {
+    for (int j = 0; j <= b; ++j) {
+      const float prev = j > 0 ? st->glr_corr[glr_corr_index(j - 1, b - 1)] : 0.0f;
+      st->glr_corr[glr_corr_index(j, b)] =
+          prev + st->glr_rho[static_cast<size_t>(j)] * st->glr_rho[static_cast<size_t>(b)];
+    }
+  }
+  st->glr_clip = kGlrClipSigma * std::sqrt(p.glr_innovation_var);
 }
 
 ControllerOutput step_with_state(const ControllerParams& p, ControllerState* st, float r, float y, const Vec& x, int n,

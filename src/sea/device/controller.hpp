@@ -40,12 +40,18 @@ inline constexpr int kMaxOrder = 4;
 // A filter of up to 4th order: two second-order sections.
 inline constexpr int kMaxSections = 2;
 // Version of the parameter blob layout; decode() refuses any other.
-inline constexpr uint16_t kParamSchemaVersion = 2;
+inline constexpr uint16_t kParamSchemaVersion = 3;
 // The jump detector's largest window M (its tables live in ControllerState, sized by this).
 inline constexpr int kMaxGlrWindow = 64;
 // The lowest detector threshold validate() accepts (a chi-square(1) level: 3 sigma in one look). Below it the
 // detector fires on noise every few samples, each time with the O(M^2) subtraction.
 inline constexpr float kMinGlrThreshold = 9.0f;
+// The detector's data are the innovations clipped at this many innovation sigmas (sqrt(glr_innovation_var)): one
+// sample alone, a sensor glitch however large, then adds at most 5 to the root of a statistic, short of the root
+// of any threshold above 25, and a step's innovations stay below it until well after its detection.
+inline constexpr float kGlrClipSigma = 5.0f;
+// The correlation table of the signature at every pair of onsets, for the O(M) subtraction at a detection.
+inline constexpr int kGlrCorrEntries = kMaxGlrWindow * (kMaxGlrWindow + 1) / 2;
 
 enum class Switching : uint8_t { kSign = 0, kSaturation = 1, kImplicit = 2 };
 enum class DmaxPolicy : uint8_t { kFixed = 0, kDobRatio = 1 };
@@ -111,12 +117,16 @@ struct ControllerParams {
   // l_j = (sum_i rho_i e_{k-j+i})^2 / (glr_innovation_var sum_i rho_i^2), rho_i the innovation i samples after
   // a unit step in d the estimator did not see. When max_j l_j > glr_threshold, (xhat, dhat) += nu_j mu_j
   // (nu_j the step's ML size, mu_j the estimate's error j samples after a unit step) and the corrected step is
-  // taken out of the window's data (see src/sea/device/README.md). Onsets j < glr_min_onset are not tested.
+  // taken out of the window's data (see src/sea/device/README.md). Onsets j < glr_min_onset are not tested, and a
+  // step whose size |nu_j| is below glr_min_size is left to the linear estimator (and to ISMC, whose switching
+  // input covers an estimate's error up to D: sea-design sets glr_min_size to the fixed D). The innovations are
+  // clipped at kGlrClipSigma sigmas for the test.
   bool glr_enabled = false;
   uint8_t glr_window = 0;           // M, 2..kMaxGlrWindow when enabled
   uint8_t glr_min_onset = 0;        // j_min: only onsets j_min..M-1 samples ago are tested (1..M-1 when enabled)
   float glr_threshold = 0.0f;       // chi-square(1) level h, >= kMinGlrThreshold
   float glr_innovation_var = 0.0f;  // steady-state innovation variance S = c P c' + R (y^2), > 0
+  float glr_min_size = 0.0f;        // smallest |nu| corrected (input units), >= 0
   // ISMC.
   bool ismc_enabled = false;
   Switching switching = Switching::kSign;
@@ -152,7 +162,7 @@ enum class ParamError : uint8_t {
   kNotMeasurable,      // Estimator::kFullState (host simulation only) or a derivative for n != 2
   kEstimatorConflict,  // the DOB on with the ESO (both would estimate d), or the jump detector without the ESO
   kBadDetector,        // jump detector: window outside 2..kMaxGlrWindow, min onset outside 1..window-1,
-                       // threshold or variance not > 0
+                       // threshold below kMinGlrThreshold, variance not > 0 or min size < 0
 };
 
 inline constexpr uint32_t kMinSampleRateHz = 50;
@@ -180,6 +190,7 @@ constexpr void visit_fields(V& v, P& p) {
   v("glr_min_onset", p.glr_min_onset, Range{0, kMaxGlrWindow});
   v("glr_threshold", p.glr_threshold);
   v("glr_innovation_var", p.glr_innovation_var);
+  v("glr_min_size", p.glr_min_size);
   v("ismc_enabled", p.ismc_enabled);
   v("switching", p.switching);
   v("boundary_layer", p.boundary_layer);
@@ -199,7 +210,7 @@ constexpr void visit_fields(V& v, P& p) {
 // Always exactly kParamBytes long.
 inline constexpr size_t kParamHeaderBytes = 4;
 inline constexpr size_t kParamBytes = kParamHeaderBytes + wire_fixed_size<ControllerParams>();
-static_assert(kParamBytes == 287, "the blob layout changed: bump kParamSchemaVersion and the spec");
+static_assert(kParamBytes == 291, "the blob layout changed: bump kParamSchemaVersion and the spec");
 inline constexpr size_t kMaxParamBytes = 512;
 static_assert(kParamBytes <= kMaxParamBytes);
 
@@ -229,11 +240,14 @@ struct ControllerState {
   // Jump detector (kKalmanEso with glr_enabled). Tables filled by controller_reset() from a_d, b_d, c and the
   // gains: rho[i] innovation signature, inv_energy[j] = 1 / sum_{i<=j} rho_i^2 (0 where the sum is 0),
   // mu[j] the error of (x, d) after the update j samples after a unit step. sums[j] = sum_{i<=j} rho_i
-  // e_{k-j+i}, over the glr_count innovations since the last restart.
+  // e_{k-j+i} over the glr_count innovations since reset (clipped at glr_clip), corr[b (b + 1) / 2 + j] (j <= b)
+  // = sum_{a <= j} rho_{j-a} rho_{b-a}, what sums[j] loses per unit of a corrected step of onset b.
   std::array<float, kMaxGlrWindow> glr_rho{};
   std::array<float, kMaxGlrWindow> glr_inv_energy{};
   std::array<std::array<float, kMaxOrder + 1>, kMaxGlrWindow> glr_mu{};
   std::array<float, kMaxGlrWindow> glr_sums{};
+  std::array<float, kGlrCorrEntries> glr_corr{};
+  float glr_clip = 0.0f;
   uint16_t glr_count = 0;
   uint32_t glr_detections = 0;  // jumps corrected since reset
   float glr_last_size = 0.0f;   // the last correction's step size nu (input units)

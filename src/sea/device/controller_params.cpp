@@ -179,7 +179,7 @@ ParamError validate(const ControllerParams& p) {
   if (p.glr_enabled) {
     if (p.estimator != Estimator::kKalmanEso) return ParamError::kEstimatorConflict;
     if (p.glr_window < 2 || p.glr_window > kMaxGlrWindow || p.glr_min_onset < 1 || p.glr_min_onset >= p.glr_window ||
-        !(p.glr_threshold >= kMinGlrThreshold) || !(p.glr_innovation_var > 0.0f)) {
+        !(p.glr_threshold >= kMinGlrThreshold) || !(p.glr_innovation_var > 0.0f) || !(p.glr_min_size >= 0.0f)) {
       return ParamError::kBadDetector;
     }
   }

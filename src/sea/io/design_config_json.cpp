@@ -58,6 +58,15 @@ void read_estimator(JsonNode e, design::DesignOptions* o) {
   j["min_onset"].read(&o->glr_min_onset, IntRange{1, device::kMaxGlrWindow - 1});
   j["false_alarms_per_hour"].read(&o->glr_false_alarms_per_hour, Range::between(1e-12, 1e9));
   j["size_precision"].read(&o->glr_size_precision, Range::between(1e-3, 10.0));
+  JsonNode min_size = j["min_size_u"];
+  std::string word;
+  if (min_size.is_string()) {  // only "auto"
+    if (min_size.read(&word) && word != "auto")
+      min_size.fail("expected \"auto\" or a number >= 0, got " + min_size.shown());
+    o->glr_min_size = -1.0;
+  } else {
+    min_size.read(&o->glr_min_size, Range::at_least(0));
+  }
   j.done();
   e.done();
 }
