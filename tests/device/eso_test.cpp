@@ -86,6 +86,7 @@ ControllerParams eso_params(bool glr, double q = 1e4) {
   p.glr_min_onset = 10;
   // The design's rule: the false-alarm level, but at least 1 / 0.12^2 (the step's size known to 12 %).
   p.glr_threshold = std::max(threshold_for(1.0, 64 - 10), 1.0f / (0.12f * 0.12f));
+  p.glr_min_size = 0.0f;  // no ISMC here (its D is what sea-design makes it)
   return p;
 }
 
@@ -98,8 +99,9 @@ struct LoopRun {
 };
 
 // The closed loop (u = u0 - dhat, r = 0) on the model itself with d(k) at the plant input, y quantized and noisy.
+// y_extra(k) is added to the sensor reading after the ADC (a glitch).
 LoopRun run(const ControllerParams& p, const std::function<double(int)>& d, int steps, int from, bool noise,
-            uint32_t seed = 7) {
+            uint32_t seed = 7, const std::function<double(int)>& y_extra = {}) {
   std::mt19937 gen(seed);
   std::normal_distribution<double> v(0.0, kNoiseStd);
   LoopRun out;
@@ -110,6 +112,7 @@ LoopRun run(const ControllerParams& p, const std::function<double(int)>& d, int 
   for (int k = 0; k < steps; ++k) {
     double y = static_cast<double>(p.c[0]) * x[0];
     if (noise) y = kAdcStep * std::round((y + v(gen)) / kAdcStep);
+    if (y_extra) y += y_extra(k);
     const ControllerOutput o = controller_step(p, &st, 0.0f, static_cast<float>(y));
     if (o.jump) {
       ++out.detections;
@@ -197,6 +200,47 @@ TEST(ControllerEso, JumpDetectorDoesNotDegradeASmoothLoad) {
   EXPECT_LE(g.hf_u_energy, 1.10 * e.hf_u_energy);
 }
 
+TEST(ControllerEso, OneSensorGlitchIsNotTakenForALoadStep) {
+  // One reading off by 0.1 (50 sigma, 20 ADC codes) at 1.5 s: the detector's data are clipped at 5 sigma, so
+  // the glitch alone cannot reach the threshold (it used to cross it and be corrected as a step of about 140).
+  // A real step later is still found.
+  const ControllerParams p = eso_params(true, 10.0);
+  for (const uint32_t seed : {7u, 8u, 9u}) {
+    const auto glitch = [](int k) { return k == 1500 ? 0.1 : 0.0; };
+    const LoopRun quiet = run(
+        p, [](int) { return 0.0; }, 3000, 0, true, seed, glitch);
+    EXPECT_EQ(quiet.detections, 0) << seed;
+    const LoopRun step = run(
+        p, [](int k) { return k >= 2000 ? 200.0 : 0.0; }, 3000, 0, true, seed, glitch);
+    EXPECT_GE(step.first_detection, 2000) << seed;
+    EXPECT_LE(step.first_detection, 2025) << seed;
+  }
+  // Without the clip (at 5000 sigma, the threshold h S unchanged) the same glitch is corrected: the test above
+  // can fail.
+  ControllerParams unclipped = p;
+  unclipped.glr_innovation_var *= 1e6f;
+  unclipped.glr_threshold *= 1e-6f;
+  const LoopRun loud = run(
+      unclipped, [](int) { return 0.0; }, 3000, 0, true, 7, [](int k) { return k == 1500 ? 0.1 : 0.0; });
+  EXPECT_GT(loud.detections, 0);
+}
+
+TEST(ControllerEso, StepsBelowTheMinimumSizeAreLeftToTheLinearEstimator) {
+  // A load step of 30 is found at glr_min_size 0 and left alone at 60 (the design's D): the estimate then
+  // follows the linear ESO exactly.
+  ControllerParams p = eso_params(true, 10.0);
+  const auto step30 = [](int k) { return k >= 1000 ? 30.0 : 0.0; };
+  p.glr_min_size = 0.0f;
+  EXPECT_GT(run(p, step30, 2000, 1000, true).detections, 0);
+  p.glr_min_size = 60.0f;
+  const LoopRun left = run(p, step30, 2000, 1000, true);
+  const LoopRun linear = run(eso_params(false, 10.0), step30, 2000, 1000, true);
+  EXPECT_EQ(left.detections, 0);
+  EXPECT_EQ(left.d_hat.back(), linear.d_hat.back());
+  // A step of 200 is still corrected.
+  EXPECT_GT(run(p, step200, 2000, 1000, true).detections, 0);
+}
+
 TEST(ControllerEso, EnablingAtRestUnderALoadCausesNoTransient) {
   // Plant at rest with u_prev applied and a load d: y = c1 (u_prev + d) / 49.95. Reset starts dhat at d and x
   // at (y / c1, 0); with the plant held there (the applied input stays u_prev) nothing moves and nothing trips.
@@ -232,6 +276,19 @@ TEST(ControllerEso, SignatureTablesFollowAUnitStepThroughTheFilter) {
   EXPECT_FLOAT_EQ(st.glr_inv_energy[1], 1.0f / (rho1 * rho1));
   EXPECT_FLOAT_EQ(st.glr_mu[1][1], p.b_d[1] - p.observer_l[1] * rho1);
   EXPECT_FLOAT_EQ(st.glr_mu[1][2], 1.0f - p.eso_l_d * rho1);
+  // The correlation table of the O(M) subtraction: corr(j, b) = sum_{a <= min(j, b)} rho_{j-a} rho_{b-a}.
+  for (const auto& [j, b] : {std::pair{0, 0}, std::pair{5, 40}, std::pair{63, 17}, std::pair{63, 63}}) {
+    double direct = 0.0;
+    for (int a = 0; a <= std::min(j, b); ++a) {
+      direct += static_cast<double>(st.glr_rho[static_cast<size_t>(j - a)]) *
+                static_cast<double>(st.glr_rho[static_cast<size_t>(b - a)]);
+    }
+    const int lo = std::min(j, b);
+    const int hi = std::max(j, b);
+    EXPECT_NEAR(st.glr_corr[static_cast<size_t>(hi * (hi + 1) / 2 + lo)], direct, 1e-5 * std::fabs(direct) + 1e-12)
+        << j << " " << b;
+  }
+  EXPECT_FLOAT_EQ(st.glr_clip, kGlrClipSigma * std::sqrt(p.glr_innovation_var));
   // The innovation signature grows while the estimator has not caught up, and the d error shrinks.
   EXPECT_GT(st.glr_rho[20], st.glr_rho[2]);
   EXPECT_LT(std::fabs(st.glr_mu[63][2]), 0.5f * st.glr_mu[1][2]);
@@ -255,6 +312,7 @@ TEST(ControllerEso, ValidateRefusesWhatCannotRun) {
   expect([](ControllerParams& p) { p.glr_min_onset = 0; }, ParamError::kBadDetector);
   expect([](ControllerParams& p) { p.glr_min_onset = p.glr_window; }, ParamError::kBadDetector);
   expect([](ControllerParams& p) { p.glr_innovation_var = -1.0f; }, ParamError::kBadDetector);
+  expect([](ControllerParams& p) { p.glr_min_size = -1.0f; }, ParamError::kBadDetector);
   // Without the detector its fields are not looked at; the D policy may use |dhat|.
   expect(
       [](ControllerParams& p) {
@@ -278,6 +336,7 @@ TEST(ControllerEso, BlobRoundTripKeepsTheNewFields) {
   EXPECT_EQ(q.glr_window, 64);
   EXPECT_EQ(q.glr_threshold, p.glr_threshold);
   EXPECT_EQ(q.glr_innovation_var, p.glr_innovation_var);
+  EXPECT_EQ(q.glr_min_size, p.glr_min_size);
 }
 
 TEST(ControllerEso, ResetAndStepAllocateNothing) {

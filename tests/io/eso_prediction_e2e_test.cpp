@@ -22,10 +22,12 @@ struct Worst {
   double hf_rms_u = 0.0;
 };
 
-Worst worst_over_seeds(const device::ControllerParams& p, const plant::PlantConfig& plant, int seeds) {
+Worst worst_over_seeds(const device::ControllerParams& p, const plant::PlantConfig& plant, int seeds,
+                       const plant::DisturbanceConfig& load = design::Scenario{}.disturbance) {
   design::Scenario sc;
   sc.name = "paper, y measured";
   sc.full_state = false;
+  sc.disturbance = load;
   Worst w;
   for (int s = 1; s <= seeds; ++s) {
     sc.seed = static_cast<uint64_t>(s);
@@ -80,6 +82,26 @@ TEST(EsoPrediction, TheJumpAwareDesignBeatsThePapersIsmcDobOnBothAxes) {
   EXPECT_LE(eso.hf_rms_u, 11.0);
   EXPECT_LT(eso.max_e1, paper.max_e1 / 2.5);
   EXPECT_LT(eso.hf_rms_u, paper.hf_rms_u / 2.5);
+}
+
+TEST(EsoPrediction, TheJumpDetectorDoesNotDegradeASmoothLoad) {
+  // Issue 11: the detector must not make a smooth load worse than the linear estimator (the same ESO without
+  // it): sines of 100 at 1 Hz and 0.5 Hz, y measured. The slow ESO lags them, ISMC's D of 60 covers that error,
+  // and the detector leaves steps under D (glr_min_size) alone. Without the minimum size it corrected the 1 Hz
+  // sine in a staircase: max|e1| 0.09 but HF-RMS u 14 against 1.5. Not held (README): a 1 Hz sine of 200, whose
+  // lag exceeds D, gives 0.45 / 6.3 against 0.41 / 2.0; faster sines (2 Hz of 100) are worse.
+  const Fixture f = designs();
+  ASSERT_TRUE(f.eso.glr_enabled);
+  EXPECT_EQ(f.eso.glr_min_size, 60.0f);
+  device::ControllerParams linear = f.eso;
+  linear.glr_enabled = false;
+  for (const auto& [amplitude, hz] : {std::pair{100.0, 1.0}, std::pair{100.0, 0.5}}) {
+    const plant::DisturbanceConfig sine{plant::DisturbanceKind::kSine, amplitude, 1.0, 0.0, hz, 0.01};
+    const Worst g = worst_over_seeds(f.eso, f.sim, 3, sine);
+    const Worst e = worst_over_seeds(linear, f.sim, 3, sine);
+    EXPECT_LE(g.max_e1, 1.05 * e.max_e1) << amplitude << " at " << hz << " Hz";
+    EXPECT_LE(g.hf_rms_u, 1.10 * e.hf_rms_u) << amplitude << " at " << hz << " Hz";
+  }
 }
 
 TEST(EsoPrediction, StaysStableAndBoundedOnPlantsThatAreNotTheModel) {
