@@ -294,6 +294,30 @@ TEST(ControllerEso, SignatureTablesFollowAUnitStepThroughTheFilter) {
   EXPECT_LT(std::fabs(st.glr_mu[63][2]), 0.5f * st.glr_mu[1][2]);
 }
 
+TEST(ControllerEso, PreparedTablesAreTheOnesResetComputesAndServeOneReset) {
+  // The device fills the tables at RUN_START (controller_prepare) so that the enabling tick stays short; the
+  // run must be the same as with tables computed by the reset itself.
+  const ControllerParams p = eso_params(true, 10.0);
+  ControllerState a;
+  controller_reset(p, &a, 0.0f, 0.0f);
+  ControllerState b;
+  controller_prepare(p, &b);
+  EXPECT_TRUE(b.glr_prepared);
+  controller_reset(p, &b, 0.0f, 0.0f);
+  EXPECT_FALSE(b.glr_prepared);
+  EXPECT_EQ(a.glr_rho, b.glr_rho);
+  EXPECT_EQ(a.glr_corr, b.glr_corr);
+  EXPECT_EQ(a.glr_clip, b.glr_clip);
+  // A prepare for other parameters serves only the next reset: the one after it computes its own tables.
+  ControllerParams other = p;
+  other.glr_innovation_var *= 4.0f;
+  controller_prepare(other, &b);
+  controller_reset(other, &b, 0.0f, 0.0f);
+  EXPECT_EQ(b.glr_clip, 2.0f * a.glr_clip);
+  controller_reset(p, &b, 0.0f, 0.0f);
+  EXPECT_EQ(b.glr_clip, a.glr_clip);
+}
+
 TEST(ControllerEso, ValidateRefusesWhatCannotRun) {
   const auto expect = [](void (*edit)(ControllerParams&), ParamError e) {
     ControllerParams p = eso_params(true);

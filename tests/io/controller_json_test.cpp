@@ -166,14 +166,14 @@ TEST(ControllerJson, DeviceParamsHaveTheirGoldenText) {
             R"(.0,0.0,0.0],[0.0,0.0,0.0,0.0]],"b_d":[0.0,0.0010000000474974513,0.0,0.0],"boundary_layer":0.5,"c":[0)"
             R"(.6945000290870667,0.0,0.0,0.0],"d_floor":12.5,"d_max":250.0,"deriv_pole":0.25,"dmax_policy":"dob-rat)"
             R"(io","dob_enabled":true,"dob_ratio":0.15000000596046448,"eso_l_d":0.0,"estimator":"observer","feedfor)"
-            R"(ward":28.799999237060547,"glr_enabled":false,"glr_innovation_var":0.0,"glr_min_onset":0,"glr_min_size":0.0,"glr_thresho)"
-            R"(ld":0.0,"glr_window":0,"ismc_enabled":true,"k":[29.950000762939453,12.569999694824219,0.0,0.0],"obse)"
-            R"(rver_l":[0.05000000074505806,2.0,0.0,0.0],"order":2,"q_over_pn":{"n_sections":2,"sections_b0_b1_b2_a)"
-            R"(1_a2":[[0.10000000149011612,-0.1899999976158142,0.09030000120401382,-1.9500000476837158,0.9505000114)"
-            R"(440918],[1.0,0.25,-0.125,0.5,0.0625]]},"q_u":{"n_sections":1,"sections_b0_b1_b2_a1_a2":[[0.0,0.00050)"
-            R"(00000237487257,0.0,-1.9500000476837158,0.9505000114440918],[1.0,0.0,0.0,0.0,0.0]]},"s_weight":[0.0,1)"
-            R"(.0,0.0,0.0],"sample_rate_hz":1000,"schema_version":3,"switching":"saturation","u_max":1000.0,"y_max")"
-            R"(:10.0})");
+            R"(ward":28.799999237060547,"glr_enabled":false,"glr_innovation_var":0.0,"glr_min_onset":0,"glr_min_siz)"
+            R"(e":0.0,"glr_threshold":0.0,"glr_window":0,"ismc_enabled":true,"k":[29.950000762939453,12.56999969482)"
+            R"(4219,0.0,0.0],"observer_l":[0.05000000074505806,2.0,0.0,0.0],"order":2,"q_over_pn":{"n_sections":2,")"
+            R"(sections_b0_b1_b2_a1_a2":[[0.10000000149011612,-0.1899999976158142,0.09030000120401382,-1.9500000476)"
+            R"(837158,0.9505000114440918],[1.0,0.25,-0.125,0.5,0.0625]]},"q_u":{"n_sections":1,"sections_b0_b1_b2_a)"
+            R"(1_a2":[[0.0,0.0005000000237487257,0.0,-1.9500000476837158,0.9505000114440918],[1.0,0.0,0.0,0.0,0.0]])"
+            R"(},"s_weight":[0.0,1.0,0.0,0.0],"sample_rate_hz":1000,"schema_version":3,"switching":"saturation","u_)"
+            R"(max":1000.0,"y_max":10.0})");
   auto back = parse_controller(text, "golden.json");
   ASSERT_TRUE(back) << back.error().message;
   EXPECT_EQ(blob(back->params), blob(doc.params));

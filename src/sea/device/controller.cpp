@@ -141,12 +141,17 @@ void glr_tables(const ControllerParams& p, ControllerState* st, int n) {
     for (int j = 0; j < n; ++j) g[static_cast<size_t>(j)] = next[static_cast<size_t>(j)];
     g[static_cast<size_t>(n)] = mu[static_cast<size_t>(n)];
   }
-  // corr(j, b) = sum_{a <= min(j, b)} rho_{j-a} rho_{b-a} = corr(j - 1, b - 1) + rho_j rho_b.
-  for (int b = 0; b < m; ++b) {
-    for (int j = 0; j <= b; ++j) {
-      const float prev = j > 0 ? st->glr_corr[glr_corr_index(j - 1, b - 1)] : 0.0f;
-      st->glr_corr[glr_corr_index(j, b)] =
-          prev + st->glr_rho[static_cast<size_t>(j)] * st->glr_rho[static_cast<size_t>(b)];
+  // corr(j, j + lag) = sum_{i <= j} rho_i rho_{i + lag}: a running sum along each diagonal (the index of
+  // (j + 1, b + 1) is that of (j, b) plus b + 2). About 2 M^2 / 2 flops, once per enable.
+  for (int lag = 0; lag < m; ++lag) {
+    float acc = 0.0f;
+    int b = lag;
+    size_t idx = glr_corr_index(0, lag);
+    for (int j = 0; j + lag < m; ++j) {
+      acc += st->glr_rho[static_cast<size_t>(j)] * st->glr_rho[static_cast<size_t>(b)];
+      st->glr_corr[idx] = acc;
+      idx += static_cast<size_t>(b) + 2;
+      ++b;
     }
   }
   st->glr_clip = kGlrClipSigma * std::sqrt(p.glr_innovation_var);
@@ -207,9 +212,15 @@ ControllerOutput step_with_state(const ControllerParams& p, ControllerState* st,
 
 }  // namespace
 
+void controller_prepare(const ControllerParams& p, ControllerState* st) {
+  if (p.estimator != Estimator::kKalmanEso || !p.glr_enabled) return;
+  glr_tables(p, st, order_of(p));
+  st->glr_prepared = true;
+}
+
 void controller_reset(const ControllerParams& p, ControllerState* st, float y, float u_prev) {
   const int n = order_of(p);
-  *st = ControllerState{};
+  static_cast<ControllerRunState&>(*st) = ControllerRunState{};
   // At rest in the companion (paper) form only x1 is nonzero: y = c[0] x1.
   st->x[0] = p.c[0] != 0.0f ? y / p.c[0] : 0.0f;
   st->u = u_prev;
@@ -229,9 +240,10 @@ void controller_reset(const ControllerParams& p, ControllerState* st, float y, f
     float rest = st->x[rr];
     for (int j = 0; j < n; ++j) rest -= p.a_d[rr][static_cast<size_t>(j)] * st->x[static_cast<size_t>(j)];
     st->d_e = p.b_d[rr] != 0.0f ? rest / p.b_d[rr] - u_prev : 0.0f;
-    if (p.glr_enabled) glr_tables(p, st, n);
+    if (p.glr_enabled && !st->glr_prepared) glr_tables(p, st, n);
   }
   st->started = false;
+  st->glr_prepared = false;  // the next reset computes the tables again unless prepared again
 }
 
 ControllerOutput controller_step(const ControllerParams& p, ControllerState* st, float r, float y) {

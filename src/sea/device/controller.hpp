@@ -227,7 +227,8 @@ struct SosState {
   std::array<std::array<float, 2>, kMaxSections> z{};
 };
 
-struct ControllerState {
+// What controller_reset() starts afresh at every enable.
+struct ControllerRunState {
   std::array<float, kMaxOrder> x{};  // state estimate X_k (after the step)
   std::array<float, kMaxOrder> s{};  // sliding variable S_k
   float u0 = 0.0f;                   // nominal input of the last step
@@ -237,22 +238,28 @@ struct ControllerState {
   float deriv = 0.0f;                // filtered derivative memory
   SosState q_u{};
   SosState q_over_pn{};
-  // Jump detector (kKalmanEso with glr_enabled). Tables filled by controller_reset() from a_d, b_d, c and the
-  // gains: rho[i] innovation signature, inv_energy[j] = 1 / sum_{i<=j} rho_i^2 (0 where the sum is 0),
-  // mu[j] the error of (x, d) after the update j samples after a unit step. sums[j] = sum_{i<=j} rho_i
-  // e_{k-j+i} over the glr_count innovations since reset (clipped at glr_clip), corr[b (b + 1) / 2 + j] (j <= b)
-  // = sum_{a <= j} rho_{j-a} rho_{b-a}, what sums[j] loses per unit of a corrected step of onset b.
-  std::array<float, kMaxGlrWindow> glr_rho{};
-  std::array<float, kMaxGlrWindow> glr_inv_energy{};
-  std::array<std::array<float, kMaxOrder + 1>, kMaxGlrWindow> glr_mu{};
+  // Jump detector: sums[j] = sum_{i<=j} rho_i e_{k-j+i} over the glr_count innovations since reset (clipped at
+  // glr_clip).
   std::array<float, kMaxGlrWindow> glr_sums{};
-  std::array<float, kGlrCorrEntries> glr_corr{};
-  float glr_clip = 0.0f;
   uint16_t glr_count = 0;
   uint32_t glr_detections = 0;  // jumps corrected since reset
   float glr_last_size = 0.0f;   // the last correction's step size nu (input units)
   uint16_t glr_last_onset = 0;  // and its onset, samples before the detection
   bool started = false;         // false until the first step after reset (Z(0) = X(0))
+};
+
+// The jump detector's tables (kKalmanEso with glr_enabled), functions of the parameters alone, filled by
+// controller_prepare() or else by controller_reset() from a_d, b_d, c and the gains: rho[i] innovation
+// signature, inv_energy[j] = 1 / sum_{i<=j} rho_i^2 (0 where the sum is 0), mu[j] the error of (x, d) after the
+// update j samples after a unit step, corr[b (b + 1) / 2 + j] (j <= b) = sum_{a <= j} rho_{j-a} rho_{b-a}, what
+// sums[j] loses per unit of a corrected step of onset b, and clip = kGlrClipSigma sqrt(glr_innovation_var).
+struct ControllerState : ControllerRunState {
+  std::array<float, kMaxGlrWindow> glr_rho{};
+  std::array<float, kMaxGlrWindow> glr_inv_energy{};
+  std::array<std::array<float, kMaxOrder + 1>, kMaxGlrWindow> glr_mu{};
+  std::array<float, kGlrCorrEntries> glr_corr{};
+  float glr_clip = 0.0f;
+  bool glr_prepared = false;  // controller_prepare() filled them for the next reset
 };
 
 struct ControllerOutput {
@@ -266,8 +273,12 @@ struct ControllerOutput {
 };
 
 // Enable: the plant is assumed at rest at output y with u_prev applied; filters, estimate and S start there
-// (the ESO's dhat = the input that holds y at rest minus u_prev). Fills the jump detector's tables: O(M n^2).
+// (the ESO's dhat = the input that holds y at rest minus u_prev). Fills the jump detector's tables (O(M^2), about
+// 12 000 instructions on the Cortex-M4 for M = 64) unless controller_prepare() did since the last reset.
 void controller_reset(const ControllerParams& p, ControllerState* st, float y, float u_prev);
+// Fills the jump detector's tables for p ahead of the next controller_reset() (the device does it when a run is
+// started, outside the sample tick, so the enabling tick stays short). Nothing to do without the detector.
+void controller_prepare(const ControllerParams& p, ControllerState* st);
 ControllerOutput controller_step(const ControllerParams& p, ControllerState* st, float r, float y);
 // Host simulation of the paper's case: the whole state x (n entries) is measured; everything else identical.
 ControllerOutput controller_step_full_state(const ControllerParams& p, ControllerState* st, float r, float y,

@@ -334,6 +334,8 @@ void Device::handle_run_start(const Frame& f) {
   reference_ = m.reference;
   decimate_ = m.decimate;
   sample_count_ = reference_sample_count(m.reference, rate_hz);
+  // The jump detector's tables now, while idle: the run's first tick (controller_reset) stays short.
+  controller_prepare(params_, &controller_);
   begin_activity(State::kRunning);
   ack(f, param_hash_);
 }
