@@ -186,9 +186,9 @@ constexpr int kFrontPoints = 16;
 constexpr double kFrontEsoMin = 0.1;
 constexpr double kFrontEsoMax = 1e5;
 
-// --front: every family over its knob on the nominal plant and the stored scenario; the table, and the plot
-// with --plot-dir.
-void front(const ModelInput& m, const design::Design& d, const design::PlantCase& nominal,
+// --front: every family over its knob on the stored scenario, the axes on the nominal plant (the Kalman ESO
+// points also judged on every prediction plant, front.hpp); the table, and the plot with --plot-dir.
+void front(const ModelInput& m, const design::Design& d, const std::vector<design::PlantCase>& plants,
            const design::Scenario& stored, const std::string& plot_dir) {
   const auto t0 = std::chrono::steady_clock::now();
   const design::DesignOptions& base = d.options;
@@ -200,20 +200,21 @@ void front(const ModelInput& m, const design::Design& d, const design::PlantCase
       design::implicit_family(base, implicit_floor ? base.d_floor : kImplicitFamilyFloor, qs),
       design::eso_family(base, true, design::log_spaced(kFrontEsoMin, kFrontEsoMax, kFrontPoints)),
       design::eso_family(base, false, design::log_spaced(kFrontEsoMin, kFrontEsoMax, kFrontPoints))};
-  const design::Front f = design::compute_front(m.g, families, nominal.config, stored);
+  const design::Front f = design::compute_front(m.g, families, plants, stored);
   design::FrontPoint paper;
   const auto& pf = f.families.front();
   const double paper_q_hz = design::DesignOptions{}.q_cutoff_hz;
   if (auto pd = design::design_controller(m.g, pf.apply(pf.base, paper_q_hz))) {
-    paper = design::evaluate_design(*pd, nominal.config, stored);
+    paper = design::evaluate_design(*pd, plants, stored);
   } else {
     paper.error = pd.error().message;
   }
   paper.value = paper_q_hz;
-  const design::FrontPoint selected = design::evaluate_design(d, nominal.config, stored);
+  const design::FrontPoint selected = design::evaluate_design(d, plants, stored);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::cout << "\nFront (" << design_app::scenario_title(stored) << "; " << nominal.name << " plant; "
-            << f.points.size() + 2 << " designs in " << sea::strf("%.2f", secs) << " s):\n"
+  std::cout << "\nFront (" << design_app::scenario_title(stored) << "; " << plants.front().name
+            << " plant, ESO points on all " << plants.size() << " prediction plants; " << f.points.size() + 2
+            << " designs in " << sea::strf("%.2f", secs) << " s):\n"
             << design_app::front_table_text(f, paper, selected);
   if (plot_dir.empty()) return;
   const auto pr = design_app::write_front_plot(plot_dir, f, paper, selected, design_app::scenario_title(stored));
@@ -284,12 +285,12 @@ int run(const design_app::DesignFlags& flags) {
               << design_app::scenario_title(stored) << "; 1-|dQ|pk: robust-stability margin of Q on that plant):\n"
               << design_app::plant_margins_text(design::plant_margins(*d, plants, stored));
   }
-  if (flags.front && !plants.empty()) front(*model, *d, plants.front(), stored, flags.plot_dir);
+  if (flags.front && !plants.empty()) front(*model, *d, plants, stored, flags.plot_dir);
   for (const auto& w : d->warnings) kTool.warn(w);
 
   if (!flags.plot_dir.empty() && !plants.empty()) {
     std::vector<std::pair<std::string, design::Trace>> plot_traces;
-    for (const auto& v : design::comparison_variants()) {
+    for (const auto& v : design::comparison_variants(*d)) {
       plot_traces.emplace_back(
           v.name, design::simulate_loop(design::variant_params(*d, v), plants[0].config, cfg.scenarios.front()));
     }

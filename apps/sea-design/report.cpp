@@ -108,6 +108,10 @@ std::string design_report(const design::Design& d) {
     r += "Estimator:  filtered derivative, pole z = " + strf("%.6g", d.derivative_pole) + " (" +
          strf("%g", o.derivative_cutoff_hz) + " Hz)\n";
   }
+  if (!d.eso_designed) {
+    r += "            the table's Kalman ESO rows are left out: the ESO does not design for this plant (" +
+         d.eso_error + ")\n";
+  }
   r += "ISMC:       " + std::string(o.ismc ? "on" : "off") + "; S = X - Z, Z' = A X + B u0, Z(0) = X(0); law " +
        design::to_string(o.switching);
   if (o.switching == device::Switching::kSaturation) r += ", boundary layer " + strf("%.4g", d.boundary_layer);
@@ -169,7 +173,7 @@ namespace {
 
 std::string point_state(const design::FrontPoint& p) {
   if (!p.designed) return "no design: " + p.error;
-  if (!p.robust_ok) return "x not robust";
+  if (!p.robust_ok) return p.robust_broken.empty() ? "x not robust" : "x not robust (" + p.robust_broken + ")";
   if (!p.bounded) return "x unbounded";
   if (p.metrics.saturation_time_s > 0.0) return "x saturates";
   if (p.overall_front) return "** front";
@@ -179,8 +183,10 @@ std::string point_state(const design::FrontPoint& p) {
 std::string point_row(const std::string& family, const std::string& knob, const design::FrontPoint& p) {
   if (!p.designed) return strf("  %-24s %16s  %s\n", family.c_str(), knob.c_str(), point_state(p).c_str());
   const auto& m = p.metrics;
-  return strf("  %-24s %16s %9.4g %9.4g %10.4g %9.3f  %s\n", family.c_str(), knob.c_str(), m.max_abs_e, m.hf_rms_u,
-              m.tv_u_per_s, p.peak_delta_q, point_state(p).c_str());
+  // The robustness figure: peak |Delta Q| with the DOB, else (the ESO) the worst plant's max|e1| over the nominal's.
+  const std::string robust = p.dob ? strf("%.3f", p.peak_delta_q) : p.spread > 0.0 ? strf("%.3gx", p.spread) : "-";
+  return strf("  %-24s %16s %9.4g %9.4g %10.4g %9s  %s\n", family.c_str(), knob.c_str(), m.max_abs_e, m.hf_rms_u,
+              m.tv_u_per_s, robust.c_str(), point_state(p).c_str());
 }
 
 }  // namespace
@@ -190,7 +196,7 @@ std::string paper_design_label(const design::FrontPoint& paper) { return strf("p
 std::string front_table_text(const design::Front& front, const design::FrontPoint& paper,
                              const design::FrontPoint& selected) {
   std::string r = strf("  %-24s %16s %9s %9s %10s %9s  %s\n", "family", "knob", "max|e1|", "HF rms u", "TV u /s",
-                       "peak|dQ|", "front (** overall, * family; x infeasible)");
+                       "robust", "front (** overall, * family; x infeasible)");
   for (const auto& p : front.points) {
     const auto& fam = front.families[p.family];
     r += point_row(fam.name, strf("%.3g", p.value) + " " + fam.knob.substr(fam.knob.rfind(' ') + 1), p);

@@ -34,6 +34,50 @@ TEST(Design, EveryComparisonVariantValidatesOnTheDevice) {
   }
 }
 
+// G = (s + 1e-11) / (s^2 + 3 s + 2): a zero within 1e-11 rad/s of s = 0 (exactly at 0 the nominal design refuses
+// the plant: no DC gain from r to y). An input disturbance is then all but invisible in y and the Kalman ESO's
+// DARE does not converge.
+lti::TransferFunction zero_near_origin_plant() {
+  lti::TransferFunction g;
+  g.num = Eigen::Vector2d(1.0, 1e-11);
+  g.den = Eigen::Vector3d(1.0, 3.0, 2.0);
+  return g;
+}
+
+TEST(Design, AnEsoThatDoesNotDesignOnlyLeavesOutTheTablesEsoRowsWhenTheDobIsSelected) {
+  DesignOptions o;  // the paper's ISMC + DOB
+  o.noise_std = 0.002;
+  auto d = design_controller(zero_near_origin_plant(), o);
+  ASSERT_TRUE(d) << d.error().message;
+  EXPECT_FALSE(d->eso_designed);
+  EXPECT_EQ(d->eso_error.rfind("dare: ", 0), 0u) << d->eso_error;
+  EXPECT_EQ(device::validate(d->params), device::ParamError::kOk);
+  const auto rows = comparison_variants(*d);
+  EXPECT_EQ(rows.size(), comparison_variants().size() - 3);  // ESO, ESO+GLR, ESO+GLR+ISMC implicit
+  for (const auto& v : rows) {
+    EXPECT_FALSE(v.eso) << v.name;
+    EXPECT_EQ(device::validate(variant_params(*d, v)), device::ParamError::kOk) << v.name;
+  }
+  // A plant whose ESO designs keeps every row.
+  auto paper = design_controller(testing::paper_plant(), o);
+  ASSERT_TRUE(paper) << paper.error().message;
+  EXPECT_TRUE(paper->eso_designed);
+  EXPECT_EQ(comparison_variants(*paper).size(), comparison_variants().size());
+}
+
+TEST(Design, AnEsoThatDoesNotDesignIsAnErrorWhenItIsTheSelectedEstimator) {
+  DesignOptions o;
+  o.noise_std = 0.002;
+  o.estimator = device::Estimator::kKalmanEso;
+  o.dob = false;
+  auto d = design_controller(zero_near_origin_plant(), o);
+  ASSERT_FALSE(d);
+  EXPECT_EQ(d.error().code, ErrorCode::kInvalidModel);
+  EXPECT_EQ(d.error().message.rfind("estimator.kind: kalman-eso does not design for this plant: dare: ", 0), 0u)
+      << d.error().message;
+  EXPECT_EQ(d.error().message.find('\n'), std::string::npos);
+}
+
 TEST(Design, RefusesACutoffAtATenthOfTheRateWithoutForce) {
   DesignOptions o;
   o.q_cutoff_hz = 100.0;

@@ -1,5 +1,6 @@
 // The trade-off front: the non-dominated sets, the families' shapes on the paper's plant under sensor noise
-// (y measured), the paper's design dominated by the implicit family, and points that do not design.
+// (y measured), the paper's design dominated by the implicit family, an ESO point held to its robustness on the
+// plants that are not the model, and points that do not design.
 #include "sea/design/front.hpp"
 
 #include <gtest/gtest.h>
@@ -64,7 +65,7 @@ TEST(Front, TheFamiliesTradeRejectionAgainstNoiseAndTheImplicitLawDominatesThePa
   DesignOptions base;
   base.noise_std = 0.002;
   const auto qs = log_spaced(1.0, 20.0, 6);
-  const auto plant = *plant_from_model(g);
+  const std::vector<PlantCase> plant{{"nominal", *plant_from_model(g)}};
   const Scenario sc = noisy_y_scenario();
   const Front f = compute_front(g, {paper_family(base, qs), implicit_family(base, 60.0, qs)}, plant, sc);
   ASSERT_EQ(f.points.size(), 12u);
@@ -111,7 +112,7 @@ TEST(Front, TheJumpDetectorMovesTheEsoFrontBelowTheLinearOnesAndTheDobFamiliesKe
   base.ismc = true;
   base.dmax_policy = device::DmaxPolicy::kFixed;
   base.d_max = 70.0;
-  const auto plant = *plant_from_model(g);
+  const std::vector<PlantCase> plant{{"nominal", *plant_from_model(g)}};
   const Scenario sc = noisy_y_scenario();
   const auto qs = log_spaced(1.0, 20.0, 3);
   const auto intensities = log_spaced(1.0, 1000.0, 4);
@@ -143,9 +144,61 @@ TEST(Front, TheJumpDetectorMovesTheEsoFrontBelowTheLinearOnesAndTheDobFamiliesKe
   }
 }
 
+TEST(Front, AnEsoPointThatBreaksItsRobustnessOnAPlantThatIsNotTheModelIsNotOnTheFront) {
+  // The linear ESO with the paper's fixed D of 250 on the virtual SEA's sensor: at 1e5 u^2/s the unmodelled 35 Hz
+  // mode triples its max |e1| (against the nominal's), at 1e6 it saturates there; 100 u^2/s keeps every plant
+  // within 1.1x. On the nominal plant alone all three are feasible, and the fast two are on the front.
+  DesignOptions base;
+  base.estimator = device::Estimator::kKalmanEso;
+  base.dob = false;
+  base.ismc = true;
+  base.dmax_policy = device::DmaxPolicy::kFixed;
+  base.d_max = 250.0;
+  base.noise_std = 0.002;
+  base.adc_step = 20.0 / 4096.0;
+  base.sigmas = {{"b0", 0.005}, {"a1", 0.1}, {"a0", 0.3}};
+  base.u_max = 800.0;
+  base.y_max = 9.0;
+  Scenario sc = noisy_y_scenario();
+  sc.adc_bits = 12;
+  sc.adc_range = 20.0;
+  const auto g = testing::paper_plant();
+  auto start = design_controller(g, base);
+  ASSERT_TRUE(start) << start.error().message;
+  const std::vector<PlantCase> plants = prediction_plants(*start);
+  ASSERT_GE(plants.size(), 7u);
+  const FrontFamily linear = eso_family(base, false, {100.0, 1e5, 1e6});
+  ASSERT_DOUBLE_EQ(linear.base.d_max, 250.0);
+
+  const Front nominal_only = compute_front(g, {linear}, {plants.front()}, sc);
+  ASSERT_EQ(nominal_only.points.size(), 3u);
+  for (const auto& p : nominal_only.points) EXPECT_TRUE(p.feasible) << p.value;
+  EXPECT_TRUE(nominal_only.points[1].overall_front);
+  EXPECT_TRUE(nominal_only.points[2].overall_front);
+
+  const Front f = compute_front(g, {linear}, plants, sc);
+  ASSERT_EQ(f.points.size(), 3u);
+  EXPECT_TRUE(f.points[0].feasible) << f.points[0].robust_broken;
+  EXPECT_TRUE(f.points[0].overall_front);
+  EXPECT_LT(f.points[0].spread, 1.2);
+  for (size_t k : {1u, 2u}) {
+    const FrontPoint& p = f.points[k];
+    EXPECT_TRUE(p.bounded) << p.value;  // on the nominal plant: the same axes as before
+    EXPECT_DOUBLE_EQ(p.metrics.max_abs_e, nominal_only.points[k].metrics.max_abs_e);
+    EXPECT_FALSE(p.robust_ok) << p.value;
+    EXPECT_FALSE(p.feasible) << p.value;
+    EXPECT_FALSE(p.overall_front) << p.value;
+    EXPECT_FALSE(p.family_front) << p.value;
+    EXPECT_GT(p.spread, 2.0) << p.value;
+    EXPECT_EQ(p.robust_broken.rfind("mode 35 Hz z 0.2: ", 0), 0u) << p.robust_broken;
+  }
+  EXPECT_NE(f.points[1].robust_broken.find("max|e1| "), std::string::npos) << f.points[1].robust_broken;
+  EXPECT_NE(f.points[2].robust_broken.find("saturates"), std::string::npos) << f.points[2].robust_broken;
+}
+
 TEST(Front, AValueThatDoesNotDesignIsAnInfeasiblePointWithTheReason) {
   const auto g = testing::paper_plant();
-  const auto plant = *plant_from_model(g);
+  const std::vector<PlantCase> plant{{"nominal", *plant_from_model(g)}};
   const Front f = compute_front(g, {paper_family(DesignOptions{}, {5.0, 150.0})}, plant, noisy_y_scenario());
   ASSERT_EQ(f.points.size(), 2u);
   EXPECT_TRUE(f.points[0].overall_front);

@@ -118,9 +118,9 @@ TEST(TuneEso, TheResultIsNotDominatedByTheEsoFrontAtItsD) {
   auto r = tune_design(testing::paper_plant(), o, plants, y_scenario(), t);
   ASSERT_TRUE(r) << r.error().message;
   const Front f = compute_front(testing::paper_plant(), {eso_family(r->design.options, true, log_spaced(0.1, 1e4, 16))},
-                                plants[0].config, y_scenario());
+                                plants, y_scenario());
   ASSERT_EQ(f.families.front().base.d_max, r->d);  // the family sweeps the intensity at the tuned D
-  const FrontPoint p = evaluate_design(r->design, plants[0].config, y_scenario());
+  const FrontPoint p = evaluate_design(r->design, plants, y_scenario());
   ASSERT_TRUE(p.feasible);
   EXPECT_FALSE(dominated_by_front(f, p.metrics, 1e-3))  // sea-design's tolerance
       << "tuned: intensity " << r->intensity << ", D " << r->d << ": max|e1| " << p.metrics.max_abs_e << ", HF rms u "

@@ -1,6 +1,7 @@
 #include "sea/design/design.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 
 #include "sea/design/observer.hpp"
@@ -136,8 +137,17 @@ Result<Design> design_controller(const lti::TransferFunction& g, const DesignOpt
       r = 1e-8;
     }
     auto eso = kalman_eso(d.plant_d, r, o.eso_intensity);
-    if (!eso) return std::unexpected(eso.error());
-    d.eso = *eso;
+    if (eso) {
+      d.eso = *eso;
+      d.eso_designed = true;
+    } else if (eso_selected) {
+      return fail(eso.error().code,
+                  "estimator.kind: kalman-eso does not design for this plant: " + eso.error().message);
+    } else {
+      // Only the comparison table's ESO rows need it (e.g. a zero within ~1e-11 rad/s of s = 0: the input
+      // disturbance is all but undetectable from y and the DARE does not converge): leave them out.
+      d.eso_error = eso.error().message;
+    }
     d.glr_threshold =
         std::max(glr_threshold(o.glr_false_alarms_per_hour, o.glr_window - o.glr_min_onset, o.sample_rate_hz),
                  1.0 / (o.glr_size_precision * o.glr_size_precision));
@@ -202,7 +212,7 @@ Result<Design> design_controller(const lti::TransferFunction& g, const DesignOpt
     return fail(ErrorCode::kUnstableDesign,
                 strf("design: the device refuses the parameters: %s", device::to_string(pe)));
   }
-  if (d.eso_assumed_noise) {
+  if (d.eso_assumed_noise && d.eso_designed) {
     d.warnings.push_back("no sensor noise given: the Kalman ESO rows assume noise_std = 1e-4");
   }
   if (o.ismc && o.dmax_policy == device::DmaxPolicy::kDobRatio && o.d_floor == 0.0) {
@@ -230,7 +240,14 @@ std::vector<VariantSpec> comparison_variants() {
   };
 }
 
+std::vector<VariantSpec> comparison_variants(const Design& d) {
+  std::vector<VariantSpec> all = comparison_variants();
+  if (!d.eso_designed) std::erase_if(all, [](const VariantSpec& v) { return v.eso; });
+  return all;
+}
+
 device::ControllerParams variant_params(const Design& d, const VariantSpec& v) {
+  assert(!v.eso || d.eso_designed);  // comparison_variants(d) leaves the ESO rows out otherwise
   const DesignOptions& o = d.options;
   const int n = d.nominal.plant.order();
   device::ControllerParams p;

@@ -87,7 +87,11 @@ struct Design {
   double derivative_pole = 0.0;
   KalmanEso eso;                   // the ESO's gains (designed whenever the noise is known; see eso_assumed_noise)
   bool eso_assumed_noise = false;  // no noise_std / adc_step: the ESO rows assume noise_std = 1e-4
-  double glr_threshold = 0.0;      // chi-square(1) level
+  // Whether kalman_eso() solved its DARE: always when the ESO is selected (else the design fails); otherwise
+  // eso_error says why not and comparison_variants(d) leaves the ESO rows out.
+  bool eso_designed = false;
+  std::string eso_error;
+  double glr_threshold = 0.0;  // chi-square(1) level
   int q_order = 0;
   lti::TransferFunction q;  // continuous Q(s)
   QMargins q_margins;
@@ -98,7 +102,9 @@ struct Design {
   std::vector<std::string> warnings;
 };
 
-// Errors: those of design_nominal, observer_gain, discretize_dob, auto_q_cutoff; kInvalidOption (rate,
+// Errors: those of design_nominal, observer_gain, discretize_dob, auto_q_cutoff, and kalman_eso's when the ESO is
+// the selected estimator (message "estimator.kind: kalman-eso does not design for this plant: ..."; when it is
+// not, its failure only leaves the ESO rows out, see Design::eso_designed); kInvalidOption (rate,
 // negative D_max / ratio / floor / boundary layer, cutoff >= rate / 10 without force); kUnstableDesign (discrete
 // loop not stable, device::validate refuses the parameters: message names the ParamError).
 Result<Design> design_controller(const lti::TransferFunction& g, const DesignOptions& options);
@@ -118,6 +124,8 @@ struct VariantSpec {
 // State feedback, ISMC (fixed D) sign / saturation / implicit, DOB alone, ISMC+DOB (ratio policy) per law,
 // then the Kalman ESO alone, ESO + jump detector, and ESO + jump detector + ISMC implicit (D from |dhat|).
 std::vector<VariantSpec> comparison_variants();
+// The same without the ESO rows when the design has no ESO (Design::eso_designed false).
+std::vector<VariantSpec> comparison_variants(const Design& d);
 
 device::ControllerParams variant_params(const Design& d, const VariantSpec& v);
 

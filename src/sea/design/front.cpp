@@ -1,6 +1,7 @@
 #include "sea/design/front.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 
 namespace sea::design {
@@ -68,15 +69,33 @@ FrontFamily eso_family(const DesignOptions& base, bool jump_detector, std::vecto
           with_intensity, std::move(intensities)};
 }
 
-FrontPoint evaluate_design(const Design& d, const plant::PlantConfig& plant, const Scenario& scenario) {
+FrontPoint evaluate_design(const Design& d, const std::vector<PlantCase>& plants, const Scenario& scenario,
+                           double spread) {
+  assert(!plants.empty());
   FrontPoint p;
   p.designed = true;
-  // Robust stability of the DOB loop is a constraint only where a DOB is in the loop.
-  p.robust_ok = !d.options.dob || d.q_margins.robust_ok;
-  p.peak_delta_q = d.options.dob ? d.q_margins.peak_delta_q : 0.0;
-  const Trace tr = simulate_loop(d.params, plant, scenario);
-  p.metrics = trace_metrics(tr);
-  p.bounded = trace_bounded(tr, d.options.y_max);
+  p.dob = d.options.dob;
+  if (d.options.estimator == device::Estimator::kKalmanEso) {
+    // The nominal plant's row gives the axes and the bounded / saturation verdicts; the others the robustness.
+    const RobustnessCheck c = robustness_on_plants(d, plants, scenario, spread);
+    p.metrics = c.plants.front().metrics;
+    p.bounded = c.plants.front().bounded;
+    p.robust_ok = true;
+    p.spread = 1.0;
+    for (size_t i = 1; i < c.plants.size(); ++i) {
+      p.spread = std::max(p.spread, c.plants[i].metrics.max_abs_e / p.metrics.max_abs_e);
+      if (c.plants[i].ok || !p.robust_ok) continue;
+      p.robust_ok = false;
+      p.robust_broken = plants[i].name + ": " + c.plants[i].broken;
+    }
+  } else {
+    // Robust stability of the DOB loop is a constraint only where a DOB is in the loop.
+    p.robust_ok = !d.options.dob || d.q_margins.robust_ok;
+    p.peak_delta_q = d.options.dob ? d.q_margins.peak_delta_q : 0.0;
+    const Trace tr = simulate_loop(d.params, plants.front().config, scenario);
+    p.metrics = trace_metrics(tr);
+    p.bounded = trace_bounded(tr, d.options.y_max);
+  }
   p.feasible = p.robust_ok && p.bounded && p.metrics.saturation_time_s == 0.0;
   return p;
 }
@@ -95,8 +114,8 @@ void mark_non_dominated(Front& front) {
   }
 }
 
-Front compute_front(const lti::TransferFunction& g, std::vector<FrontFamily> families, const plant::PlantConfig& plant,
-                    const Scenario& scenario) {
+Front compute_front(const lti::TransferFunction& g, std::vector<FrontFamily> families,
+                    const std::vector<PlantCase>& plants, const Scenario& scenario, double spread) {
   Front front;
   front.families = std::move(families);
   for (size_t f = 0; f < front.families.size(); ++f) {
@@ -105,7 +124,7 @@ Front compute_front(const lti::TransferFunction& g, std::vector<FrontFamily> fam
       auto d = design_controller(g, fam.apply(fam.base, v));
       FrontPoint p;
       if (d) {
-        p = evaluate_design(*d, plant, scenario);
+        p = evaluate_design(*d, plants, scenario, spread);
       } else {
         p.error = d.error().message;
       }

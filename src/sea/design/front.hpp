@@ -2,13 +2,15 @@
 // design family and over all of them, under the closed-loop prediction (prediction.hpp).
 //
 // A family is a DesignOptions base plus one swept knob: a function (base, value) -> DesignOptions and the values
-// to visit. Each point is designed (design_controller) and simulated (simulate_loop) on one plant and one
-// scenario (sea-design: the nominal plant, the first scenario with y measured and the identified noise_std, or
-// with --sim-config the virtual SEA's noise and ADC).
-// A point is feasible when it designs, keeps robust stability (peak |Delta Q| <= 1 - required margin over the
-// +-k sigma plants and the delay), stays bounded and never saturates. Among the feasible points, a point is on
-// the front (non-dominated) when no other point has both a smaller-or-equal max |e1| and a smaller-or-equal HF RMS
-// of u, one of them strictly (the two axes of the plot; TV of u is reported beside them). Adding a family (e.g.
+// to visit. Each point is designed (design_controller) and simulated (simulate_loop) on one scenario (sea-design:
+// the first scenario with y measured and the identified noise_std, or with --sim-config the virtual SEA's noise
+// and ADC); its axes are those on the nominal plant (plants[0] of the prediction plants given).
+// A point is feasible when it designs, stays bounded and never saturates on the nominal plant, and keeps its
+// robustness constraint: a design with the Butterworth DOB peak |Delta Q| <= 1 - required margin (over the +-k
+// sigma plants and the delay), a Kalman ESO design (no Delta Q) --tune's rule, robustness_on_plants() over every
+// prediction plant (bounded, unsaturated, max |e1| within kEsoSpread of the nominal's). Among the feasible points, a
+// point is on the front (non-dominated) when no other point has both a smaller-or-equal max |e1| and a smaller-or-equal
+// HF RMS of u, one of them strictly (the two axes of the plot; TV of u is reported beside them). Adding a family (e.g.
 // another estimator over its own knob) is one more FrontFamily. It does not print or plot (apps do).
 #pragma once
 
@@ -35,8 +37,11 @@ struct FrontPoint {
   double value = 0.0;
   bool designed = false;  // design_controller accepted it (else `error` says why)
   std::string error;
+  bool dob = false;  // a Butterworth DOB in the loop: peak_delta_q is its robustness figure
   bool robust_ok = false;
   double peak_delta_q = 0.0;
+  double spread = 0.0;        // an ESO point: the largest max |e1| over the prediction plants / the nominal's
+  std::string robust_broken;  // an ESO point that is not robust_ok: the plant and what failed ("k -30 %: unbounded")
   bool bounded = false;
   Metrics metrics;
   bool feasible = false;
@@ -61,12 +66,14 @@ FrontFamily implicit_family(const DesignOptions& base, double d_floor, std::vect
 // (d_max: base's when base is such an ESO design, else 60, the recommended config's).
 FrontFamily eso_family(const DesignOptions& base, bool jump_detector, std::vector<double> intensities);
 
-// The point of one design (designed = true) on the plant and scenario, with its feasibility.
-FrontPoint evaluate_design(const Design& d, const plant::PlantConfig& plant, const Scenario& scenario);
+// The point of one design (designed = true) on the scenario, with its feasibility: the axes on plants[0] (the
+// nominal; plants must not be empty), the other plants for a Kalman ESO design's constraint only.
+FrontPoint evaluate_design(const Design& d, const std::vector<PlantCase>& plants, const Scenario& scenario,
+                           double spread = kEsoSpread);
 
 // Every family's every value, then the two non-dominated sets.
-Front compute_front(const lti::TransferFunction& g, std::vector<FrontFamily> families, const plant::PlantConfig& plant,
-                    const Scenario& scenario);
+Front compute_front(const lti::TransferFunction& g, std::vector<FrontFamily> families,
+                    const std::vector<PlantCase>& plants, const Scenario& scenario, double spread = kEsoSpread);
 
 // Marks family_front and overall_front (feasible points only).
 void mark_non_dominated(Front& front);

@@ -196,11 +196,38 @@ std::vector<PlantMargin> plant_margins(const Design& d, const std::vector<PlantC
   return out;
 }
 
+RobustnessCheck robustness_on_plants(const Design& d, const std::vector<PlantCase>& plants, const Scenario& scenario,
+                                     double spread) {
+  RobustnessCheck out;
+  out.ok = !plants.empty();
+  for (const auto& pc : plants) {
+    const Trace tr = simulate_loop(d.params, pc.config, scenario);
+    PlantCheck c;
+    c.metrics = trace_metrics(tr);
+    c.bounded = trace_bounded(tr, d.options.y_max);
+    const double nominal_e = out.plants.empty() ? c.metrics.max_abs_e : out.plants.front().metrics.max_abs_e;
+    if (!c.bounded || !std::isfinite(c.metrics.max_abs_e)) {
+      c.broken = "unbounded";
+    } else if (c.metrics.saturation_time_s > 0.0) {
+      c.broken = "saturates";
+    } else if (!(c.metrics.max_abs_e <= spread * nominal_e)) {
+      c.broken = strf("max|e1| %.3gx the nominal's (limit %gx)", c.metrics.max_abs_e / nominal_e, spread);
+    }
+    c.ok = c.broken.empty();
+    if (!c.ok && out.ok) {
+      out.ok = false;
+      out.broken = pc.name + ": " + c.broken;
+    }
+    out.plants.push_back(std::move(c));
+  }
+  return out;
+}
+
 std::vector<PredictionRow> prediction_table(const Design& d, const std::vector<PlantCase>& plants,
                                             const Scenario& scenario) {
   std::vector<PredictionRow> rows;
   std::vector<std::pair<std::string, device::ControllerParams>> controllers;
-  for (const auto& v : comparison_variants()) controllers.emplace_back(v.name, variant_params(d, v));
+  for (const auto& v : comparison_variants(d)) controllers.emplace_back(v.name, variant_params(d, v));
   controllers.emplace_back("selected", d.params);
   for (const auto& pc : plants) {
     for (const auto& [name, params] : controllers) {

@@ -103,7 +103,28 @@ struct PlantMargin {
 };
 std::vector<PlantMargin> plant_margins(const Design& d, const std::vector<PlantCase>& plants, const Scenario& scenario);
 
-// Every variant of comparison_variants() plus the selected design, on every plant.
+// The robustness constraint of a design without the Butterworth DOB (the Kalman ESO's: there is no |Delta Q| to
+// bound), issue 11's aim for the plants that are not the model: on every prediction plant (plants[0] the nominal)
+// the selected controller stays bounded (trace_bounded: finite, |y| < y_max, not diverging), never saturates,
+// and keeps its max |e1| within `spread` times the nominal plant's. --tune's ESO search (its penalty) and the
+// front's ESO points (their feasibility) both judge by it.
+inline constexpr double kEsoSpread = 2.0;
+struct PlantCheck {
+  Metrics metrics;
+  bool bounded = false;
+  bool ok = false;     // bounded, unsaturated, finite max |e1| and within spread of the nominal's
+  std::string broken;  // what failed when !ok: "unbounded", "saturates" or "max|e1| 2.31x the nominal's"
+};
+struct RobustnessCheck {
+  std::vector<PlantCheck> plants;  // one per plant, in order
+  bool ok = false;                 // every plant ok (false for no plants)
+  std::string broken;              // the first plant that fails and why: "k -30 %: unbounded"
+};
+RobustnessCheck robustness_on_plants(const Design& d, const std::vector<PlantCase>& plants, const Scenario& scenario,
+                                     double spread = kEsoSpread);
+
+// Every variant of comparison_variants(d) (no ESO rows when the ESO does not design) plus the selected design, on
+// every plant.
 std::vector<PredictionRow> prediction_table(const Design& d, const std::vector<PlantCase>& plants,
                                             const Scenario& scenario);
 

@@ -59,20 +59,15 @@ double unlerp_log(double lo, double hi, double v) {
   return std::clamp((std::log(std::clamp(v, lo, hi)) - std::log(lo)) / (std::log(hi) - std::log(lo)), 0.0, 1.0);
 }
 
-// The ESO's cost: the DOB-free constraints (bounded, no saturation, every plant within `spread` of the nominal's
-// max |e1|) on one seed.
+// The ESO's cost on one seed: every plant's max |e1| + chatter_weight * HF RMS u, plus the penalty for each plant
+// that breaks the robustness constraint (robustness_on_plants: bounded, unsaturated, within spread of the
+// nominal's max |e1|).
 double eso_cost(const Design& d, const std::vector<PlantCase>& plants, const Scenario& scenario, double chatter_weight,
                 double spread) {
   double cost = 0.0;
-  double nominal_e = 0.0;
-  for (size_t i = 0; i < plants.size(); ++i) {
-    const Trace tr = simulate_loop(d.params, plants[i].config, scenario);
-    const Metrics m = trace_metrics(tr);
-    cost += m.max_abs_e + chatter_weight * m.hf_rms_u;
-    if (i == 0) nominal_e = m.max_abs_e;
-    const bool ok = std::isfinite(m.max_abs_e) && trace_bounded(tr, d.options.y_max) && m.saturation_time_s == 0.0 &&
-                    m.max_abs_e <= spread * nominal_e;
-    if (!ok) cost += kPenalty;
+  for (const PlantCheck& c : robustness_on_plants(d, plants, scenario, spread).plants) {
+    cost += c.metrics.max_abs_e + chatter_weight * c.metrics.hf_rms_u;
+    if (!c.ok) cost += kPenalty;
   }
   return cost;
 }

@@ -33,9 +33,9 @@ struct TuneOptions {
   double eso_intensity_max = 1e4;
   double eso_d_min = 20.0;  // u units
   double eso_d_max = 250.0;
-  double eso_spread = 2.0;  // every plant's max |e1| <= eso_spread * the nominal's
-  int eso_seeds = 3;        // noise seeds averaged (>= 1)
-  int eso_grid = 6;         // grid points per knob before BOBYQA (0: none)
+  double eso_spread = kEsoSpread;  // every plant's max |e1| <= eso_spread * the nominal's (robustness_on_plants)
+  int eso_seeds = 3;               // noise seeds averaged (>= 1)
+  int eso_grid = 6;                // grid points per knob before BOBYQA (0: none)
 };
 
 struct TuneResult {
@@ -57,7 +57,7 @@ struct TuneResult {
 // The cost of a design as --tune measures it (+infinity-like penalty when a constraint fails): for a Kalman ESO
 // design the ESO's constraints on one seed (the scenario's), else the DOB's.
 double tune_cost(const Design& d, const std::vector<PlantCase>& plants, const Scenario& scenario, double chatter_weight,
-                 double eso_spread = 2.0);
+                 double eso_spread = kEsoSpread);
 
 // Errors: those of design_controller for the start point; kInvalidOption for empty plants or bad bounds.
 Result<TuneResult> tune_design(const lti::TransferFunction& g, const DesignOptions& base,
