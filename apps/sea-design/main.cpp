@@ -103,11 +103,7 @@ void add_parameter_sigmas(const ModelInput& m, const io::DesignConfig& cfg, desi
 std::expected<void, Failure> tune(const ModelInput& m, const io::DesignConfig& cfg,
                                   const std::vector<design::PlantCase>& plants, const design::Scenario& stored,
                                   design::DesignOptions& o, design::Design& d) {
-  design::TuneOptions t;
-  t.q_min_hz = cfg.tune_q_min_hz;
-  t.q_max_hz = cfg.tune_q_max_hz;
-  t.floor_max = cfg.tune_floor_max;
-  t.chatter_weight = cfg.tune_chatter_weight;
+  const design::TuneOptions& t = cfg.tune;
   const auto t0 = std::chrono::steady_clock::now();
   auto tuned = design::tune_design(m.g, o, plants, stored, t);
   if (!tuned) return std::unexpected(Failure{tuned.error().message, kExitBadInput});

@@ -315,4 +315,41 @@ TEST_F(SeaDesign, TuneOfTheRecommendedEsoDesignPrintsTheTunedIntensityAndD) {
   EXPECT_NE(r.out.find("Tuned design:"), std::string::npos);
 }
 
+TEST_F(SeaDesign, TuneKeepsTheEsoBoxTheConfigNarrows) {
+  // Left free (0.1..1e4 u^2/s, D 20..250) the search moves the recommended design on this model to about 15 u^2/s
+  // and D 63; a box of 2..10 u^2/s and D 20..60 (the start, 10 and 60, is its corner) must hold it below both.
+  std::string cfg = slurp(SEA_SOURCE_DIR "/configs/design-recommended.json");
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"\"eso_intensity_min\": 0.1,", "\"eso_intensity_min\": 2,"},
+        {"\"eso_intensity_max\": 10000.0,", "\"eso_intensity_max\": 10,"},
+        {"\"eso_dmax_max_u\": 250.0", "\"eso_dmax_max_u\": 60"}}) {
+    const size_t at = cfg.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    cfg.replace(at, from.size(), to);
+  }
+  const fs::path config = dir_ / "design-narrow.json";
+  std::ofstream(config) << cfg;
+  const ToolRun r = run(write_paper_model().string() + " --config " + config.string() + " --tune");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("knobs: ESO disturbance intensity 2..10 u^2/s (log), fixed D 20..60;"), std::string::npos)
+      << r.out;
+  const size_t after = r.out.find("after:  intensity ");
+  ASSERT_NE(after, std::string::npos) << r.out;
+  const double intensity = std::stod(r.out.substr(after + 18));
+  const double d = std::stod(r.out.substr(r.out.find(", D ", after) + 4));
+  EXPECT_GE(intensity, 2.0);
+  EXPECT_LE(intensity, 10.0);
+  EXPECT_GE(d, 20.0);
+  EXPECT_LE(d, 60.0);
+
+  // A box the file gets wrong is a one-line error naming the key, exit 3.
+  std::ofstream(dir_ / "bad-box.json") << "{\"tune\": {\"eso_intensity_min\": 100, \"eso_intensity_max\": 10}}";
+  const ToolRun bad = run(write_paper_model().string() + " --config " + (dir_ / "bad-box.json").string() + " --tune");
+  EXPECT_EQ(bad.code, 3) << bad.err;
+  EXPECT_NE(bad.err.find("key 'tune.eso_intensity_max': expected a number above tune.eso_intensity_min = 100, got 10"),
+            std::string::npos)
+      << bad.err;
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+}
+
 }  // namespace

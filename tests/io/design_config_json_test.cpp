@@ -116,7 +116,7 @@ TEST(DesignConfigJson, ReadsComplexPolesAutoCutoffScenariosAndEnums) {
   EXPECT_EQ(s.disturbance.frequency_hz, 2.0);
   EXPECT_EQ(s.reference_start_s, 0.5);
   EXPECT_FALSE(c->perturbed_plants);
-  EXPECT_EQ(c->tune_q_max_hz, 20.0);
+  EXPECT_EQ(c->tune.q_max_hz, 20.0);
 }
 
 TEST(DesignConfigJson, ErrorsNameTheDottedKeyAndWhatWasExpected) {
@@ -139,6 +139,48 @@ TEST(DesignConfigJson, ErrorsNameTheDottedKeyAndWhatWasExpected) {
             0u);
   EXPECT_EQ(error_of(R"({"format": "sea-sim"})"), "d.json: key 'format': expected \"sea-design\", got \"sea-sim\"");
   EXPECT_EQ(error_of("[]"), "d.json: expected a JSON object {...} at the top level");
+}
+
+TEST(DesignConfigJson, TheTunesEsoBoxIsReadFromItsKeysAndDefaultsToTuneOptions) {
+  const auto d = parse_design_config("{}", "d.json");
+  ASSERT_TRUE(d) << d.error().message;
+  const design::TuneOptions defaults;
+  EXPECT_EQ(d->tune.eso_intensity_min, defaults.eso_intensity_min);
+  EXPECT_EQ(d->tune.eso_intensity_max, defaults.eso_intensity_max);
+  EXPECT_EQ(d->tune.eso_d_min, defaults.eso_d_min);
+  EXPECT_EQ(d->tune.eso_d_max, defaults.eso_d_max);
+  const auto c = parse_design_config(
+      R"({"tune": {"eso_intensity_min": 2, "eso_intensity_max": 50, "eso_dmax_min_u": 40, "eso_dmax_max_u": 90}})",
+      "d.json");
+  ASSERT_TRUE(c) << c.error().message;
+  EXPECT_EQ(c->tune.eso_intensity_min, 2.0);
+  EXPECT_EQ(c->tune.eso_intensity_max, 50.0);
+  EXPECT_EQ(c->tune.eso_d_min, 40.0);
+  EXPECT_EQ(c->tune.eso_d_max, 90.0);
+  // One edge alone moves within the other's default.
+  const auto lo = parse_design_config(R"({"tune": {"eso_dmax_min_u": 100}})", "d.json");
+  ASSERT_TRUE(lo) << lo.error().message;
+  EXPECT_EQ(lo->tune.eso_d_min, 100.0);
+  EXPECT_EQ(lo->tune.eso_d_max, defaults.eso_d_max);
+}
+
+TEST(DesignConfigJson, ABadEsoBoundIsAnErrorNamingItsKey) {
+  EXPECT_EQ(error_of(R"({"tune": {"eso_intensity_min": 0}})"),
+            "d.json: key 'tune.eso_intensity_min': expected a number in [1e-12, 1e+15], got 0");
+  EXPECT_EQ(error_of(R"({"tune": {"eso_dmax_max_u": -5}})"),
+            "d.json: key 'tune.eso_dmax_max_u': expected a number >= 0, got -5");
+  EXPECT_EQ(error_of(R"({"tune": {"eso_intensity_max": "big"}})"),
+            "d.json: key 'tune.eso_intensity_max': expected a number in [1e-12, 1e+15], got \"big\"");
+  EXPECT_EQ(error_of(R"({"tune": {"eso_intensity_min": 100, "eso_intensity_max": 10}})"),
+            "d.json: key 'tune.eso_intensity_max': expected a number above tune.eso_intensity_min = 100, got 10");
+  EXPECT_EQ(error_of(R"({"tune": {"eso_dmax_min_u": 80, "eso_dmax_max_u": 80}})"),
+            "d.json: key 'tune.eso_dmax_max_u': expected a number above tune.eso_dmax_min_u = 80, got 80");
+  EXPECT_EQ(error_of(R"({"tune": {"eso_dmax_min_u": 300}})"),
+            "d.json: key 'tune.eso_dmax_min_u': expected a number below tune.eso_dmax_max_u = 250 (its default), got "
+            "300");
+  EXPECT_EQ(
+      error_of(R"({"tune": {"eso_intensity_mni": 1}})").rfind("d.json: key 'tune.eso_intensity_mni': unknown key", 0),
+      0u);
 }
 
 TEST(DesignConfigJson, BadTextAndMissingFilesAreTheirOwnErrors) {

@@ -28,7 +28,7 @@ struct TuneOptions {
   double floor_max = 100.0;
   double chatter_weight = 0.01;
   int max_evaluations = 60;  // BOBYQA's (the ESO's grid comes on top)
-  // The Kalman ESO's box and cost.
+  // The Kalman ESO's box (configs' tune.eso_intensity_min/max, tune.eso_dmax_min_u/max_u) and cost.
   double eso_intensity_min = 0.1;  // u^2/s
   double eso_intensity_max = 1e4;
   double eso_d_min = 20.0;  // u units

@@ -4,6 +4,7 @@
 
 #include "sea/io/atomic_file.hpp"
 #include "sea/io/json_reader.hpp"
+#include "sea/lti/strf.hpp"
 
 namespace sea::io {
 namespace {
@@ -125,11 +126,32 @@ void read_limits(JsonNode l, DesignConfig* cfg) {
   l.done();
 }
 
+// A box edge pair lo < hi: the error names the key the file set (the upper one when it set both). t by reference:
+// done() knows the keys asked for on that node.
+void read_bounds(JsonNode& t, const char* lo_key, const char* hi_key, Range range, double* lo, double* hi) {
+  JsonNode lo_node = t[lo_key];
+  JsonNode hi_node = t[hi_key];
+  const bool lo_read = lo_node.read(lo, range);
+  const bool hi_read = hi_node.read(hi, range);
+  if (*lo < *hi || !(lo_read || hi_read)) return;
+  if (hi_node.present()) {
+    hi_node.fail(strf("expected a number above tune.%s = %g, got %g", lo_key, *lo, *hi));
+  } else {
+    lo_node.fail(strf("expected a number below tune.%s = %g (its default), got %g", hi_key, *hi, *lo));
+  }
+}
+
 void read_tune(JsonNode t, DesignConfig* cfg) {
-  t["q_min_hz"].read(&cfg->tune_q_min_hz, Range::at_least(1e-3));
-  t["q_max_hz"].read(&cfg->tune_q_max_hz, Range::at_least(1e-3));
-  t["floor_max_u"].read(&cfg->tune_floor_max, Range::at_least(0));
-  t["chatter_weight"].read(&cfg->tune_chatter_weight, Range::at_least(0));
+  design::TuneOptions& o = cfg->tune;
+  t["q_min_hz"].read(&o.q_min_hz, Range::at_least(1e-3));
+  t["q_max_hz"].read(&o.q_max_hz, Range::at_least(1e-3));
+  t["floor_max_u"].read(&o.floor_max, Range::at_least(0));
+  t["chatter_weight"].read(&o.chatter_weight, Range::at_least(0));
+  // The Kalman ESO's box: its disturbance intensity (the range estimator.disturbance_intensity takes) and the
+  // fixed D.
+  read_bounds(t, "eso_intensity_min", "eso_intensity_max", Range::between(1e-12, 1e15), &o.eso_intensity_min,
+              &o.eso_intensity_max);
+  read_bounds(t, "eso_dmax_min_u", "eso_dmax_max_u", Range::at_least(0), &o.eso_d_min, &o.eso_d_max);
   t.done();
 }
 

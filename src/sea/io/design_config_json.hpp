@@ -7,7 +7,8 @@
 // (model_json.hpp) or judge the design (sea::design does).
 //
 // Errors: kFileNotFound, kParse (line and column), kInvalid (the file and the dotted key, e.g.
-// "configs/design.json: key 'dob.q_order': expected an integer 0..4, got 7").
+// "configs/design.json: key 'dob.q_order': expected an integer 0..4, got 7"; a lower bound of tune's ESO box at or
+// above its upper one names the upper key, or the lower one when the file leaves the upper at its default).
 #pragma once
 
 #include <string>
@@ -15,6 +16,7 @@
 
 #include "sea/design/design.hpp"
 #include "sea/design/prediction.hpp"
+#include "sea/design/tune.hpp"
 #include "sea/io/error.hpp"
 
 namespace sea::io {
@@ -28,11 +30,10 @@ struct DesignConfig {
   bool perturbed_plants = true;             // add the +-k sigma corners and the +1 sample delay plant
   double default_relative_sigma = 0.0;      // sigma for every coefficient when the model has none (fraction)
   int watchdog_ms = 100;
-  // --tune bounds.
-  double tune_q_min_hz = 1.0;
-  double tune_q_max_hz = 50.0;
-  double tune_floor_max = 100.0;
-  double tune_chatter_weight = 0.01;  // cost = sum over plants of max|e1| + weight * hf_rms_u (u units)
+  // --tune's bounds and cost (the `tune` object: q_min_hz, q_max_hz, floor_max_u, chatter_weight and the Kalman
+  // ESO's box eso_intensity_min / eso_intensity_max (u^2/s) and eso_dmax_min_u / eso_dmax_max_u); the rest of
+  // TuneOptions keeps its defaults.
+  design::TuneOptions tune;
 };
 
 // The paper's design and the default scenarios (full state as in the paper's simulation, then y measured).
