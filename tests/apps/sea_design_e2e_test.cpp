@@ -34,6 +34,19 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
+// --tune's "after:" line for a Kalman ESO design: its intensity and D inside the box the search was given.
+void expect_tuned_eso_within(const std::string& out, double intensity_lo, double intensity_hi, double d_lo,
+                             double d_hi) {
+  const size_t after = out.find("after:  intensity ");
+  ASSERT_NE(after, std::string::npos) << out;
+  const double intensity = std::stod(out.substr(after + 18));
+  const double d = std::stod(out.substr(out.find(", D ", after) + 4));
+  EXPECT_GE(intensity, intensity_lo);
+  EXPECT_LE(intensity, intensity_hi);
+  EXPECT_GE(d, d_lo);
+  EXPECT_LE(d, d_hi);
+}
+
 class SeaDesign : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -302,12 +315,7 @@ TEST_F(SeaDesign, TuneOfTheRecommendedEsoDesignPrintsTheTunedIntensityAndD) {
   ASSERT_NE(before, std::string::npos) << r.out;
   ASSERT_NE(after, std::string::npos) << r.out;
   EXPECT_EQ(std::stod(r.out.substr(before + 18)), 10.0);  // the config's start
-  const double intensity = std::stod(r.out.substr(after + 18));
-  const double d = std::stod(r.out.substr(r.out.find(", D ", after) + 4));
-  EXPECT_GE(intensity, 0.1);
-  EXPECT_LE(intensity, 1e4);
-  EXPECT_GE(d, 20.0);
-  EXPECT_LE(d, 250.0);
+  expect_tuned_eso_within(r.out, 0.1, 1e4, 20.0, 250.0);
   const double cost_before = std::stod(r.out.substr(r.out.find("cost", before) + 5));
   const double cost_after = std::stod(r.out.substr(r.out.find("cost", after) + 5));
   EXPECT_LE(cost_after, cost_before);
@@ -333,14 +341,7 @@ TEST_F(SeaDesign, TuneKeepsTheEsoBoxTheConfigNarrows) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("knobs: ESO disturbance intensity 2..10 u^2/s (log), fixed D 20..60;"), std::string::npos)
       << r.out;
-  const size_t after = r.out.find("after:  intensity ");
-  ASSERT_NE(after, std::string::npos) << r.out;
-  const double intensity = std::stod(r.out.substr(after + 18));
-  const double d = std::stod(r.out.substr(r.out.find(", D ", after) + 4));
-  EXPECT_GE(intensity, 2.0);
-  EXPECT_LE(intensity, 10.0);
-  EXPECT_GE(d, 20.0);
-  EXPECT_LE(d, 60.0);
+  expect_tuned_eso_within(r.out, 2.0, 10.0, 20.0, 60.0);
 
   // A box the file gets wrong is a one-line error naming the key, exit 3.
   std::ofstream(dir_ / "bad-box.json") << "{\"tune\": {\"eso_intensity_min\": 100, \"eso_intensity_max\": 10}}";
