@@ -109,8 +109,7 @@ std::string design_report(const design::Design& d) {
          strf("%g", o.derivative_cutoff_hz) + " Hz)\n";
   }
   if (!d.eso_designed) {
-    r += "            the table's Kalman ESO rows are left out: the ESO does not design for this plant (" +
-         d.eso_error + ")\n";
+    r += "            no Kalman ESO rows in the table: " + d.eso_error + "\n";
   }
   r += "ISMC:       " + std::string(o.ismc ? "on" : "off") + "; S = X - Z, Z' = A X + B u0, Z(0) = X(0); law " +
        design::to_string(o.switching);

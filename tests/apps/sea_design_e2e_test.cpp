@@ -148,13 +148,14 @@ TEST_F(SeaDesign, BadInputsExitWithThreeAndOneLine) {
 }
 
 TEST_F(SeaDesign, APlantWhoseEsoDoesNotDesignDesignsWithTheDobAndIsAnErrorWithTheEsoSelected) {
-  // A zero within 1e-11 rad/s of s = 0 (at 0 itself the nominal design refuses the plant): the input disturbance
-  // is all but invisible in y and the Kalman ESO's DARE does not converge.
-  const std::string plant = "--num 1,1e-11 --den 1,3,2 --sim-config " SEA_SOURCE_DIR "/configs/sim.json";
+  // A zero 1e-10 rad/s from s = 0 (at 0 itself the nominal design refuses the plant): the input disturbance is
+  // all but invisible in y and the Kalman ESO is refused.
+  const std::string plant = "--num 1,1e-10 --den 1,3,2 --sim-config " SEA_SOURCE_DIR "/configs/sim.json";
   const fs::path out = dir_ / "controller.json";
   const ToolRun dob = run(plant + " -o " + out.string());
   ASSERT_EQ(dob.code, 0) << dob.err;
-  EXPECT_NE(dob.out.find("the table's Kalman ESO rows are left out: the ESO does not design for this plant (dare: "),
+  EXPECT_NE(dob.out.find("no Kalman ESO rows in the table: the input disturbance is not detectable from y (the "
+                         "plant's DC gain is 1e-10 of its scale"),
             std::string::npos)
       << dob.out;
   EXPECT_TRUE(fs::exists(out));
@@ -162,7 +163,7 @@ TEST_F(SeaDesign, APlantWhoseEsoDoesNotDesignDesignsWithTheDobAndIsAnErrorWithTh
   const ToolRun eso = run(plant + " --observer kalman-eso --no-dob -o " + out.string());
   EXPECT_EQ(eso.code, 3) << eso.err;
   EXPECT_EQ(eso.err.find("sea-design: error: --num/--den: estimator.kind: kalman-eso does not design for this plant: "
-                         "dare: "),
+                         "the input disturbance is not detectable from y"),
             0u)
       << eso.err;
   EXPECT_EQ(std::count(eso.err.begin(), eso.err.end(), '\n'), 1) << eso.err;

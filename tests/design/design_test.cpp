@@ -34,12 +34,11 @@ TEST(Design, EveryComparisonVariantValidatesOnTheDevice) {
   }
 }
 
-// G = (s + 1e-11) / (s^2 + 3 s + 2): a zero within 1e-11 rad/s of s = 0 (exactly at 0 the nominal design refuses
-// the plant: no DC gain from r to y). An input disturbance is then all but invisible in y and the Kalman ESO's
-// DARE does not converge.
+// G = (s + 1e-10) / (s^2 + 3 s + 2): a zero 1e-10 rad/s from s = 0 (exactly at 0 the nominal design refuses the
+// plant: no DC gain from r to y). An input disturbance is then all but invisible in y: kalman_eso refuses it.
 lti::TransferFunction zero_near_origin_plant() {
   lti::TransferFunction g;
-  g.num = Eigen::Vector2d(1.0, 1e-11);
+  g.num = Eigen::Vector2d(1.0, 1e-10);
   g.den = Eigen::Vector3d(1.0, 3.0, 2.0);
   return g;
 }
@@ -50,7 +49,7 @@ TEST(Design, AnEsoThatDoesNotDesignOnlyLeavesOutTheTablesEsoRowsWhenTheDobIsSele
   auto d = design_controller(zero_near_origin_plant(), o);
   ASSERT_TRUE(d) << d.error().message;
   EXPECT_FALSE(d->eso_designed);
-  EXPECT_EQ(d->eso_error.rfind("dare: ", 0), 0u) << d->eso_error;
+  EXPECT_EQ(d->eso_error.rfind("the input disturbance is not detectable from y", 0), 0u) << d->eso_error;
   EXPECT_EQ(device::validate(d->params), device::ParamError::kOk);
   const auto rows = comparison_variants(*d);
   EXPECT_EQ(rows.size(), comparison_variants().size() - 3);  // ESO, ESO+GLR, ESO+GLR+ISMC implicit
@@ -73,7 +72,10 @@ TEST(Design, AnEsoThatDoesNotDesignIsAnErrorWhenItIsTheSelectedEstimator) {
   auto d = design_controller(zero_near_origin_plant(), o);
   ASSERT_FALSE(d);
   EXPECT_EQ(d.error().code, ErrorCode::kInvalidModel);
-  EXPECT_EQ(d.error().message.rfind("estimator.kind: kalman-eso does not design for this plant: dare: ", 0), 0u)
+  EXPECT_EQ(d.error().message.rfind("estimator.kind: kalman-eso does not design for this plant: the input "
+                                    "disturbance is not detectable from y",
+                                    0),
+            0u)
       << d.error().message;
   EXPECT_EQ(d.error().message.find('\n'), std::string::npos);
 }

@@ -71,6 +71,29 @@ TEST(KalmanDare, RefusesWhatHasNoStabilizingSolution) {
   EXPECT_FALSE(kalman_eso(d->plant_d, 1e-6, -1.0));
 }
 
+TEST(KalmanEsoDesign, RefusesADisturbanceThatDoesNotShowInY) {
+  // (s + z) / (s^2 + 3 s + 2) at 1 kHz: its DC gain is z / 2, so a constant d hides from y as z -> 0. Below 1e-9 of
+  // the plant's scale the ESO is refused by name (the doubling failed or converged by chance there); a zero at
+  // -1e-3 rad/s is slow but detectable.
+  const auto plant = [](double z) {
+    lti::TransferFunction g;
+    g.num = Eigen::Vector2d(1.0, z);
+    g.den = Eigen::Vector3d(1.0, 3.0, 2.0);
+    return lti::c2d_zoh(g, 1e-3);
+  };
+  const double r = 0.002 * 0.002;
+  for (const double z : {0.0, 1e-14, 1e-11, 1e-10}) {
+    auto e = kalman_eso(plant(z), r, 10.0);
+    ASSERT_FALSE(e) << z;
+    EXPECT_EQ(e.error().code, ErrorCode::kInvalidModel);
+    EXPECT_EQ(e.error().message.rfind("the input disturbance is not detectable from y (the plant's DC gain is ", 0), 0u)
+        << e.error().message;
+  }
+  auto slow = kalman_eso(plant(1e-3), r, 10.0);
+  ASSERT_TRUE(slow) << slow.error().message;
+  for (Eigen::Index i = 0; i < slow->error_eigs.size(); ++i) EXPECT_LT(std::abs(slow->error_eigs(i)), 1.0);
+}
+
 TEST(GlrThreshold, GivesTheRequestedFalseAlarmRateUnderTheUnionBound) {
   EXPECT_NEAR(chi2_1_tail(3.841458820694124), 0.05, 1e-12);
   EXPECT_NEAR(chi2_1_tail(6.634896601021214), 0.01, 1e-12);

@@ -144,8 +144,8 @@ Result<Design> design_controller(const lti::TransferFunction& g, const DesignOpt
       return fail(eso.error().code,
                   "estimator.kind: kalman-eso does not design for this plant: " + eso.error().message);
     } else {
-      // Only the comparison table's ESO rows need it (e.g. a zero within ~1e-11 rad/s of s = 0: the input
-      // disturbance is all but undetectable from y and the DARE does not converge): leave them out.
+      // Only the comparison table's ESO rows need it (e.g. a zero next to s = 0: the input disturbance is all but
+      // invisible in y, and kalman_eso refuses it): leave them out.
       d.eso_error = eso.error().message;
     }
     d.glr_threshold =

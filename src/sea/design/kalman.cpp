@@ -89,6 +89,25 @@ Result<KalmanEso> kalman_eso(const lti::DiscreteStateSpace& plant_d, double meas
     return fail(ErrorCode::kInvalidOption, strf("estimator.disturbance_intensity: %g must be > 0 (u^2/s)", intensity));
   }
   const Eigen::Index n = plant_d.A.rows();
+  // Detectability of d: a constant d shows in y only through the DC gain C (I - A_d)^-1 B_d (the continuous one,
+  // for a ZOH), so a zero at s = 0 hides it and the DARE has no stabilizing solution. Near that the doubling fails
+  // or converges by chance: on (s + z) / (s^2 + 3 s + 2) it failed for z = 1e-11..8e-11 but not for 5e-12 or
+  // 1e-10. A DC gain below kMinDcRatio of |C| |(I - A_d)^-1 B_d| (for the paper's form, the numerator's constant
+  // coefficient against all of them) is refused outright, a decade clear of that. With a pole at z = 1 d shows
+  // through the integrator: the DARE decides.
+  constexpr double kMinDcRatio = 1e-9;
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(Eigen::MatrixXd::Identity(n, n) - plant_d.A);
+  if (lu.isInvertible()) {
+    const Eigen::VectorXd x_dc = lu.solve(plant_d.B);
+    const double dc = std::fabs((plant_d.C.row(0) * x_dc)(0, 0));
+    const double scale = plant_d.C.row(0).norm() * x_dc.norm();
+    if (!(dc > kMinDcRatio * scale)) {
+      return fail(ErrorCode::kInvalidModel,
+                  strf("the input disturbance is not detectable from y (the plant's DC gain is %.2g of its "
+                       "scale, below %g: a zero at or next to s = 0)",
+                       scale > 0.0 ? dc / scale : 0.0, kMinDcRatio));
+    }
+  }
   KalmanEso e;
   e.measurement_var = measurement_var;
   e.intensity = intensity;

@@ -49,7 +49,9 @@ struct KalmanEso {
   Eigen::VectorXcd error_eigs;  // eig((I - L C_a) A_a)
 };
 
-// Errors: kInvalidOption (measurement_var or intensity not > 0, or not finite), those of solve_filter_dare.
+// Errors: kInvalidOption (measurement_var or intensity not > 0, or not finite); kInvalidModel when d is not
+// detectable from y (the DC gain C (I - A_d)^-1 B_d below 1e-9 of |C| |(I - A_d)^-1 B_d|: a zero at or next to
+// s = 0); those of solve_filter_dare.
 Result<KalmanEso> kalman_eso(const lti::DiscreteStateSpace& plant_d, double measurement_var, double intensity);
 
 // P(chi2_1 > h) = erfc(sqrt(h / 2)).
