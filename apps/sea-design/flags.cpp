@@ -89,7 +89,7 @@ void add_design_flags(CLI::App& app, DesignFlags& f) {
   app.add_flag("--force", f.force, "accept a Q cutoff at or above a tenth of the sample rate");
   app.add_flag("--tune", f.tune,
                "choose the Q cutoff and the D_max floor (with estimator kalman-eso: its intensity and a fixed D) with "
-               "NLopt (cost: tracking + chattering)");
+               "NLopt (cost: tracking + chattering), within the config's tune bounds");
   app.add_option("--sim-config", f.sim_config_path,
                  "predict (stored prediction, --tune, --front) with this virtual SEA's sensor noise and ADC "
                  "instead of the model's noise_std (see configs/sim.json); its one_sample_delay is not applied "
