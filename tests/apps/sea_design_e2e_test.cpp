@@ -325,8 +325,9 @@ TEST_F(SeaDesign, TuneOfTheRecommendedEsoDesignPrintsTheTunedIntensityAndD) {
 }
 
 TEST_F(SeaDesign, TuneKeepsTheEsoBoxTheConfigNarrows) {
-  // Left free (0.1..1e4 u^2/s, D 20..250) the search moves the recommended design on this model to about 15 u^2/s
-  // and D 63; a box of 2..10 u^2/s and D 20..60 (the start, 10 and 60, is its corner) must hold it below both.
+  // Left free (0.1..1e4 u^2/s, D 20..250) the search moves the recommended design on this model above both
+  // 10 u^2/s and D 60 (to 35 and 68); a box of 2..10 u^2/s and D 20..60 (the start, 10 and 60, is its corner) must
+  // hold it below both.
   std::string cfg = slurp(SEA_SOURCE_DIR "/configs/design-recommended.json");
   for (const auto& [from, to] :
        {std::pair<std::string, std::string>{"\"eso_intensity_min\": 0.1,", "\"eso_intensity_min\": 2,"},
