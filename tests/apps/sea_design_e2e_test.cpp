@@ -34,6 +34,19 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
+// --tune's "after:" line for a Kalman ESO design: its intensity and D inside the box the search was given.
+void expect_tuned_eso_within(const std::string& out, double intensity_lo, double intensity_hi, double d_lo,
+                             double d_hi) {
+  const size_t after = out.find("after:  intensity ");
+  ASSERT_NE(after, std::string::npos) << out;
+  const double intensity = std::stod(out.substr(after + 18));
+  const double d = std::stod(out.substr(out.find(", D ", after) + 4));
+  EXPECT_GE(intensity, intensity_lo);
+  EXPECT_LE(intensity, intensity_hi);
+  EXPECT_GE(d, d_lo);
+  EXPECT_LE(d, d_hi);
+}
+
 class SeaDesign : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -132,6 +145,29 @@ TEST_F(SeaDesign, BadInputsExitWithThreeAndOneLine) {
   EXPECT_EQ(nl.code, 3) << nl.err;
   EXPECT_EQ(std::count(nl.err.begin(), nl.err.end(), '\n'), 1) << nl.err;
   EXPECT_NE(nl.err.find("'nom\\nal'"), std::string::npos) << nl.err;
+}
+
+TEST_F(SeaDesign, APlantWhoseEsoDoesNotDesignDesignsWithTheDobAndIsAnErrorWithTheEsoSelected) {
+  // A zero 1e-10 rad/s from s = 0 (at 0 itself the nominal design refuses the plant): the input disturbance is
+  // all but invisible in y and the Kalman ESO is refused.
+  const std::string plant = "--num 1,1e-10 --den 1,3,2 --sim-config " SEA_SOURCE_DIR "/configs/sim.json";
+  const fs::path out = dir_ / "controller.json";
+  const ToolRun dob = run(plant + " -o " + out.string());
+  ASSERT_EQ(dob.code, 0) << dob.err;
+  EXPECT_NE(dob.out.find("no Kalman ESO rows in the table: the input disturbance is not detectable from y (the "
+                         "plant's DC gain is 1e-10 of its scale"),
+            std::string::npos)
+      << dob.out;
+  EXPECT_TRUE(fs::exists(out));
+  fs::remove(out);
+  const ToolRun eso = run(plant + " --observer kalman-eso --no-dob -o " + out.string());
+  EXPECT_EQ(eso.code, 3) << eso.err;
+  EXPECT_EQ(eso.err.find("sea-design: error: --num/--den: estimator.kind: kalman-eso does not design for this plant: "
+                         "the input disturbance is not detectable from y"),
+            0u)
+      << eso.err;
+  EXPECT_EQ(std::count(eso.err.begin(), eso.err.end(), '\n'), 1) << eso.err;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST_F(SeaDesign, UsageErrorsExitWithTwo) {
@@ -280,17 +316,43 @@ TEST_F(SeaDesign, TuneOfTheRecommendedEsoDesignPrintsTheTunedIntensityAndD) {
   ASSERT_NE(before, std::string::npos) << r.out;
   ASSERT_NE(after, std::string::npos) << r.out;
   EXPECT_EQ(std::stod(r.out.substr(before + 18)), 10.0);  // the config's start
-  const double intensity = std::stod(r.out.substr(after + 18));
-  const double d = std::stod(r.out.substr(r.out.find(", D ", after) + 4));
-  EXPECT_GE(intensity, 0.1);
-  EXPECT_LE(intensity, 1e4);
-  EXPECT_GE(d, 20.0);
-  EXPECT_LE(d, 250.0);
+  expect_tuned_eso_within(r.out, 0.1, 1e4, 20.0, 250.0);
   const double cost_before = std::stod(r.out.substr(r.out.find("cost", before) + 5));
   const double cost_after = std::stod(r.out.substr(r.out.find("cost", after) + 5));
   EXPECT_LE(cost_after, cost_before);
   EXPECT_LT(cost_after, 1e5);  // feasible: every plant bounded, unsaturated, within 2x the nominal's max|e1|
   EXPECT_NE(r.out.find("Tuned design:"), std::string::npos);
+}
+
+TEST_F(SeaDesign, TuneKeepsTheEsoBoxTheConfigNarrows) {
+  // Left free (0.1..1e4 u^2/s, D 20..250) the search moves the recommended design on this model above both
+  // 10 u^2/s and D 60 (to 35 and 68); a box of 2..10 u^2/s and D 20..60 (the start, 10 and 60, is its corner) must
+  // hold it below both.
+  std::string cfg = slurp(SEA_SOURCE_DIR "/configs/design-recommended.json");
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"\"eso_intensity_min\": 0.1,", "\"eso_intensity_min\": 2,"},
+        {"\"eso_intensity_max\": 10000.0,", "\"eso_intensity_max\": 10,"},
+        {"\"eso_dmax_max_u\": 250.0", "\"eso_dmax_max_u\": 60"}}) {
+    const size_t at = cfg.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    cfg.replace(at, from.size(), to);
+  }
+  const fs::path config = dir_ / "design-narrow.json";
+  std::ofstream(config) << cfg;
+  const ToolRun r = run(write_paper_model().string() + " --config " + config.string() + " --tune");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("knobs: ESO disturbance intensity 2..10 u^2/s (log), fixed D 20..60;"), std::string::npos)
+      << r.out;
+  expect_tuned_eso_within(r.out, 2.0, 10.0, 20.0, 60.0);
+
+  // A box the file gets wrong is a one-line error naming the key, exit 3.
+  std::ofstream(dir_ / "bad-box.json") << "{\"tune\": {\"eso_intensity_min\": 100, \"eso_intensity_max\": 10}}";
+  const ToolRun bad = run(write_paper_model().string() + " --config " + (dir_ / "bad-box.json").string() + " --tune");
+  EXPECT_EQ(bad.code, 3) << bad.err;
+  EXPECT_NE(bad.err.find("key 'tune.eso_intensity_max': expected a number above tune.eso_intensity_min = 100, got 10"),
+            std::string::npos)
+      << bad.err;
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
 }
 
 }  // namespace
