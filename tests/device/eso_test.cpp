@@ -241,6 +241,41 @@ TEST(ControllerEso, StepsBelowTheMinimumSizeAreLeftToTheLinearEstimator) {
   EXPECT_GT(run(p, step200, 2000, 1000, true).detections, 0);
 }
 
+TEST(ControllerEso, WithTheStateMeasuredTheEsoStillEstimatesTheLoad) {
+  // The paper's simulation (controller_step_full_state): the state feedback uses the measured x, and the ESO runs
+  // on y from its own estimate for d_e alone. Without it the load of 200 holds x1 at 10 (state feedback alone).
+  std::array<float, 2> peak{};
+  for (const bool glr : {false, true}) {
+    const ControllerParams p = eso_params(glr, 1e3);
+    ControllerState st;
+    controller_reset(p, &st, 0.0f, 0.0f);
+    std::array<double, 2> x{0.0, 0.0};
+    float max_e1 = 0.0f;
+    float d_e = 0.0f;
+    int detections = 0;
+    for (int k = 0; k < 4000; ++k) {
+      const std::array<float, 2> xf{static_cast<float>(x[0]), static_cast<float>(x[1])};
+      const float y = p.c[0] * xf[0];
+      const ControllerOutput o = controller_step_full_state(p, &st, 0.0f, y, xf.data());
+      d_e = o.d_e;
+      detections += o.jump ? 1 : 0;
+      max_e1 = std::max(max_e1, std::fabs(xf[0]));
+      const double in = static_cast<double>(o.u) + step200(k);
+      std::array<double, 2> next{};
+      for (size_t i = 0; i < 2; ++i) {
+        next[i] = static_cast<double>(p.a_d[i][0]) * x[0] + static_cast<double>(p.a_d[i][1]) * x[1] +
+                  static_cast<double>(p.b_d[i]) * in;
+      }
+      x = next;
+    }
+    EXPECT_NEAR(d_e, 200.0f, 2.0f) << glr;
+    EXPECT_LT(max_e1, 1.0f) << glr;
+    EXPECT_EQ(detections, glr ? 1 : 0);
+    peak[glr ? 1 : 0] = max_e1;
+  }
+  EXPECT_LT(peak[1], 0.7f * peak[0]) << peak[0];  // the detector's correction shows there too (0.28 vs 0.50)
+}
+
 TEST(ControllerEso, EnablingAtRestUnderALoadCausesNoTransient) {
   // Plant at rest with u_prev applied and a load d: y = c1 (u_prev + d) / 49.95. Reset starts dhat at d and x
   // at (y / c1, 0); with the plant held there (the applied input stays u_prev) nothing moves and nothing trips.

@@ -242,6 +242,7 @@ void controller_reset(const ControllerParams& p, ControllerState* st, float y, f
     st->d_e = p.b_d[rr] != 0.0f ? rest / p.b_d[rr] - u_prev : 0.0f;
     if (p.glr_enabled && !st->glr_prepared) glr_tables(p, st, n);
   }
+  st->x_eso = st->x;
   st->started = false;
   st->glr_prepared = false;  // the next reset computes the tables again unless prepared again
 }
@@ -261,7 +262,18 @@ ControllerOutput controller_step_full_state(const ControllerParams& p, Controlle
   const int n = order_of(p);
   Vec x{};
   for (int i = 0; i < n; ++i) x[static_cast<size_t>(i)] = x_measured[i];
-  return step_with_state(p, st, r, y, x, n, 0.0f);
+  float d_hat = 0.0f;
+  bool jump = false;
+  if (p.estimator == Estimator::kKalmanEso) {
+    // estimate() predicts from st->x: give it the ESO's own estimate, then put the measured state back for ISMC.
+    const Vec measured_prev = st->x;
+    st->x = st->x_eso;
+    st->x_eso = estimate(p, st, y, n, &d_hat, &jump);
+    st->x = measured_prev;
+  }
+  ControllerOutput out = step_with_state(p, st, r, y, x, n, d_hat);
+  out.jump = jump;
+  return out;
 }
 
 void controller_set_applied(ControllerState* st, float u_applied) { st->u = u_applied; }

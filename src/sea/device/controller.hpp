@@ -246,6 +246,8 @@ struct ControllerRunState {
   float glr_last_size = 0.0f;   // the last correction's step size nu (input units)
   uint16_t glr_last_onset = 0;  // and its onset, samples before the detection
   bool started = false;         // false until the first step after reset (Z(0) = X(0))
+  // controller_step_full_state() with the ESO: the ESO's own state estimate from y (x holds the measured state).
+  std::array<float, kMaxOrder> x_eso{};
 };
 
 // The jump detector's tables (kKalmanEso with glr_enabled), functions of the parameters alone, filled by
@@ -281,6 +283,8 @@ void controller_reset(const ControllerParams& p, ControllerState* st, float y, f
 void controller_prepare(const ControllerParams& p, ControllerState* st);
 ControllerOutput controller_step(const ControllerParams& p, ControllerState* st, float r, float y);
 // Host simulation of the paper's case: the whole state x (n entries) is measured; everything else identical.
+// With the Kalman ESO, the ESO (and its jump detector) still runs on y from its own state estimate, for the
+// disturbance estimate d_e alone; ISMC and the state feedback use the measured x.
 ControllerOutput controller_step_full_state(const ControllerParams& p, ControllerState* st, float r, float y,
                                             const float* x);
 // If something downstream limited the command further (the device's own u_max), tell the controller what was
