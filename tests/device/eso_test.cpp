@@ -96,6 +96,8 @@ struct LoopRun {
   int detections = 0;
   std::vector<float> d_hat;  // per sample
   double hf_u_energy = 0.0;  // sum of (u_k - u_{k-1})^2 from `from` on
+  float level = 0.0f;        // the detector's innovation level at the end
+  int detections_after = 0;  // detections from `from` on
 };
 
 // The closed loop (u = u0 - dhat, r = 0) on the model itself with d(k) at the plant input, y quantized and noisy.
@@ -120,6 +122,7 @@ LoopRun run(const ControllerParams& p, const std::function<double(int)>& d, int 
     }
     out.d_hat.push_back(o.d_e);
     if (k >= from) {
+      out.detections_after += o.jump ? 1 : 0;
       out.max_e1 = std::max(out.max_e1, static_cast<float>(std::fabs(x[0])));
       const double du = static_cast<double>(o.u - u_prev);
       out.hf_u_energy += du * du;
@@ -133,6 +136,7 @@ LoopRun run(const ControllerParams& p, const std::function<double(int)>& d, int 
     }
     x = next;
   }
+  out.level = st.glr_level;
   return out;
 }
 
@@ -223,6 +227,25 @@ TEST(ControllerEso, OneSensorGlitchIsNotTakenForALoadStep) {
   const LoopRun loud = run(
       unclipped, [](int) { return 0.0; }, 3000, 0, true, 7, [](int k) { return k == 1500 ? 0.1 : 0.0; });
   EXPECT_GT(loud.detections, 0);
+}
+
+TEST(ControllerEso, ALastingMismatchRaisesTheDetectorsLevelAndNoiseAloneDoesNot) {
+  // The threshold is h max(S, level), level the average e^2 of the innovations older than the window. Under
+  // noise alone it stays near S (the designed rate holds); under a 5 Hz sine of 50 the slow ESO cannot follow,
+  // the innovations stay large and the level rises, so the sine is not taken for a train of steps.
+  ControllerParams p = eso_params(true, 10.0);
+  p.glr_min_size = 60.0f;  // the recommended design's (its D): the sine's rises are left to the linear ESO
+  const float s = p.glr_innovation_var;
+  const LoopRun quiet = run(
+      p, [](int) { return 0.0; }, 20000, 0, true, 7);
+  EXPECT_GT(quiet.level, 0.6f * s);
+  EXPECT_LT(quiet.level, 1.6f * s);
+  const auto sine = [](int k) {
+    return k >= 1000 ? 50.0 * std::sin(2.0 * std::numbers::pi * 5.0 * (k - 1000) * 1e-3) : 0.0;
+  };
+  const LoopRun fast = run(p, sine, 4000, 2000, true, 7);
+  EXPECT_GT(fast.level, 3.0f * s);
+  EXPECT_EQ(fast.detections_after, 0);
 }
 
 TEST(ControllerEso, StepsBelowTheMinimumSizeAreLeftToTheLinearEstimator) {

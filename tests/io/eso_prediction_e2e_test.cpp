@@ -86,16 +86,20 @@ TEST(EsoPrediction, TheJumpAwareDesignBeatsThePapersIsmcDobOnBothAxes) {
 
 TEST(EsoPrediction, TheJumpDetectorDoesNotDegradeASmoothLoad) {
   // Issue 11: the detector must not make a smooth load worse than the linear estimator (the same ESO without
-  // it): sines of 100 at 1 Hz and 0.5 Hz, y measured. The slow ESO lags them, ISMC's D of 60 covers that error,
-  // and the detector leaves steps under D (glr_min_size) alone. Without the minimum size it corrected the 1 Hz
-  // sine in a staircase: max|e1| 0.09 but HF-RMS u 14 against 1.5. Not held (README): a 1 Hz sine of 200, whose
-  // lag exceeds D, gives 0.45 / 6.3 against 0.41 / 2.0; faster sines (2 Hz of 100) are worse.
+  // it): sines of 100 at 1 Hz and 0.5 Hz and of 50 at 5 Hz, y measured. The slow ESO lags them, ISMC's D of 60
+  // covers that error, and the detector leaves steps under D (glr_min_size) alone; at 5 Hz the sine's lasting
+  // innovations raise the detector's level (its threshold is h max(S, level)). Without the minimum size it
+  // corrected the 1 Hz sine in a staircase (max|e1| 0.09, HF-RMS u 14 against 1.5), without the level the 5 Hz
+  // sine (0.40 / 31 against 0.066 / 1.8). Not held (README; eso_prediction_figures): where the sine's first rise
+  // looks like a step of more than D (200 at 1 Hz: 0.45 / 6.3 against 0.39 / 1.8; 100 at 2 Hz on one seed of
+  // three: 0.24 / 2.8 against 0.20 / 1.8) the correction is right at the time, but the slow ESO keeps it as
+  // the sine turns.
   const Fixture f = designs();
   ASSERT_TRUE(f.eso.glr_enabled);
   EXPECT_EQ(f.eso.glr_min_size, 60.0f);
   device::ControllerParams linear = f.eso;
   linear.glr_enabled = false;
-  for (const auto& [amplitude, hz] : {std::pair{100.0, 1.0}, std::pair{100.0, 0.5}}) {
+  for (const auto& [amplitude, hz] : {std::pair{100.0, 1.0}, std::pair{100.0, 0.5}, std::pair{50.0, 5.0}}) {
     const plant::DisturbanceConfig sine{plant::DisturbanceKind::kSine, amplitude, 1.0, 0.0, hz, 0.01};
     const Worst g = worst_over_seeds(f.eso, f.sim, 3, sine);
     const Worst e = worst_over_seeds(linear, f.sim, 3, sine);

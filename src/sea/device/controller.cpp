@@ -77,6 +77,13 @@ Vec estimate(const ControllerParams& p, ControllerState* st, float y, int n, flo
       st->glr_sums[jj] = st->glr_sums[jj - 1] + st->glr_rho[jj] * e;
     }
     st->glr_sums[0] = st->glr_rho[0] * e;
+    const size_t head = st->glr_head;
+    if (st->glr_count >= m) {
+      const float old = st->glr_ring[head];
+      st->glr_level += kGlrLevelRate * (old * old - st->glr_level);
+    }
+    st->glr_ring[head] = e;
+    st->glr_head = static_cast<uint16_t>(head + 1 < static_cast<size_t>(m) ? head + 1 : 0);
     if (st->glr_count < m) ++st->glr_count;
     float best = 0.0f;
     int best_j = -1;
@@ -91,7 +98,8 @@ Vec estimate(const ControllerParams& p, ControllerState* st, float y, int n, flo
     const float nu = best_j >= 0
                          ? st->glr_sums[static_cast<size_t>(best_j)] * st->glr_inv_energy[static_cast<size_t>(best_j)]
                          : 0.0f;  // ML step size
-    if (best_j >= 0 && best > p.glr_threshold * p.glr_innovation_var && std::fabs(nu) >= p.glr_min_size) {
+    const float level = st->glr_level > p.glr_innovation_var ? st->glr_level : p.glr_innovation_var;
+    if (best_j >= 0 && best > p.glr_threshold * level && std::fabs(nu) >= p.glr_min_size) {
       const size_t jj = static_cast<size_t>(best_j);
       for (int i = 0; i < n; ++i) x[static_cast<size_t>(i)] += nu * st->glr_mu[jj][static_cast<size_t>(i)];
       d += nu * st->glr_mu[jj][static_cast<size_t>(n)];
@@ -102,6 +110,12 @@ Vec estimate(const ControllerParams& p, ControllerState* st, float y, int n, flo
       // size, and the corrections alternate and grow). O(M) with the correlation table.
       for (int j = 0; j < st->glr_count; ++j) {
         st->glr_sums[static_cast<size_t>(j)] -= nu * st->glr_corr[glr_corr_index(j, best_j)];
+      }
+      // The same for the innovations themselves: age a carries nu rho_{best_j - a}.
+      size_t at = st->glr_head;
+      for (int a = 0; a <= best_j; ++a) {
+        at = at > 0 ? at - 1 : static_cast<size_t>(m - 1);
+        st->glr_ring[at] -= nu * st->glr_rho[static_cast<size_t>(best_j - a)];
       }
       ++st->glr_detections;
       st->glr_last_size = nu;
@@ -243,6 +257,7 @@ void controller_reset(const ControllerParams& p, ControllerState* st, float y, f
     if (p.glr_enabled && !st->glr_prepared) glr_tables(p, st, n);
   }
   st->x_eso = st->x;
+  st->glr_level = p.glr_innovation_var;
   st->started = false;
   st->glr_prepared = false;  // the next reset computes the tables again unless prepared again
 }

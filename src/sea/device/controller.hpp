@@ -50,6 +50,8 @@ inline constexpr float kMinGlrThreshold = 9.0f;
 // sample alone, a sensor glitch however large, then adds at most 5 to the root of a statistic, short of the root
 // of any threshold above 25, and a step's innovations stay below it until well after its detection.
 inline constexpr float kGlrClipSigma = 5.0f;
+inline constexpr float kGlrLevelRate =
+    1.0f / 64.0f;  // the innovation level's EWMA weight (a time constant of 64 samples)
 // The correlation table of the signature at every pair of onsets, for the O(M) subtraction at a detection.
 inline constexpr int kGlrCorrEntries = kMaxGlrWindow * (kMaxGlrWindow + 1) / 2;
 
@@ -241,6 +243,11 @@ struct ControllerRunState {
   // Jump detector: sums[j] = sum_{i<=j} rho_i e_{k-j+i} over the glr_count innovations since reset (clipped at
   // glr_clip).
   std::array<float, kMaxGlrWindow> glr_sums{};
+  // The window's (clipped, step-corrected) innovations, newest at ring[head - 1], and the innovation level: an
+  // average of e^2 over those that have left the window (the threshold is h max(S, level)).
+  std::array<float, kMaxGlrWindow> glr_ring{};
+  uint16_t glr_head = 0;
+  float glr_level = 0.0f;
   uint16_t glr_count = 0;
   uint32_t glr_detections = 0;  // jumps corrected since reset
   float glr_last_size = 0.0f;   // the last correction's step size nu (input units)
