@@ -1,5 +1,7 @@
 #include "report.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "sea/lti/strf.hpp"
@@ -106,7 +108,10 @@ std::string design_report(const design::Design& d) {
            (o.glr_min_size >= 0.0 ? std::string(" (jump_detector.min_size_u)")
                                   : std::string(o.ismc ? " (auto: the D ISMC guarantees; smaller errors are ISMC's)"
                                                        : " (auto: no ISMC)")) +
-           "; innovations clipped at " + strf("%g", static_cast<double>(device::kGlrClipSigma)) + " sigma\n";
+           "; innovations clipped at " +
+           strf("%.3g", std::max(static_cast<double>(device::kGlrClipSigma),
+                                 static_cast<double>(device::kGlrClipFraction) * std::sqrt(d.glr_threshold))) +
+           " sigma\n";
     } else {
       r += "            jump detector: off\n";
     }

@@ -5,7 +5,9 @@
 // count the tick and move bytes between the UART and its rings, so receive() and tick() never
 // preempt each other (the Device is not reentrant). Each pass serves one pending tick, then at most
 // 64 received bytes, so a tick waits for at most one short batch (a few frames' decoding) behind it,
-// and after a stall the catch-up ticks alternate with the host's bytes.
+// and after a stall the catch-up ticks alternate with the host's bytes. A RUN_START with the jump
+// detector also fills its tables in that batch (controller_prepare: O(M^2), once per run, before
+// the run's first tick).
 #include <cstdint>
 
 #include "clock.hpp"

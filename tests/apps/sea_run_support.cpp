@@ -40,7 +40,7 @@ design::Design paper_design(const design::DesignOptions& options) {
 }
 
 device::ControllerParams variant(const design::Design& d, const std::string& name) {
-  for (const auto& v : design::comparison_variants()) {
+  for (const auto& v : design::comparison_variants(d)) {
     if (v.name == name) return design::variant_params(d, v);
   }
   std::fprintf(stderr, "variant: no controller named '%s'\n", name.c_str());

@@ -346,13 +346,12 @@ TEST(ControllerEso, SignatureTablesFollowAUnitStepThroughTheFilter) {
     EXPECT_NEAR(st.glr_corr[static_cast<size_t>(hi * (hi + 1) / 2 + lo)], direct, 1e-5 * std::fabs(direct) + 1e-12)
         << j << " " << b;
   }
-  EXPECT_FLOAT_EQ(st.glr_clip, kGlrClipSigma * std::sqrt(p.glr_innovation_var));
   // The innovation signature grows while the estimator has not caught up, and the d error shrinks.
   EXPECT_GT(st.glr_rho[20], st.glr_rho[2]);
   EXPECT_LT(std::fabs(st.glr_mu[63][2]), 0.5f * st.glr_mu[1][2]);
 }
 
-TEST(ControllerEso, PreparedTablesAreTheOnesResetComputesAndServeOneReset) {
+TEST(ControllerEso, PreparedTablesAreTheOnesResetComputesAndServeOnlyTheirParameters) {
   // The device fills the tables at RUN_START (controller_prepare) so that the enabling tick stays short; the
   // run must be the same as with tables computed by the reset itself.
   const ControllerParams p = eso_params(true, 10.0);
@@ -360,20 +359,21 @@ TEST(ControllerEso, PreparedTablesAreTheOnesResetComputesAndServeOneReset) {
   controller_reset(p, &a, 0.0f, 0.0f);
   ControllerState b;
   controller_prepare(p, &b);
-  EXPECT_TRUE(b.glr_prepared);
+  EXPECT_TRUE(b.glr_tables_valid);
   controller_reset(p, &b, 0.0f, 0.0f);
-  EXPECT_FALSE(b.glr_prepared);
   EXPECT_EQ(a.glr_rho, b.glr_rho);
+  EXPECT_EQ(a.glr_mu, b.glr_mu);
   EXPECT_EQ(a.glr_corr, b.glr_corr);
-  EXPECT_EQ(a.glr_clip, b.glr_clip);
-  // A prepare for other parameters serves only the next reset: the one after it computes its own tables.
+  // Tables prepared for other gains are not used for p: the reset computes p's (found in review: a prepare for
+  // one blob and a reset with another used the first one's tables).
   ControllerParams other = p;
-  other.glr_innovation_var *= 4.0f;
+  other.eso_l_d *= 0.5f;
   controller_prepare(other, &b);
-  controller_reset(other, &b, 0.0f, 0.0f);
-  EXPECT_EQ(b.glr_clip, 2.0f * a.glr_clip);
+  EXPECT_NE(b.glr_rho, a.glr_rho);
   controller_reset(p, &b, 0.0f, 0.0f);
-  EXPECT_EQ(b.glr_clip, a.glr_clip);
+  EXPECT_EQ(b.glr_rho, a.glr_rho);
+  EXPECT_EQ(b.glr_mu, a.glr_mu);
+  EXPECT_EQ(b.glr_corr, a.glr_corr);
 }
 
 TEST(ControllerEso, ValidateRefusesWhatCannotRun) {

@@ -89,9 +89,9 @@ TEST(EsoPrediction, TheJumpDetectorDoesNotDegradeASmoothLoad) {
   // it): sines of 100 at 1 Hz and 0.5 Hz and of 50 at 5 Hz, y measured. The slow ESO lags them, ISMC's D of 60
   // covers that error, and the detector leaves steps under D (glr_min_size) alone; at 5 Hz the sine's lasting
   // innovations raise the detector's level (its threshold is h max(S, level)). Without the minimum size it
-  // corrected the 1 Hz sine in a staircase (max|e1| 0.09, HF-RMS u 14 against 1.5), without the level the 5 Hz
-  // sine (0.40 / 31 against 0.066 / 1.8). Not held (README; eso_prediction_figures): where the sine's first rise
-  // looks like a step of more than D (200 at 1 Hz: 0.45 / 6.3 against 0.39 / 1.8; 100 at 2 Hz on one seed of
+  // corrected the 1 Hz sine in a staircase (max|e1| about 0.09, HF-RMS u 14 to 19 against 1.5 to 1.8), without the
+  // level the 5 Hz sine (0.40 / 31 against 0.066 / 1.8). Not held (README; eso_prediction_figures): where the sine's
+  // first rise looks like a step of more than D (200 at 1 Hz: 0.45 / 6.3 against 0.39 / 1.8; 100 at 2 Hz on one seed of
   // three: 0.24 / 2.8 against 0.20 / 1.8) the correction is right at the time, but the slow ESO keeps it as
   // the sine turns.
   const Fixture f = designs();

@@ -254,6 +254,8 @@ std::vector<VariantSpec> comparison_variants(const Design& d) {
 
 device::ControllerParams variant_params(const Design& d, const VariantSpec& v) {
   assert(!v.eso || d.eso_designed);  // comparison_variants(d) leaves the ESO rows out otherwise
+  // Without the assert (a release build) such a row gets the observer: it never reads the missing ESO gains.
+  const bool eso = v.eso && d.eso_designed;
   const DesignOptions& o = d.options;
   const int n = d.nominal.plant.order();
   device::ControllerParams p;
@@ -270,9 +272,9 @@ device::ControllerParams variant_params(const Design& d, const VariantSpec& v) {
   p.s_weight[static_cast<size_t>(n - 1)] = 1.0f;  // s2 = the last component (B = [0 ... 1]')
   p.feedforward = static_cast<float>(d.feedforward_d);
   // The paper's rows keep the observer when the selected design is the ESO (they carry their own DOB).
-  p.estimator = v.eso ? device::Estimator::kKalmanEso
-                      : (o.estimator == device::Estimator::kKalmanEso ? device::Estimator::kObserver : o.estimator);
-  if (v.eso) {
+  p.estimator = eso ? device::Estimator::kKalmanEso
+                    : (o.estimator == device::Estimator::kKalmanEso ? device::Estimator::kObserver : o.estimator);
+  if (eso) {
     for (int i = 0; i < n; ++i) p.observer_l[static_cast<size_t>(i)] = static_cast<float>(d.eso.l(i));
     p.eso_l_d = static_cast<float>(d.eso.l(n));
     p.glr_enabled = v.glr;
@@ -294,7 +296,7 @@ device::ControllerParams variant_params(const Design& d, const VariantSpec& v) {
           ? (o.boundary_layer > 0.0 ? o.boundary_layer : auto_boundary_layer(o, v.dmax_policy, 1.0 / o.sample_rate_hz))
           : d.boundary_layer;
   p.boundary_layer = static_cast<float>(layer);
-  p.dob_enabled = v.dob && !v.eso;
+  p.dob_enabled = v.dob && !eso;
   p.q_u = d.dob.q_u;
   p.q_over_pn = d.dob.q_over_pn;
   p.u_max = static_cast<float>(o.u_max);

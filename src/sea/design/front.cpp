@@ -83,7 +83,9 @@ FrontPoint evaluate_design(const Design& d, const std::vector<PlantCase>& plants
     p.robust_ok = true;
     p.spread = 1.0;
     for (size_t i = 1; i < c.plants.size(); ++i) {
-      p.spread = std::max(p.spread, c.plants[i].metrics.max_abs_e / p.metrics.max_abs_e);
+      if (p.metrics.max_abs_e > 0.0) {
+        p.spread = std::max(p.spread, c.plants[i].metrics.max_abs_e / p.metrics.max_abs_e);
+      }
       if (c.plants[i].ok || !p.robust_ok) continue;
       p.robust_ok = false;
       p.robust_broken = plants[i].name + ": " + c.plants[i].broken;

@@ -210,7 +210,7 @@ RobustnessCheck robustness_on_plants(const Design& d, const std::vector<PlantCas
       c.broken = "unbounded";
     } else if (c.metrics.saturation_time_s > 0.0) {
       c.broken = "saturates";
-    } else if (!(c.metrics.max_abs_e <= spread * nominal_e)) {
+    } else if (nominal_e > 0.0 && !(c.metrics.max_abs_e <= spread * nominal_e)) {  // 0: nothing to scale
       c.broken = strf("max|e1| %.3gx the nominal's (limit %gx)", c.metrics.max_abs_e / nominal_e, spread);
     }
     c.ok = c.broken.empty();

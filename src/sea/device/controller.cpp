@@ -71,7 +71,11 @@ Vec estimate(const ControllerParams& p, ControllerState* st, float y, int n, flo
   if (p.glr_enabled && st->started) {
     // sums[j] (onset j samples ago) = sums[j-1] of the previous sample + rho_j e_k; rho_0 = 0.
     const int m = p.glr_window;
-    const float e = clampf(innovation, -st->glr_clip, st->glr_clip);
+    const float level = st->glr_level > p.glr_innovation_var ? st->glr_level : p.glr_innovation_var;
+    const float root_h = std::sqrt(p.glr_threshold);
+    const float clip = std::sqrt(p.glr_innovation_var) *
+                       (kGlrClipFraction * root_h > kGlrClipSigma ? kGlrClipFraction * root_h : kGlrClipSigma);
+    const float e = clampf(innovation, -clip, clip);
     for (int j = m - 1; j >= 1; --j) {
       const size_t jj = static_cast<size_t>(j);
       st->glr_sums[jj] = st->glr_sums[jj - 1] + st->glr_rho[jj] * e;
@@ -98,7 +102,6 @@ Vec estimate(const ControllerParams& p, ControllerState* st, float y, int n, flo
     const float nu = best_j >= 0
                          ? st->glr_sums[static_cast<size_t>(best_j)] * st->glr_inv_energy[static_cast<size_t>(best_j)]
                          : 0.0f;  // ML step size
-    const float level = st->glr_level > p.glr_innovation_var ? st->glr_level : p.glr_innovation_var;
     if (best_j >= 0 && best > p.glr_threshold * level && std::fabs(nu) >= p.glr_min_size) {
       const size_t jj = static_cast<size_t>(best_j);
       for (int i = 0; i < n; ++i) x[static_cast<size_t>(i)] += nu * st->glr_mu[jj][static_cast<size_t>(i)];
@@ -168,7 +171,27 @@ void glr_tables(const ControllerParams& p, ControllerState* st, int n) {
       ++b;
     }
   }
-  st->glr_clip = kGlrClipSigma * std::sqrt(p.glr_innovation_var);
+}
+
+GlrTableKey glr_key_of(const ControllerParams& p) {
+  GlrTableKey k;
+  k.a_d = p.a_d;
+  k.b_d = p.b_d;
+  k.c = p.c;
+  k.observer_l = p.observer_l;
+  k.eso_l_d = p.eso_l_d;
+  k.order = static_cast<uint8_t>(order_of(p));
+  k.window = p.glr_window;
+  return k;
+}
+
+// The tables for p, computed unless they are valid for p already.
+void ensure_glr_tables(const ControllerParams& p, ControllerState* st) {
+  const GlrTableKey key = glr_key_of(p);
+  if (st->glr_tables_valid && st->glr_key == key) return;
+  glr_tables(p, st, order_of(p));
+  st->glr_key = key;
+  st->glr_tables_valid = true;
 }
 
 ControllerOutput step_with_state(const ControllerParams& p, ControllerState* st, float r, float y, const Vec& x, int n,
@@ -227,9 +250,7 @@ ControllerOutput step_with_state(const ControllerParams& p, ControllerState* st,
 }  // namespace
 
 void controller_prepare(const ControllerParams& p, ControllerState* st) {
-  if (p.estimator != Estimator::kKalmanEso || !p.glr_enabled) return;
-  glr_tables(p, st, order_of(p));
-  st->glr_prepared = true;
+  if (p.estimator == Estimator::kKalmanEso && p.glr_enabled) ensure_glr_tables(p, st);
 }
 
 void controller_reset(const ControllerParams& p, ControllerState* st, float y, float u_prev) {
@@ -254,12 +275,11 @@ void controller_reset(const ControllerParams& p, ControllerState* st, float y, f
     float rest = st->x[rr];
     for (int j = 0; j < n; ++j) rest -= p.a_d[rr][static_cast<size_t>(j)] * st->x[static_cast<size_t>(j)];
     st->d_e = p.b_d[rr] != 0.0f ? rest / p.b_d[rr] - u_prev : 0.0f;
-    if (p.glr_enabled && !st->glr_prepared) glr_tables(p, st, n);
+    if (p.glr_enabled) ensure_glr_tables(p, st);
   }
   st->x_eso = st->x;
   st->glr_level = p.glr_innovation_var;
   st->started = false;
-  st->glr_prepared = false;  // the next reset computes the tables again unless prepared again
 }
 
 ControllerOutput controller_step(const ControllerParams& p, ControllerState* st, float r, float y) {

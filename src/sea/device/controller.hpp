@@ -44,14 +44,18 @@ inline constexpr uint16_t kParamSchemaVersion = 3;
 // The jump detector's largest window M (its tables live in ControllerState, sized by this).
 inline constexpr int kMaxGlrWindow = 64;
 // The lowest detector threshold validate() accepts (a chi-square(1) level: 3 sigma in one look). Below it the
-// detector fires on noise every few samples, each time with the O(M^2) subtraction.
+// detector fires on noise every few samples.
 inline constexpr float kMinGlrThreshold = 9.0f;
-// The detector's data are the innovations clipped at this many innovation sigmas (sqrt(glr_innovation_var)): one
-// sample alone, a sensor glitch however large, then adds at most 5 to the root of a statistic, short of the root
-// of any threshold above 25, and a step's innovations stay below it until well after its detection.
+// The detector's data are the innovations clipped at sqrt(S) max(kGlrClipSigma, kGlrClipFraction sqrt(h)) (5 sigma
+// at the designed h = 69): one sample alone, a sensor glitch however large, then reaches at most max(25 / h, 0.36)
+// of the threshold, short of it for any h above 25, and a step's innovations stay below it until its detection
+// (above h = 69 the clip grows with sqrt(h), so a later detection does not clip the step's own data). The clip
+// does not grow with the level: the clipped data are what keeps a smooth load the ESO lags from looking like
+// steps (with a clip that grows with the level, a 1 Hz sine of 100 gets HF-RMS u 7.5 against 1.8).
 inline constexpr float kGlrClipSigma = 5.0f;
-inline constexpr float kGlrLevelRate =
-    1.0f / 64.0f;  // the innovation level's EWMA weight (a time constant of 64 samples)
+inline constexpr float kGlrClipFraction = 0.6f;
+// The innovation level's EWMA weight (a time constant of 64 samples).
+inline constexpr float kGlrLevelRate = 1.0f / 64.0f;
 // The correlation table of the signature at every pair of onsets, for the O(M) subtraction at a detection.
 inline constexpr int kGlrCorrEntries = kMaxGlrWindow * (kMaxGlrWindow + 1) / 2;
 
@@ -117,12 +121,13 @@ struct ControllerParams {
   float eso_l_d = 0.0f;
   // Jump detector (GLR, kKalmanEso only) on the innovations e: for each onset j = 0..glr_window-1 samples ago,
   // l_j = (sum_i rho_i e_{k-j+i})^2 / (glr_innovation_var sum_i rho_i^2), rho_i the innovation i samples after
-  // a unit step in d the estimator did not see. When max_j l_j > glr_threshold, (xhat, dhat) += nu_j mu_j
-  // (nu_j the step's ML size, mu_j the estimate's error j samples after a unit step) and the corrected step is
-  // taken out of the window's data (see src/sea/device/README.md). Onsets j < glr_min_onset are not tested, and a
-  // step whose size |nu_j| is below glr_min_size is left to the linear estimator (and to ISMC, whose switching
-  // input covers an estimate's error up to D: sea-design sets glr_min_size to the fixed D). The innovations are
-  // clipped at kGlrClipSigma sigmas for the test.
+  // a unit step in d the estimator did not see. When max_j l_j > glr_threshold max(1, level / S), level the mean
+  // e^2 of the innovations older than the window, (xhat, dhat) += nu_j mu_j (nu_j the step's ML size, mu_j the
+  // estimate's error j samples after a unit step) and the corrected step is taken out of the window's data (see
+  // src/sea/device/README.md). Onsets j < glr_min_onset are not tested, and a step whose size |nu_j| is below
+  // glr_min_size is left to the linear estimator (and to ISMC, whose switching input covers an estimate's error
+  // up to D: sea-design sets glr_min_size to the fixed D). The innovations are clipped at
+  // sqrt(S) max(kGlrClipSigma, kGlrClipFraction sqrt(h)).
   bool glr_enabled = false;
   uint8_t glr_window = 0;           // M, 2..kMaxGlrWindow when enabled
   uint8_t glr_min_onset = 0;        // j_min: only onsets j_min..M-1 samples ago are tested (1..M-1 when enabled)
@@ -241,7 +246,7 @@ struct ControllerRunState {
   SosState q_u{};
   SosState q_over_pn{};
   // Jump detector: sums[j] = sum_{i<=j} rho_i e_{k-j+i} over the glr_count innovations since reset (clipped at
-  // glr_clip).
+  // sqrt(S) max(kGlrClipSigma, kGlrClipFraction sqrt(h))).
   std::array<float, kMaxGlrWindow> glr_sums{};
   // The window's (clipped, step-corrected) innovations, newest at ring[head - 1], and the innovation level: an
   // average of e^2 over those that have left the window (the threshold is h max(S, level)).
@@ -257,18 +262,30 @@ struct ControllerRunState {
   std::array<float, kMaxOrder> x_eso{};
 };
 
-// The jump detector's tables (kKalmanEso with glr_enabled), functions of the parameters alone, filled by
-// controller_prepare() or else by controller_reset() from a_d, b_d, c and the gains: rho[i] innovation
+// What the jump detector's tables are a function of: they are valid for parameters with the same key.
+struct GlrTableKey {
+  std::array<std::array<float, kMaxOrder>, kMaxOrder> a_d{};
+  std::array<float, kMaxOrder> b_d{};
+  std::array<float, kMaxOrder> c{};
+  std::array<float, kMaxOrder> observer_l{};
+  float eso_l_d = 0.0f;
+  uint8_t order = 0;
+  uint8_t window = 0;
+  bool operator==(const GlrTableKey&) const = default;
+};
+
+// The jump detector's tables (kKalmanEso with glr_enabled), functions of the parameters alone (glr_key), filled
+// by controller_prepare() or else by controller_reset() from a_d, b_d, c and the gains: rho[i] innovation
 // signature, inv_energy[j] = 1 / sum_{i<=j} rho_i^2 (0 where the sum is 0), mu[j] the error of (x, d) after the
 // update j samples after a unit step, corr[b (b + 1) / 2 + j] (j <= b) = sum_{a <= j} rho_{j-a} rho_{b-a}, what
-// sums[j] loses per unit of a corrected step of onset b, and clip = kGlrClipSigma sqrt(glr_innovation_var).
+// sums[j] loses per unit of a corrected step of onset b.
 struct ControllerState : ControllerRunState {
   std::array<float, kMaxGlrWindow> glr_rho{};
   std::array<float, kMaxGlrWindow> glr_inv_energy{};
   std::array<std::array<float, kMaxOrder + 1>, kMaxGlrWindow> glr_mu{};
   std::array<float, kGlrCorrEntries> glr_corr{};
-  float glr_clip = 0.0f;
-  bool glr_prepared = false;  // controller_prepare() filled them for the next reset
+  GlrTableKey glr_key{};          // the parameters the tables were computed for ...
+  bool glr_tables_valid = false;  // ... once they have been
 };
 
 struct ControllerOutput {
@@ -282,11 +299,12 @@ struct ControllerOutput {
 };
 
 // Enable: the plant is assumed at rest at output y with u_prev applied; filters, estimate and S start there
-// (the ESO's dhat = the input that holds y at rest minus u_prev). Fills the jump detector's tables (O(M^2), about
-// 12 000 instructions on the Cortex-M4 for M = 64) unless controller_prepare() did since the last reset.
+// (the ESO's dhat = the input that holds y at rest minus u_prev). Fills the jump detector's tables (O(M^2) for a
+// window of M) unless they are already valid for p's model and gains (glr_key).
 void controller_reset(const ControllerParams& p, ControllerState* st, float y, float u_prev);
-// Fills the jump detector's tables for p ahead of the next controller_reset() (the device does it when a run is
-// started, outside the sample tick, so the enabling tick stays short). Nothing to do without the detector.
+// Fills the jump detector's tables for p ahead of controller_reset() (the device does it when a run is started,
+// outside the sample tick, so the enabling tick stays short). Nothing to do without the detector or when they
+// are valid for p already.
 void controller_prepare(const ControllerParams& p, ControllerState* st);
 ControllerOutput controller_step(const ControllerParams& p, ControllerState* st, float r, float y);
 // Host simulation of the paper's case: the whole state x (n entries) is measured; everything else identical.
