@@ -135,6 +135,10 @@ struct Rig {
     std::array<uint8_t, kMaxWireFrame + 1> wire{};
     const size_t w = encode_frame(id, s, payload, n, wire.data() + 1, wire.size() - 1);
     FUZZ_CHECK(w > 0, "encode_frame refused a payload <= kMaxPayload");
+    // The delimiter alone first: it ends what earlier raw bytes left in the device's reader, and those bytes
+    // may make a whole good frame, whose reply is not this command's (found by the fuzzer: a NACK for a frame
+    // the raw bytes had built, then this command's ACK).
+    dev.receive(wire.data(), 1);
     host.take();
     const uint32_t dropped_before = dev.stats().frames_dropped;
     dev.receive(wire.data(), w + 1);
