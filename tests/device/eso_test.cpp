@@ -264,6 +264,24 @@ TEST(ControllerEso, StepsBelowTheMinimumSizeAreLeftToTheLinearEstimator) {
   EXPECT_GT(run(p, step200, 2000, 1000, true).detections, 0);
 }
 
+TEST(ControllerEso, AResidualUnderTheMinimumSizeIsRefinedRightAfterACorrection) {
+  // Within a window of a correction of at least min_size, a residual under it is corrected too (a misjudged
+  // size: on the emulated MCU a first correction of 155 for the step of 200 left 45 to the slow ESO, max|e1|
+  // 0.113 against 0.063 predicted). Here a step of 200 and, 20 samples later, one of 40: the second is refined
+  // into the estimate at once; the same 40 alone is left to the linear ESO.
+  ControllerParams p = eso_params(true, 10.0);
+  p.glr_min_size = 60.0f;
+  for (const uint32_t seed : {7u, 8u, 9u}) {
+    const LoopRun both = run(
+        p, [](int k) { return (k >= 1000 ? 200.0 : 0.0) + (k >= 1020 ? 40.0 : 0.0); }, 1200, 1000, true, seed);
+    EXPECT_GE(both.detections, 2) << seed;
+    EXPECT_NEAR(both.d_hat[1150], 240.0f, 15.0f) << seed;
+    const LoopRun alone = run(
+        p, [](int k) { return k >= 1000 ? 40.0 : 0.0; }, 1200, 1000, true, seed);
+    EXPECT_EQ(alone.detections, 0) << seed;
+  }
+}
+
 TEST(ControllerEso, WithTheStateMeasuredTheEsoStillEstimatesTheLoad) {
   // The paper's simulation (controller_step_full_state): the state feedback uses the measured x, and the ESO runs
   // on y from its own estimate for d_e alone. Without it the load of 200 holds x1 at 10 (state feedback alone).

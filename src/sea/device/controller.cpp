@@ -102,7 +102,12 @@ Vec estimate(const ControllerParams& p, ControllerState* st, float y, int n, flo
     const float nu = best_j >= 0
                          ? st->glr_sums[static_cast<size_t>(best_j)] * st->glr_inv_energy[static_cast<size_t>(best_j)]
                          : 0.0f;  // ML step size
-    if (best_j >= 0 && best > p.glr_threshold * level && std::fabs(nu) >= p.glr_min_size) {
+    // Within a window of a correction of at least glr_min_size, its residual (a misjudged size) is refined
+    // whatever its size; such a refinement does not open a new window.
+    const bool primary = std::fabs(nu) >= p.glr_min_size;
+    if (st->glr_since < m) ++st->glr_since;
+    if (best_j >= 0 && best > p.glr_threshold * level && (primary || st->glr_since < m)) {
+      if (primary) st->glr_since = 0;
       const size_t jj = static_cast<size_t>(best_j);
       for (int i = 0; i < n; ++i) x[static_cast<size_t>(i)] += nu * st->glr_mu[jj][static_cast<size_t>(i)];
       d += nu * st->glr_mu[jj][static_cast<size_t>(n)];
@@ -279,6 +284,7 @@ void controller_reset(const ControllerParams& p, ControllerState* st, float y, f
   }
   st->x_eso = st->x;
   st->glr_level = p.glr_innovation_var;
+  st->glr_since = kMaxGlrWindow;
   st->started = false;
 }
 

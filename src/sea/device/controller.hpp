@@ -126,7 +126,8 @@ struct ControllerParams {
   // estimate's error j samples after a unit step) and the corrected step is taken out of the window's data (see
   // src/sea/device/README.md). Onsets j < glr_min_onset are not tested, and a step whose size |nu_j| is below
   // glr_min_size is left to the linear estimator (and to ISMC, whose switching input covers an estimate's error
-  // up to D: sea-design sets glr_min_size to the fixed D). The innovations are clipped at
+  // up to D: sea-design sets glr_min_size to the fixed D), except within glr_window samples of a correction of at
+  // least that size, where a residual of any size is refined. The innovations are clipped at
   // sqrt(S) max(kGlrClipSigma, kGlrClipFraction sqrt(h)).
   bool glr_enabled = false;
   uint8_t glr_window = 0;           // M, 2..kMaxGlrWindow when enabled
@@ -254,6 +255,7 @@ struct ControllerRunState {
   uint16_t glr_head = 0;
   float glr_level = 0.0f;
   uint16_t glr_count = 0;
+  uint16_t glr_since = 0;       // samples since the last correction of at least glr_min_size (up to the window)
   uint32_t glr_detections = 0;  // jumps corrected since reset
   float glr_last_size = 0.0f;   // the last correction's step size nu (input units)
   uint16_t glr_last_onset = 0;  // and its onset, samples before the detection
