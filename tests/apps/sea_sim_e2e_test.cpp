@@ -286,13 +286,17 @@ FloodResult flood(const std::string& name, const std::vector<std::string>& sim_a
     while (seconds_since(t0) < 2.0) {
       host.write_all(burst);
       if (seconds_since(last_probe) >= 0.1) {
+        // Pending before it is written: a reply that beats this thread back to the lock must still count (it
+        // used to be ignored, and the probe then looked lost for 100 ms).
+        {
+          std::lock_guard<std::mutex> lock(mu);
+          if (probe_pending) r.worst_probe_s = std::max(r.worst_probe_s, seconds_since(probe_sent));
+          probe_sent = Clock::now();
+          probe_pending = true;
+          ++r.probes_sent;
+          last_probe = probe_sent;
+        }
         host.write_all(probe);
-        std::lock_guard<std::mutex> lock(mu);
-        if (probe_pending) r.worst_probe_s = std::max(r.worst_probe_s, seconds_since(probe_sent));
-        probe_sent = Clock::now();
-        probe_pending = true;
-        ++r.probes_sent;
-        last_probe = probe_sent;
       }
     }
     reading = true;
