@@ -90,6 +90,16 @@ ControllerParams eso_params(bool glr, double q = 1e4) {
   return p;
 }
 
+// One sample of the model itself (the controller's a_d, b_d) with input `in` at the plant: x <- a_d x + b_d in.
+std::array<double, 2> plant_step(const ControllerParams& p, const std::array<double, 2>& x, double in) {
+  std::array<double, 2> next{};
+  for (size_t i = 0; i < 2; ++i) {
+    next[i] = static_cast<double>(p.a_d[i][0]) * x[0] + static_cast<double>(p.a_d[i][1]) * x[1] +
+              static_cast<double>(p.b_d[i]) * in;
+  }
+  return next;
+}
+
 struct LoopRun {
   float max_e1 = 0.0f;       // max |x1| from `from` on (the reference is 0)
   int first_detection = -1;  // sample of the first correction
@@ -128,13 +138,7 @@ LoopRun run(const ControllerParams& p, const std::function<double(int)>& d, int 
       out.hf_u_energy += du * du;
     }
     u_prev = o.u;
-    const double in = static_cast<double>(o.u) + d(k);
-    std::array<double, 2> next{};
-    for (size_t i = 0; i < 2; ++i) {
-      next[i] = static_cast<double>(p.a_d[i][0]) * x[0] + static_cast<double>(p.a_d[i][1]) * x[1] +
-                static_cast<double>(p.b_d[i]) * in;
-    }
-    x = next;
+    x = plant_step(p, x, static_cast<double>(o.u) + d(k));
   }
   out.level = st.glr_level;
   return out;
@@ -301,13 +305,7 @@ TEST(ControllerEso, WithTheStateMeasuredTheEsoStillEstimatesTheLoad) {
       d_e = o.d_e;
       detections += o.jump ? 1 : 0;
       max_e1 = std::max(max_e1, std::fabs(xf[0]));
-      const double in = static_cast<double>(o.u) + step200(k);
-      std::array<double, 2> next{};
-      for (size_t i = 0; i < 2; ++i) {
-        next[i] = static_cast<double>(p.a_d[i][0]) * x[0] + static_cast<double>(p.a_d[i][1]) * x[1] +
-                  static_cast<double>(p.b_d[i]) * in;
-      }
-      x = next;
+      x = plant_step(p, x, static_cast<double>(o.u) + step200(k));
     }
     EXPECT_NEAR(d_e, 200.0f, 2.0f) << glr;
     EXPECT_LT(max_e1, 1.0f) << glr;

@@ -72,10 +72,7 @@ Vec estimate(const ControllerParams& p, ControllerState* st, float y, int n, flo
     // sums[j] (onset j samples ago) = sums[j-1] of the previous sample + rho_j e_k; rho_0 = 0.
     const int m = p.glr_window;
     const float level = st->glr_level > p.glr_innovation_var ? st->glr_level : p.glr_innovation_var;
-    const float root_h = std::sqrt(p.glr_threshold);
-    const float clip = std::sqrt(p.glr_innovation_var) *
-                       (kGlrClipFraction * root_h > kGlrClipSigma ? kGlrClipFraction * root_h : kGlrClipSigma);
-    const float e = clampf(innovation, -clip, clip);
+    const float e = clampf(innovation, -st->glr_clip, st->glr_clip);
     for (int j = m - 1; j >= 1; --j) {
       const size_t jj = static_cast<size_t>(j);
       st->glr_sums[jj] = st->glr_sums[jj - 1] + st->glr_rho[jj] * e;
@@ -284,6 +281,9 @@ void controller_reset(const ControllerParams& p, ControllerState* st, float y, f
   }
   st->x_eso = st->x;
   st->glr_level = p.glr_innovation_var;
+  const float root_h = std::sqrt(p.glr_threshold);
+  st->glr_clip = std::sqrt(p.glr_innovation_var) *
+                 (kGlrClipFraction * root_h > kGlrClipSigma ? kGlrClipFraction * root_h : kGlrClipSigma);
   st->glr_since = kMaxGlrWindow;
   st->started = false;
 }

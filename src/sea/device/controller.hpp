@@ -254,6 +254,7 @@ struct ControllerRunState {
   std::array<float, kMaxGlrWindow> glr_ring{};
   uint16_t glr_head = 0;
   float glr_level = 0.0f;
+  float glr_clip = 0.0f;  // sqrt(S) max(kGlrClipSigma, kGlrClipFraction sqrt(h)), set by controller_reset()
   uint16_t glr_count = 0;
   uint16_t glr_since = 0;       // samples since the last correction of at least glr_min_size (up to the window)
   uint32_t glr_detections = 0;  // jumps corrected since reset
