@@ -19,6 +19,7 @@
 
 #include "common/exit_codes.hpp"
 #include "common/tool.hpp"
+#include "design_request.hpp"
 #include "flags.hpp"
 #include "plots.hpp"
 #include "report.hpp"
@@ -26,13 +27,9 @@
 #include "sea/design/front.hpp"
 #include "sea/design/prediction.hpp"
 #include "sea/design/tune.hpp"
-#include "sea/io/atomic_file.hpp"
 #include "sea/io/controller_json.hpp"
 #include "sea/io/design_config_json.hpp"
-#include "sea/io/model_json.hpp"
-#include "sea/io/plant_config_json.hpp"
 #include "sea/lti/strf.hpp"
-#include "sea/lti/transfer_function.hpp"
 #include "sea/version.hpp"
 
 namespace {
@@ -40,77 +37,20 @@ namespace {
 using namespace sea;
 using apps::Failure;
 using apps::kExitBadInput;
-using apps::kExitUsage;
 
 const apps::Tool kTool("sea-design");
 
-// The plant to design for: MODEL.json, or --num/--den.
-struct ModelInput {
-  io::ModelDocument doc;
-  std::string bytes;  // the file as read (its hash goes into controller.json)
-  std::string label;  // what messages call it
-  lti::TransferFunction g;
-};
-
-std::expected<ModelInput, Failure> load_model(const design_app::DesignFlags& f) {
-  ModelInput m;
-  if (!f.model_path.empty()) {
-    if (!f.num.empty() || !f.den.empty()) {
-      return std::unexpected(Failure{"give MODEL.json or --num/--den, not both", kExitUsage});
-    }
-    auto doc = io::read_model(f.model_path);
-    if (!doc) return std::unexpected(Failure{doc.error().message, kExitBadInput});
-    m.doc = *doc;
-    if (auto bytes = io::read_file(f.model_path)) m.bytes = *bytes;
-    m.label = f.model_path;
-  } else {
-    if (f.num.empty() || f.den.empty()) {
-      return std::unexpected(
-          Failure{"no model (usage: sea-design MODEL.json -o controller.json, or --num B --den 1,A1,A0)", kExitUsage});
-    }
-    m.doc.num = f.num;
-    m.doc.den = f.den;
-    m.label = "--num/--den";
-  }
-  auto g = lti::make_transfer_function(m.doc.num, m.doc.den);
-  if (!g) return std::unexpected(Failure{m.label + ": " + g.error().message, kExitBadInput});
-  m.g = *g;
-  return m;
-}
-
-// Parameter uncertainty for the perturbed plants: model.json's standard deviations, else the configured
-// relative one.
-void add_parameter_sigmas(const ModelInput& m, const io::DesignConfig& cfg, design::DesignOptions& o) {
-  if (o.noise_std == 0.0) o.noise_std = m.doc.noise_std;
-  for (const auto& p : m.doc.parameters) {
-    if (p.std > 0.0) o.sigmas.push_back({p.name, p.std});
-  }
-  if (o.sigmas.empty() && cfg.default_relative_sigma > 0.0) {
-    const lti::TransferFunction gn = m.g.normalized();
-    for (Eigen::Index i = 0; i < gn.num.size(); ++i) {
-      o.sigmas.push_back(
-          {"b" + std::to_string(gn.num.size() - 1 - i), cfg.default_relative_sigma * std::fabs(gn.num(i))});
-    }
-    for (Eigen::Index i = 1; i < gn.den.size(); ++i) {
-      o.sigmas.push_back(
-          {"a" + std::to_string(gn.den.size() - 1 - i), cfg.default_relative_sigma * std::fabs(gn.den(i))});
-    }
-  }
-}
-
 // --tune: NLopt over the Q cutoff and the D_max floor, or for the Kalman ESO over its disturbance intensity and
 // the fixed D; prints the knobs before/after and the tuned design.
-std::expected<void, Failure> tune(const ModelInput& m, const io::DesignConfig& cfg,
-                                  const std::vector<design::PlantCase>& plants, const design::Scenario& stored,
-                                  design::DesignOptions& o, design::Design& d) {
-  const design::TuneOptions& t = cfg.tune;
+std::expected<void, Failure> tune(design_app::DesignSetup& s) {
+  const design::TuneOptions& t = s.cfg.tune;
   const auto t0 = std::chrono::steady_clock::now();
-  auto tuned = design::tune_design(m.g, o, plants, stored, t);
-  if (!tuned) return std::unexpected(Failure{tuned.error().message, kExitBadInput});
+  auto tuned = design_app::tune(s);
+  if (!tuned) return std::unexpected(tuned.error());
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << "\nTune (NLopt, " << tuned->evaluations << " evaluations in " << sea::strf("%.1f", secs)
-            << " s; cost = sum of max|e1| + " << t.chatter_weight << " HF rms u over " << plants.size() << " plants, "
-            << stored.name;
+            << " s; cost = sum of max|e1| + " << t.chatter_weight << " HF rms u over " << s.plants.size()
+            << " plants, " << s.stored.name;
   if (tuned->eso) {
     std::cout << sea::strf(
         ", mean of %d noise seeds; knobs: ESO disturbance intensity %g..%g u^2/s (log), fixed D "
@@ -127,48 +67,8 @@ std::expected<void, Failure> tune(const ModelInput& m, const io::DesignConfig& c
         "  before: Q %.4g Hz, floor %.4g -> cost %.5g\n  after:  Q %.4g Hz, floor %.4g -> cost %.5g\n",
         tuned->before_q_hz, tuned->before_floor, tuned->before_cost, tuned->q_hz, tuned->floor, tuned->cost);
   }
-  o = tuned->design.options;
-  d = tuned->design;
-  std::cout << "\nTuned design:\n" << design_app::design_report(d);
+  std::cout << "\nTuned design:\n" << design_app::design_report(s.design);
   return {};
-}
-
-// The prediction stored in controller.json: the selected controller, y measured, on the nominal plant.
-void store_prediction(const design::Design& d, const io::DesignConfig& cfg,
-                      const std::vector<design::PlantCase>& plants, const design::Scenario& stored,
-                      io::ControllerDocument& doc) {
-  const design::Trace tr = design::simulate_loop(d.params, plants[0].config, stored);
-  design::Scenario fs = stored;
-  fs.full_state = true;
-  fs.noise_std = cfg.scenarios.front().noise_std;
-  doc.has_prediction = true;
-  auto& p = doc.predicted;
-  p.scenario = stored.name;
-  p.duration_s = stored.duration_s;
-  const auto kind = stored.disturbance.kind;
-  p.disturbance = kind == plant::DisturbanceKind::kNone   ? "none"
-                  : kind == plant::DisturbanceKind::kStep ? "step"
-                  : kind == plant::DisturbanceKind::kSine ? "sine"
-                                                          : "random";
-  p.disturbance_amplitude = stored.disturbance.amplitude;
-  p.disturbance_start_s = stored.disturbance.start_s;
-  p.disturbance_frequency_hz = stored.disturbance.frequency_hz;
-  p.reference_amplitude = stored.reference_amplitude;
-  p.reference_start_s = stored.reference_start_s;
-  p.plant = "nominal";
-  p.measurement = "y";
-  p.metrics = design::trace_metrics(tr);
-  p.full_state_metrics = design::trace_metrics(design::simulate_loop(d.params, plants[0].config, fs));
-  double sum = 0.0;
-  double tail = 0.0;
-  const size_t n = tr.d_e.size();
-  const size_t tail_n = std::max<size_t>(1, n / 10);
-  for (size_t k = 0; k < n; ++k) {
-    sum += tr.d_e[k];
-    if (k >= n - tail_n) tail += tr.d_e[k];
-  }
-  p.mean_d_e = n ? sum / static_cast<double>(n) : 0.0;
-  p.mean_d_e_steady = tail / static_cast<double>(tail_n);
 }
 
 // The implicit family's D floor when the selected design has none: a round value near what
@@ -184,7 +84,7 @@ constexpr double kFrontEsoMax = 1e5;
 
 // --front: every family over its knob on the stored scenario, the axes on the nominal plant (the Kalman ESO
 // points also judged on every prediction plant, front.hpp); the table, and the plot with --plot-dir.
-void front(const ModelInput& m, const design::Design& d, const std::vector<design::PlantCase>& plants,
+void front(const design_app::ModelInput& m, const design::Design& d, const std::vector<design::PlantCase>& plants,
            const design::Scenario& stored, const std::string& plot_dir) {
   const auto t0 = std::chrono::steady_clock::now();
   const design::DesignOptions& base = d.options;
@@ -218,55 +118,24 @@ void front(const ModelInput& m, const design::Design& d, const std::vector<desig
 }
 
 int run(const design_app::DesignFlags& flags) {
-  // ---- options: the model, the config, the flags over it ----------------------------------------------
-  auto model = load_model(flags);
+  // ---- options, the design and its prediction: design_request.cpp ----------------------------------------
+  auto model = design_app::load_model(flags);
   if (!model) return kTool.fail(model.error());
-  io::DesignConfig cfg = io::default_design_config();
-  if (!flags.config_path.empty()) {
-    auto c = io::read_design_config(flags.config_path);
-    if (!c) return kTool.fail(c.error().message, kExitBadInput);
-    cfg = *c;
-  }
-  design::DesignOptions& o = cfg.options;
-  if (auto r = design_app::apply_flags(flags, o); !r) return kTool.fail(r.error());
-  add_parameter_sigmas(*model, cfg, o);
-  std::optional<io::SimConfig> sim;
-  if (!flags.sim_config_path.empty()) {
-    auto read = io::read_sim_config(flags.sim_config_path);
-    if (!read) return kTool.fail(read.error().message, kExitBadInput);
-    sim = *read;
-    // A model without a noise figure (--num/--den, a hand-written model.json): the design takes the sim's sensor,
-    // its noise and its ADC step (step^2 / 12 adds to the measurement variance).
-    if (o.noise_std == 0.0 && o.adc_step == 0.0) {
-      o.noise_std = sim->plant.noise_std;
-      if (sim->plant.adc_bits > 0) o.adc_step = sim->plant.adc_range / std::ldexp(1.0, sim->plant.adc_bits);
-    }
-  }
+  auto setup = design_app::prepare_design(std::move(*model), flags);
+  if (!setup) return kTool.fail(setup.error());
+  design_app::DesignSetup& s = *setup;
+  const design::Design* d = &s.design;
+  const auto& plants = s.plants;
+  const auto& stored = s.stored;
+  const io::DesignConfig& cfg = s.cfg;
 
-  // ---- the design and its prediction -----------------------------------------------------------------
-  auto d = design::design_controller(model->g, o);
-  if (!d) return kTool.fail(model->label + ": " + d.error().message, kExitBadInput);
-
-  std::cout << "sea-design " << sea::kVersion << ": " << model->label << "\n\n";
+  std::cout << "sea-design " << sea::kVersion << ": " << s.model.label << "\n\n";
   std::cout << design_app::design_report(*d);
-
-  std::vector<design::PlantCase> plants = design::prediction_plants(*d);
-  if (!cfg.perturbed_plants && plants.size() > 1) plants.resize(1);
   if (plants.empty()) {
     kTool.warn("the prediction needs a 2nd-order model without zeros (the simulated SEA's form); skipped");
   }
-  design::Scenario stored = cfg.scenarios.front();
-  stored.full_state = false;
-  stored.noise_std = std::max(stored.noise_std, model->doc.noise_std);
-  if (sim) {
-    // The sim's sensor noise and ADC (model.json's noise_std already holds the quantization). Not its
-    // one_sample_delay: the prediction plants keep the model's timing, and the "+1 sample delay" plant is that case.
-    stored.noise_std = sim->plant.noise_std;
-    stored.adc_bits = sim->plant.adc_bits;
-    stored.adc_range = sim->plant.adc_range;
-  }
   if (flags.tune && !plants.empty()) {
-    if (auto r = tune(*model, cfg, plants, stored, o, *d); !r) return kTool.fail(r.error());
+    if (auto r = tune(s); !r) return kTool.fail(r.error());
   }
 
   // ---- report: prediction tables, warnings, plots, controller.json -----------------------------------
@@ -281,7 +150,7 @@ int run(const design_app::DesignFlags& flags) {
               << design_app::scenario_title(stored) << "; 1-|dQ|pk: robust-stability margin of Q on that plant):\n"
               << design_app::plant_margins_text(design::plant_margins(*d, plants, stored));
   }
-  if (flags.front && !plants.empty()) front(*model, *d, plants, stored, flags.plot_dir);
+  if (flags.front && !plants.empty()) front(s.model, *d, plants, stored, flags.plot_dir);
   for (const auto& w : d->warnings) kTool.warn(w);
 
   if (!flags.plot_dir.empty() && !plants.empty()) {
@@ -300,11 +169,7 @@ int run(const design_app::DesignFlags& flags) {
   }
 
   if (!flags.output_path.empty()) {
-    io::ControllerDocument doc = io::make_controller_document(*d, cfg.watchdog_ms);
-    doc.tool_version = sea::kVersion;
-    doc.model_file = flags.model_path;
-    doc.model_fnv1a64 = model->bytes.empty() ? "" : io::fnv1a64_hex(model->bytes);
-    if (!plants.empty()) store_prediction(*d, cfg, plants, stored, doc);
+    const io::ControllerDocument doc = design_app::controller_document(s, flags.model_path);
     if (auto w = io::write_controller(doc, flags.output_path); !w) return kTool.fail(w.error().message, kExitBadInput);
     std::cout << "\nWrote " << flags.output_path << "\n";
   }

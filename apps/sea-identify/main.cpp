@@ -14,6 +14,7 @@
 #include "common/exit_codes.hpp"
 #include "common/tool.hpp"
 #include "flags.hpp"
+#include "identify_request.hpp"
 #include "model_output.hpp"
 #include "plots.hpp"
 #include "sea/identify/identify.hpp"
@@ -26,45 +27,22 @@ namespace {
 
 using sea::apps::kExitBadInput;
 using sea::apps::Failure;
-using sea::apps::kExitUsage;
-using sea::apps::kExitNoResult;
 
 const sea::apps::Tool kTool("sea-identify");
-
-sea::identify::Signals to_signals(sea::io::LogSignals&& log) {
-  sea::identify::Signals s;
-  s.t = std::move(log.t);
-  s.u = std::move(log.u);
-  s.y = std::move(log.y);
-  s.seq = std::move(log.seq);
-  s.lines = std::move(log.lines);
-  s.source = std::move(log.path);
-  return s;
-}
 
 // The fit: reads the logs and identifies; the library's error codes mapped onto the exit codes.
 std::expected<sea::identify::IdentifyResult, Failure> fit(const sea::identify_app::IdentifyFlags& f,
                                                           const sea::identify::IdentifyOptions& options) {
   auto log = sea::io::read_log(f.log_path, f.cols);
   if (!log) return std::unexpected(Failure{log.error().message, kExitBadInput});
-  sea::identify::Signals est = to_signals(std::move(*log));
+  sea::identify::Signals est = sea::identify_app::to_signals(std::move(*log));
   std::optional<sea::identify::Signals> val;
   if (!f.validate_path.empty()) {
     auto vlog = sea::io::read_log(f.validate_path, f.cols);
     if (!vlog) return std::unexpected(Failure{vlog.error().message, kExitBadInput});
-    val = to_signals(std::move(*vlog));
+    val = sea::identify_app::to_signals(std::move(*vlog));
   }
-  auto result = sea::identify::identify(est, val ? &*val : nullptr, options);
-  if (!result) {
-    using sea::identify::ErrorCode;
-    const ErrorCode code = result.error().code;
-    if (code == ErrorCode::kInvalidOptions) return std::unexpected(Failure{result.error().message, kExitUsage});
-    if (code == ErrorCode::kNoAcceptableModel || code == ErrorCode::kDidNotConverge) {
-      return std::unexpected(Failure{result.error().message, kExitNoResult});
-    }
-    return std::unexpected(Failure{result.error().message, kExitBadInput});
-  }
-  return std::move(*result);
+  return sea::identify_app::identify_signals(est, val ? &*val : nullptr, options);
 }
 
 // The report on stdout, then model.json, the exported code and the plots.
