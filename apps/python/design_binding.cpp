@@ -1,5 +1,8 @@
 // design() and Design: sea-design's computation (design_request.hpp) with its flags, and controller.json.
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <filesystem>
 
 #include <optional>
 
@@ -122,14 +125,16 @@ void bind_design(py::module_& m) {
           "to_json", [](const Design& x) { return io::to_json_text(x.doc); }, "controller.json's text")
       .def(
           "save",
-          [](Design& x, const std::string& path) {
+          [](Design& x, const std::filesystem::path& file) {
+            const std::string path = file.string();
             if (auto w = io::write_controller(x.doc, path); !w) raise(w.error().message, apps::kExitBadInput);
             x.path = path;
           },
           py::arg("path"), "Writes controller.json (whole or not at all), as sea-design -o does. Errors: DataError.")
       .def_static(
           "load",
-          [](const std::string& path) {
+          [](const std::filesystem::path& file) {
+            const std::string path = file.string();
             auto doc = io::read_controller(path);
             if (!doc) raise(doc.error().message, apps::kExitBadInput);
             Design x;

@@ -1,5 +1,8 @@
 // identify() and Model: sea-identify's fit (identify_request.hpp, options_from) on arrays, and model.json.
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <filesystem>
 
 #include <optional>
 
@@ -115,7 +118,8 @@ void bind_identify(py::module_& m) {
           "to_json", [](const Model& x) { return io::to_json_text(x.doc); }, "model.json's text")
       .def(
           "save",
-          [](Model& x, const std::string& path) {
+          [](Model& x, const std::filesystem::path& file) {
+            const std::string path = file.string();
             if (auto w = io::write_model(x.doc, path); !w) raise(w.error().message, apps::kExitBadInput);
             x.path = path;
             x.bytes = io::to_json_text(x.doc);
@@ -123,7 +127,8 @@ void bind_identify(py::module_& m) {
           py::arg("path"), "Writes model.json (whole or not at all), as sea-identify -o does. Errors: DataError.")
       .def_static(
           "load",
-          [](const std::string& path) {
+          [](const std::filesystem::path& file) {
+            const std::string path = file.string();
             auto doc = io::read_model(path);
             if (!doc) raise(doc.error().message, apps::kExitBadInput);
             Model x;
