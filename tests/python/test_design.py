@@ -1,0 +1,97 @@
+"""design: the same computation as sea-design, controller.json byte for byte, errors with its messages."""
+
+import json
+
+import numpy as np
+import pytest
+
+import sea_toolchain as sea
+from conftest import error_line, run_tool
+
+LOG = "data/chirp_paper.csv"
+
+
+@pytest.fixture(scope="module")
+def model_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("model") / "model.json"
+    run_tool("sea-identify", LOG, "-o", path, check=0)
+    return path
+
+
+@pytest.mark.parametrize("flags, words", [
+    ({}, []),
+    ({"config": "configs/design-recommended.json", "sim_config": "configs/sim.json"},
+     ["--config", "configs/design-recommended.json", "--sim-config", "configs/sim.json"]),
+    ({"poles": [-3 + 2j, -3 - 2j], "switching": "saturation", "q_cutoff_hz": 4.0},
+     ["--poles", "-3+2i,-3-2i", "--switching", "saturation", "--q-cutoff-hz", "4"]),
+    ({"no_dob": True, "dmax": 120}, ["--no-dob", "--dmax", "120"]),
+])
+def test_design_writes_the_controller_json_sea_design_writes_byte_for_byte(tmp_path, model_file, flags, words):
+    cli = tmp_path / "cli.json"
+    run_tool("sea-design", model_file, "-o", cli, *words, check=0)
+    from_model = sea.design(sea.Model.load(model_file), **flags)
+    from_model.save(tmp_path / "py.json")
+    assert (tmp_path / "py.json").read_bytes() == cli.read_bytes()
+    from_path = sea.design(str(model_file), **flags)
+    assert from_path.to_json() == from_model.to_json()
+
+
+def test_a_config_given_as_a_dict_designs_as_the_file(model_file):
+    with open("configs/design-recommended.json", encoding="utf-8") as f:
+        config = json.load(f)
+    from_dict = sea.design(sea.Model.load(model_file), config=config)
+    from_file = sea.design(sea.Model.load(model_file), config="configs/design-recommended.json")
+    assert from_dict.to_json() == from_file.to_json()
+
+
+def test_num_and_den_design_as_the_tools_flags(tmp_path):
+    cli = tmp_path / "cli.json"
+    run_tool("sea-design", "--num", "0.6945", "--den", "1,21.57,49.95", "-o", cli, check=0)
+    d = sea.design(num=[0.6945], den=[1, 21.57, 49.95])
+    assert d.to_json() == cli.read_text()
+
+
+def test_a_design_carries_its_gains_and_prediction(model_file):
+    model = sea.Model.load(model_file)
+    d = sea.design(model)
+    # the paper's poles -4, -5 in the paper's form: K = [a0 - 20, a1 - 9] (29.95, 12.57 for the paper's plant)
+    assert d.K.shape == (2,)
+    assert abs(d.K[0] - (model.den[2] - 20.0)) < 1e-6 and abs(d.K[1] - (model.den[1] - 9.0)) < 1e-6
+    assert sorted(p.real for p in d.poles) == [-5.0, -4.0]
+    assert set(d.prediction) >= {"max_abs_e", "rms_e", "hf_rms_u", "tv_u_per_s", "mean_d_e"}
+    assert d.prediction["max_abs_e"] > 0 and d.full_state_prediction["max_abs_e"] > 0
+    assert "K = [" in d.report
+
+
+def test_design_load_reads_what_save_wrote(tmp_path, model_file):
+    d = sea.design(sea.Model.load(model_file))
+    d.save(tmp_path / "c.json")
+    back = sea.Design.load(tmp_path / "c.json")
+    assert back.to_json() == d.to_json() and back.path == str(tmp_path / "c.json")
+    np.testing.assert_array_equal(back.K, d.K)
+
+
+def test_a_design_request_the_model_cannot_have_is_a_data_error_with_the_tools_message(model_file):
+    with pytest.raises(sea.DataError) as e:
+        sea.design(sea.Model.load(model_file), poles=[4, -5])
+    cli = run_tool("sea-design", model_file, "--poles", "4,-5")
+    assert cli.returncode == 3 == e.value.exit_code
+    assert str(e.value) == error_line(cli.stderr, "sea-design")
+
+
+def test_flags_that_exclude_each_other_are_a_usage_error_with_the_tools_message(model_file):
+    with pytest.raises(sea.UsageError) as e:
+        sea.design(str(model_file), dmax=100, dob_ratio=0.15)
+    cli = run_tool("sea-design", model_file, "--dmax", "100", "--dob-ratio", "0.15")
+    assert cli.returncode == 2
+    assert str(e.value) == error_line(cli.stderr, "sea-design")
+
+
+def test_a_bad_config_dict_names_the_key(model_file):
+    with pytest.raises(sea.DataError, match="dob.q_order"):
+        sea.design(sea.Model.load(model_file), config={"format": "sea-design", "version": 1, "dob": {"q_order": 7}})
+
+
+def test_a_missing_model_file_is_a_data_error(tmp_path):
+    with pytest.raises(sea.DataError, match="nope.json"):
+        sea.design(str(tmp_path / "nope.json"))
