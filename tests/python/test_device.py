@@ -1,0 +1,179 @@
+"""Device: sessions against --port sim and a sea-sim PTY with the tools' own pieces: the same log rows as
+sea-chirp and sea-run, the errors by type, the GIL released, Ctrl-C leaving the device stopped."""
+
+import os
+import signal
+import subprocess
+import sys
+import threading
+
+import pytest
+
+import sea_toolchain as sea
+from conftest import BUILD, ROOT, SeaSim, data_rows, error_line, run_tool, wait_for
+
+CHIRP = {"amplitude": 50, "f0_hz": 0.1, "f1_hz": 20, "duration_s": 2}
+CHIRP_WORDS = ["--amplitude", "50", "--f0-hz", "0.1", "--f1-hz", "20", "--duration-s", "2"]
+
+
+@pytest.fixture(scope="module")
+def controller(tmp_path_factory):
+    d = tmp_path_factory.mktemp("controller")
+    run_tool("sea-identify", "data/chirp_paper.csv", "-o", d / "model.json", check=0)
+    design = sea.design(str(d / "model.json"), config="configs/design-recommended.json", sim_config="configs/sim.json")
+    design.save(d / "controller.json")
+    return design
+
+
+def test_a_sim_chirp_logs_the_rows_sea_chirp_logs(tmp_path):
+    run_tool("sea-chirp", "--port", "sim", "--sim-config", "configs/sim.json", "--seed", "3", "-o",
+             tmp_path / "cli.csv", *CHIRP_WORDS, check=0)
+    with sea.Device("sim", sim_config="configs/sim.json", seed=3) as dev:
+        log = dev.chirp(tmp_path / "py.csv", **CHIRP)
+    assert data_rows(tmp_path / "py.csv") == data_rows(tmp_path / "cli.csv")
+    assert list(log.columns) == ["seq", "t", "u", "y"] and len(log) == 3000  # 1 s settle (configs/chirp.json) + 2 s
+    assert log.stats["samples"] == 3000 and log.stats["missing"] == 0 and log.stats["saturated"] == 0
+    assert abs(log.u).max() <= 50.0
+
+
+def test_a_sim_run_logs_the_rows_sea_run_logs_and_its_summary(tmp_path, controller):
+    cli = run_tool("sea-run", "--port", "sim", controller.path, "--sim-config", "configs/sim.json", "--seed", "2",
+                   "--reference", "step:0.5@1", "--duration-s", "2", "-o", tmp_path / "cli.csv", check=0)
+    with sea.Device("sim", sim_config="configs/sim.json", seed=2) as dev:
+        run = dev.run(controller, duration_s=2, reference="step:0.5@1", output=tmp_path / "py.csv")
+    assert data_rows(tmp_path / "py.csv") == data_rows(tmp_path / "cli.csv")
+    assert run.end == "completed" and len(run) == 2000
+    assert list(run.columns) == ["seq", "t", "r", "y", "u", "u0", "u_d", "d_e", "s2", "flags"]
+    for line in run.summary:
+        assert line in cli.stdout
+    assert run.metrics["max_abs_e"] > 0 and "hf_rms_u" in run.metrics
+
+
+def test_the_predicted_scenario_is_compared_with_the_prediction(controller):
+    with sea.Device("sim", sim_config="configs/sim.json", seed=1) as dev:
+        run = dev.run(controller)  # the prediction's scenario: its duration, r = 0, the sim's d = 200 step
+    assert len(run) == 6000
+    assert any("predicted" in line for line in run.summary), run.summary
+    assert run.metrics["max_abs_e"] < 0.2
+
+
+def test_a_session_on_a_sea_sim_pty_chirps_and_runs_as_in_process(tmp_path, sea_sim_fast, controller):
+    with sea.Device("sim", sim_config="configs/sim.json") as dev:
+        in_process = dev.chirp(tmp_path / "sim.csv", **CHIRP)
+    with sea.Device(sea_sim_fast.path) as dev:
+        assert dev.info()["state"] == "idle"
+        chirp = dev.chirp(tmp_path / "pty.csv", **CHIRP)
+        run = dev.run(controller, duration_s=1, reference="step:0.5@0.2")
+    assert data_rows(tmp_path / "pty.csv") == data_rows(tmp_path / "sim.csv")
+    assert len(chirp) == len(in_process) == 3000
+    assert run.end == "completed" and len(run) == 1000
+
+
+def test_a_port_nobody_answers_is_a_device_error_with_the_tools_message(tmp_path):
+    master, slave = os.openpty()
+    try:
+        name = os.ttyname(slave)
+        with pytest.raises(sea.DeviceError) as e:
+            sea.Device(name, retries=1)
+        cli = run_tool("sea-chirp", "--port", name, "--retries", "1", "-o", tmp_path / "x.csv")
+        assert cli.returncode == 4 == e.value.exit_code
+        assert str(e.value) == error_line(cli.stderr, "sea-chirp")
+    finally:
+        os.close(master)
+        os.close(slave)
+
+
+def test_a_chirp_the_device_cannot_run_is_a_data_error_with_the_tools_message(tmp_path):
+    cli = run_tool("sea-chirp", "--port", "sim", "--f1-hz", "600", "-o", tmp_path / "x.csv")
+    with sea.Device("sim") as dev:
+        with pytest.raises(sea.DataError) as e:
+            dev.chirp(f1_hz=600)
+    assert cli.returncode == 3
+    assert str(e.value) == error_line(cli.stderr, "sea-chirp")
+
+
+def test_a_bad_reference_is_a_usage_error(controller):
+    with sea.Device("sim") as dev:
+        with pytest.raises(sea.UsageError, match="ramp"):
+            dev.run(controller, reference="ramp:1")
+
+
+def test_an_output_beyond_its_limit_is_a_fault_error_and_the_log_is_kept(tmp_path, controller):
+    cfg = tmp_path / "sim.json"
+    cfg.write_text('{"format": "sea-sim", "version": 1, "model": {"num": [0.6945], "den": [1, 21.57, 49.95]}, '
+                   '"device": {"y_max": 0.5}}')
+    with sea.Device("sim", sim_config=cfg) as dev:
+        with pytest.raises(sea.FaultError, match="y limit") as e:
+            dev.run(controller, duration_s=3, reference="step:1@0.2", output=tmp_path / "run.csv")
+        assert e.value.exit_code == 5
+        assert dev.info()["state"] in ("fault", "idle")
+    log = sea.read_log(tmp_path / "run.csv")
+    assert 200 < len(log) < 3000
+    assert "# end: fault: y limit" in (tmp_path / "run.csv").read_text()
+
+
+def test_an_existing_output_is_refused_without_force(tmp_path):
+    (tmp_path / "x.csv").write_text("keep me\n")
+    with sea.Device("sim") as dev:
+        with pytest.raises(sea.UsageError, match="exists"):
+            dev.chirp(tmp_path / "x.csv", duration_s=1, fade_s=0.2)
+        assert (tmp_path / "x.csv").read_text() == "keep me\n"
+        dev.chirp(tmp_path / "x.csv", duration_s=1, fade_s=0.2, force=True)
+    assert len(sea.read_log(tmp_path / "x.csv")) > 0
+
+
+def test_a_chirp_releases_the_gil(sea_sim_realtime):
+    counted = [0]
+    done = threading.Event()
+
+    def count():
+        while not done.is_set():
+            counted[0] += 1
+
+    worker = threading.Thread(target=count)
+    with sea.Device(sea_sim_realtime.path) as dev:
+        worker.start()
+        try:
+            log = dev.chirp(duration_s=0.5, fade_s=0.1, settle_s=0, amplitude=10)  # 0.5 s of the device's real-time clock
+        finally:
+            done.set()
+            worker.join()
+    assert len(log) == 500
+    assert counted[0] > 10000  # the other thread ran while the chirp was recorded
+
+
+CTRL_C_SCRIPT = r"""
+import sys
+import sea_toolchain as sea
+dev = sea.Device(sys.argv[1])
+try:
+    dev.chirp(sys.argv[2], amplitude=50, duration_s=30)
+    print("completed", flush=True)
+except KeyboardInterrupt as e:
+    print("KeyboardInterrupt:", e, flush=True)
+    print("state:", dev.info()["state"], flush=True)
+"""
+
+
+def test_ctrl_c_during_a_chirp_raises_keyboard_interrupt_and_leaves_the_device_stopped(tmp_path, sea_sim_realtime):
+    script = tmp_path / "chirp.py"
+    script.write_text(CTRL_C_SCRIPT)
+    out = tmp_path / "chirp.csv"
+    env = dict(os.environ, PYTHONPATH=os.path.join(BUILD, "apps", "python"))
+    child = subprocess.Popen([sys.executable, str(script), sea_sim_realtime.path, str(out)], cwd=ROOT, env=env,
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        assert wait_for(lambda: out.exists() and len(data_rows(out)) > 300), "the chirp did not start"
+        child.send_signal(signal.SIGINT)
+        stdout, stderr = child.communicate(timeout=20)
+    finally:
+        if child.poll() is None:
+            child.kill()
+    assert child.returncode == 0, stderr
+    assert "KeyboardInterrupt: interrupted: device stopped" in stdout, stdout + stderr
+    assert "state: idle" in stdout
+    rows = len(data_rows(out))
+    assert 300 < rows < 30000  # the log keeps what was recorded, and the chirp did not run to its end
+    # the virtual SEA is still there and idle for the next session
+    with sea.Device(sea_sim_realtime.path) as dev:
+        assert dev.info()["state"] == "idle"
