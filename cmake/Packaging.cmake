@@ -5,6 +5,9 @@
 #            share/sea-toolchain/, man pages, bash completion. Depends: computed by dpkg-shlibdeps.
 #   dev   -> sea-toolchain-dev_<version>_<arch>.deb: headers, the static libraries and the CMake package
 #            (find_package(sea_toolchain) gives sea::lti ... sea::io and sea_toolchain_CONFIGS_DIR).
+#   python -> python3-sea-toolchain_<version>_<arch>.deb (when SEA_PYTHON builds apps/python): the
+#            sea_toolchain package in /usr/lib/python3/dist-packages/ (Debian's Python policy: one directory
+#            for every python3 version, the extension named for its ABI, _core.cpython-3XX-<triplet>.so).
 # Install rules that name no component belong to `tools` (CMAKE_INSTALL_DEFAULT_COMPONENT_NAME, set in the
 # top-level CMakeLists.txt before the subdirectories).
 #
@@ -78,4 +81,17 @@ device, and sea-sim is a virtual actuator on a pseudo-terminal that runs the sam
 set(CPACK_DEBIAN_DEV_DESCRIPTION "series elastic actuator toolchain: headers, libraries, CMake package
 The sea-toolchain libraries (sea::device, sea::lti, sea::plant, sea::identify, sea::design, sea::sim, \
 sea::link, sea::io) as static libraries with their headers, for find_package(sea_toolchain).")
+if(TARGET sea_python_core)
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_NAME python3-sea-toolchain)
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_SECTION python)
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_SHLIBDEPS ON)
+  # The extension is built for one Python ABI (python3.X); the configs it finds are the tools' package's.
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_DEPENDS "python3 (>= ${SEA_PYTHON_ABI}), python3 (<< ${SEA_PYTHON_ABI_NEXT}), \
+python3-numpy, sea-toolchain (= ${PROJECT_VERSION})")
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_RECOMMENDS "python3-matplotlib")  # the examples plot with it
+  set(CPACK_DEBIAN_PYTHON_DESCRIPTION "series elastic actuator toolchain: Python package
+The sea-toolchain libraries as the Python package sea_toolchain: read_log, identify (sea-identify), design \
+(sea-design) and Device (sea-chirp and sea-run on a port, a sea-sim PTY or the in-process virtual SEA), with \
+numpy arrays, the tools' results to the last digit and their errors as exceptions.")
+endif()
 include(CPack)

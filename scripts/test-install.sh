@@ -5,7 +5,8 @@
 #      identifies G(s) from data/chirp_paper.csv through sea::identify and sea::io;
 #   2. scripts/package.sh makes the .deb files of the same build; they are unpacked into a scratch root
 #      (dpkg -x) and checked: file names, Depends, sea-identify --version, man pages with EXIT STATUS, the
-#      tools finding the shipped configs from an empty folder, find_package against the unpacked root;
+#      tools finding the shipped configs from an empty folder, find_package against the unpacked root, and
+#      python3-sea-toolchain's sea_toolchain imported from the unpacked /usr/lib/python3/dist-packages;
 #   3. bash completion, loaded the way bash-completion loads it (lazily, by command name), completes every
 #      flag each tool's --help lists, serial ports and `sim` after --port, and files by extension.
 #   scripts/test-install.sh [BUILD_DIR]     (default build/ci)
@@ -82,6 +83,28 @@ check "configs/sim.json in the working folder comes first" bash -c \
   'cd "$1" && SEA_TOOLCHAIN_DATA_DIR="$3" "$2"/usr/bin/sea-chirp --port sim --duration-s 2 --quiet -o chirp.csv \
    && grep -qx "# sim_config: configs/sim.json" chirp.csv' _ "$tmp/here" "$root" "$tmp/override"
 check "find_package(sea_toolchain) against the unpacked sea-toolchain-dev" consumer "$root/usr" "$tmp/consumer-deb"
+# The Python package (when the build has it): python3-sea-toolchain installs it where Debian's Python looks.
+if grep -q '^SEA_PYTHON:BOOL=ON' "$build/CMakeCache.txt"; then
+  pydeb=$tmp/dist/python3-sea-toolchain_${version}_${arch}.deb
+  check "package name: $(basename "$pydeb")" test -f "$pydeb"
+  echo "    Depends: $(dpkg-deb -f "$pydeb" Depends 2>/dev/null)"
+  dpkg -x "$pydeb" "$root"
+  py_use() {  # py_use <site dir> <data dir>: imports sea_toolchain from there only, identifies, chirps on sim
+    (cd "$tmp/empty" && PYTHONPATH=$1 SEA_TOOLCHAIN_DATA_DIR=$2 PYTHONNOUSERSITE=1 PYTHONDONTWRITEBYTECODE=1 \
+      /usr/bin/python3 -c '
+import sys, sea_toolchain as sea
+assert sea.__file__.startswith(sys.argv[1]), sea.__file__
+model = sea.identify(sys.argv[2])
+with sea.Device("sim") as dev:
+    log = dev.chirp(duration_s=2, force=True)
+assert model.fit_percent > 90 and len(log) == 3000 and log.metadata["sim_config"].startswith(sys.argv[3])
+' "$1" "$src/data/chirp_paper.csv" "$2")
+  }
+  check "import sea_toolchain from the unpacked .deb's /usr/lib/python3/dist-packages: identify, a sim chirp" \
+    py_use "$root/usr/lib/python3/dist-packages" "$root/usr/share/sea-toolchain"
+  check "import sea_toolchain from the install prefix's lib/python3/dist-packages" \
+    py_use "$prefix/lib/python3/dist-packages" "$prefix/share/sea-toolchain"
+fi
 
 # ---- 3. bash completion ---------------------------------------------------------------------------------------
 for t in "${tools[@]}"; do

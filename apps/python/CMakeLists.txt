@@ -40,3 +40,7 @@ set(SEA_PYTHON_INSTALL_DIR lib/python3/dist-packages/sea_toolchain CACHE STRING
 install(TARGETS sea_python_core LIBRARY DESTINATION ${SEA_PYTHON_INSTALL_DIR} COMPONENT python)
 list(TRANSFORM SEA_PYTHON_FILES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/sea_toolchain/)
 install(FILES ${SEA_PYTHON_FILES} DESTINATION ${SEA_PYTHON_INSTALL_DIR} COMPONENT python)
+# The Python ABI the extension is built for (python3-sea-toolchain's Depends, cmake/Packaging.cmake).
+math(EXPR sea_python_next_minor "${Python3_VERSION_MINOR} + 1")
+set(SEA_PYTHON_ABI "${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}" CACHE INTERNAL "")
+set(SEA_PYTHON_ABI_NEXT "${Python3_VERSION_MAJOR}.${sea_python_next_minor}" CACHE INTERNAL "")

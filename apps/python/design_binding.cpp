@@ -3,7 +3,6 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <filesystem>
-
 #include <optional>
 
 #include "common/exit_codes.hpp"

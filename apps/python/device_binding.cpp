@@ -302,8 +302,8 @@ py::dict Device::chirp(const std::string& output, bool force, const std::vector<
   return out;
 }
 
-py::dict Device::run(const std::string& controller_path, const std::string& reference,
-                     std::optional<double> duration_s, const std::string& output, bool force, double tolerance) {
+py::dict Device::run(const std::string& controller_path, const std::string& reference, std::optional<double> duration_s,
+                     const std::string& output, bool force, double tolerance) {
   if (duration_s && (!std::isfinite(*duration_s) || *duration_s < 0.0)) {
     raise("duration_s must be finite and >= 0", kExitUsage);
   }
@@ -314,9 +314,7 @@ py::dict Device::run(const std::string& controller_path, const std::string& refe
   if (spec->params.kind == device::ReferenceKind::kTable) {
     raise("reference: file: tables are not supported by Device.run yet (use sea-run)", kExitUsage);
   }
-  const double duration = duration_s                         ? *duration_s
-                          : ctrl->scenario.duration_s > 0.0 ? ctrl->scenario.duration_s
-                                                            : 6.0;
+  const double duration = duration_s ? *duration_s : ctrl->scenario.duration_s > 0.0 ? ctrl->scenario.duration_s : 6.0;
   const device::ControllerParams& params = ctrl->params;
   link::Session& s = session();
 

@@ -16,6 +16,8 @@ struct Model {
   std::string bytes;   // that file's text (what sea-design hashes into controller.json)
   std::string report;  // sea-identify's printed report (fits only)
   std::vector<std::string> warnings;
+  // Fits only: the estimation data as the fit saw it (trimmed, start levels removed) and the model's output on it.
+  std::vector<double> fit_t, fit_y, fit_y_sim;
 };
 
 struct Design {

@@ -3,7 +3,6 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <filesystem>
-
 #include <optional>
 
 #include "common/exit_codes.hpp"
@@ -59,6 +58,13 @@ Model fit(const py::tuple& estimation, const std::optional<py::tuple>& validatio
       m.doc = apps::to_model_document(*result, flags.log_path, flags.offset, flags.trim_s);
       m.report = result->report();
       m.warnings = result->warnings;
+      const identify::Dataset& data = result->estimation.data;
+      m.fit_y.assign(data.y.data(), data.y.data() + data.y.size());
+      m.fit_y_sim.assign(result->fit.y_sim.data(), result->fit.y_sim.data() + result->fit.y_sim.size());
+      m.fit_t.resize(m.fit_y.size());
+      for (std::size_t k = 0; k < m.fit_t.size(); ++k) {
+        m.fit_t[k] = data.t0_s + static_cast<double>(k) * data.sample_time_s;
+      }
     } else {
       failure = result.error();
     }
@@ -114,6 +120,15 @@ void bind_identify(py::module_& m) {
           "report", [](const Model& x) { return x.report; }, "sea-identify's printed report ('' for a loaded model)")
       .def_property_readonly(
           "warnings", [](const Model& x) { return x.warnings; }, "the fit's warnings, one line each")
+      .def_property_readonly(
+          "fit_t", [](const Model& x) { return array_of(x.fit_t); },
+          "time of each sample the fit used (s; empty for a loaded model)")
+      .def_property_readonly(
+          "fit_y", [](const Model& x) { return array_of(x.fit_y); },
+          "the measured output as the fit saw it (trimmed, start level removed), as in sea-identify's fit.png")
+      .def_property_readonly(
+          "fit_y_sim", [](const Model& x) { return array_of(x.fit_y_sim); },
+          "the model's simulated output on the same samples (fit_y - fit_y_sim: the residual)")
       .def(
           "to_json", [](const Model& x) { return io::to_json_text(x.doc); }, "model.json's text")
       .def(

@@ -64,9 +64,8 @@ PYBIND11_MODULE(_core, m) {
   m.attr("__version__") = sea::kVersion;
 
   // The exception classes, one per exit code (README "Exit codes"); each carries exit_code.
-  static py::object error = py::reinterpret_steal<py::object>(
-      PyErr_NewExceptionWithDoc("sea_toolchain.Error", "A sea-toolchain failure: the tools' one-line error.",
-                                PyExc_Exception, nullptr));
+  static py::object error = py::reinterpret_steal<py::object>(PyErr_NewExceptionWithDoc(
+      "sea_toolchain.Error", "A sea-toolchain failure: the tools' one-line error.", PyExc_Exception, nullptr));
   error.attr("exit_code") = 1;
   m.attr("Error") = error;
   struct Kind {
@@ -78,16 +77,15 @@ PYBIND11_MODULE(_core, m) {
       {"UsageError", "Bad arguments or keywords (a tool would exit 2).", sea::apps::kExitUsage},
       {"DataError", "A bad input file, config or data, or an output that cannot be written (exit 3).",
        sea::apps::kExitBadInput},
-      {"DeviceError", "A link or device failure: port, handshake, protocol, no answer (exit 4).",
-       sea::apps::kExitLink},
+      {"DeviceError", "A link or device failure: port, handshake, protocol, no answer (exit 4).", sea::apps::kExitLink},
       {"FaultError", "The device stopped on a fault, or refused the controller (exit 5).", sea::apps::kExitFault},
       {"FitError", "The data were read but no acceptable result was found (exit 6).", sea::apps::kExitNoResult},
   };
   static std::vector<std::pair<int, py::object>> classes;
   for (const Kind& k : kinds) {
     const std::string qualified = std::string("sea_toolchain.") + k.name;
-    py::object cls = py::reinterpret_steal<py::object>(
-        PyErr_NewExceptionWithDoc(qualified.c_str(), k.doc, error.ptr(), nullptr));
+    py::object cls =
+        py::reinterpret_steal<py::object>(PyErr_NewExceptionWithDoc(qualified.c_str(), k.doc, error.ptr(), nullptr));
     cls.attr("exit_code") = k.code;
     m.attr(k.name) = cls;
     classes.emplace_back(k.code, cls);

@@ -3,13 +3,12 @@
 // error and exit code), raised by the translator in module.cpp as the exception class of that exit code.
 #pragma once
 
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
 #include <signal.h>
 
 #include <CLI/CLI.hpp>
 #include <csignal>
-#include <pybind11/numpy.h>
-#include <pybind11/pybind11.h>
-
 #include <string>
 #include <utility>
 #include <vector>

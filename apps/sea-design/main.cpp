@@ -49,8 +49,8 @@ std::expected<void, Failure> tune(design_app::DesignSetup& s) {
   if (!tuned) return std::unexpected(tuned.error());
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << "\nTune (NLopt, " << tuned->evaluations << " evaluations in " << sea::strf("%.1f", secs)
-            << " s; cost = sum of max|e1| + " << t.chatter_weight << " HF rms u over " << s.plants.size()
-            << " plants, " << s.stored.name;
+            << " s; cost = sum of max|e1| + " << t.chatter_weight << " HF rms u over " << s.plants.size() << " plants, "
+            << s.stored.name;
   if (tuned->eso) {
     std::cout << sea::strf(
         ", mean of %d noise seeds; knobs: ESO disturbance intensity %g..%g u^2/s (log), fixed D "

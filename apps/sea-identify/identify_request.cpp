@@ -24,7 +24,8 @@ std::expected<identify::IdentifyResult, apps::Failure> identify_signals(const id
   if (!result) {
     using identify::ErrorCode;
     const ErrorCode code = result.error().code;
-    if (code == ErrorCode::kInvalidOptions) return std::unexpected(apps::Failure{result.error().message, apps::kExitUsage});
+    if (code == ErrorCode::kInvalidOptions)
+      return std::unexpected(apps::Failure{result.error().message, apps::kExitUsage});
     if (code == ErrorCode::kNoAcceptableModel || code == ErrorCode::kDidNotConverge) {
       return std::unexpected(apps::Failure{result.error().message, apps::kExitNoResult});
     }
