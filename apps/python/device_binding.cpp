@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <mutex>
 #include <optional>
 
 #include "common/default_config.hpp"
@@ -107,6 +108,7 @@ class Device {
   }
 
   py::dict info() {
+    const auto lock = claim();
     device::InfoMsg i;
     {
       py::gil_scoped_release release;
@@ -133,6 +135,7 @@ class Device {
                const std::string& output, bool force, double tolerance);
 
   void close() {
+    const auto lock = claim();
     if (!session_) return;
     py::gil_scoped_release release;
     if (session_->active()) (void)session_->stop();
@@ -141,7 +144,16 @@ class Device {
 
   const std::string& port() const { return port_; }
 
+  // One call at a time: a second thread's call while one runs (the GIL is released) is refused, not interleaved.
+  std::unique_lock<std::mutex> claim() {
+    std::unique_lock<std::mutex> lock(busy_, std::try_to_lock);
+    if (!lock.owns_lock())
+      raise("the device is busy with another call (use a Device from one thread at a time)", kExitUsage);
+    return lock;
+  }
+
  private:
+  std::mutex busy_;
   link::Session& session() {
     if (!session_) raise("the device is closed", kExitUsage);
     return *session_;
@@ -165,6 +177,7 @@ py::dict Device::chirp(const std::string& output, bool force, const std::vector<
   f.output = output;
   f.force = force;
   f.quiet = true;
+  const auto lock = claim();
   auto planned = chirp_app::plan_from(f);
   if (!planned) raise(planned.error());
   const chirp_app::Plan& plan = *planned;
@@ -316,6 +329,7 @@ py::dict Device::run(const std::string& controller_path, const std::string& refe
   }
   const double duration = duration_s ? *duration_s : ctrl->scenario.duration_s > 0.0 ? ctrl->scenario.duration_s : 6.0;
   const device::ControllerParams& params = ctrl->params;
+  const auto lock = claim();
   link::Session& s = session();
 
   std::optional<apps::Failure> failure;
