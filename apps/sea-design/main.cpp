@@ -42,7 +42,7 @@ const apps::Tool kTool("sea-design");
 
 // --tune: NLopt over the Q cutoff and the D_max floor, or for the Kalman ESO over its disturbance intensity and
 // the fixed D; prints the knobs before/after and the tuned design.
-std::expected<void, Failure> tune(design_app::DesignSetup& s) {
+std::expected<void, Failure> tune_and_print(design_app::DesignSetup& s) {
   const design::TuneOptions& t = s.cfg.tune;
   const auto t0 = std::chrono::steady_clock::now();
   auto tuned = design_app::tune(s);
@@ -135,7 +135,7 @@ int run(const design_app::DesignFlags& flags) {
     kTool.warn("the prediction needs a 2nd-order model without zeros (the simulated SEA's form); skipped");
   }
   if (flags.tune && !plants.empty()) {
-    if (auto r = tune(s); !r) return kTool.fail(r.error());
+    if (auto r = tune_and_print(s); !r) return kTool.fail(r.error());
   }
 
   // ---- report: prediction tables, warnings, plots, controller.json -----------------------------------
