@@ -39,6 +39,9 @@ Design make_design(const std::optional<Model>& model, const std::string& model_p
   CLI::App app;
   design_app::add_design_flags(app, flags);
   parse_flags(app, args);
+  if (model && (!flags.num.empty() || !flags.den.empty())) {
+    raise("give MODEL.json or --num/--den, not both", apps::kExitUsage);  // load_model()'s rule for a Model too
+  }
   flags.model_path = model ? model->path : model_path;
   std::optional<io::DesignConfig> config;
   if (config_text) {

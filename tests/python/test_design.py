@@ -95,3 +95,11 @@ def test_a_bad_config_dict_names_the_key(model_file):
 def test_a_missing_model_file_is_a_data_error(tmp_path):
     with pytest.raises(sea.DataError, match="nope.json"):
         sea.design(str(tmp_path / "nope.json"))
+
+
+def test_a_model_and_num_den_together_are_a_usage_error_as_for_the_tool(model_file):
+    cli = run_tool("sea-design", model_file, "--num", "1", "--den", "1,2,3")
+    for model in (sea.Model.load(model_file), str(model_file)):
+        with pytest.raises(sea.UsageError) as e:
+            sea.design(model, num=[1], den=[1, 2, 3])
+        assert str(e.value) == error_line(cli.stderr, "sea-design")
