@@ -25,6 +25,7 @@ def model_file(tmp_path_factory):
     ({"poles": [-3 + 2j, -3 - 2j], "switching": "saturation", "q_cutoff_hz": 4.0},
      ["--poles", "-3+2i,-3-2i", "--switching", "saturation", "--q-cutoff-hz", "4"]),
     ({"no_dob": True, "dmax": 120}, ["--no-dob", "--dmax", "120"]),
+    ({"tune": True}, ["--tune"]),
 ])
 def test_design_writes_the_controller_json_sea_design_writes_byte_for_byte(tmp_path, model_file, flags, words):
     cli = tmp_path / "cli.json"
