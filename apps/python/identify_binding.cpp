@@ -2,6 +2,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <ctime>
 #include <filesystem>
 #include <optional>
 
@@ -160,6 +161,30 @@ void bind_identify(py::module_& m) {
         for (std::size_t i = 0; i < x.doc.den.size(); ++i) s += (i ? ", " : "") + std::to_string(x.doc.den[i]);
         return s + "])";
       });
+
+  // For tests/bench/python_identify_bench.py: the CPU ms of identify_signals() alone on the same signals and
+  // options (what sea-identify does in-process before printing), timed in C++ so the bench can interleave it with
+  // sea.identify calls in one process.
+  m.def(
+      "_identify_cpu_ms",
+      [](const py::tuple& estimation, const std::vector<std::string>& args) {
+        identify_app::IdentifyFlags flags;
+        CLI::App app;
+        identify_app::add_identify_flags(app, flags);
+        parse_flags(app, args);
+        const identify::Signals est = signals_from(estimation);
+        flags.log_path = est.source.empty() ? "<arrays>" : est.source;
+        const auto options = identify_app::options_from(flags);
+        if (!options) raise(options.error());
+        py::gil_scoped_release release;
+        timespec t0{}, t1{};
+        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t0);
+        const auto result = identify_app::identify_signals(est, nullptr, *options);
+        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t1);
+        if (!result) raise(result.error());
+        return 1e3 * static_cast<double>(t1.tv_sec - t0.tv_sec) + 1e-6 * static_cast<double>(t1.tv_nsec - t0.tv_nsec);
+      },
+      py::arg("estimation"), py::arg("args"));
 
   m.def("_identify", &fit, py::arg("estimation"), py::arg("validation"), py::arg("args"),
         "sea-identify's fit: signals (t, u, y, seq, lines, source) and the tool's flags as words.");

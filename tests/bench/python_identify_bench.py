@@ -3,8 +3,9 @@
 
 Runs BUILD/tests/bench/identify_speed (which writes the log, a 60 s chirp 0.1-20 Hz at 1 kHz through the paper
 plant with 5 % noise, and prints the median CPU and wall ms of identify() on it), then times sea.identify on the
-same file the same way: the median over repeats of the CPU time (user + system, this process) and the wall time
-of one call. The Python call does more than identify(): the keywords parsed by sea-identify's CLI11 flags, the
+same file, interleaved with identify_signals() alone timed in C++ in this process (sea-identify's in-process
+work: the identify() call and its error mapping), so that the machine's load falls on both alike: the median and
+the minimum over repeats of the CPU time (user + system, this process). The Python call does more than identify(): the keywords parsed by sea-identify's CLI11 flags, the
 arrays copied into the library's vectors, model.json's document and the report text.
 
   PYTHONPATH=build/ci/apps/python /usr/bin/python3 tests/bench/python_identify_bench.py [BUILD_DIR] [REPEATS]
@@ -34,20 +35,30 @@ csv = os.path.join(tempfile.gettempdir(), "sea_identify_speed", "chirp_60s.csv")
 log = sea.read_log(csv)
 
 
+def _core_cpu(est):
+    return sea._core._identify_cpu_ms(est, [])
+
+
 def once():
     c0, w0 = time.process_time(), time.perf_counter()
     sea.identify(log)
     return 1e3 * (time.process_time() - c0), 1e3 * (time.perf_counter() - w0)
 
 
-once()  # warm (page faults, first-call caches), as the C++ bench's first run is
-runs = [once() for _ in range(repeats)]
-py_cpu_ms = statistics.median(r[0] for r in runs)
-py_wall_ms = statistics.median(r[1] for r in runs)
-print(f"sea.identify vs identify() in-process, {len(log)} samples, median of {repeats} runs")
-print(f"  {'':34s} {'CPU ms':>9s} {'wall ms':>9s}")
-print(f"  {'identify() (C++, identify_speed)':34s} {cli_cpu_ms:9.2f} {cli_wall_ms:9.2f}")
-print(f"  {'sea.identify(log) (Python)':34s} {py_cpu_ms:9.2f} {py_wall_ms:9.2f}")
-ratio = py_cpu_ms / cli_cpu_ms
-print(f"  overhead: {100 * (ratio - 1):+.1f} % CPU, {100 * (py_wall_ms / cli_wall_ms - 1):+.1f} % wall "
-      f"(aim, issue 22: within 10 %)")
+est = (log.t, log.u, log.y, log.seq if len(log.seq) else None, log.lines, log.path)
+sea.identify(log)  # warm (page faults, first-call caches), as the C++ bench's first run is
+# Interleaved in one process, so that the machine's load drifts over both alike: identify_signals() alone, timed
+# in C++ (sea-identify's in-process work), and the whole sea.identify call.
+cpp, py = [], []
+for _ in range(repeats):
+    cpp.append(_core_cpu(est))
+    py.append(once())
+print(f"sea.identify vs identify() in-process, {len(log)} samples, {repeats} runs each, interleaved")
+print(f"  {'':40s} {'CPU ms median':>14s} {'min':>8s} {'wall ms':>9s}")
+print(f"  {'identify() in identify_speed (C++ bench)':40s} {cli_cpu_ms:14.2f} {'':>8s} {cli_wall_ms:9.2f}")
+print(f"  {'identify_signals() in this process (C++)':40s} {statistics.median(cpp):14.2f} {min(cpp):8.2f}")
+py_cpu = [r[0] for r in py]
+print(f"  {'sea.identify(log) (Python)':40s} {statistics.median(py_cpu):14.2f} {min(py_cpu):8.2f} "
+      f"{statistics.median(r[1] for r in py):9.2f}")
+print(f"  overhead of sea.identify over identify_signals(): median {100 * (statistics.median(py_cpu) / statistics.median(cpp) - 1):+.1f} %, "
+      f"min {100 * (min(py_cpu) / min(cpp) - 1):+.1f} % CPU (aim, issue 22: within 10 %)")
