@@ -105,6 +105,16 @@ PYBIND11_MODULE(_core, m) {
       py::object exc = cls(e.failure.message);
       exc.attr("exit_code") = e.failure.code;
       PyErr_SetObject(cls.ptr(), exc.ptr());
+    } catch (const py::error_already_set&) {
+      throw;  // a Python exception on its way (KeyboardInterrupt from PyErr_CheckSignals, ...)
+    } catch (const py::builtin_exception&) {
+      throw;  // pybind11's own (TypeError, ValueError, ...)
+    } catch (const std::bad_alloc&) {
+      throw;  // MemoryError
+    } catch (const std::exception& e) {
+      // What the tools' guard reports as "internal error: ..." and exit 1 (Tool::guard): sea.Error, exit_code 1.
+      py::object exc = error(std::string("internal error: ") + e.what());
+      PyErr_SetObject(error.ptr(), exc.ptr());
     }
   });
 

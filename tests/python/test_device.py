@@ -177,3 +177,45 @@ def test_ctrl_c_during_a_chirp_raises_keyboard_interrupt_and_leaves_the_device_s
     # the virtual SEA is still there and idle for the next session
     with sea.Device(sea_sim_realtime.path) as dev:
         assert dev.info()["state"] == "idle"
+
+
+CTRL_C_RUN_SCRIPT = r"""
+import sys
+import sea_toolchain as sea
+dev = sea.Device(sys.argv[1])
+try:
+    dev.run(sys.argv[2], duration_s=0, output=sys.argv[3])  # 0: until Ctrl-C
+    print("completed", flush=True)
+except KeyboardInterrupt as e:
+    print("KeyboardInterrupt:", e, flush=True)
+    print("state:", dev.info()["state"], flush=True)
+"""
+
+
+def test_ctrl_c_during_an_endless_run_stops_it_and_the_log_says_so(tmp_path, sea_sim_realtime, controller):
+    script = tmp_path / "run.py"
+    script.write_text(CTRL_C_RUN_SCRIPT)
+    out = tmp_path / "run.csv"
+    env = dict(os.environ, PYTHONPATH=os.path.join(BUILD, "apps", "python"))
+    child = subprocess.Popen([sys.executable, str(script), sea_sim_realtime.path, controller.path, str(out)],
+                             cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        assert wait_for(lambda: out.exists() and len(data_rows(out)) > 300), "the run did not start"
+        child.send_signal(signal.SIGINT)
+        stdout, stderr = child.communicate(timeout=20)
+    finally:
+        if child.poll() is None:
+            child.kill()
+    assert child.returncode == 0, stderr
+    assert "KeyboardInterrupt: interrupted: device stopped" in stdout, stdout + stderr
+    assert "state: idle" in stdout
+    assert "# end: interrupted (Ctrl-C): STOP acknowledged" in out.read_text()
+    log = sea.read_log(out)
+    assert len(log) > 300  # every row up to the stop
+
+
+def test_an_unexpected_library_exception_is_a_sea_error_not_a_crash(tmp_path):
+    # A directory as a log: today the reader fails inside the C++ standard library (the tools report
+    # "internal error"); whatever it raises, it is a Python exception and the interpreter goes on.
+    with pytest.raises((sea.Error, MemoryError)):
+        sea.read_log(tmp_path)
