@@ -399,7 +399,20 @@ py::dict Device::run(const std::string& controller_path, const std::string& refe
       const run::Comparison cmp = run::compare(metrics, prediction, tolerance);
       lines = run::format_summary(metrics, cmp, prediction);
       if (!note.empty()) lines.push_back("note: " + note);
+      if (outcome.missing_samples > 0) {
+        lines.push_back("note: " + std::to_string(outcome.missing_samples) +
+                        " telemetry samples were lost on the link (the metrics use the samples received)");
+      }
       lines.push_back(apps::link_summary(s.stats()));
+      if (outcome.wrong_hash_frames > 0) {
+        lines.push_back("warning: " + std::to_string(outcome.wrong_hash_frames) +
+                        " frames carried another parameter hash than the verified set");
+      }
+      if (cmp.any_disagreement) {
+        lines.push_back(
+            "warning: the run differs from sea-design's prediction beyond the tolerance (rows marked "
+            "'<- differs'): the plant is not the model, or the scenario differs");
+      }
       switch (outcome.end) {
         case run::RunEnd::kCompleted: end = "completed"; break;
         case run::RunEnd::kInterrupted:

@@ -49,11 +49,16 @@ def test_a_sim_run_logs_the_rows_sea_run_logs_and_its_summary(tmp_path, controll
     assert run.metrics["max_abs_e"] > 0 and "hf_rms_u" in run.metrics
 
 
-def test_the_predicted_scenario_is_compared_with_the_prediction(controller):
+def test_the_predicted_scenario_is_compared_with_the_prediction_as_sea_run_compares_it(tmp_path, controller):
+    cli = run_tool("sea-run", "--port", "sim", controller.path, "--sim-config", "configs/sim.json", "--seed", "1",
+                   "-o", tmp_path / "cli.csv", check=0)
     with sea.Device("sim", sim_config="configs/sim.json", seed=1) as dev:
-        run = dev.run(controller)  # the prediction's scenario: its duration, r = 0, the sim's d = 200 step
+        run = dev.run(controller, output=tmp_path / "py.csv")  # the prediction's scenario: 6 s, r = 0, d = 200
     assert len(run) == 6000
+    assert data_rows(tmp_path / "py.csv") == data_rows(tmp_path / "cli.csv")
     assert any("predicted" in line for line in run.summary), run.summary
+    for line in run.summary:
+        assert line in cli.stdout
     assert run.metrics["max_abs_e"] < 0.2
 
 
