@@ -2,6 +2,8 @@
 # Builds the Debian packages of sea-toolchain into dist/:
 #   sea-toolchain_<version>_<arch>.deb      the five tools, configs, firmware image(s), man pages, completion
 #   sea-toolchain-dev_<version>_<arch>.deb  headers, static libraries, the CMake package
+#   python3-sea-toolchain_<version>_<arch>.deb  the sea_toolchain Python package (when the build has it:
+#                                           SEA_PYTHON, on when pybind11 and python3-numpy are installed)
 # Install with `sudo apt install ./dist/sea-toolchain_*.deb` (apt resolves the Depends).
 #   bash scripts/package.sh                       configures and builds build/package (release, warnings as
 #                                                 errors, no tests), then runs cpack -G DEB

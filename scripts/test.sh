@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The test command: installs what is missing, checks the formatting, configures and builds with warnings as
 # errors, runs clang-tidy on src/ and apps/, cross-builds the device core for a Cortex-M4F, and runs every CTest
-# suite and the install, fuzz and sanitizer stages. Exits non-zero on any failure; prints each stage's wall
-# seconds at the end (also when a stage fails).
+# suite, the Python package's tests (tests/python) and the install, fuzz and sanitizer stages. Exits non-zero on
+# any failure; prints each stage's wall seconds at the end (also when a stage fails).
 #   scripts/test.sh            all tests (unit + e2e)
 #   SEA_PRESET=debug scripts/test.sh   the same under ASan + UBSan
 set -euo pipefail
