@@ -6,11 +6,13 @@ step at 1 s, y measured with the virtual SEA's sensor): max|e1| (tracking) again
   PYTHONPATH=build/ci/apps/python /usr/bin/python3 scripts/examples/design_front.py [MODEL.json ...]
       [--out out/python] [--points 12]
 
-Without models it identifies three: data/chirp_paper.csv and two 20 s chirps of the virtual SEA with other noise
-seeds. Writes front.png and prints the table (a design the model refuses is skipped with its reason).
+Without models it identifies three actuators from 20 s chirps of the virtual SEA: configs/sim.json's (the
+paper's), one with a spring twice as stiff, one with 1.5 times the moving mass. Writes front.png and prints the
+table (a design the model refuses is skipped with its reason).
 """
 
 import argparse
+import json
 import os
 
 import numpy as np
@@ -18,13 +20,29 @@ import numpy as np
 import sea_toolchain as sea
 
 
-def models_from(paths):
+# The virtual actuators: configs/sim.json's model G = b0 / (s^2 + a1 s + a0) = 1 / (m s^2 + b s + k), changed.
+VARIANTS = {
+    "paper's SEA": lambda b0, a1, a0: (b0, a1, a0),
+    "spring x2": lambda b0, a1, a0: (b0, a1, 2 * a0),  # k doubled: a0 = k / m
+    "mass x1.5": lambda b0, a1, a0: (b0 / 1.5, a1 / 1.5, a0 / 1.5),  # m grown: every coefficient / 1.5
+}
+
+
+def models_from(paths, folder):
     if paths:
         return [(p, sea.Model.load(p)) for p in paths]
-    models = [("data/chirp_paper.csv", sea.identify("data/chirp_paper.csv"))]
-    for seed in (2, 3):
-        with sea.Device("sim", sim_config="configs/sim.json", seed=seed) as dev:
-            models.append((f"sim chirp, seed {seed}", sea.identify(dev.chirp(duration_s=20))))
+    with open("configs/sim.json", encoding="utf-8") as f:
+        base = json.load(f)
+    (b0,), (_, a1, a0) = base["model"]["num"], base["model"]["den"]
+    models = []
+    for label, change in VARIANTS.items():
+        nb0, na1, na0 = change(b0, a1, a0)
+        config = dict(base, model={"num": [nb0], "den": [1.0, na1, na0]})
+        path = os.path.join(folder, "sim-" + label.replace(" ", "_").replace("'", "") + ".json")
+        with open(path, "w", encoding="utf-8") as f:
+            json.dump(config, f)
+        with sea.Device("sim", sim_config=path, seed=1) as dev:
+            models.append((label, sea.identify(dev.chirp(duration_s=20))))
     return models
 
 
@@ -42,19 +60,19 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     cutoffs = np.geomspace(0.5, 30.0, args.points)
     fronts = []
-    print(f"{'model':24s} {'Q Hz':>7s} {'max|e1|':>9s} {'HF rms u':>9s}")
-    for label, model in models_from(args.models):
+    print(f"{'model':14s} {'Q Hz':>7s} {'max|e1|':>9s} {'HF rms u':>9s}")
+    for label, model in models_from(args.models, args.out):
         points = []
         for q in cutoffs:
             try:
                 d = sea.design(model, config="configs/design.json", sim_config="configs/sim.json",
                                q_cutoff_hz=float(q))
             except sea.Error as e:
-                print(f"{label:24s} {q:7.3g}  skipped: {e}")
+                print(f"{label:14s} {q:7.3g}  skipped: {e}")
                 continue
             p = d.prediction
             points.append((p["max_abs_e"], p["hf_rms_u"], q))
-            print(f"{label:24s} {q:7.3g} {p['max_abs_e']:9.4g} {p['hf_rms_u']:9.4g}")
+            print(f"{label:14s} {q:7.3g} {p['max_abs_e']:9.4g} {p['hf_rms_u']:9.4g}")
         fronts.append((label, points))
     plot(os.path.join(args.out, "front.png"), fronts)
 

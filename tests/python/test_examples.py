@@ -29,6 +29,6 @@ def test_the_quickstart_example_prints_both_designs_and_plots_chirp_fit_and_run(
 def test_the_front_example_sweeps_the_q_cutoff_over_the_models_and_plots_the_front(tmp_path):
     p = run_example("design_front.py", "--out", str(tmp_path), "--points", "4")
     assert p.returncode == 0, p.stderr
-    rows = [line for line in p.stdout.splitlines() if line.startswith(("data/", "sim chirp"))]
+    rows = [line for line in p.stdout.splitlines() if line.startswith(("paper", "spring", "mass"))]
     assert len(rows) == 3 * 4
     assert (tmp_path / "front.png").stat().st_size > 0
