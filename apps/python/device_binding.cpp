@@ -233,13 +233,15 @@ py::dict Device::chirp(const std::string& output, bool force, const std::vector<
         if (auto r = recorder.add(m); !r) write_error = r.error();
         last_seq = m.seq;
       });
+      // The callback refers to this frame: it goes whatever way the frame is left (an exception included).
+      struct Uninstall {
+        link::Session& session;
+        ~Uninstall() { session.on_chirp(nullptr); }
+      } uninstall{s};
       const auto kept = [&] {
         return " (log kept: " + std::to_string(recorder.stats().samples) + " samples in " + f.output + ")";
       };
-      const auto finish = [&] {
-        s.on_chirp(nullptr);
-        stats = recorder.stats();
-      };
+      const auto finish = [&] { stats = recorder.stats(); };
       s.begin_activity(p.decimate);
       if (auto r = s.command(device::ChirpStartCmd{.chirp = p}); !r) {
         const bool refused = r.error().code == link::ErrorCode::kNack;
