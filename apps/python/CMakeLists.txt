@@ -1,4 +1,4 @@
-# sea_toolchain, the Python package (apps/python/README: none; see README.md "Python"): the native extension
+# sea_toolchain, the Python package (README.md "Python"): the native extension
 # sea_toolchain._core over every layer and the tools' request functions, plus the pure-Python package. It is a
 # consumer of every layer, like a tool, and compiles the tools' request sources it shares with them (the flags
 # and the functions that turn flags into a result), so both call one function.
