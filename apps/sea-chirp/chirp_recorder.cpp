@@ -5,7 +5,7 @@
 
 namespace sea::chirp_app {
 
-io::Result<void> ChirpRecorder::add(const device::TelemetryChirpMsg& m) {
+bool ChirpRecorder::add(const device::TelemetryChirpMsg& m) {
   if (stats_.samples > 0 && m.t_us < last_t_us_) ++wraps_;
   last_t_us_ = m.t_us;
   // Divided, not multiplied by 1e-6: k * 1000 us / 1e6 is then the double nearest k / 1000 exactly.
@@ -34,7 +34,7 @@ io::Result<void> ChirpRecorder::add(const device::TelemetryChirpMsg& m) {
   }
   if ((m.flags & device::kFlagLast) != 0) stats_.done = true;
   if ((m.flags & device::kFlagFault) != 0) stats_.fault_flag = true;
-  return writer_->row({static_cast<double>(m.seq), t_s, u, y});
+  return log_->row({static_cast<double>(m.seq), t_s, u, y});
 }
 
 double ChirpRecorder::achieved_rate_hz() const {

@@ -8,7 +8,7 @@
 
 #include "sea/device/chirp.hpp"
 #include "sea/device/protocol.hpp"
-#include "sea/io/csv_writer.hpp"
+#include "common/device_log.hpp"
 
 namespace sea::chirp_app {
 
@@ -30,10 +30,10 @@ struct RecorderStats {
 
 class ChirpRecorder {
  public:
-  ChirpRecorder(io::CsvWriter* writer, const device::ChirpParams& params) : writer_(writer), params_(params) {}
+  ChirpRecorder(apps::DeviceLog* log, const device::ChirpParams& params) : log_(log), params_(params) {}
 
-  // Writes one row; returns the writer's error, if any.
-  io::Result<void> add(const device::TelemetryChirpMsg& m);
+  // Writes one row; false once the log cannot be written (the error is the log's write_error()).
+  bool add(const device::TelemetryChirpMsg& m);
   const RecorderStats& stats() const { return stats_; }
   // Samples the device will produce in all (round((settle + repeat T) fs)).
   uint64_t planned_samples() const { return device::chirp_sample_count(params_); }
@@ -41,7 +41,7 @@ class ChirpRecorder {
   double achieved_rate_hz() const;
 
  private:
-  io::CsvWriter* writer_;
+  apps::DeviceLog* log_;
   device::ChirpParams params_;
   RecorderStats stats_;
   uint64_t wraps_ = 0;  // t_us wraps every 2^32 us (~71.6 min)

@@ -29,6 +29,7 @@ struct ChirpFlags {
   int retries = 3;
   double reply_timeout_s = 0.1;
   int sim_protocol_version = -1;
+  std::string sim_misbehave;  // test hook: link/sim_transport.hpp parse_sim_misbehaviour
 };
 
 // Adds every flag to `app`, storing into `f` (which must outlive the parse).

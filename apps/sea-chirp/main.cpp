@@ -6,9 +6,13 @@
 //
 // The device generates the chirp on its own clock from the parameters; this tool only configures it, keeps
 // it alive (heartbeat), logs the telemetry (flushed row by row) and checks the logged u against the same
-// chirp formula (sea::device::chirp_value). Exit codes: 0 ok, 2 bad usage (also: output exists without
-// --force), 3 bad config or chirp parameters (refused before anything moves; with --strict: saturation),
-// 4 link or device failure (with --strict: missing samples), 5 the device stopped on a fault, 130 Ctrl-C.
+// chirp formula (sea::device::chirp_value). The log is created only once the device has answered (a device that
+// never answers leaves an old file as it was) and closes with `# end: ...`: "completed", or why the chirp ended
+// early (common/activity.hpp). Exit codes (common/failure.hpp): 0 ok, 2 bad usage (also: output exists without
+// --force), 3 bad config or chirp parameters (refused before anything moves; with --strict: saturation), or a
+// log that cannot be written, 4 link or device failure: no answer, a lost link, a device that went silent or
+// stopped before the chirp's end (with --strict: missing samples), 5 the device stopped on a fault (the watchdog
+// included), 130 Ctrl-C.
 #include <signal.h>
 #include <unistd.h>
 
@@ -29,7 +33,10 @@
 
 #include "chirp_recorder.hpp"
 #include "common/default_config.hpp"
+#include "common/activity.hpp"
+#include "common/device_log.hpp"
 #include "common/exit_codes.hpp"
+#include "common/failure.hpp"
 #include "common/gnuplot.hpp"
 #include "common/link_summary.hpp"
 #include "common/sim_device.hpp"
@@ -39,6 +46,7 @@
 #include "sea/device/protocol.hpp"
 #include "sea/io/chirp_config_json.hpp"
 #include "sea/io/csv_writer.hpp"
+#include "sea/link/sim_transport.hpp"
 #include "sea/io/plant_config_json.hpp"
 #include "sea/link/open_port.hpp"
 #include "sea/link/port_list.hpp"
@@ -85,22 +93,24 @@ std::string device_name(const sea::device::InfoMsg& info) {
   return s;
 }
 
-void write_chirp_meta(sea::io::CsvWriter& w, const sea::io::ChirpConfig& cfg) {
+// The chirp's metadata through `meta(key, value)` (a CsvWriter for the dry run, the DeviceLog for a recording).
+template <class Meta>
+void write_chirp_meta(Meta&& meta, const sea::io::ChirpConfig& cfg) {
   const auto& p = cfg.chirp;
-  (void)w.meta("chirp_f0_hz", fmt_f(p.f0_hz));
-  (void)w.meta("chirp_f1_hz", fmt_f(p.f1_hz));
-  (void)w.meta("chirp_duration_s", fmt_f(p.duration_s));
-  (void)w.meta("chirp_amplitude", fmt_f(p.amplitude));
-  (void)w.meta("chirp_offset", fmt_f(p.offset));
-  (void)w.meta("chirp_fade_s", fmt_f(p.fade_s));
-  (void)w.meta("chirp_settle_s", fmt_f(p.settle_s));
-  (void)w.meta("chirp_repeat", std::to_string(p.repeat));
-  (void)w.meta("sample_rate_hz", std::to_string(p.sample_rate_hz));
-  (void)w.meta("decimate", std::to_string(p.decimate));
-  (void)w.meta("u_name", cfg.u_name);
-  (void)w.meta("u_unit", cfg.u_unit);
-  (void)w.meta("y_name", cfg.y_name);
-  (void)w.meta("y_unit", cfg.y_unit);
+  meta("chirp_f0_hz", fmt_f(p.f0_hz));
+  meta("chirp_f1_hz", fmt_f(p.f1_hz));
+  meta("chirp_duration_s", fmt_f(p.duration_s));
+  meta("chirp_amplitude", fmt_f(p.amplitude));
+  meta("chirp_offset", fmt_f(p.offset));
+  meta("chirp_fade_s", fmt_f(p.fade_s));
+  meta("chirp_settle_s", fmt_f(p.settle_s));
+  meta("chirp_repeat", std::to_string(p.repeat));
+  meta("sample_rate_hz", std::to_string(p.sample_rate_hz));
+  meta("decimate", std::to_string(p.decimate));
+  meta("u_name", cfg.u_name);
+  meta("u_unit", cfg.u_unit);
+  meta("y_name", cfg.y_name);
+  meta("y_unit", cfg.y_unit);
 }
 
 // Draws u and y over t with gnuplot, from a script PNG.gp deleted once the plot is drawn. If gnuplot fails, the
@@ -191,18 +201,18 @@ int write_dry_run(const ChirpFlags& f, const Plan& plan) {
   const auto& p = plan.cfg.chirp;
   const uint64_t planned = plan.planned;
   auto w = sea::io::CsvWriter::create(f.output, {.overwrite = f.force, .flush_each_row = false});
-  if (!w) return kTool.fail(w.error().message, kExitBadInput);
+  if (!w) return kTool.fail(sea::apps::failure(w.error()));
   (void)w->meta("tool", std::string("sea-chirp ") + sea::kVersion + " --dry-run");
   (void)w->meta("start_time_utc", sea::apps::utc_timestamp());
-  write_chirp_meta(*w, plan.cfg);
+  write_chirp_meta([&w](const std::string& k, const std::string& v) { (void)w->meta(k, v); }, plan.cfg);
   (void)w->header({{"t", sea::io::CsvColumn::kFloat64}, {"u", sea::io::CsvColumn::kFloat32}});
   for (uint64_t k = 0; k < planned; ++k) {
     const double t = static_cast<double>(k) / p.sample_rate_hz;
     if (auto r = w->row({t, static_cast<double>(sea::device::chirp_value(p, t))}); !r) {
-      return kTool.fail(r.error().message, kExitBadInput);
+      return kTool.fail(sea::apps::failure(r.error()));
     }
   }
-  if (auto r = w->close(); !r) return kTool.fail(r.error().message, kExitBadInput);
+  if (auto r = w->close(); !r) return kTool.fail(sea::apps::failure(r.error()));
   if (!f.quiet) {
     std::cerr << "sea-chirp: planned " << planned << " samples ("
               << fmt(static_cast<double>(planned) / p.sample_rate_hz) << " s at " << p.sample_rate_hz
@@ -238,15 +248,15 @@ std::expected<std::unique_ptr<sea::link::Transport>, Failure> open_chirp_port(Ch
     const std::string found = sea::apps::default_config_path("sim.json");
     if (f.sim_config == "configs/sim.json" && !found.empty()) f.sim_config = found;
     auto sim = sea::io::read_sim_config(f.sim_config);
-    if (!sim) return std::unexpected(Failure{sim.error().message, kExitBadInput});
+    if (!sim) return std::unexpected(sea::apps::failure(sim.error()));
     port_options.sim_plant = sim->plant;
     port_options.sim_device = sea::apps::sim_device_config(*sim);
+    auto misbehave = sea::link::parse_sim_misbehaviour(f.sim_misbehave);
+    if (!misbehave) return std::unexpected(sea::apps::failure(misbehave.error()));
+    port_options.sim_misbehaviour = *misbehave;
   }
   auto transport = sea::link::open_port(f.port, port_options);
-  if (!transport) {
-    const int code = transport.error().code == sea::link::ErrorCode::kInvalid ? kExitUsage : kExitLink;
-    return std::unexpected(Failure{transport.error().message, code});
-  }
+  if (!transport) return std::unexpected(sea::apps::failure(transport.error()));
   return std::move(*transport);
 }
 
@@ -255,11 +265,12 @@ std::expected<std::unique_ptr<sea::link::Transport>, Failure> open_chirp_port(Ch
 std::expected<sea::device::InfoMsg, Failure> prepare_device(sea::link::Session& session, const ChirpFlags& f,
                                                             const sea::device::ChirpParams& p) {
   auto fail = [](std::string m, int code) { return std::unexpected(Failure{std::move(m), code}); };
+  const std::string untouched = "; " + f.output + " was not touched";
   auto handshake = session.handshake();
-  if (!handshake) return fail(handshake.error().message, kExitLink);
+  if (!handshake) return std::unexpected(sea::apps::failure(handshake.error(), "", untouched));
   const sea::device::InfoMsg info = *handshake;
   if (info.state == sea::device::State::kExciting || info.state == sea::device::State::kRunning) {
-    if (auto r = session.stop(); !r) return fail(r.error().message, kExitLink);
+    if (auto r = session.stop(); !r) return std::unexpected(sea::apps::failure(r.error(), "", untouched));
   }
   if (info.fault != sea::device::Fault::kNone) {
     if (info.fault != sea::device::Fault::kWatchdog && !f.clear_fault) {
@@ -271,7 +282,7 @@ std::expected<sea::device::InfoMsg, Failure> prepare_device(sea::link::Session& 
       std::cerr << "sea-chirp: clearing a latched " << sea::device::to_string(info.fault) << " fault from before\n";
     }
     if (auto r = session.command(sea::device::ClearFaultCmd{}); !r) {
-      return fail(r.error().message, kExitLink);
+      return std::unexpected(sea::apps::failure(r.error(), "", untouched));
     }
   }
   if (p.sample_rate_hz > info.max_sample_rate_hz) {
@@ -287,47 +298,39 @@ std::expected<sea::device::InfoMsg, Failure> prepare_device(sea::link::Session& 
   return info;
 }
 
-// The log, its metadata (tool, device, chirp) and its header, before CHIRP_START.
-std::expected<sea::io::CsvWriter, Failure> open_log(const ChirpFlags& f, const Plan& plan,
-                                                    const sea::link::Session& session,
-                                                    const sea::device::InfoMsg& info) {
-  auto writer = sea::io::CsvWriter::create(f.output, {.overwrite = f.force});
-  if (!writer) {
-    return std::unexpected(Failure{writer.error().message,
-                                   writer.error().code == sea::io::ErrorCode::kInvalid ? kExitUsage : kExitBadInput});
-  }
-  (void)writer->meta("tool", std::string("sea-chirp ") + sea::kVersion);
-  (void)writer->meta("start_time_utc", sea::apps::utc_timestamp());
-  (void)writer->meta("port", session.port());
-  (void)writer->meta("device", device_name(info));
-  (void)writer->meta("firmware", std::to_string(info.fw_major) + "." + std::to_string(info.fw_minor) + "." +
-                                     std::to_string(info.fw_patch));
-  (void)writer->meta("protocol_version", std::to_string(info.protocol_version));
-  (void)writer->meta("schema_hash", strf("0x%08x", info.schema_hash));
-  (void)writer->meta("device_u_max", fmt_f(info.u_max));
-  (void)writer->meta("device_y_max", fmt_f(info.y_max));
+// The log's metadata (tool, device, chirp), then the file itself: the device has answered.
+sea::io::Result<void> open_log(sea::apps::DeviceLog& log, const ChirpFlags& f, const Plan& plan,
+                               const sea::link::Session& session, const sea::device::InfoMsg& info) {
+  log.meta("tool", std::string("sea-chirp ") + sea::kVersion);
+  log.meta("start_time_utc", sea::apps::utc_timestamp());
+  log.meta("port", session.port());
+  log.meta("device", device_name(info));
+  log.meta("firmware", std::to_string(info.fw_major) + "." + std::to_string(info.fw_minor) + "." +
+                           std::to_string(info.fw_patch));
+  log.meta("protocol_version", std::to_string(info.protocol_version));
+  log.meta("schema_hash", strf("0x%08x", info.schema_hash));
+  log.meta("device_u_max", fmt_f(info.u_max));
+  log.meta("device_y_max", fmt_f(info.y_max));
   if (f.port == "sim") {
-    (void)writer->meta("sim_config", f.sim_config);
-    (void)writer->meta("sim_seed", std::to_string(f.sim_seed));
+    log.meta("sim_config", f.sim_config);
+    log.meta("sim_seed", std::to_string(f.sim_seed));
   }
-  write_chirp_meta(*writer, plan.cfg);
-  if (!plan.decimate_auto.empty()) (void)writer->meta("decimate_auto", plan.decimate_auto);
-  (void)writer->meta("columns",
-                     "seq: sample index; t: device time (s); u: applied input after "
-                     "saturation; y: measured output");
-  if (auto r = writer->header({{"seq", sea::io::CsvColumn::kInteger},
-                               {"t", sea::io::CsvColumn::kFloat64},
-                               {"u", sea::io::CsvColumn::kFloat32},
-                               {"y", sea::io::CsvColumn::kFloat32}});
-      !r) {
-    return std::unexpected(Failure{r.error().message, kExitBadInput});
-  }
-
-  return std::move(*writer);
+  write_chirp_meta([&log](const std::string& k, const std::string& v) { log.meta(k, v); }, plan.cfg);
+  if (!plan.decimate_auto.empty()) log.meta("decimate_auto", plan.decimate_auto);
+  log.meta("columns",
+           "seq: sample index; t: device time (s); u: applied input after "
+           "saturation; y: measured output");
+  return log.open({{"seq", sea::io::CsvColumn::kInteger},
+                   {"t", sea::io::CsvColumn::kFloat64},
+                   {"u", sea::io::CsvColumn::kFloat32},
+                   {"y", sea::io::CsvColumn::kFloat32}});
 }
 
-// Link, device, log, CHIRP_START and the telemetry loop until the chirp ends.
+// Link, device, log, CHIRP_START and the telemetry loop until the chirp ends (common/activity.hpp: the last
+// sample, Ctrl-C, a fault, a device that stopped early or went silent, a lost link, a log write that failed).
 int record(ChirpFlags& f, const Plan& plan) {
+  using sea::apps::ActivityEnd;
+  using sea::apps::EndKind;
   const auto& cfg = plan.cfg;
   const auto& p = cfg.chirp;
   const uint64_t planned = plan.planned;
@@ -347,111 +350,106 @@ int record(ChirpFlags& f, const Plan& plan) {
 
   const auto info = prepare_device(session, f, p);
   if (!info) return kTool.fail(info.error());
-  auto writer = open_log(f, plan, session, *info);
-  if (!writer) return kTool.fail(writer.error());
+  sea::apps::DeviceLog log(f.output, f.force);
+  if (auto r = open_log(log, f, plan, session, *info); !r) {
+    (void)log.close("not started: the log cannot be written");
+    return kTool.fail(sea::apps::failure(r.error(), "", " (nothing was sent)"));
+  }
 
-  sea::chirp_app::ChirpRecorder recorder(&*writer, p);
+  sea::chirp_app::ChirpRecorder recorder(&log, p);
   Progress progress(!f.quiet && ::isatty(STDERR_FILENO), planned, p.sample_rate_hz);
-  std::optional<sea::io::Error> write_error;
-  uint64_t last_seq = 0;
+  sea::apps::ActivityMonitor::Options mo;
+  mo.planned_samples = planned;
+  mo.tail_tolerance_samples = p.decimate + static_cast<uint64_t>(mo.stall_s * p.sample_rate_hz);
+  sea::apps::ActivityMonitor monitor(session, mo);
   session.on_chirp([&](const sea::device::TelemetryChirpMsg& m) {
-    if (write_error) return;
-    if (auto r = recorder.add(m); !r) write_error = r.error();
-    last_seq = m.seq;
+    if (log.write_error()) return;
+    (void)recorder.add(m);
+    monitor.sample(m.seq, (m.flags & sea::device::kFlagLast) != 0);
   });
-  const auto kept = [&]() {
-    return " (log kept: " + std::to_string(recorder.stats().samples) + " samples in " + f.output + ")";
-  };
 
   session.begin_activity(p.decimate);
   if (auto r = session.command(sea::device::ChirpStartCmd{.chirp = p}); !r) {
     const bool refused = r.error().code == sea::link::ErrorCode::kNack;
-    return kTool.fail(r.error().message + (refused ? " (nothing moved)" : ""), refused ? kExitBadInput : kExitLink);
+    (void)log.close("not started: " + r.error().message);
+    return kTool.fail(sea::apps::failure(r.error(), "", refused ? " (nothing moved)" : ""));
   }
   const double start_wall = wall_s();
-  double last_data_wall = start_wall;
-  uint64_t last_count = 0;
-  while (!recorder.stats().done) {
+  ActivityEnd end;
+  for (;;) {
     if (g_interrupted.load()) {
-      progress.finish();
-      auto r = session.stop();
-      (void)writer->close();
-      if (!r) {
-        std::cerr << "sea-chirp: error: interrupted, and STOP was not acknowledged: " << r.error().message << kept()
-                  << "\n";
-      } else {
-        std::cerr << "sea-chirp: interrupted: device stopped" << kept() << "\n";
-      }
-      return kExitInterrupted;
+      end = {EndKind::kInterrupted, "Ctrl-C", sea::device::Fault::kNone};
+      break;
     }
     auto r = session.poll(0.05);
-    if (write_error) {
-      progress.finish();
-      (void)session.stop();
-      return kTool.fail(write_error->message, kExitBadInput);
+    if (log.write_error()) {
+      end = {EndKind::kLogFailed, log.write_error()->message, sea::device::Fault::kNone};
+      break;
     }
     if (!r) {
-      progress.finish();
-      (void)writer->comment(sea::apps::link_summary(session.stats()));
-      (void)writer->close();
-      const bool fault = r.error().code == sea::link::ErrorCode::kFault;
-      return kTool.fail(r.error().message + kept(), fault ? kExitFault : kExitLink);
+      end = sea::apps::end_from_poll_error(r.error(), session);
+      break;
     }
-    const double now = wall_s();
-    if (recorder.stats().samples != last_count) {
-      last_count = recorder.stats().samples;
-      last_data_wall = now;
-    } else if (const auto state = session.reported_state(); now - last_data_wall > 0.3 && state) {
-      // Telemetry stopped and a ping reply says why: on a lossy link the last frame or the FAULT frame
-      // itself may have been lost.
-      if (*state == sea::device::State::kIdle) break;
-      if (*state == sea::device::State::kFault) {
-        progress.finish();
-        (void)writer->close();
-        return kTool.fail(
-            std::string("the device stopped on a fault: ") + sea::device::to_string(session.reported_fault()) + kept(),
-            kExitFault);
-      }
+    if (auto e = monitor.check()) {
+      end = *e;
+      break;
     }
-    if (now - last_data_wall > 2.0) {
-      progress.finish();
-      (void)session.stop();
-      (void)writer->close();
-      return kTool.fail("no telemetry from the device on " + session.port() + " for 2 s" + kept(), kExitLink);
-    }
-    progress.update(recorder.stats(), last_seq);
+    progress.update(recorder.stats(), monitor.last_seq());
   }
-  session.end_activity();
   progress.finish();
+  session.end_activity();
+  if (!end.completed() && end.kind != EndKind::kFault) {
+    // Whatever ended it, the actuator is sent to zero while the link still works (a device already idle ACKs).
+    auto stopped = session.stop();
+    if (end.kind == EndKind::kInterrupted) {
+      end.reason = stopped ? "Ctrl-C: device stopped" : "Ctrl-C, and STOP was not acknowledged: " + stopped.error().message;
+    }
+  }
   const double wall_elapsed = wall_s() - start_wall;
-  (void)writer->comment(sea::apps::link_summary(session.stats()));
-  if (auto r = writer->close(); !r) return kTool.fail(r.error().message, kExitBadInput);
+  const uint64_t rows = recorder.stats().samples;
+  const uint64_t planned_rows = sea::apps::planned_rows(planned, p.decimate);
+  const std::vector<std::string> closing = {
+      sea::apps::samples_line(rows, planned_rows, session.stats().missing_samples),
+      sea::apps::link_summary(session.stats())};
+  if (auto c = log.close(sea::apps::end_text(end), closing); !c && end.kind != EndKind::kLogFailed) {
+    end = {EndKind::kLogFailed, c.error().message, sea::device::Fault::kNone};
+  }
+  if (!end.completed()) {
+    const std::string where = end.kind == EndKind::kLogFailed
+                                  ? " (" + std::to_string(rows) + " samples recorded; the device was stopped)"
+                                  : " (" + closing.front() + "; the log is kept in " + f.output + ")";
+    if (end.kind == EndKind::kInterrupted) {
+      std::cerr << "sea-chirp: interrupted: " << end.reason << where << "\n";
+      return sea::apps::exit_code(end);
+    }
+    const char* what = end.kind == EndKind::kStoppedEarly ? "the chirp did not complete: "
+                       : end.kind == EndKind::kSilent     ? "the device went silent: "
+                       : end.kind == EndKind::kLogFailed  ? "cannot write the log: "
+                                                          : "";
+    return kTool.fail(what + end.reason + where, sea::apps::exit_code(end));
+  }
 
   Recorded rec;
-  rec.last_seq = last_seq;
+  rec.last_seq = monitor.last_seq();
   rec.wall_elapsed_s = wall_elapsed;
   return summarize(f, plan, session, *info, recorder, rec);
 }
 
 // ---- report ---------------------------------------------------------------------------------------------
 
-// The summary on stderr, the warnings (missing samples, saturation; exit codes with --strict) and the plot.
+// The summary of a completed chirp on stderr, the warnings (samples lost on the link, saturation; exit codes
+// with --strict) and the plot.
 int summarize(const ChirpFlags& f, const Plan& plan, sea::link::Session& session, const sea::device::InfoMsg& info,
               const sea::chirp_app::ChirpRecorder& recorder, const Recorded& rec) {
   const auto& cfg = plan.cfg;
   const auto& p = cfg.chirp;
   const uint64_t planned = plan.planned;
-  const uint64_t last_seq = rec.last_seq;
   const double wall_elapsed = rec.wall_elapsed_s;
   int exit_code = kExitOk;
   const auto& s = recorder.stats();
-  // Gaps inside the log, plus frames lost after the last one that arrived.
-  uint64_t missing = session.stats().missing_samples;
-  if (s.samples > 0 && last_seq + 1 < planned) {
-    missing += (planned - 1 - last_seq + p.decimate - 1) / p.decimate;
-  } else if (s.samples == 0) {
-    missing += (planned + p.decimate - 1) / p.decimate;
-  }
+  // The chirp completed: every planned row not in the log was lost on the link.
+  const uint64_t missing =
+      sea::apps::missing_rows(s.samples, sea::apps::planned_rows(planned, p.decimate), session.stats().missing_samples);
   std::ostringstream out;
   out << "sea-chirp: logged " << s.samples << " samples to " << f.output << " in " << fmt(wall_elapsed, 3) << " s ("
       << missing << " missing";
@@ -462,6 +460,7 @@ int summarize(const ChirpFlags& f, const Plan& plan, sea::link::Session& session
   out << "sea-chirp: largest deviation of u from the planned chirp: " << fmt(s.max_u_deviation, 3);
   if (s.max_u_deviation > 0) out << " (at t = " << fmt(s.max_u_deviation_t_s, 6) << " s)";
   out << "; device clock vs sample index: " << fmt(s.max_t_error_s * 1e6, 3) << " us at most\n";
+  (void)rec.last_seq;
   if (!f.quiet) {
     // The device's own link and timing counters (STATS).
     if (auto st = session.read_stats()) out << "sea-chirp: " << sea::link::describe_stats(*st) << "\n";

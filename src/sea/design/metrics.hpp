@@ -13,8 +13,15 @@
 //   s2_band           max s2 - min s2 over the last half of the record (the sliding band once settled)
 //   saturation_time_s number of saturated samples times sample_time_s
 // Empty inputs give zeros. It does not compute e itself.
+//
+// A record too long to hold in memory (sea-run with --duration-s 0: an hour at 1 kHz is 3.6e6 samples) is
+// read through a MetricsSource in blocks instead: the same definitions, computed by the same code (the span
+// overload reads its spans through one), so the values are bit-identical however the record is held. Memory is
+// one block plus 32 bytes of filter state per block: the zero-phase high-pass is recomputed block by block from
+// saved states rather than kept whole, at the cost of reading u three times.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -41,6 +48,22 @@ struct MetricsOptions {
 // e, u, s2 and saturated of equal length (s2 and saturated (0 or 1) may be empty: their metrics are then 0).
 Metrics compute_metrics(std::span<const double> e, std::span<const double> u, std::span<const double> s2,
                         std::span<const uint8_t> saturated, double sample_time_s, const MetricsOptions& options = {});
+
+// Samples of a record, read in blocks (in any order: u is read again for the high-pass).
+class MetricsSource {
+ public:
+  virtual ~MetricsSource() = default;
+  virtual std::size_t size() const = 0;
+  virtual bool has_s2() const = 0;
+  virtual bool has_saturated() const = 0;
+  // Fills samples [begin, begin + e.size()) (all spans of that length; s2 / saturated only when present).
+  virtual void read(std::size_t begin, std::span<double> e, std::span<double> u, std::span<double> s2,
+                    std::span<uint8_t> saturated) const = 0;
+};
+
+// The metrics of the record `source` holds, reading block_samples at a time.
+Metrics compute_metrics(const MetricsSource& source, double sample_time_s, const MetricsOptions& options = {},
+                        std::size_t block_samples = 65536);
 
 // The high-pass used for hf_rms_u (exposed for tests and plots).
 std::vector<double> zero_phase_highpass(std::span<const double> x, double cutoff_hz, double sample_time_s);

@@ -12,6 +12,7 @@ Result<std::unique_ptr<Transport>> open_port(const std::string& port, const Port
         options.sim_plant, options.sim_device ? *options.sim_device : sim::default_device_config(options.sim_plant),
         options.sim_seed);
     t->sea().set_reported_protocol_version(options.sim_protocol_version);
+    t->set_misbehaviour(options.sim_misbehaviour);
     return std::unique_ptr<Transport>(std::move(t));
   }
   auto p = SerialPort::open(port, options.baud);

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "sea/device/device.hpp"
+#include "sea/link/sim_transport.hpp"
 #include "sea/link/transport.hpp"
 #include "sea/plant/plant_config.hpp"
 
@@ -23,6 +24,8 @@ struct PortOptions {
   std::optional<device::DeviceConfig> sim_device;
   // "sim" only, a test hook: the virtual device reports this protocol version in INFO.
   std::optional<uint16_t> sim_protocol_version;
+  // "sim" only, a test hook: a device that misbehaves on cue (sim_transport.hpp).
+  SimMisbehaviour sim_misbehaviour;
 };
 
 // Errors: those of SerialPort::open (kInvalid, kOpen, kBusy).

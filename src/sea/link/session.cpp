@@ -93,6 +93,7 @@ void Session::begin_activity(uint16_t decimate) {
   device_tx_mark_us_ = 0;
   reported_state_.reset();
   reported_fault_ = device::Fault::kNone;
+  last_fault_.reset();
 }
 
 // Bookkeeping shared by both telemetry kinds: samples missing from sequence gaps (the device skips
@@ -136,6 +137,7 @@ void Session::dispatch(const device::Frame& f, MsgId want_id, int want_seq, std:
       device::FaultMsg m;
       if (!device::decode(f.payload.data(), f.size, &m)) return;
       pending_fault_ = m;
+      last_fault_ = m;
       active_ = false;
       if (on_fault_) on_fault_(m);
       return;

@@ -107,6 +107,8 @@ class Session {
   // the ping replies still tell the host that the activity ended or faulted.
   std::optional<device::State> reported_state() const { return reported_state_; }
   device::Fault reported_fault() const { return reported_fault_; }
+  // The last FAULT frame since begin_activity(), if one arrived (poll() reports it once as kFault).
+  const std::optional<device::FaultMsg>& last_fault() const { return last_fault_; }
   // The last PARAM_DATA reply (set by command() for kParamRead).
   const std::optional<device::ParamDataMsg>& last_param_data() const { return param_data_; }
   Transport& transport() { return *transport_; }
@@ -143,6 +145,7 @@ class Session {
   uint32_t device_now_us_ = 0;      // last telemetry t_us
   uint32_t device_tx_mark_us_ = 0;  // device time at the last frame we sent
   std::optional<device::FaultMsg> pending_fault_;
+  std::optional<device::FaultMsg> last_fault_;
   std::optional<device::State> reported_state_;
   device::Fault reported_fault_ = device::Fault::kNone;
   std::optional<device::ParamDataMsg> param_data_;

@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "sea/device/device.hpp"
 #include "sea/link/transport.hpp"
@@ -16,6 +17,16 @@
 #include "sea/sim/virtual_sea.hpp"
 
 namespace sea::link {
+
+// Test hooks: a virtual device that misbehaves on cue, for the adversarial tests of the tools (the hidden flag
+// --sim-misbehave of sea-chirp and sea-run). Times are simulated seconds from the start of an activity.
+struct SimMisbehaviour {
+  double stop_after_s = -1.0;    // a STOP from elsewhere (another host on the port) this long into an activity
+  double silent_after_s = -1.0;  // from this long into an activity on, nothing the device sends arrives
+  bool mute = false;             // the device never answers (nothing it sends arrives)
+};
+// "stop@S", "silent@S" or "mute"; "" is none. Errors: kInvalid naming the text and the forms expected.
+Result<SimMisbehaviour> parse_sim_misbehaviour(std::string_view text);
 
 class SimTransport final : public Transport {
  public:
@@ -27,9 +38,17 @@ class SimTransport final : public Transport {
   double now_s() const override { return sea_.time_s(); }
 
   sim::VirtualSea& sea() { return sea_; }
+  void set_misbehaviour(const SimMisbehaviour& m) { misbehaviour_ = m; }
 
  private:
+  // Applies the misbehaviour due at the current simulated time.
+  void misbehave();
   sim::VirtualSea sea_;
+  SimMisbehaviour misbehaviour_;
+  bool was_active_ = false;
+  bool activity_seen_ = false;
+  double activity_start_s_ = 0.0;
+  bool stop_sent_ = false;
 };
 
 }  // namespace sea::link
