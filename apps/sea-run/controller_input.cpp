@@ -65,6 +65,7 @@ std::string scenario_difference(const PredictedScenario& predicted, const device
        close(static_cast<double>(pr.amplitude), static_cast<double>(reference.amplitude)) &&
        close(static_cast<double>(pr.start_s), static_cast<double>(reference.start_s)));
   if (!same_reference) return "the reference differs from the prediction's";
+  if (duration_s == 0.0) return "the run lasts until stopped, the prediction " + num(predicted.duration_s) + " s";
   if (!close(duration_s, predicted.duration_s)) {
     return "the run lasts " + num(duration_s) + " s, the prediction " + num(predicted.duration_s) + " s";
   }

@@ -2,8 +2,13 @@
 //
 //   sea-run --port PORT controller.json [--reference SPEC] [--duration-s T] -o run.csv [--plot-dir DIR]
 //
-// Exit codes: 0 done, 2 bad usage, 3 bad input file, 4 link or device failure, 5 the device stopped on a
-// fault (or refused the set: invalid parameters, readback mismatch), 130 Ctrl-C. The log is always kept.
+// The log (-o) is created only once the device has answered and the controller is verified (a device that never
+// answers leaves an old file as it was, as in sea-chirp: common/device_log.hpp); from then on every sample is in
+// it and it closes with `# end: ...` and the summary. Memory is bounded however long the run (run_store.hpp).
+// Exit codes (common/failure.hpp, common/activity.hpp): 0 done, 2 bad usage (also a bad --reference or
+// --duration-s value), 3 bad input file, a controller the device refuses, or a log that cannot be written, 4 link
+// or device failure (no answer, a lost link, a device that went silent or stopped before the run's end), 5 the
+// device stopped on a fault (the watchdog included), 130 Ctrl-C.
 #include <signal.h>
 #include <unistd.h>
 
@@ -17,7 +22,10 @@
 #include <string>
 
 #include "common/default_config.hpp"
+#include "common/activity.hpp"
+#include "common/device_log.hpp"
 #include "common/exit_codes.hpp"
+#include "common/failure.hpp"
 #include "common/link_summary.hpp"
 #include "common/sim_device.hpp"
 #include "common/tool.hpp"
@@ -27,6 +35,8 @@
 #include "run_summary.hpp"
 #include "sea/device/protocol.hpp"
 #include "sea/io/csv_reader.hpp"
+#include "run_store.hpp"
+#include "sea/device/reference.hpp"
 #include "sea/io/csv_writer.hpp"
 #include "sea/io/plant_config_json.hpp"
 #include "sea/link/controller_upload.hpp"
@@ -62,30 +72,6 @@ std::string device_name(const sea::device::InfoMsg& info) {
   return s;
 }
 
-// The log is kept whatever happens: the header is written even when the run never started, and the
-// ending is a closing comment.
-struct RunLog {
-  std::optional<sea::io::CsvWriter> writer;
-  bool header = false;
-
-  void meta(const std::string& k, const std::string& v) {
-    if (writer && !header) (void)writer->meta(k, v);
-  }
-  void ensure_header() {
-    if (writer && !header) {
-      (void)writer->header(sea::run::run_log_columns());
-      header = true;
-    }
-  }
-  void close(const std::string& end, const std::vector<std::string>& summary = {}) {
-    if (!writer) return;
-    ensure_header();
-    (void)writer->comment("end: " + end);
-    for (const auto& line : summary) (void)writer->comment(line);
-    (void)writer->close();
-  }
-};
-
 std::string disturbance_text(const sea::plant::DisturbanceConfig& d) {
   switch (d.kind) {
     case sea::plant::DisturbanceKind::kNone: return "none";
@@ -102,7 +88,7 @@ struct RunFlags {
   std::string port;
   std::string controller_path;
   std::string reference_text = "zero";
-  double duration_s = -1.0;  // -1: the prediction's scenario, else 6
+  std::optional<double> duration_s;  // unset: the prediction's scenario, else 6
   std::string output;
   std::string plot_dir;
   std::string sim_config_path;
@@ -113,7 +99,12 @@ struct RunFlags {
   double tolerance = 0.25;
   bool quiet = false;
   bool force = false;
+  std::string sim_misbehave;         // test hook: link/sim_transport.hpp parse_sim_misbehaviour
+  uint64_t stop_after_samples = 0;  // test hook: as Ctrl-C after this many samples (the memory benchmark)
 };
+
+// The longest run --duration-s asks for: 24 h (86.4e6 samples at 1 kHz; longer runs: 0, until Ctrl-C).
+constexpr double kMaxDurationS = 86400.0;
 
 void add_run_flags(CLI::App& app, RunFlags& f) {
   app.add_option("--port", f.port, "serial port or PTY of the device, or 'sim' for the in-process virtual SEA");
@@ -138,6 +129,8 @@ void add_run_flags(CLI::App& app, RunFlags& f) {
       ->check(CLI::Range(0.0, 10.0));
   app.add_flag("--quiet", f.quiet, "no status line and no notes on stderr (errors still)");
   app.add_flag("--force", f.force, "overwrite an existing output file");
+  app.add_option("--sim-misbehave", f.sim_misbehave, "test hook: stop@S, silent@S or mute")->group("");
+  app.add_option("--stop-after-samples", f.stop_after_samples, "test hook: as Ctrl-C after N samples")->group("");
 }
 
 std::expected<void, Failure> check_flags(const RunFlags& f) {
@@ -145,8 +138,10 @@ std::expected<void, Failure> check_flags(const RunFlags& f) {
   if (f.port.empty()) return usage("--port is required (a serial port, a PTY path or 'sim')");
   if (f.controller_path.empty()) return usage("controller.json is required");
   if (f.output.empty()) return usage("-o run.csv is required");
-  if (f.duration_s < 0.0 && f.duration_s != -1.0) return usage("--duration-s must be >= 0");
-  if (!std::isfinite(f.duration_s)) return usage("--duration-s must be finite");
+  if (f.duration_s && !(std::isfinite(*f.duration_s) && *f.duration_s >= 0.0 && *f.duration_s <= kMaxDurationS)) {
+    return usage(strf("--duration-s: expected seconds in [0, %.0f] (0: until Ctrl-C), got %g", kMaxDurationS,
+                      *f.duration_s));
+  }
   if (std::filesystem::exists(f.output) && !f.force) return usage(f.output + " exists (use --force to overwrite it)");
   return {};
 }
@@ -167,11 +162,11 @@ std::expected<RunInputs, Failure> load_inputs(const RunFlags& f) {
   if (!ctrl) return bad(ctrl.error());
   in.ctrl = std::move(*ctrl);
   auto spec = sea::link::parse_reference_spec(f.reference_text);
-  if (!spec) return std::unexpected(Failure{spec.error().message, kExitUsage});
+  if (!spec) return std::unexpected(sea::apps::failure(spec.error(), "--reference: "));
   in.spec = std::move(*spec);
   if (in.spec.params.kind == sea::device::ReferenceKind::kTable) {
     auto csv = sea::io::read_csv(in.spec.file);
-    if (!csv) return bad(csv.error().message);
+    if (!csv) return std::unexpected(sea::apps::failure(csv.error()));
     auto t = csv->column("t");
     if (!t) return bad(t.error().message);
     auto r = csv->column("r");
@@ -185,9 +180,20 @@ std::expected<RunInputs, Failure> load_inputs(const RunFlags& f) {
       if (!f.quiet) kTool.note(in.spec.file + ": " + in.table_note);
     }
   }
-  in.duration_s = f.duration_s >= 0.0                 ? f.duration_s
+  in.duration_s = f.duration_s                        ? *f.duration_s
                   : in.ctrl.scenario.duration_s > 0.0 ? in.ctrl.scenario.duration_s
                                                       : 6.0;
+  // The reference checked here as the device will (sample rate from controller.json): a bad flag value is
+  // usage (2), not a refusal from the device after the upload.
+  sea::device::ReferenceParams ref = in.spec.params;
+  ref.duration_s = static_cast<float>(in.duration_s);
+  const auto why = sea::device::validate(ref, in.table, in.ctrl.params.sample_rate_hz);
+  if (why != sea::device::ReferenceError::kOk) {
+    const std::string m = strf("--reference %s: %s (controller.json's sample rate is %u Hz)", f.reference_text.c_str(),
+                               sea::device::to_string(why), static_cast<unsigned>(in.ctrl.params.sample_rate_hz));
+    return std::unexpected(Failure{m, in.spec.params.kind == sea::device::ReferenceKind::kTable ? kExitBadInput
+                                                                                                : kExitUsage});
+  }
   return in;
 }
 
@@ -208,21 +214,20 @@ std::string auto_decimate(RunFlags& f, uint32_t sample_rate_hz) {
 
 // The device's transport: the in-process virtual SEA for --port sim (its config in the log), else the port.
 struct DevicePort {
-  std::unique_ptr<sea::link::Transport> transport;
+  std::unique_ptr<sea::link::Transport> transport;  // moved into the session
   std::optional<sea::plant::DisturbanceConfig> sim_disturbance;  // --port sim: what acts on the plant
 };
 
-std::expected<DevicePort, Failure> open_device_port(RunFlags& f, RunLog& log) {
+std::expected<DevicePort, Failure> open_device_port(RunFlags& f, sea::apps::DeviceLog& log) {
   DevicePort p;
+  sea::link::PortOptions po;
+  po.baud = f.baud;
   if (f.port == "sim") {
     sea::io::SimConfig sim;
     if (f.sim_config_path.empty()) f.sim_config_path = sea::apps::default_config_path("sim.json");
     if (!f.sim_config_path.empty()) {
       auto c = sea::io::read_sim_config(f.sim_config_path);
-      if (!c) {
-        log.close("bad sim config");
-        return std::unexpected(Failure{c.error().message, kExitBadInput});
-      }
+      if (!c) return std::unexpected(sea::apps::failure(c.error()));
       sim = *c;
     } else if (!f.quiet) {
       kTool.note("no --sim-config and no configs/sim.json: the ideal paper plant, no disturbance");
@@ -231,31 +236,30 @@ std::expected<DevicePort, Failure> open_device_port(RunFlags& f, RunLog& log) {
     log.meta("sim_disturbance", disturbance_text(sim.plant.disturbance));
     log.meta("sim_seed", std::to_string(f.sim_seed));
     p.sim_disturbance = sim.plant.disturbance;
-    p.transport = std::make_unique<sea::link::SimTransport>(sim.plant, sea::apps::sim_device_config(sim), f.sim_seed);
-  } else {
-    sea::link::PortOptions po;
-    po.baud = f.baud;
-    auto t = sea::link::open_port(f.port, po);
-    if (!t) {
-      log.close("cannot open port");
-      return std::unexpected(Failure{t.error().message, kExitLink});
-    }
-    p.transport = std::move(*t);
+    po.sim_plant = sim.plant;
+    po.sim_device = sea::apps::sim_device_config(sim);
+    po.sim_seed = f.sim_seed;
+    auto misbehave = sea::link::parse_sim_misbehaviour(f.sim_misbehave);
+    if (!misbehave) return std::unexpected(sea::apps::failure(misbehave.error()));
+    po.sim_misbehaviour = *misbehave;
   }
+  auto t = sea::link::open_port(f.port, po);
+  if (!t) return std::unexpected(sea::apps::failure(t.error(), "", "; " + f.output + " was not touched"));
+  p.transport = std::move(*t);
   log.meta("port", f.port);
   return p;
 }
 
 // Handshake, a device left busy or faulted made idle, the controller uploaded and verified by read-back, and
-// the reference table sent. Each failure closes the log with why.
-std::expected<sea::link::VerifiedSet, Failure> deploy(sea::link::Session& session, const RunInputs& in, RunLog& log,
-                                                      bool notes) {
-  auto link_failure = [&log](const std::string& end, const std::string& message) {
-    log.close(end);
-    return std::unexpected(Failure{message, kExitLink});
+// the reference table sent. Nothing is written to the log file before this succeeds.
+std::expected<sea::link::VerifiedSet, Failure> deploy(sea::link::Session& session, const RunInputs& in,
+                                                      sea::apps::DeviceLog& log, bool notes) {
+  const std::string untouched = "; " + log.path() + " was not touched";
+  auto link_failure = [&untouched](const sea::link::Error& e, const std::string& prefix = {}) {
+    return std::unexpected(sea::apps::failure(e, prefix, untouched));
   };
   auto info = session.handshake();
-  if (!info) return link_failure("no handshake", info.error().message);
+  if (!info) return link_failure(info.error());
   log.meta("device", device_name(*info) + " firmware " + std::to_string(info->fw_major) + "." +
                          std::to_string(info->fw_minor) + "." + std::to_string(info->fw_patch) + ", protocol " +
                          std::to_string(info->protocol_version));
@@ -265,18 +269,13 @@ std::expected<sea::link::VerifiedSet, Failure> deploy(sea::link::Session& sessio
                  "): clearing it for the new run");
     }
     if (auto c = session.command(sea::device::ClearFaultCmd{}); !c) {
-      return link_failure("cannot clear the latched fault", c.error().message);
+      return link_failure(c.error(), "cannot clear the latched fault: ");
     }
   } else if (info->state != sea::device::State::kIdle) {
-    if (auto s = session.stop(); !s) return link_failure("cannot stop the device's activity", s.error().message);
+    if (auto s = session.stop(); !s) return link_failure(s.error(), "cannot stop the device's activity: ");
   }
   auto set = sea::link::upload_controller(session, in.ctrl.params);
-  if (!set) {
-    const bool fault = set.error().code == sea::link::ErrorCode::kFault;
-    log.close(std::string("refused: ") + set.error().message);
-    return std::unexpected(
-        Failure{"the controller was not deployed: " + set.error().message, fault ? kExitFault : kExitLink});
-  }
+  if (!set) return link_failure(set.error(), "the controller was not deployed: ");
   log.meta("controller_hash", strf("0x%08x", set->hash()) + " (CRC-32 of " + std::to_string(set->blob().size()) +
                                   " bytes, verified by read-back)");
   if (notes) {
@@ -285,93 +284,96 @@ std::expected<sea::link::VerifiedSet, Failure> deploy(sea::link::Session& sessio
   }
   if (in.spec.params.kind == sea::device::ReferenceKind::kTable) {
     if (auto t = sea::link::upload_reference_table(session, in.table); !t) {
-      return link_failure("reference table refused: " + t.error().message, t.error().message);
+      return link_failure(t.error(), "reference table refused: ");
     }
   }
   return std::move(*set);
 }
 
 // The run's summary (against the prediction when the scenario is the predicted one), closing the log, the
-// plots, and the exit code of the run's end.
+// plots, and the exit code of the run's end (common/activity.hpp).
 int report(const RunFlags& f, const RunInputs& in, const DevicePort& port, const sea::link::Session& session,
-           const sea::run::RunOutcome& outcome, RunLog& log) {
+           sea::run::RunOutcome outcome, const sea::run::SampleSpool& spool, const sea::run::PlotCopy& plots,
+           sea::apps::DeviceLog& log) {
+  using sea::apps::EndKind;
   const auto& params = in.ctrl.params;
   const double sample_time_s = static_cast<double>(f.decimate) / static_cast<double>(params.sample_rate_hz);
-  const sea::run::RunMetrics metrics = sea::run::run_metrics(params, outcome.samples, sample_time_s);
-  std::optional<sea::run::Prediction> prediction;
-  std::string prediction_note;
-  if (in.ctrl.prediction) {
-    const std::string diff = sea::run::scenario_difference(in.ctrl.scenario, in.spec.params, in.duration_s,
-                                                           port.sim_disturbance ? &*port.sim_disturbance : nullptr);
-    if (!diff.empty()) {
-      prediction_note = "not compared with the prediction: " + diff;
-    } else if (outcome.end != sea::run::RunEnd::kCompleted) {
-      prediction_note = "not compared with the prediction: the run did not complete";
-    } else if (f.decimate != 1) {
-      prediction_note = "not compared with the prediction: a decimated log changes the u metrics";
-    } else {
-      prediction = in.ctrl.prediction;
+  auto metrics = sea::run::run_metrics(spool, outcome.e_in_x1_units, sample_time_s);
+  if (!metrics && outcome.end.kind != EndKind::kLogFailed) {
+    outcome.end = {EndKind::kLogFailed, metrics.error().message, sea::device::Fault::kNone};
+  }
+  std::vector<std::string> lines;
+  bool disagrees = false;
+  if (metrics) {
+    std::optional<sea::run::Prediction> prediction;
+    std::string prediction_note;
+    if (in.ctrl.prediction) {
+      const std::string diff = sea::run::scenario_difference(in.ctrl.scenario, in.spec.params, in.duration_s,
+                                                             port.sim_disturbance ? &*port.sim_disturbance : nullptr);
+      if (!diff.empty()) {
+        prediction_note = "not compared with the prediction: " + diff;
+      } else if (!outcome.end.completed()) {
+        prediction_note = "not compared with the prediction: the run did not complete";
+      } else if (f.decimate != 1) {
+        prediction_note = "not compared with the prediction: a decimated log changes the u metrics";
+      } else {
+        prediction = in.ctrl.prediction;
+      }
+    }
+    const sea::run::Comparison cmp = sea::run::compare(*metrics, prediction, f.tolerance);
+    lines = sea::run::format_summary(*metrics, cmp, prediction);
+    if (!prediction_note.empty()) lines.push_back("note: " + prediction_note);
+    if (outcome.missing_samples > 0) {
+      lines.push_back("note: " + std::to_string(outcome.missing_samples) +
+                      " telemetry samples were lost on the link (the metrics use the samples received)");
+    }
+    if (cmp.any_disagreement) {
+      lines.push_back(
+          "warning: the run differs from sea-design's prediction beyond the tolerance (rows marked "
+          "'<- differs'): the plant is not the model, or the scenario differs");
+      disagrees = true;
     }
   }
-  const sea::run::Comparison cmp = sea::run::compare(metrics, prediction, f.tolerance);
-  std::vector<std::string> lines = sea::run::format_summary(metrics, cmp, prediction);
-  if (!prediction_note.empty()) lines.push_back("note: " + prediction_note);
-  if (outcome.missing_samples > 0) {
-    lines.push_back("note: " + std::to_string(outcome.missing_samples) +
-                    " telemetry samples were lost on the link (the metrics use the samples received)");
-  }
+  const uint64_t planned = sea::device::reference_sample_count(
+      sea::device::ReferenceParams{.kind = in.spec.params.kind, .duration_s = static_cast<float>(in.duration_s)},
+      params.sample_rate_hz);
+  lines.push_back(sea::apps::samples_line(outcome.samples, sea::apps::planned_rows(planned, f.decimate),
+                                          outcome.missing_samples));
   lines.push_back(sea::apps::link_summary(session.stats()));
   if (outcome.wrong_hash_frames > 0) {
     lines.push_back("warning: " + std::to_string(outcome.wrong_hash_frames) +
                     " frames carried another parameter hash than the verified set");
   }
-  if (cmp.any_disagreement) {
-    lines.push_back(
-        "warning: the run differs from sea-design's prediction beyond the tolerance (rows marked "
-        "'<- differs'): the plant is not the model, or the scenario differs");
+  if (auto c = log.close(sea::apps::end_text(outcome.end), lines); !c && outcome.end.kind != EndKind::kLogFailed) {
+    outcome.end = {EndKind::kLogFailed, c.error().message, sea::device::Fault::kNone};
   }
-  std::string end;
-  int code = 0;
-  switch (outcome.end) {
-    case sea::run::RunEnd::kCompleted: end = "completed"; break;
-    case sea::run::RunEnd::kInterrupted:
-      end = "interrupted (Ctrl-C): STOP " + std::string(outcome.stop_acked ? "acknowledged" : "not acknowledged");
-      code = kExitInterrupted;
-      break;
-    case sea::run::RunEnd::kFault:
-      end = std::string("fault: ") + sea::device::to_string(outcome.fault);
-      code = kExitFault;
-      break;
-    case sea::run::RunEnd::kLinkLost:
-      end = "link lost: " + outcome.message;
-      code = kExitLink;
-      break;
-  }
-  log.close(end, lines);
+  const bool log_failed = outcome.end.kind == EndKind::kLogFailed;
   for (const auto& l : lines) std::cout << l << "\n";
-  std::cout << "run " << end << "; " << outcome.samples.size() << " samples in " << f.output << "\n";
-  if (cmp.any_disagreement) {
+  std::cout << "run " << sea::apps::end_text(outcome.end) << "; " << outcome.samples << " samples"
+            << (log_failed ? "" : " in " + f.output) << "\n";
+  if (disagrees) {
     kTool.warn(strf("the run differs from the prediction beyond %g %% (see the summary)", 100.0 * f.tolerance));
   }
-  if (!f.plot_dir.empty()) {
-    std::vector<double> nominal_y = sea::run::nominal_response(params, outcome.samples, nullptr);
-    if (metrics.e_in_x1_units) {
-      for (double& v : nominal_y) v *= static_cast<double>(params.c[0]);
-    }
-    const auto pr = sea::run::write_run_plots(outcome.samples, nominal_y, f.plot_dir);
+  if (!f.plot_dir.empty() && !log_failed) {
+    const auto pr = sea::run::write_run_plots(plots, f.plot_dir);
     if (!pr.ok) {
       kTool.error(pr.message);
     } else if (!pr.message.empty() && !f.quiet) {
       kTool.warn(pr.message);
     }
   }
-  if (outcome.end == sea::run::RunEnd::kFault) {
-    return kTool.fail("the device stopped on a fault: " + std::string(sea::device::to_string(outcome.fault)) + " (" +
-                          outcome.message + "); the log is kept in " + f.output,
-                      code);
-  }
-  if (outcome.end == sea::run::RunEnd::kLinkLost) {
-    return kTool.fail(outcome.message + "; the log is kept in " + f.output, code);
+  const int code = sea::apps::exit_code(outcome.end);
+  switch (outcome.end.kind) {
+    case EndKind::kCompleted:
+    case EndKind::kInterrupted: return code;
+    case EndKind::kLogFailed:
+      return kTool.fail("cannot write the log: " + outcome.end.reason + " (the device was stopped)", code);
+    case EndKind::kFault: return kTool.fail(outcome.end.reason + "; the log is kept in " + f.output, code);
+    case EndKind::kStoppedEarly:
+      return kTool.fail("the run did not complete: " + outcome.end.reason + "; the log is kept in " + f.output, code);
+    case EndKind::kSilent:
+      return kTool.fail("the device went silent: " + outcome.end.reason + "; the log is kept in " + f.output, code);
+    case EndKind::kLinkLost: return kTool.fail(outcome.end.reason + "; the log is kept in " + f.output, code);
   }
   return code;
 }
@@ -383,15 +385,8 @@ int run(RunFlags f) {
   if (!in) return kTool.fail(in.error());
   const auto& params = in->ctrl.params;
 
-  // The log, created now so that it exists whatever happens next.
-  RunLog log;
-  {
-    sea::io::CsvWriterOptions wo;
-    wo.overwrite = f.force;
-    auto w = sea::io::CsvWriter::create(f.output, wo);
-    if (!w) return kTool.fail(w.error().message, kExitBadInput);
-    log.writer.emplace(std::move(*w));
-  }
+  // The log's metadata now; its file once the device has answered and the controller is verified.
+  sea::apps::DeviceLog log(f.output, f.force);
   log.meta("tool", std::string("sea-run ") + sea::kVersion);
   log.meta("started_utc", sea::apps::utc_timestamp());
   log.meta("controller", f.controller_path);
@@ -416,28 +411,41 @@ int run(RunFlags f) {
   sigaction(SIGTERM, &sa, nullptr);
   signal(SIGPIPE, SIG_IGN);
 
+  if (auto r = log.open(sea::run::run_log_columns()); !r) {
+    (void)log.close("not started: the log cannot be written");
+    return kTool.fail(sea::apps::failure(r.error(), "", " (the run was not started)"));
+  }
+  const std::filesystem::path out_dir = std::filesystem::path(f.output).parent_path();
+  auto spool = sea::run::SampleSpool::create(out_dir.empty() ? "." : out_dir.string());
+  if (!spool) {
+    (void)log.close("not started: " + spool.error().message);
+    return kTool.fail(sea::apps::failure(spool.error(), "", " (the run was not started)"));
+  }
+  sea::run::PlotCopy plots;
   sea::link::RunRequest req;
   req.reference = in->spec.params;
   req.reference.duration_s = static_cast<float>(in->duration_s);
   req.decimate = static_cast<uint16_t>(f.decimate);
-  log.ensure_header();
   sea::run::RunLoopOptions lo;
   lo.duration_s = in->duration_s;
   lo.sample_rate_hz = params.sample_rate_hz;
+  lo.decimate = static_cast<uint16_t>(f.decimate);
   lo.param_hash = set->hash();
   lo.status_line = !f.quiet && isatty(STDERR_FILENO) != 0;
   lo.interrupted = &g_interrupted;
-  sea::run::RunWatcher watcher(session, *log.writer, lo);  // before RUN_START: no frame is missed
+  lo.stop_after_samples = f.stop_after_samples;
+  // Before RUN_START: no frame is missed.
+  sea::run::RunWatcher watcher(session, log, *spool, f.plot_dir.empty() ? nullptr : &plots, params, lo);
   if (auto s = sea::link::start_run(session, *set, req); !s) {
-    log.close("run refused: " + s.error().message);
-    return kTool.fail(s.error().message, kExitLink);
+    (void)log.close("not started: run refused: " + s.error().message);
+    return kTool.fail(sea::apps::failure(s.error(), "the run was not started: "));
   }
   const sea::run::RunOutcome outcome = watcher.watch();
-  if (outcome.end != sea::run::RunEnd::kLinkLost && !f.quiet) {
+  if (outcome.end.kind != sea::apps::EndKind::kLinkLost && !f.quiet) {
     // The device's own link and timing counters (STATS), whatever the end.
     if (auto st = session.read_stats()) kTool.say(sea::link::describe_stats(*st));
   }
-  return report(f, *in, *port, session, outcome, log);
+  return report(f, *in, *port, session, outcome, *spool, plots, log);
 }
 
 }  // namespace

@@ -34,23 +34,68 @@ std::vector<io::CsvColumn> run_log_columns() {
           {"s2", K::kFloat32},  {"flags", K::kInteger}};
 }
 
-RunWatcher::RunWatcher(link::Session& session, io::CsvWriter& log, const RunLoopOptions& options)
-    : session_(session), log_(log), options_(options) {
-  if (options_.duration_s > 0.0 && options_.sample_rate_hz > 0) {
-    out_.samples.reserve(static_cast<size_t>(options_.duration_s * options_.sample_rate_hz) + 1);
-  }
-  last_frame_link_s_ = session_.transport().now_s();
-  session_.on_run([this](const device::TelemetryRunMsg& m) { on_frame(m); });
-  session_.on_fault([this](const device::FaultMsg& f) { out_.fault = f.code; });
+NominalLoop::NominalLoop(const device::ControllerParams& p)
+    : p_(p), n_(static_cast<std::size_t>(std::clamp<int>(p.order, 1, device::kMaxOrder))) {
+  x1_units_ = p.c[0] != 0.0f;
+  for (std::size_t j = 1; j < n_; ++j) x1_units_ = x1_units_ && p.c[j] == 0.0f;
 }
 
-RunWatcher::~RunWatcher() {
-  session_.on_run(nullptr);
-  session_.on_fault(nullptr);
+double NominalLoop::step(const RunSample& smp) {
+  if (!started_) {
+    // The device starts at rest at its first y: x = [y0 / c0, 0, ...] (the controller's reset assumes the same).
+    if (p_.c[0] != 0.0f) x_[0] = static_cast<double>(smp.y) / static_cast<double>(p_.c[0]);
+    started_ = true;
+  }
+  double y_n = 0.0;
+  for (std::size_t j = 0; j < n_; ++j) y_n += static_cast<double>(p_.c[j]) * x_[j];
+  const double out = x1_units_ ? x_[0] : y_n;
+  double u0 = static_cast<double>(p_.feedforward) * static_cast<double>(smp.r);
+  for (std::size_t j = 0; j < n_; ++j) u0 += static_cast<double>(p_.k[j]) * x_[j];
+  std::array<double, device::kMaxOrder> next{};
+  for (std::size_t i = 0; i < n_; ++i) {
+    double acc = static_cast<double>(p_.b_d[i]) * u0;
+    for (std::size_t j = 0; j < n_; ++j) acc += static_cast<double>(p_.a_d[i][j]) * x_[j];
+    next[i] = acc;
+  }
+  x_ = next;
+  return out;
 }
+
+double NominalLoop::error(const RunSample& s, double nominal) const {
+  const double y = static_cast<double>(s.y);
+  const double measured = x1_units_ ? y / static_cast<double>(p_.c[0]) : y;
+  return measured - nominal;
+}
+
+namespace {
+
+apps::ActivityMonitor::Options monitor_options(const RunLoopOptions& o) {
+  apps::ActivityMonitor::Options m;
+  m.silence_s = o.silence_limit_s;
+  m.planned_samples = o.duration_s > 0.0 ? static_cast<uint64_t>(std::llround(o.duration_s * o.sample_rate_hz)) : 0;
+  m.tail_tolerance_samples = o.decimate + static_cast<uint64_t>(m.stall_s * o.sample_rate_hz);
+  return m;
+}
+
+}  // namespace
+
+RunWatcher::RunWatcher(link::Session& session, apps::DeviceLog& log, SampleSpool& spool, PlotCopy* plots,
+                       const device::ControllerParams& params, const RunLoopOptions& options)
+    : session_(session),
+      log_(log),
+      spool_(spool),
+      plots_(plots),
+      nominal_(params),
+      options_(options),
+      monitor_(session, monitor_options(options)) {
+  out_.e_in_x1_units = nominal_.e_in_x1_units();
+  session_.on_run([this](const device::TelemetryRunMsg& m) { on_frame(m); });
+}
+
+RunWatcher::~RunWatcher() { session_.on_run(nullptr); }
 
 void RunWatcher::on_frame(const device::TelemetryRunMsg& m) {
-  if (!out_.samples.empty() && m.t_us < last_t_us_) ++wraps_;  // the 32-bit us clock wraps after 71.6 min
+  if (out_.samples > 0 && m.t_us < last_t_us_) ++wraps_;  // the 32-bit us clock wraps after 71.6 min
   last_t_us_ = m.t_us;
   RunSample s;
   s.seq = m.seq;
@@ -64,46 +109,57 @@ void RunWatcher::on_frame(const device::TelemetryRunMsg& m) {
   s.s2 = m.s2;
   s.flags = m.flags;
   if (m.param_hash != options_.param_hash) ++out_.wrong_hash_frames;
-  out_.samples.push_back(s);
-  last_frame_link_s_ = session_.transport().now_s();
-  if (!log_failed_) {
-    auto w = log_.row({static_cast<double>(s.seq), s.t_s, static_cast<double>(s.r), static_cast<double>(s.y),
-                       static_cast<double>(s.u), static_cast<double>(s.u0), static_cast<double>(s.u_d),
-                       static_cast<double>(s.d_e), static_cast<double>(s.s2), static_cast<double>(s.flags)});
-    if (!w) log_failed_ = true;
+  ++out_.samples;
+  out_.last = s;
+  monitor_.sample(m.seq, (m.flags & device::kFlagLast) != 0);
+  const double nominal = nominal_.step(s);
+  if (!spool_error_) {
+    const SpoolRecord rec{.e = nominal_.error(s, nominal), .u = s.u, .s2 = s.s2, .d_e = s.d_e, .flags = s.flags};
+    if (auto r = spool_.push(rec); !r) spool_error_ = r.error();
   }
-  if ((m.flags & device::kFlagLast) != 0) done_ = true;
+  if (plots_ != nullptr) {
+    const double y_nominal =
+        nominal_.e_in_x1_units() ? nominal * static_cast<double>(nominal_.c0()) : nominal;
+    plots_->push(PlotPoint{s.t_s, s.r, s.y, s.u, s.u0, s.u_d, s.d_e, s.s2, y_nominal});
+  }
+  (void)log_.row({static_cast<double>(s.seq), s.t_s, static_cast<double>(s.r), static_cast<double>(s.y),
+                  static_cast<double>(s.u), static_cast<double>(s.u0), static_cast<double>(s.u_d),
+                  static_cast<double>(s.d_e), static_cast<double>(s.s2), static_cast<double>(s.flags)});
 }
 
 RunOutcome RunWatcher::watch() {
+  using apps::EndKind;
   double last_draw_wall_s = 0.0;
-  last_frame_link_s_ = session_.transport().now_s();
-  while (!done_) {
-    if (options_.interrupted != nullptr && *options_.interrupted != 0) {
-      out_.end = RunEnd::kInterrupted;
-      out_.message = "interrupted";
+  for (;;) {
+    if ((options_.interrupted != nullptr && *options_.interrupted != 0) ||
+        (options_.stop_after_samples > 0 && out_.samples >= options_.stop_after_samples)) {
+      out_.end = {EndKind::kInterrupted, "Ctrl-C", device::Fault::kNone};
       break;
     }
     auto p = session_.poll(0.05);
+    if (const auto& e = log_.write_error()) {
+      out_.end = {EndKind::kLogFailed, e->message, device::Fault::kNone};
+      break;
+    }
+    if (spool_error_) {
+      out_.end = {EndKind::kLogFailed, spool_error_->message, device::Fault::kNone};
+      break;
+    }
     if (!p) {
-      out_.end = p.error().code == link::ErrorCode::kFault ? RunEnd::kFault : RunEnd::kLinkLost;
-      out_.message = p.error().message;
+      out_.end = apps::end_from_poll_error(p.error(), session_);
       break;
     }
-    if (out_.fault != device::Fault::kNone) continue;  // poll() reports it on the next call
-    if (session_.transport().now_s() - last_frame_link_s_ > options_.silence_limit_s) {
-      out_.end = RunEnd::kLinkLost;
-      out_.message = "no telemetry from " + session_.port() + " for " +
-                     std::to_string(options_.silence_limit_s).substr(0, 4) + " s while running";
+    if (auto e = monitor_.check()) {
+      out_.end = *e;
       break;
     }
-    if (options_.status_line && !out_.samples.empty() && wall_s() - last_draw_wall_s > 0.1) {
+    if (options_.status_line && out_.samples > 0 && wall_s() - last_draw_wall_s > 0.1) {
       last_draw_wall_s = wall_s();
-      draw_status(out_.samples.back(), session_.stats().missing_samples, options_.duration_s);
+      draw_status(out_.last, session_.stats().missing_samples, options_.duration_s);
     }
   }
-  if (options_.status_line && !out_.samples.empty()) {
-    draw_status(out_.samples.back(), session_.stats().missing_samples, options_.duration_s);
+  if (options_.status_line && out_.samples > 0) {
+    draw_status(out_.last, session_.stats().missing_samples, options_.duration_s);
     std::fputs("\n", stderr);
   }
   out_.missing_samples = session_.stats().missing_samples;
@@ -111,9 +167,8 @@ RunOutcome RunWatcher::watch() {
   // lost link it is still worth a try: the link may only have been slow.
   session_.end_activity();
   out_.stop_acked = session_.stop().has_value();
-  if (log_failed_ && out_.end == RunEnd::kCompleted) {
-    out_.end = RunEnd::kLinkLost;
-    out_.message = "could not write to " + log_.path();
+  if (out_.end.kind == EndKind::kInterrupted) {
+    out_.end.reason = std::string("Ctrl-C: STOP ") + (out_.stop_acked ? "acknowledged" : "not acknowledged");
   }
   return out_;
 }

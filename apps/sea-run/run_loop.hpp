@@ -1,14 +1,22 @@
 // sea-run's watch loop: from RUN_START to the end of the run, every telemetry frame into run.csv (flushed
-// row by row), a live status line on a terminal, and the ending: the last sample, Ctrl-C, a device fault or
-// a lost link. Whatever the ending, the device is sent STOP (actuator to zero, ACK awaited) when the link
-// still works, and every sample received is in the log.
+// row by row), into the summary's spool and the plots' copy (run_store.hpp: memory bounded however long the
+// run), a live status line on a terminal, and the ending (common/activity.hpp): the last sample, Ctrl-C, a
+// device fault, a device that stopped before its end or went silent, a lost link, a log that cannot be written.
+// Whatever the ending, the device is sent STOP (actuator to zero, ACK awaited) when the link still works, and
+// every sample received is in the log.
 #pragma once
 
+#include <array>
 #include <csignal>
+#include <optional>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "common/activity.hpp"
+#include "common/device_log.hpp"
+#include "run_store.hpp"
+#include "sea/device/controller.hpp"
 #include "sea/device/protocol.hpp"
 #include "sea/io/csv_writer.hpp"
 #include "sea/link/session.hpp"
@@ -22,24 +30,43 @@ struct RunSample {
   uint8_t flags = 0;
 };
 
-enum class RunEnd { kCompleted, kInterrupted, kFault, kLinkLost };
+// The nominal discrete closed loop, sample by sample as the run's frames arrive: step() gives the nominal x1 (or y
+// when !e_in_x1_units()) at this sample and advances with its r. It starts at rest at the first sample's y.
+class NominalLoop {
+ public:
+  explicit NominalLoop(const device::ControllerParams& p);
+  bool e_in_x1_units() const { return x1_units_; }
+  float c0() const { return p_.c[0]; }
+  double step(const RunSample& s);
+  // e of this sample: measured x1 (y / c0, or y) minus the nominal value step() gave for it.
+  double error(const RunSample& s, double nominal) const;
+
+ private:
+  device::ControllerParams p_;
+  std::size_t n_ = 1;
+  bool x1_units_ = true;
+  bool started_ = false;
+  std::array<double, device::kMaxOrder> x_{};
+};
 
 struct RunOutcome {
-  RunEnd end = RunEnd::kCompleted;
-  std::string message;  // one line: why it ended (fault name, link error)
-  device::Fault fault = device::Fault::kNone;
-  std::vector<RunSample> samples;
+  apps::ActivityEnd end;
+  uint64_t samples = 0;            // frames received (rows in the log unless it failed)
+  RunSample last;                  // the last one
   uint64_t missing_samples = 0;    // telemetry gaps counted by the session
   uint32_t wrong_hash_frames = 0;  // frames stamped with another parameter hash than ours
   bool stop_acked = false;         // STOP sent and acknowledged at the end
+  bool e_in_x1_units = true;
 };
 
 struct RunLoopOptions {
   double duration_s = 0.0;         // 0: until Ctrl-C
   uint32_t sample_rate_hz = 1000;  // for the status line's dropped count and the silence limit
+  uint16_t decimate = 1;
   uint32_t param_hash = 0;         // the verified set's hash: every frame must carry it
   bool status_line = false;        // draw the live line on stderr
-  double silence_limit_s = 1.0;    // no telemetry for this long (link clock) while running: link lost
+  double silence_limit_s = 1.0;    // no telemetry for this long (link clock) while running: device silent
+  uint64_t stop_after_samples = 0;  // testing: Ctrl-C after this many frames (0: never)
   const volatile std::sig_atomic_t* interrupted = nullptr;  // set by the SIGINT handler
 };
 
@@ -48,7 +75,8 @@ struct RunLoopOptions {
 // writing rows to `log` as they arrive.
 class RunWatcher {
  public:
-  RunWatcher(link::Session& session, io::CsvWriter& log, const RunLoopOptions& options);
+  RunWatcher(link::Session& session, apps::DeviceLog& log, SampleSpool& spool, PlotCopy* plots,
+             const device::ControllerParams& params, const RunLoopOptions& options);
   ~RunWatcher();
   RunWatcher(const RunWatcher&) = delete;
   RunWatcher& operator=(const RunWatcher&) = delete;
@@ -57,14 +85,16 @@ class RunWatcher {
  private:
   void on_frame(const device::TelemetryRunMsg& m);
   link::Session& session_;
-  io::CsvWriter& log_;
+  apps::DeviceLog& log_;
+  SampleSpool& spool_;
+  PlotCopy* plots_;
+  NominalLoop nominal_;
   RunLoopOptions options_;
+  apps::ActivityMonitor monitor_;
   RunOutcome out_;
-  bool done_ = false;
-  bool log_failed_ = false;
+  std::optional<io::Error> spool_error_;
   uint64_t wraps_ = 0;
   uint32_t last_t_us_ = 0;
-  double last_frame_link_s_ = 0.0;
 };
 
 // The run log's columns: seq,t,r,y,u,u0,u_d,d_e,s2,flags.

@@ -40,8 +40,8 @@ plot "run.dat" using 1:8 with lines lw 1 title "s2"
 
 }  // namespace
 
-PlotResult write_run_plots(const std::vector<RunSample>& samples, const std::vector<double>& nominal_y,
-                           const std::string& dir) {
+PlotResult write_run_plots(const PlotCopy& plots, const std::string& dir) {
+  const std::vector<PlotPoint>& samples = plots.points();
   PlotResult res;
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -56,9 +56,8 @@ PlotResult write_run_plots(const std::vector<RunSample>& samples, const std::vec
       res.message = "cannot write " + (base / "run.dat").string();
       return res;
     }
-    for (size_t k = 0; k < samples.size(); ++k) {
-      const RunSample& s = samples[k];
-      const double yn = k < nominal_y.size() ? nominal_y[k] : 0.0;
+    for (const PlotPoint& s : samples) {
+      const double yn = s.y_nominal;
       data << sea::strf("%.6f %.7g %.7g %.7g %.7g %.7g %.7g %.7g %.7g\n", s.t_s, static_cast<double>(s.r),
                         static_cast<double>(s.y), static_cast<double>(s.u), static_cast<double>(s.u0),
                         static_cast<double>(s.u_d), static_cast<double>(s.d_e), static_cast<double>(s.s2), yn);
@@ -71,6 +70,10 @@ PlotResult write_run_plots(const std::vector<RunSample>& samples, const std::vec
     }
   }
   res.ok = true;
+  if (plots.stride() > 1) {
+    res.message = "the plots show every " + std::to_string(plots.stride()) + "th sample of the run (" +
+                  std::to_string(samples.size()) + " points; the log has them all)";
+  }
   if (samples.empty()) {
     res.message = "no samples to plot";
     return res;

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "run_loop.hpp"
+#include "run_store.hpp"
 
 namespace sea::run {
 
@@ -19,8 +19,8 @@ struct PlotResult {
   std::string message;       // what failed, or a warning
 };
 
-// nominal: the nominal response in y units, one value per sample (may be empty).
-PlotResult write_run_plots(const std::vector<RunSample>& samples, const std::vector<double>& nominal_y,
-                           const std::string& dir);
+// The run's plot copy (every sample of a run up to PlotCopy::kMaxPoints, decimated beyond), with the nominal
+// response in y units.
+PlotResult write_run_plots(const PlotCopy& plots, const std::string& dir);
 
 }  // namespace sea::run

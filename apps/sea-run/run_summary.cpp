@@ -4,64 +4,68 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <span>
 
 #include "sea/lti/strf.hpp"
 
 namespace sea::run {
 
-std::vector<double> nominal_response(const device::ControllerParams& p, const std::vector<RunSample>& s,
-                                     bool* e_in_x1_units) {
-  const size_t n = static_cast<size_t>(std::clamp<int>(p.order, 1, device::kMaxOrder));
-  bool x1_units = p.c[0] != 0.0f;
-  for (size_t j = 1; j < n; ++j) x1_units = x1_units && p.c[j] == 0.0f;
-  if (e_in_x1_units != nullptr) *e_in_x1_units = x1_units;
-  std::vector<double> out;
-  out.reserve(s.size());
-  if (s.empty()) return out;
-  // The device starts at rest at its first y: x = [y0 / c0, 0, ...] (the controller's reset assumes the same).
-  std::array<double, device::kMaxOrder> x{};
-  if (p.c[0] != 0.0f) x[0] = static_cast<double>(s.front().y) / static_cast<double>(p.c[0]);
-  for (const RunSample& smp : s) {
-    double y_n = 0.0;
-    for (size_t j = 0; j < n; ++j) y_n += static_cast<double>(p.c[j]) * x[j];
-    out.push_back(x1_units ? x[0] : y_n);
-    double u0 = static_cast<double>(p.feedforward) * static_cast<double>(smp.r);
-    for (size_t j = 0; j < n; ++j) u0 += static_cast<double>(p.k[j]) * x[j];
-    std::array<double, device::kMaxOrder> next{};
-    for (size_t i = 0; i < n; ++i) {
-      double acc = static_cast<double>(p.b_d[i]) * u0;
-      for (size_t j = 0; j < n; ++j) acc += static_cast<double>(p.a_d[i][j]) * x[j];
-      next[i] = acc;
-    }
-    x = next;
-  }
-  return out;
-}
+namespace {
 
-RunMetrics run_metrics(const device::ControllerParams& p, const std::vector<RunSample>& samples, double sample_time_s) {
-  RunMetrics m;
-  m.samples = samples.size();
-  m.sample_time_s = sample_time_s;
-  const std::vector<double> nominal = nominal_response(p, samples, &m.e_in_x1_units);
-  std::vector<double> e, u, s2;
-  std::vector<uint8_t> sat;
-  e.reserve(samples.size());
-  for (size_t k = 0; k < samples.size(); ++k) {
-    const double y = static_cast<double>(samples[k].y);
-    const double measured = m.e_in_x1_units ? y / static_cast<double>(p.c[0]) : y;
-    e.push_back(measured - nominal[k]);
-    u.push_back(static_cast<double>(samples[k].u));
-    s2.push_back(static_cast<double>(samples[k].s2));
-    sat.push_back((samples[k].flags & device::kFlagSaturated) != 0 ? 1 : 0);
+// The spool as the metrics' block source.
+class SpoolSource final : public design::MetricsSource {
+ public:
+  explicit SpoolSource(const SampleSpool& spool) : spool_(spool) {}
+  std::size_t size() const override { return spool_.size(); }
+  bool has_s2() const override { return true; }
+  bool has_saturated() const override { return true; }
+  void read(std::size_t begin, std::span<double> e, std::span<double> u, std::span<double> s2,
+            std::span<uint8_t> saturated) const override {
+    block_.resize(e.size());
+    if (auto r = spool_.read(begin, &block_); !r && !error_) error_ = r.error();
+    for (std::size_t i = 0; i < e.size(); ++i) {
+      e[i] = block_[i].e;
+      u[i] = static_cast<double>(block_[i].u);
+      s2[i] = static_cast<double>(block_[i].s2);
+      saturated[i] = (block_[i].flags & device::kFlagSaturated) != 0 ? 1 : 0;
+    }
   }
-  m.metrics = design::compute_metrics(e, u, s2, sat, sample_time_s);
-  if (!samples.empty()) {
+  const std::optional<io::Error>& error() const { return error_; }
+
+ private:
+  const SampleSpool& spool_;
+  mutable std::vector<SpoolRecord> block_;
+  mutable std::optional<io::Error> error_;
+};
+
+}  // namespace
+
+io::Result<RunMetrics> run_metrics(const SampleSpool& spool, bool e_in_x1_units, double sample_time_s) {
+  RunMetrics m;
+  const std::size_t n = spool.size();
+  m.samples = n;
+  m.sample_time_s = sample_time_s;
+  m.e_in_x1_units = e_in_x1_units;
+  const SpoolSource source(spool);
+  m.metrics = design::compute_metrics(source, sample_time_s);
+  if (source.error()) return std::unexpected(*source.error());
+  if (n > 0) {
+    // The means of d_e over the run and over its last 10 %, summed in record order as the batch sums did.
+    const std::size_t tail = std::max<std::size_t>(1, n / 10);
     double sum = 0.0;
-    for (const auto& smp : samples) sum += static_cast<double>(smp.d_e);
-    m.mean_d_e = sum / static_cast<double>(samples.size());
-    const size_t tail = std::max<size_t>(1, samples.size() / 10);
     double tail_sum = 0.0;
-    for (size_t k = samples.size() - tail; k < samples.size(); ++k) tail_sum += static_cast<double>(samples[k].d_e);
+    std::vector<SpoolRecord> block;
+    constexpr std::size_t kBlock = 65536;
+    for (std::size_t begin = 0; begin < n; begin += kBlock) {
+      block.resize(std::min(kBlock, n - begin));
+      if (auto r = spool.read(begin, &block); !r) return std::unexpected(r.error());
+      for (std::size_t i = 0; i < block.size(); ++i) {
+        const double d = static_cast<double>(block[i].d_e);
+        sum += d;
+        if (begin + i >= n - tail) tail_sum += d;
+      }
+    }
+    m.mean_d_e = sum / static_cast<double>(n);
     m.mean_d_e_steady = tail_sum / static_cast<double>(tail);
   }
   return m;

@@ -11,11 +11,13 @@
 // floors that keep near-zero values from tripping it (the floors are listed in metric_floor()).
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "run_loop.hpp"
+#include "run_store.hpp"
 #include "sea/design/metrics.hpp"
 #include "sea/device/controller.hpp"
 
@@ -30,11 +32,8 @@ struct RunMetrics {
   double sample_time_s = 0.0;
 };
 
-// The nominal closed-loop x1 (or y when !e_in_x1_units) for the run's r, from the params.
-std::vector<double> nominal_response(const device::ControllerParams& p, const std::vector<RunSample>& s,
-                                     bool* e_in_x1_units);
-
-RunMetrics run_metrics(const device::ControllerParams& p, const std::vector<RunSample>& samples, double sample_time_s);
+// The metrics of the run spooled in `spool` (each record's e from NominalLoop). Errors: kIo reading it back.
+io::Result<RunMetrics> run_metrics(const SampleSpool& spool, bool e_in_x1_units, double sample_time_s);
 
 // What controller.json says the same scenario should give (from sea-design's prediction).
 struct Prediction {
