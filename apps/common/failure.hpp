@@ -16,6 +16,8 @@
 #include "sea/identify/error.hpp"
 #include "sea/io/error.hpp"
 #include "sea/link/error.hpp"
+#include "sea/lti/error.hpp"
+#include "sea/plant/error.hpp"
 #include "sea/sim/error.hpp"
 
 namespace sea::apps {
@@ -57,6 +59,10 @@ inline int exit_code(identify::ErrorCode code) {
 
 // Design: a model or a request that cannot give a working controller is bad input (3).
 inline int exit_code(design::ErrorCode) { return kExitBadInput; }
+
+// A model's numbers (lti) or a plant's (plant) that cannot be used: bad input (3).
+inline int exit_code(lti::ErrorCode) { return kExitBadInput; }
+inline int exit_code(plant::ErrorCode) { return kExitBadInput; }
 
 // The virtual SEA's PTY (sea-sim): a link failure (4).
 inline int exit_code(sim::ErrorCode) { return kExitLink; }

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "common/exit_codes.hpp"
+#include "common/failure.hpp"
 #include "common/tool.hpp"
 #include "flags.hpp"
 #include "plots.hpp"
@@ -39,7 +40,6 @@ namespace {
 
 using namespace sea;
 using apps::Failure;
-using apps::kExitBadInput;
 using apps::kExitUsage;
 
 const apps::Tool kTool("sea-design");
@@ -59,7 +59,7 @@ std::expected<ModelInput, Failure> load_model(const design_app::DesignFlags& f) 
       return std::unexpected(Failure{"give MODEL.json or --num/--den, not both", kExitUsage});
     }
     auto doc = io::read_model(f.model_path);
-    if (!doc) return std::unexpected(Failure{doc.error().message, kExitBadInput});
+    if (!doc) return std::unexpected(apps::failure(doc.error()));
     m.doc = *doc;
     if (auto bytes = io::read_file(f.model_path)) m.bytes = *bytes;
     m.label = f.model_path;
@@ -73,7 +73,7 @@ std::expected<ModelInput, Failure> load_model(const design_app::DesignFlags& f) 
     m.label = "--num/--den";
   }
   auto g = lti::make_transfer_function(m.doc.num, m.doc.den);
-  if (!g) return std::unexpected(Failure{m.label + ": " + g.error().message, kExitBadInput});
+  if (!g) return std::unexpected(apps::failure(g.error(), m.label + ": "));
   m.g = *g;
   return m;
 }
@@ -106,7 +106,7 @@ std::expected<void, Failure> tune(const ModelInput& m, const io::DesignConfig& c
   const design::TuneOptions& t = cfg.tune;
   const auto t0 = std::chrono::steady_clock::now();
   auto tuned = design::tune_design(m.g, o, plants, stored, t);
-  if (!tuned) return std::unexpected(Failure{tuned.error().message, kExitBadInput});
+  if (!tuned) return std::unexpected(apps::failure(tuned.error()));
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << "\nTune (NLopt, " << tuned->evaluations << " evaluations in " << sea::strf("%.1f", secs)
             << " s; cost = sum of max|e1| + " << t.chatter_weight << " HF rms u over " << plants.size() << " plants, "
@@ -224,7 +224,7 @@ int run(const design_app::DesignFlags& flags) {
   io::DesignConfig cfg = io::default_design_config();
   if (!flags.config_path.empty()) {
     auto c = io::read_design_config(flags.config_path);
-    if (!c) return kTool.fail(c.error().message, kExitBadInput);
+    if (!c) return kTool.fail(apps::failure(c.error()));
     cfg = *c;
   }
   design::DesignOptions& o = cfg.options;
@@ -233,7 +233,7 @@ int run(const design_app::DesignFlags& flags) {
   std::optional<io::SimConfig> sim;
   if (!flags.sim_config_path.empty()) {
     auto read = io::read_sim_config(flags.sim_config_path);
-    if (!read) return kTool.fail(read.error().message, kExitBadInput);
+    if (!read) return kTool.fail(apps::failure(read.error()));
     sim = *read;
     // A model without a noise figure (--num/--den, a hand-written model.json): the design takes the sim's sensor,
     // its noise and its ADC step (step^2 / 12 adds to the measurement variance).
@@ -245,7 +245,7 @@ int run(const design_app::DesignFlags& flags) {
 
   // ---- the design and its prediction -----------------------------------------------------------------
   auto d = design::design_controller(model->g, o);
-  if (!d) return kTool.fail(model->label + ": " + d.error().message, kExitBadInput);
+  if (!d) return kTool.fail(apps::failure(d.error(), model->label + ": "));
 
   std::cout << "sea-design " << sea::kVersion << ": " << model->label << "\n\n";
   std::cout << design_app::design_report(*d);
@@ -305,7 +305,7 @@ int run(const design_app::DesignFlags& flags) {
     doc.model_file = flags.model_path;
     doc.model_fnv1a64 = model->bytes.empty() ? "" : io::fnv1a64_hex(model->bytes);
     if (!plants.empty()) store_prediction(*d, cfg, plants, stored, doc);
-    if (auto w = io::write_controller(doc, flags.output_path); !w) return kTool.fail(w.error().message, kExitBadInput);
+    if (auto w = io::write_controller(doc, flags.output_path); !w) return kTool.fail(apps::failure(w.error()));
     std::cout << "\nWrote " << flags.output_path << "\n";
   }
   return 0;

@@ -62,6 +62,8 @@ void add_identify_flags(CLI::App& app, IdentifyFlags& f) {
       ->check(CLI::IsMember({"matlab", "python"}));
   app.add_flag("--estimate-initial-state", f.estimate_x0, "same as --initial-state estimate");
   app.add_flag("--no-global", f.no_global, "never run the global search over pole locations");
+  app.add_flag("--accept-incomplete", f.accept_incomplete,
+               "identify from a log whose '# end:' line says the recording ended early (with a warning)");
   app.add_option("--max-iterations", f.max_iterations, "solver iterations per refinement (default 100)")
       ->check(CLI::PositiveNumber);
 }

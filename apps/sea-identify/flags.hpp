@@ -22,6 +22,7 @@ struct IdentifyFlags {
   std::optional<double> min_fit;
   std::string initial_state = "auto";
   bool estimate_x0 = false, no_global = false;
+  bool accept_incomplete = false;  // identify from a log whose `# end:` says the recording ended early
   io::LogColumns cols;
 };
 

@@ -2,7 +2,8 @@
 // tfest + compare + resid + present do for this job). Reads LOG.csv, checks and preprocesses the data,
 // fits G(s) (SRIVC start, output-error refinement, global search when needed), prints the report, and
 // writes model.json (-o), plots (--plot-dir) and a MATLAB / python-control snippet (--export).
-// Exit codes: 0 ok, 2 bad usage, 3 bad input file (one line naming file, line and problem), 6 the data
+// Exit codes (common/failure.hpp): 0 ok, 2 bad usage, 3 bad input file (one line naming file, line and problem;
+// also a log whose closing `# end:` line says its recording ended early, unless --accept-incomplete), 6 the data
 // were read but no acceptable model was found (not converged, below --min-fit, no stable structure).
 #include <CLI/CLI.hpp>
 #include <expected>
@@ -12,6 +13,7 @@
 #include <string>
 
 #include "common/exit_codes.hpp"
+#include "common/failure.hpp"
 #include "common/tool.hpp"
 #include "flags.hpp"
 #include "model_output.hpp"
@@ -26,8 +28,6 @@ namespace {
 
 using sea::apps::kExitBadInput;
 using sea::apps::Failure;
-using sea::apps::kExitUsage;
-using sea::apps::kExitNoResult;
 
 const sea::apps::Tool kTool("sea-identify");
 
@@ -42,28 +42,38 @@ sea::identify::Signals to_signals(sea::io::LogSignals&& log) {
   return s;
 }
 
+// A log recorded by sea-chirp or sea-run closes with `# end: ...`: "completed", or why the recording ended early
+// (common/activity.hpp). Such a log is refused (exit 3, naming the file and its reason) unless
+// --accept-incomplete, which only warns: a chirp cut short does not sweep the band it was planned for. A log
+// without the line (other recorders, older logs) says nothing and is taken as it is.
+std::expected<void, Failure> check_complete(const sea::io::LogSignals& log, bool accept_incomplete) {
+  const auto end = log.metadata.find("end");
+  if (end == log.metadata.end() || end->second.starts_with("completed")) return {};
+  const std::string what = log.path + ": the recording ended early (# end: " + end->second + ")";
+  if (!accept_incomplete) {
+    return std::unexpected(
+        Failure{what + "; record it again, or pass --accept-incomplete to identify from what it holds", kExitBadInput});
+  }
+  kTool.warn(what + "; identifying from what it holds (--accept-incomplete): the excitation is not the one planned");
+  return {};
+}
+
 // The fit: reads the logs and identifies; the library's error codes mapped onto the exit codes.
 std::expected<sea::identify::IdentifyResult, Failure> fit(const sea::identify_app::IdentifyFlags& f,
                                                           const sea::identify::IdentifyOptions& options) {
   auto log = sea::io::read_log(f.log_path, f.cols);
-  if (!log) return std::unexpected(Failure{log.error().message, kExitBadInput});
+  if (!log) return std::unexpected(sea::apps::failure(log.error()));
+  if (auto ok = check_complete(*log, f.accept_incomplete); !ok) return std::unexpected(ok.error());
   sea::identify::Signals est = to_signals(std::move(*log));
   std::optional<sea::identify::Signals> val;
   if (!f.validate_path.empty()) {
     auto vlog = sea::io::read_log(f.validate_path, f.cols);
-    if (!vlog) return std::unexpected(Failure{vlog.error().message, kExitBadInput});
+    if (!vlog) return std::unexpected(sea::apps::failure(vlog.error()));
+    if (auto ok = check_complete(*vlog, f.accept_incomplete); !ok) return std::unexpected(ok.error());
     val = to_signals(std::move(*vlog));
   }
   auto result = sea::identify::identify(est, val ? &*val : nullptr, options);
-  if (!result) {
-    using sea::identify::ErrorCode;
-    const ErrorCode code = result.error().code;
-    if (code == ErrorCode::kInvalidOptions) return std::unexpected(Failure{result.error().message, kExitUsage});
-    if (code == ErrorCode::kNoAcceptableModel || code == ErrorCode::kDidNotConverge) {
-      return std::unexpected(Failure{result.error().message, kExitNoResult});
-    }
-    return std::unexpected(Failure{result.error().message, kExitBadInput});
-  }
+  if (!result) return std::unexpected(sea::apps::failure(result.error()));
   return std::move(*result);
 }
 
@@ -72,7 +82,7 @@ int report(const sea::identify_app::IdentifyFlags& f, const sea::identify::Ident
   std::cout << result.report() << std::flush;
   const sea::io::ModelDocument model = sea::apps::to_model_document(result, f.log_path, f.offset, f.trim_s);
   if (!f.output_path.empty()) {
-    if (auto w = sea::io::write_model(model, f.output_path); !w) return kTool.fail(w.error().message, kExitBadInput);
+    if (auto w = sea::io::write_model(model, f.output_path); !w) return kTool.fail(sea::apps::failure(w.error()));
     std::cout << "model:       written to " << f.output_path << "\n";
   }
   if (!f.export_lang.empty()) {
@@ -81,7 +91,7 @@ int report(const sea::identify_app::IdentifyFlags& f, const sea::identify::Ident
       std::cout << "\n" << code;
     } else {
       const std::string path = sea::apps::export_path(f.output_path, f.export_lang);
-      if (auto w = sea::io::write_file_atomic(path, code); !w) return kTool.fail(w.error().message, kExitBadInput);
+      if (auto w = sea::io::write_file_atomic(path, code); !w) return kTool.fail(sea::apps::failure(w.error()));
       std::cout << "export:      " << f.export_lang << " code written to " << path << "\n";
     }
   }

@@ -14,6 +14,7 @@
 
 #include "common/default_config.hpp"
 #include "common/exit_codes.hpp"
+#include "common/failure.hpp"
 #include "common/sim_device.hpp"
 #include "common/tool.hpp"
 #include "sea/io/plant_config_json.hpp"
@@ -22,8 +23,6 @@
 #include "sea/sim/virtual_sea.hpp"
 #include "sea/version.hpp"
 
-using sea::apps::kExitBadInput;
-using sea::apps::kExitLink;
 
 namespace {
 
@@ -86,7 +85,7 @@ int serve(SimFlags f) {
   if (f.config_path.empty()) f.config_path = sea::apps::default_config_path("sim.json");
   if (!f.config_path.empty()) {
     auto c = sea::io::read_sim_config(f.config_path);
-    if (!c) return kTool.fail(c.error().message, kExitBadInput);
+    if (!c) return kTool.fail(sea::apps::failure(c.error()));
     config = *c;
   } else {
     std::cerr << "sea-sim: no --config and no configs/sim.json here: serving the ideal paper plant\n";
@@ -94,9 +93,9 @@ int serve(SimFlags f) {
   const sea::device::DeviceConfig device = sea::apps::sim_device_config(config);
 
   auto pty = sea::sim::Pty::open();
-  if (!pty) return kTool.fail(pty.error().message, kExitLink);
+  if (!pty) return kTool.fail(sea::apps::failure(pty.error()));
   if (!f.link_path.empty()) {
-    if (auto r = pty->make_link(f.link_path); !r) return kTool.fail(r.error().message, kExitLink);
+    if (auto r = pty->make_link(f.link_path); !r) return kTool.fail(sea::apps::failure(r.error()));
   }
 
   struct sigaction sa {};
@@ -129,7 +128,7 @@ int serve(SimFlags f) {
   sea::sim::PtyServer server(&sea, &*pty, options);
   auto r = server.serve(g_stop);
   report(server, sea);
-  if (!r) return kTool.fail(r.error().message, kExitLink);
+  if (!r) return kTool.fail(sea::apps::failure(r.error()));
   return 0;
 }
 

@@ -86,12 +86,16 @@ bool looks_numeric(std::string_view cell) {
   return (first >= '0' && first <= '9') || first == '-' || first == '+' || first == '.';
 }
 
-void parse_metadata(std::string_view comment, std::map<std::string, std::string>* metadata) {
+// `keep_existing`: a key already given is not replaced (closing lines after the rows never override the
+// metadata before the header).
+void parse_metadata(std::string_view comment, std::map<std::string, std::string>* metadata,
+                    bool keep_existing = false) {
   comment.remove_prefix(1);  // '#'
   const std::size_t colon = comment.find(':');
   if (colon == std::string_view::npos) return;
   const std::string_view key = trim(comment.substr(0, colon));
   if (key.empty() || key.find(' ') != std::string_view::npos) return;  // prose, not a key
+  if (keep_existing && metadata->contains(std::string(key))) return;
   (*metadata)[std::string(key)] = std::string(trim(comment.substr(colon + 1)));
 }
 
@@ -187,7 +191,7 @@ Result<CsvTable> parse_csv(std::string_view text, const std::string& path, bool 
     const std::string_view row = trim(raw);
     if (row.empty()) continue;
     if (row.front() == '#') {
-      if (!have_header) parse_metadata(row, &table.metadata);
+      parse_metadata(row, &table.metadata, have_header);
       continue;
     }
     if (!have_header) {
