@@ -39,7 +39,12 @@ ActivityEnd end_from_poll_error(const link::Error& error, const link::Session& s
   if (error.code == link::ErrorCode::kFault) {
     end.kind = EndKind::kFault;
     end.fault = session.last_fault() ? session.last_fault()->code : session.reported_fault();
-    end.reason = error.message;
+    end.reason = device::to_string(end.fault);
+    if (session.last_fault()) {
+      char at[48];
+      std::snprintf(at, sizeof at, " at t = %.3f s", static_cast<double>(session.last_fault()->t_us) * 1e-6);
+      end.reason += at;
+    }
   } else {
     end.kind = EndKind::kLinkLost;
     end.reason = error.message;
@@ -91,9 +96,8 @@ std::optional<ActivityEnd> ActivityMonitor::check() {
   if (quiet_s > options_.stall_s && state) {
     if (*state == device::State::kFault) {
       const device::Fault f = session_.reported_fault();
-      return ActivityEnd{EndKind::kFault, std::string("the device reports a latched ") + device::to_string(f) +
-                                              " fault (its FAULT frame was lost on the link)",
-                         f};
+      return ActivityEnd{EndKind::kFault,
+                         std::string(device::to_string(f)) + " (reported by a ping reply: the FAULT frame was lost)", f};
     }
     if (*state == device::State::kIdle) {
       const uint64_t next = any_ ? static_cast<uint64_t>(last_seq_) + 1 : 0;

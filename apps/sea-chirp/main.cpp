@@ -425,6 +425,7 @@ int record(ChirpFlags& f, const Plan& plan) {
     const char* what = end.kind == EndKind::kStoppedEarly ? "the chirp did not complete: "
                        : end.kind == EndKind::kSilent     ? "the device went silent: "
                        : end.kind == EndKind::kLogFailed  ? "cannot write the log: "
+                       : end.kind == EndKind::kFault      ? "the device stopped on a fault: "
                                                           : "";
     return kTool.fail(what + end.reason + where, sea::apps::exit_code(end));
   }

@@ -368,7 +368,9 @@ int report(const RunFlags& f, const RunInputs& in, const DevicePort& port, const
     case EndKind::kInterrupted: return code;
     case EndKind::kLogFailed:
       return kTool.fail("cannot write the log: " + outcome.end.reason + " (the device was stopped)", code);
-    case EndKind::kFault: return kTool.fail(outcome.end.reason + "; the log is kept in " + f.output, code);
+    case EndKind::kFault:
+      return kTool.fail("the device stopped on a fault: " + outcome.end.reason + "; the log is kept in " + f.output,
+                        code);
     case EndKind::kStoppedEarly:
       return kTool.fail("the run did not complete: " + outcome.end.reason + "; the log is kept in " + f.output, code);
     case EndKind::kSilent:

@@ -1,0 +1,199 @@
+// A device that misbehaves, for sea-chirp and sea-run alike (issue 25, items 3, 4, 7, 8): it is stopped by a STOP
+// from elsewhere mid-activity, goes silent, never answers, or faults; the log cannot be written (/dev/full); a
+// flag value is bad. Each case asserts the exit code, what the log says (its closing `# end:` line and the true
+// count of missing samples, or that an old log was left untouched) and the message. The misbehaving device is the
+// in-process virtual SEA with its test hook (--sim-misbehave, link/sim_transport.hpp); the STOP from elsewhere
+// is also sent by a second program on a sea-sim PTY.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <array>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "sea/device/protocol.hpp"
+#include "sea_chirp_process.hpp"
+#include "sea_run_support.hpp"
+
+namespace sea::run_test {
+namespace {
+
+const char* kSimConfig = R"({"format": "sea-sim", "version": 1,
+  "model": {"num": [0.6945], "den": [1, 21.57, 49.95]},
+  "disturbance": {"kind": "step", "amplitude": 200, "start_s": 1.0}})";
+
+// The paper plant whose output limit the run exceeds (a y-limit fault).
+const char* kLowLimitSimConfig = R"({"format": "sea-sim", "version": 1,
+  "model": {"num": [0.6945], "den": [1, 21.57, 49.95]},
+  "disturbance": {"kind": "step", "amplitude": 200, "start_s": 1.0},
+  "device": {"y_max": 0.5}})";
+
+// The chirp's output reaches 0.01 within its first second.
+const char* kTinyLimitSimConfig = R"({"format": "sea-sim", "version": 1,
+  "model": {"num": [0.6945], "den": [1, 21.57, 49.95]}, "device": {"y_max": 0.01}})";
+
+std::string read_all(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+std::string end_line(const std::string& text) {
+  const auto at = text.find("\n# end: ");
+  if (at == std::string::npos) return "";
+  return text.substr(at + 1, text.find('\n', at + 1) - at - 1);
+}
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+struct Tools {
+  std::string dir, sim, controller, chirp_base, run_base;
+};
+
+Tools setup(const std::string& name, const char* sim_config = kSimConfig) {
+  Tools t;
+  t.dir = scratch_dir(name);
+  t.sim = write_text(t.dir + "/sim.json", sim_config);
+  t.controller = t.dir + "/controller.json";
+  const auto d = paper_design();
+  EXPECT_TRUE(write_controller(d, d.params, t.controller));
+  t.chirp_base = tool("sea-chirp") + " --port sim --sim-config " + t.sim + " --duration-s 3 --quiet ";
+  t.run_base = tool("sea-run") + " --port sim --sim-config " + t.sim + " " + t.controller + " --quiet ";
+  return t;
+}
+
+// ---- a STOP from elsewhere one second in -------------------------------------------------------------
+
+TEST(AdversarialDevice, SeaChirpStoppedFromElsewhereExitsFourWithTheDevicesReasonAndATrueMissingCount) {
+  const Tools t = setup("adv_chirp_stop");
+  const Exec r = run_command(t.chirp_base + "--sim-misbehave stop@1 -o " + t.dir + "/log.csv", t.dir);
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_TRUE(contains(r.err, "did not complete")) << r.err;
+  EXPECT_TRUE(contains(r.err, "stopped by a command")) << r.err;
+  EXPECT_FALSE(contains(r.err, "too slow")) << r.err;
+  const std::string log = read_all(t.dir + "/log.csv");
+  EXPECT_TRUE(contains(end_line(log), "# end: stopped early: the device went idle after sample 999 of 4000")) << log;
+  EXPECT_TRUE(contains(log, "# samples: 1000 of 4000 planned in the log, 3000 missing")) << log;
+  // sea-identify refuses the cut-short log, naming the file and its reason; --accept-incomplete only warns.
+  const Exec id = run_command(tool("sea-identify") + " " + t.dir + "/log.csv", t.dir);
+  EXPECT_EQ(id.exit_code, 3) << id.err;
+  EXPECT_TRUE(contains(id.err, t.dir + "/log.csv: the recording ended early (# end: stopped early")) << id.err;
+  const Exec id2 = run_command(tool("sea-identify") + " --accept-incomplete " + t.dir + "/log.csv", t.dir);
+  EXPECT_TRUE(contains(id2.err, "warning: " + t.dir + "/log.csv: the recording ended early")) << id2.err;
+}
+
+TEST(AdversarialDevice, SeaRunStoppedFromElsewhereExitsFourWithTheDevicesReasonAndATrueMissingCount) {
+  const Tools t = setup("adv_run_stop");
+  const Exec r = run_command(t.run_base + "--sim-misbehave stop@1 -o " + t.dir + "/run.csv", t.dir);
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_TRUE(contains(r.err, "the run did not complete: the device went idle after sample 999 of 6000")) << r.err;
+  const std::string log = read_all(t.dir + "/run.csv");
+  EXPECT_TRUE(contains(end_line(log), "# end: stopped early:")) << log;
+  EXPECT_TRUE(contains(log, "# samples: 1000 of 6000 planned in the log, 5000 missing")) << log;
+  EXPECT_TRUE(contains(log, "not compared with the prediction: the run did not complete")) << log;
+}
+
+// A real second program on a sea-sim PTY writes STOP while sea-chirp records.
+TEST(AdversarialDevice, SeaChirpOnAPtyStoppedByASecondProgramExitsFour) {
+  const Tools t = setup("adv_chirp_pty_stop");
+  chirp_e2e::Process sim(chirp_e2e::tool_path("sea-sim"), {"--config", t.sim});
+  const std::string pty = sim.first_line(10.0);
+  ASSERT_FALSE(pty.empty()) << sim.err();
+  chirp_e2e::Process chirp(chirp_e2e::tool_path("sea-chirp"),
+                           {"--port", pty, "--duration-s", "3", "--quiet", "-o", t.dir + "/log.csv"});
+  usleep(1'500'000);  // about one second into the chirp (after the handshake)
+  const int fd = ::open(pty.c_str(), O_RDWR | O_NOCTTY);
+  ASSERT_GE(fd, 0);
+  std::array<uint8_t, device::kMaxWireFrame> frame{};
+  const size_t n = device::encode_message(device::StopCmd{}, 0, frame.data(), frame.size());
+  ASSERT_EQ(::write(fd, frame.data(), n), static_cast<ssize_t>(n));
+  const int code = chirp.wait(20.0);
+  ::close(fd);
+  EXPECT_EQ(code, 4) << chirp.err();
+  const std::string log = read_all(t.dir + "/log.csv");
+  EXPECT_TRUE(contains(end_line(log), "# end: stopped early:")) << log << chirp.err();
+}
+
+// ---- a device that goes silent, never answers, faults ----------------------------------------------------
+
+TEST(AdversarialDevice, ADeviceThatGoesSilentIsExitFourInBothTools) {
+  const Tools t = setup("adv_silent");
+  const Exec c = run_command(t.chirp_base + "--sim-misbehave silent@1 -o " + t.dir + "/log.csv", t.dir);
+  EXPECT_EQ(c.exit_code, 4) << c.err;
+  EXPECT_TRUE(contains(c.err, "the device went silent")) << c.err;
+  EXPECT_TRUE(contains(end_line(read_all(t.dir + "/log.csv")), "# end: device silent: no telemetry"));
+  const Exec r = run_command(t.run_base + "--sim-misbehave silent@1 -o " + t.dir + "/run.csv", t.dir);
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_TRUE(contains(r.err, "the device went silent")) << r.err;
+  EXPECT_TRUE(contains(end_line(read_all(t.dir + "/run.csv")), "# end: device silent: no telemetry"));
+}
+
+TEST(AdversarialDevice, ADeviceThatNeverAnswersLeavesAGoodLogUntouchedEvenWithForceInBothTools) {
+  const Tools t = setup("adv_mute");
+  const std::string good = "# a good log\nseq,t,u,y\n0,0,0,0\n1,0.001,0,0\n";
+  for (const std::string& base : {t.chirp_base, t.run_base}) {
+    write_text(t.dir + "/good.csv", good);
+    const Exec r = run_command(base + "--sim-misbehave mute --force -o " + t.dir + "/good.csv", t.dir);
+    EXPECT_EQ(r.exit_code, 4) << r.err;
+    EXPECT_TRUE(contains(r.err, "no device answered")) << r.err;
+    EXPECT_TRUE(contains(r.err, t.dir + "/good.csv was not touched")) << r.err;
+    EXPECT_EQ(read_all(t.dir + "/good.csv"), good);
+  }
+}
+
+TEST(AdversarialDevice, AFaultIsExitFiveWithTheFaultInTheLogsEnd) {
+  const Tools t = setup("adv_fault", kLowLimitSimConfig);
+  const Exec r = run_command(t.run_base + "--reference step:1@0.2 --duration-s 3 -o " + t.dir + "/run.csv", t.dir);
+  EXPECT_EQ(r.exit_code, 5) << r.err;
+  EXPECT_TRUE(contains(r.err, "the device stopped on a fault: y limit at t = ")) << r.err;
+  EXPECT_TRUE(contains(end_line(read_all(t.dir + "/run.csv")), "# end: fault: y limit at t = "));
+  const Tools tc = setup("adv_fault_chirp", kTinyLimitSimConfig);
+  const Exec c = run_command(tc.chirp_base + "-o " + t.dir + "/log.csv", t.dir);
+  EXPECT_EQ(c.exit_code, 5) << c.err;
+  EXPECT_TRUE(contains(c.err, "the device stopped on a fault: y limit at t = ")) << c.err;
+  EXPECT_TRUE(contains(end_line(read_all(t.dir + "/log.csv")), "# end: fault: y limit at t = "));
+}
+
+// ---- outputs that cannot be written, bad flag values -----------------------------------------------------
+
+TEST(AdversarialDevice, ALogOnAFullDiskIsExitThreeInBothToolsAndNotCalledKept) {
+  const Tools t = setup("adv_full");
+  for (const std::string& base : {t.chirp_base, t.run_base}) {
+    const Exec r = run_command(base + "--force -o /dev/full", t.dir);
+    EXPECT_EQ(r.exit_code, 3) << base << r.err;
+    EXPECT_TRUE(contains(r.err, "/dev/full")) << r.err;
+    EXPECT_TRUE(contains(r.err, "No space left on device")) << r.err;
+    EXPECT_FALSE(contains(r.err, "kept")) << r.err;
+  }
+}
+
+TEST(AdversarialDevice, BadRunFlagValuesAreUsageErrors) {
+  const Tools t = setup("adv_flags");
+  const Exec ref = run_command(t.run_base + "--reference sine:1,600 -o " + t.dir + "/a.csv", t.dir);
+  EXPECT_EQ(ref.exit_code, 2) << ref.err;
+  EXPECT_TRUE(contains(ref.err, "--reference sine:1,600")) << ref.err;
+  for (const char* d : {"1e7", "-1", "nan", "inf", "86401"}) {
+    const Exec r = run_command(t.run_base + "--duration-s " + d + " -o " + t.dir + "/b.csv", t.dir);
+    EXPECT_EQ(r.exit_code, 2) << d << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, "--duration-s: expected seconds in [0, 86400]")) << r.err;
+  }
+  EXPECT_FALSE(std::ifstream(t.dir + "/a.csv").good());
+}
+
+TEST(AdversarialDevice, AnUnboundedRunIsNotComparedAsIfItLastedZeroSeconds) {
+  const Tools t = setup("adv_unbounded");
+  const Exec r =
+      run_command(t.run_base + "--duration-s 0 --stop-after-samples 2500 -o " + t.dir + "/run.csv", t.dir);
+  EXPECT_EQ(r.exit_code, 130) << r.err;
+  EXPECT_FALSE(contains(r.out, "lasts 0 s")) << r.out;
+  EXPECT_TRUE(contains(r.out, "the run lasts until stopped")) << r.out;
+  const std::string log = read_all(t.dir + "/run.csv");
+  EXPECT_TRUE(contains(log, "# duration_s: until stopped")) << log;
+  EXPECT_TRUE(contains(log, "# samples: 2500 in the log, 0 missing")) << log;
+}
+
+}  // namespace
+}  // namespace sea::run_test
