@@ -97,7 +97,8 @@ std::optional<ActivityEnd> ActivityMonitor::check() {
     if (*state == device::State::kFault) {
       const device::Fault f = session_.reported_fault();
       return ActivityEnd{EndKind::kFault,
-                         std::string(device::to_string(f)) + " (reported by a ping reply: the FAULT frame was lost)", f};
+                         std::string(device::to_string(f)) + " (reported by a ping reply: the FAULT frame was lost)",
+                         f};
     }
     if (*state == device::State::kIdle) {
       const uint64_t next = any_ ? static_cast<uint64_t>(last_seq_) + 1 : 0;

@@ -6,9 +6,9 @@
 #include <limits>
 #include <string>
 
+#include "common/device_log.hpp"
 #include "sea/device/chirp.hpp"
 #include "sea/device/protocol.hpp"
-#include "common/device_log.hpp"
 
 namespace sea::chirp_app {
 

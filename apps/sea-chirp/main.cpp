@@ -32,8 +32,8 @@
 #include <string>
 
 #include "chirp_recorder.hpp"
-#include "common/default_config.hpp"
 #include "common/activity.hpp"
+#include "common/default_config.hpp"
 #include "common/device_log.hpp"
 #include "common/exit_codes.hpp"
 #include "common/failure.hpp"
@@ -46,11 +46,11 @@
 #include "sea/device/protocol.hpp"
 #include "sea/io/chirp_config_json.hpp"
 #include "sea/io/csv_writer.hpp"
-#include "sea/link/sim_transport.hpp"
 #include "sea/io/plant_config_json.hpp"
 #include "sea/link/open_port.hpp"
 #include "sea/link/port_list.hpp"
 #include "sea/link/session.hpp"
+#include "sea/link/sim_transport.hpp"
 #include "sea/lti/strf.hpp"
 #include "sea/version.hpp"
 
@@ -305,8 +305,8 @@ sea::io::Result<void> open_log(sea::apps::DeviceLog& log, const ChirpFlags& f, c
   log.meta("start_time_utc", sea::apps::utc_timestamp());
   log.meta("port", session.port());
   log.meta("device", device_name(info));
-  log.meta("firmware", std::to_string(info.fw_major) + "." + std::to_string(info.fw_minor) + "." +
-                           std::to_string(info.fw_patch));
+  log.meta("firmware",
+           std::to_string(info.fw_major) + "." + std::to_string(info.fw_minor) + "." + std::to_string(info.fw_patch));
   log.meta("protocol_version", std::to_string(info.protocol_version));
   log.meta("schema_hash", strf("0x%08x", info.schema_hash));
   log.meta("device_u_max", fmt_f(info.u_max));
@@ -402,7 +402,8 @@ int record(ChirpFlags& f, const Plan& plan) {
     // Whatever ended it, the actuator is sent to zero while the link still works (a device already idle ACKs).
     auto stopped = session.stop();
     if (end.kind == EndKind::kInterrupted) {
-      end.reason = stopped ? "Ctrl-C: device stopped" : "Ctrl-C, and STOP was not acknowledged: " + stopped.error().message;
+      end.reason =
+          stopped ? "Ctrl-C: device stopped" : "Ctrl-C, and STOP was not acknowledged: " + stopped.error().message;
     }
   }
   const double wall_elapsed = wall_s() - start_wall;
@@ -417,7 +418,7 @@ int record(ChirpFlags& f, const Plan& plan) {
   if (!end.completed()) {
     const std::string where = end.kind == EndKind::kLogFailed
                                   ? " (" + std::to_string(rows) + " samples recorded; the device was stopped)"
-                                  : " (" + closing.front() + "; the log is kept in " + f.output + ")";
+                                  : " (" + closing.front() + "; log kept in " + f.output + ")";
     if (end.kind == EndKind::kInterrupted) {
       std::cerr << "sea-chirp: interrupted: " << end.reason << where << "\n";
       return sea::apps::exit_code(end);

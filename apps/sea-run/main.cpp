@@ -21,8 +21,8 @@
 #include <optional>
 #include <string>
 
-#include "common/default_config.hpp"
 #include "common/activity.hpp"
+#include "common/default_config.hpp"
 #include "common/device_log.hpp"
 #include "common/exit_codes.hpp"
 #include "common/failure.hpp"
@@ -32,11 +32,11 @@
 #include "controller_input.hpp"
 #include "run_loop.hpp"
 #include "run_plots.hpp"
+#include "run_store.hpp"
 #include "run_summary.hpp"
 #include "sea/device/protocol.hpp"
-#include "sea/io/csv_reader.hpp"
-#include "run_store.hpp"
 #include "sea/device/reference.hpp"
+#include "sea/io/csv_reader.hpp"
 #include "sea/io/csv_writer.hpp"
 #include "sea/io/plant_config_json.hpp"
 #include "sea/link/controller_upload.hpp"
@@ -99,7 +99,7 @@ struct RunFlags {
   double tolerance = 0.25;
   bool quiet = false;
   bool force = false;
-  std::string sim_misbehave;         // test hook: link/sim_transport.hpp parse_sim_misbehaviour
+  std::string sim_misbehave;        // test hook: link/sim_transport.hpp parse_sim_misbehaviour
   uint64_t stop_after_samples = 0;  // test hook: as Ctrl-C after this many samples (the memory benchmark)
 };
 
@@ -139,8 +139,8 @@ std::expected<void, Failure> check_flags(const RunFlags& f) {
   if (f.controller_path.empty()) return usage("controller.json is required");
   if (f.output.empty()) return usage("-o run.csv is required");
   if (f.duration_s && !(std::isfinite(*f.duration_s) && *f.duration_s >= 0.0 && *f.duration_s <= kMaxDurationS)) {
-    return usage(strf("--duration-s: expected seconds in [0, %.0f] (0: until Ctrl-C), got %g", kMaxDurationS,
-                      *f.duration_s));
+    return usage(
+        strf("--duration-s: expected seconds in [0, %.0f] (0: until Ctrl-C), got %g", kMaxDurationS, *f.duration_s));
   }
   if (std::filesystem::exists(f.output) && !f.force) return usage(f.output + " exists (use --force to overwrite it)");
   return {};
@@ -180,9 +180,7 @@ std::expected<RunInputs, Failure> load_inputs(const RunFlags& f) {
       if (!f.quiet) kTool.note(in.spec.file + ": " + in.table_note);
     }
   }
-  in.duration_s = f.duration_s                        ? *f.duration_s
-                  : in.ctrl.scenario.duration_s > 0.0 ? in.ctrl.scenario.duration_s
-                                                      : 6.0;
+  in.duration_s = f.duration_s ? *f.duration_s : in.ctrl.scenario.duration_s > 0.0 ? in.ctrl.scenario.duration_s : 6.0;
   // The reference checked here as the device will (sample rate from controller.json): a bad flag value is
   // usage (2), not a refusal from the device after the upload.
   sea::device::ReferenceParams ref = in.spec.params;
@@ -191,8 +189,8 @@ std::expected<RunInputs, Failure> load_inputs(const RunFlags& f) {
   if (why != sea::device::ReferenceError::kOk) {
     const std::string m = strf("--reference %s: %s (controller.json's sample rate is %u Hz)", f.reference_text.c_str(),
                                sea::device::to_string(why), static_cast<unsigned>(in.ctrl.params.sample_rate_hz));
-    return std::unexpected(Failure{m, in.spec.params.kind == sea::device::ReferenceKind::kTable ? kExitBadInput
-                                                                                                : kExitUsage});
+    return std::unexpected(
+        Failure{m, in.spec.params.kind == sea::device::ReferenceKind::kTable ? kExitBadInput : kExitUsage});
   }
   return in;
 }
@@ -214,7 +212,7 @@ std::string auto_decimate(RunFlags& f, uint32_t sample_rate_hz) {
 
 // The device's transport: the in-process virtual SEA for --port sim (its config in the log), else the port.
 struct DevicePort {
-  std::unique_ptr<sea::link::Transport> transport;  // moved into the session
+  std::unique_ptr<sea::link::Transport> transport;               // moved into the session
   std::optional<sea::plant::DisturbanceConfig> sim_disturbance;  // --port sim: what acts on the plant
 };
 
@@ -337,8 +335,8 @@ int report(const RunFlags& f, const RunInputs& in, const DevicePort& port, const
   const uint64_t planned = sea::device::reference_sample_count(
       sea::device::ReferenceParams{.kind = in.spec.params.kind, .duration_s = static_cast<float>(in.duration_s)},
       params.sample_rate_hz);
-  lines.push_back(sea::apps::samples_line(outcome.samples, sea::apps::planned_rows(planned, f.decimate),
-                                          outcome.missing_samples));
+  lines.push_back(
+      sea::apps::samples_line(outcome.samples, sea::apps::planned_rows(planned, f.decimate), outcome.missing_samples));
   lines.push_back(sea::apps::link_summary(session.stats()));
   if (outcome.wrong_hash_frames > 0) {
     lines.push_back("warning: " + std::to_string(outcome.wrong_hash_frames) +

@@ -118,8 +118,7 @@ void RunWatcher::on_frame(const device::TelemetryRunMsg& m) {
     if (auto r = spool_.push(rec); !r) spool_error_ = r.error();
   }
   if (plots_ != nullptr) {
-    const double y_nominal =
-        nominal_.e_in_x1_units() ? nominal * static_cast<double>(nominal_.c0()) : nominal;
+    const double y_nominal = nominal_.e_in_x1_units() ? nominal * static_cast<double>(nominal_.c0()) : nominal;
     plots_->push(PlotPoint{s.t_s, s.r, s.y, s.u, s.u0, s.u_d, s.d_e, s.s2, y_nominal});
   }
   (void)log_.row({static_cast<double>(s.seq), s.t_s, static_cast<double>(s.r), static_cast<double>(s.y),

@@ -8,8 +8,8 @@
 
 #include <array>
 #include <csignal>
-#include <optional>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -63,9 +63,9 @@ struct RunLoopOptions {
   double duration_s = 0.0;         // 0: until Ctrl-C
   uint32_t sample_rate_hz = 1000;  // for the status line's dropped count and the silence limit
   uint16_t decimate = 1;
-  uint32_t param_hash = 0;         // the verified set's hash: every frame must carry it
-  bool status_line = false;        // draw the live line on stderr
-  double silence_limit_s = 1.0;    // no telemetry for this long (link clock) while running: device silent
+  uint32_t param_hash = 0;          // the verified set's hash: every frame must carry it
+  bool status_line = false;         // draw the live line on stderr
+  double silence_limit_s = 1.0;     // no telemetry for this long (link clock) while running: device silent
   uint64_t stop_after_samples = 0;  // testing: Ctrl-C after this many frames (0: never)
   const volatile std::sig_atomic_t* interrupted = nullptr;  // set by the SIGINT handler
 };

@@ -72,8 +72,8 @@ io::Result<void> SampleSpool::read(std::size_t begin, std::vector<SpoolRecord>* 
   std::size_t done = 0;
   const int fd = ::fileno(file_.get());
   while (done < bytes.size()) {
-    const ssize_t n = ::pread(fd, bytes.data() + done, bytes.size() - done,
-                              static_cast<off_t>(begin * kRecordBytes + done));
+    const ssize_t n =
+        ::pread(fd, bytes.data() + done, bytes.size() - done, static_cast<off_t>(begin * kRecordBytes + done));
     if (n <= 0) {
       return io::fail(io::ErrorCode::kIo, std::string("cannot read the run's samples back from the temporary file: ") +
                                               (n == 0 ? "short file" : std::strerror(errno)));

@@ -23,7 +23,6 @@
 #include "sea/sim/virtual_sea.hpp"
 #include "sea/version.hpp"
 
-
 namespace {
 
 std::atomic<bool> g_stop{false};

@@ -185,8 +185,7 @@ TEST(AdversarialDevice, BadRunFlagValuesAreUsageErrors) {
 
 TEST(AdversarialDevice, AnUnboundedRunIsNotComparedAsIfItLastedZeroSeconds) {
   const Tools t = setup("adv_unbounded");
-  const Exec r =
-      run_command(t.run_base + "--duration-s 0 --stop-after-samples 2500 -o " + t.dir + "/run.csv", t.dir);
+  const Exec r = run_command(t.run_base + "--duration-s 0 --stop-after-samples 2500 -o " + t.dir + "/run.csv", t.dir);
   EXPECT_EQ(r.exit_code, 130) << r.err;
   EXPECT_FALSE(contains(r.out, "lasts 0 s")) << r.out;
   EXPECT_TRUE(contains(r.out, "the run lasts until stopped")) << r.out;

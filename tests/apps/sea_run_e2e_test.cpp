@@ -150,7 +150,7 @@ TEST(SeaRun, CtrlCStopsTheDeviceAndExits130) {
   EXPECT_EQ(code, 130);
   const auto log = read_run_log(s.log);
   ASSERT_TRUE(log.has_value());
-  EXPECT_TRUE(has_comment(*log, "# end: interrupted (Ctrl-C): STOP acknowledged"));
+  EXPECT_TRUE(has_comment(*log, "# end: interrupted: Ctrl-C: STOP acknowledged"));
   // The device is idle, not faulted: STOP reached it.
   auto t = link::open_port(pty);
   ASSERT_TRUE(t.has_value()) << t.error().message;

@@ -96,5 +96,30 @@ TEST(SimTransport, TimesOutInSimulatedTimeWithoutWaiting) {
   EXPECT_NEAR(t.now_s(), 2.0, 1e-9);
 }
 
+TEST(SimMisbehaviour, ParsesItsThreeFormsAndRefusesAnythingElseByName) {
+  EXPECT_FALSE(parse_sim_misbehaviour("")->mute);
+  EXPECT_TRUE(parse_sim_misbehaviour("mute")->mute);
+  EXPECT_EQ(parse_sim_misbehaviour("stop@1.5")->stop_after_s, 1.5);
+  EXPECT_EQ(parse_sim_misbehaviour("silent@0")->silent_after_s, 0.0);
+  for (const char* bad : {"stop", "stop@", "stop@-1", "stop@x", "silent@1s", "loud@1", "mute@1"}) {
+    const auto r = parse_sim_misbehaviour(bad);
+    ASSERT_FALSE(r.has_value()) << bad;
+    EXPECT_NE(r.error().message.find(bad), std::string::npos) << r.error().message;
+  }
+}
+
+TEST(SimMisbehaviour, AMuteDeviceSaysNothingWhileItsTimeStillPasses) {
+  SimTransport t(plant::PlantConfig::paper(), sim::default_device_config(), 1);
+  t.set_misbehaviour(SimMisbehaviour{.mute = true});
+  std::array<uint8_t, device::kMaxWireFrame> frame{};
+  const size_t n = device::encode_message(device::HelloCmd{}, 1, frame.data(), frame.size());
+  ASSERT_TRUE(t.write(std::span<const uint8_t>(frame.data(), n)).has_value());
+  std::array<uint8_t, 256> buf{};
+  auto r = t.read(buf, 0.5);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(*r, 0u);
+  EXPECT_NEAR(t.now_s(), 0.5, 1e-9);
+}
+
 }  // namespace
 }  // namespace sea::link

@@ -103,7 +103,8 @@ Metrics compute_metrics(const MetricsSource& source, double sample_time_s, const
     return std::pair{begin, count};
   };
   const Biquad hp = highpass_coefficients(options.hf_cutoff_hz, sample_time_s);
-  const std::size_t tail = std::max<std::size_t>(1, static_cast<std::size_t>(options.steady_fraction * static_cast<double>(n)));
+  const std::size_t tail =
+      std::max<std::size_t>(1, static_cast<std::size_t>(options.steady_fraction * static_cast<double>(n)));
 
   // Pass 1, forward: everything but the backward half of the high-pass; the forward filter's state at the
   // start of each block is kept to recompute its output there.

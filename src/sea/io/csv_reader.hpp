@@ -27,14 +27,14 @@ namespace sea::io {
 
 // A parsed log, stored by column.
 struct CsvTable {
-  std::string path;                             // as given; used in messages
+  std::string path;  // as given; used in messages
   // From `# key: value` lines, before the header and after the rows (a log's closing `# end: completed`); a
   // key before the header wins over the same key after it.
   std::map<std::string, std::string> metadata;
-  std::vector<std::string> header;              // column names, trimmed
-  std::vector<std::vector<double>> columns;     // columns[c][row], all the same length
-  std::vector<int> lines;                       // 1-based file line of each row
-  int header_line = 0;                          // 1-based file line of the header row
+  std::vector<std::string> header;           // column names, trimmed
+  std::vector<std::vector<double>> columns;  // columns[c][row], all the same length
+  std::vector<int> lines;                    // 1-based file line of each row
+  int header_line = 0;                       // 1-based file line of the header row
 
   std::size_t rows() const { return lines.size(); }
   // Index of the column called `name`, or -1.

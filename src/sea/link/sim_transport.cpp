@@ -60,8 +60,8 @@ void SimTransport::misbehave() {
     sea_.host_write(frame.data(), n);
     stop_sent_ = true;
   }
-  const bool silent = misbehaviour_.mute || (misbehaviour_.silent_after_s >= 0.0 && activity_seen_ &&
-                                             into_s >= misbehaviour_.silent_after_s);
+  const bool silent = misbehaviour_.mute ||
+                      (misbehaviour_.silent_after_s >= 0.0 && activity_seen_ && into_s >= misbehaviour_.silent_after_s);
   if (silent) sea_.discard_output();
 }
 
