@@ -71,10 +71,10 @@ std::string samples_line(uint64_t rows, uint64_t planned, uint64_t lost_on_link)
   s += " in the log, " + std::to_string(missing) + " missing";
   const uint64_t lost = std::min(lost_on_link, missing);
   if (missing > lost) {
-    s += " (" + std::to_string(lost) + " lost on the link, " + std::to_string(missing - lost) +
+    s += " (" + std::to_string(lost) + " dropped by the link, " + std::to_string(missing - lost) +
          " after the activity ended early)";
   } else if (missing > 0) {
-    s += " (lost on the link)";
+    s += " (dropped by the link)";
   }
   return s;
 }

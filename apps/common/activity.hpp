@@ -42,7 +42,7 @@ ActivityEnd end_from_poll_error(const link::Error& error, const link::Session& s
 // sample is always sent).
 uint64_t planned_rows(uint64_t samples, uint64_t decimate);
 
-// The closing count line: "samples: 1243 of 4000 planned in the log, 2757 missing (0 lost on the link, 2757
+// The closing count line: "samples: 1243 of 4000 planned in the log, 2757 missing (0 dropped by the link, 2757
 // after the activity ended early)". planned_rows 0: an activity without a planned end.
 std::string samples_line(uint64_t rows, uint64_t planned_rows, uint64_t lost_on_link);
 // The rows missing: planned minus logged when the activity has a planned end, else those lost on the link.

@@ -14,7 +14,7 @@ namespace sea::apps {
 inline std::string link_summary(const sea::link::LinkStats& s) {
   return "link: " + std::to_string(s.bad_frames) + " frames rejected (COBS/CRC), " + std::to_string(s.stale_telemetry) +
          " duplicate or late telemetry frames dropped, " + std::to_string(s.missing_samples) +
-         " samples lost on the link (sequence gaps), " + std::to_string(s.retries) + " commands re-sent";
+         " samples dropped by the link (sequence gaps), " + std::to_string(s.retries) + " commands re-sent";
 }
 
 }  // namespace sea::apps

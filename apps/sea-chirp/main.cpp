@@ -228,7 +228,6 @@ int write_dry_run(const ChirpFlags& f, const Plan& plan) {
 
 // What the recording ended with, for the summary.
 struct Recorded {
-  uint64_t last_seq = 0;
   double wall_elapsed_s = 0.0;
 };
 
@@ -432,7 +431,6 @@ int record(ChirpFlags& f, const Plan& plan) {
   }
 
   Recorded rec;
-  rec.last_seq = monitor.last_seq();
   rec.wall_elapsed_s = wall_elapsed;
   return summarize(f, plan, session, *info, recorder, rec);
 }
@@ -462,7 +460,6 @@ int summarize(const ChirpFlags& f, const Plan& plan, sea::link::Session& session
   out << "sea-chirp: largest deviation of u from the planned chirp: " << fmt(s.max_u_deviation, 3);
   if (s.max_u_deviation > 0) out << " (at t = " << fmt(s.max_u_deviation_t_s, 6) << " s)";
   out << "; device clock vs sample index: " << fmt(s.max_t_error_s * 1e6, 3) << " us at most\n";
-  (void)rec.last_seq;
   if (!f.quiet) {
     // The device's own link and timing counters (STATS).
     if (auto st = session.read_stats()) out << "sea-chirp: " << sea::link::describe_stats(*st) << "\n";

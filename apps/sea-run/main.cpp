@@ -55,9 +55,6 @@ extern "C" void on_sigint(int) { g_interrupted = 1; }
 using sea::apps::Failure;
 using sea::apps::kExitUsage;
 using sea::apps::kExitBadInput;
-using sea::apps::kExitLink;
-using sea::apps::kExitFault;
-using sea::apps::kExitInterrupted;
 
 using sea::strf;
 

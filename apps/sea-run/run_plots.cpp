@@ -71,7 +71,7 @@ PlotResult write_run_plots(const PlotCopy& plots, const std::string& dir) {
   }
   res.ok = true;
   if (plots.stride() > 1) {
-    res.message = "the plots show every " + std::to_string(plots.stride()) + "th sample of the run (" +
+    res.message = "the plots show 1 sample in " + std::to_string(plots.stride()) + " of the run (" +
                   std::to_string(samples.size()) + " points; the log has them all)";
   }
   if (samples.empty()) {

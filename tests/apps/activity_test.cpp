@@ -62,13 +62,13 @@ TEST(ActivityEnd, EachEndingHasItsExitCodeAndLogText) {
 
 TEST(ActivityEnd, TheMissingCountSeparatesLinkLossesFromSamplesNeverSent) {
   EXPECT_EQ(planned_rows(4000, 1), 4000u);
-  EXPECT_EQ(planned_rows(4000, 3), 1335u);  // 0, 3, ..., 3999: 1334 multiples of 3 below 4000, plus the last
+  EXPECT_EQ(planned_rows(4000, 3), 1334u);  // 0, 3, ..., 3999: the last sample is a multiple of 3
   EXPECT_EQ(planned_rows(4000, 4), 1001u);  // 0, 4, ..., 3996 and the last, 3999
   EXPECT_EQ(samples_line(4000, 4000, 0), "samples: 4000 of 4000 planned in the log, 0 missing");
   EXPECT_EQ(samples_line(1243, 4000, 0),
-            "samples: 1243 of 4000 planned in the log, 2757 missing (0 lost on the link, 2757 after the activity "
+            "samples: 1243 of 4000 planned in the log, 2757 missing (0 dropped by the link, 2757 after the activity "
             "ended early)");
-  EXPECT_EQ(samples_line(3990, 4000, 10), "samples: 3990 of 4000 planned in the log, 10 missing (lost on the link)");
+  EXPECT_EQ(samples_line(3990, 4000, 10), "samples: 3990 of 4000 planned in the log, 10 missing (dropped by the link)");
   EXPECT_EQ(samples_line(2500, 0, 0), "samples: 2500 in the log, 0 missing");
 }
 

@@ -122,7 +122,7 @@ TEST(SeaChirpE2e, PortSimLogsEverySampleExactly) {
   while (std::getline(f, line)) last = line;
   EXPECT_EQ(last,
             "# link: 0 frames rejected (COBS/CRC), 0 duplicate or late telemetry frames dropped, "
-            "0 samples lost on the link (sequence gaps), 0 commands re-sent");
+            "0 samples dropped by the link (sequence gaps), 0 commands re-sent");
 }
 
 TEST(SeaChirpE2e, FastPtyLogsEverySampleExactly) {
