@@ -30,12 +30,14 @@ struct Measured {
 
 Measured run(const std::vector<std::string>& argv) {
   const auto start = std::chrono::steady_clock::now();
+  std::fflush(stdout);  // the child must not inherit (and print again) what is buffered
   const pid_t pid = ::fork();
   if (pid == 0) {
     std::vector<char*> args;
     for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);
-    std::freopen("/dev/null", "w", stdout);
+    std::freopen("/dev/null", "w", stdout);  // the summaries; the exit code is reported
+    std::freopen("/dev/null", "w", stderr);
     ::execv(args[0], args.data());
     std::_Exit(127);
   }
