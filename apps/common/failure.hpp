@@ -23,49 +23,20 @@
 namespace sea::apps {
 
 // Files: a file that cannot be read, parsed or written, or whose values are out of range: 3.
-inline int exit_code(io::ErrorCode) { return kExitBadInput; }
-
+int exit_code(io::ErrorCode code);
 // The link: a bad port option (an unknown baud rate) is usage (2); the device refusing what the input asked for
 // (a NACK: chirp parameters, a controller or a reference it finds invalid) is bad input (3); a fault 5; anything
 // else (no port, no answer, a protocol mismatch, a lost link) 4.
-inline int exit_code(link::ErrorCode code) {
-  switch (code) {
-    case link::ErrorCode::kInvalid: return kExitUsage;
-    case link::ErrorCode::kNack: return kExitBadInput;
-    case link::ErrorCode::kFault: return kExitFault;
-    case link::ErrorCode::kOpen:
-    case link::ErrorCode::kBusy:
-    case link::ErrorCode::kIo:
-    case link::ErrorCode::kDisconnected:
-    case link::ErrorCode::kTimeout:
-    case link::ErrorCode::kProtocol: return kExitLink;
-  }
-  return kExitLink;
-}
-
+int exit_code(link::ErrorCode code);
 // Identification: bad options 2, a fit that converged to nothing acceptable 6, data that cannot be used 3.
-inline int exit_code(identify::ErrorCode code) {
-  switch (code) {
-    case identify::ErrorCode::kInvalidOptions: return kExitUsage;
-    case identify::ErrorCode::kDidNotConverge:
-    case identify::ErrorCode::kNoAcceptableModel: return kExitNoResult;
-    case identify::ErrorCode::kBadData:
-    case identify::ErrorCode::kTooFewSamples:
-    case identify::ErrorCode::kNotExcited:
-    case identify::ErrorCode::kNumerical: return kExitBadInput;
-  }
-  return kExitBadInput;
-}
-
+int exit_code(identify::ErrorCode code);
 // Design: a model or a request that cannot give a working controller is bad input (3).
-inline int exit_code(design::ErrorCode) { return kExitBadInput; }
-
+int exit_code(design::ErrorCode code);
 // A model's numbers (lti) or a plant's (plant) that cannot be used: bad input (3).
-inline int exit_code(lti::ErrorCode) { return kExitBadInput; }
-inline int exit_code(plant::ErrorCode) { return kExitBadInput; }
-
+int exit_code(lti::ErrorCode code);
+int exit_code(plant::ErrorCode code);
 // The virtual SEA's PTY (sea-sim): a link failure (4).
-inline int exit_code(sim::ErrorCode) { return kExitLink; }
+int exit_code(sim::ErrorCode code);
 
 // The Failure for a library's error: its message (between `prefix` and `suffix`) and its exit code.
 template <class E>
