@@ -170,6 +170,20 @@ TEST(AdversarialDevice, ALogOnAFullDiskIsExitThreeInBothToolsAndNotCalledKept) {
   }
 }
 
+// A disk that fills mid-run: the shell's file size limit (100 kB; SIGXFSZ ignored, so the write fails with
+// EFBIG) stops the log after about a second of samples.
+TEST(AdversarialDevice, ALogThatCannotGrowMidActivityIsExitThreeAndStopsTheDeviceInBothTools) {
+  const Tools t = setup("adv_fsize");
+  const std::string limit = "trap '' XFSZ; ulimit -f 200; ";
+  for (const std::string& base : {t.chirp_base, t.run_base}) {
+    const Exec r = run_command(limit + base + "-o " + t.dir + "/grow.csv --force", t.dir);
+    EXPECT_EQ(r.exit_code, 3) << base << r.err;
+    EXPECT_TRUE(contains(r.err, "cannot write the log: " + t.dir + "/grow.csv: write failed")) << r.err;
+    EXPECT_TRUE(contains(r.err, "the device was stopped")) << r.err;
+    EXPECT_FALSE(contains(r.err, "kept")) << r.err;
+  }
+}
+
 TEST(AdversarialDevice, BadRunFlagValuesAreUsageErrors) {
   const Tools t = setup("adv_flags");
   const Exec ref = run_command(t.run_base + "--reference sine:1,600 -o " + t.dir + "/a.csv", t.dir);
