@@ -79,7 +79,7 @@ void add_chirp_flags(CLI::App& app, ChirpFlags& f) {
   app.add_flag("--strict", f.strict, "exit non-zero when samples are missing (4) or saturated (3)");
   app.add_option("--plot", f.plot_path, "also draw u and y over t into this PNG (gnuplot)");
   app.add_option("--sim-protocol-version", f.sim_protocol_version, "test hook")->group("");
-  app.add_option("--sim-misbehave", f.sim_misbehave, "test hook: stop@S, silent@S or mute")->group("");
+  app.add_option("--sim-misbehave", f.sim_misbehave, "test hook: stop@S, silent@S, deaf@S or mute")->group("");
 }
 
 std::expected<Plan, Failure> plan_from(ChirpFlags& f) {

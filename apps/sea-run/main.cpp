@@ -126,7 +126,7 @@ void add_run_flags(CLI::App& app, RunFlags& f) {
       ->check(CLI::Range(0.0, 10.0));
   app.add_flag("--quiet", f.quiet, "no status line and no notes on stderr (errors still)");
   app.add_flag("--force", f.force, "overwrite an existing output file");
-  app.add_option("--sim-misbehave", f.sim_misbehave, "test hook: stop@S, silent@S or mute")->group("");
+  app.add_option("--sim-misbehave", f.sim_misbehave, "test hook: stop@S, silent@S, deaf@S or mute")->group("");
   app.add_option("--stop-after-samples", f.stop_after_samples, "test hook: as Ctrl-C after N samples")->group("");
 }
 

@@ -157,6 +157,17 @@ TEST(AdversarialDevice, AFaultIsExitFiveWithTheFaultInTheLogsEnd) {
   EXPECT_TRUE(contains(end_line(read_all(t.dir + "/log.csv")), "# end: fault: y limit at t = "));
 }
 
+// The host's heartbeat no longer reaches the device: its watchdog stops the activity on a fault.
+TEST(AdversarialDevice, AWatchdogStopIsExitFiveNamingTheWatchdogInBothTools) {
+  const Tools t = setup("adv_watchdog");
+  for (const std::string& base : {t.chirp_base, t.run_base}) {
+    const Exec r = run_command(base + "--sim-misbehave deaf@1 -o " + t.dir + "/wd.csv --force", t.dir);
+    EXPECT_EQ(r.exit_code, 5) << base << r.err;
+    EXPECT_TRUE(contains(r.err, "the device stopped on a fault: watchdog at t = 1.")) << r.err;
+    EXPECT_TRUE(contains(end_line(read_all(t.dir + "/wd.csv")), "# end: fault: watchdog at t = 1."));
+  }
+}
+
 // ---- outputs that cannot be written, bad flag values -----------------------------------------------------
 
 TEST(AdversarialDevice, ALogOnAFullDiskIsExitThreeInBothToolsAndNotCalledKept) {

@@ -101,6 +101,7 @@ TEST(SimMisbehaviour, ParsesItsThreeFormsAndRefusesAnythingElseByName) {
   EXPECT_TRUE(parse_sim_misbehaviour("mute")->mute);
   EXPECT_EQ(parse_sim_misbehaviour("stop@1.5")->stop_after_s, 1.5);
   EXPECT_EQ(parse_sim_misbehaviour("silent@0")->silent_after_s, 0.0);
+  EXPECT_EQ(parse_sim_misbehaviour("deaf@2")->deaf_after_s, 2.0);
   for (const char* bad : {"stop", "stop@", "stop@-1", "stop@x", "silent@1s", "loud@1", "mute@1"}) {
     const auto r = parse_sim_misbehaviour(bad);
     ASSERT_FALSE(r.has_value()) << bad;

@@ -31,8 +31,13 @@ Result<SimMisbehaviour> parse_sim_misbehaviour(std::string_view text) {
     m.silent_after_s = s;
     return m;
   }
-  return fail(ErrorCode::kInvalid,
-              "--sim-misbehave: expected stop@SECONDS, silent@SECONDS or mute, got '" + std::string(text) + "'");
+  if (s >= 0.0 && kind == "deaf") {
+    m.deaf_after_s = s;
+    return m;
+  }
+  return fail(
+      ErrorCode::kInvalid,
+      "--sim-misbehave: expected stop@SECONDS, silent@SECONDS, deaf@SECONDS or mute, got '" + std::string(text) + "'");
 }
 
 SimTransport::SimTransport(const plant::PlantConfig& plant, const device::DeviceConfig& device, uint64_t seed)
@@ -41,7 +46,9 @@ SimTransport::SimTransport(const plant::PlantConfig& plant, const device::Device
 }
 
 Result<std::size_t> SimTransport::write(std::span<const std::uint8_t> data) {
-  sea_.host_write(data.data(), data.size());
+  const bool deaf = misbehaviour_.deaf_after_s >= 0.0 && activity_seen_ &&
+                    sea_.time_s() - activity_start_s_ >= misbehaviour_.deaf_after_s;
+  if (!deaf) sea_.host_write(data.data(), data.size());
   return data.size();
 }
 

@@ -23,9 +23,11 @@ namespace sea::link {
 struct SimMisbehaviour {
   double stop_after_s = -1.0;    // a STOP from elsewhere (another host on the port) this long into an activity
   double silent_after_s = -1.0;  // from this long into an activity on, nothing the device sends arrives
+  double deaf_after_s = -1.0;    // from this long into an activity on, nothing the host sends arrives (its
+                                 // watchdog then stops the device on a fault)
   bool mute = false;             // the device never answers (nothing it sends arrives)
 };
-// "stop@S", "silent@S" or "mute"; "" is none. Errors: kInvalid naming the text and the forms expected.
+// "stop@S", "silent@S", "deaf@S" or "mute"; "" is none. Errors: kInvalid naming the text and the forms expected.
 Result<SimMisbehaviour> parse_sim_misbehaviour(std::string_view text);
 
 class SimTransport final : public Transport {
