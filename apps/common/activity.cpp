@@ -82,6 +82,8 @@ std::string samples_line(uint64_t rows, uint64_t planned, uint64_t lost_on_link)
 ActivityMonitor::ActivityMonitor(link::Session& session, const Options& options)
     : session_(session), options_(options), last_data_s_(session.transport().now_s()) {}
 
+void ActivityMonitor::started() { last_data_s_ = session_.transport().now_s(); }
+
 void ActivityMonitor::sample(uint32_t seq, bool last) {
   any_ = true;
   last_seq_ = seq;

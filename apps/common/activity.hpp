@@ -63,6 +63,8 @@ class ActivityMonitor {
     uint64_t tail_tolerance_samples = 0;
   };
   ActivityMonitor(link::Session& session, const Options& options);
+  // Starts the clocks now (call when the activity was started: its START command acknowledged).
+  void started();
   void sample(uint32_t seq, bool last);
   bool last_seen() const { return last_seen_; }
   bool any_sample() const { return any_; }

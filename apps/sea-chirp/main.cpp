@@ -373,6 +373,7 @@ int record(ChirpFlags& f, const Plan& plan) {
     (void)log.close("not started: " + r.error().message);
     return kTool.fail(sea::apps::failure(r.error(), "", refused ? " (nothing moved)" : ""));
   }
+  monitor.started();
   const double start_wall = wall_s();
   ActivityEnd end;
   for (;;) {

@@ -129,6 +129,7 @@ void RunWatcher::on_frame(const device::TelemetryRunMsg& m) {
 RunOutcome RunWatcher::watch() {
   using apps::EndKind;
   double last_draw_wall_s = 0.0;
+  if (out_.samples == 0) monitor_.started();
   for (;;) {
     if ((options_.interrupted != nullptr && *options_.interrupted != 0) ||
         (options_.stop_after_samples > 0 && out_.samples >= options_.stop_after_samples)) {
