@@ -4,7 +4,9 @@
 // feedback alone, ISMC per law, DOB alone, ISMC+DOB per law; nominal and perturbed plants), and writes
 // controller.json (-o, whole or not at all) and plots (--plot-dir). Also: the selected design's margins on the plants
 // that are not the model, and with --front the trade-off front of each design family (front.hpp).
-// Exit codes: 0 ok, 2 bad usage, 3 bad input file, config or design request (one line naming what and where).
+// Exit codes: 0 ok, 2 bad usage, 3 bad input file, config or design request (one line naming what and where),
+// 6 a model input delay the loop does not tolerate (design.hpp: kMaxDesignDelaySamples, the delayed loop, the
+// prediction with the delay).
 //
 // main reads as the three steps: options from the flags (flags.cpp, over the config), the design, the report.
 #include <CLI/CLI.hpp>
@@ -43,6 +45,11 @@ using apps::kExitBadInput;
 using apps::kExitUsage;
 
 const apps::Tool kTool("sea-design");
+
+// A delay the loop cannot take is a result not found (6); every other design error is the request's (3).
+int exit_code(const design::Error& e) {
+  return e.code == design::ErrorCode::kDelayNotTolerated ? apps::kExitNoResult : kExitBadInput;
+}
 
 // The plant to design for: MODEL.json, or --num/--den.
 struct ModelInput {
@@ -106,7 +113,7 @@ std::expected<void, Failure> tune(const ModelInput& m, const io::DesignConfig& c
   const design::TuneOptions& t = cfg.tune;
   const auto t0 = std::chrono::steady_clock::now();
   auto tuned = design::tune_design(m.g, o, plants, stored, t);
-  if (!tuned) return std::unexpected(Failure{tuned.error().message, kExitBadInput});
+  if (!tuned) return std::unexpected(Failure{tuned.error().message, exit_code(tuned.error())});
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << "\nTune (NLopt, " << tuned->evaluations << " evaluations in " << sea::strf("%.1f", secs)
             << " s; cost = sum of max|e1| + " << t.chatter_weight << " HF rms u over " << plants.size() << " plants, "
@@ -133,11 +140,15 @@ std::expected<void, Failure> tune(const ModelInput& m, const io::DesignConfig& c
   return {};
 }
 
-// The prediction stored in controller.json: the selected controller, y measured, on the nominal plant.
+// The prediction stored in controller.json: the selected controller, y measured, on the nominal plant (with the
+// model's input delay), over design::kPredictionSeeds noise seeds: per metric the median and the band min..max, e
+// from the measured y as sea-run computes it (prediction.hpp). Prints it, with the time it took.
 void store_prediction(const design::Design& d, const io::DesignConfig& cfg,
                       const std::vector<design::PlantCase>& plants, const design::Scenario& stored,
                       io::ControllerDocument& doc) {
-  const design::Trace tr = design::simulate_loop(d.params, plants[0].config, stored);
+  const auto t0 = std::chrono::steady_clock::now();
+  const design::PredictionSpread spread = design::predict_spread(d.params, plants[0].config, stored);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   design::Scenario fs = stored;
   fs.full_state = true;
   fs.noise_std = cfg.scenarios.front().noise_std;
@@ -157,18 +168,34 @@ void store_prediction(const design::Design& d, const io::DesignConfig& cfg,
   p.reference_start_s = stored.reference_start_s;
   p.plant = "nominal";
   p.measurement = "y";
-  p.metrics = design::trace_metrics(tr);
+  p.input_delay_s = d.options.input_delay_s;
+  p.e_from = "measured y";
+  p.metrics = spread.median;
+  p.seeds = spread.seeds;
+  p.first_seed = static_cast<int>(spread.first_seed);
+  p.low = spread.low;
+  p.high = spread.high;
+  p.mean_d_e = spread.mean_d_e_median;
+  p.mean_d_e_low = spread.mean_d_e_low;
+  p.mean_d_e_high = spread.mean_d_e_high;
+  p.mean_d_e_steady = spread.mean_d_e_steady_median;
   p.full_state_metrics = design::trace_metrics(design::simulate_loop(d.params, plants[0].config, fs));
-  double sum = 0.0;
-  double tail = 0.0;
-  const size_t n = tr.d_e.size();
-  const size_t tail_n = std::max<size_t>(1, n / 10);
-  for (size_t k = 0; k < n; ++k) {
-    sum += tr.d_e[k];
-    if (k >= n - tail_n) tail += tr.d_e[k];
+  std::cout << "\nStored prediction (controller.json; the selected controller, " << design_app::scenario_title(stored)
+            << ", nominal plant"
+            << (p.input_delay_s > 0.0 ? sea::strf(" with the input delay %g s", p.input_delay_s) : "")
+            << "; e from the measured y, as sea-run computes it; " << spread.seeds << " noise seeds "
+            << spread.first_seed << ".." << spread.first_seed + static_cast<uint64_t>(spread.seeds) - 1 << " in "
+            << sea::strf("%.2f", secs) << " s):\n";
+  std::cout << sea::strf("  %-18s %14s   %s\n", "metric", "median", "band (min..max)");
+  const auto names = design::metric_names();
+  const auto med = design::metric_values(spread.median);
+  const auto lo = design::metric_values(spread.low);
+  const auto hi = design::metric_values(spread.high);
+  for (size_t i = 0; i < names.size(); ++i) {
+    std::cout << sea::strf("  %-18s %14.6g   %.6g..%.6g\n", names[i].c_str(), med[i], lo[i], hi[i]);
   }
-  p.mean_d_e = n ? sum / static_cast<double>(n) : 0.0;
-  p.mean_d_e_steady = tail / static_cast<double>(tail_n);
+  std::cout << sea::strf("  %-18s %14.6g   %.6g..%.6g\n", "mean_d_e", spread.mean_d_e_median, spread.mean_d_e_low,
+                         spread.mean_d_e_high);
 }
 
 // The implicit family's D floor when the selected design has none: a round value near what
@@ -243,9 +270,11 @@ int run(const design_app::DesignFlags& flags) {
     }
   }
 
+  o.input_delay_s = model->doc.input_delay_s;
+
   // ---- the design and its prediction -----------------------------------------------------------------
   auto d = design::design_controller(model->g, o);
-  if (!d) return kTool.fail(model->label + ": " + d.error().message, kExitBadInput);
+  if (!d) return kTool.fail(model->label + ": " + d.error().message, exit_code(d.error()));
 
   std::cout << "sea-design " << sea::kVersion << ": " << model->label << "\n\n";
   std::cout << design_app::design_report(*d);
@@ -264,6 +293,11 @@ int run(const design_app::DesignFlags& flags) {
     stored.noise_std = sim->plant.noise_std;
     stored.adc_bits = sim->plant.adc_bits;
     stored.adc_range = sim->plant.adc_range;
+  }
+  if (!plants.empty()) {
+    if (auto r = design::check_delay_tolerated(*d, plants[0], stored); !r) {
+      return kTool.fail(model->label + ": " + r.error().message, exit_code(r.error()));
+    }
   }
   if (flags.tune && !plants.empty()) {
     if (auto r = tune(*model, cfg, plants, stored, o, *d); !r) return kTool.fail(r.error());

@@ -77,6 +77,15 @@ std::string design_report(const design::Design& d) {
     max_mag = std::max(max_mag, std::abs(d.discrete_loop_eigs(i)));
   }
   r += "            eig(A_d + B_d K) = " + eigs + " (max |z| = " + strf("%.6f", max_mag) + " < 1: stable)\n";
+  if (o.input_delay_s > 0.0) {
+    r += strf(
+        "Delay:      designed for the model's input delay %g s (%d + %.3g samples): the state-feedback loop through "
+        "the delay has max |z| = %.6f < 1; the DOB's |Delta Q| carries e^{-s tau} and every prediction plant has "
+        "the delay (the device does not compensate it)\n",
+        o.input_delay_s, d.delay_samples, d.delay_fraction, d.delayed_loop_radius);
+  } else {
+    r += "Delay:      none (the model's input_delay_s is 0)\n";
+  }
   if (o.estimator == device::Estimator::kObserver) {
     std::string op;
     for (size_t i = 0; i < d.observer_poles.size(); ++i) op += (i ? ", " : "") + complex_text(d.observer_poles[i]);

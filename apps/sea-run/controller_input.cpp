@@ -33,7 +33,9 @@ std::expected<LoadedController, std::string> load_controller(const std::string& 
     pr.metrics = p.metrics;
     pr.has_mean_d_e = true;
     pr.mean_d_e = p.mean_d_e;
-    pr.controller = "selected (" + p.measurement + ", " + p.plant + " plant)";
+    pr.controller = "selected (" + p.measurement + ", " + p.plant + " plant" +
+                    (p.input_delay_s > 0.0 ? ", input delay " + num(p.input_delay_s) + " s" : "") + ")";
+    if (p.seeds > 0) pr.band = PredictionBand{p.seeds, p.low, p.high, p.mean_d_e_low, p.mean_d_e_high};
     std::string text = p.scenario + ": " + p.disturbance;
     if (p.disturbance != "none")
       text += " " + num(p.disturbance_amplitude) + " at " + num(p.disturbance_start_s) + " s";

@@ -134,7 +134,8 @@ void add_run_flags(CLI::App& app, RunFlags& f) {
       ->check(CLI::Range(1, 1000))
       ->each([&f](const std::string&) { f.decimate_given = true; });
   app.add_option("--tolerance", f.tolerance,
-                 "relative difference from the prediction that triggers a warning (default 0.25)")
+                 "for a controller.json without a prediction band (version 1): the relative difference from the "
+                 "prediction that triggers a warning (default 0.25); a band is widened by half its width instead")
       ->check(CLI::Range(0.0, 10.0));
   app.add_flag("--quiet", f.quiet, "no status line and no notes on stderr (errors still)");
   app.add_flag("--force", f.force, "overwrite an existing output file");
@@ -327,7 +328,7 @@ int report(const RunFlags& f, const RunInputs& in, const DevicePort& port, const
   }
   if (cmp.any_disagreement) {
     lines.push_back(
-        "warning: the run differs from sea-design's prediction beyond the tolerance (rows marked "
+        "warning: the run differs from sea-design's prediction beyond its band or tolerance (rows marked "
         "'<- differs'): the plant is not the model, or the scenario differs");
   }
   std::string end;
@@ -351,7 +352,10 @@ int report(const RunFlags& f, const RunInputs& in, const DevicePort& port, const
   for (const auto& l : lines) std::cout << l << "\n";
   std::cout << "run " << end << "; " << outcome.samples.size() << " samples in " << f.output << "\n";
   if (cmp.any_disagreement) {
-    kTool.warn(strf("the run differs from the prediction beyond %g %% (see the summary)", 100.0 * f.tolerance));
+    kTool.warn(
+        cmp.band_seeds > 0
+            ? strf("the run is outside the prediction's band over %d noise seeds (see the summary)", cmp.band_seeds)
+            : strf("the run differs from the prediction beyond %g %% (see the summary)", 100.0 * f.tolerance));
   }
   if (!f.plot_dir.empty()) {
     std::vector<double> nominal_y = sea::run::nominal_response(params, outcome.samples, nullptr);

@@ -5,55 +5,34 @@
 #include <cmath>
 #include <cstdio>
 
+#include "sea/design/prediction.hpp"
 #include "sea/lti/strf.hpp"
 
 namespace sea::run {
 
 std::vector<double> nominal_response(const device::ControllerParams& p, const std::vector<RunSample>& s,
                                      bool* e_in_x1_units) {
-  const size_t n = static_cast<size_t>(std::clamp<int>(p.order, 1, device::kMaxOrder));
-  bool x1_units = p.c[0] != 0.0f;
-  for (size_t j = 1; j < n; ++j) x1_units = x1_units && p.c[j] == 0.0f;
-  if (e_in_x1_units != nullptr) *e_in_x1_units = x1_units;
-  std::vector<double> out;
-  out.reserve(s.size());
-  if (s.empty()) return out;
-  // The device starts at rest at its first y: x = [y0 / c0, 0, ...] (the controller's reset assumes the same).
-  std::array<double, device::kMaxOrder> x{};
-  if (p.c[0] != 0.0f) x[0] = static_cast<double>(s.front().y) / static_cast<double>(p.c[0]);
-  for (const RunSample& smp : s) {
-    double y_n = 0.0;
-    for (size_t j = 0; j < n; ++j) y_n += static_cast<double>(p.c[j]) * x[j];
-    out.push_back(x1_units ? x[0] : y_n);
-    double u0 = static_cast<double>(p.feedforward) * static_cast<double>(smp.r);
-    for (size_t j = 0; j < n; ++j) u0 += static_cast<double>(p.k[j]) * x[j];
-    std::array<double, device::kMaxOrder> next{};
-    for (size_t i = 0; i < n; ++i) {
-      double acc = static_cast<double>(p.b_d[i]) * u0;
-      for (size_t j = 0; j < n; ++j) acc += static_cast<double>(p.a_d[i][j]) * x[j];
-      next[i] = acc;
-    }
-    x = next;
-  }
-  return out;
+  std::vector<double> r;
+  r.reserve(s.size());
+  for (const RunSample& smp : s) r.push_back(static_cast<double>(smp.r));
+  return design::nominal_response(p, r, s.empty() ? 0.0 : static_cast<double>(s.front().y), e_in_x1_units);
 }
 
 RunMetrics run_metrics(const device::ControllerParams& p, const std::vector<RunSample>& samples, double sample_time_s) {
   RunMetrics m;
   m.samples = samples.size();
   m.sample_time_s = sample_time_s;
-  const std::vector<double> nominal = nominal_response(p, samples, &m.e_in_x1_units);
-  std::vector<double> e, u, s2;
+  std::vector<double> r, y, u, s2;
   std::vector<uint8_t> sat;
-  e.reserve(samples.size());
-  for (size_t k = 0; k < samples.size(); ++k) {
-    const double y = static_cast<double>(samples[k].y);
-    const double measured = m.e_in_x1_units ? y / static_cast<double>(p.c[0]) : y;
-    e.push_back(measured - nominal[k]);
-    u.push_back(static_cast<double>(samples[k].u));
-    s2.push_back(static_cast<double>(samples[k].s2));
-    sat.push_back((samples[k].flags & device::kFlagSaturated) != 0 ? 1 : 0);
+  for (const RunSample& smp : samples) {
+    r.push_back(static_cast<double>(smp.r));
+    y.push_back(static_cast<double>(smp.y));
+    u.push_back(static_cast<double>(smp.u));
+    s2.push_back(static_cast<double>(smp.s2));
+    sat.push_back((smp.flags & device::kFlagSaturated) != 0 ? 1 : 0);
   }
+  // The same e as sea-design's stored prediction (design::measured_error).
+  const std::vector<double> e = design::measured_error(p, r, y, &m.e_in_x1_units);
   m.metrics = design::compute_metrics(e, u, s2, sat, sample_time_s);
   if (!samples.empty()) {
     double sum = 0.0;
@@ -99,10 +78,29 @@ Comparison compare(const RunMetrics& run, const std::optional<Prediction>& predi
   de.run = run.mean_d_e;
   if (prediction && prediction->has_mean_d_e) de.predicted = prediction->mean_d_e;
   c.rows.push_back(de);
+  if (prediction && prediction->band) {
+    const PredictionBand& b = *prediction->band;
+    c.band_seeds = b.seeds;
+    const auto lo = design::metric_values(b.low);
+    const auto hi = design::metric_values(b.high);
+    for (size_t i = 0; i < names.size(); ++i) c.rows[i].band = std::array<double, 2>{lo[i], hi[i]};
+    if (prediction->has_mean_d_e) c.rows.back().band = std::array<double, 2>{b.mean_d_e_low, b.mean_d_e_high};
+  }
   for (auto& row : c.rows) {
     if (!row.predicted) continue;
-    const double scale = std::max(std::fabs(row.run), std::fabs(*row.predicted));
-    row.disagrees = std::fabs(row.run - *row.predicted) > tolerance * scale + metric_floor(row.name);
+    const double floor = metric_floor(row.name);
+    if (row.band) {
+      const double width = (*row.band)[1] - (*row.band)[0];
+      const double m = kBandMargin * width + floor;
+      row.allowed = std::array<double, 2>{(*row.band)[0] - m, (*row.band)[1] + m};
+    } else {
+      const double p = *row.predicted;
+      const double scale = std::max(std::fabs(row.run), std::fabs(p));
+      row.disagrees = std::fabs(row.run - p) > tolerance * scale + floor;
+      c.any_disagreement = c.any_disagreement || row.disagrees;
+      continue;
+    }
+    row.disagrees = row.run < (*row.allowed)[0] || row.run > (*row.allowed)[1];
     c.any_disagreement = c.any_disagreement || row.disagrees;
   }
   return c;
@@ -119,14 +117,27 @@ std::vector<std::string> format_summary(const RunMetrics& run, const Comparison&
     lines.push_back("prediction from controller.json: " + prediction->scenario +
                     (prediction->controller.empty() ? "" : ", controller " + prediction->controller));
   }
-  lines.push_back(strf("  %-18s %14s %14s", "metric", "run", prediction ? "predicted" : ""));
+  const bool band = cmp.band_seeds > 0;
+  lines.push_back(band ? strf("  %-18s %14s %14s   %s", "metric", "run", "predicted", "band (min..max)")
+                       : strf("  %-18s %14s %14s", "metric", "run", prediction ? "predicted" : ""));
   for (const auto& row : cmp.rows) {
-    lines.push_back(row.predicted ? strf("  %-18s %14.6g %14.6g%s", row.name.c_str(), row.run, *row.predicted,
-                                         row.disagrees ? "  <- differs" : "")
-                                  : strf("  %-18s %14.6g", row.name.c_str(), row.run));
+    const char* mark = row.disagrees ? "  <- differs" : "";
+    if (!row.predicted) {
+      lines.push_back(strf("  %-18s %14.6g", row.name.c_str(), row.run));
+    } else if (row.band) {
+      lines.push_back(strf("  %-18s %14.6g %14.6g   %.6g..%.6g%s", row.name.c_str(), row.run, *row.predicted,
+                           (*row.band)[0], (*row.band)[1], mark));
+    } else {
+      lines.push_back(strf("  %-18s %14.6g %14.6g%s", row.name.c_str(), row.run, *row.predicted, mark));
+    }
   }
   lines.push_back(strf("  %-18s %14.6g", "mean_d_e (last 10%)", run.mean_d_e_steady));
-  if (prediction) {
+  if (band) {
+    lines.push_back(
+        strf("judged against the prediction's band over %d noise seeds (median shown), widened by %.0f %% of its width "
+             "on each side plus a per-metric floor",
+             cmp.band_seeds, 100.0 * kBandMargin));
+  } else if (prediction) {
     lines.push_back(
         strf("tolerance: |run - predicted| <= %.0f %% of the larger plus a per-metric floor", 100.0 * cmp.tolerance));
   }

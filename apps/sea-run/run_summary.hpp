@@ -7,10 +7,17 @@
 // disturbance's effect on the output, and with a reference it is the departure from the designed response.
 // For a model whose C is not [c0 0 ...] (a plant with zeros) x1 is not y / c0: e is then in y units.
 //
-// Agreement: a metric disagrees when |run - predicted| > tolerance * max(|run|, |predicted|) + floor, with
-// floors that keep near-zero values from tripping it (the floors are listed in metric_floor()).
+// Agreement. With a band (controller.json version 2: min..max over the prediction's noise seeds,
+// design::predict_spread) a metric disagrees when the run is outside the band widened on each side by
+// kBandMargin times its width plus the metric's floor: [low - m, high + m], m = 0.5 (high - low) + floor. A fresh
+// noise realization lands outside min..max of 10 seeds with probability 2/11; for a roughly normal metric the
+// range of 10 is about 3.1 sigma, so the widened band reaches about 3.1 sigma past the median's side, about
+// 0.1 % per metric and side. Without a band (a version 1 file) a metric disagrees when
+// |run - predicted| > tolerance * max(|run|, |predicted|) + floor. The floors keep near-zero values from
+// tripping it (metric_floor()).
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -37,18 +44,31 @@ std::vector<double> nominal_response(const device::ControllerParams& p, const st
 RunMetrics run_metrics(const device::ControllerParams& p, const std::vector<RunSample>& samples, double sample_time_s);
 
 // What controller.json says the same scenario should give (from sea-design's prediction).
+struct PredictionBand {
+  int seeds = 0;
+  design::Metrics low;
+  design::Metrics high;
+  double mean_d_e_low = 0.0;
+  double mean_d_e_high = 0.0;
+};
+
 struct Prediction {
-  std::string scenario;    // e.g. "paper: d = 200 step at 1 s, 6 s"
-  std::string controller;  // which row of the table (the selected controller)
-  design::Metrics metrics;
+  std::string scenario;     // e.g. "paper: d = 200 step at 1 s, 6 s"
+  std::string controller;   // which row of the table (the selected controller)
+  design::Metrics metrics;  // the median over the band's seeds (one realization without a band)
   bool has_mean_d_e = false;
   double mean_d_e = 0.0;
+  std::optional<PredictionBand> band;
 };
+
+inline constexpr double kBandMargin = 0.5;  // of the band's width, on each side
 
 struct ComparisonRow {
   std::string name;
   double run = 0.0;
   std::optional<double> predicted;
+  std::optional<std::array<double, 2>> band;     // low, high
+  std::optional<std::array<double, 2>> allowed;  // with a band: what passes (the widened band)
   bool disagrees = false;
 };
 
@@ -56,6 +76,7 @@ struct Comparison {
   std::vector<ComparisonRow> rows;
   bool any_disagreement = false;
   double tolerance = 0.25;
+  int band_seeds = 0;  // > 0: judged against the band
 };
 
 double metric_floor(const std::string& name);

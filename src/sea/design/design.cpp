@@ -7,6 +7,7 @@
 #include "sea/design/observer.hpp"
 #include "sea/lti/discretize.hpp"
 #include "sea/lti/strf.hpp"
+#include "sea/plant/plant_config.hpp"
 
 namespace sea::design {
 namespace {
@@ -16,6 +17,35 @@ double auto_boundary_layer(const DesignOptions& o, device::DmaxPolicy policy, do
   // s2 moves by T D per sample under full switching: a layer of two such steps keeps the discrete
   // saturation law from overshooting (gain T D / layer = 0.5 < 1).
   return 2.0 * t * std::max(d_ref, 1e-6);
+}
+
+// Spectral radius of u_k = K x_k through the plant with its input delay (Design::delayed_loop_radius).
+double delayed_loop_radius(const lti::StateSpace& realization, const Eigen::RowVectorXd& k, double t, int d,
+                           double phi) {
+  const auto n = static_cast<Eigen::Index>(realization.A.rows());
+  const lti::DiscreteStateSpace full = lti::c2d_zoh(realization, t);
+  Eigen::MatrixXd b_late = full.B;
+  Eigen::MatrixXd b_early = Eigen::MatrixXd::Zero(n, 1);
+  Eigen::MatrixXd a = full.A;
+  if (phi > 0.0) {
+    const lti::DiscreteStateSpace late = lti::c2d_zoh(realization, t * (1.0 - phi));
+    const lti::DiscreteStateSpace early = lti::c2d_zoh(realization, t * phi);
+    b_late = late.B;
+    b_early = late.A * early.B;
+  }
+  // z = [x; b_1 .. b_{D+1}], b_i = u_{k-i}.
+  const Eigen::Index m = n + d + 1;
+  Eigen::MatrixXd z = Eigen::MatrixXd::Zero(m, m);
+  z.topLeftCorner(n, n) = a;
+  if (d == 0) {
+    z.topLeftCorner(n, n) += b_late * k;
+  } else {
+    z.block(0, n + d - 1, n, 1) += b_late;
+  }
+  z.block(0, n + d, n, 1) += b_early;
+  z.block(n, 0, 1, n) = k;
+  for (Eigen::Index i = 1; i <= d; ++i) z(n + i, n + i - 1) = 1.0;
+  return z.eigenvalues().cwiseAbs().maxCoeff();
 }
 
 }  // namespace
@@ -93,6 +123,30 @@ Result<Design> design_controller(const lti::TransferFunction& g, const DesignOpt
                        d.discrete_loop_eigs(i).real(), d.discrete_loop_eigs(i).imag(), o.sample_rate_hz));
     }
   }
+  if (!std::isfinite(o.input_delay_s) || o.input_delay_s < 0.0) {
+    return fail(ErrorCode::kInvalidOption,
+                strf("model: input_delay_s: %g s must be a finite delay >= 0", o.input_delay_s));
+  }
+  if (o.input_delay_s > 0.0) {
+    const double max_s = std::min(kMaxDesignDelaySamples * t, plant::kMaxInputDelayS);
+    if (o.input_delay_s > max_s) {
+      return fail(ErrorCode::kDelayNotTolerated,
+                  strf("model: input_delay_s: %g s is beyond the %g s (%d samples at %g Hz) sea-design designs for",
+                       o.input_delay_s, max_s, static_cast<int>(std::lround(max_s / t)), o.sample_rate_hz));
+    }
+    // On the 1 ns grid the plant uses, so that a delay of whole samples is whole.
+    const double samples = std::round(o.input_delay_s / t * 1e6) / 1e6;
+    d.delay_samples = static_cast<int>(std::floor(samples));
+    d.delay_fraction = samples - d.delay_samples;
+    d.delayed_loop_radius =
+        delayed_loop_radius(d.nominal.realization, d.nominal.k, t, d.delay_samples, d.delay_fraction);
+    if (!(d.delayed_loop_radius < 1.0)) {
+      return fail(ErrorCode::kDelayNotTolerated,
+                  strf("model: input_delay_s: %g s is more than the loop tolerates: the state-feedback loop with "
+                       "the delay has a discrete eigenvalue of magnitude %.6g >= 1 (slower poles tolerate more)",
+                       o.input_delay_s, d.delayed_loop_radius));
+    }
+  }
   const Eigen::MatrixXd eye = Eigen::MatrixXd::Identity(n, n);
   const double dc = (d.plant_d.C * (eye - acl).fullPivLu().solve(d.plant_d.B))(0, 0);
   d.feedforward_d = 1.0 / dc;  // y_ss = C (I - Acl)^-1 B_d N r = r
@@ -168,7 +222,7 @@ Result<Design> design_controller(const lti::TransferFunction& g, const DesignOpt
         strf("dob: Q order %d is below the plant's relative degree %d (Q/Pn would be improper)", d.q_order, rel));
   }
   d.uncertainty.plants = perturbed_plants(d.nominal.plant, o.sigmas, o.k_sigma);
-  d.uncertainty.delay_s = 0.5 * t + o.computation_delay_s + o.extra_delay_s;
+  d.uncertainty.delay_s = 0.5 * t + o.computation_delay_s + o.extra_delay_s + o.input_delay_s;
   d.uncertainty.extra_dynamics = o.extra_dynamics;
   QRequirements req;
   req.required_margin = o.required_margin;

@@ -25,9 +25,20 @@
 
 namespace sea::design {
 
+// The longest input delay sea-design designs for, in samples of the device rate (250: 0.25 s at 1 kHz; the
+// paper's loop, poles -4/-5 with the state measured, stays stable to about 0.1 s, and ISMC's fast switching
+// tolerates much less). Also at most plant::kMaxInputDelayS, the simulated plant's bound.
+inline constexpr int kMaxDesignDelaySamples = 250;
+
 struct DesignOptions {
   std::vector<std::complex<double>> poles;  // rad/s; empty: default_poles(n) (the paper's -4, -5)
   double sample_rate_hz = 1000.0;
+  // The plant's input delay (model.json's input_delay_s): G(s) e^{-s tau}. The device does not compensate it (no
+  // predictor, no delay states: the blob is unchanged); the design takes it into account where it can: the
+  // discrete loop's check (delayed_loop_radius), the DOB's robust-stability term (Uncertainty::delay_s, so
+  // |Delta Q| carries e^{-s tau} - 1), and every prediction plant has it (prediction_plants), hence the ESO's
+  // robustness rule and the stored prediction.
+  double input_delay_s = 0.0;
   // State estimate on the device (the prediction can also measure the full state, see Scenario).
   device::Estimator estimator = device::Estimator::kObserver;
   std::vector<std::complex<double>> observer_poles;  // rad/s; empty: poles * observer_pole_factor
@@ -86,7 +97,13 @@ struct Design {
   NominalDesign nominal;
   lti::DiscreteStateSpace plant_d;      // ZOH of the realization
   Eigen::VectorXcd discrete_loop_eigs;  // eig(A_d + B_d K)
-  double feedforward_d = 0.0;           // discrete N (unit DC gain at the samples)
+  // With the input delay (options.input_delay_s > 0): the spectral radius of the state-feedback loop
+  // u_k = K x_k through the delayed ZOH plant, x+ = A_d x + B_late u_{k-D} + B_early u_{k-D-1} (tau = D T + phi,
+  // B_late the ZOH over T - phi, B_early the rest), in the state [x, u_{k-1} .. u_{k-D-1}]. 0 without a delay.
+  double delayed_loop_radius = 0.0;
+  int delay_samples = 0;        // D = floor(tau / T)
+  double delay_fraction = 0.0;  // phi / T
+  double feedforward_d = 0.0;   // discrete N (unit DC gain at the samples)
   std::vector<std::complex<double>> observer_poles;
   Eigen::VectorXd observer_l;
   double derivative_pole = 0.0;
@@ -107,11 +124,13 @@ struct Design {
   std::vector<std::string> warnings;
 };
 
-// Errors: those of design_nominal, observer_gain, discretize_dob, auto_q_cutoff, and kalman_eso's when the ESO is
-// the selected estimator (message "estimator.kind: kalman-eso does not design for this plant: ..."; when it is
-// not, its failure only leaves the ESO rows out, see Design::eso_designed); kInvalidOption (rate,
-// negative D_max / ratio / floor / boundary layer, cutoff >= rate / 10 without force); kUnstableDesign (discrete
-// loop not stable, device::validate refuses the parameters: message names the ParamError).
+// Errors: kInvalidOption for an input delay that is not finite or negative ("model: input_delay_s: ..."),
+// kDelayNotTolerated for one above kMaxDesignDelaySamples (or plant::kMaxInputDelayS) or whose delayed
+// state-feedback loop is not stable (delayed_loop_radius >= 1); those of design_nominal, observer_gain, discretize_dob,
+// auto_q_cutoff, and kalman_eso's when the ESO is the selected estimator (message "estimator.kind: kalman-eso does not
+// design for this plant: ..."; when it is not, its failure only leaves the ESO rows out, see Design::eso_designed);
+// kInvalidOption (rate, negative D_max / ratio / floor / boundary layer, cutoff >= rate / 10 without force);
+// kUnstableDesign (discrete loop not stable, device::validate refuses the parameters: message names the ParamError).
 Result<Design> design_controller(const lti::TransferFunction& g, const DesignOptions& options);
 
 // One controller of the comparison table.

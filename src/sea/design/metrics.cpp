@@ -89,4 +89,18 @@ std::vector<double> metric_values(const Metrics& m) {
   return {m.max_abs_e, m.rms_e, m.steady_state_e, m.tv_u_per_s, m.hf_rms_u, m.p2p_u, m.s2_band, m.saturation_time_s};
 }
 
+Metrics metrics_from_values(std::span<const double> v) {
+  Metrics m;
+  const auto at = [&](size_t i) { return i < v.size() ? v[i] : 0.0; };
+  m.max_abs_e = at(0);
+  m.rms_e = at(1);
+  m.steady_state_e = at(2);
+  m.tv_u_per_s = at(3);
+  m.hf_rms_u = at(4);
+  m.p2p_u = at(5);
+  m.s2_band = at(6);
+  m.saturation_time_s = at(7);
+  return m;
+}
+
 }  // namespace sea::design

@@ -48,5 +48,7 @@ std::vector<double> zero_phase_highpass(std::span<const double> x, double cutoff
 // Names of the fields in table order, and their values in the same order (for reports and JSON).
 std::vector<std::string> metric_names();
 std::vector<double> metric_values(const Metrics& m);
+// The inverse of metric_values (v in the same order; missing values are 0).
+Metrics metrics_from_values(std::span<const double> v);
 
 }  // namespace sea::design

@@ -1,6 +1,7 @@
 #include "sea/design/prediction.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -135,12 +136,16 @@ bool trace_bounded(const Trace& tr, double y_max) {
 
 std::vector<PlantCase> prediction_plants(const Design& d) {
   std::vector<PlantCase> out;
-  const auto nominal = plant_from_model(d.nominal.plant);
+  auto nominal = plant_from_model(d.nominal.plant);
   if (!nominal) return out;
+  // Every plant has the model's input delay: the device does not compensate it.
+  nominal->input_delay_s = d.options.input_delay_s;
   out.push_back({"nominal", *nominal});
   for (const auto& [name, g] : corner_plants(d.nominal.plant, d.options.sigmas, d.options.k_sigma)) {
-    const auto cfg = plant_from_model(g);
-    if (cfg) out.push_back({name, *cfg});
+    auto cfg = plant_from_model(g);
+    if (!cfg) continue;
+    cfg->input_delay_s = d.options.input_delay_s;
+    out.push_back({name, *cfg});
   }
   for (double sign : {1.0, -1.0}) {
     plant::PlantConfig p = *nominal;
@@ -165,7 +170,8 @@ double plant_peak_delta_q(const Design& d, const plant::PlantConfig& p) {
   const lti::TransferFunction g_true = plant::Plant(p).ideal_transfer_function();
   const lti::TransferFunction pn = d.nominal.plant.normalized();
   const lti::TransferFunction q = butterworth_q(d.q_order, d.q_margins.cutoff_hz);
-  const double tau = d.uncertainty.delay_s + (p.one_sample_delay ? t : 0.0);
+  // The design's delay holds the model's input delay; this plant's own replaces it.
+  const double tau = d.uncertainty.delay_s - d.options.input_delay_s + p.input_delay_s + (p.one_sample_delay ? t : 0.0);
   // The frequencies evaluate_q judges the design on: 0.01 Hz to Nyquist, log-spaced.
   const auto f_hz = log_spaced(0.01, 0.5 / t, kMarginGridPoints);
   double peak = 0.0;
@@ -220,6 +226,112 @@ RobustnessCheck robustness_on_plants(const Design& d, const std::vector<PlantCas
     }
     out.plants.push_back(std::move(c));
   }
+  return out;
+}
+
+Result<void> check_delay_tolerated(const Design& d, const PlantCase& nominal, const Scenario& scenario) {
+  if (!(d.options.input_delay_s > 0.0)) return {};
+  const Trace tr = simulate_loop(d.params, nominal.config, scenario);
+  if (!trace_bounded(tr, d.options.y_max)) {
+    return fail(ErrorCode::kDelayNotTolerated,
+                strf("model: input_delay_s: %g s is more than the loop tolerates: the selected controller's "
+                     "prediction with the delay is unbounded (%s, y measured)",
+                     d.options.input_delay_s, scenario.name.c_str()));
+  }
+  return {};
+}
+
+std::vector<double> nominal_response(const device::ControllerParams& p, std::span<const double> r, double y0,
+                                     bool* e_in_x1_units) {
+  const auto n = static_cast<size_t>(std::clamp<int>(p.order, 1, device::kMaxOrder));
+  bool x1_units = p.c[0] != 0.0f;
+  for (size_t j = 1; j < n; ++j) x1_units = x1_units && p.c[j] == 0.0f;
+  if (e_in_x1_units != nullptr) *e_in_x1_units = x1_units;
+  std::vector<double> out;
+  out.reserve(r.size());
+  // The device starts at rest at its first y: x = [y0 / c0, 0, ...] (the controller's reset assumes the same).
+  std::array<double, device::kMaxOrder> x{};
+  if (p.c[0] != 0.0f) x[0] = y0 / static_cast<double>(p.c[0]);
+  for (const double rk : r) {
+    double y_n = 0.0;
+    for (size_t j = 0; j < n; ++j) y_n += static_cast<double>(p.c[j]) * x[j];
+    out.push_back(x1_units ? x[0] : y_n);
+    double u0 = static_cast<double>(p.feedforward) * rk;
+    for (size_t j = 0; j < n; ++j) u0 += static_cast<double>(p.k[j]) * x[j];
+    std::array<double, device::kMaxOrder> next{};
+    for (size_t i = 0; i < n; ++i) {
+      double acc = static_cast<double>(p.b_d[i]) * u0;
+      for (size_t j = 0; j < n; ++j) acc += static_cast<double>(p.a_d[i][j]) * x[j];
+      next[i] = acc;
+    }
+    x = next;
+  }
+  return out;
+}
+
+std::vector<double> measured_error(const device::ControllerParams& p, std::span<const double> r,
+                                   std::span<const double> y, bool* e_in_x1_units) {
+  bool x1_units = true;
+  const std::vector<double> nominal = nominal_response(p, r, y.empty() ? 0.0 : y.front(), &x1_units);
+  if (e_in_x1_units != nullptr) *e_in_x1_units = x1_units;
+  std::vector<double> e;
+  e.reserve(y.size());
+  for (size_t k = 0; k < y.size() && k < nominal.size(); ++k) {
+    const double measured = x1_units ? y[k] / static_cast<double>(p.c[0]) : y[k];
+    e.push_back(measured - nominal[k]);
+  }
+  return e;
+}
+
+Metrics measured_metrics(const device::ControllerParams& p, const Trace& tr) {
+  const std::vector<double> e = measured_error(p, tr.r, tr.y);
+  return compute_metrics(e, tr.u, tr.s2, tr.saturated, tr.sample_time_s);
+}
+
+PredictionSpread predict_spread(const device::ControllerParams& params, const plant::PlantConfig& plant,
+                                const Scenario& scenario, int seeds) {
+  PredictionSpread out;
+  out.seeds = std::max(1, seeds);
+  out.first_seed = scenario.seed;
+  const size_t n_metrics = metric_names().size();
+  std::vector<std::vector<double>> per_metric(n_metrics);
+  std::vector<double> mean_d_e;
+  std::vector<double> mean_d_e_steady;
+  for (int i = 0; i < out.seeds; ++i) {
+    Scenario sc = scenario;
+    sc.seed = scenario.seed + static_cast<uint64_t>(i);
+    const Trace tr = simulate_loop(params, plant, sc);
+    const std::vector<double> v = metric_values(measured_metrics(params, tr));
+    for (size_t m = 0; m < n_metrics; ++m) per_metric[m].push_back(v[m]);
+    const size_t n = tr.d_e.size();
+    const size_t tail_n = std::max<size_t>(1, n / 10);
+    double sum = 0.0;
+    double tail = 0.0;
+    for (size_t k = 0; k < n; ++k) {
+      sum += tr.d_e[k];
+      if (k + tail_n >= n) tail += tr.d_e[k];
+    }
+    mean_d_e.push_back(n ? sum / static_cast<double>(n) : 0.0);
+    mean_d_e_steady.push_back(n ? tail / static_cast<double>(tail_n) : 0.0);
+  }
+  const auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const size_t h = v.size() / 2;
+    return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
+  };
+  std::vector<double> med, lo, hi;
+  for (const auto& v : per_metric) {
+    med.push_back(median(v));
+    lo.push_back(*std::min_element(v.begin(), v.end()));
+    hi.push_back(*std::max_element(v.begin(), v.end()));
+  }
+  out.median = metrics_from_values(med);
+  out.low = metrics_from_values(lo);
+  out.high = metrics_from_values(hi);
+  out.mean_d_e_median = median(mean_d_e);
+  out.mean_d_e_low = *std::min_element(mean_d_e.begin(), mean_d_e.end());
+  out.mean_d_e_high = *std::max_element(mean_d_e.begin(), mean_d_e.end());
+  out.mean_d_e_steady_median = median(mean_d_e_steady);
   return out;
 }
 

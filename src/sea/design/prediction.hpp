@@ -10,6 +10,7 @@
 #pragma once
 
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -75,6 +76,7 @@ inline constexpr double kCoulombFriction = 10.0;
 inline constexpr double kFastModeHz = 35.0;
 inline constexpr double kFastModeDamping = 0.2;
 
+// Every one has the model's input delay (DesignOptions::input_delay_s: the device does not compensate it).
 // Nominal plant, the +-k sigma corners of the design's uncertainty, then the plants that are not the model
 // above: stiffness +30 % and -30 %, Coulomb friction, the fast mode, one extra sample of delay; empty for a model
 // the Plant cannot represent.
@@ -85,10 +87,10 @@ std::vector<double> log_spaced(double lo, double hi, int n);
 
 // Peak |Delta Q| of the design's Q(s) against the linear part of one plant: that plant's own Delta alone,
 // Delta = G_true e^{-s tau} / Pn - 1 with G_true = plant::Plant::ideal_transfer_function() (its b0 / (s^2 + a1 s
-// + a0) times its fast mode, if it has one), tau the design's T/2 plus computation and extra delay plus T for a
-// one-sample sensor delay, over 0.01 Hz to Nyquist. Not the design's Delta: the config's covering extra dynamics
-// and the +-k sigma plants are not this plant's, and it is not maxed with the nominal's delay term. Friction is not
-// linear: not counted (the caller says so).
+// + a0) times its fast mode, if it has one), tau the design's T/2 plus computation and extra delay plus the
+// plant's input delay plus T for a one-sample sensor delay, over 0.01 Hz to Nyquist. Not the design's Delta: the
+// config's covering extra dynamics and the +-k sigma plants are not this plant's, and it is not maxed with the
+// nominal's delay term. Friction is not linear: not counted (the caller says so).
 double plant_peak_delta_q(const Design& d, const plant::PlantConfig& plant);
 
 // The selected design on each plant: stable and bounded, max |e1| and its ratio to the first (nominal) plant's,
@@ -122,6 +124,45 @@ struct RobustnessCheck {
 };
 RobustnessCheck robustness_on_plants(const Design& d, const std::vector<PlantCase>& plants, const Scenario& scenario,
                                      double spread = kEsoSpread);
+
+// A design for a plant with an input delay (DesignOptions::input_delay_s > 0) must also stay bounded in its
+// prediction with that delay: the selected controller on `nominal` (which has the delay, prediction_plants)
+// through `scenario`, trace_bounded. Ok without a delay. Errors: kDelayNotTolerated naming the delay.
+Result<void> check_delay_tolerated(const Design& d, const PlantCase& nominal, const Scenario& scenario);
+
+// ---- The stored prediction: what sea-run measures, over several noise realizations ----------------------
+// sea-run sees y only, so its error is e = x1_measured - x1_nominal with x1_measured = y / c0 (the paper's
+// states; y itself when C is not [c0 0 ...], a plant with zeros), the nominal discrete loop
+// x+ = (A_d + B_d K) x + B_d N r started at rest at the first y: the measured y carries the sensor noise
+// (about 0.007 on max|e1| at the virtual SEA's noise), which the prediction table's true-state e1 does not.
+// nominal_response() is that nominal loop (x1, or y when !*e_in_x1_units), for r sample by sample from y0;
+// measured_error() the e sea-run computes, and measured_metrics() its metrics for a predicted trace.
+std::vector<double> nominal_response(const device::ControllerParams& p, std::span<const double> r, double y0,
+                                     bool* e_in_x1_units);
+std::vector<double> measured_error(const device::ControllerParams& p, std::span<const double> r,
+                                   std::span<const double> y, bool* e_in_x1_units = nullptr);
+Metrics measured_metrics(const device::ControllerParams& p, const Trace& trace);
+
+// The prediction over kPredictionSeeds noise realizations (seeds scenario.seed, scenario.seed + 1, ...):
+// per metric the median and the band min..max, e from the measured y (measured_metrics). Ten seeds: the
+// jump detector makes the figures noisy from one realization to the next (max|e1| 0.056..0.084 over 10 seeds
+// of `sea-run --port sim` with the recommended design), and ten 6 s loops cost about 0.1 s. A fresh
+// realization falls outside min..max of 10 with probability 2/11, so a judge widens the band (sea-run: by half
+// its width plus a per-metric floor, run_summary.hpp). Deterministic: the seeds are fixed.
+inline constexpr int kPredictionSeeds = 10;
+struct PredictionSpread {
+  int seeds = 0;
+  uint64_t first_seed = 1;
+  Metrics median;
+  Metrics low;                   // min over the seeds, per metric
+  Metrics high;                  // max over the seeds, per metric
+  double mean_d_e_median = 0.0;  // the disturbance estimate's mean over the run
+  double mean_d_e_low = 0.0;
+  double mean_d_e_high = 0.0;
+  double mean_d_e_steady_median = 0.0;  // over the last 10 %
+};
+PredictionSpread predict_spread(const device::ControllerParams& params, const plant::PlantConfig& plant,
+                                const Scenario& scenario, int seeds = kPredictionSeeds);
 
 // Every variant of comparison_variants(d) (no ESO rows when the ESO does not design) plus the selected design, on
 // every plant.

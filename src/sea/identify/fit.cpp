@@ -86,6 +86,36 @@ Dataset coarse_copy(const Dataset& data, int r) {
   return c;
 }
 
+// `low` embedded in a structure of n poles and m zeros (FitOptions::nested_start): a cancelling pair (s + c) / (s + c)
+// per extra zero (exact: the same model), a unit-DC-gain c / (s + c) per other extra pole (close: c at 0.8 of the
+// Nyquist frequency and below), each c distinct (repeated poles make the section parametrization singular).
+// nullopt when it does not nest.
+std::optional<lti::TransferFunction> embed_nested(const lti::TransferFunction& low_in, int n, int m, double nyquist) {
+  const lti::TransferFunction low = low_in.normalized();
+  const int extra_poles = n - low.order();
+  const int extra_zeros = m - (static_cast<int>(low.num.size()) - 1);
+  if (extra_poles < 0 || extra_zeros < 0 || extra_zeros > extra_poles) return std::nullopt;
+  if (extra_poles == 0) return std::nullopt;  // the same structure
+  Eigen::VectorXd num = low.num;
+  Eigen::VectorXd den = low.den;
+  const Eigen::VectorXcd p = lti::poly_roots(den);
+  const double w_top = p.size() > 0 ? p.cwiseAbs().maxCoeff() : 1.0;
+  // A fast pole as close to "no pole" as the simulator's bound (the Nyquist frequency) leaves room for.
+  const double c_max = 0.8 * nyquist;
+  for (int i = 0; i < extra_poles; ++i) {
+    Eigen::VectorXd sec(2);
+    if (i < extra_zeros) {
+      sec << 1.0, std::min(w_top * std::pow(2.0, i + 1), 0.25 * nyquist * std::pow(0.9, i));
+      num = lti::poly_mul(num, sec);
+    } else {
+      sec << 1.0, c_max * std::pow(0.9, i - extra_zeros);
+      num *= sec(1);
+    }
+    den = lti::poly_mul(den, sec);
+  }
+  return lti::TransferFunction{num, den};
+}
+
 // The message of full()'s failure without the global stage, before the local path's own error.
 constexpr std::string_view kNoLocalModel = "no stable model found: ";
 
@@ -719,6 +749,27 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
     }
   }
 
+  // A nested structure's model embedded here, when it fits better than this structure's own path did (see
+  // FitOptions::nested_start): one pass over the data, and one refinement when it does.
+  std::optional<double> nested_start_cost;
+  if (options.nested_start) {
+    const OeStructure st = best->structure;
+    if (auto g = embed_nested(*options.nested_start, st.poles, st.zeros, std::numbers::pi / data.sample_time_s)) {
+      Eigen::VectorXd th = tf_to_theta(st, *g);
+      if (st.estimate_output_level) th(st.output_level_index()) = best->fit.theta(st.output_level_index());
+      const OeSimulator sim(st, data.u, data.sample_time_s);
+      const Eigen::VectorXd ys = sim.simulate(th);
+      if (ys.size() == data.size()) nested_start_cost = 0.5 * (data.y - ys).squaredNorm();
+      if (nested_start_cost && *nested_start_cost < best->fit.cost) {
+        if (auto c = fitter.refit(st, th); c && c->fit.cost < best->fit.cost) {
+          c->method = "nested start+oe(ceres)";
+          c->warnings = best->warnings;
+          best = std::move(*c);
+        }
+      }
+    }
+  }
+
   if (!options.delay_samples) {
     best = search_delay(fitter, data, options.max_delay_samples, options.cost_to_beat, std::move(*best), &table);
     if (!best) return std::unexpected(best.error());
@@ -788,6 +839,7 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
   r.fit_percent = fit_percent(data.y, c.fit.y_sim);
   r.structure = c.structure;
   r.delay_costs = std::move(table);
+  r.nested_start_cost = nested_start_cost;
   r.delay_note = std::move(delay_note);
   r.initial_state_estimated = c.structure.estimate_initial_state;
   r.initial_state_note = x0_note;

@@ -62,6 +62,13 @@ struct FitOptions {
   // below the bar, and a good fit with its extra pole pinned at the Nyquist bound gets no global
   // stage (an over-parametrized structure). nullopt: no bar, the full search.
   std::optional<double> cost_to_beat;
+  // A model of a structure nested in this one (no more poles or zeros, a relative degree no larger: select_order
+  // passes the best such fit so far). A higher structure can do whatever a nested one does, so when this
+  // structure's fit at its start delay costs more than that model embedded here (its poles and zeros, times one
+  // cancelling pole-zero pair per extra zero and a fast real pole, at most a third of the Nyquist frequency, per
+  // other extra pole), the fit is a poor basin and is refined from the embedded model instead (issue 25: with the
+  // bar above, --orders 1:8 left 3 poles at -4853 % where 2 poles fit 98.86 %). nullopt or not nested: unused.
+  std::optional<lti::TransferFunction> nested_start;
   bool estimate_initial_state = false;
   // When estimate_initial_state is false: estimate it anyway when BIC says the log does not start at
   // rest (initial_state_note in the result says what was decided and why).
@@ -100,7 +107,10 @@ struct FitResult {
   std::string global_reason;           // why it ran ("lightly damped poles (zeta 0.12)", ...), else empty
   double fit_percent = 0.0;            // 100 (1 - |y - y_sim| / |y - mean(y)|), as MATLAB's compare
   std::vector<DelayCost> delay_costs;  // delay searched: one row per delay, ascending; else empty
-  std::string delay_note;              // the search found a delay > 0: whether the data show it (else empty)
+  // The cost of FitOptions::nested_start embedded in this structure, at the start delay (when given and nested):
+  // a model this structure holds, so a converged fit costs no more (unless the delay search moved it).
+  std::optional<double> nested_start_cost;
+  std::string delay_note;  // the search found a delay > 0: whether the data show it (else empty)
   bool initial_state_estimated = false;
   std::string initial_state_note;     // the automatic decision and its reason (empty when forced)
   OeStructure structure;              // what theta holds: poles, zeros, delay, x0 and levels

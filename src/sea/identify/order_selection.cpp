@@ -156,6 +156,20 @@ Result<OrderSelectionResult> select_order(const Dataset& estimation, const Datas
         o.cost_to_beat =
             0.5 * n_samples * std::exp((best_criterion - s.num_parameters() * std::log(n_samples) - gauss) / n_samples);
       }
+      // The best fit so far of a structure nested in this one (fewer or as many poles and zeros, a relative degree
+      // no larger): its start, and the bar this fit must not be worse than.
+      // Exactly nested: the same relative degree (a cancelling pole-zero pair per extra pole); else nested through
+      // fast poles, which only approach "no pole" below the Nyquist bound. The start is the best exactly nested
+      // fit, else the best other.
+      const OrderCandidate* exact = nullptr;
+      const OrderCandidate* close = nullptr;
+      for (const auto& prev : out.candidates) {
+        if (!prev.ok || prev.poles > n || prev.zeros > m || prev.poles - prev.zeros > n - m) continue;
+        const OrderCandidate*& slot = prev.poles - prev.zeros == n - m ? exact : close;
+        if (!slot || prev.fit.cost < slot->fit.cost) slot = &prev;
+      }
+      const OrderCandidate* start = exact ? exact : close;
+      if (start) o.nested_start = start->fit.tf;
       if (auto bad = o.validate()) return fail(ErrorCode::kInvalidOptions, *bad);
       auto fit = fit_transfer_function(estimation, o);
       if (!fit) {
@@ -177,7 +191,21 @@ Result<OrderSelectionResult> select_order(const Dataset& estimation, const Datas
         // validation fit (N ln MSE) with the p ln N price of each parameter.
         c.criterion = c.validation->bic;
       }
-      const std::string why = unacceptable(c.fit, estimation.sample_time_s);
+      std::string why = unacceptable(c.fit, estimation.sample_time_s);
+      char text[160];
+      if (why.empty() && exact && c.fit.cost > exact->fit.cost * (1.0 + kNestedCostSlack)) {
+        std::snprintf(text, sizeof text, "worse than the nested %d/%d fit (%.2f %% against %.2f %%)", exact->poles,
+                      exact->zeros, c.estimation.fit_percent, exact->estimation.fit_percent);
+        why = text;
+      } else if (why.empty() && start && c.fit.nested_start_cost &&
+                 c.fit.cost > *c.fit.nested_start_cost * (1.0 + kNestedCostSlack)) {
+        const double start_fit = 100.0 * (1.0 - std::sqrt(*c.fit.nested_start_cost / std::max(c.fit.cost, 1e-300)) *
+                                                    (1.0 - c.estimation.fit_percent / 100.0));
+        std::snprintf(text, sizeof text, "worse than its start from the %d/%d fit (%.2f %% against %.2f %%)",
+                      start->poles, start->zeros, c.estimation.fit_percent, start_fit);
+        why = text;
+      }
+      c.converged = why.empty() || why == "an unstable pole" || why == "a pole beyond the Nyquist frequency";
       c.ranked = why.empty();
       if (!c.ranked) {
         c.error = why;
@@ -222,7 +250,7 @@ std::string OrderSelectionResult::table() const {
     char val[16] = "";
     if (c.validation) std::snprintf(val, sizeof val, "%.2f", c.validation->fit_percent);
     std::snprintf(line, sizeof line, "  %-5d %-5d %-5d %-9s %10.2f %10s %14.1f %14.1f", c.poles, c.zeros,
-                  c.fit.delay_samples, c.fit.converged ? "yes" : "no", c.estimation.fit_percent, val, c.estimation.aic,
+                  c.fit.delay_samples, c.converged ? "yes" : "no", c.estimation.fit_percent, val, c.estimation.aic,
                   c.estimation.bic);
     s += line;
     if (i == 0) s += "  <- best (BIC)";

@@ -6,7 +6,9 @@
 // The criterion is BIC = N ln(MSE) + p ln(N) + const (metrics.hpp). BIC rather than AIC: at the record
 // lengths of a chirp log (10^4 - 10^5 samples) AIC's 2 p penalty is small against N ln(MSE) and keeps
 // adding zeros that only fit noise; BIC's p ln(N) is consistent (picks the true order as N grows). AIC is
-// reported beside it. A structure whose fit fails is listed with its error and ranked last.
+// reported beside it. A structure whose fit fails is listed with its error and ranked last. Each structure
+// starts, besides its own starts, from the best fit nested in it (FitOptions::nested_start), and one that still
+// fits worse than a nested structure is listed as not converged and not ranked.
 // What it does not do: search delays per structure beyond what FitOptions says, or mix in noise models.
 #pragma once
 
@@ -30,6 +32,11 @@ struct OrderCandidate {
   int poles = 0;
   int zeros = 0;
   bool ok = false;
+  // The optimizer converged (Ceres' summary) and the fit is no worse, by more than kNestedCostSlack of its cost,
+  // than that of a structure exactly nested in this one (fewer poles and as many fewer zeros: a cancelling pair
+  // per extra pole gives the same model) nor than its start from a nested fit (FitResult::nested_start_cost): a
+  // higher structure holds those models, so a worse fit stopped in a poor basin.
+  bool converged = false;
   bool ranked = false;                   // converged and stable: eligible to be chosen
   std::string error;                     // when !ok, or why it was not ranked
   FitResult fit;                         // when ok
@@ -37,6 +44,11 @@ struct OrderCandidate {
   std::optional<FitMetrics> validation;  // on the validation data, when given
   double criterion = 0.0;                // BIC on validation data if given, else on estimation data
 };
+
+// The slack of that comparison: a fast pole stands in for "no pole" only up to the Nyquist bound, so a higher
+// structure's best may cost marginally more than a nested one's (0.1 % of the cost is 0.0006 points of fit at
+// 99 %).
+inline constexpr double kNestedCostSlack = 1e-3;
 
 struct OrderSelectionResult {
   std::vector<OrderCandidate> candidates;  // best first

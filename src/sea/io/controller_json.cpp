@@ -225,6 +225,8 @@ ControllerDocument make_controller_document(const design::Design& d, int watchdo
   doc.model_den = to_vec(n.plant.den);
   ControllerDesignSummary& s = doc.design;
   s.sample_rate_hz = d.options.sample_rate_hz;
+  s.input_delay_s = d.options.input_delay_s;
+  s.delayed_loop_radius = d.delayed_loop_radius;
   s.poles_rad_s = to_pairs(std::vector<std::complex<double>>(n.poles.data(), n.poles.data() + n.poles.size()));
   s.k = std::vector<double>(n.k.data(), n.k.data() + n.k.size());
   s.feedforward = d.feedforward_d;
@@ -276,6 +278,8 @@ std::string to_json_text(const ControllerDocument& doc) {
   j["model"] = {
       {"file", doc.model_file}, {"fnv1a64", doc.model_fnv1a64}, {"num", doc.model_num}, {"den", doc.model_den}};
   j["design"] = {{"sample_rate_hz", d.sample_rate_hz},
+                 {"input_delay_s", d.input_delay_s},
+                 {"delayed_loop_radius", d.delayed_loop_radius},
                  {"poles_rad_s", pairs(d.poles_rad_s)},
                  {"k", d.k},
                  {"feedforward", d.feedforward},
@@ -315,10 +319,20 @@ std::string to_json_text(const ControllerDocument& doc) {
                         {"reference_start_s", p.reference_start_s}}},
                       {"plant", p.plant},
                       {"measurement", p.measurement},
+                      {"input_delay_s", p.input_delay_s},
+                      {"e_from", p.e_from},
                       {"metrics", metrics_json(p.metrics)},
                       {"full_state_metrics", metrics_json(p.full_state_metrics)},
                       {"mean_d_e", p.mean_d_e},
                       {"mean_d_e_steady", p.mean_d_e_steady}};
+    if (p.seeds > 0) {
+      j["predicted"]["band"] = {{"seeds", p.seeds},
+                                {"first_seed", p.first_seed},
+                                {"statistic", "min..max"},
+                                {"low", metrics_json(p.low)},
+                                {"high", metrics_json(p.high)},
+                                {"mean_d_e", {p.mean_d_e_low, p.mean_d_e_high}}};
+    }
   }
   return j.dump(2) + "\n";
 }
@@ -328,7 +342,7 @@ Result<ControllerDocument> parse_controller(const std::string& text, const std::
   JsonNode root = r.root();
   ControllerDocument doc;
   root["format"].required().expect(kControllerFormat);
-  root["version"].required().expect_version(kControllerVersion);
+  root["version"].required().expect_version(kControllerOldestVersion, kControllerVersion, &doc.version);
   root["tool_version"].read(&doc.tool_version);
   JsonNode m = root["model"];
   m["file"].read(&doc.model_file);
@@ -339,6 +353,8 @@ Result<ControllerDocument> parse_controller(const std::string& text, const std::
   JsonNode d = root["design"];
   ControllerDesignSummary& s = doc.design;
   d["sample_rate_hz"].read(&s.sample_rate_hz);
+  d["input_delay_s"].read(&s.input_delay_s, Range::at_least(0.0));
+  d["delayed_loop_radius"].read(&s.delayed_loop_radius, Range::at_least(0.0));
   d["poles_rad_s"].read(&s.poles_rad_s);
   d["k"].read(&s.k);
   d["feedforward"].read(&s.feedforward);
@@ -387,7 +403,21 @@ Result<ControllerDocument> parse_controller(const std::string& text, const std::
   sc["reference_start_s"].read(&pr.reference_start_s);
   p["plant"].read(&pr.plant);
   p["measurement"].read(&pr.measurement);
+  p["input_delay_s"].read(&pr.input_delay_s, Range::at_least(0.0));
+  pr.e_from = doc.version >= 2 ? "measured y" : "true state";
+  p["e_from"].read(&pr.e_from);  // informational: what the band's e is computed from
   read_metrics(p["metrics"], &pr.metrics);
+  if (JsonNode band = p["band"]; band.present()) {
+    band["seeds"].required().read(&pr.seeds, IntRange{1, 1000});
+    band["first_seed"].read(&pr.first_seed, IntRange{0, std::numeric_limits<int>::max()});
+    band["statistic"].expect("min..max");
+    read_metrics(band["low"].required(), &pr.low);
+    read_metrics(band["high"].required(), &pr.high);
+    std::array<double, 2> de{pr.mean_d_e, pr.mean_d_e};
+    band["mean_d_e"].read(&de);
+    pr.mean_d_e_low = de[0];
+    pr.mean_d_e_high = de[1];
+  }
   read_metrics(p["full_state_metrics"], &pr.full_state_metrics);
   p["mean_d_e"].read(&pr.mean_d_e);
   p["mean_d_e_steady"].read(&pr.mean_d_e_steady);

@@ -5,7 +5,8 @@
 //
 //   {"format": "sea-controller", "version": 1, "tool_version": "0.1.0",
 //    "model": {"file": "model.json", "fnv1a64": "9c1e...", "num": [0.6945], "den": [1, 21.57, 49.95]},
-//    "design": {"sample_rate_hz": 1000, "poles_rad_s": [[-4, 0], [-5, 0]], "k": [29.95, 12.57],
+//    "design": {"sample_rate_hz": 1000, "input_delay_s": 0, "delayed_loop_radius": 0, "poles_rad_s": [[-4, 0], [-5,
+//    0]], "k": [29.95, 12.57],
 //               "feedforward": 28.80, "discrete_loop_eigenvalues": [[0.996, 0], ...], "estimator": "observer",
 //               "observer_poles_rad_s": [...], "ismc": true, "switching": "sign", "dmax_policy": "dob-ratio",
 //               "d_max": 250, "dob_ratio": 0.15, "d_floor": 0, "boundary_layer": 0.06, "dob": true,
@@ -13,8 +14,11 @@
 //                     "peak_frequency_hz": 9.8, "robust_margin": 0.99, "noise_gain": 1444, "noise_d_e": 0.6}},
 //    "limits": {"u_max": 1000, "y_max": 10, "watchdog_ms": 100},
 //    "device_params": {"schema_version": 1, "order": 2, ... every ControllerParams field ...},
-//    "predicted": {"scenario": {...}, "plant": "nominal", "measurement": "observer",
-//                  "metrics": {"max_abs_e": ..., ...}, "full_state_metrics": {...}}}
+//    "predicted": {"scenario": {...}, "plant": "nominal", "measurement": "y", "input_delay_s": 0,
+//                  "e_from": "measured y", "metrics": {"max_abs_e": ..., ...} (the median over the seeds),
+//                  "band": {"seeds": 10, "first_seed": 1, "statistic": "min..max",
+//                           "low": {"max_abs_e": ..., ...}, "high": {...}, "mean_d_e": [lo, hi]},
+//                  "full_state_metrics": {...}, "mean_d_e": ..., "mean_d_e_steady": ...}}
 //
 // read_controller() checks the format and version, every device parameter (presence, type, range of enums) and
 // then device::validate(): a file it accepts is a set the device accepts. The design summary and predictions are
@@ -35,12 +39,18 @@
 namespace sea::io {
 
 inline constexpr const char* kControllerFormat = "sea-controller";
-inline constexpr int kControllerVersion = 1;
+// Version 2 (sea-design 0.1.0 after issue 25): the prediction is the median and band over several noise seeds, its
+// e from the measured y, and it names the input delay its plant has. Version 1 files are still read (one
+// realization, no band: seeds == 0).
+inline constexpr int kControllerVersion = 2;
+inline constexpr int kControllerOldestVersion = 1;
 
 using ComplexPair = std::array<double, 2>;  // [re, im]
 
 struct ControllerDesignSummary {
   double sample_rate_hz = 0.0;
+  double input_delay_s = 0.0;        // the model's input delay designed for (v2; 0 in a v1 file)
+  double delayed_loop_radius = 0.0;  // Design::delayed_loop_radius (0 without a delay)
   std::vector<ComplexPair> poles_rad_s;
   std::vector<double> k;
   double feedforward = 0.0;
@@ -83,13 +93,25 @@ struct PredictedRun {
   double reference_start_s = 0.0;
   std::string plant = "nominal";
   std::string measurement = "observer";  // what the device measures: y only, through its estimator
-  design::Metrics metrics;               // the selected controller, y measured
-  design::Metrics full_state_metrics;    // the same with the whole state measured (the paper's simulation)
-  double mean_d_e = 0.0;                 // mean DOB estimate over the whole run (y measured)
-  double mean_d_e_steady = 0.0;          // over the last 10 % (what the DOB settled on)
+  double input_delay_s = 0.0;            // the model's input delay, which the predicted plant has
+  // Version 2: "measured y" (x1 = y / c0, as sea-run computes e); version 1: "true state" (the plant's x1).
+  std::string e_from = "measured y";
+  design::Metrics metrics;  // the selected controller, y measured: the median over the seeds (v1: one seed)
+  // The band over `seeds` noise realizations (seeds first_seed, first_seed + 1, ...): per metric min..max.
+  // seeds == 0: no band (a version 1 file, or a hand-written one).
+  int seeds = 0;
+  int first_seed = 1;
+  design::Metrics low;
+  design::Metrics high;
+  double mean_d_e_low = 0.0;
+  double mean_d_e_high = 0.0;
+  design::Metrics full_state_metrics;  // the same with the whole state measured (the paper's simulation)
+  double mean_d_e = 0.0;               // mean DOB estimate over the whole run (y measured; v2: the median)
+  double mean_d_e_steady = 0.0;        // over the last 10 % (what the DOB settled on)
 };
 
 struct ControllerDocument {
+  int version = kControllerVersion;  // as read (to_json_text always writes kControllerVersion)
   std::string tool_version;
   std::string model_file;
   std::string model_fnv1a64;  // hex of the FNV-1a 64 hash of the model file's bytes ("" if none)

@@ -376,4 +376,17 @@ bool JsonNode::expect_version(int version) {
   return true;
 }
 
+bool JsonNode::expect_version(int oldest, int newest, int* out) {
+  std::int64_t v = 0;
+  if (!read_integer(&v, {std::numeric_limits<std::int64_t>::lowest(), std::numeric_limits<std::int64_t>::max()})) {
+    return false;
+  }
+  if (v < oldest || v > newest) {
+    fail("this tool reads versions " + std::to_string(oldest) + " to " + std::to_string(newest) + ", got " + shown());
+    return false;
+  }
+  *out = static_cast<int>(v);
+  return true;
+}
+
 }  // namespace sea::io

@@ -156,6 +156,8 @@ class JsonNode {
 
   bool expect(std::string_view text);  // a string equal to `text` (e.g. "format": "sea-model")
   bool expect_version(int version);    // an integer equal to `version`
+  // An integer in oldest..newest (a reader that still reads older versions of its document).
+  bool expect_version(int oldest, int newest, int* out);
 
   void done();                               // every key of this object not starting with '_' was asked for
   void fail(const std::string& what) const;  // "origin: key 'path': what"

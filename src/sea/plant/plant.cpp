@@ -61,6 +61,7 @@ void Plant::reset() {
   applied_u_ = 0.0;
   saturated_ = false;
   delayed_reading_ = 0.0;
+  pending_.clear();
   noise_rng_.seed(seed_);
   normal_.reset();
   disturbance_ = Disturbance(config_.disturbance, disturbance_seed(seed_));
@@ -115,11 +116,16 @@ void Plant::apply(double u) {
   // A driver refuses a non-finite command; the plant sees 0 rather than a NaN that would poison the
   // state.
   commanded_u_ = std::isfinite(u) ? u : 0.0;
-  applied_u_ = commanded_u_;
+  double acting = commanded_u_;
   saturated_ = false;
-  if (config_.u_max > 0.0 && std::abs(applied_u_) > config_.u_max) {
-    applied_u_ = std::copysign(config_.u_max, applied_u_);
+  if (config_.u_max > 0.0 && std::abs(acting) > config_.u_max) {
+    acting = std::copysign(config_.u_max, acting);
     saturated_ = true;
+  }
+  if (config_.input_delay_s > 0.0) {
+    pending_.push_back({time_s_ + config_.input_delay_s, acting});
+  } else {
+    applied_u_ = acting;
   }
 }
 
@@ -187,12 +193,35 @@ void Plant::advance(double dt_s) {
   }
   // The disturbance is held over the step at its value at the step's start.
   const double load_force_n = config_.input_gain * disturbance();
+  double done_s = 0.0;  // of dt_s
+  // Delayed commands that arrive within this step switch the held input there. Their offsets are rounded to
+  // 1 ns: the accumulated time_s_ carries rounding, and the same T and delay should give bit-identical
+  // segments (one cached discretization each, the same trajectory whatever the step number).
+  constexpr double kGridS = 1e-9;
+  while (!pending_.empty()) {
+    const double at_s = std::round((pending_.front().arrives_s - time_s_) / kGridS) * kGridS;
+    if (at_s >= dt_s - 0.5 * kGridS) break;  // arrives in a later step
+    if (at_s > done_s + 0.5 * kGridS) {
+      integrate(at_s - done_s, load_force_n);
+      done_s = at_s;
+    }
+    applied_u_ = pending_.front().u;
+    pending_.pop_front();
+  }
+  if (done_s == 0.0) {
+    integrate(dt_s, load_force_n);
+  } else if (dt_s - done_s > 0.5 * kGridS) {
+    integrate(dt_s - done_s, load_force_n);
+  }
+  time_s_ += dt_s;
+}
+
+void Plant::integrate(double dt_s, double load_force_n) {
   if (config_.coulomb_friction_n > 0.0) {
     step_with_friction(dt_s, load_force_n);
   } else {
     step_linear(dt_s, load_force_n);
   }
-  time_s_ += dt_s;
 }
 
 lti::TransferFunction Plant::ideal_transfer_function() const {

@@ -4,7 +4,10 @@
 //                                                 plant.apply(u); plant.advance(T);
 // measure() is the sensor now (true output + Gaussian noise, then ADC quantization; with
 // one_sample_delay the reading taken at the start of the previous advance()). apply() holds u (ZOH)
-// until the next apply(); saturation |u| <= u_max happens here. advance(dt) integrates the linear
+// until the next apply(); saturation |u| <= u_max happens here. With input_delay_s the saturated command
+// acts input_delay_s after its apply() (0 before the first one arrives): advance() integrates piecewise,
+// switching the held input at each arrival (instants on a 1 ns grid, so a fixed T and delay reuse the same two
+// discretizations); the disturbance is not delayed. advance(dt) integrates the linear
 // part EXACTLY for a held input: the discrete matrices exp([[A B];[0 0]] dt) are computed once per
 // distinct dt and cached. The disturbance d is evaluated at the START of each advance() and held
 // over it (so a step at 1 s acts from the advance that starts at t >= 1 s - 1 ns); it adds to u at
@@ -20,6 +23,7 @@
 
 #include <Eigen/Dense>
 #include <cstdint>
+#include <deque>
 #include <random>
 #include <vector>
 
@@ -45,7 +49,7 @@ class Plant {
   double time_s() const { return time_s_; }
   // y without noise, quantization or delay.
   double true_output() const;
-  // The u acting on the plant (after saturation), and the last commanded u.
+  // The u acting on the plant (after saturation and the input delay), and the last commanded u.
   double applied_input() const { return applied_u_; }
   double commanded_input() const { return commanded_u_; }
   bool saturated() const { return saturated_; }
@@ -86,6 +90,7 @@ class Plant {
   const Discrete& discrete_for(double dt_s);
   double sensor_reading();
   void step_linear(double dt_s, double force_n);
+  void integrate(double dt_s, double load_force_n);
   void step_with_friction(double dt_s, double load_force_n);
 
   PlantConfig config_;
@@ -100,6 +105,11 @@ class Plant {
   double applied_u_ = 0.0;
   bool saturated_ = false;
   double delayed_reading_ = 0.0;
+  struct PendingInput {
+    double arrives_s;  // time_s() at which it starts acting
+    double u;          // saturated
+  };
+  std::deque<PendingInput> pending_;  // input_delay_s > 0: commands on their way, oldest first
   std::mt19937_64 noise_rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   Disturbance disturbance_;

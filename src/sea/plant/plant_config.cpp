@@ -53,6 +53,11 @@ Result<void> PlantConfig::validate() const {
     if (auto r = check("fast_mode_damping", fast_mode_damping, 0.0, true); !r) return r;
   }
   if (auto r = check("noise_std", noise_std, 0.0, false); !r) return r;
+  if (auto r = check("input_delay_s", input_delay_s, 0.0, false); !r) return r;
+  if (input_delay_s > kMaxInputDelayS) {
+    return fail(ErrorCode::kInvalid, "input_delay_s is " + std::to_string(input_delay_s) + " s: expected at most " +
+                                         std::to_string(kMaxInputDelayS) + " s");
+  }
   if (adc_bits < 0 || adc_bits > 24) {
     return fail(ErrorCode::kInvalid, "adc_bits is " + std::to_string(adc_bits) + ": expected 0 (off) to 24");
   }

@@ -46,6 +46,10 @@ struct DisturbanceConfig {
   bool during_chirp = false;
 };
 
+// The longest command delay a Plant models (its queue holds delay / T commands): 10 s, a hundred times the
+// virtual SEA's slowest time constant.
+inline constexpr double kMaxInputDelayS = 10.0;
+
 struct PlantConfig {
   // Linear part.
   double mass_kg = 1.0;
@@ -61,6 +65,9 @@ struct PlantConfig {
   double friction_substep_s = 1e-4;
   double fast_mode_hz = 0.0;       // natural frequency of the unmodelled actuator mode; 0 = off
   double fast_mode_damping = 0.7;  // its damping ratio zeta
+  // Transport delay of the command: the u applied at t acts on the plant from t + input_delay_s (G(s) e^{-s tau},
+  // model.json's input_delay_s); 0 before the first delayed command arrives. 0 = off; at most kMaxInputDelayS.
+  double input_delay_s = 0.0;
 
   // Sensor.
   double noise_std = 0.0;         // white Gaussian noise on y (y units, standard deviation); 0 = off
@@ -83,9 +90,9 @@ struct PlantConfig {
 
   // Ok, or kInvalid naming the first bad field: non-finite anything; mass_kg <= 0; damping or
   // stiffness < 0; input_gain or output_gain == 0; u_max, coulomb_friction_n, noise_std,
-  // fast_mode_hz < 0; friction_substep_s <= 0; fast_mode_damping <= 0 when the mode is on; adc_bits
-  // outside 0..24 or adc_range <= 0 when adc_bits > 0; disturbance: amplitude/start_s/duration_s
-  // non-finite or negative times, kSine with frequency_hz <= 0, kRandom with hold_s <= 0.
+  // fast_mode_hz < 0; input_delay_s outside 0..kMaxInputDelayS; friction_substep_s <= 0; fast_mode_damping <= 0 when
+  // the mode is on; adc_bits outside 0..24 or adc_range <= 0 when adc_bits > 0; disturbance:
+  // amplitude/start_s/duration_s non-finite or negative times, kSine with frequency_hz <= 0, kRandom with hold_s <= 0.
   Result<void> validate() const;
 };
 
