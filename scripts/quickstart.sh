@@ -98,7 +98,7 @@ grep -m1 '^            order .* cutoff' "$out/sea-design.txt"
 grep -m1 '^D_max:' "$out/sea-design.txt"
 echo
 echo "closed loop on the device (out/run.csv) against sea-design's prediction:"
-sed -n '/^  metric /,/^tolerance/p' "$out/sea-run.txt"
+sed -n '/^  metric /,/^\(tolerance\|judged\)/p' "$out/sea-run.txt"
 grep -m1 '^run ' "$out/sea-run.txt" || true
 grep -i 'warning' "$out/sea-run.txt" || true
 echo

@@ -1,9 +1,11 @@
 # Whole-tool tests: they run the built executables (SEA_BINARY_DIR/apps/<tool>/<tool>) as a user would.
 sea_add_test_dir(apps DEPS ${sea_test_deps_apps})
-# The unit tests also test the tools' flags (apps/<tool>/flags.cpp) without running the tools.
+# The unit tests also test the tools' flags (apps/<tool>/flags.cpp) and sea-run's judgement of a run against the
+# prediction (apps/sea-run/run_summary.cpp) without running the tools.
 target_sources(sea_apps_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/sea-chirp/flags.cpp
   ${PROJECT_SOURCE_DIR}/apps/sea-design/flags.cpp
-  ${PROJECT_SOURCE_DIR}/apps/sea-identify/flags.cpp)
+  ${PROJECT_SOURCE_DIR}/apps/sea-identify/flags.cpp
+  ${PROJECT_SOURCE_DIR}/apps/sea-run/run_summary.cpp)
 target_include_directories(sea_apps_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 # The tests run the tools, so the tools must be built first.
 foreach(exe sea_apps_tests sea_apps_e2e_tests)

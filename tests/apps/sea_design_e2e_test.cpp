@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -98,6 +99,73 @@ TEST_F(SeaDesign, PaperModelGivesThePapersGainsAndAControllerTheDeviceAccepts) {
   EXPECT_LT(doc->predicted.metrics.max_abs_e, 1.0);
   EXPECT_NEAR(doc->predicted.full_state_metrics.max_abs_e, 0.55, 0.05);
   EXPECT_NEAR(doc->predicted.mean_d_e_steady, 200.0, 5.0);
+}
+
+// Issue 25, item 2: model.json's input_delay_s was ignored (0.03, 0.05 and 1e300 gave the design and prediction
+// of no delay, exit 0). Now the report names the delay designed for, the stored prediction has it, and a delay
+// the loop cannot take is refused by name with exit 6 (a negative one is the reader's: exit 3).
+TEST_F(SeaDesign, DesignsForTheModelsInputDelayOrRefusesItByName) {
+  auto model_with_delay = [&](double delay_s) {
+    sea::io::ModelDocument m;
+    m.num = {0.6945};
+    m.den = {1.0, 21.57, 49.95};
+    m.noise_std = 0.002;
+    m.input_delay_s = delay_s;
+    const fs::path p = dir_ / "model_delay.json";
+    nlohmann::json j = nlohmann::json::parse(sea::io::to_json_text(m));
+    j["input_delay_s"] = delay_s;  // as a hand-edited file may hold it
+    std::ofstream(p) << j.dump();
+    return p;
+  };
+  const fs::path none_out = dir_ / "c0.json";
+  const fs::path out = dir_ / "c30.json";
+  ToolRun r0 = run(model_with_delay(0.0).string() + " -o " + none_out.string());
+  ASSERT_EQ(r0.code, 0) << r0.err;
+  EXPECT_NE(r0.out.find("Delay:      none"), std::string::npos) << r0.out;
+  ToolRun r = run(model_with_delay(0.03).string() + " -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("designed for the model's input delay 0.03 s (30 + 0 samples)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("with the input delay 0.03 s"), std::string::npos) << r.out;
+  auto d0 = sea::io::read_controller(none_out.string());
+  auto d30 = sea::io::read_controller(out.string());
+  ASSERT_TRUE(d0 && d30);
+  EXPECT_DOUBLE_EQ(d30->predicted.input_delay_s, 0.03);
+  EXPECT_DOUBLE_EQ(d30->design.input_delay_s, 0.03);
+  EXPECT_GT(d30->predicted.metrics.max_abs_e, 1.05 * d0->predicted.metrics.max_abs_e);
+  EXPECT_GT(d30->design.peak_delta_q, d0->design.peak_delta_q);
+  for (const double far : {0.3, 1e300}) {
+    r = run(model_with_delay(far).string() + " -o " + out.string());
+    EXPECT_EQ(r.code, 6) << far << r.out << r.err;
+    EXPECT_NE(r.err.find("input_delay_s"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  r = run(model_with_delay(-0.01).string() + " -o " + out.string());
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("input_delay_s"), std::string::npos) << r.err;
+}
+
+// Issue 25, item 13: the stored prediction is the median and band over 10 noise seeds, with e from the measured y.
+TEST_F(SeaDesign, StoresThePredictionsMedianAndBandOverTenNoiseSeeds) {
+  const fs::path model = write_paper_model();
+  const fs::path out = dir_ / "rec.json";
+  const ToolRun r = run(model.string() +
+                        " --config " SEA_SOURCE_DIR "/configs/design-recommended.json --sim-config " SEA_SOURCE_DIR
+                        "/configs/sim.json -o " +
+                        out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("10 noise seeds 1..10"), std::string::npos) << r.out;
+  auto doc = sea::io::read_controller(out.string());
+  ASSERT_TRUE(doc) << doc.error().message;
+  const auto& p = doc->predicted;
+  EXPECT_EQ(doc->version, sea::io::kControllerVersion);
+  EXPECT_EQ(p.seeds, 10);
+  EXPECT_EQ(p.e_from, "measured y");
+  EXPECT_LE(p.low.max_abs_e, p.metrics.max_abs_e);
+  EXPECT_LE(p.metrics.max_abs_e, p.high.max_abs_e);
+  EXPECT_GT(p.high.max_abs_e - p.low.max_abs_e, 0.01);  // the detector's spread: 0.056..0.084
+  EXPECT_LT(p.high.max_abs_e, 0.13);
+  EXPECT_LE(p.low.hf_rms_u, p.high.hf_rms_u);
+  EXPECT_LE(p.mean_d_e_low, p.mean_d_e_high);
 }
 
 TEST_F(SeaDesign, FlagsSelectTheImplicitLawAndAFixedDmax) {

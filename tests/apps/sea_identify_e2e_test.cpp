@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -276,6 +277,39 @@ TEST_F(SeaIdentify, IdentifiesThePaperPlantFromTheExampleLogInData) {
   EXPECT_NEAR(m->den[1], 21.57, 0.01 * 21.57);
   EXPECT_NEAR(m->den[2], 49.95, 0.01 * 49.95);
   EXPECT_TRUE(m->metrics.residuals.autocorrelation_pass);
+}
+
+// Issue 25: `--orders 1:8` on the example log listed 3 poles / 0 zeros at -4853 % as "converged yes" (`--poles 3`
+// alone fits 98.08 %), and 5/1, 6/3, 8/4 poor but ranked. Every structure now also starts from its best nested fit,
+// and a fit worse than a nested one's is not converged and not ranked: no ranked row is a poor fit.
+TEST_F(SeaIdentify, OrdersNeverRankAFitWorseThanANestedOne) {
+  const std::string log = SEA_SOURCE_DIR "/data/chirp_paper.csv";
+  if (!fs::exists(log)) GTEST_SKIP() << log << " not there yet";
+  const ToolRun r = run("'" + log + "' --orders 1:8");
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  std::istringstream lines(r.out.substr(r.out.find("orders (")));
+  std::string line;
+  int ranked = 0;
+  int rows = 0;
+  while (std::getline(lines, line)) {
+    int poles = 0, zeros = 0, delay = 0;
+    char converged[8] = "";
+    double fit = 0.0;
+    if (std::sscanf(line.c_str(), " %d %d %d %7s %lf", &poles, &zeros, &delay, converged, &fit) != 5) continue;
+    ++rows;
+    const bool not_ranked = line.find("not ranked") != std::string::npos;
+    if (std::string(converged) == "yes") {
+      EXPECT_FALSE(not_ranked) << line;
+      // The 1-pole structure cannot fit a 2-pole plant; every other ranked one fits it about as well as 2 poles.
+      if (poles >= 2) EXPECT_GT(fit, 90.0) << line;
+      ++ranked;
+    } else {
+      EXPECT_TRUE(not_ranked) << line;
+    }
+  }
+  EXPECT_EQ(rows, 36) << r.out;  // 1 + 2 + ... + 8 structures
+  EXPECT_GT(ranked, 20) << r.out;
+  EXPECT_NE(r.out.find("  2     0     0     yes"), std::string::npos) << r.out;  // the true structure, ranked
 }
 
 TEST_F(SeaIdentify, RefusesAnOutputInAMissingDirectoryBeforeFitting) {

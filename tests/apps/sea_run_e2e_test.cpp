@@ -262,3 +262,48 @@ TEST(SeaRun, RefusesBadUsageAndBadFilesWithTheDocumentedCodes) {
 
 }  // namespace
 }  // namespace sea::run_test
+
+namespace sea::run_test {
+namespace {
+
+// Issue 25, item 13: with the shipped recommended design, ten `--port sim` seeds give max|e1| 0.056..0.084 around
+// 0.070; judged against sea-design's band over its 10 seeds they all pass as noise. A plant the prediction did not
+// assume (the sensor five times noisier) is still outside the band.
+TEST(SeaRun, TenSimSeedsOfTheRecommendedDesignPassAsNoiseAgainstTheBand) {
+  const std::string dir = scratch_dir("band_seeds");
+  const std::string model = dir + "/model.json";
+  write_text(model, R"({"format": "sea-model", "version": 1, "num": [0.6945], "den": [1, 21.57, 49.95],
+    "input_delay_s": 0, "sample_time_s": 0.001, "noise_std": 0.002})");
+  const std::string controller = dir + "/rec.json";
+  const std::string sim = std::string(SEA_SOURCE_DIR) + "/configs/sim.json";
+  const Exec d = run_command(tool("sea-design") + " " + model + " --config " + SEA_SOURCE_DIR +
+                                 "/configs/design-recommended.json --sim-config " + sim + " -o " + controller,
+                             dir);
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  double lo = 1e9, hi = 0.0;
+  for (int seed = 1; seed <= 10; ++seed) {
+    const Exec e = run_command(tool("sea-run") + " --port sim " + controller + " --sim-config " + sim + " --seed " +
+                                   std::to_string(seed) + " -o " + dir + "/run.csv --force --quiet",
+                               dir);
+    ASSERT_EQ(e.exit_code, 0) << e.err;
+    EXPECT_EQ(e.out.find("<- differs"), std::string::npos) << "seed " << seed << "\n" << e.out;
+    EXPECT_NE(e.out.find("band over 10 noise seeds"), std::string::npos) << e.out;
+    const size_t at = e.out.find("  max_abs_e ");
+    ASSERT_NE(at, std::string::npos) << e.out;
+    const double m = std::stod(e.out.substr(at + 12));
+    lo = std::min(lo, m);
+    hi = std::max(hi, m);
+  }
+  EXPECT_GT(hi - lo, 0.01);  // the seeds do spread, and still pass
+  write_text(dir + "/noisy.json", R"({"format": "sea-sim", "version": 1,
+    "model": {"num": [0.6945], "den": [1, 21.57, 49.95]}, "sensor": {"noise_std_y": 0.01, "adc_bits": 12,
+    "adc_range_y": 20}, "disturbance": {"kind": "step", "amplitude": 200, "start_s": 1.0}})");
+  const Exec noisy = run_command(tool("sea-run") + " --port sim " + controller + " --sim-config " + dir +
+                                     "/noisy.json -o " + dir + "/noisy.csv --force --quiet",
+                                 dir);
+  ASSERT_EQ(noisy.exit_code, 0) << noisy.err;
+  EXPECT_NE(noisy.out.find("<- differs"), std::string::npos) << noisy.out;
+}
+
+}  // namespace
+}  // namespace sea::run_test

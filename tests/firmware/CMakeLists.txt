@@ -18,7 +18,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_
 add_executable(sea_firmware_tests float_plant_test.cpp ${PROJECT_SOURCE_DIR}/firmware/stm32f405/float_plant.cpp)
 target_include_directories(sea_firmware_tests PRIVATE ${PROJECT_SOURCE_DIR}/firmware/stm32f405
   ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(sea_firmware_tests PRIVATE sea::io sea::sim sea::plant GTest::gtest_main sea::warnings)
+target_link_libraries(sea_firmware_tests PRIVATE sea::io sea::sim sea::plant sea::design GTest::gtest_main sea::warnings)
 target_compile_definitions(sea_firmware_tests PRIVATE SEA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(sea_firmware_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -6,10 +6,16 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
+#include <vector>
 
 #include "plant_config.hpp"
+#include "sea/design/design.hpp"
+#include "sea/design/prediction.hpp"
+#include "sea/device/controller.hpp"
 #include "sea/io/plant_config_json.hpp"
 #include "sea/plant/plant.hpp"
 #include "sea/sim/virtual_sea.hpp"
@@ -184,6 +190,109 @@ TEST(FloatPlant, TheGeneratedConstantsAreWhatTheHostReadsFromConfigsSimJson) {
   EXPECT_EQ(fw::kSimDeviceYMax, dev.y_max);
   EXPECT_EQ(fw::kSimWatchdogMs, dev.watchdog_ms);
   EXPECT_EQ(fw::kSimMaxSampleRateHz, dev.max_sample_rate_hz);
+}
+
+// The recommended design (configs/design-recommended.json's choices) for the plant and sensor of configs/sim.json,
+// and the paper's test as the quickstart runs it: d = 200 from 1 s, 6 s.
+struct InTheLoop {
+  sea::device::ControllerParams params;
+  sea::plant::PlantConfig host;
+  sea::design::Scenario scenario;
+};
+
+InTheLoop recommended_in_the_loop() {
+  auto sim = sea::io::read_sim_config(std::string(SEA_SOURCE_DIR) + "/configs/sim.json");
+  EXPECT_TRUE(sim.has_value());
+  InTheLoop l;
+  l.host = sim->plant;
+  sea::design::DesignOptions o;
+  o.noise_std = l.host.noise_std;
+  o.adc_step = l.host.adc_range / std::ldexp(1.0, l.host.adc_bits);
+  o.estimator = sea::device::Estimator::kKalmanEso;
+  o.dob = false;
+  o.switching = sea::device::Switching::kSaturation;
+  o.dmax_policy = sea::device::DmaxPolicy::kFixed;
+  o.d_max = 60.0;
+  sea::lti::TransferFunction g;
+  g.num = Eigen::VectorXd::Constant(1, l.host.b0());
+  g.den = Eigen::Vector3d(1.0, l.host.a1(), l.host.a0());
+  auto d = sea::design::design_controller(g, o);
+  EXPECT_TRUE(d.has_value()) << d.error().message;
+  l.params = d->params;
+  l.scenario.full_state = false;
+  l.scenario.noise_std = l.host.noise_std;
+  l.scenario.adc_bits = l.host.adc_bits;
+  l.scenario.adc_range = l.host.adc_range;
+  return l;
+}
+
+// One run of the device core against the float plant, as the plant-in-the-loop firmware does it: max|e1| from the
+// measured y, as sea-run computes it.
+double float_plant_max_e1(const InTheLoop& l, uint64_t seed, double noise_std) {
+  fw::FloatPlantConfig c = fw::kSimPlant;
+  c.seed = seed;
+  c.noise_std = noise_std;
+  c.disturbance_kind = fw::DisturbanceKind::kStep;
+  c.disturbance_amplitude = 200.0;
+  c.disturbance_start_s = 1.0;
+  c.disturbance_duration_s = 0.0;
+  fw::FloatPlant f(c);
+  f.set_rate(l.params.sample_rate_hz);
+  f.disturbance_on();
+  sea::device::ControllerState st;
+  std::vector<double> r(6000, 0.0), y;
+  for (int k = 0; k < 6000; ++k) {
+    const float yk = f.measure();
+    if (k == 0) sea::device::controller_reset(l.params, &st, yk, 0.0f);
+    const auto out = sea::device::controller_step(l.params, &st, 0.0f, yk);
+    y.push_back(yk);
+    f.apply(out.u);
+    f.advance();
+  }
+  const std::vector<double> e = sea::design::measured_error(l.params, r, y);
+  double m = 0.0;
+  for (double v : e) m = std::max(m, std::fabs(v));
+  return m;
+}
+
+// Issue 25: the quickstart on the emulated STM32F405 gave max|e1| 0.084..0.091 against a prediction of 0.063. The
+// same device core against the firmware's single-precision plant, on the host, over 30 noise seeds, has the
+// spread of the host's double plant over 30 seeds: the MCU's figure is a noise realization (the firmware draws
+// its noise from xorshift128+, not mt19937), not a float-vs-double difference; without noise the two plants give
+// the same max|e1| to 1e-4.
+TEST(FloatPlant, InTheLoopWithTheRecommendedDesignSpreadsOverNoiseSeedsAsTheHostPlant) {
+  const InTheLoop l = recommended_in_the_loop();
+  constexpr int kSeeds = 30;
+  const sea::design::PredictionSpread host = sea::design::predict_spread(
+      l.params,
+      [&] {
+        sea::plant::PlantConfig p = l.host;
+        p.disturbance = l.scenario.disturbance;
+        return p;
+      }(),
+      l.scenario, kSeeds);
+  std::vector<double> mcu;
+  for (int s = 1; s <= kSeeds; ++s) mcu.push_back(float_plant_max_e1(l, static_cast<uint64_t>(s), l.host.noise_std));
+  std::sort(mcu.begin(), mcu.end());
+  const double mcu_median = 0.5 * (mcu[kSeeds / 2 - 1] + mcu[kSeeds / 2]);
+  std::printf("max|e1| over %d seeds: host double plant %.4f..%.4f median %.4f; float plant %.4f..%.4f median %.4f\n",
+              kSeeds, host.low.max_abs_e, host.high.max_abs_e, host.median.max_abs_e, mcu.front(), mcu.back(),
+              mcu_median);
+  const double width = host.high.max_abs_e - host.low.max_abs_e;
+  EXPECT_NEAR(mcu_median, host.median.max_abs_e, 0.25 * width);
+  EXPECT_GE(mcu.front(), host.low.max_abs_e - 0.5 * width);
+  EXPECT_LE(mcu.back(), host.high.max_abs_e + 0.5 * width);
+
+  // Without sensor noise: float against double alone.
+  sea::design::Scenario quiet = l.scenario;
+  quiet.noise_std = 0.0;
+  sea::plant::PlantConfig p = l.host;
+  p.noise_std = 0.0;
+  const double host_quiet =
+      sea::design::measured_metrics(l.params, sea::design::simulate_loop(l.params, p, quiet)).max_abs_e;
+  const double mcu_quiet = float_plant_max_e1(l, 1, 0.0);
+  std::printf("without noise: host %.6f, float plant %.6f\n", host_quiet, mcu_quiet);
+  EXPECT_NEAR(mcu_quiet, host_quiet, 1e-4);
 }
 
 }  // namespace

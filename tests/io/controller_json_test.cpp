@@ -98,10 +98,71 @@ TEST(ControllerJson, ErrorsNameTheFileAndTheField) {
   EXPECT_NE(r.error().message.find("device_params.switching"), std::string::npos);
 
   j = nlohmann::json::parse(to_json_text(paper_document()));
-  j["version"] = 2;
+  j["version"] = kControllerVersion + 1;
   r = parse_controller(j.dump(), "ctl.json");
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("'version'"), std::string::npos);
+  EXPECT_NE(r.error().message.find("versions 1 to 2"), std::string::npos) << r.error().message;
+}
+
+TEST(ControllerJson, RoundTripKeepsThePredictionsBandAndDelay) {
+  ControllerDocument doc = paper_document();
+  doc.design.input_delay_s = 0.03;
+  doc.predicted.input_delay_s = 0.03;
+  doc.predicted.seeds = 10;
+  doc.predicted.first_seed = 1;
+  doc.predicted.low.max_abs_e = 0.056;
+  doc.predicted.high.max_abs_e = 0.084;
+  doc.predicted.low.hf_rms_u = 3.9;
+  doc.predicted.high.hf_rms_u = 4.9;
+  doc.predicted.mean_d_e_low = 165.9;
+  doc.predicted.mean_d_e_high = 166.3;
+  const std::string text = to_json_text(doc);
+  EXPECT_NE(text.find("\"version\": 2"), std::string::npos);
+  auto back = parse_controller(text, "mem.json");
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_EQ(back->version, 2);
+  EXPECT_EQ(back->predicted.seeds, 10);
+  EXPECT_EQ(back->predicted.e_from, "measured y");
+  EXPECT_DOUBLE_EQ(back->predicted.low.max_abs_e, 0.056);
+  EXPECT_DOUBLE_EQ(back->predicted.high.max_abs_e, 0.084);
+  EXPECT_DOUBLE_EQ(back->predicted.high.hf_rms_u, 4.9);
+  EXPECT_DOUBLE_EQ(back->predicted.mean_d_e_low, 165.9);
+  EXPECT_DOUBLE_EQ(back->predicted.mean_d_e_high, 166.3);
+  EXPECT_DOUBLE_EQ(back->predicted.input_delay_s, 0.03);
+  EXPECT_DOUBLE_EQ(back->design.input_delay_s, 0.03);
+}
+
+TEST(ControllerJson, StillReadsAVersion1FileAsOneRealizationWithoutABand) {
+  nlohmann::json j = nlohmann::json::parse(to_json_text(paper_document()));
+  j["version"] = 1;
+  j["predicted"].erase("band");
+  j["predicted"].erase("e_from");
+  j["predicted"].erase("input_delay_s");
+  j["design"].erase("input_delay_s");
+  j["design"].erase("delayed_loop_radius");
+  auto r = parse_controller(j.dump(), "old.json");
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(r->version, 1);
+  EXPECT_TRUE(r->has_prediction);
+  EXPECT_EQ(r->predicted.seeds, 0);
+  EXPECT_EQ(r->predicted.e_from, "true state");
+  EXPECT_DOUBLE_EQ(r->predicted.metrics.max_abs_e, 0.3184);
+}
+
+TEST(ControllerJson, RefusesABandWithoutItsSeedsOrBounds) {
+  ControllerDocument doc = paper_document();
+  doc.predicted.seeds = 10;
+  nlohmann::json j = nlohmann::json::parse(to_json_text(doc));
+  j["predicted"]["band"].erase("high");
+  auto r = parse_controller(j.dump(), "b.json");
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("predicted.band.high"), std::string::npos) << r.error().message;
+  j = nlohmann::json::parse(to_json_text(doc));
+  j["predicted"]["band"]["seeds"] = 0;
+  r = parse_controller(j.dump(), "b.json");
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("predicted.band.seeds"), std::string::npos) << r.error().message;
 }
 
 TEST(ControllerJson, RefusesAnUnstableSetByName) {
