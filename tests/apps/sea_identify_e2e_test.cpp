@@ -301,7 +301,9 @@ TEST_F(SeaIdentify, OrdersNeverRankAFitWorseThanANestedOne) {
     if (std::string(converged) == "yes") {
       EXPECT_FALSE(not_ranked) << line;
       // The 1-pole structure cannot fit a 2-pole plant; every other ranked one fits it about as well as 2 poles.
-      if (poles >= 2) EXPECT_GT(fit, 90.0) << line;
+      if (poles >= 2) {
+        EXPECT_GT(fit, 90.0) << line;
+      }
       ++ranked;
     } else {
       EXPECT_TRUE(not_ranked) << line;
