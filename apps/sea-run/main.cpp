@@ -133,9 +133,10 @@ void add_run_flags(CLI::App& app, RunFlags& f) {
                  "log every n-th sample (default 1: every sample, or automatic when --baud cannot carry it)")
       ->check(CLI::Range(1, 1000))
       ->each([&f](const std::string&) { f.decimate_given = true; });
-  app.add_option("--tolerance", f.tolerance,
-                 "for a controller.json without a prediction band (version 1): the relative difference from the "
-                 "prediction that triggers a warning (default 0.25); a band is widened by half its width instead")
+  app.add_option(
+         "--tolerance", f.tolerance,
+         "for a controller.json without a prediction band (version 1): the relative difference from the "
+         "prediction that triggers a warning (default 0.25); a band is widened by its width on each side instead")
       ->check(CLI::Range(0.0, 10.0));
   app.add_flag("--quiet", f.quiet, "no status line and no notes on stderr (errors still)");
   app.add_flag("--force", f.force, "overwrite an existing output file");

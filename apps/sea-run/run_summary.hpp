@@ -9,12 +9,13 @@
 //
 // Agreement. With a band (controller.json version 2: min..max over the prediction's noise seeds,
 // design::predict_spread) a metric disagrees when the run is outside the band widened on each side by
-// kBandMargin times its width plus the metric's floor: [low - m, high + m], m = 0.5 (high - low) + floor. A fresh
-// noise realization lands outside min..max of 10 seeds with probability 2/11; for a roughly normal metric the
-// range of 10 is about 3.1 sigma, so the widened band reaches about 3.1 sigma past the median's side, about
-// 0.1 % per metric and side. Without a band (a version 1 file) a metric disagrees when
-// |run - predicted| > tolerance * max(|run|, |predicted|) + floor. The floors keep near-zero values from
-// tripping it (metric_floor()).
+// kBandMargin times its width plus the metric's floor: [low - m, high + m], m = (high - low) + floor. A fresh noise
+// realization lands outside min..max of 10 seeds with probability 2/11 per metric, and the jump detector gives some
+// metrics a heavy tail (one seed of 30 takes TV u from about 1350 to 1594), so the margin is the whole width: of 30
+// fresh `--port sim` seeds of the recommended design none differed (with half the width, 2 of 30 did: TV u 1266
+// below 1283, s2_band 0.0331 above 0.0311), nor did 3 runs on the emulated STM32F405 (1 of 3 with half). Without a
+// band (a version 1 file) a metric disagrees when |run - predicted| > tolerance * max(|run|, |predicted|) + floor.
+// The floors keep near-zero values from tripping it (metric_floor()).
 #pragma once
 
 #include <array>
@@ -61,7 +62,7 @@ struct Prediction {
   std::optional<PredictionBand> band;
 };
 
-inline constexpr double kBandMargin = 0.5;  // of the band's width, on each side
+inline constexpr double kBandMargin = 1.0;  // of the band's width, on each side
 
 struct ComparisonRow {
   std::string name;

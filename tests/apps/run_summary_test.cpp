@@ -50,16 +50,16 @@ TEST(RunSummary, EveryRunOfTheTenSimSeedsPassesTheRecommendedDesignsBand) {
 
 TEST(RunSummary, ARunOutsideTheWidenedBandDiffers) {
   const Prediction p = banded(0.056, 0.070, 0.084);
-  // Allowed: 0.056 - (0.014 + 0.005) .. 0.084 + (0.014 + 0.005) = 0.037 .. 0.103.
-  const Comparison c = compare(run_with(0.104), p, 0.25);
+  // Allowed: 0.056 - (0.028 + 0.005) .. 0.084 + (0.028 + 0.005) = 0.023 .. 0.117.
+  const Comparison c = compare(run_with(0.118), p, 0.25);
   const ComparisonRow& r = row(c, "max_abs_e");
   ASSERT_TRUE(r.allowed);
-  EXPECT_NEAR((*r.allowed)[0], 0.037, 1e-12);
-  EXPECT_NEAR((*r.allowed)[1], 0.103, 1e-12);
+  EXPECT_NEAR((*r.allowed)[0], 0.023, 1e-12);
+  EXPECT_NEAR((*r.allowed)[1], 0.117, 1e-12);
   EXPECT_TRUE(r.disagrees);
   EXPECT_TRUE(c.any_disagreement);
-  EXPECT_TRUE(row(compare(run_with(0.036), p, 0.25), "max_abs_e").disagrees);
-  EXPECT_FALSE(row(compare(run_with(0.102), p, 0.25), "max_abs_e").disagrees);
+  EXPECT_TRUE(row(compare(run_with(0.022), p, 0.25), "max_abs_e").disagrees);
+  EXPECT_FALSE(row(compare(run_with(0.116), p, 0.25), "max_abs_e").disagrees);
 }
 
 TEST(RunSummary, ABandOfZeroWidthStillAllowsThePerMetricFloor) {

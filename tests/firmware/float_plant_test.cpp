@@ -226,9 +226,9 @@ InTheLoop recommended_in_the_loop() {
   return l;
 }
 
-// One run of the device core against the float plant, as the plant-in-the-loop firmware does it: max|e1| from the
-// measured y, as sea-run computes it.
-double float_plant_max_e1(const InTheLoop& l, uint64_t seed, double noise_std) {
+// One run of the device core against the float plant, as the plant-in-the-loop firmware does it: the metrics with
+// e from the measured y, as sea-run computes them.
+sea::design::Metrics float_plant_metrics(const InTheLoop& l, uint64_t seed, double noise_std) {
   fw::FloatPlantConfig c = fw::kSimPlant;
   c.seed = seed;
   c.noise_std = noise_std;
@@ -240,19 +240,25 @@ double float_plant_max_e1(const InTheLoop& l, uint64_t seed, double noise_std) {
   f.set_rate(l.params.sample_rate_hz);
   f.disturbance_on();
   sea::device::ControllerState st;
-  std::vector<double> r(6000, 0.0), y;
+  std::vector<double> r(6000, 0.0), y, u, s2;
+  std::vector<uint8_t> sat;
   for (int k = 0; k < 6000; ++k) {
     const float yk = f.measure();
     if (k == 0) sea::device::controller_reset(l.params, &st, yk, 0.0f);
     const auto out = sea::device::controller_step(l.params, &st, 0.0f, yk);
     y.push_back(yk);
+    u.push_back(out.u);
+    s2.push_back(out.s2);
+    sat.push_back(out.saturated ? 1 : 0);
     f.apply(out.u);
     f.advance();
   }
   const std::vector<double> e = sea::design::measured_error(l.params, r, y);
-  double m = 0.0;
-  for (double v : e) m = std::max(m, std::fabs(v));
-  return m;
+  return sea::design::compute_metrics(e, u, s2, sat, 1.0 / l.params.sample_rate_hz);
+}
+
+double float_plant_max_e1(const InTheLoop& l, uint64_t seed, double noise_std) {
+  return float_plant_metrics(l, seed, noise_std).max_abs_e;
 }
 
 // Issue 25: the quickstart on the emulated STM32F405 gave max|e1| 0.084..0.091 against a prediction of 0.063. The
@@ -272,7 +278,16 @@ TEST(FloatPlant, InTheLoopWithTheRecommendedDesignSpreadsOverNoiseSeedsAsTheHost
       }(),
       l.scenario, kSeeds);
   std::vector<double> mcu;
-  for (int s = 1; s <= kSeeds; ++s) mcu.push_back(float_plant_max_e1(l, static_cast<uint64_t>(s), l.host.noise_std));
+  std::vector<double> tv;
+  for (int s = 1; s <= kSeeds; ++s) {
+    const sea::design::Metrics m = float_plant_metrics(l, static_cast<uint64_t>(s), l.host.noise_std);
+    mcu.push_back(m.max_abs_e);
+    tv.push_back(m.tv_u_per_s);
+  }
+  std::sort(tv.begin(), tv.end());
+  std::printf("TV u /s over %d seeds: host double plant %.1f..%.1f median %.1f; float plant %.1f..%.1f median %.1f\n",
+              kSeeds, host.low.tv_u_per_s, host.high.tv_u_per_s, host.median.tv_u_per_s, tv.front(), tv.back(),
+              0.5 * (tv[kSeeds / 2 - 1] + tv[kSeeds / 2]));
   std::sort(mcu.begin(), mcu.end());
   const double mcu_median = 0.5 * (mcu[kSeeds / 2 - 1] + mcu[kSeeds / 2]);
   std::printf("max|e1| over %d seeds: host double plant %.4f..%.4f median %.4f; float plant %.4f..%.4f median %.4f\n",

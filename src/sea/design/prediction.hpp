@@ -147,8 +147,8 @@ Metrics measured_metrics(const device::ControllerParams& p, const Trace& trace);
 // per metric the median and the band min..max, e from the measured y (measured_metrics). Ten seeds: the
 // jump detector makes the figures noisy from one realization to the next (max|e1| 0.056..0.084 over 10 seeds
 // of `sea-run --port sim` with the recommended design), and ten 6 s loops cost about 0.1 s. A fresh
-// realization falls outside min..max of 10 with probability 2/11, so a judge widens the band (sea-run: by half
-// its width plus a per-metric floor, run_summary.hpp). Deterministic: the seeds are fixed.
+// realization falls outside min..max of 10 with probability 2/11, so a judge widens the band (sea-run: by its
+// width on each side plus a per-metric floor, run_summary.hpp). Deterministic: the seeds are fixed.
 inline constexpr int kPredictionSeeds = 10;
 struct PredictionSpread {
   int seeds = 0;
