@@ -105,6 +105,26 @@ void add_parameter_sigmas(const ModelInput& m, const io::DesignConfig& cfg, desi
   }
 }
 
+// What the model's input delay costs the selected design (the device does not compensate it): the nominal
+// prediction with and without it, y measured; a warning when it more than doubles max|e1|.
+void report_delay_cost(const design::Design& d, const design::PlantCase& nominal, const design::Scenario& stored) {
+  if (!(d.options.input_delay_s > 0.0)) return;
+  plant::PlantConfig undelayed = nominal.config;
+  undelayed.input_delay_s = 0.0;
+  const double with = design::trace_metrics(design::simulate_loop(d.params, nominal.config, stored)).max_abs_e;
+  const double without = design::trace_metrics(design::simulate_loop(d.params, undelayed, stored)).max_abs_e;
+  std::cout << sea::strf(
+      "\nInput delay %g s: the selected design's predicted max|e1| is %.4g with it, %.4g without it "
+      "(nominal plant, %s)\n",
+      d.options.input_delay_s, with, without, stored.name.c_str());
+  if (with > 2.0 * without) {
+    kTool.warn(
+        sea::strf("the model's input delay of %g s more than doubles the predicted max|e1| (%.4g -> %.4g): the "
+                  "device does not compensate it; slower poles or a slower estimator tolerate it better",
+                  d.options.input_delay_s, without, with));
+  }
+}
+
 // --tune: NLopt over the Q cutoff and the D_max floor, or for the Kalman ESO over its disturbance intensity and
 // the fixed D; prints the knobs before/after and the tuned design.
 std::expected<void, Failure> tune(const ModelInput& m, const io::DesignConfig& cfg,
@@ -298,6 +318,7 @@ int run(const design_app::DesignFlags& flags) {
     if (auto r = design::check_delay_tolerated(*d, plants[0], stored); !r) {
       return kTool.fail(model->label + ": " + r.error().message, exit_code(r.error()));
     }
+    report_delay_cost(*d, plants[0], stored);
   }
   if (flags.tune && !plants.empty()) {
     if (auto r = tune(*model, cfg, plants, stored, o, *d); !r) return kTool.fail(r.error());

@@ -126,6 +126,7 @@ TEST_F(SeaDesign, DesignsForTheModelsInputDelayOrRefusesItByName) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("designed for the model's input delay 0.03 s (30 + 0 samples)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("with the input delay 0.03 s"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Input delay 0.03 s: the selected design's predicted max|e1| is "), std::string::npos) << r.out;
   auto d0 = sea::io::read_controller(none_out.string());
   auto d30 = sea::io::read_controller(out.string());
   ASSERT_TRUE(d0 && d30);
