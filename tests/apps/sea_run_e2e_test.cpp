@@ -6,9 +6,12 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "sea/design/prediction.hpp"
+#include "sea/io/model_json.hpp"
 #include "sea/link/open_port.hpp"
 #include "sea/link/session.hpp"
 #include "sea_run_support.hpp"
@@ -303,6 +306,44 @@ TEST(SeaRun, TenSimSeedsOfTheRecommendedDesignPassAsNoiseAgainstTheBand) {
                                  dir);
   ASSERT_EQ(noisy.exit_code, 0) << noisy.err;
   EXPECT_NE(noisy.out.find("<- differs"), std::string::npos) << noisy.out;
+}
+
+}  // namespace
+}  // namespace sea::run_test
+
+namespace sea::run_test {
+namespace {
+
+// Issue 25, item 2, end to end: a virtual SEA whose command reaches the plant 30 ms late (configs/sim.json with
+// actuator.input_delay_s 0.03). sea-identify finds the delay, sea-design designs for it, and the run on that SEA
+// is what the prediction says; on the SEA without the delay the same controller differs from it.
+TEST(SeaRun, APipelineOnADelayedVirtualSeaIdentifiesDesignsForAndRunsWithTheDelay) {
+  const std::string dir = scratch_dir("delayed_sea");
+  nlohmann::json sim = nlohmann::json::parse(std::ifstream(std::string(SEA_SOURCE_DIR) + "/configs/sim.json"));
+  sim["actuator"]["input_delay_s"] = 0.03;
+  const std::string sim_delay = write_text(dir + "/sim_delay.json", sim.dump());
+  const Exec chirp = run_command(tool("sea-chirp") + " --port sim --sim-config " + sim_delay + " --config " +
+                                     SEA_SOURCE_DIR + "/configs/chirp.json -o " + dir + "/chirp.csv --force --quiet",
+                                 dir);
+  ASSERT_EQ(chirp.exit_code, 0) << chirp.err;
+  const Exec id = run_command(tool("sea-identify") + " " + dir + "/chirp.csv -o " + dir + "/model.json", dir);
+  ASSERT_EQ(id.exit_code, 0) << id.err;
+  auto model = io::read_model(dir + "/model.json");
+  ASSERT_TRUE(model) << model.error().message;
+  EXPECT_NEAR(model->input_delay_s, 0.03, 0.0015) << id.out;
+  const std::string controller = dir + "/c.json";
+  const Exec d = run_command(tool("sea-design") + " " + dir + "/model.json --config " + SEA_SOURCE_DIR +
+                                 "/configs/design.json --sim-config " + sim_delay + " -o " + controller,
+                             dir);
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  EXPECT_NE(d.out.find("designed for the model's input delay 0.03"), std::string::npos) << d.out;
+  const std::string run = tool("sea-run") + " --port sim " + controller + " -o " + dir + "/run.csv --force --quiet";
+  const Exec with = run_command(run + " --sim-config " + sim_delay, dir);
+  ASSERT_EQ(with.exit_code, 0) << with.err;
+  EXPECT_EQ(with.out.find("<- differs"), std::string::npos) << with.out;
+  const Exec without = run_command(run + " --sim-config " + std::string(SEA_SOURCE_DIR) + "/configs/sim.json", dir);
+  ASSERT_EQ(without.exit_code, 0) << without.err;
+  EXPECT_NE(without.out.find("<- differs"), std::string::npos) << without.out;
 }
 
 }  // namespace

@@ -104,7 +104,7 @@ TEST(PlantConfigJson, ReadsPhysicalParameters) {
 
 TEST(PlantConfigJson, ReadsEveryNonIdeality) {
   const auto r = parse(R"({"actuator": {"u_max": 50, "coulomb_friction_n": 2.5, "friction_substep_s": 0.0002,
-                                        "fast_mode_hz": 80, "fast_mode_damping": 0.3},
+                                        "fast_mode_hz": 80, "fast_mode_damping": 0.3, "input_delay_s": 0.025},
                            "sensor": {"noise_std_y": 0.01, "adc_bits": 10, "adc_range_y": 4,
                                       "one_sample_delay": true},
                            "disturbance": {"kind": "random", "amplitude": 20, "hold_s": 0.05,
@@ -118,6 +118,7 @@ TEST(PlantConfigJson, ReadsEveryNonIdeality) {
   EXPECT_EQ(c.friction_substep_s, 0.0002);
   EXPECT_EQ(c.fast_mode_hz, 80.0);
   EXPECT_EQ(c.fast_mode_damping, 0.3);
+  EXPECT_EQ(c.input_delay_s, 0.025);
   EXPECT_EQ(c.noise_std, 0.01);
   EXPECT_EQ(c.adc_bits, 10);
   EXPECT_EQ(c.adc_range, 4.0);
@@ -132,6 +133,14 @@ TEST(PlantConfigJson, ReadsEveryNonIdeality) {
   EXPECT_EQ(r->device.y_max, 1.5);
   EXPECT_EQ(r->device.watchdog_ms, 250);
   EXPECT_EQ(r->device.max_sample_rate_hz, 2000);
+}
+
+TEST(PlantConfigJson, RefusesAnInputDelayOutsideWhatThePlantModelsByName) {
+  for (const char* bad : {"-0.001", "11"}) {
+    const auto r = parse(std::string(R"({"actuator": {"input_delay_s": )") + bad + "}}");
+    ASSERT_FALSE(r) << bad;
+    EXPECT_NE(r.error().message.find("actuator.input_delay_s"), std::string::npos) << r.error().message;
+  }
 }
 
 TEST(PlantConfigJson, AcceptsOnlyTheWatchdogRangeSetLimitsAccepts) {

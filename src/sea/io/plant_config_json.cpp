@@ -69,6 +69,7 @@ void read_actuator(JsonNode r, plant::PlantConfig* c) {
   r["friction_substep_s"].read(&c->friction_substep_s, Range::above(0));
   r["fast_mode_hz"].read(&c->fast_mode_hz, Range::at_least(0));
   r["fast_mode_damping"].read(&c->fast_mode_damping, Range::above(0));
+  r["input_delay_s"].read(&c->input_delay_s, Range::between(0, plant::kMaxInputDelayS));
   r.done();
 }
 
