@@ -32,7 +32,10 @@ int exit_code(identify::ErrorCode code) {
   return kExitBadInput;
 }
 
-int exit_code(design::ErrorCode /*code*/) { return kExitBadInput; }
+// A delay the loop cannot take is a result not found (6); every other design error is the request's (3).
+int exit_code(design::ErrorCode code) {
+  return code == design::ErrorCode::kDelayNotTolerated ? kExitNoResult : kExitBadInput;
+}
 
 int exit_code(lti::ErrorCode /*code*/) { return kExitBadInput; }
 int exit_code(plant::ErrorCode /*code*/) { return kExitBadInput; }

@@ -121,8 +121,10 @@ void add_run_flags(CLI::App& app, RunFlags& f) {
                  "log every n-th sample (default 1: every sample, or automatic when --baud cannot carry it)")
       ->check(CLI::Range(1, 1000))
       ->each([&f](const std::string&) { f.decimate_given = true; });
-  app.add_option("--tolerance", f.tolerance,
-                 "relative difference from the prediction that triggers a warning (default 0.25)")
+  app.add_option(
+         "--tolerance", f.tolerance,
+         "for a controller.json without a prediction band (version 1): the relative difference from the "
+         "prediction that triggers a warning (default 0.25); a band is widened by its width on each side instead")
       ->check(CLI::Range(0.0, 10.0));
   app.add_flag("--quiet", f.quiet, "no status line and no notes on stderr (errors still)");
   app.add_flag("--force", f.force, "overwrite an existing output file");
@@ -299,6 +301,7 @@ int report(const RunFlags& f, const RunInputs& in, const DevicePort& port, const
   }
   std::vector<std::string> lines;
   bool disagrees = false;
+  int band_seeds = 0;
   if (metrics) {
     std::optional<sea::run::Prediction> prediction;
     std::string prediction_note;
@@ -324,9 +327,10 @@ int report(const RunFlags& f, const RunInputs& in, const DevicePort& port, const
     }
     if (cmp.any_disagreement) {
       lines.push_back(
-          "warning: the run differs from sea-design's prediction beyond the tolerance (rows marked "
+          "warning: the run differs from sea-design's prediction beyond its band or tolerance (rows marked "
           "'<- differs'): the plant is not the model, or the scenario differs");
       disagrees = true;
+      band_seeds = cmp.band_seeds;
     }
   }
   const uint64_t planned = sea::device::reference_sample_count(
@@ -347,7 +351,9 @@ int report(const RunFlags& f, const RunInputs& in, const DevicePort& port, const
   std::cout << "run " << sea::apps::end_text(outcome.end) << "; " << outcome.samples << " samples"
             << (log_failed ? "" : " in " + f.output) << "\n";
   if (disagrees) {
-    kTool.warn(strf("the run differs from the prediction beyond %g %% (see the summary)", 100.0 * f.tolerance));
+    kTool.warn(band_seeds > 0
+                   ? strf("the run is outside the prediction's band over %d noise seeds (see the summary)", band_seeds)
+                   : strf("the run differs from the prediction beyond %g %% (see the summary)", 100.0 * f.tolerance));
   }
   if (!f.plot_dir.empty() && !log_failed) {
     const auto pr = sea::run::write_run_plots(plots, f.plot_dir);

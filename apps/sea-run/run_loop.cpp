@@ -34,39 +34,6 @@ std::vector<io::CsvColumn> run_log_columns() {
           {"s2", K::kFloat32},  {"flags", K::kInteger}};
 }
 
-NominalLoop::NominalLoop(const device::ControllerParams& p)
-    : p_(p), n_(static_cast<std::size_t>(std::clamp<int>(p.order, 1, device::kMaxOrder))) {
-  x1_units_ = p.c[0] != 0.0f;
-  for (std::size_t j = 1; j < n_; ++j) x1_units_ = x1_units_ && p.c[j] == 0.0f;
-}
-
-double NominalLoop::step(const RunSample& smp) {
-  if (!started_) {
-    // The device starts at rest at its first y: x = [y0 / c0, 0, ...] (the controller's reset assumes the same).
-    if (p_.c[0] != 0.0f) x_[0] = static_cast<double>(smp.y) / static_cast<double>(p_.c[0]);
-    started_ = true;
-  }
-  double y_n = 0.0;
-  for (std::size_t j = 0; j < n_; ++j) y_n += static_cast<double>(p_.c[j]) * x_[j];
-  const double out = x1_units_ ? x_[0] : y_n;
-  double u0 = static_cast<double>(p_.feedforward) * static_cast<double>(smp.r);
-  for (std::size_t j = 0; j < n_; ++j) u0 += static_cast<double>(p_.k[j]) * x_[j];
-  std::array<double, device::kMaxOrder> next{};
-  for (std::size_t i = 0; i < n_; ++i) {
-    double acc = static_cast<double>(p_.b_d[i]) * u0;
-    for (std::size_t j = 0; j < n_; ++j) acc += static_cast<double>(p_.a_d[i][j]) * x_[j];
-    next[i] = acc;
-  }
-  x_ = next;
-  return out;
-}
-
-double NominalLoop::error(const RunSample& s, double nominal) const {
-  const double y = static_cast<double>(s.y);
-  const double measured = x1_units_ ? y / static_cast<double>(p_.c[0]) : y;
-  return measured - nominal;
-}
-
 namespace {
 
 apps::ActivityMonitor::Options monitor_options(const RunLoopOptions& o) {
@@ -112,9 +79,9 @@ void RunWatcher::on_frame(const device::TelemetryRunMsg& m) {
   ++out_.samples;
   out_.last = s;
   monitor_.sample(m.seq, (m.flags & device::kFlagLast) != 0);
-  const double nominal = nominal_.step(s);
+  const double nominal = nominal_.step(static_cast<double>(s.r), static_cast<double>(s.y));
   if (!spool_error_) {
-    const SpoolRecord rec{.e = nominal_.error(s, nominal), .u = s.u, .s2 = s.s2, .d_e = s.d_e, .flags = s.flags};
+    const SpoolRecord rec{.e = nominal_.error(static_cast<double>(s.y), nominal), .u = s.u, .s2 = s.s2, .d_e = s.d_e, .flags = s.flags};
     if (auto r = spool_.push(rec); !r) spool_error_ = r.error();
   }
   if (plots_ != nullptr) {

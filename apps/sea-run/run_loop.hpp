@@ -16,6 +16,7 @@
 #include "common/activity.hpp"
 #include "common/device_log.hpp"
 #include "run_store.hpp"
+#include "sea/design/prediction.hpp"
 #include "sea/device/controller.hpp"
 #include "sea/device/protocol.hpp"
 #include "sea/io/csv_writer.hpp"
@@ -30,24 +31,8 @@ struct RunSample {
   uint8_t flags = 0;
 };
 
-// The nominal discrete closed loop, sample by sample as the run's frames arrive: step() gives the nominal x1 (or y
-// when !e_in_x1_units()) at this sample and advances with its r. It starts at rest at the first sample's y.
-class NominalLoop {
- public:
-  explicit NominalLoop(const device::ControllerParams& p);
-  bool e_in_x1_units() const { return x1_units_; }
-  float c0() const { return p_.c[0]; }
-  double step(const RunSample& s);
-  // e of this sample: measured x1 (y / c0, or y) minus the nominal value step() gave for it.
-  double error(const RunSample& s, double nominal) const;
-
- private:
-  device::ControllerParams p_;
-  std::size_t n_ = 1;
-  bool x1_units_ = true;
-  bool started_ = false;
-  std::array<double, device::kMaxOrder> x_{};
-};
+// The nominal discrete closed loop the run's e is measured from (sea-design's prediction uses the same one).
+using NominalLoop = design::NominalLoop;
 
 struct RunOutcome {
   apps::ActivityEnd end;

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <span>
 
+#include "sea/design/prediction.hpp"
 #include "sea/lti/strf.hpp"
 
 namespace sea::run {
@@ -103,10 +104,29 @@ Comparison compare(const RunMetrics& run, const std::optional<Prediction>& predi
   de.run = run.mean_d_e;
   if (prediction && prediction->has_mean_d_e) de.predicted = prediction->mean_d_e;
   c.rows.push_back(de);
+  if (prediction && prediction->band) {
+    const PredictionBand& b = *prediction->band;
+    c.band_seeds = b.seeds;
+    const auto lo = design::metric_values(b.low);
+    const auto hi = design::metric_values(b.high);
+    for (size_t i = 0; i < names.size(); ++i) c.rows[i].band = std::array<double, 2>{lo[i], hi[i]};
+    if (prediction->has_mean_d_e) c.rows.back().band = std::array<double, 2>{b.mean_d_e_low, b.mean_d_e_high};
+  }
   for (auto& row : c.rows) {
     if (!row.predicted) continue;
-    const double scale = std::max(std::fabs(row.run), std::fabs(*row.predicted));
-    row.disagrees = std::fabs(row.run - *row.predicted) > tolerance * scale + metric_floor(row.name);
+    const double floor = metric_floor(row.name);
+    if (row.band) {
+      const double width = (*row.band)[1] - (*row.band)[0];
+      const double m = kBandMargin * width + floor;
+      row.allowed = std::array<double, 2>{(*row.band)[0] - m, (*row.band)[1] + m};
+    } else {
+      const double p = *row.predicted;
+      const double scale = std::max(std::fabs(row.run), std::fabs(p));
+      row.disagrees = std::fabs(row.run - p) > tolerance * scale + floor;
+      c.any_disagreement = c.any_disagreement || row.disagrees;
+      continue;
+    }
+    row.disagrees = row.run < (*row.allowed)[0] || row.run > (*row.allowed)[1];
     c.any_disagreement = c.any_disagreement || row.disagrees;
   }
   return c;
@@ -123,14 +143,27 @@ std::vector<std::string> format_summary(const RunMetrics& run, const Comparison&
     lines.push_back("prediction from controller.json: " + prediction->scenario +
                     (prediction->controller.empty() ? "" : ", controller " + prediction->controller));
   }
-  lines.push_back(strf("  %-18s %14s %14s", "metric", "run", prediction ? "predicted" : ""));
+  const bool band = cmp.band_seeds > 0;
+  lines.push_back(band ? strf("  %-18s %14s %14s   %s", "metric", "run", "predicted", "band (min..max)")
+                       : strf("  %-18s %14s %14s", "metric", "run", prediction ? "predicted" : ""));
   for (const auto& row : cmp.rows) {
-    lines.push_back(row.predicted ? strf("  %-18s %14.6g %14.6g%s", row.name.c_str(), row.run, *row.predicted,
-                                         row.disagrees ? "  <- differs" : "")
-                                  : strf("  %-18s %14.6g", row.name.c_str(), row.run));
+    const char* mark = row.disagrees ? "  <- differs" : "";
+    if (!row.predicted) {
+      lines.push_back(strf("  %-18s %14.6g", row.name.c_str(), row.run));
+    } else if (row.band) {
+      lines.push_back(strf("  %-18s %14.6g %14.6g   %.6g..%.6g%s", row.name.c_str(), row.run, *row.predicted,
+                           (*row.band)[0], (*row.band)[1], mark));
+    } else {
+      lines.push_back(strf("  %-18s %14.6g %14.6g%s", row.name.c_str(), row.run, *row.predicted, mark));
+    }
   }
   lines.push_back(strf("  %-18s %14.6g", "mean_d_e (last 10%)", run.mean_d_e_steady));
-  if (prediction) {
+  if (band) {
+    lines.push_back(
+        strf("judged against the prediction's band over %d noise seeds (median shown), widened by %.0f %% of its width "
+             "on each side plus a per-metric floor",
+             cmp.band_seeds, 100.0 * kBandMargin));
+  } else if (prediction) {
     lines.push_back(
         strf("tolerance: |run - predicted| <= %.0f %% of the larger plus a per-metric floor", 100.0 * cmp.tolerance));
   }

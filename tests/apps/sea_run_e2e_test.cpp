@@ -6,9 +6,12 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "sea/design/prediction.hpp"
+#include "sea/io/model_json.hpp"
 #include "sea/link/open_port.hpp"
 #include "sea/link/session.hpp"
 #include "sea_run_support.hpp"
@@ -258,6 +261,89 @@ TEST(SeaRun, RefusesBadUsageAndBadFilesWithTheDocumentedCodes) {
   const Exec v = run_command(tool("sea-run") + " --version", s.dir);
   EXPECT_EQ(v.exit_code, 0);
   EXPECT_EQ(v.out.rfind("sea-run ", 0), 0u);
+}
+
+}  // namespace
+}  // namespace sea::run_test
+
+namespace sea::run_test {
+namespace {
+
+// Issue 25, item 13: with the shipped recommended design, ten `--port sim` seeds give max|e1| 0.056..0.084 around
+// 0.070; judged against sea-design's band over its 10 seeds they all pass as noise. A plant the prediction did not
+// assume (the sensor five times noisier) is still outside the band.
+TEST(SeaRun, TenSimSeedsOfTheRecommendedDesignPassAsNoiseAgainstTheBand) {
+  const std::string dir = scratch_dir("band_seeds");
+  const std::string model = dir + "/model.json";
+  write_text(model, R"({"format": "sea-model", "version": 1, "num": [0.6945], "den": [1, 21.57, 49.95],
+    "input_delay_s": 0, "sample_time_s": 0.001, "noise_std": 0.002})");
+  const std::string controller = dir + "/rec.json";
+  const std::string sim = std::string(SEA_SOURCE_DIR) + "/configs/sim.json";
+  const Exec d = run_command(tool("sea-design") + " " + model + " --config " + SEA_SOURCE_DIR +
+                                 "/configs/design-recommended.json --sim-config " + sim + " -o " + controller,
+                             dir);
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  double lo = 1e9, hi = 0.0;
+  for (int seed = 1; seed <= 10; ++seed) {
+    const Exec e = run_command(tool("sea-run") + " --port sim " + controller + " --sim-config " + sim + " --seed " +
+                                   std::to_string(seed) + " -o " + dir + "/run.csv --force --quiet",
+                               dir);
+    ASSERT_EQ(e.exit_code, 0) << e.err;
+    EXPECT_EQ(e.out.find("<- differs"), std::string::npos) << "seed " << seed << "\n" << e.out;
+    EXPECT_NE(e.out.find("band over 10 noise seeds"), std::string::npos) << e.out;
+    const size_t at = e.out.find("  max_abs_e ");
+    ASSERT_NE(at, std::string::npos) << e.out;
+    const double m = std::stod(e.out.substr(at + 12));
+    lo = std::min(lo, m);
+    hi = std::max(hi, m);
+  }
+  EXPECT_GT(hi - lo, 0.01);  // the seeds do spread, and still pass
+  write_text(dir + "/noisy.json", R"({"format": "sea-sim", "version": 1,
+    "model": {"num": [0.6945], "den": [1, 21.57, 49.95]}, "sensor": {"noise_std_y": 0.01, "adc_bits": 12,
+    "adc_range_y": 20}, "disturbance": {"kind": "step", "amplitude": 200, "start_s": 1.0}})");
+  const Exec noisy = run_command(tool("sea-run") + " --port sim " + controller + " --sim-config " + dir +
+                                     "/noisy.json -o " + dir + "/noisy.csv --force --quiet",
+                                 dir);
+  ASSERT_EQ(noisy.exit_code, 0) << noisy.err;
+  EXPECT_NE(noisy.out.find("<- differs"), std::string::npos) << noisy.out;
+}
+
+}  // namespace
+}  // namespace sea::run_test
+
+namespace sea::run_test {
+namespace {
+
+// Issue 25, item 2, end to end: a virtual SEA whose command reaches the plant 30 ms late (configs/sim.json with
+// actuator.input_delay_s 0.03). sea-identify finds the delay, sea-design designs for it, and the run on that SEA
+// is what the prediction says; on the SEA without the delay the same controller differs from it.
+TEST(SeaRun, APipelineOnADelayedVirtualSeaIdentifiesDesignsForAndRunsWithTheDelay) {
+  const std::string dir = scratch_dir("delayed_sea");
+  nlohmann::json sim = nlohmann::json::parse(std::ifstream(std::string(SEA_SOURCE_DIR) + "/configs/sim.json"));
+  sim["actuator"]["input_delay_s"] = 0.03;
+  const std::string sim_delay = write_text(dir + "/sim_delay.json", sim.dump());
+  const Exec chirp = run_command(tool("sea-chirp") + " --port sim --sim-config " + sim_delay + " --config " +
+                                     SEA_SOURCE_DIR + "/configs/chirp.json -o " + dir + "/chirp.csv --force --quiet",
+                                 dir);
+  ASSERT_EQ(chirp.exit_code, 0) << chirp.err;
+  const Exec id = run_command(tool("sea-identify") + " " + dir + "/chirp.csv -o " + dir + "/model.json", dir);
+  ASSERT_EQ(id.exit_code, 0) << id.err;
+  auto model = io::read_model(dir + "/model.json");
+  ASSERT_TRUE(model) << model.error().message;
+  EXPECT_NEAR(model->input_delay_s, 0.03, 0.0015) << id.out;
+  const std::string controller = dir + "/c.json";
+  const Exec d = run_command(tool("sea-design") + " " + dir + "/model.json --config " + SEA_SOURCE_DIR +
+                                 "/configs/design.json --sim-config " + sim_delay + " -o " + controller,
+                             dir);
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  EXPECT_NE(d.out.find("designed for the model's input delay 0.03"), std::string::npos) << d.out;
+  const std::string run = tool("sea-run") + " --port sim " + controller + " -o " + dir + "/run.csv --force --quiet";
+  const Exec with = run_command(run + " --sim-config " + sim_delay, dir);
+  ASSERT_EQ(with.exit_code, 0) << with.err;
+  EXPECT_EQ(with.out.find("<- differs"), std::string::npos) << with.out;
+  const Exec without = run_command(run + " --sim-config " + std::string(SEA_SOURCE_DIR) + "/configs/sim.json", dir);
+  ASSERT_EQ(without.exit_code, 0) << without.err;
+  EXPECT_NE(without.out.find("<- differs"), std::string::npos) << without.out;
 }
 
 }  // namespace
