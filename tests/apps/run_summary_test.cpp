@@ -1,5 +1,5 @@
 // sea-run's judgement of a run against sea-design's prediction (apps/sea-run/run_summary.hpp): against the band
-// over noise seeds (controller.json version 2), widened by half its width plus the per-metric floor; against one
+// over noise seeds (controller.json version 2), widened by its whole width on each side plus the per-metric floor; against one
 // figure +- the tolerance without a band (version 1).
 #include "sea-run/run_summary.hpp"
 
