@@ -33,6 +33,14 @@ TEST(ChirpConfig, RefusesAnUnknownKeyNamingIt) {
   EXPECT_NE(cfg.error().message.find("c.json: key 'chirp.f1_hzz'"), std::string::npos) << cfg.error().message;
 }
 
+TEST(ChirpConfig, RefusesAKeyGivenTwice) {
+  auto cfg = parse_chirp_config("{\"chirp\": {\"f1_hz\": 3,\n \"f1_hz\": 30}}", "c.json");
+  ASSERT_FALSE(cfg.has_value());
+  EXPECT_EQ(cfg.error().message,
+            "c.json: key 'chirp.f1_hz' appears twice (again at line 2, column 2; a key may be "
+            "given once)");
+}
+
 TEST(ChirpConfig, RefusesAZeroDecimation) {
   auto cfg = parse_chirp_config(R"({"chirp": {"decimate": 0}})", "c.json");
   ASSERT_FALSE(cfg.has_value());

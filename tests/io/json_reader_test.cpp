@@ -392,3 +392,28 @@ TEST(JsonReader, WalksArraysOfObjects) {
 
 }  // namespace
 }  // namespace sea::io
+
+namespace sea::io {
+namespace {
+
+// Issue 25, item 10: a key given twice is refused with its path and the line of the second one, wherever it
+// is; the last value never wins silently.
+TEST(JsonReader, RefusesAKeyThatAppearsTwiceNamingItsPathAndLine) {
+  const auto error = [](const std::string& text) {
+    JsonReader r(text, "t.json");
+    const auto s = r.status();
+    return s ? std::string() : s.error().message;
+  };
+  EXPECT_EQ(error("{\"a\": 1,\n \"a\": 2}"),
+            "t.json: key 'a' appears twice (again at line 2, column 2; a key may be "
+            "given once)");
+  EXPECT_EQ(error("{\"chirp\": {\"f0_hz\": 1,\n\n \"f1_hz\": 2, \"f0_hz\": 3}}"),
+            "t.json: key 'chirp.f0_hz' appears twice (again at line 3, column 14; a key may be given once)");
+  EXPECT_EQ(error(R"({"s": [{"k": 1}, {"k": 2, "x": [1, {"\"": 0, "\"": 1}]}]})"),
+            R"(t.json: key 's[1].x[1].\"' appears twice (again at line 1, column 46; a key may be given once))");
+  // The same key in two objects, and a key equal to a string value, are fine.
+  EXPECT_EQ(error(R"({"a": {"k": 1}, "b": {"k": "k"}, "k": ["k"]})"), "");
+}
+
+}  // namespace
+}  // namespace sea::io

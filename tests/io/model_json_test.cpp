@@ -106,6 +106,15 @@ TEST(ModelJson, RejectsWrongFormatVersionAndBrokenJson) {
   EXPECT_EQ(broken.error().code, ErrorCode::kParse);
 }
 
+TEST(ModelJson, RefusesAFieldGivenTwice) {
+  const std::string good = to_json_text(paper_model());
+  auto r = parse_model(with(good, "\"input_delay_s\":", "\"input_delay_s\": 0.05, \"input_delay_s\":"), "m.json");
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kParse);
+  EXPECT_TRUE(contains(r.error().message, "m.json: field 'input_delay_s' appears twice (again at line "))
+      << r.error().message;
+}
+
 TEST(ModelJson, RejectsMissingOrNonNumericCoefficients) {
   auto missing = parse_model(R"({"format": "sea-model", "version": 1, "den": [1, 2]})", "m.json");
   ASSERT_FALSE(missing);

@@ -1,19 +1,13 @@
 #include "sea/io/csv_reader.hpp"
 
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstdint>
-#include <cstdio>
-#include <cstring>
 #include <system_error>
+
+#include "sea/io/input_file.hpp"
 
 namespace sea::io {
 namespace {
-
-// How much of the file is inspected for binary content. A log is text from its first byte, so a KB is
-// enough to tell a CSV from a PNG, a compressed file or a raw capture without scanning 60 000 rows twice.
-constexpr std::size_t kBinaryProbeBytes = 1024;
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -22,46 +16,6 @@ std::string_view trim(std::string_view s) {
 }
 
 std::string where(const std::string& path, int line) { return path + " line " + std::to_string(line) + ": "; }
-
-// Line (1-based) that contains byte `offset` of `text`.
-int line_of_offset(std::string_view text, std::size_t offset) {
-  int line = 1;
-  for (std::size_t i = 0; i < offset && i < text.size(); ++i) {
-    if (text[i] == '\n') ++line;
-  }
-  return line;
-}
-
-// Offset of the first byte that makes `probe` not UTF-8 text (NUL counts as binary), or npos. A sequence
-// cut by the end of the probe is accepted: the probe boundary is arbitrary.
-std::size_t first_binary_byte(std::string_view probe) {
-  std::size_t i = 0;
-  while (i < probe.size()) {
-    const auto c = static_cast<unsigned char>(probe[i]);
-    if (c == 0) return i;
-    if (c < 0x80) {
-      ++i;
-      continue;
-    }
-    std::size_t extra = 0;
-    if (c >= 0xC2 && c <= 0xDF) {
-      extra = 1;
-    } else if (c >= 0xE0 && c <= 0xEF) {
-      extra = 2;
-    } else if (c >= 0xF0 && c <= 0xF4) {
-      extra = 3;
-    } else {
-      return i;
-    }
-    for (std::size_t k = 1; k <= extra; ++k) {
-      if (i + k >= probe.size()) return std::string_view::npos;
-      const auto cc = static_cast<unsigned char>(probe[i + k]);
-      if ((cc & 0xC0) != 0x80) return i;
-    }
-    i += extra + 1;
-  }
-  return std::string_view::npos;
-}
 
 // The cell delimiter of a table: a comma when the first row holds one, else whitespace (runs of
 // spaces and tabs, as in many exported data sets).
@@ -115,18 +69,16 @@ Result<const std::vector<double>*> CsvTable::column(std::string_view name) const
   return &columns[static_cast<std::size_t>(c)];
 }
 
-Result<CsvTable> parse_csv(std::string_view text, const std::string& path, bool header_optional) {
+namespace {
+
+// parse_csv on text that has passed check_text() (read_file does it).
+Result<CsvTable> parse_checked(std::string_view text, const std::string& path, bool header_optional) {
   CsvTable table;
   table.path = path;
   if (text.find_first_not_of(" \t\r\n") == std::string_view::npos) {
     return fail(ErrorCode::kParse, where(path, 1) +
                                        "empty file; expected a header row (e.g. t,u,y) "
                                        "and rows of numbers");
-  }
-  const std::size_t bad = first_binary_byte(text.substr(0, kBinaryProbeBytes));
-  if (bad != std::string_view::npos) {
-    return fail(ErrorCode::kParse, where(path, line_of_offset(text, bad)) + "binary data (byte " + std::to_string(bad) +
-                                       " is not UTF-8 text); expected a CSV log");
   }
 
   std::size_t pos = 0;
@@ -250,27 +202,18 @@ Result<CsvTable> parse_csv(std::string_view text, const std::string& path, bool 
   return table;
 }
 
+}  // namespace
+
+Result<CsvTable> parse_csv(std::string_view text, const std::string& path, bool header_optional) {
+  text = skip_bom(text);
+  if (auto checked = check_text(text, path, kLogLimits); !checked) return std::unexpected(checked.error());
+  return parse_checked(text, path, header_optional);
+}
+
 Result<CsvTable> read_csv(const std::string& path, bool header_optional) {
-  // One read into one buffer (a 60 000-row log is ~2 MB): no stream buffering or copies.
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return fail(ErrorCode::kFileNotFound, path + ": cannot open: " + std::strerror(errno));
-  std::string text;
-  if (std::fseek(f, 0, SEEK_END) == 0) {
-    const long size = std::ftell(f);
-    std::rewind(f);
-    if (size > 0) {
-      text.resize(static_cast<std::size_t>(size));
-      text.resize(std::fread(text.data(), 1, text.size(), f));
-    }
-  }
-  // Whatever the size query missed (a pipe, a file still growing) is appended in chunks.
-  char chunk[1 << 14];
-  std::size_t got = 0;
-  while ((got = std::fread(chunk, 1, sizeof chunk, f)) > 0) text.append(chunk, got);
-  const bool failed = std::ferror(f) != 0;
-  std::fclose(f);
-  if (failed) return fail(ErrorCode::kIo, path + ": read failed: " + std::strerror(errno));
-  return parse_csv(text, path, header_optional);
+  auto text = read_file(path, kLogLimits);  // the file-level checks, the BOM skipped
+  if (!text) return std::unexpected(text.error());
+  return parse_checked(*text, path, header_optional);
 }
 
 namespace {

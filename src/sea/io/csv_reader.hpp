@@ -41,13 +41,15 @@ struct CsvTable {
   Result<const std::vector<double>*> column(std::string_view name) const;
 };
 
-// Parses `text` as a log. `path` is only used in messages. Errors (each message names path and line):
-// kParse for an empty file, no header row, a header without data rows, a cell that is not a number, a row
-// with a different number of cells than the header, binary content (a NUL byte or invalid UTF-8 in the
-// first KB); kInvalid for NaN or infinite cells and duplicate or empty column names.
+// Parses `text` as a log (a leading UTF-8 byte order mark is skipped). `path` is only used in messages.
+// Errors (each message names path and line): kParse for an empty file, no header row, a header without data
+// rows, a cell that is not a number, a row with a different number of cells than the header, binary content
+// or a line too long (check_text() of input_file.hpp, kLogLimits); kInvalid for NaN or infinite cells and
+// duplicate or empty column names.
 Result<CsvTable> parse_csv(std::string_view text, const std::string& path, bool header_optional = false);
 
-// Reads and parses the file at `path` (read in one go). Errors: those of parse_csv, kFileNotFound, kIo.
+// Reads the file at `path` with the one input-file check (read_file() of input_file.hpp with kLogLimits: a
+// regular file or a FIFO of at most 2 GiB) and parses it. Errors: those of read_file and parse_csv.
 Result<CsvTable> read_csv(const std::string& path, bool header_optional = false);
 
 // Column names to pick from a log; each may also be a 1-based column number ("2") when no column

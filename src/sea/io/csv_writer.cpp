@@ -1,6 +1,5 @@
 #include "sea/io/csv_writer.hpp"
 
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <array>
@@ -9,6 +8,8 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+
+#include "sea/io/atomic_file.hpp"
 
 namespace sea::io {
 
@@ -42,19 +43,15 @@ CsvWriter::CsvWriter(std::string path, std::FILE* file, bool flush_each_row)
 CsvWriter::~CsvWriter() = default;
 
 Result<CsvWriter> CsvWriter::create(const std::string& path, const CsvWriterOptions& options) {
-  // O_EXCL makes "do not overwrite" race-free: the check and the creation are one system call.
-  int flags = O_WRONLY | O_CREAT | O_CLOEXEC | (options.overwrite ? O_TRUNC : O_EXCL);
-  int fd = ::open(path.c_str(), flags, 0644);
-  if (fd < 0) {
-    if (errno == EEXIST) {
-      return fail(ErrorCode::kInvalid, path + ": file exists (use --force to overwrite it)");
-    }
-    return fail(ErrorCode::kIo, path + ": cannot create: " + system_reason());
-  }
-  std::FILE* f = ::fdopen(fd, "w");
+  // What the path is decides, as for every output (atomic_file.hpp): a link is followed, a device or FIFO is
+  // written in place, a directory or a read-only file is refused, an existing file needs overwrite.
+  auto fd = open_output_stream(path, options.overwrite);
+  if (!fd) return std::unexpected(fd.error());
+  std::FILE* f = ::fdopen(*fd, "w");
   if (f == nullptr) {
-    ::close(fd);
-    return fail(ErrorCode::kIo, path + ": cannot open: " + system_reason());
+    const std::string reason = system_reason();
+    ::close(*fd);
+    return fail(ErrorCode::kIo, path + ": cannot open: " + reason);
   }
   return CsvWriter(path, f, options.flush_each_row);
 }

@@ -8,7 +8,8 @@
 // columns as float so a device's float reads back bit-exact.
 //
 // What it does not do: quoting (names and metadata values must not contain newlines; commas are fine in
-// metadata), atomic replacement (a log grows in place; documents use atomic_file.hpp).
+// metadata), atomic replacement (a log grows in place; documents use write_file_atomic of atomic_file.hpp,
+// whose rules for what the path is a log follows too).
 #pragma once
 
 #include <cstdio>
@@ -36,8 +37,10 @@ struct CsvWriterOptions {
 
 class CsvWriter {
  public:
-  // Creates `path` (kIo if it cannot be created; kInvalid naming the path if it exists and
-  // !options.overwrite).
+  // Opens `path` under the output-file policy of atomic_file.hpp (open_output_stream): a new file, an
+  // existing one truncated when options.overwrite (else kInvalid "file exists"), a symlink followed, a
+  // character device or FIFO written in place; a directory, a read-only file, a socket refused (kIo, as is
+  // a file that cannot be created).
   static Result<CsvWriter> create(const std::string& path, const CsvWriterOptions& options = {});
 
   CsvWriter(CsvWriter&&) noexcept = default;

@@ -136,8 +136,14 @@ JsonReader::JsonReader(const std::string& text, std::string origin, const char* 
   if (const auto e = parse_json_text(text, *owned_)) {
     // e->byte is 1-based, just past the offending character.
     const std::size_t at = e->byte > 0 ? e->byte - 1 : 0;
-    error_ = Error{ErrorCode::kParse,
-                   origin_ + ": not valid JSON at " + line_column(text, at) + ": " + parse_reason(e->what)};
+    if (e->duplicate_key) {
+      error_ =
+          Error{ErrorCode::kParse, origin_ + ": " + noun_ + " '" + *e->duplicate_key + "' appears twice (again at " +
+                                       line_column(text, at) + "; a key may be given once)"};
+    } else {
+      error_ = Error{ErrorCode::kParse,
+                     origin_ + ": not valid JSON at " + line_column(text, at) + ": " + parse_reason(e->what)};
+    }
   }
 }
 

@@ -5,7 +5,7 @@
 //
 //   configs/chirp.json: key 'chirp.decimate': expected an integer 1..65535, got 0
 //
-//   JsonReader r(text, path);                    // not JSON: kParse naming line and column
+//   JsonReader r(text, path);                    // not JSON, or a key twice in one object: kParse, line, column
 //   JsonNode root = r.root();                    // not an object: kInvalid
 //   root["format"].expect(kChirpConfigFormat);   // absent is fine unless .required()
 //   JsonNode chirp = root["chirp"];              // absent: every read below keeps its default

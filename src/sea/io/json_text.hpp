@@ -15,9 +15,12 @@ struct JsonTextError {
   std::string what;  // nlohmann's message, e.g. "[json.exception.parse_error.101] parse error at line 1, ..."
   std::size_t byte;  // 1-based, just past the offending character (nlohmann's parse_error::byte)
   bool syntax;       // true: a parse_error (the text is not JSON); false: e.g. out_of_range.406 (1e99999)
+  std::optional<std::string> duplicate_key;  // a key that repeats in one object: its dotted path ("chirp.f0_hz")
 };
 
-// Parses all of `text` (trailing non-space is an error) into `out`; nullopt on success.
+// Parses all of `text` (trailing non-space is an error) into `out`; nullopt on success. A key that appears
+// twice in one object is an error (duplicate_key set, `byte` just past the second one's opening quote): JSON
+// leaves its meaning open, and nlohmann would keep the last value silently.
 std::optional<JsonTextError> parse_json_text(const std::string& text, nlohmann::json& out);
 
 // A key as JSON writes it, without the quotes ("nom\\nal" for a key with a newline): for error messages,

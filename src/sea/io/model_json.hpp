@@ -35,7 +35,7 @@ inline constexpr int kModelVersion = 1;
 struct ModelParameter {
   std::string name;  // "b0", "a1", ... (coefficients of num: b_m..b_0, of den: a_{n-1}..a_0)
   double value = 0.0;
-  double std = 0.0;  // one standard deviation
+  double std = 0.0;  // one standard deviation; 0 when not known (a singular covariance; sea-identify says so)
 };
 
 // Residual tests (see sea/identify/residual_tests.hpp): the largest |normalized correlation| over the
