@@ -39,7 +39,7 @@ io::ModelDocument to_model_document(const identify::IdentifyResult& r, const std
     p.name = static_cast<std::size_t>(i) < r.fit.names.size() ? r.fit.names[static_cast<std::size_t>(i)]
                                                               : "p" + std::to_string(i);
     p.value = r.fit.theta(i);
-    p.std = finite ? r.fit.std(i) : 0.0;
+    p.std = std::isfinite(r.fit.std(i)) ? r.fit.std(i) : 0.0;  // 0: not known (the report shows n/a)
     m.parameters.push_back(p);
   }
   if (finite) {

@@ -125,6 +125,51 @@ TEST(Preprocess, RejectsAConstantInput) {
   EXPECT_TRUE(contains(r.error().message, "log.csv line 3: input u is constant (2)")) << r.error().message;
 }
 
+// Issue 25, item 5: a log whose y never moves identified at "fit 100 %" with exit 0.
+TEST(Preprocess, RefusesAConstantOutputNamingIt) {
+  Signals s = chirp_log(3000);
+  for (double& y : s.y) y = 0.0;
+  auto r = preprocess(s, {});
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kNotExcited);
+  EXPECT_TRUE(contains(r.error().message, "log.csv line 3: output y is constant (0) over the whole record"))
+      << r.error().message;
+  for (double& y : s.y) y = 4.25;
+  auto level = preprocess(s, {});
+  ASSERT_FALSE(level);
+  EXPECT_TRUE(contains(level.error().message, "output y is constant (4.25)")) << level.error().message;
+}
+
+// Issue 25, item 12: one finite but huge sample gave "the input does not excite the model structure".
+TEST(Preprocess, NamesTheLineOfAHugeSample) {
+  Signals s = chirp_log(3000);
+  s.y[1234] = 1e308;
+  auto r = preprocess(s, {});
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kBadData);
+  EXPECT_TRUE(contains(r.error().message, "log.csv line 1237: y = 1e+308 is too large to be a sample"))
+      << r.error().message;
+  s.y[1234] = 0.0;
+  s.u[40] = -1e200;
+  auto u = preprocess(s, {});
+  ASSERT_FALSE(u);
+  EXPECT_TRUE(contains(u.error().message, "log.csv line 43: u = -1e+200 is too large")) << u.error().message;
+}
+
+TEST(Preprocess, NamesTheLineOfAnIsolatedCorruptSample) {
+  Signals s = chirp_log(3000);
+  s.y[2000] = 3e7;  // the others are within 0.5 of the median
+  auto r = preprocess(s, {});
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kBadData);
+  EXPECT_TRUE(contains(r.error().message, "log.csv line 2003: y = 30000000 is more than 1e+06 times farther"))
+      << r.error().message;
+  // A large but not isolated excursion (a step of 1e5 held for many samples) is data.
+  Signals step = chirp_log(3000);
+  for (std::size_t k = 2000; k < 2100; ++k) step.y[k] = 1e5;
+  EXPECT_TRUE(preprocess(step, {})) << "a held step is not a corrupt sample";
+}
+
 TEST(Preprocess, RejectsASingleSineButAcceptsNoise) {
   Signals s = chirp_log(8000);
   for (std::size_t k = 0; k < s.u.size(); ++k) s.u[k] = std::sin(2.0 * std::numbers::pi * 3.0 * s.t[k]);

@@ -28,6 +28,11 @@ std::string fixed(int decimals, double v) { return strf("%.*f", decimals, v); }
 
 std::string g(double v) { return sig(6, v); }
 
+// A standard deviation as the report shows it. One that could not be computed (a singular covariance) is
+// "n/a", not "nan": model.json records it as 0 with no covariance (sea-design's "no sigma given"), and the
+// report's warning says so, so the two never disagree about what is known.
+std::string sigma_text(int digits, double v) { return std::isfinite(v) ? sig(digits, v) : std::string("n/a"); }
+
 std::string pole_text(std::complex<double> p) {
   if (std::abs(p.imag()) < 1e-9 * std::max(1.0, std::abs(p))) return g(p.real());
   return g(p.real()) + (p.imag() >= 0 ? " + " : " - ") + g(std::abs(p.imag())) + "j";
@@ -55,6 +60,10 @@ std::optional<PhysicalForm> physical_form(const FitResult& f) {
 
 void judge(IdentifyResult* r, const IdentifyOptions& o) {
   auto& w = r->warnings;
+  if (!r->fit.std.allFinite()) {
+    w.push_back("the parameters' uncertainty could not be computed (the covariance is not finite): the report shows "
+                "n/a, model.json gives std 0 (unknown) and no covariance");
+  }
   for (std::size_t i = 0; i < r->fit.names.size() && i < static_cast<std::size_t>(r->fit.std.size()); ++i) {
     const double v = r->fit.theta(static_cast<Eigen::Index>(i));
     const double s = r->fit.std(static_cast<Eigen::Index>(i));
@@ -324,9 +333,9 @@ std::string IdentifyResult::report() const {
        " s)";
   if (estimation.trimmed_samples > 0) s += ", first " + std::to_string(estimation.trimmed_samples) + " trimmed";
   if (y_level_estimated) {
-    s += "\nlevels:      estimated in the fit: y " + g(y_level) + " +- " + sig(2, y_level_std);
+    s += "\nlevels:      estimated in the fit: y " + g(y_level) + " +- " + sigma_text(2, y_level_std);
     if (u_level_estimated) {
-      s += ", u (rest input before the log; the input moves at once) " + g(u_level) + " +- " + sig(2, u_level_std);
+      s += ", u (rest input before the log; the input moves at once) " + g(u_level) + " +- " + sigma_text(2, u_level_std);
     } else {
       s += ", u " + g(u_level) + " (subtracted: u[0]" +
            (fit.initial_state_estimated ? "; the initial state holds the rest)" : ", the input's rest value)");
@@ -355,8 +364,12 @@ std::string IdentifyResult::report() const {
     const auto k = static_cast<Eigen::Index>(i);
     const double v = fit.theta(k);
     const double sd = k < fit.std.size() ? fit.std(k) : 0.0;
-    std::snprintf(line, sizeof line, "  %-8s %14.6g %14.3g %8.2f%%\n", fit.names[i].c_str(), v, sd,
-                  v != 0.0 ? 100.0 * sd / std::abs(v) : 0.0);
+    if (std::isfinite(sd)) {
+      std::snprintf(line, sizeof line, "  %-8s %14.6g %14.3g %8.2f%%\n", fit.names[i].c_str(), v, sd,
+                    v != 0.0 ? 100.0 * sd / std::abs(v) : 0.0);
+    } else {
+      std::snprintf(line, sizeof line, "  %-8s %14.6g %14s %9s\n", fit.names[i].c_str(), v, "n/a", "n/a");
+    }
     s += line;
   }
   s += "\n";

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include "sea/identify/frf.hpp"
 #include "sea/lti/strf.hpp"
@@ -15,11 +17,45 @@ namespace {
 // a 60 s 0.1-20 Hz chirp puts well under 5 % in any main lobe, a 1 s chirp over 1-15 Hz under 40 %.
 constexpr double kSingleFrequencyFraction = 0.9;
 
+// The largest magnitude a sample may have. The fit squares samples and sums the squares over the record
+// (1e150^2 = 1e300 leaves room for 1e8 samples below DBL_MAX = 1.8e308); a value beyond it is no measurement
+// but a corrupt sample, and would end in an overflow reported as a fit that "does not excite" the model.
+constexpr double kMaxSampleMagnitude = 1e150;
+
+// A sample this many times farther from the median than any other sample of its signal is an isolated
+// corrupt value (a bit flip in an exponent, a sentinel such as 9.9e37 from a logger): a continuous signal's
+// largest and second-largest excursions are neighbours, a real actuator has no 120 dB jump in one sample.
+constexpr double kIsolatedSampleRatio = 1e6;
+
 // "log.csv line 57" or "log.csv sample 55".
 std::string at(const Signals& s, std::size_t i) {
   std::string prefix = s.source.empty() ? std::string("data") : s.source;
   if (i < s.lines.size()) return prefix + " line " + std::to_string(s.lines[i]);
   return prefix + " sample " + std::to_string(i);
+}
+
+// The index of a sample of `x` that stands alone (kIsolatedSampleRatio), or -1.
+Eigen::Index isolated_sample(const Eigen::VectorXd& x) {
+  if (x.size() < 3) return -1;
+  std::vector<double> sorted(x.data(), x.data() + x.size());
+  const auto mid = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
+  std::nth_element(sorted.begin(), mid, sorted.end());
+  const double median = *mid;
+  Eigen::Index worst = -1;
+  double largest = 0.0;
+  double second = 0.0;
+  for (Eigen::Index k = 0; k < x.size(); ++k) {
+    const double d = std::abs(x(k) - median);
+    if (d > largest) {
+      second = largest;
+      largest = d;
+      worst = k;
+    } else if (d > second) {
+      second = d;
+    }
+  }
+  // second == 0: every other sample at the median, a constant signal with one step (judged elsewhere).
+  return second > 0.0 && largest > kIsolatedSampleRatio * second ? worst : -1;
 }
 
 }  // namespace
@@ -118,6 +154,12 @@ Result<PreprocessResult> preprocess(const Signals& s, const PreprocessOptions& o
       if (!std::isfinite(vals[c])) {
         return fail(ErrorCode::kBadData, at(s, i) + ": " + names[c] + " is not a finite number");
       }
+      if (std::abs(vals[c]) > kMaxSampleMagnitude) {
+        return fail(ErrorCode::kBadData, at(s, i) + ": " + names[c] + " = " + strf("%.9g", vals[c]) +
+                                             " is too large to be a sample (|value| above " +
+                                             strf("%.0g", kMaxSampleMagnitude) +
+                                             " would overflow the fit); a corrupt value? fix or trim the log");
+      }
     }
   }
   // 1. Time strictly increasing.
@@ -183,6 +225,25 @@ Result<PreprocessResult> preprocess(const Signals& s, const PreprocessOptions& o
   if (umax - umin <= 1e-12 * std::max(1.0, std::abs(umax))) {
     return fail(ErrorCode::kNotExcited, at(s, first) + ": input u is constant (" + strf("%.9g", umin) +
                                             ") over the whole record; nothing to identify");
+  }
+  const double ymax = d.y.maxCoeff();
+  const double ymin = d.y.minCoeff();
+  if (ymax - ymin <= 1e-12 * std::max(1.0, std::abs(ymax))) {
+    // Any model fits a constant output "perfectly" (G = 0, a fit of 100 % with a zero residual): refused.
+    return fail(ErrorCode::kNotExcited, at(s, first) + ": output y is constant (" + strf("%.9g", ymin) +
+                                            ") over the whole record: the output never responded to the input "
+                                            "(sensor not connected, or the wrong column?); nothing to identify");
+  }
+  const std::pair<const Eigen::VectorXd*, const char*> signals[] = {{&d.u, "u"}, {&d.y, "y"}};
+  for (const auto& [x, name] : signals) {
+    const Eigen::Index k = isolated_sample(*x);
+    if (k >= 0) {
+      const std::size_t raw = first + static_cast<std::size_t>(k);
+      return fail(ErrorCode::kBadData, at(s, raw) + ": " + name + " = " + strf("%.9g", (*x)(k)) + " is more than " +
+                                           strf("%.0g", kIsolatedSampleRatio) +
+                                           " times farther from the median than any other sample: a corrupt "
+                                           "value? fix or trim the log");
+    }
   }
   out.excitation = excitation(d.u, dt);
   if (out.excitation.peak_fraction > kSingleFrequencyFraction) {

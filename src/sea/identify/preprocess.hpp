@@ -2,14 +2,17 @@
 //
 // preprocess() checks, in this order, and stops at the first problem with a one-line message that names
 // the source (the file), the line of the offending sample when lines are given, and what was expected:
-//   1. u, y, t (and seq when given) have the same length, and every value is finite;
+//   1. u, y, t (and seq when given) have the same length, and every value is finite and at most 1e150 in
+//      magnitude (beyond, the fit's sums of squares overflow: a corrupt sample, named by its line);
 //   2. time strictly increases, and is uniform: every step within `time_tolerance` (relative) of the mean
 //      step (t_last - t_first) / (N - 1);
 //   3. when seq is given: it increases by the same step every sample (the logger's decimation), so a jump
 //      means lost samples;
 //   4. after trimming the first `trim_s` seconds, at least `min_samples` samples remain;
 //   5. the input excites: it is not constant, and its power is not all at one frequency (a single sine
-//      determines only two parameters of a transfer function);
+//      determines only two parameters of a transfer function); the output is not constant (any model
+//      fits a constant output at "100 %"); no sample of u or y stands alone, a million times farther from
+//      the median than any other (a corrupt value, named by its line);
 // then removes the offsets (estimate | mean | initial | none) from u and y. It does not filter, resample, or fill gaps:
 // a log with a hole is an error, not something to patch silently.
 #pragma once
@@ -76,8 +79,8 @@ struct PreprocessResult {
   std::vector<std::string> warnings;
 };
 
-// Errors: kBadData (lengths, non-finite value, time not increasing or not uniform, seq gap), kTooFewSamples,
-// kNotExcited, kInvalidOptions.
+// Errors: kBadData (lengths, non-finite or too large value, time not increasing or not uniform, seq gap, an
+// isolated corrupt sample), kTooFewSamples, kNotExcited (constant u or y, a single frequency), kInvalidOptions.
 Result<PreprocessResult> preprocess(const Signals& signals, const PreprocessOptions& options);
 
 // Where the power of u (mean removed) lies, from a Hann periodogram of the whole record.
