@@ -229,6 +229,13 @@ int run(const design_app::DesignFlags& flags) {
   }
   design::DesignOptions& o = cfg.options;
   if (auto r = design_app::apply_flags(flags, o); !r) return kTool.fail(r.error());
+  // A -o the output-file policy refuses (a directory, a read-only file, a missing directory) is reported before
+  // the design and its simulations, not after them.
+  if (!flags.output_path.empty()) {
+    if (auto target = io::resolve_output(flags.output_path); !target) {
+      return kTool.fail(target.error().message, kExitBadInput);
+    }
+  }
   add_parameter_sigmas(*model, cfg, o);
   std::optional<io::SimConfig> sim;
   if (!flags.sim_config_path.empty()) {

@@ -1,9 +1,9 @@
 #include "flags.hpp"
 
 #include <charconv>
-#include <filesystem>
 
 #include "common/exit_codes.hpp"
+#include "sea/io/atomic_file.hpp"
 
 namespace sea::identify_app {
 namespace {
@@ -71,11 +71,10 @@ std::expected<identify::IdentifyOptions, Failure> options_from(IdentifyFlags& f)
     return std::unexpected(Failure{"no log given (usage: sea-identify LOG.csv [-o model.json] ...)", kExitUsage});
   }
   if (!f.output_path.empty()) {
-    const std::filesystem::path dir = std::filesystem::path(f.output_path).parent_path();
-    std::error_code ec;
-    if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) {
-      return std::unexpected(
-          Failure{f.output_path + ": the directory '" + dir.string() + "' does not exist", kExitBadInput});
+    // Before the fit, not after it: a -o that the output-file policy refuses (a directory, a read-only file,
+    // a missing directory) is reported at once.
+    if (auto target = io::resolve_output(f.output_path); !target) {
+      return std::unexpected(Failure{target.error().message, kExitBadInput});
     }
   }
   identify::IdentifyOptions options;

@@ -5,10 +5,11 @@
 #include <complex>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <sstream>
 #include <numbers>
 
 #include "common/gnuplot.hpp"
+#include "sea/io/atomic_file.hpp"
 #include "sea/lti/discretize.hpp"
 #include "sea/lti/frequency_response.hpp"
 
@@ -97,8 +98,14 @@ PlotOutcome write_plots(const identify::IdentifyResult& r, const std::string& di
   }
   const std::filesystem::path d(dir);
   const auto& data = r.estimation.data;
+  // Every file goes through the tools' output-file policy (atomic_file.hpp), as model.json does.
+  const auto save = [&](const std::string& name, const std::ostringstream& text) {
+    auto w = io::write_file_atomic((d / name).string(), text.str());
+    if (!w) out.message = w.error().message;
+    return w.has_value();
+  };
   {
-    std::ofstream f(d / "fit.dat");
+    std::ostringstream f;
     f << "# t_s y y_model residual\n";
     const Eigen::Index step = std::max<Eigen::Index>(1, data.size() / kMaxTimePoints);
     char line[128];
@@ -108,13 +115,10 @@ PlotOutcome write_plots(const identify::IdentifyResult& r, const std::string& di
                     data.y(k), ys, data.y(k) - ys);
       f << line;
     }
-    if (!f) {
-      out.message = (d / "fit.dat").string() + ": write failed";
-      return out;
-    }
+    if (!save("fit.dat", f)) return out;
   }
   {
-    std::ofstream f(d / "frf.dat");
+    std::ostringstream f;
     f << "# f_hz magnitude_db phase_deg coherence\n";
     if (r.frf) {
       for (Eigen::Index k = 0; k < r.frf->f_hz.size(); ++k) {
@@ -122,7 +126,8 @@ PlotOutcome write_plots(const identify::IdentifyResult& r, const std::string& di
           << r.frf->coherence(k) << "\n";
       }
     }
-    std::ofstream m(d / "model_frf.dat");
+    if (!save("frf.dat", f)) return out;
+    std::ostringstream m;
     m << "# f_hz magnitude_db phase_deg (exact ZOH-sampled model with its delay)\n";
     const double nyquist = 0.5 / data.sample_time_s;
     const double f_lo = r.frf ? r.frf->f_hz(0) : 0.01 * nyquist;
@@ -134,28 +139,32 @@ PlotOutcome write_plots(const identify::IdentifyResult& r, const std::string& di
           lti::freqresp(sys, w) * std::polar(1.0, -w * static_cast<double>(r.fit.delay_samples) * data.sample_time_s);
       m << f_hz(k) << " " << lti::magnitude_db(h) << " " << lti::phase_deg(h) << "\n";
     }
+    if (!save("model_frf.dat", m)) return out;
   }
   {
-    std::ofstream a(d / "autocorr.dat");
+    std::ostringstream a;
     a << "# lag r_ee\n";
     for (Eigen::Index k = 0; k < r.residuals.autocorrelation.size(); ++k) {
       a << k << " " << r.residuals.autocorrelation(k) << "\n";
     }
-    std::ofstream c(d / "crosscorr.dat");
+    if (!save("autocorr.dat", a)) return out;
+    std::ostringstream c;
     c << "# lag r_eu\n";
     for (Eigen::Index k = 0; k < r.residuals.cross_correlation.size(); ++k) {
       c << k - r.residuals.max_lag << " " << r.residuals.cross_correlation(k) << "\n";
     }
+    if (!save("crosscorr.dat", c)) return out;
   }
   if (!r.fit.delay_costs.empty()) {
-    std::ofstream f(d / "delay.dat");
+    std::ostringstream f;
     f << "# delay_samples cost refitted(1)/chosen model moved there(0)\n";
     for (const auto& row : r.fit.delay_costs) {
       f << row.delay_samples << " " << row.cost << " " << (row.refitted ? 1 : 0) << "\n";
     }
+    if (!save("delay.dat", f)) return out;
   }
   {
-    std::ofstream s(d / "plots.gp");
+    std::ostringstream s;
     // The Bode plot spans the data's resolution up to a decade above the excited band (or Nyquist).
     const double nyquist = 0.5 / data.sample_time_s;
     const double f_lo = r.frf ? r.frf->f_hz(0) : 0.01 * nyquist;
@@ -163,10 +172,7 @@ PlotOutcome write_plots(const identify::IdentifyResult& r, const std::string& di
     const double f_hi = band_hi > 0.0 ? std::min(nyquist, 10.0 * band_hi) : nyquist;
     s << "bound = " << r.residuals.bound << "\nf_lo = " << f_lo << "\nf_hi = " << f_hi << "\n" << kScript;
     if (!r.fit.delay_costs.empty()) s << "chosen = " << r.fit.delay_samples << "\n" << kDelayScript;
-    if (!s) {
-      out.message = (d / "plots.gp").string() + ": write failed";
-      return out;
-    }
+    if (!save("plots.gp", s)) return out;
   }
   out.ok = true;
   if (!gnuplot_available()) {

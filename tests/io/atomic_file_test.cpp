@@ -223,5 +223,18 @@ TEST_F(OutputPolicy, AStreamedLogFollowsTheSameRules) {
   EXPECT_TRUE(S_ISCHR(mode_of("/dev/null")));
 }
 
+TEST_F(OutputPolicy, TheEarlyCheckOfALogPathRefusesWhatOpeningWould) {
+  EXPECT_TRUE(check_output_stream(path("new.csv"), false).has_value());
+  EXPECT_FALSE(fs::exists(path("new.csv")));  // nothing created
+  put(path("old.csv"), "x");
+  auto exists = check_output_stream(path("old.csv"), false);
+  ASSERT_FALSE(exists.has_value());
+  EXPECT_EQ(exists.error().code, ErrorCode::kInvalid);  // the one refusal --force lifts
+  EXPECT_TRUE(check_output_stream(path("old.csv"), true).has_value());
+  EXPECT_TRUE(check_output_stream("/dev/null", false).has_value());  // a device is not an existing file
+  fs::create_directories(dir_ / "d");
+  EXPECT_FALSE(check_output_stream(path("d"), true).has_value());
+}
+
 }  // namespace
 }  // namespace sea::io

@@ -189,14 +189,30 @@ Result<void> write_file_atomic(const std::string& path, const std::string& conte
   return {};
 }
 
-Result<int> open_output_stream(const std::string& path, bool overwrite) {
+namespace {
+
+// resolve_output, and an existing regular file refused unless `overwrite`.
+Result<OutputTarget> resolve_stream(const std::string& path, bool overwrite) {
   auto target = resolve_output(path);
+  if (target && target->kind == OutputTarget::kRegular && !overwrite) {
+    return fail(ErrorCode::kInvalid, shown(path, target->path) + ": file exists (use --force to overwrite it)");
+  }
+  return target;
+}
+
+}  // namespace
+
+Result<void> check_output_stream(const std::string& path, bool overwrite) {
+  auto target = resolve_stream(path, overwrite);
+  if (!target) return std::unexpected(target.error());
+  return {};
+}
+
+Result<int> open_output_stream(const std::string& path, bool overwrite) {
+  auto target = resolve_stream(path, overwrite);
   if (!target) return std::unexpected(target.error());
   if (target->kind == OutputTarget::kInPlace) return open_in_place(*target, path);
   const std::string name = shown(path, target->path);
-  if (target->kind == OutputTarget::kRegular && !overwrite) {
-    return fail(ErrorCode::kInvalid, name + ": file exists (use --force to overwrite it)");
-  }
   // O_EXCL for a new file: the check above and the creation are one system call, so a file that appears in
   // between is not clobbered either.
   const int flags = O_WRONLY | O_CLOEXEC | (target->kind == OutputTarget::kAbsent ? O_CREAT | O_EXCL : O_TRUNC);

@@ -53,4 +53,8 @@ Result<void> write_file_atomic(const std::string& path, const std::string& conte
 // it cannot be opened.
 Result<int> open_output_stream(const std::string& path, bool overwrite);
 
+// The refusals of open_output_stream without opening anything: a tool's early check of its -o before it
+// connects to a device (a device node or a FIFO is not "an existing file"; --force is not needed for it).
+Result<void> check_output_stream(const std::string& path, bool overwrite);
+
 }  // namespace sea::io
