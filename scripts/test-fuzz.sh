@@ -25,15 +25,22 @@ command -v "$cxx" >/dev/null || { echo "test-fuzz: $cxx not found (scripts/deps.
 # Inputs per target in CI: at most 10^6, and about 60 s wall each in a fresh CI run on the 2-core machine (two
 # targets at once beside nothing else). The JSON targets were cut to that from a run that took 85-145 s each
 # (model_json 700000, controller_json 350000, chirp_config 10^6, sim_config 800000, design_config 600000).
+# csv_reader also reads every input back from a file through read_csv (the file-level entry: a write, a stat, an
+# open and a second parse per input): 100000 inputs took 8.6 s of CPU (6.2 user + 2.4 sys, 11 600/s), so 700000
+# fill the ~60 s, down from 10^6 before that entry. output_file runs up to 24 file operations per input in a
+# scratch directory on /dev/shm, each write checked against two snapshots of the directory: 50000 inputs took
+# 46 s of CPU (25.6 user + 20.5 sys, about 1 100/s), so 60000 per CI run, far short of 10^6 (a file system
+# call costs microseconds where a parse costs nanoseconds); longer campaigns by hand (SEA_FUZZ_SECONDS).
 declare -A ci_runs=([frame_reader]=1000000 [device_receive]=100000 [controller_params]=1000000
-  [csv_reader]=1000000 [model_json]=350000 [controller_json]=150000 [chirp_config]=700000 [sim_config]=500000
-  [design_config]=375000)
+  [csv_reader]=700000 [model_json]=350000 [controller_json]=150000 [chirp_config]=700000 [sim_config]=500000
+  [design_config]=375000 [output_file]=60000)
 declare -A max_len=([frame_reader]=512 [device_receive]=512 [controller_params]=1024 [csv_reader]=4096
-  [model_json]=2048 [controller_json]=4096 [chirp_config]=1024 [sim_config]=1024 [design_config]=2048)
+  [model_json]=2048 [controller_json]=4096 [chirp_config]=1024 [sim_config]=1024 [design_config]=2048
+  [output_file]=96)
 targets=("$@")
 if ((${#targets[@]} == 0)); then
   targets=(frame_reader device_receive controller_params csv_reader model_json controller_json chirp_config
-    sim_config design_config)
+    sim_config design_config output_file)
 fi
 
 start=$(date +%s)

@@ -18,6 +18,7 @@ sea_add_fuzzer(controller_json_fuzz DEPS sea::io)
 sea_add_fuzzer(chirp_config_fuzz DEPS sea::io)
 sea_add_fuzzer(sim_config_fuzz DEPS sea::io)
 sea_add_fuzzer(design_config_fuzz DEPS sea::io)
+sea_add_fuzzer(output_file_fuzz DEPS sea::io)
 
 # The seed generator (a plain program, not a fuzzer): `make_corpus OUT_DIR` rewrites corpus/.
 add_executable(make_corpus make_corpus.cpp)

@@ -133,7 +133,8 @@ Result<OutputTarget> resolve_output(const std::string& path) {
       if (no_write_bit || ::access(current.c_str(), W_OK) != 0) {
         const std::string why = !no_write_bit && errno == EROFS ? "is on a read-only file system"
                                                                 : "is read-only (mode " + mode_text(st.st_mode) + ")";
-        return fail(ErrorCode::kIo, name + ": " + why + "; not replaced (make it writable, or choose another path)");
+        return fail(ErrorCode::kIo, std::string(name).append(": ").append(why).append(
+                                        "; not replaced (make it writable, or choose another path)"));
       }
       return OutputTarget{current, OutputTarget::kRegular, st.st_mode & 07777, st.st_uid, st.st_gid};
     }

@@ -125,7 +125,9 @@ Result<std::string> read_file(const std::string& path, const InputLimits& limits
     return fail(ErrorCode::kFileNotFound, path + ": " + kind_text(st.st_mode) + " (expected " + limits.expected + ")");
   }
   std::string text;
-  if (S_ISREG(st.st_mode)) text.reserve(static_cast<std::size_t>(st.st_size));
+  // The whole file and one chunk past it (the read that finds the end): one allocation, never a copy of a
+  // 2 GiB buffer into a larger one.
+  if (S_ISREG(st.st_mode)) text.reserve(static_cast<std::size_t>(st.st_size) + kReadChunkBytes);
   // Whatever the size missed (a pipe, a file still growing) is appended in chunks, up to the bound.
   std::size_t size = 0;
   for (;;) {
@@ -135,7 +137,7 @@ Result<std::string> read_file(const std::string& path, const InputLimits& limits
       if (errno == EINTR) continue;
       const std::string reason = std::strerror(errno);
       ::close(fd);
-      return fail(ErrorCode::kIo, path + ": read failed: " + reason);
+      return fail(ErrorCode::kIo, std::string(path).append(": read failed: ").append(reason));
     }
     if (n == 0) break;
     size += static_cast<std::size_t>(n);
