@@ -3,13 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <sstream>
 #include <numbers>
+#include <sstream>
 
 #include "common/gnuplot.hpp"
 #include "report.hpp"
-#include "sea/io/atomic_file.hpp"
 #include "sea/design/dob_filter.hpp"
+#include "sea/io/atomic_file.hpp"
 
 namespace sea::design_app {
 namespace {

@@ -5,8 +5,8 @@
 #include <complex>
 #include <cstdio>
 #include <filesystem>
-#include <sstream>
 #include <numbers>
+#include <sstream>
 
 #include "common/gnuplot.hpp"
 #include "sea/io/atomic_file.hpp"

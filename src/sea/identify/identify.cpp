@@ -61,8 +61,9 @@ std::optional<PhysicalForm> physical_form(const FitResult& f) {
 void judge(IdentifyResult* r, const IdentifyOptions& o) {
   auto& w = r->warnings;
   if (!r->fit.std.allFinite()) {
-    w.push_back("the parameters' uncertainty could not be computed (the covariance is not finite): the report shows "
-                "n/a, model.json gives std 0 (unknown) and no covariance");
+    w.push_back(
+        "the parameters' uncertainty could not be computed (the covariance is not finite): the report shows "
+        "n/a, model.json gives std 0 (unknown) and no covariance");
   }
   for (std::size_t i = 0; i < r->fit.names.size() && i < static_cast<std::size_t>(r->fit.std.size()); ++i) {
     const double v = r->fit.theta(static_cast<Eigen::Index>(i));
@@ -335,7 +336,8 @@ std::string IdentifyResult::report() const {
   if (y_level_estimated) {
     s += "\nlevels:      estimated in the fit: y " + g(y_level) + " +- " + sigma_text(2, y_level_std);
     if (u_level_estimated) {
-      s += ", u (rest input before the log; the input moves at once) " + g(u_level) + " +- " + sigma_text(2, u_level_std);
+      s += ", u (rest input before the log; the input moves at once) " + g(u_level) + " +- " +
+           sigma_text(2, u_level_std);
     } else {
       s += ", u " + g(u_level) + " (subtracted: u[0]" +
            (fit.initial_state_estimated ? "; the initial state holds the rest)" : ", the input's rest value)");
