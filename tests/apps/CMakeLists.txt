@@ -3,7 +3,8 @@ sea_add_test_dir(apps DEPS ${sea_test_deps_apps})
 # The unit tests also test the tools' flags (apps/<tool>/flags.cpp) without running the tools.
 target_sources(sea_apps_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/sea-chirp/flags.cpp
   ${PROJECT_SOURCE_DIR}/apps/sea-design/flags.cpp
-  ${PROJECT_SOURCE_DIR}/apps/sea-identify/flags.cpp)
+  ${PROJECT_SOURCE_DIR}/apps/sea-identify/flags.cpp
+  ${PROJECT_SOURCE_DIR}/apps/sea-identify/model_output.cpp)
 target_include_directories(sea_apps_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 # The tests run the tools, so the tools must be built first.
 foreach(exe sea_apps_tests sea_apps_e2e_tests)
