@@ -2,7 +2,8 @@
 
 namespace sea::apps {
 
-int exit_code(io::ErrorCode /*code*/) { return kExitBadInput; }
+// An output that exists without --force is a usage matter (2); every other file error is 3.
+int exit_code(io::ErrorCode code) { return code == io::ErrorCode::kExists ? kExitUsage : kExitBadInput; }
 
 int exit_code(link::ErrorCode code) {
   switch (code) {

@@ -6,6 +6,8 @@
 
 #include "common/default_config.hpp"
 #include "common/exit_codes.hpp"
+#include "common/failure.hpp"
+#include "sea/io/atomic_file.hpp"
 #include "sea/lti/strf.hpp"
 
 namespace sea::chirp_app {
@@ -120,9 +122,8 @@ std::expected<Plan, Failure> plan_from(ChirpFlags& f) {
     return fail("invalid chirp: " + chirp_problem(p, e) + " (nothing was sent)", kExitBadInput);
   }
   if (f.output.empty()) return fail("no output file: give -o LOG.csv", kExitUsage);
-  if (!f.force && std::filesystem::exists(f.output)) {
-    return fail(f.output + " exists (use --force to overwrite it)", kExitUsage);
-  }
+  if (auto c = io::check_output_stream(f.output, f.force); !c)
+    return fail(c.error().message, apps::exit_code(c.error().code));
   plan.planned = device::chirp_sample_count(p);
   return plan;
 }

@@ -275,7 +275,7 @@ int run(const design_app::DesignFlags& flags) {
   // the design and its simulations, not after them.
   if (!flags.output_path.empty()) {
     if (auto target = io::resolve_output(flags.output_path); !target) {
-      return kTool.fail(target.error().message, kExitBadInput);
+      return kTool.fail(apps::failure(target.error()));
     }
   }
   add_parameter_sigmas(*model, cfg, o);

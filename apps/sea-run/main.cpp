@@ -36,6 +36,7 @@
 #include "run_summary.hpp"
 #include "sea/device/protocol.hpp"
 #include "sea/device/reference.hpp"
+#include "sea/io/atomic_file.hpp"
 #include "sea/io/csv_reader.hpp"
 #include "sea/io/csv_writer.hpp"
 #include "sea/io/plant_config_json.hpp"
@@ -141,7 +142,9 @@ std::expected<void, Failure> check_flags(const RunFlags& f) {
     return usage(
         strf("--duration-s: expected seconds in [0, %.0f] (0: until Ctrl-C), got %g", kMaxDurationS, *f.duration_s));
   }
-  if (std::filesystem::exists(f.output) && !f.force) return usage(f.output + " exists (use --force to overwrite it)");
+  if (auto c = sea::io::check_output_stream(f.output, f.force); !c) {
+    return std::unexpected(sea::apps::failure(c.error()));
+  }
   return {};
 }
 

@@ -229,7 +229,7 @@ TEST_F(OutputPolicy, TheEarlyCheckOfALogPathRefusesWhatOpeningWould) {
   put(path("old.csv"), "x");
   auto exists = check_output_stream(path("old.csv"), false);
   ASSERT_FALSE(exists.has_value());
-  EXPECT_EQ(exists.error().code, ErrorCode::kInvalid);  // the one refusal --force lifts
+  EXPECT_EQ(exists.error().code, ErrorCode::kExists);  // the one refusal --force lifts
   EXPECT_TRUE(check_output_stream(path("old.csv"), true).has_value());
   EXPECT_TRUE(check_output_stream("/dev/null", false).has_value());  // a device is not an existing file
   fs::create_directories(dir_ / "d");

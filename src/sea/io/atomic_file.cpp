@@ -196,7 +196,7 @@ namespace {
 Result<OutputTarget> resolve_stream(const std::string& path, bool overwrite) {
   auto target = resolve_output(path);
   if (target && target->kind == OutputTarget::kRegular && !overwrite) {
-    return fail(ErrorCode::kInvalid, shown(path, target->path) + ": file exists (use --force to overwrite it)");
+    return fail(ErrorCode::kExists, shown(path, target->path) + ": file exists (use --force to overwrite it)");
   }
   return target;
 }
@@ -219,7 +219,7 @@ Result<int> open_output_stream(const std::string& path, bool overwrite) {
   const int flags = O_WRONLY | O_CLOEXEC | (target->kind == OutputTarget::kAbsent ? O_CREAT | O_EXCL : O_TRUNC);
   const int fd = ::open(target->path.c_str(), flags, 0666);
   if (fd < 0) {
-    if (errno == EEXIST) return fail(ErrorCode::kInvalid, name + ": file exists (use --force to overwrite it)");
+    if (errno == EEXIST) return fail(ErrorCode::kExists, name + ": file exists (use --force to overwrite it)");
     return fail(ErrorCode::kIo, name + ": cannot create: " + system_reason());
   }
   return fd;

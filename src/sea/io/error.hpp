@@ -14,6 +14,7 @@ enum class ErrorCode {
   kParse,         // the file is not valid CSV / JSON, or a cell is not a number
   kInvalid,       // the file parses but a value is missing, of the wrong type, or out of range
   kIo,            // a write, flush or rename failed
+  kExists,        // the output exists and overwriting it was not asked for (--force): a usage matter
 };
 
 struct Error {
