@@ -68,7 +68,7 @@ TEST(CsvWriter, RefusesToOverwriteAnExistingFileUnlessAsked) {
   { std::ofstream(path) << "precious\n"; }
   auto w = CsvWriter::create(path);
   ASSERT_FALSE(w.has_value());
-  EXPECT_EQ(w.error().code, ErrorCode::kInvalid);
+  EXPECT_EQ(w.error().code, ErrorCode::kExists);
   EXPECT_NE(w.error().message.find("--force"), std::string::npos);
   EXPECT_EQ(slurp(path), "precious\n");
   auto forced = CsvWriter::create(path, {.overwrite = true});
