@@ -18,8 +18,11 @@ pybind11_add_module(sea_python_core MODULE NO_EXTRAS  # NO_EXTRAS: no LTO (the l
   ${PROJECT_SOURCE_DIR}/apps/sea-design/report.cpp
   ${PROJECT_SOURCE_DIR}/apps/sea-chirp/flags.cpp
   ${PROJECT_SOURCE_DIR}/apps/sea-chirp/chirp_recorder.cpp
+  ${PROJECT_SOURCE_DIR}/apps/sea-chirp/chirp_session.cpp
   ${PROJECT_SOURCE_DIR}/apps/sea-run/controller_input.cpp
   ${PROJECT_SOURCE_DIR}/apps/sea-run/run_loop.cpp
+  ${PROJECT_SOURCE_DIR}/apps/sea-run/run_report.cpp
+  ${PROJECT_SOURCE_DIR}/apps/sea-run/run_store.cpp
   ${PROJECT_SOURCE_DIR}/apps/sea-run/run_summary.cpp)
 set_target_properties(sea_python_core PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${SEA_PYTHON_PACKAGE_DIR})
 target_include_directories(sea_python_core PRIVATE ${PROJECT_SOURCE_DIR}/apps ${PROJECT_BINARY_DIR}/generated)

@@ -46,7 +46,7 @@ Design make_design(const std::optional<Model>& model, const std::string& model_p
   std::optional<io::DesignConfig> config;
   if (config_text) {
     auto c = io::parse_design_config(*config_text, "config");
-    if (!c) raise(c.error().message, apps::kExitBadInput);
+    if (!c) raise(apps::failure(c.error()));
     config = std::move(*c);
   }
   std::expected<design_app::ModelInput, apps::Failure> input =
@@ -58,7 +58,10 @@ Design make_design(const std::optional<Model>& model, const std::string& model_p
   {
     py::gil_scoped_release release;
     auto setup = design_app::prepare_design(std::move(*input), flags, config);
-    if (setup && flags.tune && !setup->plants.empty()) {
+    if (setup) {
+      if (auto c = design_app::check_delay(*setup); !c) failure = c.error();
+    }
+    if (setup && !failure && flags.tune && !setup->plants.empty()) {
       if (auto t = design_app::tune(*setup); !t) failure = t.error();
     }
     if (!setup) {
@@ -108,8 +111,24 @@ void bind_design(py::module_& m) {
             p["mean_d_e_steady"] = x.doc.predicted.mean_d_e_steady;
             return p;
           },
-          "sea-design's prediction of the stored scenario, y measured (max_abs_e, rms_e, ..., mean_d_e); None "
+          "sea-design's prediction of the stored scenario, y measured (max_abs_e, rms_e, ..., mean_d_e; the median "
+          "over its noise seeds); None "
           "when the model is not the simulated SEA's form")
+      .def_property_readonly(
+          "prediction_band",
+          [](const Design& x) -> py::object {
+            const io::PredictedRun& p = x.doc.predicted;
+            if (!x.doc.has_prediction || p.seeds == 0) return py::none();
+            py::dict b;
+            b["seeds"] = p.seeds;
+            b["first_seed"] = p.first_seed;
+            b["low"] = metrics_dict(p.low);
+            b["high"] = metrics_dict(p.high);
+            b["mean_d_e"] = py::make_tuple(p.mean_d_e_low, p.mean_d_e_high);
+            return b;
+          },
+          "the band of the stored prediction over its noise seeds (controller.json version 2): seeds, first_seed, "
+          "low and high per metric, mean_d_e (low, high); None without a band. sea-run judges a run against it.")
       .def_property_readonly(
           "full_state_prediction",
           [](const Design& x) -> py::object {
@@ -129,7 +148,7 @@ void bind_design(py::module_& m) {
           "save",
           [](Design& x, const std::filesystem::path& file) {
             const std::string path = file.string();
-            if (auto w = io::write_controller(x.doc, path); !w) raise(w.error().message, apps::kExitBadInput);
+            if (auto w = io::write_controller(x.doc, path); !w) raise(apps::failure(w.error()));
             x.path = path;
           },
           py::arg("path"), "Writes controller.json (whole or not at all), as sea-design -o does. Errors: DataError.")
@@ -138,7 +157,7 @@ void bind_design(py::module_& m) {
           [](const std::filesystem::path& file) {
             const std::string path = file.string();
             auto doc = io::read_controller(path);
-            if (!doc) raise(doc.error().message, apps::kExitBadInput);
+            if (!doc) raise(apps::failure(doc.error()));
             Design x;
             x.doc = std::move(*doc);
             x.path = path;

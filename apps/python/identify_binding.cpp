@@ -136,7 +136,7 @@ void bind_identify(py::module_& m) {
           "save",
           [](Model& x, const std::filesystem::path& file) {
             const std::string path = file.string();
-            if (auto w = io::write_model(x.doc, path); !w) raise(w.error().message, apps::kExitBadInput);
+            if (auto w = io::write_model(x.doc, path); !w) raise(apps::failure(w.error()));
             x.path = path;
             x.bytes = io::to_json_text(x.doc);
           },
@@ -146,7 +146,7 @@ void bind_identify(py::module_& m) {
           [](const std::filesystem::path& file) {
             const std::string path = file.string();
             auto doc = io::read_model(path);
-            if (!doc) raise(doc.error().message, apps::kExitBadInput);
+            if (!doc) raise(apps::failure(doc.error()));
             Model x;
             x.doc = std::move(*doc);
             x.path = path;

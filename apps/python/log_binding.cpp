@@ -3,6 +3,7 @@
 
 #include "common/exit_codes.hpp"
 #include "module.hpp"
+#include "sea-identify/identify_request.hpp"
 #include "sea/io/csv_reader.hpp"
 
 namespace sea::python {
@@ -27,7 +28,7 @@ void bind_log(py::module_& m) {
           // with the header optional as read_log allows it.
           if (log) table = io::read_csv(path, true);
         }
-        if (!log) raise(log.error().message, apps::kExitBadInput);
+        if (!log) raise(apps::failure(log.error()));
         py::dict out;
         out["path"] = log->path;
         out["metadata"] = log->metadata;
@@ -50,6 +51,16 @@ void bind_log(py::module_& m) {
       py::arg("seq_col") = "seq", py::arg("sample_time_s") = 0.0,
       "Reads a log (sea::io::read_log): a dict of path, metadata, columns (every column by name) and the "
       "picked t, u, y, seq and the file line of each row. Errors: DataError with the reader's one-line message.");
+  m.def(
+      "_check_complete",
+      [](const std::string& path, const std::map<std::string, std::string>& metadata, bool accept_incomplete) {
+        auto checked = identify_app::check_complete(path, metadata, accept_incomplete);
+        if (!checked) raise(checked.error());
+        return *checked;
+      },
+      py::arg("path"), py::arg("metadata"), py::arg("accept_incomplete"),
+      "sea-identify's check of a log's '# end:' line: DataError for a recording that ended early, or with "
+      "accept_incomplete the warning to give ('' when complete).");
 }
 
 }  // namespace sea::python

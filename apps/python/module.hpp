@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/failure.hpp"
 #include "common/tool.hpp"
 
 namespace sea::python {

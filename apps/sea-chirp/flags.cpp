@@ -6,6 +6,8 @@
 
 #include "common/default_config.hpp"
 #include "common/exit_codes.hpp"
+#include "common/failure.hpp"
+#include "sea/io/atomic_file.hpp"
 #include "sea/lti/strf.hpp"
 
 namespace sea::chirp_app {
@@ -79,6 +81,7 @@ void add_chirp_flags(CLI::App& app, ChirpFlags& f) {
   app.add_flag("--strict", f.strict, "exit non-zero when samples are missing (4) or saturated (3)");
   app.add_option("--plot", f.plot_path, "also draw u and y over t into this PNG (gnuplot)");
   app.add_option("--sim-protocol-version", f.sim_protocol_version, "test hook")->group("");
+  app.add_option("--sim-misbehave", f.sim_misbehave, "test hook: stop@S, silent@S, deaf@S or mute")->group("");
 }
 
 std::expected<Plan, Failure> plan_from(ChirpFlags& f) {
@@ -119,9 +122,8 @@ std::expected<Plan, Failure> plan_from(ChirpFlags& f) {
     return fail("invalid chirp: " + chirp_problem(p, e) + " (nothing was sent)", kExitBadInput);
   }
   if (f.output.empty()) return fail("no output file: give -o LOG.csv", kExitUsage);
-  if (!f.force && std::filesystem::exists(f.output)) {
-    return fail(f.output + " exists (use --force to overwrite it)", kExitUsage);
-  }
+  if (auto c = io::check_output_stream(f.output, f.force); !c)
+    return fail(c.error().message, apps::exit_code(c.error().code));
   plan.planned = device::chirp_sample_count(p);
   return plan;
 }

@@ -6,16 +6,19 @@
 //
 // The device generates the chirp on its own clock from the parameters; this tool only configures it, keeps
 // it alive (heartbeat), logs the telemetry (flushed row by row) and checks the logged u against the same
-// chirp formula (sea::device::chirp_value). Exit codes: 0 ok, 2 bad usage (also: output exists without
-// --force), 3 bad config or chirp parameters (refused before anything moves; with --strict: saturation),
-// 4 link or device failure (with --strict: missing samples), 5 the device stopped on a fault, 130 Ctrl-C.
+// chirp formula (sea::device::chirp_value). The log is created only once the device has answered (a device that
+// never answers leaves an old file as it was) and closes with `# end: ...`: "completed", or why the chirp ended
+// early (common/activity.hpp). Exit codes (common/failure.hpp): 0 ok, 2 bad usage (also: output exists without
+// --force), 3 bad config or chirp parameters (refused before anything moves; with --strict: saturation), or a
+// log that cannot be written, 4 link or device failure: no answer, a lost link, a device that went silent or
+// stopped before the chirp's end (with --strict: missing samples), 5 the device stopped on a fault (the watchdog
+// included), 130 Ctrl-C.
 #include <signal.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <cerrno>
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -28,8 +31,12 @@
 #include <string>
 
 #include "chirp_recorder.hpp"
+#include "chirp_session.hpp"
+#include "common/activity.hpp"
 #include "common/default_config.hpp"
+#include "common/device_log.hpp"
 #include "common/exit_codes.hpp"
+#include "common/failure.hpp"
 #include "common/gnuplot.hpp"
 #include "common/link_summary.hpp"
 #include "common/sim_device.hpp"
@@ -43,6 +50,7 @@
 #include "sea/link/open_port.hpp"
 #include "sea/link/port_list.hpp"
 #include "sea/link/session.hpp"
+#include "sea/link/sim_transport.hpp"
 #include "sea/lti/strf.hpp"
 #include "sea/version.hpp"
 
@@ -57,8 +65,6 @@ using sea::apps::kExitOk;
 using sea::apps::kExitUsage;
 using sea::apps::kExitBadInput;
 using sea::apps::kExitLink;
-using sea::apps::kExitFault;
-using sea::apps::kExitInterrupted;
 
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint(int) { g_interrupted.store(true); }
@@ -68,40 +74,6 @@ using sea::strf;
 const sea::apps::Tool kTool("sea-chirp");
 
 double wall_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
-
-// Shortest text that reads back as the same float (the device's parameters are float32).
-std::string fmt_f(float v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
-std::string device_name(const sea::device::InfoMsg& info) {
-  std::string s;
-  for (char c : info.name) {
-    if (c == '\0') break;
-    s += c;
-  }
-  return s;
-}
-
-void write_chirp_meta(sea::io::CsvWriter& w, const sea::io::ChirpConfig& cfg) {
-  const auto& p = cfg.chirp;
-  (void)w.meta("chirp_f0_hz", fmt_f(p.f0_hz));
-  (void)w.meta("chirp_f1_hz", fmt_f(p.f1_hz));
-  (void)w.meta("chirp_duration_s", fmt_f(p.duration_s));
-  (void)w.meta("chirp_amplitude", fmt_f(p.amplitude));
-  (void)w.meta("chirp_offset", fmt_f(p.offset));
-  (void)w.meta("chirp_fade_s", fmt_f(p.fade_s));
-  (void)w.meta("chirp_settle_s", fmt_f(p.settle_s));
-  (void)w.meta("chirp_repeat", std::to_string(p.repeat));
-  (void)w.meta("sample_rate_hz", std::to_string(p.sample_rate_hz));
-  (void)w.meta("decimate", std::to_string(p.decimate));
-  (void)w.meta("u_name", cfg.u_name);
-  (void)w.meta("u_unit", cfg.u_unit);
-  (void)w.meta("y_name", cfg.y_name);
-  (void)w.meta("y_unit", cfg.y_unit);
-}
 
 // Draws u and y over t with gnuplot, from a script PNG.gp deleted once the plot is drawn. If gnuplot fails, the
 // script stays for a look (the message names it). Returns an error message, empty on success.
@@ -191,18 +163,18 @@ int write_dry_run(const ChirpFlags& f, const Plan& plan) {
   const auto& p = plan.cfg.chirp;
   const uint64_t planned = plan.planned;
   auto w = sea::io::CsvWriter::create(f.output, {.overwrite = f.force, .flush_each_row = false});
-  if (!w) return kTool.fail(w.error().message, kExitBadInput);
+  if (!w) return kTool.fail(sea::apps::failure(w.error()));
   (void)w->meta("tool", std::string("sea-chirp ") + sea::kVersion + " --dry-run");
   (void)w->meta("start_time_utc", sea::apps::utc_timestamp());
-  write_chirp_meta(*w, plan.cfg);
+  sea::chirp_app::write_chirp_meta([&w](const std::string& k, const std::string& v) { (void)w->meta(k, v); }, plan.cfg);
   (void)w->header({{"t", sea::io::CsvColumn::kFloat64}, {"u", sea::io::CsvColumn::kFloat32}});
   for (uint64_t k = 0; k < planned; ++k) {
     const double t = static_cast<double>(k) / p.sample_rate_hz;
     if (auto r = w->row({t, static_cast<double>(sea::device::chirp_value(p, t))}); !r) {
-      return kTool.fail(r.error().message, kExitBadInput);
+      return kTool.fail(sea::apps::failure(r.error()));
     }
   }
-  if (auto r = w->close(); !r) return kTool.fail(r.error().message, kExitBadInput);
+  if (auto r = w->close(); !r) return kTool.fail(sea::apps::failure(r.error()));
   if (!f.quiet) {
     std::cerr << "sea-chirp: planned " << planned << " samples ("
               << fmt(static_cast<double>(planned) / p.sample_rate_hz) << " s at " << p.sample_rate_hz
@@ -218,7 +190,6 @@ int write_dry_run(const ChirpFlags& f, const Plan& plan) {
 
 // What the recording ended with, for the summary.
 struct Recorded {
-  uint64_t last_seq = 0;
   double wall_elapsed_s = 0.0;
 };
 
@@ -238,95 +209,21 @@ std::expected<std::unique_ptr<sea::link::Transport>, Failure> open_chirp_port(Ch
     const std::string found = sea::apps::default_config_path("sim.json");
     if (f.sim_config == "configs/sim.json" && !found.empty()) f.sim_config = found;
     auto sim = sea::io::read_sim_config(f.sim_config);
-    if (!sim) return std::unexpected(Failure{sim.error().message, kExitBadInput});
+    if (!sim) return std::unexpected(sea::apps::failure(sim.error()));
     port_options.sim_plant = sim->plant;
     port_options.sim_device = sea::apps::sim_device_config(*sim);
+    auto misbehave = sea::link::parse_sim_misbehaviour(f.sim_misbehave);
+    if (!misbehave) return std::unexpected(sea::apps::failure(misbehave.error()));
+    port_options.sim_misbehaviour = *misbehave;
   }
   auto transport = sea::link::open_port(f.port, port_options);
-  if (!transport) {
-    const int code = transport.error().code == sea::link::ErrorCode::kInvalid ? kExitUsage : kExitLink;
-    return std::unexpected(Failure{transport.error().message, code});
-  }
+  if (!transport) return std::unexpected(sea::apps::failure(transport.error()));
   return std::move(*transport);
 }
 
-// Handshake; a device left busy is stopped, a latched fault cleared (a watchdog stop, or any with --clear-fault);
-// a rate above the device's maximum refused before anything moves.
-std::expected<sea::device::InfoMsg, Failure> prepare_device(sea::link::Session& session, const ChirpFlags& f,
-                                                            const sea::device::ChirpParams& p) {
-  auto fail = [](std::string m, int code) { return std::unexpected(Failure{std::move(m), code}); };
-  auto handshake = session.handshake();
-  if (!handshake) return fail(handshake.error().message, kExitLink);
-  const sea::device::InfoMsg info = *handshake;
-  if (info.state == sea::device::State::kExciting || info.state == sea::device::State::kRunning) {
-    if (auto r = session.stop(); !r) return fail(r.error().message, kExitLink);
-  }
-  if (info.fault != sea::device::Fault::kNone) {
-    if (info.fault != sea::device::Fault::kWatchdog && !f.clear_fault) {
-      return fail(std::string("the device has a latched fault (") + sea::device::to_string(info.fault) +
-                      "): check the actuator, then rerun with --clear-fault",
-                  kExitFault);
-    }
-    if (!f.quiet) {
-      std::cerr << "sea-chirp: clearing a latched " << sea::device::to_string(info.fault) << " fault from before\n";
-    }
-    if (auto r = session.command(sea::device::ClearFaultCmd{}); !r) {
-      return fail(r.error().message, kExitLink);
-    }
-  }
-  if (p.sample_rate_hz > info.max_sample_rate_hz) {
-    return fail("rate_hz " + std::to_string(p.sample_rate_hz) + " is above the device's maximum " +
-                    std::to_string(info.max_sample_rate_hz) + " Hz (nothing was sent)",
-                kExitBadInput);
-  }
-  if (std::abs(p.offset) + p.amplitude > info.u_max) {
-    std::cerr << "sea-chirp: warning: |offset| + amplitude = " << fmt(std::abs(p.offset) + p.amplitude)
-              << " exceeds the device's u_max " << fmt(info.u_max) << ": the peaks will saturate (lower --amplitude)\n";
-  }
-
-  return info;
-}
-
-// The log, its metadata (tool, device, chirp) and its header, before CHIRP_START.
-std::expected<sea::io::CsvWriter, Failure> open_log(const ChirpFlags& f, const Plan& plan,
-                                                    const sea::link::Session& session,
-                                                    const sea::device::InfoMsg& info) {
-  auto writer = sea::io::CsvWriter::create(f.output, {.overwrite = f.force});
-  if (!writer) {
-    return std::unexpected(Failure{writer.error().message,
-                                   writer.error().code == sea::io::ErrorCode::kInvalid ? kExitUsage : kExitBadInput});
-  }
-  (void)writer->meta("tool", std::string("sea-chirp ") + sea::kVersion);
-  (void)writer->meta("start_time_utc", sea::apps::utc_timestamp());
-  (void)writer->meta("port", session.port());
-  (void)writer->meta("device", device_name(info));
-  (void)writer->meta("firmware", std::to_string(info.fw_major) + "." + std::to_string(info.fw_minor) + "." +
-                                     std::to_string(info.fw_patch));
-  (void)writer->meta("protocol_version", std::to_string(info.protocol_version));
-  (void)writer->meta("schema_hash", strf("0x%08x", info.schema_hash));
-  (void)writer->meta("device_u_max", fmt_f(info.u_max));
-  (void)writer->meta("device_y_max", fmt_f(info.y_max));
-  if (f.port == "sim") {
-    (void)writer->meta("sim_config", f.sim_config);
-    (void)writer->meta("sim_seed", std::to_string(f.sim_seed));
-  }
-  write_chirp_meta(*writer, plan.cfg);
-  if (!plan.decimate_auto.empty()) (void)writer->meta("decimate_auto", plan.decimate_auto);
-  (void)writer->meta("columns",
-                     "seq: sample index; t: device time (s); u: applied input after "
-                     "saturation; y: measured output");
-  if (auto r = writer->header({{"seq", sea::io::CsvColumn::kInteger},
-                               {"t", sea::io::CsvColumn::kFloat64},
-                               {"u", sea::io::CsvColumn::kFloat32},
-                               {"y", sea::io::CsvColumn::kFloat32}});
-      !r) {
-    return std::unexpected(Failure{r.error().message, kExitBadInput});
-  }
-
-  return std::move(*writer);
-}
-
-// Link, device, log, CHIRP_START and the telemetry loop until the chirp ends.
+// Link, device, log, CHIRP_START and the telemetry loop until the chirp ends (chirp_session.hpp; common/activity.hpp:
+// the last sample, Ctrl-C, a fault, a device that stopped early or went silent, a lost link, a log write that
+// failed).
 int record(ChirpFlags& f, const Plan& plan) {
   const auto& cfg = plan.cfg;
   const auto& p = cfg.chirp;
@@ -345,113 +242,50 @@ int record(ChirpFlags& f, const Plan& plan) {
   sigaction(SIGTERM, &sa, nullptr);
   signal(SIGPIPE, SIG_IGN);
 
-  const auto info = prepare_device(session, f, p);
+  const auto info = sea::chirp_app::prepare_device(session, f, p);
   if (!info) return kTool.fail(info.error());
-  auto writer = open_log(f, plan, session, *info);
-  if (!writer) return kTool.fail(writer.error());
+  sea::apps::DeviceLog log(f.output, f.force);
+  if (auto r = sea::chirp_app::open_log(log, std::string("sea-chirp ") + sea::kVersion, f, plan, session, *info); !r) {
+    (void)log.close("not started: the log cannot be written");
+    return kTool.fail(sea::apps::failure(r.error(), "", " (nothing was sent)"));
+  }
 
-  sea::chirp_app::ChirpRecorder recorder(&*writer, p);
+  sea::chirp_app::ChirpRecorder recorder(&log, p);
   Progress progress(!f.quiet && ::isatty(STDERR_FILENO), planned, p.sample_rate_hz);
-  std::optional<sea::io::Error> write_error;
-  uint64_t last_seq = 0;
-  session.on_chirp([&](const sea::device::TelemetryChirpMsg& m) {
-    if (write_error) return;
-    if (auto r = recorder.add(m); !r) write_error = r.error();
-    last_seq = m.seq;
-  });
-  const auto kept = [&]() {
-    return " (log kept: " + std::to_string(recorder.stats().samples) + " samples in " + f.output + ")";
-  };
-
-  session.begin_activity(p.decimate);
-  if (auto r = session.command(sea::device::ChirpStartCmd{.chirp = p}); !r) {
-    const bool refused = r.error().code == sea::link::ErrorCode::kNack;
-    return kTool.fail(r.error().message + (refused ? " (nothing moved)" : ""), refused ? kExitBadInput : kExitLink);
-  }
-  const double start_wall = wall_s();
-  double last_data_wall = start_wall;
-  uint64_t last_count = 0;
-  while (!recorder.stats().done) {
-    if (g_interrupted.load()) {
-      progress.finish();
-      auto r = session.stop();
-      (void)writer->close();
-      if (!r) {
-        std::cerr << "sea-chirp: error: interrupted, and STOP was not acknowledged: " << r.error().message << kept()
-                  << "\n";
-      } else {
-        std::cerr << "sea-chirp: interrupted: device stopped" << kept() << "\n";
-      }
-      return kExitInterrupted;
-    }
-    auto r = session.poll(0.05);
-    if (write_error) {
-      progress.finish();
-      (void)session.stop();
-      return kTool.fail(write_error->message, kExitBadInput);
-    }
-    if (!r) {
-      progress.finish();
-      (void)writer->comment(sea::apps::link_summary(session.stats()));
-      (void)writer->close();
-      const bool fault = r.error().code == sea::link::ErrorCode::kFault;
-      return kTool.fail(r.error().message + kept(), fault ? kExitFault : kExitLink);
-    }
-    const double now = wall_s();
-    if (recorder.stats().samples != last_count) {
-      last_count = recorder.stats().samples;
-      last_data_wall = now;
-    } else if (const auto state = session.reported_state(); now - last_data_wall > 0.3 && state) {
-      // Telemetry stopped and a ping reply says why: on a lossy link the last frame or the FAULT frame
-      // itself may have been lost.
-      if (*state == sea::device::State::kIdle) break;
-      if (*state == sea::device::State::kFault) {
-        progress.finish();
-        (void)writer->close();
-        return kTool.fail(
-            std::string("the device stopped on a fault: ") + sea::device::to_string(session.reported_fault()) + kept(),
-            kExitFault);
-      }
-    }
-    if (now - last_data_wall > 2.0) {
-      progress.finish();
-      (void)session.stop();
-      (void)writer->close();
-      return kTool.fail("no telemetry from the device on " + session.port() + " for 2 s" + kept(), kExitLink);
-    }
-    progress.update(recorder.stats(), last_seq);
-  }
-  session.end_activity();
+  auto rec = sea::chirp_app::record_chirp(
+      session, log, recorder, plan, [] { return g_interrupted.load(); },
+      [&progress](const sea::chirp_app::RecorderStats& s, uint32_t seq) { progress.update(s, seq); });
   progress.finish();
-  const double wall_elapsed = wall_s() - start_wall;
-  (void)writer->comment(sea::apps::link_summary(session.stats()));
-  if (auto r = writer->close(); !r) return kTool.fail(r.error().message, kExitBadInput);
+  if (!rec) return kTool.fail(rec.error());
+  if (!rec->end.completed()) {
+    const Failure failure = sea::chirp_app::chirp_failure(*rec, f.output);
+    if (rec->end.kind == sea::apps::EndKind::kInterrupted) {
+      std::cerr << "sea-chirp: " << failure.message << "\n";
+      return failure.code;
+    }
+    return kTool.fail(failure);
+  }
 
-  Recorded rec;
-  rec.last_seq = last_seq;
-  rec.wall_elapsed_s = wall_elapsed;
-  return summarize(f, plan, session, *info, recorder, rec);
+  Recorded rec_summary;
+  rec_summary.wall_elapsed_s = rec->wall_elapsed_s;
+  return summarize(f, plan, session, *info, recorder, rec_summary);
 }
 
 // ---- report ---------------------------------------------------------------------------------------------
 
-// The summary on stderr, the warnings (missing samples, saturation; exit codes with --strict) and the plot.
+// The summary of a completed chirp on stderr, the warnings (samples lost on the link, saturation; exit codes
+// with --strict) and the plot.
 int summarize(const ChirpFlags& f, const Plan& plan, sea::link::Session& session, const sea::device::InfoMsg& info,
               const sea::chirp_app::ChirpRecorder& recorder, const Recorded& rec) {
   const auto& cfg = plan.cfg;
   const auto& p = cfg.chirp;
   const uint64_t planned = plan.planned;
-  const uint64_t last_seq = rec.last_seq;
   const double wall_elapsed = rec.wall_elapsed_s;
   int exit_code = kExitOk;
   const auto& s = recorder.stats();
-  // Gaps inside the log, plus frames lost after the last one that arrived.
-  uint64_t missing = session.stats().missing_samples;
-  if (s.samples > 0 && last_seq + 1 < planned) {
-    missing += (planned - 1 - last_seq + p.decimate - 1) / p.decimate;
-  } else if (s.samples == 0) {
-    missing += (planned + p.decimate - 1) / p.decimate;
-  }
+  // The chirp completed: every planned row not in the log was lost on the link.
+  const uint64_t missing =
+      sea::apps::missing_rows(s.samples, sea::apps::planned_rows(planned, p.decimate), session.stats().missing_samples);
   std::ostringstream out;
   out << "sea-chirp: logged " << s.samples << " samples to " << f.output << " in " << fmt(wall_elapsed, 3) << " s ("
       << missing << " missing";

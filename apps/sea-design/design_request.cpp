@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "common/exit_codes.hpp"
+#include "common/failure.hpp"
 #include "sea/io/atomic_file.hpp"
 #include "sea/version.hpp"
 
@@ -12,7 +13,6 @@ namespace sea::design_app {
 namespace {
 
 using apps::Failure;
-using apps::kExitBadInput;
 using apps::kExitUsage;
 
 // Parameter uncertainty for the perturbed plants: model.json's standard deviations, else the configured
@@ -35,11 +35,13 @@ void add_parameter_sigmas(const ModelInput& m, const io::DesignConfig& cfg, desi
   }
 }
 
-// The prediction stored in controller.json: the selected controller, y measured, on the nominal plant.
+// The prediction stored in controller.json: the selected controller, y measured, on the nominal plant (with the
+// model's input delay), over design::kPredictionSeeds noise seeds: per metric the median and the band min..max, e
+// from the measured y as sea-run computes it (prediction.hpp).
 void store_prediction(const design::Design& d, const io::DesignConfig& cfg,
                       const std::vector<design::PlantCase>& plants, const design::Scenario& stored,
                       io::ControllerDocument& doc) {
-  const design::Trace tr = design::simulate_loop(d.params, plants[0].config, stored);
+  const design::PredictionSpread spread = design::predict_spread(d.params, plants[0].config, stored);
   design::Scenario fs = stored;
   fs.full_state = true;
   fs.noise_std = cfg.scenarios.front().noise_std;
@@ -59,18 +61,18 @@ void store_prediction(const design::Design& d, const io::DesignConfig& cfg,
   p.reference_start_s = stored.reference_start_s;
   p.plant = "nominal";
   p.measurement = "y";
-  p.metrics = design::trace_metrics(tr);
+  p.input_delay_s = d.options.input_delay_s;
+  p.e_from = "measured y";
+  p.metrics = spread.median;
+  p.seeds = spread.seeds;
+  p.first_seed = static_cast<int>(spread.first_seed);
+  p.low = spread.low;
+  p.high = spread.high;
+  p.mean_d_e = spread.mean_d_e_median;
+  p.mean_d_e_low = spread.mean_d_e_low;
+  p.mean_d_e_high = spread.mean_d_e_high;
+  p.mean_d_e_steady = spread.mean_d_e_steady_median;
   p.full_state_metrics = design::trace_metrics(design::simulate_loop(d.params, plants[0].config, fs));
-  double sum = 0.0;
-  double tail = 0.0;
-  const size_t n = tr.d_e.size();
-  const size_t tail_n = std::max<size_t>(1, n / 10);
-  for (size_t k = 0; k < n; ++k) {
-    sum += tr.d_e[k];
-    if (k >= n - tail_n) tail += tr.d_e[k];
-  }
-  p.mean_d_e = n ? sum / static_cast<double>(n) : 0.0;
-  p.mean_d_e_steady = tail / static_cast<double>(tail_n);
 }
 
 }  // namespace
@@ -81,7 +83,7 @@ std::expected<ModelInput, Failure> model_input(io::ModelDocument doc, std::strin
   m.bytes = std::move(bytes);
   m.label = std::move(label);
   auto g = lti::make_transfer_function(m.doc.num, m.doc.den);
-  if (!g) return std::unexpected(Failure{m.label + ": " + g.error().message, kExitBadInput});
+  if (!g) return std::unexpected(apps::failure(g.error(), m.label + ": "));
   m.g = *g;
   return m;
 }
@@ -92,7 +94,7 @@ std::expected<ModelInput, Failure> load_model(const DesignFlags& f) {
       return std::unexpected(Failure{"give MODEL.json or --num/--den, not both", kExitUsage});
     }
     auto doc = io::read_model(f.model_path);
-    if (!doc) return std::unexpected(Failure{doc.error().message, kExitBadInput});
+    if (!doc) return std::unexpected(apps::failure(doc.error()));
     auto bytes = io::read_file(f.model_path);
     return model_input(std::move(*doc), bytes ? std::move(*bytes) : std::string(), f.model_path);
   }
@@ -115,15 +117,22 @@ std::expected<DesignSetup, Failure> prepare_design(ModelInput model, const Desig
     s.cfg = *config;
   } else if (!flags.config_path.empty()) {
     auto c = io::read_design_config(flags.config_path);
-    if (!c) return std::unexpected(Failure{c.error().message, kExitBadInput});
+    if (!c) return std::unexpected(apps::failure(c.error()));
     s.cfg = *c;
   }
   design::DesignOptions& o = s.cfg.options;
   if (auto r = apply_flags(flags, o); !r) return std::unexpected(r.error());
+  // A -o the output-file policy refuses (a directory, a read-only file, a missing directory) is reported before
+  // the design and its simulations, not after them.
+  if (!flags.output_path.empty()) {
+    if (auto target = io::resolve_output(flags.output_path); !target) {
+      return std::unexpected(apps::failure(target.error()));
+    }
+  }
   add_parameter_sigmas(s.model, s.cfg, o);
   if (!flags.sim_config_path.empty()) {
     auto read = io::read_sim_config(flags.sim_config_path);
-    if (!read) return std::unexpected(Failure{read.error().message, kExitBadInput});
+    if (!read) return std::unexpected(apps::failure(read.error()));
     s.sim = *read;
     // A model without a noise figure (--num/--den, a hand-written model.json): the design takes the sim's sensor,
     // its noise and its ADC step (step^2 / 12 adds to the measurement variance).
@@ -133,8 +142,10 @@ std::expected<DesignSetup, Failure> prepare_design(ModelInput model, const Desig
     }
   }
 
+  o.input_delay_s = s.model.doc.input_delay_s;
+
   auto d = design::design_controller(s.model.g, o);
-  if (!d) return std::unexpected(Failure{s.model.label + ": " + d.error().message, kExitBadInput});
+  if (!d) return std::unexpected(apps::failure(d.error(), s.model.label + ": "));
   s.design = std::move(*d);
 
   s.plants = design::prediction_plants(s.design);
@@ -152,9 +163,17 @@ std::expected<DesignSetup, Failure> prepare_design(ModelInput model, const Desig
   return s;
 }
 
+std::expected<void, Failure> check_delay(const DesignSetup& s) {
+  if (s.plants.empty()) return {};
+  if (auto r = design::check_delay_tolerated(s.design, s.plants[0], s.stored); !r) {
+    return std::unexpected(apps::failure(r.error(), s.model.label + ": "));
+  }
+  return {};
+}
+
 std::expected<design::TuneResult, Failure> tune(DesignSetup& s) {
   auto tuned = design::tune_design(s.model.g, s.cfg.options, s.plants, s.stored, s.cfg.tune);
-  if (!tuned) return std::unexpected(Failure{tuned.error().message, kExitBadInput});
+  if (!tuned) return std::unexpected(apps::failure(tuned.error()));
   s.cfg.options = tuned->design.options;
   s.design = tuned->design;
   return std::move(*tuned);

@@ -46,17 +46,23 @@ struct DesignSetup {
   design::Scenario stored;                // the prediction stored in controller.json
 };
 
-// The config (flags.config_path over the defaults, or `config` when given), the flags over it, the model's
-// sigmas, the --sim-config sensor, the design, its prediction plants and stored scenario. Errors: a bad config
-// or sim config, a design the model cannot have (exit 3), flags that exclude each other (exit 2).
+// The config (flags.config_path over the defaults, or `config` when given), the flags over it, -o checked by the
+// output-file policy, the model's sigmas and input delay, the --sim-config sensor, the design, its prediction plants
+// and stored scenario. Errors: a bad config or sim config, a design the model cannot have (exit 3), flags that exclude
+// each other (exit 2).
 std::expected<DesignSetup, apps::Failure> prepare_design(ModelInput model, const DesignFlags& flags,
                                                          const std::optional<io::DesignConfig>& config = std::nullopt);
+
+// The model's input delay on the selected design (design::check_delay_tolerated on the nominal prediction plant;
+// nothing without prediction plants). Errors: a delay the loop does not take (exit 6), named with the model.
+std::expected<void, apps::Failure> check_delay(const DesignSetup& setup);
 
 // --tune (needs prediction plants): NLopt over the knobs; setup.design and setup.cfg.options become the tuned
 // ones. Errors: those of design::tune_design (exit 3).
 std::expected<design::TuneResult, apps::Failure> tune(DesignSetup& setup);
 
-// controller.json's document: the design, the tool version, the model file and its hash, the stored prediction.
+// controller.json's document: the design, the tool version, the model file and its hash, the stored prediction
+// (version 2: the median and band over design::kPredictionSeeds noise seeds, the model's input delay).
 io::ControllerDocument controller_document(const DesignSetup& setup, const std::string& model_file);
 
 }  // namespace sea::design_app

@@ -4,7 +4,9 @@
 // feedback alone, ISMC per law, DOB alone, ISMC+DOB per law; nominal and perturbed plants), and writes
 // controller.json (-o, whole or not at all) and plots (--plot-dir). Also: the selected design's margins on the plants
 // that are not the model, and with --front the trade-off front of each design family (front.hpp).
-// Exit codes: 0 ok, 2 bad usage, 3 bad input file, config or design request (one line naming what and where).
+// Exit codes: 0 ok, 2 bad usage, 3 bad input file, config or design request (one line naming what and where),
+// 6 a model input delay the loop does not tolerate (design.hpp: kMaxDesignDelaySamples, the delayed loop, the
+// prediction with the delay).
 //
 // main reads as the three steps: options from the flags (flags.cpp, over the config), the design, the report.
 #include <CLI/CLI.hpp>
@@ -18,6 +20,7 @@
 #include <vector>
 
 #include "common/exit_codes.hpp"
+#include "common/failure.hpp"
 #include "common/tool.hpp"
 #include "design_request.hpp"
 #include "flags.hpp"
@@ -36,9 +39,47 @@ namespace {
 
 using namespace sea;
 using apps::Failure;
-using apps::kExitBadInput;
 
 const apps::Tool kTool("sea-design");
+
+// What the model's input delay costs the selected design (the device does not compensate it): the nominal
+// prediction with and without it, y measured; a warning when it more than doubles max|e1|.
+void report_delay_cost(const design::Design& d, const design::PlantCase& nominal, const design::Scenario& stored) {
+  if (!(d.options.input_delay_s > 0.0)) return;
+  plant::PlantConfig undelayed = nominal.config;
+  undelayed.input_delay_s = 0.0;
+  const double with = design::trace_metrics(design::simulate_loop(d.params, nominal.config, stored)).max_abs_e;
+  const double without = design::trace_metrics(design::simulate_loop(d.params, undelayed, stored)).max_abs_e;
+  std::cout << sea::strf(
+      "\nInput delay %g s: the selected design's predicted max|e1| is %.4g with it, %.4g without it "
+      "(nominal plant, %s)\n",
+      d.options.input_delay_s, with, without, stored.name.c_str());
+  if (with > 2.0 * without) {
+    kTool.warn(
+        sea::strf("the model's input delay of %g s more than doubles the predicted max|e1| (%.4g -> %.4g): the "
+                  "device does not compensate it; slower poles or a slower estimator tolerate it better",
+                  d.options.input_delay_s, without, with));
+  }
+}
+
+// The prediction stored in controller.json (design_request.cpp controller_document: the median and band over the
+// noise seeds), printed with the time it took.
+void print_stored_prediction(const io::PredictedRun& p, const design::Scenario& stored, double secs) {
+  std::cout << "\nStored prediction (controller.json; the selected controller, " << design_app::scenario_title(stored)
+            << ", nominal plant"
+            << (p.input_delay_s > 0.0 ? sea::strf(" with the input delay %g s", p.input_delay_s) : "")
+            << "; e from the measured y, as sea-run computes it; " << p.seeds << " noise seeds " << p.first_seed << ".."
+            << p.first_seed + p.seeds - 1 << " in " << sea::strf("%.2f", secs) << " s):\n";
+  std::cout << sea::strf("  %-18s %14s   %s\n", "metric", "median", "band (min..max)");
+  const auto names = design::metric_names();
+  const auto med = design::metric_values(p.metrics);
+  const auto lo = design::metric_values(p.low);
+  const auto hi = design::metric_values(p.high);
+  for (size_t i = 0; i < names.size(); ++i) {
+    std::cout << sea::strf("  %-18s %14.6g   %.6g..%.6g\n", names[i].c_str(), med[i], lo[i], hi[i]);
+  }
+  std::cout << sea::strf("  %-18s %14.6g   %.6g..%.6g\n", "mean_d_e", p.mean_d_e, p.mean_d_e_low, p.mean_d_e_high);
+}
 
 // --tune: NLopt over the Q cutoff and the D_max floor, or for the Kalman ESO over its disturbance intensity and
 // the fixed D; prints the knobs before/after and the tuned design.
@@ -134,6 +175,10 @@ int run(const design_app::DesignFlags& flags) {
   if (plants.empty()) {
     kTool.warn("the prediction needs a 2nd-order model without zeros (the simulated SEA's form); skipped");
   }
+  if (!plants.empty()) {
+    if (auto r = design_app::check_delay(s); !r) return kTool.fail(r.error());
+    report_delay_cost(*d, plants[0], stored);
+  }
   if (flags.tune && !plants.empty()) {
     if (auto r = tune_and_print(s); !r) return kTool.fail(r.error());
   }
@@ -169,8 +214,11 @@ int run(const design_app::DesignFlags& flags) {
   }
 
   if (!flags.output_path.empty()) {
+    const auto t0 = std::chrono::steady_clock::now();
     const io::ControllerDocument doc = design_app::controller_document(s, flags.model_path);
-    if (auto w = io::write_controller(doc, flags.output_path); !w) return kTool.fail(w.error().message, kExitBadInput);
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (doc.has_prediction) print_stored_prediction(doc.predicted, stored, secs);
+    if (auto w = io::write_controller(doc, flags.output_path); !w) return kTool.fail(apps::failure(w.error()));
     std::cout << "\nWrote " << flags.output_path << "\n";
   }
   return 0;

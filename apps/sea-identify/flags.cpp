@@ -1,9 +1,9 @@
 #include "flags.hpp"
 
 #include <charconv>
-#include <filesystem>
 
 #include "common/exit_codes.hpp"
+#include "sea/io/atomic_file.hpp"
 
 namespace sea::identify_app {
 namespace {
@@ -62,6 +62,8 @@ void add_identify_flags(CLI::App& app, IdentifyFlags& f) {
       ->check(CLI::IsMember({"matlab", "python"}));
   app.add_flag("--estimate-initial-state", f.estimate_x0, "same as --initial-state estimate");
   app.add_flag("--no-global", f.no_global, "never run the global search over pole locations");
+  app.add_flag("--accept-incomplete", f.accept_incomplete,
+               "identify from a log whose '# end:' line says the recording ended early (with a warning)");
   app.add_option("--max-iterations", f.max_iterations, "solver iterations per refinement (default 100)")
       ->check(CLI::PositiveNumber);
 }
@@ -71,11 +73,10 @@ std::expected<identify::IdentifyOptions, Failure> options_from(IdentifyFlags& f)
     return std::unexpected(Failure{"no log given (usage: sea-identify LOG.csv [-o model.json] ...)", kExitUsage});
   }
   if (!f.output_path.empty()) {
-    const std::filesystem::path dir = std::filesystem::path(f.output_path).parent_path();
-    std::error_code ec;
-    if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) {
-      return std::unexpected(
-          Failure{f.output_path + ": the directory '" + dir.string() + "' does not exist", kExitBadInput});
+    // Before the fit, not after it: a -o that the output-file policy refuses (a directory, a read-only file,
+    // a missing directory) is reported at once.
+    if (auto target = io::resolve_output(f.output_path); !target) {
+      return std::unexpected(Failure{target.error().message, kExitBadInput});
     }
   }
   identify::IdentifyOptions options;

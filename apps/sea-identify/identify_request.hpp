@@ -4,6 +4,8 @@
 #pragma once
 
 #include <expected>
+#include <map>
+#include <string>
 
 #include "common/tool.hpp"
 #include "sea/identify/identify.hpp"
@@ -14,8 +16,17 @@ namespace sea::identify_app {
 // A log as read by sea::io, as the signals identify() takes (moved, not copied).
 identify::Signals to_signals(io::LogSignals&& log);
 
-// identify() with its error codes mapped onto the exit codes: bad options 2, no acceptable model or no
-// convergence 6, anything else about the data 3.
+// A log recorded by sea-chirp or sea-run closes with `# end: ...`: "completed", or why the recording ended early
+// (common/activity.hpp). Such a log is refused (exit 3, naming the file and its reason) unless accept_incomplete,
+// which gives the warning to show instead (a chirp cut short does not sweep the band it was planned for). A log
+// without the line (other recorders, older logs) says nothing and is taken as it is. Returns the warning, "" if
+// none.
+std::expected<std::string, apps::Failure> check_complete(const std::string& path,
+                                                         const std::map<std::string, std::string>& metadata,
+                                                         bool accept_incomplete);
+
+// identify() with its error codes mapped onto the exit codes (common/failure.hpp): bad options 2, no acceptable
+// model or no convergence 6, anything else about the data 3.
 std::expected<identify::IdentifyResult, apps::Failure> identify_signals(const identify::Signals& estimation,
                                                                         const identify::Signals* validation,
                                                                         const identify::IdentifyOptions& options);

@@ -2,7 +2,8 @@
 // tfest + compare + resid + present do for this job). Reads LOG.csv, checks and preprocesses the data,
 // fits G(s) (SRIVC start, output-error refinement, global search when needed), prints the report, and
 // writes model.json (-o), plots (--plot-dir) and a MATLAB / python-control snippet (--export).
-// Exit codes: 0 ok, 2 bad usage, 3 bad input file (one line naming file, line and problem), 6 the data
+// Exit codes (common/failure.hpp): 0 ok, 2 bad usage, 3 bad input file (one line naming file, line and problem;
+// also a log whose closing `# end:` line says its recording ended early, unless --accept-incomplete), 6 the data
 // were read but no acceptable model was found (not converged, below --min-fit, no stable structure).
 #include <CLI/CLI.hpp>
 #include <expected>
@@ -12,6 +13,7 @@
 #include <string>
 
 #include "common/exit_codes.hpp"
+#include "common/failure.hpp"
 #include "common/tool.hpp"
 #include "flags.hpp"
 #include "identify_request.hpp"
@@ -25,21 +27,31 @@
 
 namespace {
 
-using sea::apps::kExitBadInput;
 using sea::apps::Failure;
+using sea::apps::kExitBadInput;
 
 const sea::apps::Tool kTool("sea-identify");
+
+// A log whose `# end:` says it ended early: refused, or a warning with --accept-incomplete (identify_request.hpp).
+std::expected<void, Failure> check_complete(const sea::io::LogSignals& log, bool accept_incomplete) {
+  auto checked = sea::identify_app::check_complete(log.path, log.metadata, accept_incomplete);
+  if (!checked) return std::unexpected(checked.error());
+  if (!checked->empty()) kTool.warn(*checked);
+  return {};
+}
 
 // The fit: reads the logs and identifies; the library's error codes mapped onto the exit codes.
 std::expected<sea::identify::IdentifyResult, Failure> fit(const sea::identify_app::IdentifyFlags& f,
                                                           const sea::identify::IdentifyOptions& options) {
   auto log = sea::io::read_log(f.log_path, f.cols);
-  if (!log) return std::unexpected(Failure{log.error().message, kExitBadInput});
+  if (!log) return std::unexpected(sea::apps::failure(log.error()));
+  if (auto ok = check_complete(*log, f.accept_incomplete); !ok) return std::unexpected(ok.error());
   sea::identify::Signals est = sea::identify_app::to_signals(std::move(*log));
   std::optional<sea::identify::Signals> val;
   if (!f.validate_path.empty()) {
     auto vlog = sea::io::read_log(f.validate_path, f.cols);
-    if (!vlog) return std::unexpected(Failure{vlog.error().message, kExitBadInput});
+    if (!vlog) return std::unexpected(sea::apps::failure(vlog.error()));
+    if (auto ok = check_complete(*vlog, f.accept_incomplete); !ok) return std::unexpected(ok.error());
     val = sea::identify_app::to_signals(std::move(*vlog));
   }
   return sea::identify_app::identify_signals(est, val ? &*val : nullptr, options);
@@ -50,7 +62,7 @@ int report(const sea::identify_app::IdentifyFlags& f, const sea::identify::Ident
   std::cout << result.report() << std::flush;
   const sea::io::ModelDocument model = sea::apps::to_model_document(result, f.log_path, f.offset, f.trim_s);
   if (!f.output_path.empty()) {
-    if (auto w = sea::io::write_model(model, f.output_path); !w) return kTool.fail(w.error().message, kExitBadInput);
+    if (auto w = sea::io::write_model(model, f.output_path); !w) return kTool.fail(sea::apps::failure(w.error()));
     std::cout << "model:       written to " << f.output_path << "\n";
   }
   if (!f.export_lang.empty()) {
@@ -59,7 +71,7 @@ int report(const sea::identify_app::IdentifyFlags& f, const sea::identify::Ident
       std::cout << "\n" << code;
     } else {
       const std::string path = sea::apps::export_path(f.output_path, f.export_lang);
-      if (auto w = sea::io::write_file_atomic(path, code); !w) return kTool.fail(w.error().message, kExitBadInput);
+      if (auto w = sea::io::write_file_atomic(path, code); !w) return kTool.fail(sea::apps::failure(w.error()));
       std::cout << "export:      " << f.export_lang << " code written to " << path << "\n";
     }
   }

@@ -104,3 +104,34 @@ def test_a_model_and_num_den_together_are_a_usage_error_as_for_the_tool(model_fi
         with pytest.raises(sea.UsageError) as e:
             sea.design(model, num=[1], den=[1, 2, 3])
         assert str(e.value) == error_line(cli.stderr, "sea-design")
+
+
+def delayed_model(tmp_path, model_file, delay_s):
+    doc = json.loads(model_file.read_text())
+    doc["input_delay_s"] = delay_s
+    path = tmp_path / f"model_delay_{delay_s}.json"
+    path.write_text(json.dumps(doc, indent=2) + "\n")
+    return path
+
+
+def test_a_model_with_an_input_delay_designs_for_it_as_sea_design_with_the_prediction_band(tmp_path, model_file):
+    model = delayed_model(tmp_path, model_file, 0.01)
+    cli = tmp_path / "cli.json"
+    p = run_tool("sea-design", model, "-o", cli, "--config", "configs/design-recommended.json", check=0)
+    assert "Input delay 0.01 s" in p.stdout and "Stored prediction" in p.stdout
+    d = sea.design(model, config="configs/design-recommended.json")
+    d.save(tmp_path / "py.json")
+    assert (tmp_path / "py.json").read_bytes() == cli.read_bytes()
+    stored = json.loads(cli.read_text())
+    assert stored["version"] == 2 and stored["predicted"]["input_delay_s"] == 0.01
+    band = d.prediction_band
+    assert band["seeds"] == stored["predicted"]["band"]["seeds"] > 1
+    assert band["low"]["max_abs_e"] <= d.prediction["max_abs_e"] <= band["high"]["max_abs_e"]
+
+
+def test_a_delay_the_loop_cannot_take_is_a_fit_error_with_sea_designs_message(tmp_path, model_file):
+    model = delayed_model(tmp_path, model_file, 0.3)  # beyond kMaxDesignDelaySamples at 1 kHz
+    p = run_tool("sea-design", model, "-o", tmp_path / "c.json", check=6)
+    with pytest.raises(sea.FitError) as e:
+        sea.design(model)
+    assert str(e.value) == error_line(p.stderr, "sea-design") and e.value.exit_code == 6

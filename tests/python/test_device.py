@@ -82,7 +82,8 @@ def test_a_port_nobody_answers_is_a_device_error_with_the_tools_message(tmp_path
             sea.Device(name, retries=1)
         cli = run_tool("sea-chirp", "--port", name, "--retries", "1", "-o", tmp_path / "x.csv")
         assert cli.returncode == 4 == e.value.exit_code
-        assert str(e.value) == error_line(cli.stderr, "sea-chirp")
+        # Device() has no log yet: sea-chirp's message without its "; x.csv was not touched"
+        assert error_line(cli.stderr, "sea-chirp") == f"{e.value}; {tmp_path / 'x.csv'} was not touched"
     finally:
         os.close(master)
         os.close(slave)
@@ -112,7 +113,8 @@ def test_an_output_beyond_its_limit_is_a_fault_error_and_the_log_is_kept(tmp_pat
             dev.run(controller, duration_s=3, reference="step:1@0.2", output=tmp_path / "run.csv")
         assert e.value.exit_code == 5
         assert dev.info()["state"] in ("fault", "idle")
-    log = sea.read_log(tmp_path / "run.csv")
+    with pytest.warns(sea.IncompleteLogWarning, match="y limit"):  # read as sea-identify would read it
+        log = sea.read_log(tmp_path / "run.csv", accept_incomplete=True)
     assert 200 < len(log) < 3000
     assert "# end: fault: y limit" in (tmp_path / "run.csv").read_text()
 
@@ -175,8 +177,9 @@ def test_ctrl_c_during_a_chirp_raises_keyboard_interrupt_and_leaves_the_device_s
         if child.poll() is None:
             child.kill()
     assert child.returncode == 0, stderr
-    assert "KeyboardInterrupt: interrupted: device stopped" in stdout, stdout + stderr
+    assert "KeyboardInterrupt: interrupted: Ctrl-C: device stopped" in stdout, stdout + stderr
     assert "state: idle" in stdout
+    assert "# end: interrupted: Ctrl-C: device stopped" in out.read_text()  # sea-chirp's end line
     rows = len(data_rows(out))
     assert 300 < rows < 30000  # the log keeps what was recorded, and the chirp did not run to its end
     # the virtual SEA is still there and idle for the next session
@@ -212,10 +215,13 @@ def test_ctrl_c_during_an_endless_run_stops_it_and_the_log_says_so(tmp_path, sea
         if child.poll() is None:
             child.kill()
     assert child.returncode == 0, stderr
-    assert "KeyboardInterrupt: interrupted: device stopped" in stdout, stdout + stderr
+    assert "KeyboardInterrupt: interrupted: Ctrl-C: STOP acknowledged" in stdout, stdout + stderr
     assert "state: idle" in stdout
-    assert "# end: interrupted (Ctrl-C): STOP acknowledged" in out.read_text()
-    log = sea.read_log(out)
+    assert "# end: interrupted: Ctrl-C: STOP acknowledged" in out.read_text()  # sea-run's end line
+    with pytest.raises(sea.DataError, match="ended early"):
+        sea.read_log(out)
+    with pytest.warns(sea.IncompleteLogWarning):
+        log = sea.read_log(out, accept_incomplete=True)
     assert len(log) > 300  # every row up to the stop
 
 
@@ -224,3 +230,72 @@ def test_an_unexpected_library_exception_is_a_sea_error_not_a_crash(tmp_path):
     # "internal error"); whatever it raises, it is a Python exception and the interpreter goes on.
     with pytest.raises((sea.Error, MemoryError)):
         sea.read_log(tmp_path)
+
+
+def end_line(path):
+    """The log's closing `# end: ...` line (common/activity.hpp)."""
+    ends = [line.rstrip("\n") for line in open(path, encoding="utf-8") if line.startswith("# end:")]
+    assert len(ends) == 1, ends
+    return ends[0]
+
+
+# The tools' test hook (--sim-misbehave): a STOP from elsewhere at 1 s, a device silent from 1 s, a device deaf
+# from 1 s (its watchdog faults). Each ends a Python chirp as it ends sea-chirp: the exception class of sea-chirp's
+# exit code, sea-chirp's message, the same `# end:` line.
+ENDINGS = [("stop@1", sea.DeviceError, "# end: stopped early:"), ("silent@1", sea.DeviceError, "# end: device silent:"),
+           ("deaf@1", sea.FaultError, "# end: fault:")]
+
+
+@pytest.mark.parametrize("hook, error, end", ENDINGS)
+def test_a_chirp_that_ends_early_ends_as_sea_chirp_ends(tmp_path, hook, error, end):
+    cli = tmp_path / "cli.csv"
+    p = run_tool("sea-chirp", "--port", "sim", "--sim-config", "configs/sim.json", "--sim-misbehave", hook, "--quiet",
+                 "-o", cli, *CHIRP_WORDS)
+    out = tmp_path / "py.csv"
+    with sea.Device("sim", sim_config="configs/sim.json", _sim_misbehave=hook) as dev:
+        with pytest.raises(error) as e:
+            dev.chirp(out, **CHIRP)
+    assert e.value.exit_code == p.returncode == error.exit_code, p.stderr
+    message = error_line(p.stderr, "sea-chirp")
+    assert str(e.value).split(" (")[0] == message.split(" (")[0]
+    assert f"log kept in {out}" in str(e.value)
+    assert end_line(out).startswith(end) and end_line(out) == end_line(cli)
+
+
+@pytest.mark.parametrize("hook, error, end", ENDINGS)
+def test_a_run_that_ends_early_ends_as_sea_run_ends(tmp_path, controller, hook, error, end):
+    cli = tmp_path / "cli.csv"
+    p = run_tool("sea-run", "--port", "sim", controller.path, "--sim-config", "configs/sim.json", "--sim-misbehave",
+                 hook, "--duration-s", "3", "--quiet", "-o", cli)
+    out = tmp_path / "py.csv"
+    with sea.Device("sim", sim_config="configs/sim.json", _sim_misbehave=hook) as dev:
+        with pytest.raises(error) as e:
+            dev.run(controller, duration_s=3, output=out)
+    assert e.value.exit_code == p.returncode == error.exit_code, p.stderr
+    assert str(e.value).split("; the log is kept in ")[0] == error_line(p.stderr, "sea-run").split("; the log is kept")[0]
+    assert str(e.value).endswith(f"; the log is kept in {out}")
+    assert end_line(out).startswith(end) and end_line(out) == end_line(cli)
+
+
+def test_a_log_that_ended_early_is_refused_as_sea_identify_refuses_it_unless_accept_incomplete(tmp_path):
+    log = tmp_path / "log.csv"
+    run_tool("sea-chirp", "--port", "sim", "--sim-config", "configs/sim.json", "--sim-misbehave", "stop@6", "--quiet",
+             "-o", log, "--amplitude", "50", "--f0-hz", "0.1", "--f1-hz", "20", "--duration-s", "10", check=4)
+    refused = run_tool("sea-identify", log, check=3)
+    for call in (lambda: sea.read_log(log), lambda: sea.identify(log), lambda: sea.identify(sea._read_log(log))):
+        with pytest.raises(sea.DataError) as e:
+            call()
+        assert str(e.value) == error_line(refused.stderr, "sea-identify")
+        assert "--accept-incomplete" in str(e.value)
+    with pytest.warns(sea.IncompleteLogWarning, match="the recording ended early"):
+        partial = sea.read_log(log, accept_incomplete=True)
+    cli = run_tool("sea-identify", log, "--accept-incomplete", "-o", tmp_path / "cli.json")
+    assert "warning: " + str(log) + ": the recording ended early" in cli.stderr
+    with pytest.warns(sea.IncompleteLogWarning):
+        if cli.returncode == 0:
+            sea.identify(partial, accept_incomplete=True).save(tmp_path / "py.json")
+            assert (tmp_path / "py.json").read_bytes() == (tmp_path / "cli.json").read_bytes()
+        else:
+            with pytest.raises(sea.Error) as e:
+                sea.identify(partial, accept_incomplete=True)
+            assert e.value.exit_code == cli.returncode

@@ -28,6 +28,7 @@ import json
 import os
 import shutil
 import tempfile
+import warnings
 from typing import Any, Dict, Iterable, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -38,7 +39,7 @@ from ._core import DataError, Design, DeviceError, Error, FaultError, FitError, 
 __version__: str = _core.__version__
 __all__ = [
     "Error", "UsageError", "DataError", "DeviceError", "FaultError", "FitError",
-    "Log", "ChirpLog", "RunLog", "Model", "Design", "Device",
+    "IncompleteLogWarning", "Log", "ChirpLog", "RunLog", "Model", "Design", "Device",
     "read_log", "identify", "design",
 ]
 
@@ -93,13 +94,35 @@ class RunLog(Log):
     end: str
 
 
+class IncompleteLogWarning(UserWarning):
+    """A log whose closing ``# end:`` line says the recording ended early, taken with ``accept_incomplete=True``
+    (sea-identify --accept-incomplete's warning)."""
+
+
+def _check_complete(log: "Log", accept_incomplete: bool, stacklevel: int) -> None:
+    warning = _core._check_complete(log.path, log.metadata, bool(accept_incomplete))
+    if warning:
+        warnings.warn(warning, IncompleteLogWarning, stacklevel=stacklevel + 1)
+
+
+def _read_log(path: Union[str, os.PathLike], time_col: str = "t", input_col: str = "u", output_col: str = "y",
+              seq_col: str = "seq", sample_time_s: float = 0.0) -> Log:
+    return Log(_core.read_log(os.fspath(path), time_col, input_col, output_col, seq_col, float(sample_time_s)))
+
+
 def read_log(path: Union[str, os.PathLike], *, time_col: str = "t", input_col: str = "u", output_col: str = "y",
-             seq_col: str = "seq", sample_time_s: float = 0.0) -> Log:
+             seq_col: str = "seq", sample_time_s: float = 0.0, accept_incomplete: bool = False) -> Log:
     """Reads a CSV log as the tools read it (sea::io::read_log): ``#`` comment lines, a header row, numbers.
 
     Columns may be given by name or 1-based number; ``sample_time_s`` > 0 builds t = k T for a log without a
-    time column. Raises DataError with the reader's one-line message (file, line, what was expected)."""
-    return Log(_core.read_log(os.fspath(path), time_col, input_col, output_col, seq_col, float(sample_time_s)))
+    time column. Raises DataError with the reader's one-line message (file, line, what was expected).
+
+    A log recorded by sea-chirp or sea-run whose closing ``# end:`` line says the recording ended early is
+    refused with DataError, as sea-identify refuses it, unless ``accept_incomplete`` (then an
+    IncompleteLogWarning)."""
+    log = _read_log(path, time_col, input_col, output_col, seq_col, sample_time_s)
+    _check_complete(log, accept_incomplete, 2)
+    return log
 
 
 def _word(v: Any) -> str:
@@ -136,12 +159,13 @@ def _flag_words(tool: str, flags: Mapping[str, Any], rejected: Mapping[str, str]
     return words
 
 
-def _signals(data: Union[Log, str, os.PathLike], u: Any, y: Any, what: str) -> Tuple:
+def _signals(data: Union[Log, str, os.PathLike], u: Any, y: Any, what: str, accept_incomplete: bool) -> Tuple:
     if isinstance(data, (str, os.PathLike)):
-        data = read_log(data)
+        data = _read_log(data)
     if isinstance(data, Log):
         if u is not None or y is not None:
             raise UsageError(f"identify(): give a Log or t, u, y arrays as the {what}, not both")
+        _check_complete(data, accept_incomplete, 3)
         seq = data.seq if data.seq.shape[0] else None
         return (data.t, data.u, data.y, seq, data.lines, data.path)
     if u is None or y is None:
@@ -169,14 +193,17 @@ def identify(t: Union[Log, str, os.PathLike, Sequence[float], np.ndarray], u: An
     ``identify("log.csv", ...)``. The keywords are sea-identify's flags with ``_`` for ``-``: poles, zeros,
     delay ("auto" or samples), max_delay, offset ("estimate", "mean", "initial", "none"), initial_state
     ("auto", "zero", "estimate"), min_fit, trim_s, time_tol, orders ((1, 4) or "1:4"), no_global,
-    max_iterations, estimate_initial_state. ``validate`` is a second log to validate on.
+    max_iterations, estimate_initial_state, accept_incomplete. ``validate`` is a second log to validate on.
+    A log (or Log) whose ``# end:`` line says the recording ended early is refused with DataError unless
+    ``accept_incomplete=True`` (then an IncompleteLogWarning), as sea-identify does.
 
     Returns a Model (model.json in memory; ``save`` writes the file sea-identify -o writes, byte for byte for
     the same log). Raises UsageError (bad keywords, exit 2), DataError (bad data, 3), FitError (no
     acceptable model, 6), with sea-identify's one-line message.
     """
-    est = _signals(t, u, y, "estimation data")
-    val = _signals(validate, None, None, "validation data") if validate is not None else None
+    accept = bool(flags.pop("accept_incomplete", False))
+    est = _signals(t, u, y, "estimation data", accept)
+    val = _signals(validate, None, None, "validation data", accept) if validate is not None else None
     words = _flag_words("identify()", flags, _IDENTIFY_REJECTED, {"orders": ":"})
     return _core._identify(est, val, words)
 
@@ -224,9 +251,12 @@ class Device:
     """
 
     def __init__(self, port: str, *, sim_config: Union[str, os.PathLike, None] = None, seed: int = 1,
-                 baud: int = 921600, retries: int = 3, reply_timeout_s: float = 0.1, clear_fault: bool = False):
+                 baud: int = 921600, retries: int = 3, reply_timeout_s: float = 0.1, clear_fault: bool = False,
+                 _sim_misbehave: str = ""):
+        # _sim_misbehave: the tools' hidden test hook --sim-misbehave (stop@S, silent@S, deaf@S, mute), "sim" only.
         self._dev = _core._Device(str(port), os.fspath(sim_config) if sim_config is not None else None, int(seed),
-                                  int(baud), int(retries), float(reply_timeout_s), bool(clear_fault))
+                                  int(baud), int(retries), float(reply_timeout_s), bool(clear_fault),
+                                  str(_sim_misbehave))
 
     @property
     def port(self) -> str:

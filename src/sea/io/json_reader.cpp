@@ -136,8 +136,14 @@ JsonReader::JsonReader(const std::string& text, std::string origin, const char* 
   if (const auto e = parse_json_text(text, *owned_)) {
     // e->byte is 1-based, just past the offending character.
     const std::size_t at = e->byte > 0 ? e->byte - 1 : 0;
-    error_ = Error{ErrorCode::kParse,
-                   origin_ + ": not valid JSON at " + line_column(text, at) + ": " + parse_reason(e->what)};
+    if (e->duplicate_key) {
+      error_ =
+          Error{ErrorCode::kParse, origin_ + ": " + noun_ + " '" + *e->duplicate_key + "' appears twice (again at " +
+                                       line_column(text, at) + "; a key may be given once)"};
+    } else {
+      error_ = Error{ErrorCode::kParse,
+                     origin_ + ": not valid JSON at " + line_column(text, at) + ": " + parse_reason(e->what)};
+    }
   }
 }
 
@@ -373,6 +379,19 @@ bool JsonNode::expect_version(int version) {
     fail("this tool reads version " + std::to_string(version) + ", got " + shown());
     return false;
   }
+  return true;
+}
+
+bool JsonNode::expect_version(int oldest, int newest, int* out) {
+  std::int64_t v = 0;
+  if (!read_integer(&v, {std::numeric_limits<std::int64_t>::lowest(), std::numeric_limits<std::int64_t>::max()})) {
+    return false;
+  }
+  if (v < oldest || v > newest) {
+    fail("this tool reads versions " + std::to_string(oldest) + " to " + std::to_string(newest) + ", got " + shown());
+    return false;
+  }
+  *out = static_cast<int>(v);
   return true;
 }
 

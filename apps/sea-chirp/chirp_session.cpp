@@ -1,0 +1,206 @@
+#include "chirp_session.hpp"
+
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+
+#include "common/failure.hpp"
+#include "common/link_summary.hpp"
+#include "sea/lti/strf.hpp"
+
+namespace sea::chirp_app {
+namespace {
+
+using apps::ActivityEnd;
+using apps::EndKind;
+using apps::Failure;
+
+double wall_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+// Shortest text that reads back as the same float (the device's parameters are float32).
+std::string fmt_f(float v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+}  // namespace
+
+std::string device_name(const device::InfoMsg& info) {
+  std::string s;
+  for (char c : info.name) {
+    if (c == '\0') break;
+    s += c;
+  }
+  return s;
+}
+
+void write_chirp_meta(const std::function<void(const std::string&, const std::string&)>& meta,
+                      const io::ChirpConfig& cfg) {
+  const auto& p = cfg.chirp;
+  meta("chirp_f0_hz", fmt_f(p.f0_hz));
+  meta("chirp_f1_hz", fmt_f(p.f1_hz));
+  meta("chirp_duration_s", fmt_f(p.duration_s));
+  meta("chirp_amplitude", fmt_f(p.amplitude));
+  meta("chirp_offset", fmt_f(p.offset));
+  meta("chirp_fade_s", fmt_f(p.fade_s));
+  meta("chirp_settle_s", fmt_f(p.settle_s));
+  meta("chirp_repeat", std::to_string(p.repeat));
+  meta("sample_rate_hz", std::to_string(p.sample_rate_hz));
+  meta("decimate", std::to_string(p.decimate));
+  meta("u_name", cfg.u_name);
+  meta("u_unit", cfg.u_unit);
+  meta("y_name", cfg.y_name);
+  meta("y_unit", cfg.y_unit);
+}
+
+std::expected<device::InfoMsg, Failure> prepare_device(link::Session& session, const ChirpFlags& f,
+                                                       const device::ChirpParams& p) {
+  auto fail = [](std::string m, int code) { return std::unexpected(Failure{std::move(m), code}); };
+  const std::string untouched = "; " + f.output + " was not touched";
+  auto handshake = session.handshake();
+  if (!handshake) return std::unexpected(apps::failure(handshake.error(), "", untouched));
+  const device::InfoMsg info = *handshake;
+  if (info.state == device::State::kExciting || info.state == device::State::kRunning) {
+    if (auto r = session.stop(); !r) return std::unexpected(apps::failure(r.error(), "", untouched));
+  }
+  if (info.fault != device::Fault::kNone) {
+    if (info.fault != device::Fault::kWatchdog && !f.clear_fault) {
+      return fail(std::string("the device has a latched fault (") + device::to_string(info.fault) +
+                      "): check the actuator, then rerun with --clear-fault",
+                  apps::kExitFault);
+    }
+    if (!f.quiet) {
+      std::cerr << "sea-chirp: clearing a latched " << device::to_string(info.fault) << " fault from before\n";
+    }
+    if (auto r = session.command(device::ClearFaultCmd{}); !r) {
+      return std::unexpected(apps::failure(r.error(), "", untouched));
+    }
+  }
+  if (p.sample_rate_hz > info.max_sample_rate_hz) {
+    return fail("rate_hz " + std::to_string(p.sample_rate_hz) + " is above the device's maximum " +
+                    std::to_string(info.max_sample_rate_hz) + " Hz (nothing was sent)",
+                apps::kExitBadInput);
+  }
+  if (std::abs(p.offset) + p.amplitude > info.u_max) {
+    std::cerr << "sea-chirp: warning: |offset| + amplitude = " << fmt(std::abs(p.offset) + p.amplitude)
+              << " exceeds the device's u_max " << fmt(info.u_max) << ": the peaks will saturate (lower --amplitude)\n";
+  }
+  return info;
+}
+
+io::Result<void> open_log(apps::DeviceLog& log, const std::string& tool, const ChirpFlags& f, const Plan& plan,
+                          const link::Session& session, const device::InfoMsg& info) {
+  log.meta("tool", tool);
+  log.meta("start_time_utc", apps::utc_timestamp());
+  log.meta("port", session.port());
+  log.meta("device", device_name(info));
+  log.meta("firmware",
+           std::to_string(info.fw_major) + "." + std::to_string(info.fw_minor) + "." + std::to_string(info.fw_patch));
+  log.meta("protocol_version", std::to_string(info.protocol_version));
+  log.meta("schema_hash", strf("0x%08x", info.schema_hash));
+  log.meta("device_u_max", fmt_f(info.u_max));
+  log.meta("device_y_max", fmt_f(info.y_max));
+  if (f.port == "sim") {
+    log.meta("sim_config", f.sim_config);
+    log.meta("sim_seed", std::to_string(f.sim_seed));
+  }
+  write_chirp_meta([&log](const std::string& k, const std::string& v) { log.meta(k, v); }, plan.cfg);
+  if (!plan.decimate_auto.empty()) log.meta("decimate_auto", plan.decimate_auto);
+  log.meta("columns",
+           "seq: sample index; t: device time (s); u: applied input after "
+           "saturation; y: measured output");
+  return log.open({{"seq", io::CsvColumn::kInteger},
+                   {"t", io::CsvColumn::kFloat64},
+                   {"u", io::CsvColumn::kFloat32},
+                   {"y", io::CsvColumn::kFloat32}});
+}
+
+std::expected<ChirpRecording, Failure> record_chirp(
+    link::Session& session, apps::DeviceLog& log, ChirpRecorder& recorder, const Plan& plan,
+    const std::function<bool()>& interrupted, const std::function<void(const RecorderStats&, uint32_t seq)>& progress) {
+  const auto& p = plan.cfg.chirp;
+  const uint64_t planned = plan.planned;
+  apps::ActivityMonitor::Options mo;
+  mo.planned_samples = planned;
+  mo.tail_tolerance_samples = p.decimate + static_cast<uint64_t>(mo.stall_s * p.sample_rate_hz);
+  apps::ActivityMonitor monitor(session, mo);
+  session.on_chirp([&](const device::TelemetryChirpMsg& m) {
+    if (log.write_error()) return;
+    (void)recorder.add(m);
+    monitor.sample(m.seq, (m.flags & device::kFlagLast) != 0);
+  });
+  // The callback refers to this frame: it goes whatever way the frame is left.
+  struct Uninstall {
+    link::Session& session;
+    ~Uninstall() { session.on_chirp(nullptr); }
+  } uninstall{session};
+
+  session.begin_activity(p.decimate);
+  if (auto r = session.command(device::ChirpStartCmd{.chirp = p}); !r) {
+    const bool refused = r.error().code == link::ErrorCode::kNack;
+    session.end_activity();
+    (void)log.close("not started: " + r.error().message);
+    return std::unexpected(apps::failure(r.error(), "", refused ? " (nothing moved)" : ""));
+  }
+  monitor.started();
+  const double start_wall = wall_s();
+  ActivityEnd end;
+  for (;;) {
+    if (interrupted && interrupted()) {
+      end = {EndKind::kInterrupted, "Ctrl-C", device::Fault::kNone};
+      break;
+    }
+    auto r = session.poll(0.05);
+    if (log.write_error()) {
+      end = {EndKind::kLogFailed, log.write_error()->message, device::Fault::kNone};
+      break;
+    }
+    if (!r) {
+      end = apps::end_from_poll_error(r.error(), session);
+      break;
+    }
+    if (auto e = monitor.check()) {
+      end = *e;
+      break;
+    }
+    if (progress) progress(recorder.stats(), monitor.last_seq());
+  }
+  session.end_activity();
+  if (!end.completed() && end.kind != EndKind::kFault) {
+    // Whatever ended it, the actuator is sent to zero while the link still works (a device already idle ACKs).
+    auto stopped = session.stop();
+    if (end.kind == EndKind::kInterrupted) {
+      end.reason =
+          stopped ? "Ctrl-C: device stopped" : "Ctrl-C, and STOP was not acknowledged: " + stopped.error().message;
+    }
+  }
+  ChirpRecording rec;
+  rec.wall_elapsed_s = wall_s() - start_wall;
+  rec.rows = recorder.stats().samples;
+  const uint64_t planned_rows = apps::planned_rows(planned, p.decimate);
+  rec.closing = {apps::samples_line(rec.rows, planned_rows, session.stats().missing_samples),
+                 apps::link_summary(session.stats())};
+  if (auto c = log.close(apps::end_text(end), rec.closing); !c && end.kind != EndKind::kLogFailed) {
+    end = {EndKind::kLogFailed, c.error().message, device::Fault::kNone};
+  }
+  rec.end = end;
+  return rec;
+}
+
+Failure chirp_failure(const ChirpRecording& rec, const std::string& output) {
+  const ActivityEnd& end = rec.end;
+  const std::string where = end.kind == EndKind::kLogFailed
+                                ? " (" + std::to_string(rec.rows) + " samples recorded; the device was stopped)"
+                                : " (" + rec.closing.front() + "; log kept in " + output + ")";
+  if (end.kind == EndKind::kInterrupted) return Failure{"interrupted: " + end.reason + where, apps::exit_code(end)};
+  const char* what = end.kind == EndKind::kStoppedEarly ? "the chirp did not complete: "
+                     : end.kind == EndKind::kSilent     ? "the device went silent: "
+                     : end.kind == EndKind::kLogFailed  ? "cannot write the log: "
+                     : end.kind == EndKind::kFault      ? "the device stopped on a fault: "
+                                                        : "";
+  return Failure{what + end.reason + where, apps::exit_code(end)};
+}
+
+}  // namespace sea::chirp_app

@@ -1,0 +1,65 @@
+// sea-chirp's recording on a session that is open: the device made ready (prepare_device), the log's metadata and
+// file (open_log), and CHIRP_START with the telemetry loop until the chirp ends (record_chirp: the last sample,
+// Ctrl-C, a fault, a device that stopped early or went silent, a lost link, a log write that failed;
+// common/activity.hpp), the log closed with its `# end:` line. sea-chirp's main and the Python module's
+// Device.chirp (apps/python) both record through these functions: one mechanism, the same log, the same ending
+// and the same exit code (chirp_failure) for the same events.
+#pragma once
+
+#include <csignal>
+#include <cstdint>
+#include <expected>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "chirp_recorder.hpp"
+#include "common/activity.hpp"
+#include "common/device_log.hpp"
+#include "common/tool.hpp"
+#include "flags.hpp"
+#include "sea/device/protocol.hpp"
+#include "sea/io/chirp_config_json.hpp"
+#include "sea/link/session.hpp"
+
+namespace sea::chirp_app {
+
+// The device's name from INFO (its NUL-padded field).
+std::string device_name(const device::InfoMsg& info);
+
+// The chirp's metadata through `meta(key, value)` (a CsvWriter for the dry run, the DeviceLog for a recording).
+void write_chirp_meta(const std::function<void(const std::string&, const std::string&)>& meta,
+                      const io::ChirpConfig& cfg);
+
+// Handshake; a device left busy is stopped, a latched fault cleared (a watchdog stop, or any with --clear-fault);
+// a rate above the device's maximum refused before anything moves. Notes and the saturation warning on stderr
+// (the note only without --quiet).
+std::expected<device::InfoMsg, apps::Failure> prepare_device(link::Session& session, const ChirpFlags& f,
+                                                             const device::ChirpParams& p);
+
+// The log's metadata (`tool`, device, chirp), then the file itself: the device has answered.
+io::Result<void> open_log(apps::DeviceLog& log, const std::string& tool, const ChirpFlags& f, const Plan& plan,
+                          const link::Session& session, const device::InfoMsg& info);
+
+struct ChirpRecording {
+  apps::ActivityEnd end;
+  std::vector<std::string> closing;  // the log's closing lines after `# end:` (samples, link)
+  uint64_t rows = 0;                 // samples in the log
+  double wall_elapsed_s = 0.0;
+};
+
+// CHIRP_START and the loop until the chirp ends, into `log` (open) through `recorder`; whatever the end, the
+// actuator is sent to zero while the link works and the log is closed with `# end: ...` and the closing lines.
+// `interrupted`: the SIGINT flag polled between reads; `progress` (may be empty): after each poll.
+// Errors: CHIRP_START failed or was refused (the log closed "not started: ...").
+std::expected<ChirpRecording, apps::Failure> record_chirp(
+    link::Session& session, apps::DeviceLog& log, ChirpRecorder& recorder, const Plan& plan,
+    const std::function<bool()>& interrupted,
+    const std::function<void(const RecorderStats&, uint32_t seq)>& progress = {});
+
+// A recording that did not complete as the tools report it: "the chirp did not complete: ...", "the device went
+// silent: ...", ... with the log kept, and the exit code of its end (activity.hpp). An interruption's message is
+// "interrupted: <reason> (...)", code 130.
+apps::Failure chirp_failure(const ChirpRecording& rec, const std::string& output);
+
+}  // namespace sea::chirp_app
