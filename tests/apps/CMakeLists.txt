@@ -5,6 +5,8 @@ target_sources(sea_apps_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/sea-chirp/flags
   ${PROJECT_SOURCE_DIR}/apps/sea-design/flags.cpp
   ${PROJECT_SOURCE_DIR}/apps/sea-identify/flags.cpp)
 target_include_directories(sea_apps_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps)
+# live_view_test.cpp: the view's server (apps/common/view/).
+target_link_libraries(sea_apps_tests PRIVATE sea::apps_view)
 # The tests run the tools, so the tools must be built first.
 foreach(exe sea_apps_tests sea_apps_e2e_tests)
   if(TARGET ${exe})
