@@ -4,7 +4,7 @@
 # bring sea::design and its NLopt onto the link line) but never reaches the tuning does not load libnlopt.
 add_link_options(LINKER:--as-needed)
 add_subdirectory(common)
-foreach(tool sea-sim sea-chirp sea-identify sea-design sea-run)
+foreach(tool sea-sim sea-chirp sea-identify sea-design sea-run sea-view)
   file(GLOB tool_sources ${CMAKE_CURRENT_SOURCE_DIR}/${tool}/*.cpp)
   if(tool_sources)
     add_subdirectory(${tool})

@@ -1,4 +1,4 @@
-# Man pages for the five tools, made at build time by help2man from each tool's --help and --version, with
+# Man pages for the six tools, made at build time by help2man from each tool's --help and --version, with
 # the sections --help does not have (EXIT STATUS, FILES, ENVIRONMENT, SEE ALSO) from cmake/man/sea-toolchain.h2m.
 # Output: <build>/man/man1/<tool>.1.gz (gzip -n, as Debian installs them), installed to share/man/man1.
 # Without help2man (apt install help2man) the build goes on without man pages and says so.
@@ -14,10 +14,11 @@ set(sea_man_name_sea-chirp "excite the actuator with a chirp and log its respons
 set(sea_man_name_sea-identify "fit the actuator's transfer function, with uncertainty, from a chirp log")
 set(sea_man_name_sea-design "design the ISMC + DOB controller and predict the closed loop")
 set(sea_man_name_sea-run "upload, verify and run the controller on the device and log it")
+set(sea_man_name_sea-view "show a pipeline's plots, logs, model and controller as local web pages")
 set(sea_man_include ${PROJECT_SOURCE_DIR}/cmake/man/sea-toolchain.h2m)
 set(sea_man_dir ${PROJECT_BINARY_DIR}/man/man1)
 set(sea_man_pages)
-foreach(tool sea-sim sea-chirp sea-identify sea-design sea-run)
+foreach(tool sea-sim sea-chirp sea-identify sea-design sea-run sea-view)
   if(NOT TARGET ${tool})
     continue()
   endif()

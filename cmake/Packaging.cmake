@@ -22,7 +22,7 @@ set(SEA_CONFIGS_INSTALL_DIR ${SEA_DATA_INSTALL_DIR}/configs)
 install(DIRECTORY configs/ DESTINATION ${SEA_CONFIGS_INSTALL_DIR} COMPONENT tools)
 # Bash completion: bash-completion loads completions/<command> on first use, so the one script is
 # installed under each tool's name.
-foreach(tool sea-sim sea-chirp sea-identify sea-design sea-run)
+foreach(tool sea-sim sea-chirp sea-identify sea-design sea-run sea-view)
   install(FILES scripts/completion/sea-toolchain.bash
     DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME ${tool} COMPONENT tools)
 endforeach()

@@ -33,7 +33,8 @@ ALLOWED = {
     "io": {"device", "lti", "plant", "design", "nlohmann_json"},
 }
 LAYERS = list(ALLOWED)  # in the table's order
-TOOL_PACKAGES = {"cli11", "nlohmann_json", "threads", "eigen"}  # an app "may depend on everything above"
+# An app "may depend on everything above"; Boost: Boost.Beast and Asio, the web view's server (apps/common/view/).
+TOOL_PACKAGES = {"cli11", "nlohmann_json", "threads", "eigen", "boost"}
 
 # Shared libraries a tool must not load (issue 12: the PTY server and the chirp recorder need no optimizer).
 FORBIDDEN_NEEDED = {
@@ -146,7 +147,9 @@ def read_targets(problems):
                 targets[t.name] = t
             elif cmd == "add_library" and args and rel.startswith("apps/") and "ALIAS" not in args:
                 t = Target(args[0], "common", None, rel, line)
-                t.dirs = [os.path.dirname(rel)]
+                # Its folders: those of the sources it lists (apps/common/ itself, apps/common/view/).
+                srcs = [a for a in args[1:] if a.endswith(".cpp") and not a.startswith("$")]
+                t.dirs = sorted({os.path.normpath(os.path.join(os.path.dirname(rel), os.path.dirname(a))) for a in srcs})
                 targets[t.name] = t
             elif cmd == "target_link_libraries" and args and args[0] in targets:
                 declare(targets[args[0]], args[1:])
@@ -177,11 +180,15 @@ def use(target, dep, where):
 
 
 def scan_uses(targets):
-    common = next((t for t in targets.values() if t.kind == "common"), None)
-    common_dir = "apps/common"
-    # A header of apps/common with a .cpp beside it belongs to the library; a header-only one is compiled into
-    # the tool that includes it, so its includes count for that tool.
-    compiled = {os.path.splitext(f)[0] for f in sources(common_dir) if f.endswith(".cpp")}
+    commons = [t for t in targets.values() if t.kind == "common"]
+    # A header of apps/common (or a folder of it) with a .cpp beside it belongs to the library that compiles
+    # that .cpp; a header-only one is compiled into the target that includes it, so its includes count there.
+    owner = {}
+    for c in commons:
+        for d in c.dirs:
+            for f in sources(d):
+                if f.endswith(".cpp"):
+                    owner[os.path.splitext(f)[0]] = c
 
     def scan_file(t, path, seen):
         if path in seen:
@@ -193,11 +200,12 @@ def scan_uses(targets):
                 m = re.match(r"^sea/([a-z_]+)/", name)
                 if m:
                     use(t, m.group(1), where)
-                elif name.startswith("common/") and t.kind == "tool":
+                elif name.startswith("common/") and t.kind in ("tool", "common"):
                     header = os.path.join("apps", name)
-                    if os.path.splitext(header)[0] in compiled and common is not None:
-                        use(t, common.name[len("sea_"):], where)
-                    elif os.path.isfile(os.path.join(ROOT, header)):
+                    lib = owner.get(os.path.splitext(header)[0])
+                    if lib is not None and lib is not t:
+                        use(t, lib.name[len("sea_"):], where)
+                    elif lib is None and os.path.isfile(os.path.join(ROOT, header)):
                         scan_file(t, header, seen)
             else:
                 for pattern, short in INCLUDE_PACKAGES:
@@ -210,7 +218,7 @@ def scan_uses(targets):
         for d in t.dirs:
             files += sources(d)
         if t.kind == "common":
-            files = [f for f in files if os.path.splitext(f)[0] in compiled]
+            files = [f for f in files if owner.get(os.path.splitext(f)[0]) is t]
         for f in files:
             scan_file(t, f, seen)
 
@@ -232,7 +240,7 @@ def check(targets, problems):
                         f"{t.cmake}:{t.line}: {t.name} -> {text}: ARCHITECTURE.md's table does not let "
                         f"{t.layer} depend on {dep}")
             else:
-                ok = dep in ALLOWED or dep in TOOL_PACKAGES or (t.kind == "tool" and "sea_" + dep in targets)
+                ok = dep in ALLOWED or dep in TOOL_PACKAGES or "sea_" + dep in targets
                 if not ok:
                     problems.append(f"{t.cmake}:{t.line}: {t.name} -> {text}: apps may use the layers, CLI11, "
                                     f"nlohmann_json and apps/common only")

@@ -13,7 +13,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 src=$PWD
 build=$(realpath "${1:-build/ci}")
-tools=(sea-sim sea-chirp sea-identify sea-design sea-run)
+tools=(sea-sim sea-chirp sea-identify sea-design sea-run sea-view)
 tmp=$build/test-install  # inside the build: fixed paths, so ccache can reuse the consumer's compile
 rm -rf "$tmp" && mkdir -p "$tmp"
 trap 'rm -rf "$tmp"' EXIT

@@ -20,7 +20,7 @@ add_custom_command(OUTPUT ${sea_view_assets}
 add_library(sea_apps_view STATIC view/live_view.cpp view/request_guard.cpp view/view_flags.cpp ${sea_view_assets})
 add_library(sea::apps_view ALIAS sea_apps_view)
 target_include_directories(sea_apps_view PUBLIC ${PROJECT_SOURCE_DIR}/apps)
-target_link_libraries(sea_apps_view PUBLIC sea::apps_common Boost::headers Threads::Threads PRIVATE sea::warnings)
+target_link_libraries(sea_apps_view PUBLIC sea::apps_common CLI11::CLI11 Boost::headers Threads::Threads PRIVATE sea::warnings)
 # Boost.Asio in one thread: no need for its own deprecated interfaces.
 target_compile_definitions(sea_apps_view PRIVATE BOOST_ASIO_NO_DEPRECATED BOOST_BEAST_USE_STD_STRING_VIEW)
 # GCC 12 reports Asio's scheduler (boost/asio/detail/impl/scheduler.ipp:325, inlined into live_view.cpp) as a

@@ -28,6 +28,7 @@
 #include <string>
 
 #include "chirp_recorder.hpp"
+#include "chirp_view.hpp"
 #include "common/default_config.hpp"
 #include "common/exit_codes.hpp"
 #include "common/gnuplot.hpp"
@@ -326,11 +327,18 @@ std::expected<sea::io::CsvWriter, Failure> open_log(const ChirpFlags& f, const P
   return std::move(*writer);
 }
 
-// Link, device, log, CHIRP_START and the telemetry loop until the chirp ends.
-int record(ChirpFlags& f, const Plan& plan) {
+// Link, device, log, CHIRP_START and the telemetry loop until the chirp ends (with --view, on the page too).
+int record(ChirpFlags& f, const Plan& plan, const sea::apps::view::ViewFlags& view_flags) {
   const auto& cfg = plan.cfg;
   const auto& p = cfg.chirp;
   const uint64_t planned = plan.planned;
+  std::unique_ptr<sea::apps::view::LiveView> view;
+  if (view_flags.enabled) {
+    auto v = sea::chirp_app::start_chirp_view(kTool, view_flags, cfg);
+    if (!v) return kTool.fail(v.error());
+    view = std::move(*v);
+  }
+  sea::apps::view::StatusThrottle view_status;
   auto transport = open_chirp_port(f, cfg);
   if (!transport) return kTool.fail(transport.error());
   sea::link::SessionOptions session_options;
@@ -358,6 +366,7 @@ int record(ChirpFlags& f, const Plan& plan) {
     if (write_error) return;
     if (auto r = recorder.add(m); !r) write_error = r.error();
     last_seq = m.seq;
+    if (view) view->publish(sea::chirp_app::view_sample(m));
   });
   const auto kept = [&]() {
     return " (log kept: " + std::to_string(recorder.stats().samples) + " samples in " + f.output + ")";
@@ -372,9 +381,10 @@ int record(ChirpFlags& f, const Plan& plan) {
   double last_data_wall = start_wall;
   uint64_t last_count = 0;
   while (!recorder.stats().done) {
-    if (g_interrupted.load()) {
+    if (g_interrupted.load() || (view && view->stop_requested())) {  // Ctrl-C or the page's stop button
       progress.finish();
       auto r = session.stop();
+      if (view) view->finish(sea::chirp_app::chirp_status(last_seq, planned, session.stats(), "stopped: STOP sent"));
       (void)writer->close();
       if (!r) {
         std::cerr << "sea-chirp: error: interrupted, and STOP was not acknowledged: " << r.error().message << kept()
@@ -395,6 +405,10 @@ int record(ChirpFlags& f, const Plan& plan) {
       (void)writer->comment(sea::apps::link_summary(session.stats()));
       (void)writer->close();
       const bool fault = r.error().code == sea::link::ErrorCode::kFault;
+      if (view) {
+        view->finish(sea::chirp_app::chirp_status(last_seq, planned, session.stats(), r.error().message,
+                                                  fault ? r.error().message : ""));
+      }
       return kTool.fail(r.error().message + kept(), fault ? kExitFault : kExitLink);
     }
     const double now = wall_s();
@@ -420,7 +434,10 @@ int record(ChirpFlags& f, const Plan& plan) {
       return kTool.fail("no telemetry from the device on " + session.port() + " for 2 s" + kept(), kExitLink);
     }
     progress.update(recorder.stats(), last_seq);
+    if (view && view_status.due())
+      (void)view->set_status(sea::chirp_app::chirp_status(last_seq, planned, session.stats()));
   }
+  if (view) view->finish(sea::chirp_app::chirp_status(last_seq, planned, session.stats(), "the chirp is complete"));
   session.end_activity();
   progress.finish();
   const double wall_elapsed = wall_s() - start_wall;
@@ -505,6 +522,8 @@ int main(int argc, char** argv) {
         "seq,t,u,y to a CSV."};
     ChirpFlags flags;
     sea::chirp_app::add_chirp_flags(app, flags);
+    sea::apps::view::ViewFlags view_flags;
+    sea::apps::view::add_view_flags(app, view_flags);
     kTool.add_version_flag(app);
     if (const auto code = kTool.parse(app, argc, argv)) return *code;
     if (flags.list_ports) return list_serial_ports();
@@ -512,6 +531,6 @@ int main(int argc, char** argv) {
     if (!plan) return kTool.fail(plan.error());
     if (flags.dry_run) return write_dry_run(flags, *plan);
     if (flags.port.empty()) return kTool.fail("no port: give --port PATH (or --port sim, or --list-ports)", kExitUsage);
-    return record(flags, *plan);
+    return record(flags, *plan, view_flags);
   });
 }

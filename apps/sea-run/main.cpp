@@ -25,6 +25,7 @@
 #include "run_loop.hpp"
 #include "run_plots.hpp"
 #include "run_summary.hpp"
+#include "run_view.hpp"
 #include "sea/device/protocol.hpp"
 #include "sea/io/csv_reader.hpp"
 #include "sea/io/csv_writer.hpp"
@@ -113,6 +114,7 @@ struct RunFlags {
   double tolerance = 0.25;
   bool quiet = false;
   bool force = false;
+  sea::apps::view::ViewFlags view;
 };
 
 void add_run_flags(CLI::App& app, RunFlags& f) {
@@ -138,6 +140,7 @@ void add_run_flags(CLI::App& app, RunFlags& f) {
       ->check(CLI::Range(0.0, 10.0));
   app.add_flag("--quiet", f.quiet, "no status line and no notes on stderr (errors still)");
   app.add_flag("--force", f.force, "overwrite an existing output file");
+  sea::apps::view::add_view_flags(app, f.view);
 }
 
 std::expected<void, Failure> check_flags(const RunFlags& f) {
@@ -335,7 +338,8 @@ int report(const RunFlags& f, const RunInputs& in, const DevicePort& port, const
   switch (outcome.end) {
     case sea::run::RunEnd::kCompleted: end = "completed"; break;
     case sea::run::RunEnd::kInterrupted:
-      end = "interrupted (Ctrl-C): STOP " + std::string(outcome.stop_acked ? "acknowledged" : "not acknowledged");
+      end = std::string(outcome.message == "stopped from the view" ? "stopped from the view" : "interrupted (Ctrl-C)") +
+            ": STOP " + (outcome.stop_acked ? "acknowledged" : "not acknowledged");
       code = kExitInterrupted;
       break;
     case sea::run::RunEnd::kFault:
@@ -403,6 +407,15 @@ int run(RunFlags f) {
   log.meta("decimate", std::to_string(f.decimate));
   if (!decimate_auto.empty()) log.meta("decimate_auto", decimate_auto);
 
+  std::unique_ptr<sea::apps::view::LiveView> view;  // --view: the page, up before anything moves
+  if (f.view.enabled) {
+    auto v = sea::run::start_run_view(kTool, f.view, in->ctrl, in->spec.params, in->table, in->duration_s);
+    if (!v) {
+      log.close("the view did not start");
+      return kTool.fail(v.error());
+    }
+    view = std::move(*v);
+  }
   auto port = open_device_port(f, log);
   if (!port) return kTool.fail(port.error());
   sea::link::Session session(std::move(port->transport));
@@ -427,16 +440,20 @@ int run(RunFlags f) {
   lo.param_hash = set->hash();
   lo.status_line = !f.quiet && isatty(STDERR_FILENO) != 0;
   lo.interrupted = &g_interrupted;
+  lo.view = view.get();
   sea::run::RunWatcher watcher(session, *log.writer, lo);  // before RUN_START: no frame is missed
   if (auto s = sea::link::start_run(session, *set, req); !s) {
     log.close("run refused: " + s.error().message);
     return kTool.fail(s.error().message, kExitLink);
   }
   const sea::run::RunOutcome outcome = watcher.watch();
-  if (outcome.end != sea::run::RunEnd::kLinkLost && !f.quiet) {
+  std::string device_stats;
+  if (outcome.end != sea::run::RunEnd::kLinkLost && (!f.quiet || view)) {
     // The device's own link and timing counters (STATS), whatever the end.
-    if (auto st = session.read_stats()) kTool.say(sea::link::describe_stats(*st));
+    if (auto st = session.read_stats()) device_stats = sea::link::describe_stats(*st);
+    if (!device_stats.empty() && !f.quiet) kTool.say(device_stats);
   }
+  if (view) view->finish(sea::run::final_status(outcome, session.stats(), device_stats, in->duration_s));
   return report(f, *in, *port, session, outcome, log);
 }
 

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "common/view/live_view.hpp"
+#include "run_view.hpp"
+
 namespace sea::run {
 namespace {
 
@@ -65,6 +68,7 @@ void RunWatcher::on_frame(const device::TelemetryRunMsg& m) {
   s.flags = m.flags;
   if (m.param_hash != options_.param_hash) ++out_.wrong_hash_frames;
   out_.samples.push_back(s);
+  if (options_.view != nullptr) options_.view->publish(view_sample(s));
   last_frame_link_s_ = session_.transport().now_s();
   if (!log_failed_) {
     auto w = log_.row({static_cast<double>(s.seq), s.t_s, static_cast<double>(s.r), static_cast<double>(s.y),
@@ -77,12 +81,21 @@ void RunWatcher::on_frame(const device::TelemetryRunMsg& m) {
 
 RunOutcome RunWatcher::watch() {
   double last_draw_wall_s = 0.0;
+  apps::view::StatusThrottle view_status;
   last_frame_link_s_ = session_.transport().now_s();
   while (!done_) {
     if (options_.interrupted != nullptr && *options_.interrupted != 0) {
       out_.end = RunEnd::kInterrupted;
       out_.message = "interrupted";
       break;
+    }
+    if (options_.view != nullptr && options_.view->stop_requested()) {
+      out_.end = RunEnd::kInterrupted;
+      out_.message = "stopped from the view";
+      break;
+    }
+    if (options_.view != nullptr && view_status.due()) {
+      (void)options_.view->set_status(run_status(out_, session_.stats(), options_.duration_s));
     }
     auto p = session_.poll(0.05);
     if (!p) {

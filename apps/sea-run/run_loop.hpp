@@ -13,6 +13,10 @@
 #include "sea/io/csv_writer.hpp"
 #include "sea/link/session.hpp"
 
+namespace sea::apps::view {
+class LiveView;
+}
+
 namespace sea::run {
 
 struct RunSample {
@@ -41,6 +45,7 @@ struct RunLoopOptions {
   bool status_line = false;        // draw the live line on stderr
   double silence_limit_s = 1.0;    // no telemetry for this long (link clock) while running: link lost
   const volatile std::sig_atomic_t* interrupted = nullptr;  // set by the SIGINT handler
+  apps::view::LiveView* view = nullptr;  // --view: gets every sample and the status; its stop button = Ctrl-C
 };
 
 // Records a run. Construct it BEFORE start_run(): it installs the session's telemetry callbacks, so the

@@ -1,4 +1,4 @@
-# Bash completion for the sea-toolchain tools: sea-sim, sea-chirp, sea-identify, sea-design, sea-run.
+# Bash completion for the sea-toolchain tools: sea-sim, sea-chirp, sea-identify, sea-design, sea-run, sea-view.
 # Installed as share/bash-completion/completions/<tool> (one copy per tool name, so bash-completion's lazy
 # loader finds it); from a checkout: `source scripts/completion/sea-toolchain.bash` after bash-completion.
 #
@@ -57,6 +57,7 @@ _sea_toolchain() {
       --plot) _filedir png ;;
       --plot-dir) _filedir -d ;;
       --link) _filedir ;;
+      --view-address) COMPREPLY=($(compgen -W "127.0.0.1 ::1 0.0.0.0" -- "$cur")) ;;
       -o | --output)
         case $tool in
           sea-chirp | sea-run) _filedir csv ;;
@@ -86,7 +87,8 @@ _sea_toolchain() {
   case $tool in
     sea-identify) _filedir csv ;;           # LOG.csv
     sea-design | sea-run) _filedir json ;;  # MODEL.json, controller.json
+    sea-view) _filedir -d ;;                # the directory the tools wrote into
   esac
 }
 
-complete -F _sea_toolchain sea-sim sea-chirp sea-identify sea-design sea-run
+complete -F _sea_toolchain sea-sim sea-chirp sea-identify sea-design sea-run sea-view

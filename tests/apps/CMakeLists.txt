@@ -10,7 +10,7 @@ target_link_libraries(sea_apps_tests PRIVATE sea::apps_view)
 # The tests run the tools, so the tools must be built first.
 foreach(exe sea_apps_tests sea_apps_e2e_tests)
   if(TARGET ${exe})
-    foreach(tool sea-sim sea-chirp sea-identify sea-design sea-run)
+    foreach(tool sea-sim sea-chirp sea-identify sea-design sea-run sea-view)
       if(TARGET ${tool})
         add_dependencies(${exe} ${tool})
       endif()
