@@ -5,7 +5,8 @@ set -euo pipefail
 SEA_PACKAGES=(cmake ninja-build g++ pkg-config libeigen3-dev libceres-dev libnlopt-cxx-dev libnlopt-dev
   libboost-dev libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev googletest libbenchmark-dev gnuplot-nox
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
-  help2man dpkg-dev file bash-completion clang-16 libclang-rt-16-dev clang-format-16 clang-tidy-16)
+  help2man dpkg-dev file bash-completion clang-16 libclang-rt-16-dev clang-format-16 clang-tidy-16
+  libjs-chart.js chromium chromium-driver python3-selenium)
 missing=()
 for p in "${SEA_PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -32,6 +32,7 @@ stage links python3 scripts/check-links.py "build/$preset"  # every target links
 stage tidy bash scripts/test-lint.sh "build/$preset" tidy   # clang-tidy-16 with .clang-tidy, src/ and apps/
 stage cross-build bash scripts/cross-build-device.sh
 stage ctest ctest --preset "$preset" -j "$jobs" --timeout 300
+stage view bash scripts/test-view.sh "build/$preset"  # the web view in headless Chromium
 stage firmware bash scripts/test-firmware.sh "build/$preset"
 stage install bash scripts/test-install.sh "build/$preset"  # install, consumer, .deb, man pages, completion
 stage spec-client bash scripts/test-spec-client.sh

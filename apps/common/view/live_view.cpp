@@ -464,7 +464,10 @@ http::response<http::string_body> LiveView::Impl::respond(const http::request<ht
            !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
         if (it.depth() + 1 >= kMaxReportDepth) it.disable_recursion_pending();
         const std::string name = std::filesystem::relative(it->path(), root, ec).generic_string();
-        if (it->is_regular_file(ec) && is_report_path(name)) names.push_back(name);
+        // Listed only if servable: a plain path below the directory, at most kMaxReportFileBytes.
+        if (it->is_regular_file(ec) && is_report_path(name) && it->file_size(ec) <= kMaxReportFileBytes && !ec) {
+          names.push_back(name);
+        }
       }
       std::sort(names.begin(), names.end());
       for (size_t i = 0; i < names.size(); ++i) {

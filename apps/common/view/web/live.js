@@ -4,8 +4,11 @@
 (function () {
   const token = new URLSearchParams(location.search).get('token') || '';
   const el = (id) => document.getElementById(id);
-  const kMaxPointsPerSeries = 200000;  // an endless run keeps the last ones (the CSV log has them all)
-  let series = [];   // per channel: the datasets it feeds
+  const kMaxPointsPerSeries = 60000;  // per series the page keeps the last ones (the CSV log has them all)
+  const kWindowS = 10;                // the plots follow the last 10 s (drag to zoom into older data)
+  // Chart.js's decimation replaces a dataset's `data` by its decimated copy, so the points live here and each
+  // dataset is pointed at its store before a redraw.
+  let series = [];   // per channel: [{ds, store}] of the datasets it feeds
   let charts = [];
   let received = 0;
   let dirty = false;
@@ -25,9 +28,10 @@
       const datasets = [];
       const feeds = [];
       (p.channels || []).forEach((name) => {
-        const ds = { label: name, data: [] };
+        const store = [];
+        const ds = { label: name, data: store };
         datasets.push(ds);
-        feeds.push([channels.indexOf(name), ds]);
+        feeds.push([channels.indexOf(name), { ds: ds, store: store }]);
       });
       (p.predictions || []).forEach((pr) => {
         const data = pr.t.map((t, i) => ({ x: t, y: pr.y[i] }));
@@ -35,7 +39,7 @@
       });
       const chart = seaChart(root, p.title, datasets, { ylabel: p.ylabel });
       charts.push(chart);
-      feeds.forEach(([c, ds]) => { if (c >= 0) series[c].push(ds); });
+      feeds.forEach(([c, feed]) => { if (c >= 0) series[c].push(feed); });
     });
     if (meta.notes) el('notes').textContent = meta.notes.join('\n');
   }
@@ -71,23 +75,41 @@
     const n = f.t.length;
     for (let c = 0; c < series.length; ++c) {
       const v = f.v[c];
-      for (const ds of series[c]) {
-        for (let i = 0; i < n; ++i) ds.data.push({ x: f.t[i], y: v[i] });
-        if (ds.data.length > kMaxPointsPerSeries) ds.data.splice(0, ds.data.length - kMaxPointsPerSeries / 2);
+      for (const feed of series[c]) {
+        const st = feed.store;
+        for (let i = 0; i < n; ++i) st.push({ x: f.t[i], y: v[i] });
+        if (st.length > kMaxPointsPerSeries) st.splice(0, st.length - kMaxPointsPerSeries / 2);
       }
     }
     received += n;
     el('sample-count').textContent = String(received);
     el('sample-total').textContent = String(f.total);
-    if (n > 0) el('t').textContent = Number(f.t[n - 1]).toFixed(3);
+    if (n > 0) {
+      lastT = f.t[n - 1];
+      el('t').textContent = Number(lastT).toFixed(3);
+    }
     if (f.status) showStatus(f.status);
     dirty = true;
   }
 
-  function draw() {
-    if (dirty) {
+  // Redraws at most once per animation frame, and leaves the page's thread at least half of its time (a
+  // slow machine draws less often rather than answering the stop button late).
+  let nextDrawMs = 0;
+  let lastT = 0;
+  function draw(nowMs) {
+    if (dirty && nowMs >= nextDrawMs) {
       dirty = false;
-      for (const c of charts) c.update('none');
+      const t0 = performance.now();
+      for (const feeds of series) for (const feed of feeds) feed.ds.data = feed.store;
+      for (const c of charts) {
+        if (!c.seaZoomed) {
+          c.options.scales.x.min = Math.max(0, lastT - kWindowS);
+          c.options.scales.x.max = Math.max(lastT, kWindowS);
+        }
+        c.update('none');
+      }
+      const took = performance.now() - t0;
+      nextDrawMs = nowMs + 2 * took;
     }
     requestAnimationFrame(draw);
   }
@@ -107,6 +129,9 @@
       el('stop').disabled = true;
     };
     el('stop').onclick = () => {
+      // For the browser test: when the page took the click, and the device time of its latest sample then.
+      window.seaStopClickMs = performance.timeOrigin + performance.now();
+      window.seaStopLastT = lastT;
       if (stopped) return;
       stopped = true;
       if (ws.readyState === WebSocket.OPEN) ws.send('stop');

@@ -52,6 +52,7 @@ function seaChart(parent, title, datasets, opts) {
   canvas.addEventListener('dblclick', () => {
     delete chart.options.scales.x.min;
     delete chart.options.scales.x.max;
+    if (opts.onReset) opts.onReset(chart);
     if (opts.square) { chart.options.scales.x.min = -1.1; chart.options.scales.x.max = 1.1; }
     chart.seaZoomed = false;
     chart.update('none');

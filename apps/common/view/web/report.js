@@ -195,5 +195,5 @@
       }
     }
   }
-  main();
+  main().finally(() => { document.body.dataset.done = '1'; });
 })();
