@@ -62,7 +62,8 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # <name>_<version>_<arch>.deb
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_TOOLS_PACKAGE_NAME sea-toolchain)
 set(CPACK_DEBIAN_TOOLS_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_TOOLS_PACKAGE_RECOMMENDS "bash-completion, gnuplot-nox | gnuplot")  # gnuplot: the --plot* PNGs
+# gnuplot: the --plot* PNGs; libjs-chart.js: the plots of the web view (--view, sea-view), read from its Debian path.
+set(CPACK_DEBIAN_TOOLS_PACKAGE_RECOMMENDS "bash-completion, gnuplot-nox | gnuplot, libjs-chart.js")
 set(CPACK_DEBIAN_DEV_PACKAGE_NAME sea-toolchain-dev)
 set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
 # The static libraries' link interfaces name these (sea_toolchainConfig.cmake finds them).
@@ -74,7 +75,8 @@ set(CPACK_DEBIAN_TOOLS_DESCRIPTION "series elastic actuator toolchain: chirp, id
 From a bench series elastic actuator to robust closed-loop force control: sea-chirp excites the actuator \
 and logs its response, sea-identify fits its transfer function with uncertainty, sea-design designs an integral \
 sliding mode controller with a disturbance observer and predicts the loop, sea-run uploads and runs it on the \
-device, and sea-sim is a virtual actuator on a pseudo-terminal that runs the same device core.")
+device, sea-sim is a virtual actuator on a pseudo-terminal that runs the same device core, and sea-view \
+shows the reports as local web pages (sea-chirp and sea-run --view show the running actuator live).")
 set(CPACK_DEBIAN_DEV_DESCRIPTION "series elastic actuator toolchain: headers, libraries, CMake package
 The sea-toolchain libraries (sea::device, sea::lti, sea::plant, sea::identify, sea::design, sea::sim, \
 sea::link, sea::io) as static libraries with their headers, for find_package(sea_toolchain).")

@@ -311,6 +311,17 @@ TEST(RequestGuard, ReadsTheTokenFromTheQueryOnly) {
   EXPECT_NE(make_token(), make_token());
 }
 
+TEST(RequestGuard, AcceptsAnAddressButNoNameWhenBoundToEveryInterface) {
+  GuardConfig c{.token = "t", .address = "0.0.0.0", .port = 8080};
+  EXPECT_EQ(check_request(c, "192.168.1.5:8080", "/?token=t"), Verdict::kOk);
+  EXPECT_EQ(check_request(c, "[fe80::1]:8080", "/?token=t"), Verdict::kOk);
+  EXPECT_EQ(check_request(c, "robot.local:8080", "/?token=t"), Verdict::kBadHost);
+  EXPECT_EQ(check_request(c, "192.168.1.5:8081", "/?token=t"), Verdict::kBadHost);
+  c.address = "127.0.0.1";
+  EXPECT_EQ(check_request(c, "192.168.1.5:8080", "/?token=t"), Verdict::kBadHost);
+  EXPECT_EQ(check_request(c, "localhost:8080", "/?token=u"), Verdict::kBadToken);
+}
+
 TEST(RequestGuard, AcceptsOnlyPathsBelowTheReportDirectory) {
   EXPECT_TRUE(is_report_path("fit.dat"));
   EXPECT_TRUE(is_report_path("identify/fit.dat"));

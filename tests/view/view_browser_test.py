@@ -61,13 +61,22 @@ def status_of(url, target, host=None):
     return c.getresponse().status
 
 
-def browser():
+def browser(nice=False):
+    """Headless Chromium; with nice, it runs at the lowest CPU priority (nice 19), so that on a loaded machine
+    it takes the CPU the real-time processes (the virtual SEA, the tool) leave, as a desktop's browser would."""
     o = Options()
     o.binary_location = "/usr/bin/chromium"
     for a in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--window-size=1280,1400"):
         o.add_argument(a)
     o.set_capability("goog:loggingPrefs", {"browser": "ALL"})
-    return webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=o)
+    driver = "/usr/bin/chromedriver"
+    if nice:
+        wrapper = os.path.join(os.environ.get("TMPDIR", "/tmp"), f"sea-view-nice-chromedriver-{os.getpid()}")
+        with open(wrapper, "w", encoding="utf-8") as f:
+            f.write('#!/bin/sh\nexec nice -n 19 /usr/bin/chromedriver "$@"\n')
+        os.chmod(wrapper, 0o755)
+        driver = wrapper
+    return webdriver.Chrome(service=Service(driver), options=o)
 
 
 def console_errors(d):

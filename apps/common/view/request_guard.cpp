@@ -1,5 +1,7 @@
 #include "common/view/request_guard.hpp"
 
+#include <arpa/inet.h>
+
 #include <array>
 #include <random>
 
@@ -48,12 +50,25 @@ bool equal_constant_time(std::string_view a, std::string_view b) {
   return diff == 0;
 }
 
+// "10.0.0.5:PORT" or "[fe80::1]:PORT": an address, not a name (a rebound DNS name is always a name).
+bool is_ip_literal_with_port(std::string_view host, const std::string& port) {
+  if (host.size() <= port.size() || host.substr(host.size() - port.size()) != port) return false;
+  std::string name(host.substr(0, host.size() - port.size()));
+  std::array<unsigned char, 16> buf{};
+  if (name.size() > 2 && name.front() == '[' && name.back() == ']') {
+    return inet_pton(AF_INET6, name.substr(1, name.size() - 2).c_str(), buf.data()) == 1;
+  }
+  return inet_pton(AF_INET, name.c_str(), buf.data()) == 1;
+}
+
 }  // namespace
 
 Verdict check_request(const GuardConfig& config, std::string_view host, std::string_view target) {
   const std::string port = ":" + std::to_string(config.port);
+  const bool wildcard = config.address == "0.0.0.0" || config.address == "::";
   const bool host_ok = host == "127.0.0.1" + port || host == "localhost" + port || host == "[::1]" + port ||
-                       host == config.address + port;
+                       host == config.address + port || host == "[" + config.address + "]" + port ||
+                       (wildcard && is_ip_literal_with_port(host, port));
   if (!host_ok) return Verdict::kBadHost;
   const auto token = query_param(target, "token");
   if (!token || config.token.empty() || !equal_constant_time(*token, config.token)) return Verdict::kBadToken;

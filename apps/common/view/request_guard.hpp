@@ -30,8 +30,9 @@ struct GuardConfig {
   uint16_t port = 0;
 };
 
-// The Host header must be one of 127.0.0.1:PORT, localhost:PORT, [::1]:PORT or ADDRESS:PORT; the token must
-// equal config.token (compared in constant time).
+// The Host header must be one of 127.0.0.1:PORT, localhost:PORT, [::1]:PORT or ADDRESS:PORT, or, when bound
+// to every interface (0.0.0.0 or ::), any IP address with the port (a browser on another machine reaches it
+// by one; a rebound DNS name is never an address); the token must equal config.token (constant-time compare).
 Verdict check_request(const GuardConfig& config, std::string_view host, std::string_view target);
 
 // A file name the report server may open from its directory: no slash, no "..", not hidden, not empty.
