@@ -97,9 +97,12 @@ TEST(SeaRunView, AViewAddressThatIsNotOneStopsBeforeAnythingMoves) {
   EXPECT_EQ(e.exit_code, 2) << e.err;
   EXPECT_NE(e.err.find("sea-run: error: view: --view-address robot.example: not an IP address"), std::string::npos)
       << e.err;
-  const auto log = read_run_log(dir + "/run.csv");
-  ASSERT_TRUE(log.has_value());
-  EXPECT_TRUE(log->t.empty()) << "no sample: the device never ran";
+  // The log is kept and says why, with no sample in it: the device never ran.
+  std::ifstream f(dir + "/run.csv");
+  std::stringstream text;
+  text << f.rdbuf();
+  EXPECT_NE(text.str().find("# end: the view did not start"), std::string::npos) << text.str();
+  EXPECT_EQ(count_rows(dir + "/run.csv"), 0u);
 }
 
 TEST(SeaChirpView, AChirpWithTheViewOpenLogsEverySample) {
