@@ -218,11 +218,25 @@ TEST(LiveView, AClientThatStopsReadingNeitherBlocksPublishNorGrowsMemory) {
     std::this_thread::sleep_for(1ms);
   }
   const ViewCounters c = v->counters();
-  EXPECT_LT(worst_publish_s, 1e-3) << "publish() waited";
+  // A publish() that waited for the stalled client would wait for the whole test; 50 ms leaves room for the
+  // scheduler of a loaded machine preempting the thread inside one (seen up to a few ms at load 10 on 2 cores).
+  EXPECT_LT(worst_publish_s, 0.05) << "publish() waited";
   EXPECT_GT(c.frames_dropped, 0u) << "the stalled client should have lost frames (" << c.frames_built << " built)";
-  // 4 frames of at most 401 points x 8 channels of ~14 characters each: the queue's bound.
+  // 4 frames of at most 401 points x 8 channels of ~14 characters each (the queue's bound), plus the replay of
+  // the history (empty here: the client connected first).
   EXPECT_LE(worst_queued, 4u * 401u * 9u * 16u);
   EXPECT_EQ(c.ring_dropped, 0u) << "the server kept draining the ring";
+}
+
+TEST(LiveView, APageOpenedLaterFirstGetsTheLatestFrames) {
+  auto v = start_view();
+  for (uint32_t k = 0; k < 50; ++k) v->publish(ViewSample{.seq = k, .t_s = 0.001 * k});
+  std::this_thread::sleep_for(200ms);  // the frame is built before anyone is connected
+  Socket s(v->port());
+  s.send(upgrade_request("/ws?token=" + v->token(), host_of(*v)));
+  ASSERT_EQ(s.read_head().substr(0, 12), "HTTP/1.1 101");
+  EXPECT_NE(s.read_ws_text().find(R"("type":"hello")"), std::string::npos);
+  EXPECT_NE(s.read_ws_text().find(R"("total":50)"), std::string::npos);
 }
 
 TEST(LiveView, StopsOnlyOnAStopWithTheToken) {

@@ -79,6 +79,16 @@ def browser(nice=False):
     return webdriver.Chrome(service=Service(driver), options=o)
 
 
+def save_small_png(d, path):
+    """A screenshot for the README, reduced to a 64-colour palette (the plots have few colours) if PIL is there."""
+    d.save_screenshot(path)
+    try:
+        from PIL import Image
+        Image.open(path).convert("RGB").quantize(colors=64).save(path, optimize=True)
+    except ImportError:
+        pass
+
+
 def console_errors(d):
     return [e for e in d.get_log("browser") if e["level"] == "SEVERE"]
 
@@ -141,7 +151,7 @@ def main():
         check(wait_for(lambda: count(d) > 2000, 20), "the page shows the PTY run's samples")
         time.sleep(1.0)
         if shots:
-            d.save_screenshot(os.path.join(shots, "view_live.png"))
+            save_small_png(d, os.path.join(shots, "view_live.png"))
         t_click = time.time()
         d.find_element(By.ID, "stop").click()
         ended = wait_for(lambda: "# end:" in open(log, encoding="utf-8", errors="replace").read(), 10, 0.002)
@@ -156,14 +166,16 @@ def main():
         check(ended and "stopped from the view: STOP acknowledged" in end_line,
               f"the PTY run's log ends with the view's STOP ('{end_line}')")
         check(rc == 130, f"sea-run exits 130 after the view's stop (exit {rc})")
-        # From the page's click handler (the button pressed) to the log's end line, written once STOP was
-        # acknowledged (wall clock, both on this machine). The device time after the page's newest sample is
-        # larger by the page's own lag (a frame is 33 ms; a loaded machine delivers later).
-        stop_ms = 1000 * (t_end - page_click_s)
-        check(stop_ms <= 100, f"the stop button stops the device within 100 ms: {stop_ms:.0f} ms from the click to "
-              "STOP acknowledged and the log closed")
-        print(f"view-browser: figure: the device's last sample {1000 * (last_t - page_last_t):.0f} ms (device time) "
-              f"after the newest one the page had at the click; WebDriver click -> the page's handler "
+        # The stop in device time: the device's last sample against the device time at the click, which is the
+        # newest sample the page had plus how long before the click that frame arrived (a frame's own transport,
+        # up to 33 ms, makes this estimate early, so the figure is an upper bound). The wall time from the click
+        # to the log's end line adds the STATS read and the summary after STOP's acknowledgement.
+        frame_age_ms = d.execute_script("return window.seaStopFrameAgeMs")
+        stop_ms = 1000 * (last_t - page_last_t) - frame_age_ms
+        check(stop_ms <= 100, f"the stop button stops the device within 100 ms: its last sample {stop_ms:.0f} ms "
+              "(device time) after the click")
+        print(f"view-browser: figure: click -> the log's end line (STOP acknowledged, STATS read, log closed) "
+              f"{1000 * (t_end - page_click_s):.0f} ms wall; WebDriver click -> the page's handler "
               f"{1000 * (page_click_s - t_click):.0f} ms (the browser's input latency on this machine)", flush=True)
         sim.terminate()
         sim.wait(5)
@@ -183,8 +195,8 @@ def main():
         for want in ("sea-identify: fit", "Bode", "sea-design: poles", "sea-run: the run against its prediction"):
             check(want in titles, f"the report shows '{want}'")
         if shots:
-            d.set_window_size(1280, 1100)
-            d.save_screenshot(os.path.join(shots, "view_report.png"))
+            d.set_window_size(1280, 1000)
+            save_small_png(d, os.path.join(shots, "view_report.png"))
         view.terminate()
         check(view.wait(10) == 0, "sea-view ends with 0 on SIGTERM")
     finally:

@@ -108,9 +108,11 @@ struct LiveView::Impl {
   std::atomic<uint64_t> points_sent{0}, frames_built{0}, frames_dropped{0}, http_refused{0};
   std::atomic<std::size_t> clients_now{0}, queued_bytes{0}, connections{0};
   std::atomic<bool> closing{false};
-  std::vector<std::weak_ptr<WsSession>> clients;  // server thread only
-  std::vector<ViewSample> batch;                  // server thread only
-  uint64_t total_seen = 0;                        // server thread only: samples drained so far
+  std::vector<std::weak_ptr<WsSession>> clients;           // server thread only
+  std::vector<ViewSample> batch;                           // server thread only
+  std::deque<std::shared_ptr<const std::string>> history;  // server thread only: the latest frames
+  std::size_t history_size = 0;                            // their bytes
+  uint64_t total_seen = 0;                                 // server thread only: samples drained so far
 
   // Declared last so that they go first: their handlers hold sessions, whose destructors use the atomics.
   net::io_context ioc{1};
@@ -154,15 +156,17 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       self->open_ = true;
       self->view_.clients.push_back(self);
       self->view_.clients_now.store(self->view_.clients.size());
-      self->offer(std::make_shared<const std::string>(self->view_.hello_message()));
+      self->offer(std::make_shared<const std::string>(self->view_.hello_message()), true);
+      for (const auto& frame : self->view_.history) self->offer(frame, true);
       self->read();
     });
   }
 
-  // Queues a frame; false (frame dropped for this client) when its queue is full.
-  bool offer(const std::shared_ptr<const std::string>& msg) {
+  // Queues a frame; false (frame dropped for this client) when its queue is full. `replay`: the hello and the
+  // history on connection, which the queue's bound does not refuse (history_bytes bounds them).
+  bool offer(const std::shared_ptr<const std::string>& msg, bool replay = false) {
     if (!open_) return false;
-    if (queue_.size() >= view_.opt.client_queue_frames) return false;
+    if (!replay && queue_.size() >= view_.opt.client_queue_frames) return false;
     queue_.push_back(msg);
     queued_bytes_ += msg->size();
     view_.queued_bytes.fetch_add(msg->size());
@@ -379,7 +383,16 @@ void LiveView::Impl::tick() {
   }
   if (batch.empty() && !status_changed) return;
   frames_built.fetch_add(1);
-  broadcast(std::make_shared<const std::string>(frame_message()));
+  auto frame = std::make_shared<const std::string>(frame_message());
+  broadcast(frame);
+  if (opt.history_bytes > 0) {
+    history.push_back(frame);
+    history_size += frame->size();
+    while (history_size > opt.history_bytes) {
+      history_size -= history.front()->size();
+      history.pop_front();
+    }
+  }
 }
 
 void LiveView::Impl::arm_timer() {

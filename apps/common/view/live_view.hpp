@@ -11,7 +11,9 @@
 // server thread drains the ring 30 times a second, keeps at most max_points_per_frame points of what came
 // (every n-th: the page is a screen, not a log), and offers the frame to every browser; a browser whose
 // queue holds client_queue_frames unsent frames (it stopped reading) loses the new ones. So memory is
-// bounded (ring + clients x queue x frame size) whatever the browser does.
+// bounded (ring + history + clients x queue x frame size) whatever the browser does. A page opened during the
+// run first gets the latest frames (history_bytes of them: for sea-run's 7 channels at 1 kHz, about 70 kB of
+// frames per second, so about 30 s).
 //
 // Safe by default: binds 127.0.0.1; every request presents the URL's random token and a Host header naming
 // the server (request_guard.hpp), else 403. With report_dir set (sea-view), /api/files lists the plain
@@ -60,6 +62,7 @@ struct ViewOptions {
   std::size_t ring_samples = 16384;        // the handoff from the device loop (about 16 s at 1 kHz)
   std::size_t max_points_per_frame = 400;  // per 1/30 s frame: 12 kpoints/s per channel on screen
   std::size_t client_queue_frames = 8;     // unsent frames per browser before it loses frames
+  std::size_t history_bytes = 2u << 20;    // the latest frames, replayed to a page opened later (0: none)
   std::size_t max_connections = 16;        // HTTP + WebSocket; more are closed at once
   double frame_period_s = 1.0 / 30.0;
   double linger_s = 0.3;  // at close: how long the last frames may take to reach the browsers

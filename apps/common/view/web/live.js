@@ -71,8 +71,11 @@
     }
   }
 
+  let lastFrameMs = 0;  // when the newest frame arrived (performance.now)
+
   function onFrame(f) {
     const n = f.t.length;
+    if (n > 0) lastFrameMs = performance.now();
     for (let c = 0; c < series.length; ++c) {
       const v = f.v[c];
       for (const feed of series[c]) {
@@ -132,6 +135,7 @@
       // For the browser test: when the page took the click, and the device time of its latest sample then.
       window.seaStopClickMs = performance.timeOrigin + performance.now();
       window.seaStopLastT = lastT;
+      window.seaStopFrameAgeMs = performance.now() - lastFrameMs;
       if (stopped) return;
       stopped = true;
       if (ws.readyState === WebSocket.OPEN) ws.send('stop');

@@ -151,6 +151,9 @@
     seaChart(s, 'disturbance and its estimate', [{ label: 'd', data: xy(d, 0, 8) }, { label: 'd_e', data: xy(d, 0, 9) }]);
   }
 
+  // A log's columns in the panels the tools use (y with r, u with its parts, s2), any other column alone.
+  const kLogPanels = [['r', 'y'], ['u', 'u0', 'u_d', 'd_e'], ['s2']];
+
   function csvDrawer(t, f) {
     const c = parseCsv(t);
     const ti = c.cols.indexOf('t');
@@ -158,20 +161,33 @@
     const s = section('log', f);
     const step = Math.max(1, Math.floor(c.rows.length / 100000));
     const rows = c.rows.filter((r, i) => i % step === 0);
-    const skip = ['seq', 't', 'flags'];
-    const ds = c.cols.map((n, j) => [n, j]).filter(([n]) => !skip.includes(n))
-      .map(([n, j]) => ({ label: n, data: xy(rows, ti, j) }));
-    seaChart(s, f + ': ' + rows.length + ' samples', ds);
+    const rest = c.cols.filter((n) => !['seq', 't', 'flags'].includes(n) && !kLogPanels.flat().includes(n));
+    const panels = kLogPanels.map((p) => p.filter((n) => c.cols.includes(n))).concat(rest.map((n) => [n]));
+    for (const p of panels) {
+      if (p.length === 0) continue;
+      seaChart(s, p.join(', ') + ' (' + rows.length + ' samples)',
+        p.map((n) => ({ label: n, data: xy(rows, ti, c.cols.indexOf(n)) })));
+    }
+    const det = document.createElement('details');
+    const sum = document.createElement('summary');
+    sum.textContent = 'metadata and summary (' + c.meta.length + ' lines)';
     const pre = document.createElement('pre');
-    pre.textContent = c.meta.filter((m) => !m.startsWith('#   ')).join('\n');
-    s.appendChild(pre);
+    pre.textContent = c.meta.join('\n');
+    det.appendChild(sum);
+    det.appendChild(pre);
+    s.appendChild(det);
   }
 
   function jsonDrawer(t, f) {
     const s = section(/(^|\/)model[^/]*$/.test(f) ? 'sea-identify: model' : 'json', f);
+    const det = document.createElement('details');
+    const sum = document.createElement('summary');
+    sum.textContent = 'the document';
     const pre = document.createElement('pre');
     try { pre.textContent = JSON.stringify(JSON.parse(t), null, 2); } catch (e) { pre.textContent = t; }
-    s.appendChild(pre);
+    det.appendChild(sum);
+    det.appendChild(pre);
+    s.appendChild(det);
   }
 
   async function main() {
@@ -180,6 +196,16 @@
     document.getElementById('dir').textContent = listing.dir;
     document.getElementById('title').textContent = 'sea-view ' + listing.dir;
     const files = listing.files;
+    // The pipeline's order: identify, design, run (their plot data), then the logs and the documents.
+    const rank = (f) => {
+      const b = f.split('/').pop();
+      if (/^(fit|frf|autocorr|crosscorr|delay)\.dat$/.test(b)) return 0;
+      if (/^(front|response_.*|delta_q|poles)\.dat$/.test(b)) return 1;
+      if (b === 'run.dat') return 2;
+      if (/\.csv$/.test(b)) return 3;
+      return 4;
+    };
+    files.sort((a, b) => rank(a) - rank(b) || (a < b ? -1 : a > b ? 1 : 0));
     for (const f of files) {
       const base = f.split('/').pop();
       let draw = drawers[base];
