@@ -31,7 +31,7 @@ function seaChart(parent, title, datasets, opts) {
       scales: scales,
       plugins: {
         title: { display: true, text: title },
-        legend: { position: 'right' },
+        legend: { position: 'top' },
         decimation: { enabled: opts.type !== 'scatter', algorithm: 'min-max' },
       },
     },

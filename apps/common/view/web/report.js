@@ -49,10 +49,13 @@
     const h = document.createElement('h2');
     h.textContent = title + ' (' + file + ')';
     s.appendChild(h);
+    const row = document.createElement('div');
+    row.className = 'row';
+    s.appendChild(row);
     root.appendChild(s);
     shown++;
     document.getElementById('file-count').textContent = String(shown);
-    return s;
+    return row;
   }
 
   const get = (name) => fetch('files/' + name.split('/').map(encodeURIComponent).join('/') + q).then((r) => {
@@ -197,13 +200,16 @@
     document.getElementById('title').textContent = 'sea-view ' + listing.dir;
     const files = listing.files;
     // The pipeline's order: identify, design, run (their plot data), then the logs and the documents.
+    const order = ['fit.dat', 'frf.dat', 'autocorr.dat', 'crosscorr.dat', 'delay.dat', 'front.dat'];
     const rank = (f) => {
       const b = f.split('/').pop();
-      if (/^(fit|frf|autocorr|crosscorr|delay)\.dat$/.test(b)) return 0;
-      if (/^(front|response_.*|delta_q|poles)\.dat$/.test(b)) return 1;
-      if (b === 'run.dat') return 2;
-      if (/\.csv$/.test(b)) return 3;
-      return 4;
+      if (order.includes(b)) return order.indexOf(b);
+      if (/^response_.*\.dat$/.test(b)) return 10;
+      if (b === 'delta_q.dat') return 11;
+      if (b === 'poles.dat') return 12;
+      if (b === 'run.dat') return 20;
+      if (/\.csv$/.test(b)) return 30;
+      return 40;
     };
     files.sort((a, b) => rank(a) - rank(b) || (a < b ? -1 : a > b ? 1 : 0));
     for (const f of files) {
