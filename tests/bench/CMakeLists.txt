@@ -16,3 +16,7 @@ foreach(src ${bench_sources})
   target_compile_definitions(${name} PRIVATE
     SEA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEA_BINARY_DIR="${PROJECT_BINARY_DIR}")
 endforeach()
+# The web view's memory bench uses the apps' view library (apps/common/view/).
+if(TARGET view_memory_bench)
+  target_link_libraries(view_memory_bench PRIVATE sea::apps_view)
+endif()
