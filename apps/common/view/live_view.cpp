@@ -37,7 +37,7 @@ constexpr std::size_t kBodyLimitBytes = 4096;
 // A connection that sends no complete request for this long is closed (a stalled or idle browser tab).
 constexpr auto kHttpTimeout = std::chrono::seconds(15);
 // The largest file /files/ serves (the tools' .dat and .csv files are a few MB at most).
-constexpr std::uintmax_t kMaxReportFileBytes = 64u * 1024u * 1024u;
+constexpr std::uintmax_t kMaxReportFileBytes = std::uintmax_t{64} * 1024 * 1024;
 
 void append_json_string(std::string& out, std::string_view s) {
   out += '"';

@@ -12,8 +12,8 @@
 // (every n-th: the page is a screen, not a log), and offers the frame to every browser; a browser whose
 // queue holds client_queue_frames unsent frames (it stopped reading) loses the new ones. So memory is
 // bounded (ring + history + clients x queue x frame size) whatever the browser does. A page opened during the
-// run first gets the latest frames (history_bytes of them: for sea-run's 7 channels at 1 kHz, about 70 kB of
-// frames per second, so about 30 s).
+// run first gets the latest frames (history_bytes of them: sea-run's 7 channels at 1 kHz make 53 kB of frames
+// per second, so about 40 s; tests/bench/view_memory_bench).
 //
 // Safe by default: binds 127.0.0.1; every request presents the URL's random token and a Host header naming
 // the server (request_guard.hpp), else 403. With report_dir set (sea-view), /api/files lists the plain
