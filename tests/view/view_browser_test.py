@@ -9,11 +9,13 @@ python3-selenium; run with /usr/bin/python3, whose site-packages hold python3-se
 2. sea-sim on a PTY (real time, 1 kHz) and sea-run --view: the stop button stops the run: the log ends
    "stopped from the view: STOP acknowledged", sea-run exits 130, and the device logged at most 100 samples
    (100 ms at 1 kHz) after the click.
+   A device fault (a y limit on a PTY run) shows the banner with the fault's name; sea-run exits 5.
 3. sea-view WORK_DIR: the report page draws the identify, design and run files without console errors.
 Prints one line per check and the figures; exits 1 if any check failed.
 """
 
 import http.client
+import json
 import os
 import re
 import subprocess
@@ -177,6 +179,29 @@ def main():
         print(f"view-browser: figure: click -> the log's end line (STOP acknowledged, STATS read, log closed) "
               f"{1000 * (t_end - page_click_s):.0f} ms wall; WebDriver click -> the page's handler "
               f"{1000 * (page_click_s - t_click):.0f} ms (the browser's input latency on this machine)", flush=True)
+        sim.terminate()
+        sim.wait(5)
+
+        # ---- 2b. a fault on a PTY run: the banner names it -----------------------------------------------------
+        with open("configs/sim.json", encoding="utf-8") as f:
+            cfg = json.load(f)
+        cfg["device"]["y_max"] = 0.1           # the d = 200 step drives y to about 0.22: a y limit fault
+        cfg["disturbance"]["start_s"] = 3.0    # late enough for the page to be open
+        with open(f"{runs}/fault-sim.json", "w", encoding="utf-8") as f:
+            json.dump(cfg, f)
+        sim = subprocess.Popen([f"{apps}/sea-sim/sea-sim", "--config", f"{runs}/fault-sim.json"],
+                               stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+        procs.append(sim)
+        pty = sim.stdout.readline().strip()
+        run, url = start_tool([f"{apps}/sea-run/sea-run", "--port", pty, controller, "--duration-s", "10",
+                               "-o", f"{runs}/fault.csv", "--force", "--quiet", "--view"], f"{runs}/fault.txt")
+        procs.append(run)
+        d.get(url)
+        banner = d.find_element(By.ID, "fault-banner")
+        shown = wait_for(lambda: banner.is_displayed() and "y limit" in banner.text, 15)
+        check(shown, f"the page's banner names the device's fault ('{banner.text}')")
+        rc = run.wait(30)
+        check(rc == 5, f"sea-run exits 5 on the fault (exit {rc})")
         sim.terminate()
         sim.wait(5)
 
