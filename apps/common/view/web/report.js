@@ -7,23 +7,29 @@
   const root = document.getElementById('report');
   let shown = 0;
 
-  // gnuplot data: '#' comments (the first one names the columns), blocks separated by blank lines.
+  // gnuplot data: '#' comments (the first one names the columns), blocks separated by blank lines; each
+  // block's name is the last comment line before its first row.
   function parseDat(text) {
     const blocks = [[]];
+    const names = [];
     let cols = null;
     let blank = 0;
+    let lastComment = '';
     for (const raw of text.split('\n')) {
       const line = raw.trim();
       if (line.startsWith('#')) {
         if (cols === null && blocks.length === 1 && blocks[0].length === 0) cols = line.slice(1).trim().split(/\s+/);
+        lastComment = line.slice(1).trim();
         continue;
       }
       if (line === '') { blank++; continue; }
       if (blank > 0 && blocks[blocks.length - 1].length > 0) blocks.push([]);
       blank = 0;
-      blocks[blocks.length - 1].push(line.split(/\s+/).map(Number));
+      const b = blocks.length - 1;
+      if (blocks[b].length === 0) names[b] = lastComment;
+      blocks[b].push(line.split(/\s+/).map(Number));
     }
-    return { cols: cols || [], blocks: blocks };
+    return { cols: cols || [], blocks: blocks, names: names };
   }
 
   // CSV log: '#' metadata lines, a header row, numbers.
@@ -108,10 +114,8 @@
     'front.dat': (t, f) => {
       const p = parseDat(t);
       const s = section('sea-design: the front (max|e1| against HF-RMS u)', f);
-      const names = [];
-      t.split('\n').forEach((l) => { if (l.startsWith('# ') && !l.startsWith('# blocks')) names.push(l.slice(2)); });
       const ds = p.blocks.map((b, i) => ({
-        label: names[i] || ('block ' + i), data: xy(b, 0, 1, (r) => isFinite(r[0]) && isFinite(r[1])),
+        label: p.names[i] || ('block ' + i), data: xy(b, 0, 1, (r) => isFinite(r[0]) && isFinite(r[1])),
         pointRadius: 3, showLine: true }));
       seaChart(s, 'front', ds, { type: 'scatter', xlog: true, ylog: true, xlabel: 'HF-RMS u', ylabel: 'max|e1|' });
     },
