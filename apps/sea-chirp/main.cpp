@@ -32,6 +32,7 @@
 #include <string>
 
 #include "chirp_recorder.hpp"
+#include "chirp_view.hpp"
 #include "common/activity.hpp"
 #include "common/default_config.hpp"
 #include "common/device_log.hpp"
@@ -326,13 +327,21 @@ sea::io::Result<void> open_log(sea::apps::DeviceLog& log, const ChirpFlags& f, c
 }
 
 // Link, device, log, CHIRP_START and the telemetry loop until the chirp ends (common/activity.hpp: the last
-// sample, Ctrl-C, a fault, a device that stopped early or went silent, a lost link, a log write that failed).
-int record(ChirpFlags& f, const Plan& plan) {
+// sample, Ctrl-C or the view's stop button, a fault, a device that stopped early or went silent, a lost link, a
+// log write that failed); with --view, on the page too.
+int record(ChirpFlags& f, const Plan& plan, const sea::apps::view::ViewFlags& view_flags) {
   using sea::apps::ActivityEnd;
   using sea::apps::EndKind;
   const auto& cfg = plan.cfg;
   const auto& p = cfg.chirp;
   const uint64_t planned = plan.planned;
+  std::unique_ptr<sea::apps::view::LiveView> view;
+  if (view_flags.enabled) {
+    auto v = sea::chirp_app::start_chirp_view(kTool, view_flags, cfg);
+    if (!v) return kTool.fail(v.error());
+    view = std::move(*v);
+  }
+  sea::apps::view::StatusThrottle view_status;
   auto transport = open_chirp_port(f, cfg);
   if (!transport) return kTool.fail(transport.error());
   sea::link::SessionOptions session_options;
@@ -365,6 +374,7 @@ int record(ChirpFlags& f, const Plan& plan) {
     if (log.write_error()) return;
     (void)recorder.add(m);
     monitor.sample(m.seq, (m.flags & sea::device::kFlagLast) != 0);
+    if (view) view->publish(sea::chirp_app::view_sample(m));
   });
 
   session.begin_activity(p.decimate);
@@ -381,6 +391,10 @@ int record(ChirpFlags& f, const Plan& plan) {
       end = {EndKind::kInterrupted, "Ctrl-C", sea::device::Fault::kNone};
       break;
     }
+    if (view && view->stop_requested()) {
+      end = {EndKind::kInterrupted, "stopped from the view", sea::device::Fault::kNone};
+      break;
+    }
     auto r = session.poll(0.05);
     if (log.write_error()) {
       end = {EndKind::kLogFailed, log.write_error()->message, sea::device::Fault::kNone};
@@ -395,6 +409,9 @@ int record(ChirpFlags& f, const Plan& plan) {
       break;
     }
     progress.update(recorder.stats(), monitor.last_seq());
+    if (view && view_status.due()) {
+      (void)view->set_status(sea::chirp_app::chirp_status(monitor.last_seq(), planned, session.stats()));
+    }
   }
   progress.finish();
   session.end_activity();
@@ -402,9 +419,15 @@ int record(ChirpFlags& f, const Plan& plan) {
     // Whatever ended it, the actuator is sent to zero while the link still works (a device already idle ACKs).
     auto stopped = session.stop();
     if (end.kind == EndKind::kInterrupted) {
+      const std::string who = end.reason;  // "Ctrl-C" or "stopped from the view"
       end.reason =
-          stopped ? "Ctrl-C: device stopped" : "Ctrl-C, and STOP was not acknowledged: " + stopped.error().message;
+          stopped ? who + ": device stopped" : who + ", and STOP was not acknowledged: " + stopped.error().message;
     }
+  }
+  if (view) {
+    view->finish(sea::chirp_app::chirp_status(monitor.last_seq(), planned, session.stats(),
+                                              end.completed() ? "the chirp is complete" : sea::apps::end_text(end),
+                                              end.kind == EndKind::kFault ? end.reason : ""));
   }
   const double wall_elapsed = wall_s() - start_wall;
   const uint64_t rows = recorder.stats().samples;
@@ -504,6 +527,8 @@ int main(int argc, char** argv) {
         "seq,t,u,y to a CSV."};
     ChirpFlags flags;
     sea::chirp_app::add_chirp_flags(app, flags);
+    sea::apps::view::ViewFlags view_flags;
+    sea::apps::view::add_view_flags(app, view_flags);
     kTool.add_version_flag(app);
     if (const auto code = kTool.parse(app, argc, argv)) return *code;
     if (flags.list_ports) return list_serial_ports();
@@ -511,6 +536,6 @@ int main(int argc, char** argv) {
     if (!plan) return kTool.fail(plan.error());
     if (flags.dry_run) return write_dry_run(flags, *plan);
     if (flags.port.empty()) return kTool.fail("no port: give --port PATH (or --port sim, or --list-ports)", kExitUsage);
-    return record(flags, *plan);
+    return record(flags, *plan, view_flags);
   });
 }

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "common/view/live_view.hpp"
+#include "run_view.hpp"
+
 namespace sea::run {
 namespace {
 
@@ -76,12 +79,14 @@ void RunWatcher::on_frame(const device::TelemetryRunMsg& m) {
   s.s2 = m.s2;
   s.flags = m.flags;
   if (m.param_hash != options_.param_hash) ++out_.wrong_hash_frames;
-  ++out_.samples;
+  if (++out_.samples == 1) out_.first_t_s = s.t_s;
   out_.last = s;
   monitor_.sample(m.seq, (m.flags & device::kFlagLast) != 0);
+  if (options_.view != nullptr) options_.view->publish(view_sample(s));
   const double nominal = nominal_.step(static_cast<double>(s.r), static_cast<double>(s.y));
   if (!spool_error_) {
-    const SpoolRecord rec{.e = nominal_.error(static_cast<double>(s.y), nominal), .u = s.u, .s2 = s.s2, .d_e = s.d_e, .flags = s.flags};
+    const SpoolRecord rec{
+        .e = nominal_.error(static_cast<double>(s.y), nominal), .u = s.u, .s2 = s.s2, .d_e = s.d_e, .flags = s.flags};
     if (auto r = spool_.push(rec); !r) spool_error_ = r.error();
   }
   if (plots_ != nullptr) {
@@ -96,12 +101,20 @@ void RunWatcher::on_frame(const device::TelemetryRunMsg& m) {
 RunOutcome RunWatcher::watch() {
   using apps::EndKind;
   double last_draw_wall_s = 0.0;
+  apps::view::StatusThrottle view_status;
   if (out_.samples == 0) monitor_.started();
   for (;;) {
     if ((options_.interrupted != nullptr && *options_.interrupted != 0) ||
         (options_.stop_after_samples > 0 && out_.samples >= options_.stop_after_samples)) {
       out_.end = {EndKind::kInterrupted, "Ctrl-C", device::Fault::kNone};
       break;
+    }
+    if (options_.view != nullptr && options_.view->stop_requested()) {
+      out_.end = {EndKind::kInterrupted, "stopped from the view", device::Fault::kNone};
+      break;
+    }
+    if (options_.view != nullptr && view_status.due()) {
+      (void)options_.view->set_status(run_status(out_, session_.stats(), options_.duration_s));
     }
     auto p = session_.poll(0.05);
     if (const auto& e = log_.write_error()) {

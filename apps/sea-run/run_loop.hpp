@@ -22,6 +22,10 @@
 #include "sea/io/csv_writer.hpp"
 #include "sea/link/session.hpp"
 
+namespace sea::apps::view {
+class LiveView;
+}
+
 namespace sea::run {
 
 struct RunSample {
@@ -38,6 +42,7 @@ struct RunOutcome {
   apps::ActivityEnd end;
   uint64_t samples = 0;            // frames received (rows in the log unless it failed)
   RunSample last;                  // the last one
+  double first_t_s = 0.0;          // device time of the first one
   uint64_t missing_samples = 0;    // telemetry gaps counted by the session
   uint32_t wrong_hash_frames = 0;  // frames stamped with another parameter hash than ours
   bool stop_acked = false;         // STOP sent and acknowledged at the end
@@ -53,6 +58,7 @@ struct RunLoopOptions {
   double silence_limit_s = 1.0;     // no telemetry for this long (link clock) while running: device silent
   uint64_t stop_after_samples = 0;  // testing: Ctrl-C after this many frames (0: never)
   const volatile std::sig_atomic_t* interrupted = nullptr;  // set by the SIGINT handler
+  apps::view::LiveView* view = nullptr;  // --view: gets every sample and the status; its stop button = Ctrl-C
 };
 
 // Records a run. Construct it BEFORE start_run(): it installs the session's telemetry callbacks, so the

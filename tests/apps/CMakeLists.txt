@@ -8,10 +8,12 @@ target_sources(sea_apps_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/sea-chirp/flags
   ${PROJECT_SOURCE_DIR}/apps/sea-run/run_summary.cpp ${PROJECT_SOURCE_DIR}/apps/sea-run/run_store.cpp
   ${PROJECT_SOURCE_DIR}/apps/sea-identify/model_output.cpp)
 target_include_directories(sea_apps_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps)
+# live_view_test.cpp: the view's server (apps/common/view/).
+target_link_libraries(sea_apps_tests PRIVATE sea::apps_view)
 # The tests run the tools, so the tools must be built first.
 foreach(exe sea_apps_tests sea_apps_e2e_tests)
   if(TARGET ${exe})
-    foreach(tool sea-sim sea-chirp sea-identify sea-design sea-run)
+    foreach(tool sea-sim sea-chirp sea-identify sea-design sea-run sea-view)
       if(TARGET ${tool})
         add_dependencies(${exe} ${tool})
       endif()
