@@ -410,10 +410,7 @@ int run(RunFlags f) {
   std::unique_ptr<sea::apps::view::LiveView> view;  // --view: the page, up before anything moves
   if (f.view.enabled) {
     auto v = sea::run::start_run_view(kTool, f.view, in->ctrl, in->spec.params, in->table, in->duration_s);
-    if (!v) {
-      log.close("the view did not start");
-      return kTool.fail(v.error());
-    }
+    if (!v) return kTool.fail(v.error());  // before the device: the log is not made
     view = std::move(*v);
   }
   auto port = open_device_port(f, log);

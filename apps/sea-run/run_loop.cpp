@@ -148,7 +148,8 @@ RunOutcome RunWatcher::watch() {
   session_.end_activity();
   out_.stop_acked = session_.stop().has_value();
   if (out_.end.kind == EndKind::kInterrupted) {
-    out_.end.reason = std::string("Ctrl-C: STOP ") + (out_.stop_acked ? "acknowledged" : "not acknowledged");
+    // "Ctrl-C" or "stopped from the view", and whether the device confirmed the stop.
+    out_.end.reason += std::string(": STOP ") + (out_.stop_acked ? "acknowledged" : "not acknowledged");
   }
   return out_;
 }

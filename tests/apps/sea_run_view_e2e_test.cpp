@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -83,7 +84,7 @@ TEST(SeaRunView, TheViewsStopEndsTheRunAsCtrlCDoes) {
   ASSERT_TRUE(log.has_value());
   bool stopped = false;
   for (const auto& line : log->comments)
-    stopped = stopped || line.find("end: stopped from the view: STOP acknowledged") != std::string::npos;
+    stopped = stopped || line.find("end: interrupted: stopped from the view: STOP acknowledged") != std::string::npos;
   EXPECT_TRUE(stopped) << log->text.substr(log->text.size() > 600 ? log->text.size() - 600 : 0);
 }
 
@@ -97,12 +98,8 @@ TEST(SeaRunView, AViewAddressThatIsNotOneStopsBeforeAnythingMoves) {
   EXPECT_EQ(e.exit_code, 2) << e.err;
   EXPECT_NE(e.err.find("sea-run: error: view: --view-address robot.example: not an IP address"), std::string::npos)
       << e.err;
-  // The log is kept and says why, with no sample in it: the device never ran.
-  std::ifstream f(dir + "/run.csv");
-  std::stringstream text;
-  text << f.rdbuf();
-  EXPECT_NE(text.str().find("# end: the view did not start"), std::string::npos) << text.str();
-  EXPECT_EQ(count_rows(dir + "/run.csv"), 0u);
+  // Nothing was written: the device was never contacted, and a log is made only once it has answered.
+  EXPECT_FALSE(std::filesystem::exists(dir + "/run.csv"));
 }
 
 TEST(SeaChirpView, AChirpWithTheViewOpenLogsEverySample) {
