@@ -1,5 +1,8 @@
 #include "common/tool.hpp"
 
+#include <signal.h>
+
+#include <csignal>
 #include <ctime>
 #include <iostream>
 
@@ -33,6 +36,15 @@ std::optional<int> Tool::parse(CLI::App& app, int argc, char** argv) const {
     return rc == 0 ? kExitOk : kExitUsage;
   }
   return std::nullopt;
+}
+
+void install_stop_handlers(void (*handler)(int)) {
+  struct sigaction sa {};
+  sa.sa_handler = handler;  // no SA_RESTART
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  signal(SIGPIPE, SIG_IGN);
 }
 
 std::string utc_timestamp() {

@@ -60,6 +60,10 @@ class Tool {
   std::string name_;
 };
 
+// SIGINT and SIGTERM call `handler` (without SA_RESTART, so a blocking poll returns at once); SIGPIPE is
+// ignored, so a closed pipe or socket is a write error and not the tool's death.
+void install_stop_handlers(void (*handler)(int));
+
 // The current time in UTC as ISO 8601, "2026-01-31T12:00:00Z".
 std::string utc_timestamp();
 

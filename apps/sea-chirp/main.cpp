@@ -349,12 +349,7 @@ int record(ChirpFlags& f, const Plan& plan, const sea::apps::view::ViewFlags& vi
   session_options.reply_timeout_s = f.reply_timeout_s;
   sea::link::Session session(std::move(*transport), session_options);
 
-  struct sigaction sa {};
-  sa.sa_handler = on_sigint;  // no SA_RESTART: a blocking poll returns at once
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  signal(SIGPIPE, SIG_IGN);
+  sea::apps::install_stop_handlers(on_sigint);
 
   const auto info = prepare_device(session, f, p);
   if (!info) return kTool.fail(info.error());

@@ -419,12 +419,7 @@ int run(RunFlags f) {
   auto set = deploy(session, *in, log, notes);
   if (!set) return kTool.fail(set.error());
 
-  struct sigaction sa {};
-  sa.sa_handler = on_sigint;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  signal(SIGPIPE, SIG_IGN);
+  sea::apps::install_stop_handlers(on_sigint);
 
   if (auto r = log.open(sea::run::run_log_columns()); !r) {
     (void)log.close("not started: the log cannot be written");

@@ -97,12 +97,7 @@ int serve(SimFlags f) {
     if (auto r = pty->make_link(f.link_path); !r) return kTool.fail(sea::apps::failure(r.error()));
   }
 
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  signal(SIGPIPE, SIG_IGN);
+  sea::apps::install_stop_handlers(on_signal);
 
   sea::sim::VirtualSea sea(config.plant, device, f.seed);
   if (f.protocol_version >= 0) {

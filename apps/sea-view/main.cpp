@@ -37,12 +37,7 @@ int serve(const std::string& dir, const sea::apps::view::ViewFlags& flags, doubl
     return kTool.fail(dir + ": not a directory (give the folder the tools wrote into, e.g. out/)",
                       sea::apps::kExitBadInput);
   }
-  struct sigaction sa {};
-  sa.sa_handler = on_sigint;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  signal(SIGPIPE, SIG_IGN);
+  sea::apps::install_stop_handlers(on_sigint);
   sea::apps::view::ViewOptions o;
   o.tool = "sea-view";
   o.page = "report";
