@@ -1,6 +1,6 @@
 // sea-run's judgement of a run against sea-design's prediction (apps/sea-run/run_summary.hpp): against the band
-// over noise seeds (controller.json version 2), widened by its whole width on each side plus the per-metric floor; against one
-// figure +- the tolerance without a band (version 1).
+// over noise seeds (controller.json version 2), widened by its whole width on each side plus the per-metric floor;
+// against one figure +- the tolerance without a band (version 1).
 #include "sea-run/run_summary.hpp"
 
 #include <gtest/gtest.h>
