@@ -33,6 +33,7 @@ stage tidy bash scripts/test-lint.sh "build/$preset" tidy   # clang-tidy-16 with
 stage cross-build bash scripts/cross-build-device.sh
 stage ctest ctest --preset "$preset" -j "$jobs" --timeout 300
 stage python bash scripts/test-python.sh "build/$preset"  # tests/python: the sea_toolchain package (pytest)
+stage view bash scripts/test-view.sh "build/$preset"  # the web view in headless Chromium
 stage firmware bash scripts/test-firmware.sh "build/$preset"
 stage install bash scripts/test-install.sh "build/$preset"  # install, consumer, .deb, man pages, completion
 stage spec-client bash scripts/test-spec-client.sh

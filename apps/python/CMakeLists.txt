@@ -23,13 +23,15 @@ pybind11_add_module(sea_python_core MODULE NO_EXTRAS  # NO_EXTRAS: no LTO (the l
   ${PROJECT_SOURCE_DIR}/apps/sea-run/run_loop.cpp
   ${PROJECT_SOURCE_DIR}/apps/sea-run/run_report.cpp
   ${PROJECT_SOURCE_DIR}/apps/sea-run/run_store.cpp
-  ${PROJECT_SOURCE_DIR}/apps/sea-run/run_summary.cpp)
+  ${PROJECT_SOURCE_DIR}/apps/sea-run/run_summary.cpp
+  ${PROJECT_SOURCE_DIR}/apps/sea-run/run_view.cpp)
 set_target_properties(sea_python_core PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${SEA_PYTHON_PACKAGE_DIR})
 target_include_directories(sea_python_core PRIVATE ${PROJECT_SOURCE_DIR}/apps ${PROJECT_BINARY_DIR}/generated)
 target_compile_definitions(sea_python_core PRIVATE SEA_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}")
-# The extension is a shared object: the tools' common library it links must be position independent too.
-set_target_properties(sea_apps_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(sea_python_core PRIVATE sea::apps_common sea::device sea::lti sea::plant sea::identify
+# The extension is a shared object: the tools' common libraries it links (sea-run's watch loop feeds the view) must be
+# position independent too.
+set_target_properties(sea_apps_common sea_apps_view PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(sea_python_core PRIVATE sea::apps_common sea::apps_view sea::device sea::lti sea::plant sea::identify
   sea::design sea::sim sea::link sea::io CLI11::CLI11 sea::warnings)
 
 # The pure-Python part beside the extension.

@@ -203,7 +203,9 @@ py::dict Device::chirp(const std::string& output, bool force, const std::vector<
         return;
       }
       chirp_app::ChirpRecorder recorder(&log, p);
-      auto rec = chirp_app::record_chirp(s, log, recorder, plan, [] { return InterruptScope::interrupted(); });
+      chirp_app::ChirpHooks hooks;
+      hooks.stop_requested = []() -> const char* { return InterruptScope::interrupted() ? "Ctrl-C" : nullptr; };
+      auto rec = chirp_app::record_chirp(s, log, recorder, plan, hooks);
       stats = recorder.stats();
       if (!rec) {
         failure = rec.error();

@@ -117,9 +117,9 @@ io::Result<void> open_log(apps::DeviceLog& log, const std::string& tool, const C
                    {"y", io::CsvColumn::kFloat32}});
 }
 
-std::expected<ChirpRecording, Failure> record_chirp(
-    link::Session& session, apps::DeviceLog& log, ChirpRecorder& recorder, const Plan& plan,
-    const std::function<bool()>& interrupted, const std::function<void(const RecorderStats&, uint32_t seq)>& progress) {
+std::expected<ChirpRecording, Failure> record_chirp(link::Session& session, apps::DeviceLog& log,
+                                                    ChirpRecorder& recorder, const Plan& plan,
+                                                    const ChirpHooks& hooks) {
   const auto& p = plan.cfg.chirp;
   const uint64_t planned = plan.planned;
   apps::ActivityMonitor::Options mo;
@@ -130,6 +130,7 @@ std::expected<ChirpRecording, Failure> record_chirp(
     if (log.write_error()) return;
     (void)recorder.add(m);
     monitor.sample(m.seq, (m.flags & device::kFlagLast) != 0);
+    if (hooks.on_sample) hooks.on_sample(m);
   });
   // The callback refers to this frame: it goes whatever way the frame is left.
   struct Uninstall {
@@ -148,8 +149,8 @@ std::expected<ChirpRecording, Failure> record_chirp(
   const double start_wall = wall_s();
   ActivityEnd end;
   for (;;) {
-    if (interrupted && interrupted()) {
-      end = {EndKind::kInterrupted, "Ctrl-C", device::Fault::kNone};
+    if (const char* why = hooks.stop_requested ? hooks.stop_requested() : nullptr) {
+      end = {EndKind::kInterrupted, why, device::Fault::kNone};
       break;
     }
     auto r = session.poll(0.05);
@@ -165,17 +166,19 @@ std::expected<ChirpRecording, Failure> record_chirp(
       end = *e;
       break;
     }
-    if (progress) progress(recorder.stats(), monitor.last_seq());
+    if (hooks.after_poll) hooks.after_poll(recorder.stats(), monitor.last_seq());
   }
   session.end_activity();
   if (!end.completed() && end.kind != EndKind::kFault) {
     // Whatever ended it, the actuator is sent to zero while the link still works (a device already idle ACKs).
     auto stopped = session.stop();
     if (end.kind == EndKind::kInterrupted) {
+      const std::string who = end.reason;  // "Ctrl-C" or "stopped from the view"
       end.reason =
-          stopped ? "Ctrl-C: device stopped" : "Ctrl-C, and STOP was not acknowledged: " + stopped.error().message;
+          stopped ? who + ": device stopped" : who + ", and STOP was not acknowledged: " + stopped.error().message;
     }
   }
+  if (hooks.on_end) hooks.on_end(end, monitor.last_seq());
   ChirpRecording rec;
   rec.wall_elapsed_s = wall_s() - start_wall;
   rec.rows = recorder.stats().samples;

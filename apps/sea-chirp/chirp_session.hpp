@@ -48,14 +48,22 @@ struct ChirpRecording {
   double wall_elapsed_s = 0.0;
 };
 
+// What a caller adds to the recording loop (each may be empty).
+struct ChirpHooks {
+  // Polled between reads: why to stop now ("Ctrl-C", "stopped from the view"), nullptr to go on.
+  std::function<const char*()> stop_requested;
+  std::function<void(const device::TelemetryChirpMsg&)> on_sample;     // after the row is written (the view)
+  std::function<void(const RecorderStats&, uint32_t seq)> after_poll;  // after each poll (progress, view status)
+  // The ending, once the device was sent STOP and before the log is closed, with the last sample's seq.
+  std::function<void(const apps::ActivityEnd&, uint32_t last_seq)> on_end;
+};
+
 // CHIRP_START and the loop until the chirp ends, into `log` (open) through `recorder`; whatever the end, the
 // actuator is sent to zero while the link works and the log is closed with `# end: ...` and the closing lines.
-// `interrupted`: the SIGINT flag polled between reads; `progress` (may be empty): after each poll.
 // Errors: CHIRP_START failed or was refused (the log closed "not started: ...").
-std::expected<ChirpRecording, apps::Failure> record_chirp(
-    link::Session& session, apps::DeviceLog& log, ChirpRecorder& recorder, const Plan& plan,
-    const std::function<bool()>& interrupted,
-    const std::function<void(const RecorderStats&, uint32_t seq)>& progress = {});
+std::expected<ChirpRecording, apps::Failure> record_chirp(link::Session& session, apps::DeviceLog& log,
+                                                          ChirpRecorder& recorder, const Plan& plan,
+                                                          const ChirpHooks& hooks);
 
 // A recording that did not complete as the tools report it: "the chirp did not complete: ...", "the device went
 // silent: ...", ... with the log kept, and the exit code of its end (activity.hpp). An interruption's message is

@@ -32,6 +32,7 @@
 
 #include "chirp_recorder.hpp"
 #include "chirp_session.hpp"
+#include "chirp_view.hpp"
 #include "common/activity.hpp"
 #include "common/default_config.hpp"
 #include "common/device_log.hpp"
@@ -222,12 +223,20 @@ std::expected<std::unique_ptr<sea::link::Transport>, Failure> open_chirp_port(Ch
 }
 
 // Link, device, log, CHIRP_START and the telemetry loop until the chirp ends (chirp_session.hpp; common/activity.hpp:
-// the last sample, Ctrl-C, a fault, a device that stopped early or went silent, a lost link, a log write that
-// failed).
-int record(ChirpFlags& f, const Plan& plan) {
+// the last sample, Ctrl-C or the view's stop button, a fault, a device that stopped early or went silent, a lost
+// link, a log write that failed); with --view, on the page too.
+int record(ChirpFlags& f, const Plan& plan, const sea::apps::view::ViewFlags& view_flags) {
+  using sea::apps::EndKind;
   const auto& cfg = plan.cfg;
   const auto& p = cfg.chirp;
   const uint64_t planned = plan.planned;
+  std::unique_ptr<sea::apps::view::LiveView> view;
+  if (view_flags.enabled) {
+    auto v = sea::chirp_app::start_chirp_view(kTool, view_flags, cfg);
+    if (!v) return kTool.fail(v.error());
+    view = std::move(*v);
+  }
+  sea::apps::view::StatusThrottle view_status;
   auto transport = open_chirp_port(f, cfg);
   if (!transport) return kTool.fail(transport.error());
   sea::link::SessionOptions session_options;
@@ -235,12 +244,7 @@ int record(ChirpFlags& f, const Plan& plan) {
   session_options.reply_timeout_s = f.reply_timeout_s;
   sea::link::Session session(std::move(*transport), session_options);
 
-  struct sigaction sa {};
-  sa.sa_handler = on_sigint;  // no SA_RESTART: a blocking poll returns at once
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  signal(SIGPIPE, SIG_IGN);
+  sea::apps::install_stop_handlers(on_sigint);
 
   const auto info = sea::chirp_app::prepare_device(session, f, p);
   if (!info) return kTool.fail(info.error());
@@ -252,14 +256,35 @@ int record(ChirpFlags& f, const Plan& plan) {
 
   sea::chirp_app::ChirpRecorder recorder(&log, p);
   Progress progress(!f.quiet && ::isatty(STDERR_FILENO), planned, p.sample_rate_hz);
-  auto rec = sea::chirp_app::record_chirp(
-      session, log, recorder, plan, [] { return g_interrupted.load(); },
-      [&progress](const sea::chirp_app::RecorderStats& s, uint32_t seq) { progress.update(s, seq); });
+  sea::chirp_app::ChirpHooks hooks;
+  hooks.stop_requested = [&view]() -> const char* {
+    if (g_interrupted.load()) return "Ctrl-C";
+    if (view && view->stop_requested()) return "stopped from the view";
+    return nullptr;
+  };
+  hooks.on_sample = [&view](const sea::device::TelemetryChirpMsg& m) {
+    if (view) view->publish(sea::chirp_app::view_sample(m));
+  };
+  hooks.after_poll = [&](const sea::chirp_app::RecorderStats& s, uint32_t seq) {
+    progress.update(s, seq);
+    if (view && view_status.due()) {
+      (void)view->set_status(sea::chirp_app::chirp_status(seq, planned, session.stats()));
+    }
+  };
+  hooks.on_end = [&](const sea::apps::ActivityEnd& end, uint32_t last_seq) {
+    progress.finish();
+    if (view) {
+      view->finish(sea::chirp_app::chirp_status(last_seq, planned, session.stats(),
+                                                end.completed() ? "the chirp is complete" : sea::apps::end_text(end),
+                                                end.kind == EndKind::kFault ? end.reason : ""));
+    }
+  };
+  auto rec = sea::chirp_app::record_chirp(session, log, recorder, plan, hooks);
   progress.finish();
   if (!rec) return kTool.fail(rec.error());
   if (!rec->end.completed()) {
     const Failure failure = sea::chirp_app::chirp_failure(*rec, f.output);
-    if (rec->end.kind == sea::apps::EndKind::kInterrupted) {
+    if (rec->end.kind == EndKind::kInterrupted) {
       std::cerr << "sea-chirp: " << failure.message << "\n";
       return failure.code;
     }
@@ -339,6 +364,8 @@ int main(int argc, char** argv) {
         "seq,t,u,y to a CSV."};
     ChirpFlags flags;
     sea::chirp_app::add_chirp_flags(app, flags);
+    sea::apps::view::ViewFlags view_flags;
+    sea::apps::view::add_view_flags(app, view_flags);
     kTool.add_version_flag(app);
     if (const auto code = kTool.parse(app, argc, argv)) return *code;
     if (flags.list_ports) return list_serial_ports();
@@ -346,6 +373,6 @@ int main(int argc, char** argv) {
     if (!plan) return kTool.fail(plan.error());
     if (flags.dry_run) return write_dry_run(flags, *plan);
     if (flags.port.empty()) return kTool.fail("no port: give --port PATH (or --port sim, or --list-ports)", kExitUsage);
-    return record(flags, *plan);
+    return record(flags, *plan, view_flags);
   });
 }

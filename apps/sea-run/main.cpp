@@ -34,6 +34,7 @@
 #include "run_report.hpp"
 #include "run_store.hpp"
 #include "run_summary.hpp"
+#include "run_view.hpp"
 #include "sea/device/protocol.hpp"
 #include "sea/device/reference.hpp"
 #include "sea/io/atomic_file.hpp"
@@ -99,6 +100,7 @@ struct RunFlags {
   bool force = false;
   std::string sim_misbehave;        // test hook: link/sim_transport.hpp parse_sim_misbehaviour
   uint64_t stop_after_samples = 0;  // test hook: as Ctrl-C after this many samples (the memory benchmark)
+  sea::apps::view::ViewFlags view;
 };
 
 // The longest run --duration-s asks for: 24 h (86.4e6 samples at 1 kHz; longer runs: 0, until Ctrl-C).
@@ -131,6 +133,7 @@ void add_run_flags(CLI::App& app, RunFlags& f) {
   app.add_flag("--force", f.force, "overwrite an existing output file");
   app.add_option("--sim-misbehave", f.sim_misbehave, "test hook: stop@S, silent@S, deaf@S or mute")->group("");
   app.add_option("--stop-after-samples", f.stop_after_samples, "test hook: as Ctrl-C after N samples")->group("");
+  sea::apps::view::add_view_flags(app, f.view);
 }
 
 std::expected<void, Failure> check_flags(const RunFlags& f) {
@@ -350,18 +353,19 @@ int run(RunFlags f) {
   log.meta("decimate", std::to_string(f.decimate));
   if (!decimate_auto.empty()) log.meta("decimate_auto", decimate_auto);
 
+  std::unique_ptr<sea::apps::view::LiveView> view;  // --view: the page, up before anything moves
+  if (f.view.enabled) {
+    auto v = sea::run::start_run_view(kTool, f.view, in->ctrl, in->spec.params, in->table, in->duration_s);
+    if (!v) return kTool.fail(v.error());  // before the device: the log is not made
+    view = std::move(*v);
+  }
   auto port = open_device_port(f, log);
   if (!port) return kTool.fail(port.error());
   sea::link::Session session(std::move(port->transport));
   auto set = deploy(session, *in, log, notes);
   if (!set) return kTool.fail(set.error());
 
-  struct sigaction sa {};
-  sa.sa_handler = on_sigint;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  signal(SIGPIPE, SIG_IGN);
+  sea::apps::install_stop_handlers(on_sigint);
 
   if (auto r = log.open(sea::run::run_log_columns()); !r) {
     (void)log.close("not started: the log cannot be written");
@@ -386,6 +390,7 @@ int run(RunFlags f) {
   lo.status_line = !f.quiet && isatty(STDERR_FILENO) != 0;
   lo.interrupted = &g_interrupted;
   lo.stop_after_samples = f.stop_after_samples;
+  lo.view = view.get();
   // Before RUN_START: no frame is missed.
   sea::run::RunWatcher watcher(session, log, *spool, f.plot_dir.empty() ? nullptr : &plots, params, lo);
   if (auto s = sea::link::start_run(session, *set, req); !s) {
@@ -393,10 +398,13 @@ int run(RunFlags f) {
     return kTool.fail(sea::apps::failure(s.error(), "the run was not started: "));
   }
   const sea::run::RunOutcome outcome = watcher.watch();
-  if (outcome.end.kind != sea::apps::EndKind::kLinkLost && !f.quiet) {
+  std::string device_stats;
+  if (outcome.end.kind != sea::apps::EndKind::kLinkLost && (!f.quiet || view)) {
     // The device's own link and timing counters (STATS), whatever the end.
-    if (auto st = session.read_stats()) kTool.say(sea::link::describe_stats(*st));
+    if (auto st = session.read_stats()) device_stats = sea::link::describe_stats(*st);
+    if (!device_stats.empty() && !f.quiet) kTool.say(device_stats);
   }
+  if (view) view->finish(sea::run::final_status(outcome, session.stats(), device_stats, in->duration_s));
   return report(f, *in, *port, session, outcome, *spool, plots, log);
 }
 
