@@ -113,8 +113,8 @@ def test_an_output_beyond_its_limit_is_a_fault_error_and_the_log_is_kept(tmp_pat
             dev.run(controller, duration_s=3, reference="step:1@0.2", output=tmp_path / "run.csv")
         assert e.value.exit_code == 5
         assert dev.info()["state"] in ("fault", "idle")
-    with pytest.warns(sea.IncompleteLogWarning, match="y limit"):  # read as sea-identify would read it
-        log = sea.read_log(tmp_path / "run.csv", accept_incomplete=True)
+    log = sea.read_log(tmp_path / "run.csv")  # read whole, its end named
+    assert log.metadata["end"].startswith("fault: y limit")
     assert 200 < len(log) < 3000
     assert "# end: fault: y limit" in (tmp_path / "run.csv").read_text()
 
@@ -218,10 +218,8 @@ def test_ctrl_c_during_an_endless_run_stops_it_and_the_log_says_so(tmp_path, sea
     assert "KeyboardInterrupt: interrupted: Ctrl-C: STOP acknowledged" in stdout, stdout + stderr
     assert "state: idle" in stdout
     assert "# end: interrupted: Ctrl-C: STOP acknowledged" in out.read_text()  # sea-run's end line
-    with pytest.raises(sea.DataError, match="ended early"):
-        sea.read_log(out)
-    with pytest.warns(sea.IncompleteLogWarning):
-        log = sea.read_log(out, accept_incomplete=True)
+    log = sea.read_log(out)
+    assert log.metadata["end"].startswith("interrupted: Ctrl-C")
     assert len(log) > 300  # every row up to the stop
 
 
@@ -282,13 +280,13 @@ def test_a_log_that_ended_early_is_refused_as_sea_identify_refuses_it_unless_acc
     run_tool("sea-chirp", "--port", "sim", "--sim-config", "configs/sim.json", "--sim-misbehave", "stop@6", "--quiet",
              "-o", log, "--amplitude", "50", "--f0-hz", "0.1", "--f1-hz", "20", "--duration-s", "10", check=4)
     refused = run_tool("sea-identify", log, check=3)
-    for call in (lambda: sea.read_log(log), lambda: sea.identify(log), lambda: sea.identify(sea._read_log(log))):
+    for call in (lambda: sea.identify(log), lambda: sea.identify(sea.read_log(log))):
         with pytest.raises(sea.DataError) as e:
             call()
         assert str(e.value) == error_line(refused.stderr, "sea-identify")
         assert "--accept-incomplete" in str(e.value)
-    with pytest.warns(sea.IncompleteLogWarning, match="the recording ended early"):
-        partial = sea.read_log(log, accept_incomplete=True)
+    partial = sea.read_log(log)  # read whole; identify() is what refuses it
+    assert partial.metadata["end"].startswith("stopped early")
     cli = run_tool("sea-identify", log, "--accept-incomplete", "-o", tmp_path / "cli.json")
     assert "warning: " + str(log) + ": the recording ended early" in cli.stderr
     with pytest.warns(sea.IncompleteLogWarning):

@@ -111,18 +111,16 @@ def _read_log(path: Union[str, os.PathLike], time_col: str = "t", input_col: str
 
 
 def read_log(path: Union[str, os.PathLike], *, time_col: str = "t", input_col: str = "u", output_col: str = "y",
-             seq_col: str = "seq", sample_time_s: float = 0.0, accept_incomplete: bool = False) -> Log:
+             seq_col: str = "seq", sample_time_s: float = 0.0) -> Log:
     """Reads a CSV log as the tools read it (sea::io::read_log): ``#`` comment lines, a header row, numbers.
 
     Columns may be given by name or 1-based number; ``sample_time_s`` > 0 builds t = k T for a log without a
     time column. Raises DataError with the reader's one-line message (file, line, what was expected).
 
-    A log recorded by sea-chirp or sea-run whose closing ``# end:`` line says the recording ended early is
-    refused with DataError, as sea-identify refuses it, unless ``accept_incomplete`` (then an
-    IncompleteLogWarning)."""
-    log = _read_log(path, time_col, input_col, output_col, seq_col, sample_time_s)
-    _check_complete(log, accept_incomplete, 2)
-    return log
+    Any log is read, also one whose closing ``# end:`` line says the recording ended early (a run stopped by
+    Ctrl-C, a fault): ``log.metadata["end"]`` says how it ended. identify() refuses such a log with DataError,
+    as sea-identify does, unless ``accept_incomplete=True`` (then an IncompleteLogWarning)."""
+    return _read_log(path, time_col, input_col, output_col, seq_col, sample_time_s)
 
 
 def _word(v: Any) -> str:
