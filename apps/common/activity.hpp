@@ -62,6 +62,11 @@ class ActivityMonitor {
     uint64_t planned_samples = 0;
     uint64_t tail_tolerance_samples = 0;
   };
+  // The tolerance for an activity logged every `decimate`-th sample: its last kTailFrames frames. A STOP from
+  // elsewhere within that many frames of the end is taken for a completed activity whose last frames were lost;
+  // one earlier is "stopped early" (a tolerance of 0.3 s of samples hid a STOP 250 samples before the end).
+  static constexpr uint64_t kTailFrames = 4;
+  static uint64_t tail_tolerance(uint64_t decimate) { return kTailFrames * (decimate == 0 ? 1 : decimate); }
   ActivityMonitor(link::Session& session, const Options& options);
   // Starts the clocks now (call when the activity was started: its START command acknowledged).
   void started();

@@ -302,8 +302,7 @@ py::dict Device::run(const std::string& controller_path, const std::string& refe
         (void)log.close("not started: the log cannot be written");
         return fail(apps::failure(r.error(), "", " (the run was not started)"));
       }
-      const std::filesystem::path out_dir = std::filesystem::path(output).parent_path();
-      auto spool = run::SampleSpool::create(out_dir.empty() ? "." : out_dir.string());
+      auto spool = run::SampleSpool::for_log(output);
       if (!spool) {
         (void)log.close("not started: " + spool.error().message);
         return fail(apps::failure(spool.error(), "", " (the run was not started)"));

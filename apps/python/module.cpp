@@ -78,7 +78,7 @@ PYBIND11_MODULE(_core, m) {
       {"DataError", "A bad input file, config or data, or an output that cannot be written (exit 3).",
        sea::apps::kExitBadInput},
       {"DeviceError", "A link or device failure: port, handshake, protocol, no answer (exit 4).", sea::apps::kExitLink},
-      {"FaultError", "The device stopped on a fault, or refused the controller (exit 5).", sea::apps::kExitFault},
+      {"FaultError", "The device stopped on a fault: the watchdog, the y limit (exit 5).", sea::apps::kExitFault},
       {"FitError", "The data were read but no acceptable result was found (exit 6).", sea::apps::kExitNoResult},
   };
   static std::vector<std::pair<int, py::object>> classes;

@@ -124,7 +124,7 @@ std::expected<ChirpRecording, Failure> record_chirp(link::Session& session, apps
   const uint64_t planned = plan.planned;
   apps::ActivityMonitor::Options mo;
   mo.planned_samples = planned;
-  mo.tail_tolerance_samples = p.decimate + static_cast<uint64_t>(mo.stall_s * p.sample_rate_hz);
+  mo.tail_tolerance_samples = sea::apps::ActivityMonitor::tail_tolerance(p.decimate);
   apps::ActivityMonitor monitor(session, mo);
   session.on_chirp([&](const device::TelemetryChirpMsg& m) {
     if (log.write_error()) return;

@@ -18,8 +18,11 @@ std::string num(double v) {
   return buf;
 }
 
+// The panel's title as a JSON string (the config's names may hold any character).
 std::string label(const std::string& name, const std::string& unit) {
-  return unit.empty() ? name : name + " [" + unit + "]";
+  std::string out;
+  apps::view::append_json_string(out, unit.empty() ? name : name + " [" + unit + "]");
+  return out;
 }
 
 }  // namespace
@@ -42,12 +45,11 @@ std::expected<std::unique_ptr<apps::view::LiveView>, apps::Failure> start_chirp_
     u_json += num(static_cast<double>(device::chirp_value(p, t)));
   }
   std::string meta = "{\"title\":\"sea-chirp\",\"duration_s\":" + num(static_cast<double>(planned) / fs);
-  meta += ",\"panels\":[{\"title\":\"" + label(cfg.u_name, cfg.u_unit) +
-          "\",\"channels\":[\"u\"],\"predictions\":[{\"label\":\"u planned\",\"t\":[" + t_json + "],\"y\":[" + u_json +
+  meta += ",\"panels\":[{\"title\":" + label(cfg.u_name, cfg.u_unit) +
+          ",\"channels\":[\"u\"],\"predictions\":[{\"label\":\"u planned\",\"t\":[" + t_json + "],\"y\":[" + u_json +
           "]}]},";
-  meta += "{\"title\":\"" + label(cfg.y_name, cfg.y_unit) + "\",\"channels\":[\"y\"]}],\"notes\":[\"chirp " +
-          num(p.f0_hz) + " to " + num(p.f1_hz) + " Hz, amplitude " + num(p.amplitude) + ", " + num(p.sample_rate_hz) +
-          " Hz\"]}";
+  meta += "{\"title\":" + label(cfg.y_name, cfg.y_unit) + ",\"channels\":[\"y\"]}],\"notes\":[\"chirp " + num(p.f0_hz) +
+          " to " + num(p.f1_hz) + " Hz, amplitude " + num(p.amplitude) + ", " + num(p.sample_rate_hz) + " Hz\"]}";
   apps::view::ViewOptions o;
   o.tool = "sea-chirp";
   o.channels = {"u", "y"};

@@ -371,8 +371,7 @@ int run(RunFlags f) {
     (void)log.close("not started: the log cannot be written");
     return kTool.fail(sea::apps::failure(r.error(), "", " (the run was not started)"));
   }
-  const std::filesystem::path out_dir = std::filesystem::path(f.output).parent_path();
-  auto spool = sea::run::SampleSpool::create(out_dir.empty() ? "." : out_dir.string());
+  auto spool = sea::run::SampleSpool::for_log(f.output);
   if (!spool) {
     (void)log.close("not started: " + spool.error().message);
     return kTool.fail(sea::apps::failure(spool.error(), "", " (the run was not started)"));

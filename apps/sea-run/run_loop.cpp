@@ -43,7 +43,7 @@ apps::ActivityMonitor::Options monitor_options(const RunLoopOptions& o) {
   apps::ActivityMonitor::Options m;
   m.silence_s = o.silence_limit_s;
   m.planned_samples = o.duration_s > 0.0 ? static_cast<uint64_t>(std::llround(o.duration_s * o.sample_rate_hz)) : 0;
-  m.tail_tolerance_samples = o.decimate + static_cast<uint64_t>(m.stall_s * o.sample_rate_hz);
+  m.tail_tolerance_samples = apps::ActivityMonitor::tail_tolerance(o.decimate);
   return m;
 }
 

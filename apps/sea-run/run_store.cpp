@@ -6,6 +6,9 @@
 #include <array>
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
+
+#include "sea/io/atomic_file.hpp"
 
 namespace sea::run {
 namespace {
@@ -34,9 +37,17 @@ SpoolRecord unpack(const unsigned char* b) {
 
 }  // namespace
 
+io::Result<SampleSpool> SampleSpool::for_log(const std::string& log_path) {
+  const auto target = io::resolve_output(log_path);
+  if (!target || target->kind == io::OutputTarget::kInPlace) return create("");
+  const std::filesystem::path dir = std::filesystem::path(target->path).parent_path();
+  return create(dir.empty() ? "." : dir.string());
+}
+
 io::Result<SampleSpool> SampleSpool::create(const std::string& dir) {
   std::FILE* f = nullptr;
-  const int fd = ::open(dir.empty() ? "." : dir.c_str(), O_TMPFILE | O_RDWR | O_CLOEXEC, 0600);
+  // dir "": no directory of the log's; std::tmpfile() ($TMPDIR).
+  const int fd = dir.empty() ? -1 : ::open(dir.c_str(), O_TMPFILE | O_RDWR | O_CLOEXEC, 0600);
   if (fd >= 0) {
     f = ::fdopen(fd, "w+b");
     if (f == nullptr) ::close(fd);

@@ -29,6 +29,9 @@ class SampleSpool {
  public:
   // A temporary file in `dir` (O_TMPFILE), else std::tmpfile(). Errors: kIo when neither can be made.
   static io::Result<SampleSpool> create(const std::string& dir);
+  // The spool of a run logged to `log_path`: beside the log's final target (a symlink followed) when that is a
+  // file, else (a device such as /dev/null, a FIFO) in $TMPDIR, never on a device's file system.
+  static io::Result<SampleSpool> for_log(const std::string& log_path);
   // Appends one record. Errors: kIo (the disk is full).
   io::Result<void> push(const SpoolRecord& r);
   std::size_t size() const { return size_; }

@@ -14,15 +14,6 @@ namespace {
 constexpr size_t kMaxPredictionPoints = 4000;
 constexpr double kMaxPredictionS = 60.0;
 
-void append_json_string(std::string& out, const std::string& s) {
-  out += '"';
-  for (const char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) >= 0x20) out += c;
-  }
-  out += '"';
-}
-
 std::string num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", std::isfinite(v) ? v : 0.0);
@@ -66,9 +57,9 @@ std::expected<std::unique_ptr<apps::view::LiveView>, apps::Failure> start_run_vi
     std::string line = "sea-design's prediction (" + ctrl.prediction->scenario + "): max|e| " + num(m.max_abs_e) +
                        ", rms e " + num(m.rms_e) + ", HF-RMS u " + num(m.hf_rms_u) + ", TV u " + num(m.tv_u_per_s) +
                        " /s";
-    append_json_string(meta, line);
+    apps::view::append_json_string(meta, line);
   } else {
-    append_json_string(meta, "controller.json carries no prediction");
+    apps::view::append_json_string(meta, "controller.json carries no prediction");
   }
   meta += "]}";
   apps::view::ViewOptions o;

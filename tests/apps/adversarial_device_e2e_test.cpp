@@ -96,6 +96,18 @@ TEST(AdversarialDevice, SeaRunStoppedFromElsewhereExitsFourWithTheDevicesReasonA
   EXPECT_TRUE(contains(log, "not compared with the prediction: the run did not complete")) << log;
 }
 
+// A STOP 250 samples before the planned end is not a completed activity whose last frames were lost (found in
+// review: a tolerance of 0.3 s of samples took it for one, exit 0 and '# end: completed').
+TEST(AdversarialDevice, AStopShortlyBeforeThePlannedEndIsStillAnEarlyStopInBothTools) {
+  const Tools t = setup("adv_late_stop");
+  const Exec c = run_command(t.chirp_base + "--sim-misbehave stop@3.75 -o " + t.dir + "/log.csv", t.dir);
+  EXPECT_EQ(c.exit_code, 4) << c.err;
+  EXPECT_TRUE(contains(end_line(read_all(t.dir + "/log.csv")), "# end: stopped early:")) << c.err;
+  const Exec r = run_command(t.run_base + "--duration-s 2 --sim-misbehave stop@1.75 -o " + t.dir + "/run.csv", t.dir);
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_TRUE(contains(end_line(read_all(t.dir + "/run.csv")), "# end: stopped early:")) << r.err;
+}
+
 // A real second program on a sea-sim PTY writes STOP while sea-chirp records.
 TEST(AdversarialDevice, SeaChirpOnAPtyStoppedByASecondProgramExitsFour) {
   const Tools t = setup("adv_chirp_pty_stop");

@@ -291,6 +291,13 @@ TEST(LiveView, ServesTheReportDirectoryAndNothingAboveIt) {
   EXPECT_EQ(get(v->port(), "/files/../etc/passwd" + t, host_of(*v)).substr(0, 12), "HTTP/1.1 403");
   EXPECT_EQ(get(v->port(), "/files//etc/passwd" + t, host_of(*v)).substr(0, 12), "HTTP/1.1 403");
   EXPECT_EQ(get(v->port(), "/files/identify/fit.dat", host_of(*v)).substr(0, 12), "HTTP/1.1 403");
+  // A symlink below the directory that points out of it is not served (found in review: /etc/shadow was).
+  std::filesystem::create_symlink("/etc/passwd", dir / "passwd.dat");
+  std::filesystem::create_directory_symlink("/etc", dir / "etc");
+  EXPECT_EQ(get(v->port(), "/files/passwd.dat" + t, host_of(*v)).substr(0, 12), "HTTP/1.1 403");
+  EXPECT_EQ(get(v->port(), "/files/etc/passwd" + t, host_of(*v)).substr(0, 12), "HTTP/1.1 403");
+  std::filesystem::create_symlink(dir / "identify" / "fit.dat", dir / "fit_link.dat");  // inside: served
+  EXPECT_EQ(get(v->port(), "/files/fit_link.dat" + t, host_of(*v)).substr(0, 12), "HTTP/1.1 200");
   std::filesystem::remove_all(dir);
 }
 

@@ -39,28 +39,6 @@ constexpr auto kHttpTimeout = std::chrono::seconds(15);
 // The largest file /files/ serves (the tools' .dat and .csv files are a few MB at most).
 constexpr std::uintmax_t kMaxReportFileBytes = std::uintmax_t{64} * 1024 * 1024;
 
-void append_json_string(std::string& out, std::string_view s) {
-  out += '"';
-  for (const char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  out += '"';
-}
-
 void append_number(std::string& out, double v, int digits) {
   if (!std::isfinite(v)) {
     out += "null";
@@ -95,6 +73,28 @@ std::optional<std::string> read_whole_file(const std::filesystem::path& p) {
 class WsSession;
 
 }  // namespace
+
+void append_json_string(std::string& out, std::string_view s) {
+  out += '"';
+  for (const char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\r': out += "\\r"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+          out += buf;
+        } else {
+          out += c;
+        }
+    }
+  }
+  out += '"';
+}
 
 struct LiveView::Impl {
   ViewOptions opt;
@@ -496,7 +496,16 @@ http::response<http::string_body> LiveView::Impl::respond(const http::request<ht
   if (path.starts_with("/files/") && !opt.report_dir.empty()) {
     const std::string name = path.substr(7);
     if (!is_report_path(name)) return text(http::status::forbidden, "403: not a file of the report directory\n");
-    auto data = read_whole_file(std::filesystem::path(opt.report_dir) / name);
+    // The name is checked as text above; a symlink below the directory may still point out of it, so the file
+    // served is the resolved path, and it must be a regular file inside the resolved directory.
+    std::error_code ec;
+    const std::filesystem::path root = std::filesystem::canonical(opt.report_dir, ec);
+    const std::filesystem::path file = ec ? std::filesystem::path() : std::filesystem::canonical(root / name, ec);
+    const auto rel = file.lexically_relative(root);
+    if (ec || rel.empty() || rel.native().starts_with("..") || !std::filesystem::is_regular_file(file, ec)) {
+      return text(http::status::forbidden, "403: not a file of the report directory\n");
+    }
+    auto data = read_whole_file(file);
     if (!data) return text(http::status::not_found, "no such file (or larger than 64 MB)\n");
     res.set(http::field::content_type, content_type(name));
     res.body() = std::move(*data);

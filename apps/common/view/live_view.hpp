@@ -39,6 +39,9 @@ struct ViewSample {
 };
 
 // What the page shows beside the plots. Strings are short lines.
+// Appends `s` as a JSON string literal (quotes, escapes, control characters as \u00XX): every text a page gets.
+void append_json_string(std::string& out, std::string_view s);
+
 struct ViewStatus {
   std::string state;         // "running", "exciting", "idle", "fault", "stopped", "completed"
   double progress = -1.0;    // 0..1, < 0 unknown (a run until STOP)

@@ -313,8 +313,9 @@ class Device:
 
         ``design`` is a Design or a controller.json path; ``reference`` sea-run's --reference (step:A[@t0],
         sine:A,f[@t0], square:A,f[@t0], zero); ``duration_s`` defaults to the prediction's scenario, else 6.
-        Returns a RunLog with sea-run's metrics and summary. Raises FaultError (the device refused the
-        controller or stopped on a fault), DeviceError (link lost), UsageError, DataError; Ctrl-C stops the
+        Returns a RunLog with sea-run's metrics and summary. Raises FaultError (the device stopped on a
+        fault), DeviceError (link lost, a device that stopped early or went silent), DataError (a controller the
+        device refused, a bad file), UsageError; Ctrl-C stops the
         device and raises KeyboardInterrupt.
         """
         tmp = None

@@ -48,7 +48,7 @@ Result<void> write_file_atomic(const std::string& path, const std::string& conte
 
 // Opens `path` for a log written as it grows: a new or (with `overwrite`) truncated regular file at the final
 // target, or a character device / FIFO in place (a FIFO without a reader: kIo). Returns the file descriptor
-// (O_CLOEXEC; the caller closes it). Errors: those of resolve_output; kInvalid "file exists (use --force to
+// (O_CLOEXEC; the caller closes it). Errors: those of resolve_output; kExists "file exists (use --force to
 // overwrite it)" for an existing regular file without `overwrite` (the one refusal a flag lifts); kIo when
 // it cannot be opened.
 Result<int> open_output_stream(const std::string& path, bool overwrite);

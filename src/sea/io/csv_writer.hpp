@@ -31,14 +31,14 @@ struct CsvColumn {
 };
 
 struct CsvWriterOptions {
-  bool overwrite = false;      // false: an existing file is an error (kInvalid), never clobbered
+  bool overwrite = false;      // false: an existing file is an error (kExists), never clobbered
   bool flush_each_row = true;  // false: rows are flushed by flush() / close() only (benchmarks)
 };
 
 class CsvWriter {
  public:
   // Opens `path` under the output-file policy of atomic_file.hpp (open_output_stream): a new file, an
-  // existing one truncated when options.overwrite (else kInvalid "file exists"), a symlink followed, a
+  // existing one truncated when options.overwrite (else kExists "file exists"), a symlink followed, a
   // character device or FIFO written in place; a directory, a read-only file, a socket refused (kIo, as is
   // a file that cannot be created).
   static Result<CsvWriter> create(const std::string& path, const CsvWriterOptions& options = {});
