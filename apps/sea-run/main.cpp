@@ -321,14 +321,17 @@ int report(const RunFlags& f, const RunInputs& in, const DevicePort& port, const
             ? strf("the run is outside the prediction's band over %d noise seeds (see the summary)", summary.band_seeds)
             : strf("the run differs from the prediction beyond %g %% (see the summary)", 100.0 * f.tolerance));
   }
+  bool plot_files_failed = false;  // the plot data could not be written: an output that cannot be written (3)
   if (!f.plot_dir.empty() && !log_failed) {
     const auto pr = sea::run::write_run_plots(plots, f.plot_dir);
     if (!pr.ok) {
       kTool.error(pr.message);
+      plot_files_failed = true;
     } else if (!pr.message.empty() && !f.quiet) {
       kTool.warn(pr.message);
     }
   }
+  if (outcome.end.completed() && plot_files_failed) return kExitBadInput;
   if (outcome.end.completed() || outcome.end.kind == EndKind::kInterrupted) return sea::apps::exit_code(outcome.end);
   return kTool.fail(sea::run::run_failure(outcome, f.output));
 }

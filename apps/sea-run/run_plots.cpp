@@ -1,9 +1,9 @@
 #include "run_plots.hpp"
 
 #include <filesystem>
-#include <fstream>
 
 #include "common/gnuplot.hpp"
+#include "sea/io/atomic_file.hpp"
 #include "sea/lti/strf.hpp"
 
 namespace sea::run {
@@ -51,21 +51,19 @@ PlotResult write_run_plots(const PlotCopy& plots, const std::string& dir) {
   }
   const std::filesystem::path base(dir);
   {
-    std::ofstream data(base / "run.dat");
-    if (!data) {
-      res.message = "cannot write " + (base / "run.dat").string();
-      return res;
-    }
+    // Through the output-file policy (io/atomic_file.hpp), as every file the tools write: whole or not at all,
+    // a read-only or non-file target refused by name.
+    std::string data;
     for (const PlotPoint& s : samples) {
       const double yn = s.y_nominal;
-      data << sea::strf("%.6f %.7g %.7g %.7g %.7g %.7g %.7g %.7g %.7g\n", s.t_s, static_cast<double>(s.r),
+      data += sea::strf("%.6f %.7g %.7g %.7g %.7g %.7g %.7g %.7g %.7g\n", s.t_s, static_cast<double>(s.r),
                         static_cast<double>(s.y), static_cast<double>(s.u), static_cast<double>(s.u0),
                         static_cast<double>(s.u_d), static_cast<double>(s.d_e), static_cast<double>(s.s2), yn);
     }
-    std::ofstream script(base / "plots.gp");
-    script << kScript;
-    if (!data || !script) {
-      res.message = "cannot write the plot files in " + dir;
+    auto w = io::write_file_atomic((base / "run.dat").string(), data);
+    if (w) w = io::write_file_atomic((base / "plots.gp").string(), kScript);
+    if (!w) {
+      res.message = w.error().message;
       return res;
     }
   }

@@ -243,6 +243,21 @@ TEST_F(AdversarialFiles, EveryWriterRefusesAReadOnlyFileAndLeavesIt) {
   EXPECT_EQ(mode_of(ro) & 07777, 0444u);
 }
 
+// sea-run's --plot-dir data follow the same policy (found in review: a 0444 run.dat was overwritten, and a
+// directory named run.dat was an error line with exit 0).
+TEST_F(AdversarialFiles, SeaRunsPlotDataRefuseAReadOnlyFileWithExitThree) {
+  const sea::design::Design d = sea::run_test::paper_design();
+  ASSERT_TRUE(sea::run_test::write_controller(d, d.params, path("controller.json")));
+  fs::create_directories(path("plots"));
+  const std::string ro = put("plots/run.dat", "precious");
+  ::chmod(ro.c_str(), 0444);
+  const Exec e = run("sea-run", "'" + path("controller.json") + "' --port sim --duration-s 1 --quiet -o '" +
+                                    path("run.csv") + "' --plot-dir '" + path("plots") + "'");
+  expect_refused(e, 3, ro, "is read-only (mode 0444)");
+  EXPECT_EQ(slurp(ro), "precious");
+  EXPECT_EQ(mode_of(ro) & 07777, 0444u);
+}
+
 TEST_F(AdversarialFiles, EveryWriterRefusesADirectoryAndAMissingDirectoryByName) {
   fs::create_directories(path("out"));
   const std::string d = path("out");
