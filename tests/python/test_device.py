@@ -162,21 +162,28 @@ except KeyboardInterrupt as e:
 """
 
 
-def test_ctrl_c_during_a_chirp_raises_keyboard_interrupt_and_leaves_the_device_stopped(tmp_path, sea_sim_realtime):
-    script = tmp_path / "chirp.py"
-    script.write_text(CTRL_C_SCRIPT)
-    out = tmp_path / "chirp.csv"
+def interrupt_script(script, text, args, out, what):
+    """Runs `text` as a Python script with the module importable, sends it SIGINT once `out` has 300 data rows,
+    and returns (returncode, stdout, stderr)."""
+    script.write_text(text)
     env = dict(os.environ, PYTHONPATH=os.path.join(BUILD, "apps", "python"))
-    child = subprocess.Popen([sys.executable, str(script), sea_sim_realtime.path, str(out)], cwd=ROOT, env=env,
-                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    child = subprocess.Popen([sys.executable, str(script), *args], cwd=ROOT, env=env, stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)
     try:
-        assert wait_for(lambda: out.exists() and len(data_rows(out)) > 300), "the chirp did not start"
+        assert wait_for(lambda: out.exists() and len(data_rows(out)) > 300), what + " did not start"
         child.send_signal(signal.SIGINT)
         stdout, stderr = child.communicate(timeout=20)
     finally:
         if child.poll() is None:
             child.kill()
-    assert child.returncode == 0, stderr
+    return child.returncode, stdout, stderr
+
+
+def test_ctrl_c_during_a_chirp_raises_keyboard_interrupt_and_leaves_the_device_stopped(tmp_path, sea_sim_realtime):
+    out = tmp_path / "chirp.csv"
+    returncode, stdout, stderr = interrupt_script(tmp_path / "chirp.py", CTRL_C_SCRIPT,
+                                                  [sea_sim_realtime.path, str(out)], out, "the chirp")
+    assert returncode == 0, stderr
     assert "KeyboardInterrupt: interrupted: Ctrl-C: device stopped" in stdout, stdout + stderr
     assert "state: idle" in stdout
     assert "# end: interrupted: Ctrl-C: device stopped" in out.read_text()  # sea-chirp's end line
@@ -201,20 +208,10 @@ except KeyboardInterrupt as e:
 
 
 def test_ctrl_c_during_an_endless_run_stops_it_and_the_log_says_so(tmp_path, sea_sim_realtime, controller):
-    script = tmp_path / "run.py"
-    script.write_text(CTRL_C_RUN_SCRIPT)
     out = tmp_path / "run.csv"
-    env = dict(os.environ, PYTHONPATH=os.path.join(BUILD, "apps", "python"))
-    child = subprocess.Popen([sys.executable, str(script), sea_sim_realtime.path, controller.path, str(out)],
-                             cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
-        assert wait_for(lambda: out.exists() and len(data_rows(out)) > 300), "the run did not start"
-        child.send_signal(signal.SIGINT)
-        stdout, stderr = child.communicate(timeout=20)
-    finally:
-        if child.poll() is None:
-            child.kill()
-    assert child.returncode == 0, stderr
+    returncode, stdout, stderr = interrupt_script(tmp_path / "run.py", CTRL_C_RUN_SCRIPT,
+                                                  [sea_sim_realtime.path, controller.path, str(out)], out, "the run")
+    assert returncode == 0, stderr
     assert "KeyboardInterrupt: interrupted: Ctrl-C: STOP acknowledged" in stdout, stdout + stderr
     assert "state: idle" in stdout
     assert "# end: interrupted: Ctrl-C: STOP acknowledged" in out.read_text()  # sea-run's end line
