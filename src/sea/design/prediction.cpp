@@ -54,24 +54,9 @@ Trace simulate_loop(const device::ControllerParams& params, const plant::PlantCo
   }
   tr.saturated.reserve(steps);
 
-  // Nominal loop in double from the device's own (float) model and gains.
-  const int n = params.order;
-  std::array<double, device::kMaxOrder> xn{};
-  auto nominal_step = [&](double r) {
-    double u0 = static_cast<double>(params.feedforward) * r;
-    for (int j = 0; j < n; ++j)
-      u0 += static_cast<double>(params.k[static_cast<size_t>(j)]) * xn[static_cast<size_t>(j)];
-    std::array<double, device::kMaxOrder> next{};
-    for (int i = 0; i < n; ++i) {
-      double acc = static_cast<double>(params.b_d[static_cast<size_t>(i)]) * u0;
-      for (int j = 0; j < n; ++j) {
-        acc += static_cast<double>(params.a_d[static_cast<size_t>(i)][static_cast<size_t>(j)]) *
-               xn[static_cast<size_t>(j)];
-      }
-      next[static_cast<size_t>(i)] = acc;
-    }
-    xn = next;
-  };
+  // Nominal loop in double from the device's own (float) model and gains, from the plant's true start.
+  NominalLoop nominal(params);
+  const auto& xn = nominal.state();
 
   device::ControllerState st;
   bool first = true;
@@ -82,8 +67,8 @@ Trace simulate_loop(const device::ControllerParams& params, const plant::PlantCo
     const Eigen::Vector2d x = plant.canonical_state();
     if (first) {
       controller_reset(params, &st, static_cast<float>(y), 0.0f);
-      xn[0] = x(0);
-      xn[1] = x(1);
+      const std::array<double, 2> x0{x(0), x(1)};
+      nominal.start(x0);
       first = false;
     }
     device::ControllerOutput out;
@@ -110,7 +95,7 @@ Trace simulate_loop(const device::ControllerParams& params, const plant::PlantCo
     tr.e2.push_back(x(1) - xn[1]);
     plant.apply(static_cast<double>(out.u));
     plant.advance(t_s);
-    nominal_step(r);
+    nominal.advance(r);
   }
   return tr;
 }
@@ -256,6 +241,17 @@ double NominalLoop::step(double r, double y) {
   double y_n = 0.0;
   for (std::size_t j = 0; j < n_; ++j) y_n += static_cast<double>(p_.c[j]) * x_[j];
   const double out = x1_units_ ? x_[0] : y_n;
+  advance(r);
+  return out;
+}
+
+void NominalLoop::start(std::span<const double> x) {
+  x_ = {};
+  for (std::size_t j = 0; j < n_ && j < x.size(); ++j) x_[j] = x[j];
+  started_ = true;
+}
+
+void NominalLoop::advance(double r) {
   double u0 = static_cast<double>(p_.feedforward) * r;
   for (std::size_t j = 0; j < n_; ++j) u0 += static_cast<double>(p_.k[j]) * x_[j];
   std::array<double, device::kMaxOrder> next{};
@@ -265,7 +261,6 @@ double NominalLoop::step(double r, double y) {
     next[i] = acc;
   }
   x_ = next;
-  return out;
 }
 
 double NominalLoop::error(double y, double nominal) const {

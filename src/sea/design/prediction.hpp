@@ -149,6 +149,11 @@ class NominalLoop {
   float c0() const { return p_.c[0]; }
   double step(double r, double y);
   double error(double y, double nominal) const;
+  // For a caller that knows the true start (sea-design's simulation): start at `x`, read the state, advance by
+  // one sample with r. step() is start-at-y, output, advance.
+  void start(std::span<const double> x);
+  const std::array<double, device::kMaxOrder>& state() const { return x_; }
+  void advance(double r);
 
  private:
   device::ControllerParams p_;
