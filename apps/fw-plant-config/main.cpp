@@ -39,11 +39,11 @@ const char* enumerator(sea::plant::DisturbanceKind kind) {
 // What the float plant cannot simulate, by sim.json key: nullopt when the config asks for none of it.
 std::optional<std::string> unsupported(const sea::plant::PlantConfig& p) {
   using sea::strf;
-  if (p.coulomb_friction_n != 0.0) {
+  if (p.friction.active()) {
     return strf(
         "key 'actuator.coulomb_friction_n': the firmware's float plant has no friction model (expected 0, "
         "got %.17g)",
-        p.coulomb_friction_n);
+        p.friction.coulomb_positive);
   }
   if (p.fast_mode_hz != 0.0) {
     return strf("key 'actuator.fast_mode_hz': the firmware's float plant has no fast mode (expected 0, got %.17g)",

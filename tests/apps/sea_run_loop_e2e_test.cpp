@@ -116,7 +116,7 @@ TEST(SeaRunLoop, StaysStableAndRejectsTheDisturbanceWithThePlant30PercentOffAndN
   p.noise_std = 0.002;
   p.adc_bits = 12;
   p.adc_range = 40.0;
-  p.coulomb_friction_n = 5.0;
+  p.friction = sea::plant::FrictionLaw::coulomb(5.0);
   p.one_sample_delay = true;
   p.u_max = 900.0;
   const InProcessRun robust = run_in_process(d.params, p, 6.0, {}, 7);

@@ -50,7 +50,7 @@ void BM_PlantStepFastMode(benchmark::State& state) {
 
 void BM_PlantStepFriction(benchmark::State& state) {
   sea::plant::PlantConfig c = sea::plant::PlantConfig::paper();
-  c.coulomb_friction_n = 2.0;  // 10 sub-steps per sample at the default 0.1 ms
+  c.friction = sea::plant::FrictionLaw::coulomb(2.0);  // 10 sub-steps per sample at the default 0.1 ms
   run_plant(state, c);
 }
 

@@ -41,7 +41,7 @@ TEST(PerturbedPlants, EachCaseIsTheNominalPlantWithOneNonIdealitySwitchedOn) {
   EXPECT_EQ(plants.front().name, "nominal");
   EXPECT_NEAR(find(plants, "k +30 %").config.stiffness_n_per_m, 1.3 * nominal.stiffness_n_per_m, 1e-9);
   EXPECT_NEAR(find(plants, "k -30 %").config.stiffness_n_per_m, 0.7 * nominal.stiffness_n_per_m, 1e-9);
-  EXPECT_EQ(find(plants, "friction 10").config.coulomb_friction_n, kCoulombFriction);
+  EXPECT_EQ(find(plants, "friction 10").config.friction.coulomb_positive, kCoulombFriction);
   EXPECT_EQ(find(plants, "mode 35 Hz z 0.2").config.fast_mode_hz, 35.0);
   EXPECT_EQ(find(plants, "mode 35 Hz z 0.2").config.fast_mode_damping, 0.2);
   EXPECT_TRUE(find(plants, "+1 sample delay").config.one_sample_delay);
@@ -97,7 +97,7 @@ TEST(PerturbedPlants, TheMarginOnAPlantIsThatPlantsOwnDeltaNotTheDesignsCovering
   EXPECT_GT(covered->q_margins.peak_delta_q, plain->q_margins.peak_delta_q + 0.05);
   EXPECT_NEAR(plant_peak_delta_q(*covered, plants.front().config), plain->q_margins.peak_delta_q, 1e-3);
   for (const auto& pc : plants) {
-    if (pc.config.coulomb_friction_n > 0.0) continue;
+    if (pc.config.friction.active()) continue;
     const double ref = reference_peak(*covered, pc.config);
     EXPECT_NEAR(plant_peak_delta_q(*covered, pc.config), ref, 0.01 * ref) << pc.name;
   }

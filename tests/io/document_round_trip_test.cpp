@@ -71,7 +71,8 @@ ModelDocument full_model() {
                                 {"estimate", 0.1, -0.2, 1.5, 0.01, 0.02},
                                 {true, {0.1, -0.3}, "log.csv", "estimated: the log starts moving"}},
                        .method = {"srivc+oe", 7, true},
-                       .tool_version = "0.1.0"};
+                       .tool_version = "0.1.0",
+                       .friction = std::nullopt};
 }
 
 TEST(DocumentRoundTrip, AModelComesBackFieldForFieldAndWritesTheSameBytes) {

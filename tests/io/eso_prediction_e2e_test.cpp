@@ -118,7 +118,7 @@ TEST(EsoPrediction, StaysStableAndBoundedOnPlantsThatAreNotTheModel) {
     plants.emplace_back(k > 1 ? "stiffness +30 %" : "stiffness -30 %", p);
   }
   plant::PlantConfig friction = f.sim;
-  friction.coulomb_friction_n = 5.0;
+  friction.friction = sea::plant::FrictionLaw::coulomb(5.0);
   plants.emplace_back("Coulomb friction 5 N", friction);
   plant::PlantConfig mode = f.sim;
   mode.fast_mode_hz = 35.0;

@@ -40,7 +40,7 @@ TEST(PlantConfigJson, ShippedSimJsonIsThePapersPlantWithRealisticSensor) {
   EXPECT_DOUBLE_EQ(c.adc_range, 20.0);
   EXPECT_GT(c.noise_std, 0.0);
   EXPECT_GT(c.u_max, 0.0);
-  EXPECT_EQ(c.coulomb_friction_n, 0.0);
+  EXPECT_FALSE(c.friction.active());
   EXPECT_EQ(c.fast_mode_hz, 0.0);
   EXPECT_FALSE(c.one_sample_delay);
   EXPECT_EQ(c.disturbance.kind, plant::DisturbanceKind::kStep);
@@ -117,7 +117,8 @@ TEST(PlantConfigJson, ReadsEveryNonIdeality) {
   ASSERT_TRUE(r) << r.error().message;
   const plant::PlantConfig& c = r->plant;
   EXPECT_EQ(c.u_max, 50.0);
-  EXPECT_EQ(c.coulomb_friction_n, 2.5);
+  EXPECT_EQ(c.friction.coulomb_positive, 2.5);
+  EXPECT_EQ(c.friction.coulomb_negative, 2.5);
   EXPECT_EQ(c.friction_substep_s, 0.0002);
   EXPECT_EQ(c.fast_mode_hz, 80.0);
   EXPECT_EQ(c.fast_mode_damping, 0.3);

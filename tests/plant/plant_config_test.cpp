@@ -18,7 +18,7 @@ TEST(PlantConfig, PaperHasThePapersTransferFunctionAndNoNonIdealities) {
   EXPECT_NEAR(c.a1(), paper::kA1, 1e-13);
   EXPECT_NEAR(c.a0(), paper::kA0, 1e-13);
   EXPECT_EQ(c.u_max, 0.0);
-  EXPECT_EQ(c.coulomb_friction_n, 0.0);
+  EXPECT_FALSE(c.friction.active());
   EXPECT_EQ(c.noise_std, 0.0);
   EXPECT_EQ(c.adc_bits, 0);
   EXPECT_FALSE(c.one_sample_delay);

@@ -214,7 +214,7 @@ TEST(Plant, OneSampleDelayShiftsTheMeasurementByExactlyOneSample) {
 
 TEST(Plant, FrictionMakesASmallInputProduceNoMotion) {
   PlantConfig c = PlantConfig::paper();
-  c.coulomb_friction_n = 5.0;  // N; u is in N (input_gain 1)
+  c.friction = sea::plant::FrictionLaw::coulomb(5.0);  // N; u is in N (input_gain 1)
   Plant plant(c);
   for (int k = 0; k < 2000; ++k) {
     plant.apply(4.9 * std::sin(0.01 * k));
@@ -226,7 +226,7 @@ TEST(Plant, FrictionMakesASmallInputProduceNoMotion) {
 
 TEST(Plant, FrictionStopsALargerStepInsideTheStictionBand) {
   PlantConfig c = PlantConfig::paper();
-  c.coulomb_friction_n = 5.0;
+  c.friction = sea::plant::FrictionLaw::coulomb(5.0);
   Plant plant(c);
   for (int k = 0; k < 10000; ++k) {
     plant.apply(50.0);
@@ -351,7 +351,7 @@ TEST(Plant, DisturbanceIsHeldOverEachStepAtItsValueAtTheStepStart) {
 
 TEST(Plant, FrictionWithTheFastModeStillHoldsASmallInput) {
   PlantConfig c = PlantConfig::paper();
-  c.coulomb_friction_n = 5.0;
+  c.friction = sea::plant::FrictionLaw::coulomb(5.0);
   c.fast_mode_hz = 50.0;
   c.fast_mode_damping = 0.2;  // the motor force rings past the command; still below the friction
   Plant plant(c);

@@ -138,7 +138,7 @@ std::vector<PlantCase> prediction_plants(const Design& d) {
     out.push_back({strf("k %+.0f %%", sign * kStiffnessChange * 100.0), p});
   }
   plant::PlantConfig friction = *nominal;
-  friction.coulomb_friction_n = kCoulombFriction;
+  friction.friction = plant::FrictionLaw::coulomb(kCoulombFriction);
   out.push_back({strf("friction %g", kCoulombFriction), friction});
   plant::PlantConfig mode = *nominal;
   mode.fast_mode_hz = kFastModeHz;
@@ -181,7 +181,7 @@ std::vector<PlantMargin> plant_margins(const Design& d, const std::vector<PlantC
                     ? 1.0
                     : m.metrics.max_abs_e / out.front().metrics.max_abs_e;
     m.peak_delta_q = plant_peak_delta_q(d, pc.config);
-    m.nonlinear = pc.config.coulomb_friction_n > 0.0;
+    m.nonlinear = pc.config.friction.active();
     out.push_back(m);
   }
   return out;

@@ -27,6 +27,7 @@
 
 #include "sea/base/fields.hpp"
 #include "sea/io/error.hpp"
+#include "sea/plant/friction.hpp"
 
 namespace sea::io {
 
@@ -100,6 +101,16 @@ struct ModelMethod {
   bool converged = false;
 };
 
+// The friction model the fit found at the plant input (sea/plant/friction.hpp: forces in u units, velocities in y
+// units per second times sign(b0)), with the 1-sigma of each fitted field (0 for a field not fitted). Absent from
+// a document (nullopt): a linear model.
+struct ModelFriction {
+  std::string model = "coulomb";  // the structure fitted: "coulomb" or "stribeck" (what --friction chose)
+  plant::FrictionLaw law;
+  plant::FrictionLaw law_std;  // the 1-sigma of each field of law (0: not fitted)
+  std::string decision;        // why it was chosen (the automatic choice), may be empty
+};
+
 struct ModelDocument {
   std::vector<double> num;  // descending powers of s
   std::vector<double> den;  // descending powers of s, den[0] = 1
@@ -112,6 +123,7 @@ struct ModelDocument {
   ModelData data;
   ModelMethod method;
   std::string tool_version;
+  std::optional<ModelFriction> friction;  // nullopt: no friction in the model
 };
 
 // The document as JSON text (2-space indent).

@@ -66,7 +66,9 @@ void read_model(JsonNode r, plant::PlantConfig* c) {
 
 void read_actuator(JsonNode r, plant::PlantConfig* c) {
   r["u_max"].read(&c->u_max, Range::at_least(0));
-  r["coulomb_friction_n"].read(&c->coulomb_friction_n, Range::at_least(0));
+  double coulomb_n = c->friction.coulomb_positive;
+  r["coulomb_friction_n"].read(&coulomb_n, Range::at_least(0));
+  c->friction = plant::FrictionLaw::coulomb(coulomb_n);
   r["friction_substep_s"].read(&c->friction_substep_s, Range::above(0));
   r["fast_mode_hz"].read(&c->fast_mode_hz, Range::at_least(0));
   r["fast_mode_damping"].read(&c->fast_mode_damping, Range::above(0));

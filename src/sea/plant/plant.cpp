@@ -152,11 +152,10 @@ void Plant::step_linear(double dt_s, double force_n) {
 }
 
 void Plant::step_with_friction(double dt_s, double load_force_n) {
-  const double fc = config_.coulomb_friction_n;
+  const FrictionLaw& fr = config_.friction;
   const auto substeps = static_cast<int>(std::ceil(dt_s / config_.friction_substep_s - 1e-9));
   const double h = dt_s / static_cast<double>(std::max(substeps, 1));
   const bool fast = x_.size() == 4;
-  const double stick_speed = fc * h / config_.mass_kg;
   for (int i = 0; i < std::max(substeps, 1); ++i) {
     const double v = x_(1);
     const double motor_n = fast ? x_(2) : config_.input_gain * applied_u_;
@@ -165,7 +164,8 @@ void Plant::step_with_friction(double dt_s, double load_force_n) {
     // Karnopp's stick band: a velocity that friction alone would cancel within one sub-step counts
     // as rest. Without it an overdamped mass creeping towards equilibrium (v -> 0 without a sign
     // change) would slide forever instead of sticking.
-    if (std::abs(v) <= stick_speed && std::abs(other_n) <= fc) {
+    const double stick_speed = fr.kinetic_magnitude(v) * h / config_.mass_kg;
+    if (std::abs(v) <= stick_speed && std::abs(other_n) <= fr.breakaway(other_n)) {
       // Stuck: static friction balances the rest exactly; the mass stays put (the actuator mode, if
       // any, still evolves).
       const double pos = x_(0);
@@ -177,7 +177,8 @@ void Plant::step_with_friction(double dt_s, double load_force_n) {
     // Sliding (or breaking away): kinetic friction opposes the motion, or the net force when at
     // rest.
     const double direction = v != 0.0 ? std::copysign(1.0, v) : std::copysign(1.0, other_n);
-    step_linear(h, load_force_n - fc * direction);
+    const double friction_n = v != 0.0 ? fr.kinetic_magnitude(v) : fr.breakaway(direction);
+    step_linear(h, load_force_n - friction_n * direction);
     // A velocity reversal inside the sub-step means the mass stopped in it: stick there instead of
     // letting friction push it backwards (the chattering a naive sign(v) model shows).
     if (x_(1) * direction <= 0.0) {
@@ -217,7 +218,7 @@ void Plant::advance(double dt_s) {
 }
 
 void Plant::integrate(double dt_s, double load_force_n) {
-  if (config_.coulomb_friction_n > 0.0) {
+  if (config_.friction.active()) {
     step_with_friction(dt_s, load_force_n);
   } else {
     step_linear(dt_s, load_force_n);

@@ -11,9 +11,9 @@
 // part EXACTLY for a held input: the discrete matrices exp([[A B];[0 0]] dt) are computed once per
 // distinct dt and cached. The disturbance d is evaluated at the START of each advance() and held
 // over it (so a step at 1 s acts from the advance that starts at t >= 1 s - 1 ns); it adds to u at
-// the input: x' = A x + B (u + d). With Coulomb friction on, advance() sub-steps at
+// the input: x' = A x + B (u + d). With friction on (friction.hpp), advance() sub-steps at
 // friction_substep_s and uses a stick-slip model (Karnopp): the screw sticks (v = 0) while the
-// other forces are within +-coulomb_friction_n and its speed is below what friction removes in one
+// other forces are within the breakaway level and its speed is below what friction removes in one
 // sub-step; a velocity sign change inside a sub-step ends in sticking rather than chattering.
 //
 // State (state()): [x deflection m, v velocity m/s] and, with the fast mode, [f actuator force N,

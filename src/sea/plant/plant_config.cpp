@@ -46,7 +46,10 @@ Result<void> PlantConfig::validate() const {
     return fail(ErrorCode::kInvalid, "output_gain must be a finite non-zero number");
   }
   if (auto r = check("u_max", u_max, 0.0, false); !r) return r;
-  if (auto r = check("coulomb_friction_n", coulomb_friction_n, 0.0, false); !r) return r;
+  if (auto r = check("friction.coulomb_positive", friction.coulomb_positive, 0.0, false); !r) return r;
+  if (auto r = check("friction.coulomb_negative", friction.coulomb_negative, 0.0, false); !r) return r;
+  if (auto r = check("friction.stiction", friction.stiction, 0.0, false); !r) return r;
+  if (auto r = check("friction.stribeck_velocity", friction.stribeck_velocity, 0.0, false); !r) return r;
   if (auto r = check("friction_substep_s", friction_substep_s, 0.0, true); !r) return r;
   if (auto r = check("fast_mode_hz", fast_mode_hz, 0.0, false); !r) return r;
   if (fast_mode_hz > 0.0) {

@@ -20,6 +20,7 @@
 
 #include "sea/base/enum_table.hpp"
 #include "sea/plant/error.hpp"
+#include "sea/plant/friction.hpp"
 
 namespace sea::plant {
 
@@ -65,8 +66,10 @@ struct PlantConfig {
   double output_gain = 1.0;  // y units per m of spring deflection
 
   // Actuator.
-  double u_max = 0.0;               // |u| clamp before the plant; 0 = no saturation
-  double coulomb_friction_n = 0.0;  // Coulomb/stiction force on the screw; 0 = off
+  double u_max = 0.0;  // |u| clamp before the plant; 0 = no saturation
+  // Friction on the screw (N, m/s: friction.hpp); all zero = off. sim.json's actuator.coulomb_friction_n sets a
+  // symmetric Coulomb level.
+  FrictionLaw friction;
   // Integration sub-step while friction is on (resolves stick-slip within a sample).
   double friction_substep_s = 1e-4;
   double fast_mode_hz = 0.0;       // natural frequency of the unmodelled actuator mode; 0 = off
@@ -95,7 +98,7 @@ struct PlantConfig {
   double a0() const { return stiffness_n_per_m / mass_kg; }
 
   // Ok, or kInvalid naming the first bad field: non-finite anything; mass_kg <= 0; damping or
-  // stiffness < 0; input_gain or output_gain == 0; u_max, coulomb_friction_n, noise_std,
+  // stiffness < 0; input_gain or output_gain == 0; u_max, a friction level, noise_std,
   // fast_mode_hz < 0; input_delay_s outside 0..kMaxInputDelayS; friction_substep_s <= 0; fast_mode_damping <= 0 when
   // the mode is on; adc_bits outside 0..24 or adc_range <= 0 when adc_bits > 0; disturbance:
   // amplitude/start_s/duration_s non-finite or negative times, kSine with frequency_hz <= 0, kRandom with hold_s <= 0.
