@@ -11,7 +11,7 @@ void DeviceLog::note(const io::Result<void>& r) {
 }
 
 io::Result<void> DeviceLog::open(std::vector<io::CsvColumn> columns) {
-  auto w = io::CsvWriter::create(path_, {.overwrite = overwrite_});
+  auto w = io::CsvWriter::create(path_, {.overwrite = overwrite_, .keep_old_until_first_row = true});
   if (!w) {
     error_ = w.error();
     return std::unexpected(w.error());

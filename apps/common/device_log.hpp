@@ -2,7 +2,9 @@
 // touched: not before the device has answered. Metadata given before open() is kept in memory; open() (called
 // once the handshake is done and, for sea-run, the controller verified) creates the file, over an old one only
 // with --force, and writes the metadata and the header. A device that never answers therefore leaves whatever
-// was at the path as it was, in both tools.
+// was at the path as it was, in both tools. An old file is replaced only once the first sample is logged (the
+// writer's keep_old_until_first_row): an activity that is refused or ends before its first sample leaves the old
+// log in place and its own lines go nowhere (the tool's error says why); at a new path that log is kept.
 //
 // Rows are flushed as they are written (csv_writer.hpp), so an interrupted activity leaves a valid CSV. The first
 // write error is kept (write_error()) and later rows are dropped: the tool stops the activity and exits 3.

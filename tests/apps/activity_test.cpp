@@ -84,6 +84,28 @@ TEST(DeviceLog, DoesNotTouchTheFileBeforeItIsOpened) {
   std::filesystem::remove(path);
 }
 
+TEST(DeviceLog, ARefusedActivityUnderForceKeepsTheOldLog) {
+  // --force, the log opened after the handshake, then the device refuses the start: no sample was logged, so
+  // the last good log is not replaced by one that says "not started".
+  const std::string path = ::testing::TempDir() + "/device_log_refused.csv";
+  { std::ofstream(path) << "a good log\n"; }
+  {
+    DeviceLog log(path, true);
+    log.meta("tool", "test");
+    ASSERT_TRUE(log.open({{"t", io::CsvColumn::kFloat64}}).has_value());
+    EXPECT_TRUE(log.close("not started: run refused").has_value());
+  }
+  EXPECT_EQ(read_all(path), "a good log\n");
+  {
+    DeviceLog log(path, true);
+    ASSERT_TRUE(log.open({{"t", io::CsvColumn::kFloat64}}).has_value());
+    EXPECT_TRUE(log.row({0.5}));
+    EXPECT_TRUE(log.close("completed").has_value());
+  }
+  EXPECT_EQ(read_all(path), "t\n0.5\n# end: completed\n");
+  std::filesystem::remove(path);
+}
+
 TEST(DeviceLog, WritesItsMetadataHeaderRowsAndClosingEndLine) {
   const std::string path = ::testing::TempDir() + "/device_log_written.csv";
   std::filesystem::remove(path);

@@ -78,6 +78,67 @@ TEST(CsvWriter, RefusesToOverwriteAnExistingFileUnlessAsked) {
   std::filesystem::remove(path);
 }
 
+// Files in the directory whose name starts with `prefix` (the writer's temporary files are ".<name>.tmp...").
+int files_starting_with(const std::string& dir, const std::string& prefix) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().filename().string().rfind(prefix, 0) == 0) ++n;
+  }
+  return n;
+}
+
+TEST(CsvWriter, KeepsTheOldFileUntilTheFirstRowWhenAskedTo) {
+  const std::string dir = temp_path("keep_dir");
+  std::filesystem::create_directory(dir);
+  const std::string path = dir + "/run.csv";
+  { std::ofstream(path) << "the last good run\n"; }
+  std::filesystem::permissions(path, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write |
+                                         std::filesystem::perms::group_read);
+  auto w = CsvWriter::create(path, {.overwrite = true, .keep_old_until_first_row = true});
+  ASSERT_TRUE(w.has_value()) << w.error().message;
+  ASSERT_TRUE(w->meta("tool", "test").has_value());
+  ASSERT_TRUE(w->header({{"t", CsvColumn::kFloat64}}).has_value());
+  EXPECT_EQ(slurp(path), "the last good run\n");  // no sample yet: the old log is still there
+  ASSERT_TRUE(w->row({0.25}).has_value());
+  EXPECT_EQ(slurp(path), "# tool: test\nt\n0.25\n");  // the first sample: the new log took its place
+  ASSERT_TRUE(w->close().has_value());
+  EXPECT_EQ(
+      std::filesystem::status(path).permissions() & std::filesystem::perms::all,
+      std::filesystem::perms::owner_read | std::filesystem::perms::owner_write | std::filesystem::perms::group_read);
+  EXPECT_EQ(files_starting_with(dir, ".run.csv.tmp"), 0);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CsvWriter, AWriterThatNeverWroteARowLeavesTheOldFileAndNoTemporary) {
+  const std::string dir = temp_path("keep_dir_norow");
+  std::filesystem::create_directory(dir);
+  const std::string path = dir + "/run.csv";
+  { std::ofstream(path) << "the last good run\n"; }
+  {
+    auto w = CsvWriter::create(path, {.overwrite = true, .keep_old_until_first_row = true});
+    ASSERT_TRUE(w.has_value()) << w.error().message;
+    ASSERT_TRUE(w->header({{"t", CsvColumn::kFloat64}}).has_value());
+    ASSERT_TRUE(w->comment("end: not started").has_value());
+    ASSERT_TRUE(w->close().has_value());
+  }
+  {
+    auto w = CsvWriter::create(path, {.overwrite = true, .keep_old_until_first_row = true});
+    ASSERT_TRUE(w.has_value());
+    ASSERT_TRUE(w->header({{"t", CsvColumn::kFloat64}}).has_value());
+  }  // destroyed without close()
+  EXPECT_EQ(slurp(path), "the last good run\n");
+  EXPECT_EQ(files_starting_with(dir, ".run.csv.tmp"), 0);
+  // A new path has no old file to keep: the log is made at once, as without the option.
+  const std::string fresh = dir + "/fresh.csv";
+  {
+    auto w = CsvWriter::create(fresh, {.overwrite = true, .keep_old_until_first_row = true});
+    ASSERT_TRUE(w.has_value());
+    ASSERT_TRUE(w->header({{"t", CsvColumn::kFloat64}}).has_value());
+    EXPECT_EQ(slurp(fresh), "t\n");
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(CsvWriter, ReportsADirectoryThatDoesNotExist) {
   auto w = CsvWriter::create("/nonexistent-dir-sea/x.csv");
   ASSERT_FALSE(w.has_value());

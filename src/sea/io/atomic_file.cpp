@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <string_view>
+#include <utility>
 
 namespace sea::io {
 namespace {
@@ -202,6 +203,48 @@ Result<OutputTarget> resolve_stream(const std::string& path, bool overwrite) {
 }
 
 }  // namespace
+
+Result<StagedStream> open_staged_stream(const std::string& path, bool overwrite) {
+  auto target = resolve_stream(path, overwrite);
+  if (!target) return std::unexpected(target.error());
+  if (target->kind != OutputTarget::kRegular) {
+    auto fd = open_output_stream(path, overwrite);
+    if (!fd) return std::unexpected(fd.error());
+    return StagedStream{*fd, {}, target->path, shown(path, target->path)};
+  }
+  auto tmp = create_temporary(target->path, path);
+  if (!tmp) return std::unexpected(tmp.error());
+  StagedStream s{tmp->first, tmp->second, target->path, shown(path, target->path)};
+  // The replaced file's mode and owner, as write_file_atomic keeps them.
+  if (::fchmod(s.fd, target->mode) != 0) {
+    const std::string reason = system_reason();
+    ::close(s.fd);
+    ::unlink(s.temp_path.c_str());
+    return fail(ErrorCode::kIo, s.shown + ": cannot keep the file's mode " + mode_text(target->mode) + ": " + reason);
+  }
+  if (::fchown(s.fd, target->uid, target->gid) != 0) {
+    (void)::fchown(s.fd, static_cast<uid_t>(-1), target->gid);
+  }
+  return s;
+}
+
+Result<void> commit_staged_stream(StagedStream* s) {
+  if (s->temp_path.empty()) return {};
+  const std::string temp = std::exchange(s->temp_path, {});
+  if (std::rename(temp.c_str(), s->target_path.c_str()) != 0) {
+    const std::string reason = system_reason();
+    ::unlink(temp.c_str());
+    return fail(ErrorCode::kIo, s->shown + ": cannot replace the file: " + reason);
+  }
+  sync_directory(parent_of(s->target_path));
+  return {};
+}
+
+void discard_staged_stream(StagedStream* s) {
+  if (s->temp_path.empty()) return;
+  ::unlink(s->temp_path.c_str());
+  s->temp_path.clear();
+}
 
 Result<void> check_output_stream(const std::string& path, bool overwrite) {
   auto target = resolve_stream(path, overwrite);

@@ -53,6 +53,26 @@ Result<void> write_file_atomic(const std::string& path, const std::string& conte
 // it cannot be opened.
 Result<int> open_output_stream(const std::string& path, bool overwrite);
 
+// A log that replaces an existing file only once it holds something worth keeping (CsvWriterOptions::
+// keep_old_until_first_row): for an existing regular file (with `overwrite`) the stream is a new temporary file
+// beside the final target, with the old file's mode and owner, and commit_staged_stream() renames it over the old
+// file; discard_staged_stream() removes it and leaves the old file as it was. For a new file, a device or a FIFO
+// the stream is opened as open_output_stream() opens it and there is nothing to commit (temp_path is empty).
+// A crash before the commit leaves the temporary file (".<name>.tmp<pid>-<n>") beside the old one.
+struct StagedStream {
+  int fd = -1;            // O_CLOEXEC; the caller closes it
+  std::string temp_path;  // empty: fd writes the final target itself
+  std::string target_path;
+  std::string shown;  // how messages name the output (the path given, and where a link led)
+};
+// Errors: those of open_output_stream, and kIo when the temporary file cannot be made or given the old mode.
+Result<StagedStream> open_staged_stream(const std::string& path, bool overwrite);
+// Renames the temporary file over the target (nothing when temp_path is empty) and clears temp_path. Errors:
+// kIo (the rename failed; the temporary file is removed, the old file untouched).
+Result<void> commit_staged_stream(StagedStream* s);
+// Removes the temporary file (nothing when temp_path is empty) and clears temp_path.
+void discard_staged_stream(StagedStream* s);
+
 // The refusals of open_output_stream without opening anything: a tool's early check of its -o before it
 // connects to a device (a device node or a FIFO is not "an existing file"; --force is not needed for it).
 Result<void> check_output_stream(const std::string& path, bool overwrite);

@@ -8,6 +8,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <utility>
 
 #include "sea/io/atomic_file.hpp"
 
@@ -37,23 +38,50 @@ void CsvWriter::FileCloser::operator()(std::FILE* f) const {
   if (f != nullptr) std::fclose(f);
 }
 
-CsvWriter::CsvWriter(std::string path, std::FILE* file, bool flush_each_row)
-    : path_(std::move(path)), file_(file), flush_each_row_(flush_each_row) {}
+CsvWriter::CsvWriter(std::string path, std::FILE* file, bool flush_each_row, std::string temp_path,
+                     std::string target_path)
+    : path_(std::move(path)),
+      file_(file),
+      flush_each_row_(flush_each_row),
+      temp_path_(std::move(temp_path)),
+      target_path_(std::move(target_path)) {}
 
-CsvWriter::~CsvWriter() = default;
+CsvWriter::CsvWriter(CsvWriter&& other) noexcept
+    : path_(std::move(other.path_)),
+      file_(std::move(other.file_)),
+      columns_(std::move(other.columns_)),
+      flush_each_row_(other.flush_each_row_),
+      temp_path_(std::exchange(other.temp_path_, {})),
+      target_path_(std::move(other.target_path_)),
+      header_written_(other.header_written_),
+      rows_(other.rows_),
+      line_(std::move(other.line_)) {}
+
+CsvWriter::~CsvWriter() {
+  if (!temp_path_.empty()) ::unlink(temp_path_.c_str());  // never committed: the old file stays
+}
 
 Result<CsvWriter> CsvWriter::create(const std::string& path, const CsvWriterOptions& options) {
   // What the path is decides, as for every output (atomic_file.hpp): a link is followed, a device or FIFO is
   // written in place, a directory or a read-only file is refused, an existing file needs overwrite.
-  auto fd = open_output_stream(path, options.overwrite);
-  if (!fd) return std::unexpected(fd.error());
-  std::FILE* f = ::fdopen(*fd, "w");
+  StagedStream s;
+  if (options.keep_old_until_first_row) {
+    auto staged = open_staged_stream(path, options.overwrite);
+    if (!staged) return std::unexpected(staged.error());
+    s = std::move(*staged);
+  } else {
+    auto fd = open_output_stream(path, options.overwrite);
+    if (!fd) return std::unexpected(fd.error());
+    s.fd = *fd;
+  }
+  std::FILE* f = ::fdopen(s.fd, "w");
   if (f == nullptr) {
     const std::string reason = system_reason();
-    ::close(*fd);
+    ::close(s.fd);
+    discard_staged_stream(&s);
     return fail(ErrorCode::kIo, path + ": cannot open: " + reason);
   }
-  return CsvWriter(path, f, options.flush_each_row);
+  return CsvWriter(path, f, options.flush_each_row, std::move(s.temp_path), std::move(s.target_path));
 }
 
 Result<void> CsvWriter::put(std::string_view text) {
@@ -105,6 +133,11 @@ Result<void> CsvWriter::row(std::span<const double> values) {
   }
   line_ += '\n';
   if (auto r = put(line_); !r) return r;
+  if (!temp_path_.empty()) {
+    // The first row: this log is worth keeping now; it takes the old file's place.
+    StagedStream s{-1, std::exchange(temp_path_, {}), target_path_, path_};
+    if (auto c = commit_staged_stream(&s); !c) return c;
+  }
   ++rows_;
   if (flush_each_row_) return flush();
   return {};
@@ -121,6 +154,11 @@ Result<void> CsvWriter::flush() {
 Result<void> CsvWriter::close() {
   if (!file_) return fail(ErrorCode::kIo, path_ + ": already closed");
   std::FILE* f = file_.release();
+  if (!temp_path_.empty()) {
+    // Closed without a row: the old file stays as it was.
+    ::unlink(temp_path_.c_str());
+    temp_path_.clear();
+  }
   if (std::fclose(f) != 0) {
     return fail(ErrorCode::kIo, path_ + ": close failed: " + system_reason());
   }

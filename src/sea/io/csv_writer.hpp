@@ -33,6 +33,11 @@ struct CsvColumn {
 struct CsvWriterOptions {
   bool overwrite = false;      // false: an existing file is an error (kExists), never clobbered
   bool flush_each_row = true;  // false: rows are flushed by flush() / close() only (benchmarks)
+  // An existing file (with overwrite) is replaced only when the first row is written: until then the log is a
+  // temporary file beside it (atomic_file.hpp open_staged_stream), and a writer closed or destroyed without a
+  // row removes it, leaving the old file as it was. A device activity that never produced a sample (a refused
+  // start, a device that stopped answering) so never costs the user the log it would have replaced.
+  bool keep_old_until_first_row = false;
 };
 
 class CsvWriter {
@@ -43,8 +48,8 @@ class CsvWriter {
   // a file that cannot be created).
   static Result<CsvWriter> create(const std::string& path, const CsvWriterOptions& options = {});
 
-  CsvWriter(CsvWriter&&) noexcept = default;
-  CsvWriter& operator=(CsvWriter&&) noexcept = default;
+  CsvWriter(CsvWriter&& other) noexcept;
+  CsvWriter& operator=(CsvWriter&&) = delete;
   ~CsvWriter();
 
   // A `# key: value` line; only before header(). Newlines in the value are replaced by spaces.
@@ -70,13 +75,17 @@ class CsvWriter {
   struct FileCloser {
     void operator()(std::FILE* f) const;
   };
-  CsvWriter(std::string path, std::FILE* file, bool flush_each_row);
+  CsvWriter(std::string path, std::FILE* file, bool flush_each_row, std::string temp_path, std::string target_path);
   Result<void> put(std::string_view text);
 
   std::string path_;
   std::unique_ptr<std::FILE, FileCloser> file_;
   std::vector<CsvColumn> columns_;
   bool flush_each_row_ = true;
+  // keep_old_until_first_row with an existing file: the temporary file written until the first row (then
+  // renamed over target_path_ and cleared).
+  std::string temp_path_;
+  std::string target_path_;
   bool header_written_ = false;
   std::size_t rows_ = 0;
   std::string line_;  // reused row buffer
