@@ -18,6 +18,7 @@ io::Result<void> DeviceLog::open(std::vector<io::CsvColumn> columns) {
   }
   writer_.emplace(std::move(*w));
   for (const auto& [k, v] : meta_) note(writer_->meta(k, v));
+  note(writer_->meta(kLogVersionKey, std::to_string(kLogVersion)));
   meta_.clear();
   note(writer_->header(std::move(columns)));
   if (error_) return std::unexpected(*error_);

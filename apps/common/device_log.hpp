@@ -21,6 +21,12 @@
 
 namespace sea::apps {
 
+// The last metadata line of every device log: `# log_version: 2`. Version 2 logs close with `# end:`, so one
+// without that line was cut off (the tool killed, the file copied while recording); a log without the key is
+// older (or from another recorder) and is taken as it is (sea-identify's check_complete).
+inline constexpr const char* kLogVersionKey = "log_version";
+inline constexpr int kLogVersion = 2;
+
 class DeviceLog {
  public:
   DeviceLog(std::string path, bool overwrite) : path_(std::move(path)), overwrite_(overwrite) {}

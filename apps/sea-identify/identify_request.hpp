@@ -19,8 +19,9 @@ identify::Signals to_signals(io::LogSignals&& log);
 // A log recorded by sea-chirp or sea-run closes with `# end: ...`: "completed", or why the recording ended early
 // (common/activity.hpp). Such a log is refused (exit 3, naming the file and its reason) unless accept_incomplete,
 // which gives the warning to show instead (a chirp cut short does not sweep the band it was planned for). A log
-// without the line (other recorders, older logs) says nothing and is taken as it is. Returns the warning, "" if
-// none.
+// without the line is cut off when its `# log_version:` is 2 or more (the tool writes the line at every end:
+// it was killed, or the file copied while recording), refused or warned about the same way; without the key
+// (other recorders, older logs) it says nothing and is taken as it is. Returns the warning, "" if none.
 std::expected<std::string, apps::Failure> check_complete(const std::string& path,
                                                          const std::map<std::string, std::string>& metadata,
                                                          bool accept_incomplete);

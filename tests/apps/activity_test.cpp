@@ -102,7 +102,7 @@ TEST(DeviceLog, ARefusedActivityUnderForceKeepsTheOldLog) {
     EXPECT_TRUE(log.row({0.5}));
     EXPECT_TRUE(log.close("completed").has_value());
   }
-  EXPECT_EQ(read_all(path), "t\n0.5\n# end: completed\n");
+  EXPECT_EQ(read_all(path), "# log_version: 2\nt\n0.5\n# end: completed\n");
   std::filesystem::remove(path);
 }
 
@@ -114,7 +114,8 @@ TEST(DeviceLog, WritesItsMetadataHeaderRowsAndClosingEndLine) {
   ASSERT_TRUE(log.open({{"t", io::CsvColumn::kFloat64}}).has_value());
   EXPECT_TRUE(log.row({0.5}));
   ASSERT_TRUE(log.close("completed", {"samples: 1 in the log, 0 missing"}).has_value());
-  EXPECT_EQ(read_all(path), "# tool: test\nt\n0.5\n# end: completed\n# samples: 1 in the log, 0 missing\n");
+  EXPECT_EQ(read_all(path),
+            "# tool: test\n# log_version: 2\nt\n0.5\n# end: completed\n# samples: 1 in the log, 0 missing\n");
   std::filesystem::remove(path);
 }
 

@@ -83,6 +83,25 @@ TEST(AdversarialDevice, SeaChirpStoppedFromElsewhereExitsFourWithTheDevicesReaso
   EXPECT_TRUE(contains(id2.err, "warning: " + t.dir + "/log.csv: the recording ended early")) << id2.err;
 }
 
+TEST(AdversarialDevice, SeaIdentifyRefusesAChirpLogCutOffBeforeItsEndLine) {
+  // A complete log whose closing lines are lost (the tool killed, the file copied while recording): its rows
+  // look whole, but a log_version 2 log without `# end:` was cut off, and sea-identify says so.
+  const Tools t = setup("adv_chirp_cut");
+  const Exec r = run_command(t.chirp_base + "-o " + t.dir + "/log.csv", t.dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string log = read_all(t.dir + "/log.csv");
+  ASSERT_TRUE(contains(log, "# log_version: 2\n")) << log;
+  const std::size_t end = log.find("# end:");
+  ASSERT_NE(end, std::string::npos) << log;
+  const std::string cut = write_text(t.dir + "/cut.csv", log.substr(0, end));
+  const Exec id = run_command(tool("sea-identify") + " " + cut, t.dir);
+  EXPECT_EQ(id.exit_code, 3) << id.err;
+  EXPECT_TRUE(contains(id.err, cut + ": the recording has no closing '# end:' line")) << id.err;
+  const Exec id2 = run_command(tool("sea-identify") + " --accept-incomplete " + cut, t.dir);
+  EXPECT_EQ(id2.exit_code, 0) << id2.err;
+  EXPECT_TRUE(contains(id2.err, "warning: " + cut + ": the recording has no closing '# end:' line")) << id2.err;
+}
+
 TEST(AdversarialDevice, SeaRunStoppedFromElsewhereExitsFourWithTheDevicesReasonAndATrueMissingCount) {
   const Tools t = setup("adv_run_stop");
   const Exec r = run_command(t.run_base + "--sim-misbehave stop@1 -o " + t.dir + "/run.csv", t.dir);
