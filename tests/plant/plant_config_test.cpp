@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "support/paper.hpp"
 
@@ -82,6 +83,33 @@ TEST(PlantConfig, ValidateNamesTheFirstBadField) {
   c.fast_mode_damping = 0.0;
   ASSERT_FALSE(c.validate());
   EXPECT_NE(c.validate().error().message.find("fast_mode_damping"), std::string::npos);
+}
+
+TEST(PlantConfig, ValidateNamesABadBacklashDampingOrDriftField) {
+  auto message = [](const PlantConfig& c) {
+    auto r = c.validate();
+    return r ? std::string("ok") : r.error().message;
+  };
+  PlantConfig c = PlantConfig::paper();
+  c.backlash_m = -1e-3;
+  EXPECT_NE(message(c).find("backlash_m"), std::string::npos) << message(c);
+  c = PlantConfig::paper();
+  c.damping_negative_n_s_per_m = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(message(c).find("damping_negative_n_s_per_m"), std::string::npos) << message(c);
+  c = PlantConfig::paper();
+  c.drift_std_y_per_sqrt_s = -0.1;
+  EXPECT_NE(message(c).find("drift_std_y_per_sqrt_s"), std::string::npos) << message(c);
+  c = PlantConfig::paper();
+  c.sensor_steps = {{1.0, 0.5}, {-1.0, 0.5}};
+  EXPECT_NE(message(c).find("sensor_steps[1].t_s"), std::string::npos) << message(c);
+  c.sensor_steps = {{1.0, std::numeric_limits<double>::infinity()}};
+  EXPECT_NE(message(c).find("sensor_steps[0].size_y"), std::string::npos) << message(c);
+  c.sensor_steps = {{1.0, 0.5}};
+  c.backlash_m = 0.01;
+  c.damping_negative_n_s_per_m = 3.0;
+  c.drift_std_y_per_sqrt_s = 0.01;
+  EXPECT_TRUE(c.validate());
+  EXPECT_TRUE(c.piecewise());
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "sea/plant/plant.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
 #include <cmath>
 #include <numbers>
@@ -19,13 +20,35 @@ uint64_t disturbance_seed(uint64_t seed) {
   return z ^ (z >> 31);
 }
 
+// The sensor drift's stream: another splitmix64 of the seed, so it is independent of the noise and the
+// disturbance and switching it on changes neither.
+uint64_t drift_seed(uint64_t seed) {
+  uint64_t z = seed + 0xD1B54A32D192ED03ULL;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+// The event grid of one sub-step: 2^kEventLevels units.
+constexpr uint32_t kGridUnits = uint32_t{1} << Plant::kEventLevels;
+// Sub-step ladders kept per plant (one per distinct sub-step; an input delay adds a second and third).
+constexpr size_t kMaxLadders = 4;
+
+// The largest dyadic piece that starts at grid point g (< kGridUnits): the whole sub-step at 0, else the lowest
+// set bit of g (so it ends on or before the sub-step's end).
+uint32_t largest_piece(uint32_t g) { return g == 0 ? kGridUnits : (g & (~g + 1)); }
+
 // Old discretizations kept per plant; a controller uses one dt, a friction sub-step a second one.
 constexpr size_t kMaxCachedSteps = 8;
 
 }  // namespace
 
 Plant::Plant(const PlantConfig& config, uint64_t seed)
-    : config_(config), seed_(seed), noise_rng_(seed), disturbance_(config.disturbance, disturbance_seed(seed)) {
+    : config_(config),
+      seed_(seed),
+      noise_rng_(seed),
+      drift_rng_(drift_seed(seed)),
+      disturbance_(config.disturbance, disturbance_seed(seed)) {
   assert(config.validate().has_value());
   const double m = config.mass_kg;
   const double k = config.stiffness_n_per_m;
@@ -52,6 +75,13 @@ Plant::Plant(const PlantConfig& config, uint64_t seed)
   }
   x_ = Eigen::VectorXd::Zero(n);
   x_next_ = Eigen::VectorXd::Zero(n);
+  x_try_ = Eigen::VectorXd::Zero(n);
+  for (int mode = 0; mode < kModes; ++mode) {
+    Eigen::MatrixXd a = a_;
+    if ((mode & 1) != 0) a(1, 1) = -config.damping_for(-1.0) / m;
+    if ((mode & 2) != 0) a(1, 0) = 0.0;  // in the gap: no spring force
+    a_modes_[static_cast<size_t>(mode)] = a;
+  }
 }
 
 void Plant::reset() {
@@ -64,6 +94,9 @@ void Plant::reset() {
   pending_.clear();
   noise_rng_.seed(seed_);
   normal_.reset();
+  drift_rng_.seed(drift_seed(seed_));
+  drift_normal_.reset();
+  drift_offset_y_ = 0.0;
   disturbance_ = Disturbance(config_.disturbance, disturbance_seed(seed_));
   disturbance_t0_s_ = 0.0;
 }
@@ -72,6 +105,8 @@ void Plant::reseed(uint64_t seed) {
   seed_ = seed;
   noise_rng_.seed(seed_);
   normal_.reset();
+  drift_rng_.seed(drift_seed(seed_));
+  drift_normal_.reset();
   set_disturbance(disturbance_.config());
 }
 
@@ -80,17 +115,38 @@ void Plant::set_disturbance(const DisturbanceConfig& config) {
   disturbance_t0_s_ = time_s_;
 }
 
-double Plant::true_output() const { return config_.output_gain * x_(0); }
+double Plant::spring_deflection() const {
+  const double p = x_(0);
+  const double half_gap_m = 0.5 * config_.backlash_m;
+  if (half_gap_m == 0.0) return p;
+  if (p > half_gap_m) return p - half_gap_m;
+  if (p < -half_gap_m) return p + half_gap_m;
+  return 0.0;
+}
+
+double Plant::true_output() const { return config_.output_gain * spring_deflection(); }
+
+double Plant::sensor_offset() const {
+  double offset = drift_offset_y_;
+  // The same half-nanosecond slack as the input delay's grid: time_s_ accumulates rounding.
+  for (const SensorStep& step : config_.sensor_steps) {
+    if (step.t_s <= time_s_ + 0.5e-9) offset += step.size_y;
+  }
+  return offset;
+}
 
 Eigen::Vector2d Plant::canonical_state() const {
   const double scale = config_.output_gain / config_.b0();  // x1 = y / b0
-  return Eigen::Vector2d(scale * x_(0), scale * x_(1));
+  // The deflection's rate is the mass's velocity while the spring is engaged, 0 inside the gap.
+  const double rate = region(x_(0)) == 0 && config_.backlash_m > 0.0 ? 0.0 : x_(1);
+  return Eigen::Vector2d(scale * spring_deflection(), scale * rate);
 }
 
 double Plant::disturbance() { return disturbance_.value(time_s_ - disturbance_t0_s_); }
 
 double Plant::sensor_reading() {
   double y = true_output();
+  if (config_.drift_std_y_per_sqrt_s > 0.0 || !config_.sensor_steps.empty()) y += sensor_offset();
   if (config_.noise_std > 0.0) {
     y += config_.noise_std * normal_(noise_rng_);
   }
@@ -151,38 +207,170 @@ void Plant::step_linear(double dt_s, double force_n) {
   x_.swap(x_next_);
 }
 
-void Plant::step_with_friction(double dt_s, double load_force_n) {
+int Plant::region(double p) const {
+  const double half_gap_m = 0.5 * config_.backlash_m;
+  if (half_gap_m == 0.0) return 0;
+  if (p > half_gap_m) return 1;
+  if (p < -half_gap_m) return -1;
+  return 0;
+}
+
+double Plant::drive_force(const Eigen::VectorXd& s, double load_force_n) const {
+  const double motor_n = s.size() == 4 ? s(2) : config_.input_gain * applied_u_;
+  const double half_gap_m = 0.5 * config_.backlash_m;
+  double deflection_m = s(0);
+  if (half_gap_m > 0.0) {
+    deflection_m = s(0) > half_gap_m ? s(0) - half_gap_m : (s(0) < -half_gap_m ? s(0) + half_gap_m : 0.0);
+  }
+  return motor_n + load_force_n - config_.stiffness_n_per_m * deflection_m;
+}
+
+Plant::Ladder& Plant::ladder_for(double h_s) {
+  for (Ladder& l : ladders_) {
+    if (l.h_s == h_s) return l;
+  }
+  if (ladders_.size() >= kMaxLadders) ladders_.erase(ladders_.begin());
+  ladders_.emplace_back();
+  ladders_.back().h_s = h_s;
+  return ladders_.back();
+}
+
+const Plant::Discrete& Plant::rung(Ladder& ladder, int mode, uint32_t size) {
+  const int level = kEventLevels - std::countr_zero(size);
+  Discrete& d = ladder.steps[static_cast<size_t>(mode * (kEventLevels + 1) + level)];
+  if (d.ad.size() == 0) {
+    // h / 2^level exactly (a power-of-two division), made once.
+    const double dt_s = std::ldexp(ladder.h_s, -level);
+    const lti::DiscreteStateSpace c =
+        lti::c2d_zoh(lti::StateSpace{a_modes_[static_cast<size_t>(mode)], b_, Eigen::MatrixXd::Zero(1, a_.rows()),
+                                     Eigen::MatrixXd::Zero(1, 2)},
+                     dt_s);
+    d = Discrete{dt_s, c.A, c.B};
+  }
+  return d;
+}
+
+// Stuck (v == 0) from grid point g, the fast mode moving the motor force: holds the mass until the end of the
+// sub-step or the first grid point at which the net force exceeds the breakaway level (located by bisection).
+uint32_t Plant::hold(Ladder& ladder, uint32_t g, double load_force_n) {
   const FrictionLaw& fr = config_.friction;
-  const auto substeps = static_cast<int>(std::ceil(dt_s / config_.friction_substep_s - 1e-9));
-  const double h = dt_s / static_cast<double>(std::max(substeps, 1));
-  const bool fast = x_.size() == 4;
-  for (int i = 0; i < std::max(substeps, 1); ++i) {
-    const double v = x_(1);
-    const double motor_n = fast ? x_(2) : config_.input_gain * applied_u_;
-    // Every force on the mass except friction, at the start of the sub-step.
-    const double other_n = motor_n + load_force_n - config_.stiffness_n_per_m * x_(0) - config_.damping_n_s_per_m * v;
-    // Karnopp's stick band: a velocity that friction alone would cancel within one sub-step counts
-    // as rest. Without it an overdamped mass creeping towards equilibrium (v -> 0 without a sign
-    // change) would slide forever instead of sticking.
-    const double stick_speed = fr.kinetic_magnitude(v) * h / config_.mass_kg;
-    if (std::abs(v) <= stick_speed && std::abs(other_n) <= fr.breakaway(other_n)) {
-      // Stuck: static friction balances the rest exactly; the mass stays put (the actuator mode, if
-      // any, still evolves).
-      const double pos = x_(0);
-      step_linear(h, load_force_n - other_n);
-      x_(0) = pos;
-      x_(1) = 0.0;
-      continue;
+  uint32_t size = largest_piece(g);
+  bool bisecting = false;
+  while (g < kGridUnits) {
+    // The mass's rows do not enter the actuator mode's (A is block triangular), so any mode's step moves the
+    // motor force right; the mass is then put back where static friction holds it.
+    const Discrete& d = rung(ladder, 0, size);
+    x_try_.noalias() = d.ad * x_;
+    x_try_ += d.bd.col(0) * applied_u_;
+    x_try_(0) = x_(0);
+    x_try_(1) = 0.0;
+    const double f = drive_force(x_try_, load_force_n);
+    const bool breaks = std::abs(f) > fr.breakaway(f);
+    if (!breaks || size == 1) {
+      x_.swap(x_try_);
+      g += size;
+      if (breaks) return g;
+      // Bisecting, the event lies in the rest of the rejected piece; if rounding hid it, carry on plainly.
+      if (bisecting && size > 1) {
+        size /= 2;
+      } else {
+        bisecting = false;
+        size = largest_piece(g);
+      }
+    } else {
+      size /= 2;
+      bisecting = true;
     }
-    // Sliding (or breaking away): kinetic friction opposes the motion, or the net force when at
-    // rest.
-    const double direction = v != 0.0 ? std::copysign(1.0, v) : std::copysign(1.0, other_n);
-    const double friction_n = v != 0.0 ? fr.kinetic_magnitude(v) : fr.breakaway(direction);
-    step_linear(h, load_force_n - friction_n * direction);
-    // A velocity reversal inside the sub-step means the mass stopped in it: stick there instead of
-    // letting friction push it backwards (the chattering a naive sign(v) model shows).
-    if (x_(1) * direction <= 0.0) {
-      x_(1) = 0.0;
+  }
+  return g;
+}
+
+// Sliding in `direction` (+1 / -1) from grid point g: one exact piece per region, the friction force held,
+// until the end of the sub-step or the first grid point past a stop (v reaches 0: set to exactly 0) or a gap
+// edge (located by bisection).
+uint32_t Plant::slide(Ladder& ladder, uint32_t g, double direction, double load_force_n) {
+  const FrictionLaw& fr = config_.friction;
+  const double v0 = x_(1);
+  const int r0 = region(x_(0));
+  const bool gap = config_.backlash_m > 0.0 && r0 == 0;
+  const bool negative_damping = direction < 0.0 && config_.damping_for(-1.0) != config_.damping_n_s_per_m;
+  const int mode = (gap ? 2 : 0) + (negative_damping ? 1 : 0);
+  // The spring's force beyond the linear -k p in A: +k w/2 in contact above, -k w/2 below (0 without backlash).
+  const double edge_n = gap ? 0.0 : config_.stiffness_n_per_m * 0.5 * config_.backlash_m * r0;
+  // |friction| sliding at v0; at v0 = 0 (breaking away) its limit as |v| -> 0+ in that direction.
+  auto kinetic = [&](double v) {
+    if (v != 0.0) return fr.kinetic_magnitude(v);
+    return fr.stribeck_velocity > 0.0 ? fr.breakaway(direction) : fr.coulomb_for(direction);
+  };
+  double friction_n = kinetic(v0);
+  const uint32_t g_start = g;
+  uint32_t size = largest_piece(g);
+  auto try_piece = [&](uint32_t piece) {
+    const Discrete& d = rung(ladder, mode, piece);
+    x_try_.noalias() = d.ad * x_;
+    x_try_ += d.bd.col(0) * applied_u_ + d.bd.col(1) * (load_force_n + edge_n - direction * friction_n);
+  };
+  if (fr.stiction > 0.0 && fr.stribeck_velocity > 0.0) {
+    // The Stribeck level at the piece's midpoint velocity (predicted with the start's level): second order.
+    try_piece(size);
+    if (x_try_(1) * direction > 0.0) friction_n = fr.kinetic_magnitude(0.5 * (v0 + x_try_(1)));
+  }
+  bool bisecting = false;
+  while (g < kGridUnits) {
+    try_piece(size);
+    const bool stops = x_try_(1) * direction <= 0.0;
+    const bool crosses = config_.backlash_m > 0.0 && region(x_try_(0)) != r0;
+    const bool event = stops || crosses;
+    if (!event || size == 1) {
+      x_.swap(x_try_);
+      g += size;
+      if (event) {
+        if (stops) x_(1) = 0.0;
+        // A breakaway whose net force is too small to move the mass one grid step: it holds for this sub-step
+        // (rather than breaking away and stopping again at every grid point).
+        if (stops && v0 == 0.0 && g == g_start + 1) return kGridUnits;
+        return g;
+      }
+      // Bisecting, the event lies in the rest of the rejected piece; if rounding hid it, carry on plainly.
+      if (bisecting && size > 1) {
+        size /= 2;
+      } else {
+        bisecting = false;
+        size = largest_piece(g);
+      }
+    } else {
+      size /= 2;
+      bisecting = true;
+    }
+  }
+  return g;
+}
+
+void Plant::integrate_piecewise(double dt_s, double load_force_n) {
+  const FrictionLaw& fr = config_.friction;
+  const auto substeps = std::max(static_cast<int>(std::ceil(dt_s / config_.friction_substep_s - 1e-9)), 1);
+  Ladder& ladder = ladder_for(dt_s / static_cast<double>(substeps));
+  const bool fast = x_.size() == 4;
+  for (int i = 0; i < substeps; ++i) {
+    uint32_t g = 0;
+    // A safety net, never reached in the tests: a sub-step with this many stops, breakaways and gap edges holds
+    // the rest of itself rather than loop on.
+    constexpr int kMaxEventsPerSubstep = 256;
+    for (int events = 0; g < kGridUnits && events < kMaxEventsPerSubstep; ++events) {
+      const double v = x_(1);
+      double direction = v > 0.0 ? 1.0 : -1.0;
+      if (v == 0.0) {
+        const double f = drive_force(x_, load_force_n);
+        if (std::abs(f) <= fr.breakaway(f)) {
+          // Stuck: static friction balances f exactly. Without the fast mode nothing moves for the rest of the
+          // sub-step (u and d are held); with it the motor force may break the mass away inside it.
+          if (!fast) break;
+          g = hold(ladder, g, load_force_n);
+          continue;
+        }
+        direction = f > 0.0 ? 1.0 : -1.0;  // breaking away (or reversing at a stop) in the net force's direction
+      }
+      g = slide(ladder, g, direction, load_force_n);
     }
   }
 }
@@ -215,11 +403,15 @@ void Plant::advance(double dt_s) {
     integrate(dt_s - done_s, load_force_n);
   }
   time_s_ += dt_s;
+  if (config_.drift_std_y_per_sqrt_s > 0.0) {
+    // A random walk: independent increments of variance drift^2 dt, so its variance at t is drift^2 t.
+    drift_offset_y_ += config_.drift_std_y_per_sqrt_s * std::sqrt(dt_s) * drift_normal_(drift_rng_);
+  }
 }
 
 void Plant::integrate(double dt_s, double load_force_n) {
-  if (config_.friction.active()) {
-    step_with_friction(dt_s, load_force_n);
+  if (config_.piecewise()) {
+    integrate_piecewise(dt_s, load_force_n);
   } else {
     step_linear(dt_s, load_force_n);
   }

@@ -38,6 +38,7 @@ PlantConfig PlantConfig::paper() { return from_transfer_function(0.6945, 21.57, 
 Result<void> PlantConfig::validate() const {
   if (auto r = check("mass_kg", mass_kg, 0.0, true); !r) return r;
   if (auto r = check("damping_n_s_per_m", damping_n_s_per_m, 0.0, false); !r) return r;
+  if (auto r = check("damping_negative_n_s_per_m", damping_negative_n_s_per_m, 0.0, false); !r) return r;
   if (auto r = check("stiffness_n_per_m", stiffness_n_per_m, 0.0, false); !r) return r;
   if (!std::isfinite(input_gain) || input_gain == 0.0) {
     return fail(ErrorCode::kInvalid, "input_gain must be a finite non-zero number");
@@ -51,11 +52,20 @@ Result<void> PlantConfig::validate() const {
   if (auto r = check("friction.stiction", friction.stiction, 0.0, false); !r) return r;
   if (auto r = check("friction.stribeck_velocity", friction.stribeck_velocity, 0.0, false); !r) return r;
   if (auto r = check("friction_substep_s", friction_substep_s, 0.0, true); !r) return r;
+  if (auto r = check("backlash_m", backlash_m, 0.0, false); !r) return r;
   if (auto r = check("fast_mode_hz", fast_mode_hz, 0.0, false); !r) return r;
   if (fast_mode_hz > 0.0) {
     if (auto r = check("fast_mode_damping", fast_mode_damping, 0.0, true); !r) return r;
   }
   if (auto r = check("noise_std", noise_std, 0.0, false); !r) return r;
+  if (auto r = check("drift_std_y_per_sqrt_s", drift_std_y_per_sqrt_s, 0.0, false); !r) return r;
+  for (size_t i = 0; i < sensor_steps.size(); ++i) {
+    const std::string at = "sensor_steps[" + std::to_string(i) + "]";
+    if (auto r = check((at + ".t_s").c_str(), sensor_steps[i].t_s, 0.0, false); !r) return r;
+    if (!std::isfinite(sensor_steps[i].size_y)) {
+      return fail(ErrorCode::kInvalid, at + ".size_y is not a finite number");
+    }
+  }
   if (auto r = check("input_delay_s", input_delay_s, 0.0, false); !r) return r;
   if (input_delay_s > kMaxInputDelayS) {
     return fail(ErrorCode::kInvalid, "input_delay_s is " + std::to_string(input_delay_s) + " s: expected at most " +
