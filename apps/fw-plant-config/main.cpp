@@ -4,8 +4,8 @@
 // firmware/stm32f405/ (its CMake runs it; scripts/firmware-build.sh builds it in the host build first), not
 // installed.
 //   sea-fw-plant-config SIM_JSON [--seed N] [-o HEADER]     (stdout without -o; -o is written whole or not at all)
-// What the firmware's float plant does not model (friction, the fast mode, an input delay) must be off: a
-// config that switches it on is refused by key (exit 3).
+// What the firmware's float plant does not model (friction, backlash, asymmetric damping, sensor drift and
+// steps, the fast mode, an input delay) must be off: a config that switches it on is refused by key (exit 3).
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <cstdio>
@@ -41,9 +41,29 @@ std::optional<std::string> unsupported(const sea::plant::PlantConfig& p) {
   using sea::strf;
   if (p.friction.active()) {
     return strf(
-        "key 'actuator.coulomb_friction_n': the firmware's float plant has no friction model (expected 0, "
-        "got %.17g)",
-        p.friction.coulomb_positive);
+        "key 'actuator.friction' (or 'actuator.coulomb_friction_n'): the firmware's float plant has no friction "
+        "model (expected none, got Coulomb %.17g / %.17g, stiction %.17g)",
+        p.friction.coulomb_positive, p.friction.coulomb_negative, p.friction.stiction);
+  }
+  if (p.backlash_m != 0.0) {
+    return strf("key 'actuator.backlash_m': the firmware's float plant has no backlash (expected 0, got %.17g)",
+                p.backlash_m);
+  }
+  if (p.damping_negative_n_s_per_m != 0.0 && p.damping_negative_n_s_per_m != p.damping_n_s_per_m) {
+    return strf(
+        "key 'actuator.damping_negative_n_s_per_m': the firmware's float plant has symmetric damping only "
+        "(expected 0, got %.17g)",
+        p.damping_negative_n_s_per_m);
+  }
+  if (p.drift_std_y_per_sqrt_s != 0.0) {
+    return strf(
+        "key 'sensor.drift_std_y_per_sqrt_s': the firmware's float plant has no sensor drift (expected 0, got "
+        "%.17g)",
+        p.drift_std_y_per_sqrt_s);
+  }
+  if (!p.sensor_steps.empty()) {
+    return strf("key 'sensor.steps': the firmware's float plant has no sensor offset steps (expected none, got %zu)",
+                p.sensor_steps.size());
   }
   if (p.fast_mode_hz != 0.0) {
     return strf("key 'actuator.fast_mode_hz': the firmware's float plant has no fast mode (expected 0, got %.17g)",

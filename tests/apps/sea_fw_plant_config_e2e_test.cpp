@@ -49,7 +49,17 @@ TEST(SeaFwPlantConfig, RefusesByKeyWhatTheFloatPlantCannotSimulateAndKeepsTheOld
   };
   const std::vector<Case> cases = {
       {"friction", R"({"actuator": {"coulomb_friction_n": 2}})",
-       "key 'actuator.coulomb_friction_n': the firmware's float plant has no friction model (expected 0, got 2)"},
+       "key 'actuator.friction' (or 'actuator.coulomb_friction_n'): the firmware's float plant has no friction "
+       "model (expected none, got Coulomb 2 / 2, stiction 0)"},
+      {"stiction", R"({"actuator": {"friction": {"coulomb_positive_n": 2, "coulomb_negative_n": 1, "stiction_n": 3}}})",
+       "key 'actuator.friction' (or 'actuator.coulomb_friction_n'): the firmware's float plant has no friction "
+       "model (expected none, got Coulomb 2 / 1, stiction 3)"},
+      {"backlash", R"({"actuator": {"backlash_m": 0.01}})",
+       "key 'actuator.backlash_m': the firmware's float plant has no backlash (expected 0, got 0.01)"},
+      {"drift", R"({"sensor": {"drift_std_y_per_sqrt_s": 0.5}})",
+       "key 'sensor.drift_std_y_per_sqrt_s': the firmware's float plant has no sensor drift (expected 0, got 0.5)"},
+      {"steps", R"({"sensor": {"steps": [{"t_s": 1, "size_y": 0.1}]}})",
+       "key 'sensor.steps': the firmware's float plant has no sensor offset steps (expected none, got 1)"},
       {"fast_mode", R"({"actuator": {"fast_mode_hz": 40}})",
        "key 'actuator.fast_mode_hz': the firmware's float plant has no fast mode (expected 0, got 40)"},
       {"delay", R"({"actuator": {"input_delay_s": 0.01}})",

@@ -139,6 +139,56 @@ TEST(PlantConfigJson, ReadsEveryNonIdeality) {
   EXPECT_EQ(r->device.max_sample_rate_hz, 2000);
 }
 
+TEST(PlantConfigJson, ReadsTheFrictionLawBacklashAsymmetricDampingAndADriftingSensor) {
+  const auto r = parse(R"({"actuator": {"friction": {"coulomb_positive_n": 15, "coulomb_negative_n": 12,
+                                                     "stiction_n": 5, "stribeck_velocity_m_per_s": 0.02},
+                                        "backlash_m": 0.004, "damping_negative_n_s_per_m": 40},
+                           "sensor": {"drift_std_y_per_sqrt_s": 0.01,
+                                      "steps": [{"t_s": 2.5, "size_y": 0.1}, {"t_s": 7, "size_y": -0.05}]}})");
+  ASSERT_TRUE(r) << r.error().message;
+  const plant::PlantConfig& c = r->plant;
+  EXPECT_EQ(c.friction.coulomb_positive, 15.0);
+  EXPECT_EQ(c.friction.coulomb_negative, 12.0);
+  EXPECT_EQ(c.friction.stiction, 5.0);
+  EXPECT_EQ(c.friction.stribeck_velocity, 0.02);
+  EXPECT_EQ(c.backlash_m, 0.004);
+  EXPECT_EQ(c.damping_negative_n_s_per_m, 40.0);
+  EXPECT_EQ(c.drift_std_y_per_sqrt_s, 0.01);
+  ASSERT_EQ(c.sensor_steps.size(), 2u);
+  EXPECT_EQ(c.sensor_steps[1].t_s, 7.0);
+  EXPECT_EQ(c.sensor_steps[1].size_y, -0.05);
+  const auto sym = parse(R"({"actuator": {"friction": {"coulomb_n": 15}}})");
+  ASSERT_TRUE(sym) << sym.error().message;
+  EXPECT_EQ(sym->plant.friction.coulomb_positive, 15.0);
+  EXPECT_EQ(sym->plant.friction.coulomb_negative, 15.0);
+  EXPECT_EQ(sym->plant.friction.stiction, 0.0);
+}
+
+TEST(PlantConfigJson, RefusesABadFrictionBacklashOrDriftKeyInOneLineNamingIt) {
+  expect_error(R"({"actuator": {"coulomb_friction_n": 5, "friction": {"coulomb_n": 5}}})", ErrorCode::kInvalid,
+               "key 'actuator.coulomb_friction_n': give friction either as coulomb_friction_n");
+  expect_error(R"({"actuator": {"friction": {"coulomb_n": 5, "coulomb_positive_n": 5}}})", ErrorCode::kInvalid,
+               "key 'actuator.friction.coulomb_positive_n': give either coulomb_n");
+  expect_error(R"({"actuator": {"friction": {"coulomb_positive_n": 5}}})", ErrorCode::kInvalid,
+               "key 'actuator.friction.coulomb_negative_n': missing");
+  expect_error(R"({"actuator": {"friction": {"coulomb_n": -1}}})", ErrorCode::kInvalid,
+               "key 'actuator.friction.coulomb_n': expected a number >= 0");
+  expect_error(R"({"actuator": {"friction": {"coulomb_n": 5, "stribeck_velocity_m_per_s": 0.01}}})",
+               ErrorCode::kInvalid, "key 'actuator.friction.stribeck_velocity_m_per_s': a Stribeck curve");
+  expect_error(R"({"actuator": {"friction": {"coulomb": 5}}})", ErrorCode::kInvalid,
+               "key 'actuator.friction.coulomb': unknown key");
+  expect_error(R"({"actuator": {"backlash_m": -0.1}})", ErrorCode::kInvalid, "key 'actuator.backlash_m'");
+  expect_error(R"({"actuator": {"damping_negative_n_s_per_m": -1}})", ErrorCode::kInvalid,
+               "key 'actuator.damping_negative_n_s_per_m'");
+  expect_error(R"({"sensor": {"drift_std_y_per_sqrt_s": -1}})", ErrorCode::kInvalid,
+               "key 'sensor.drift_std_y_per_sqrt_s'");
+  expect_error(R"({"sensor": {"steps": {"t_s": 1}}})", ErrorCode::kInvalid, "key 'sensor.steps': expected an array");
+  expect_error(R"({"sensor": {"steps": [{"t_s": -1, "size_y": 1}]}})", ErrorCode::kInvalid,
+               "key 'sensor.steps[0].t_s': expected a number >= 0");
+  expect_error(R"({"sensor": {"steps": [{"t_s": 1}]}})", ErrorCode::kInvalid, "key 'sensor.steps[0].size_y': missing");
+  expect_error(R"({"sensor": {"steps": [{"t_s": 1, "size": 1}]}})", ErrorCode::kInvalid, "key 'sensor.steps[0]");
+}
+
 TEST(PlantConfigJson, RefusesAnInputDelayOutsideWhatThePlantModelsByName) {
   for (const char* bad : {"-0.001", "11"}) {
     const auto r = parse(std::string(R"({"actuator": {"input_delay_s": )") + bad + "}}");

@@ -64,12 +64,59 @@ void read_model(JsonNode r, plant::PlantConfig* c) {
   r.done();
 }
 
+// actuator.friction: the FrictionLaw in N and m/s. Coulomb is "coulomb_n" (symmetric) or both per-direction
+// levels; a Stribeck curve needs a stiction peak to fall from.
+void read_friction(JsonNode r, plant::FrictionLaw* f) {
+  const bool symmetric = r.has("coulomb_n");
+  const bool positive = r.has("coulomb_positive_n");
+  const bool negative = r.has("coulomb_negative_n");
+  if (symmetric && (positive || negative)) {
+    return r[positive ? "coulomb_positive_n" : "coulomb_negative_n"].fail(
+        "give either coulomb_n (symmetric) or coulomb_positive_n and coulomb_negative_n, not both");
+  }
+  if (positive != negative) {
+    return r[positive ? "coulomb_negative_n" : "coulomb_positive_n"].fail(
+        std::string("missing (") + (positive ? "coulomb_positive_n" : "coulomb_negative_n") +
+        " is given; expected both directions' Coulomb levels in N, or coulomb_n for a symmetric one)");
+  }
+  double coulomb_n = 0.0;
+  if (symmetric) {
+    r["coulomb_n"].read(&coulomb_n, Range::at_least(0));
+    f->coulomb_positive = coulomb_n;
+    f->coulomb_negative = coulomb_n;
+  } else {
+    r["coulomb_positive_n"].read(&f->coulomb_positive, Range::at_least(0));
+    r["coulomb_negative_n"].read(&f->coulomb_negative, Range::at_least(0));
+  }
+  r["stiction_n"].read(&f->stiction, Range::at_least(0));
+  r["stribeck_velocity_m_per_s"].read(&f->stribeck_velocity, Range::at_least(0));
+  r.done();
+  if (f->stribeck_velocity > 0.0 && !(f->stiction > 0.0)) {
+    r["stribeck_velocity_m_per_s"].fail(
+        "a Stribeck curve falls from the breakaway level to Coulomb: expected stiction_n > 0 with it (or 0 here)");
+  }
+}
+
 void read_actuator(JsonNode r, plant::PlantConfig* c) {
   r["u_max"].read(&c->u_max, Range::at_least(0));
-  double coulomb_n = c->friction.coulomb_positive;
-  r["coulomb_friction_n"].read(&coulomb_n, Range::at_least(0));
-  c->friction = plant::FrictionLaw::coulomb(coulomb_n);
+  const bool legacy = r.has("coulomb_friction_n");
+  if (legacy && r.has("friction")) {
+    return r["coulomb_friction_n"].fail(
+        "give friction either as coulomb_friction_n (a symmetric Coulomb level) or as the friction object, not "
+        "both");
+  }
+  if (legacy) {
+    double coulomb_n = 0.0;
+    r["coulomb_friction_n"].read(&coulomb_n, Range::at_least(0));
+    c->friction = plant::FrictionLaw::coulomb(coulomb_n);
+  }
+  if (r.has("friction")) {
+    c->friction = plant::FrictionLaw{};
+    read_friction(r["friction"], &c->friction);
+  }
   r["friction_substep_s"].read(&c->friction_substep_s, Range::above(0));
+  r["backlash_m"].read(&c->backlash_m, Range::at_least(0));
+  r["damping_negative_n_s_per_m"].read(&c->damping_negative_n_s_per_m, Range::at_least(0));
   r["fast_mode_hz"].read(&c->fast_mode_hz, Range::at_least(0));
   r["fast_mode_damping"].read(&c->fast_mode_damping, Range::above(0));
   r["input_delay_s"].read(&c->input_delay_s, Range::between(0, plant::kMaxInputDelayS));
@@ -81,6 +128,20 @@ void read_sensor(JsonNode r, plant::PlantConfig* c) {
   r["adc_bits"].read(&c->adc_bits, IntRange{0, 24});
   r["adc_range_y"].read(&c->adc_range, Range::at_least(0));
   r["one_sample_delay"].read(&c->one_sample_delay);
+  r["drift_std_y_per_sqrt_s"].read(&c->drift_std_y_per_sqrt_s, Range::at_least(0));
+  if (JsonNode steps = r["steps"]; steps.present()) {
+    if (!steps.is_array()) {
+      steps.fail("expected an array of {\"t_s\": time >= 0, \"size_y\": offset step in y units}");
+    } else {
+      c->sensor_steps.assign(steps.size("offset steps"), plant::SensorStep{});
+      for (std::size_t i = 0; i < c->sensor_steps.size(); ++i) {
+        JsonNode step = steps[i];
+        step["t_s"].required().read(&c->sensor_steps[i].t_s, Range::at_least(0));
+        step["size_y"].required().read(&c->sensor_steps[i].size_y);
+        step.done();
+      }
+    }
+  }
   r.done();
   if (c->adc_bits > 0 && !(c->adc_range > 0.0)) {
     r["adc_range_y"].fail("expected a number > 0 when adc_bits > 0 (the ADC's full span in y units)");

@@ -20,6 +20,15 @@
 //                    "frequency_hz": 0, "hold_s": 0.01, "during_chirp": false},
 //    "device": {"u_max": 800, "y_max": 9, "watchdog_ms": 100, "max_sample_rate_hz": 10000}}
 //
+// Further keys (all off by default; plant_config.hpp says what each models):
+//   "actuator": "friction": {"coulomb_n" (symmetric) or "coulomb_positive_n" and "coulomb_negative_n",
+//                            "stiction_n" (breakaway minus Coulomb), "stribeck_velocity_m_per_s" (needs stiction_n)}
+//               (the old "coulomb_friction_n" still sets a symmetric level; giving both is an error),
+//               "backlash_m" (total play between the screw mass and the spring),
+//               "damping_negative_n_s_per_m" (viscous damping while moving in -p; 0 = the model's damping),
+//               "input_delay_s";
+//   "sensor": "drift_std_y_per_sqrt_s" (random-walk offset), "steps": [{"t_s": 2.5, "size_y": 0.1}, ...]
+//             (offset steps at plant time t_s).
 // "model" is either the transfer function b0 / (s^2 + a1 s + a0) as "num"/"den" (descending powers;
 // den is normalized by den[0]) or the physical "mass_kg", "damping_n_s_per_m", "stiffness_n_per_m",
 // "input_gain_n_per_u", "output_gain_y_per_m"; not both. The disturbance is the paper's test
