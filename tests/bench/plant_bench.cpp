@@ -54,6 +54,24 @@ void BM_PlantStepFriction(benchmark::State& state) {
   run_plant(state, c);
 }
 
+// configs/sim-ballscrew.json's screw: Coulomb 15 N with a 5 N stiction peak on a Stribeck curve and 5 mm of
+// play, under the same drive (it sticks, slips and crosses the gap at every reversal).
+void BM_PlantStepBallScrew(benchmark::State& state) {
+  sea::plant::PlantConfig c = sea::plant::PlantConfig::paper();
+  c.friction = sea::plant::FrictionLaw{15.0, 15.0, 5.0, 0.05};
+  c.backlash_m = 0.005;
+  run_plant(state, c);
+}
+
+// A drifting sensor: one more Gaussian draw per sample.
+void BM_PlantStepDriftingSensor(benchmark::State& state) {
+  sea::plant::PlantConfig c = sea::plant::PlantConfig::paper();
+  c.noise_std = 0.002;
+  c.drift_std_y_per_sqrt_s = 0.01;
+  c.sensor_steps = {{2.0, 0.1}, {5.0, -0.05}};
+  run_plant(state, c);
+}
+
 void BM_C2dZohSecondOrder(benchmark::State& state) {
   const sea::lti::TransferFunction g{Eigen::VectorXd::Constant(1, paper::kB0),
                                      Eigen::Vector3d(1.0, paper::kA1, paper::kA0)};
@@ -72,6 +90,8 @@ BENCHMARK(BM_PlantStepIdeal);
 BENCHMARK(BM_PlantStepSimJsonDefaults);
 BENCHMARK(BM_PlantStepFastMode);
 BENCHMARK(BM_PlantStepFriction);
+BENCHMARK(BM_PlantStepBallScrew);
+BENCHMARK(BM_PlantStepDriftingSensor);
 BENCHMARK(BM_C2dZohSecondOrder);
 BENCHMARK(BM_SimulateZoh10k);
 

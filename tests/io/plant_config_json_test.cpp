@@ -164,6 +164,20 @@ TEST(PlantConfigJson, ReadsTheFrictionLawBacklashAsymmetricDampingAndADriftingSe
   EXPECT_EQ(sym->plant.friction.stiction, 0.0);
 }
 
+TEST(PlantConfigJson, ShippedBallScrewConfigHasFrictionWithStictionAndStribeckAndBacklash) {
+  const auto r = read_sim_config(std::string(SEA_SOURCE_DIR) + "/configs/sim-ballscrew.json");
+  ASSERT_TRUE(r) << r.error().message;
+  const plant::PlantConfig& c = r->plant;
+  EXPECT_NEAR(c.b0(), paper::kB0, 1e-12);
+  EXPECT_EQ(c.friction.coulomb_positive, 15.0);
+  EXPECT_EQ(c.friction.coulomb_negative, 15.0);
+  EXPECT_GT(c.friction.stiction, 0.0);
+  EXPECT_GT(c.friction.stribeck_velocity, 0.0);
+  EXPECT_GT(c.backlash_m, 0.0);
+  EXPECT_EQ(c.drift_std_y_per_sqrt_s, 0.0);
+  EXPECT_TRUE(c.sensor_steps.empty());
+}
+
 TEST(PlantConfigJson, RefusesABadFrictionBacklashOrDriftKeyInOneLineNamingIt) {
   expect_error(R"({"actuator": {"coulomb_friction_n": 5, "friction": {"coulomb_n": 5}}})", ErrorCode::kInvalid,
                "key 'actuator.coulomb_friction_n': give friction either as coulomb_friction_n");
