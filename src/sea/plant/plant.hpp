@@ -112,9 +112,10 @@ class Plant {
   // backlash gap (no spring force). A ladder holds, per mode, the exact discretizations of h / 2^j (j = 0 ..
   // kEventLevels) of one sub-step h, made when first needed.
   static constexpr int kModes = 4;
+  static constexpr size_t kRungs = size_t{kModes} * size_t{kEventLevels + 1};
   struct Ladder {
     double h_s = 0.0;
-    std::array<Discrete, kModes*(kEventLevels + 1)> steps{};
+    std::array<Discrete, kRungs> steps{};
   };
   const Discrete& discrete_for(double dt_s);
   double sensor_reading();
