@@ -1,6 +1,7 @@
 #include "sea/io/plant_config_json.hpp"
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sea/device/device.hpp"
@@ -176,7 +177,7 @@ Result<SimConfig> parse_sim_config(const std::string& text, const std::string& o
   if (r.ok()) {
     if (auto v = cfg.plant.validate(); !v) r.fail(v.error().message);
   }
-  return r.result(cfg);  // trivially copyable: a move would copy too
+  return r.result(std::move(cfg));
 }
 
 void read_disturbance(JsonNode r, plant::DisturbanceConfig* d, DisturbanceKeys keys) {

@@ -93,8 +93,8 @@ struct PlantConfig {
 
   // Actuator.
   double u_max = 0.0;  // |u| clamp before the plant; 0 = no saturation
-  // Friction on the screw (N, m/s: friction.hpp); all zero = off. sim.json's actuator.coulomb_friction_n sets a
-  // symmetric Coulomb level.
+  // Friction on the screw mass (N, m/s: friction.hpp); all zero = off. sim.json's actuator.friction object sets
+  // it, the older actuator.coulomb_friction_n a symmetric Coulomb level.
   FrictionLaw friction;
   // Integration sub-step while friction, backlash or asymmetric damping is on. Stops, breakaways and gap edges are
   // located inside it (to 2^-20 of it), so the result converges as it shrinks; it sets the accuracy of the
