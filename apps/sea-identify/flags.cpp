@@ -64,6 +64,15 @@ void add_identify_flags(CLI::App& app, IdentifyFlags& f) {
   app.add_flag("--no-global", f.no_global, "never run the global search over pole locations");
   app.add_flag("--accept-incomplete", f.accept_incomplete,
                "identify from a log whose '# end:' line says the recording ended early (with a warning)");
+  app.add_option("--integrators", f.integrators,
+                 "K poles fixed at s = 0, the rest fitted (0-2, default 0; --poles counts them: --poles 2 "
+                 "--integrators 1 is b0/(s (s + a1)), a motor's force -> position)")
+      ->check(CLI::Range(0, 2));
+  app.add_option("--noise-model", f.noise_model,
+                 "output noise: white, drift (a random-walk sensor level: the fit on increments, MATLAB's "
+                 "IntegrateNoise) or auto (both fitted, the lower BIC kept and reported; default auto). The "
+                 "residuals are searched for level steps and drift unless white")
+      ->check(CLI::IsMember({"auto", "white", "drift"}));
   app.add_option("--max-iterations", f.max_iterations, "solver iterations per refinement (default 100)")
       ->check(CLI::PositiveNumber);
 }
@@ -95,6 +104,10 @@ std::expected<identify::IdentifyOptions, Failure> options_from(IdentifyFlags& f)
   f.cols.sample_time_s = f.sample_time_s;
   options.fit.allow_global = !f.no_global;
   options.fit.max_iterations = f.max_iterations;
+  options.fit.integrators = f.integrators;
+  options.noise_model = f.noise_model == "white"   ? identify::NoiseModel::kWhite
+                        : f.noise_model == "drift" ? identify::NoiseModel::kDrift
+                                                   : identify::NoiseModel::kAuto;
   if (f.delay != "auto") {
     int d = 0;
     if (!parse_int(f.delay, &d) || d < 0) {

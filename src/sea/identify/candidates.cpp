@@ -53,7 +53,12 @@ Result<StartChoice> choose_start(const Fitter& fitter) {
   if (!options.delay_samples && options.start_delay_samples) {
     d0 = std::clamp(*options.start_delay_samples, 0, options.max_delay_samples);
   } else if (!options.delay_samples && options.max_delay_samples > 0) {
-    auto d = estimate_delay_svf(data, options.poles, options.zeros, options.max_delay_samples);
+    // With integrators: on the integrated input, for A_rest (srivc.hpp).
+    const int rest = options.poles - options.integrators;
+    auto d = options.integrators > 0
+                 ? estimate_delay_svf(integrated_input(data, options.integrators), rest,
+                                      std::min(options.zeros, rest - 1), options.max_delay_samples)
+                 : estimate_delay_svf(data, options.poles, options.zeros, options.max_delay_samples);
     if (!d) return std::unexpected(d.error());
     d0 = *d;
   }
@@ -105,7 +110,13 @@ Candidate decide_initial_state(Fitter& fitter, Candidate best, std::string* note
     const double ul = bs.input_level_index() >= 0 ? best.fit.theta(bs.input_level_index()) : 0.0;
     const double a0 = best.fit.theta(sx.num_model() - 1);
     const double b0 = best.fit.theta(sx.num_b() - 1);
-    if (a0 != 0.0) {
+    if (sx.integrators > 0) {
+      // The integrator's initial state x0_1 is a constant output b0 x0_1: it takes over y_level (normalized()).
+      sx = normalized(sx);
+      th = Eigen::VectorXd::Zero(sx.num_parameters());
+      th.head(sx.num_model()) = best.fit.theta.head(sx.num_model());
+      if (bs.output_level_index() >= 0 && b0 != 0.0) th(sx.num_model()) = best.fit.theta(bs.output_level_index()) / b0;
+    } else if (a0 != 0.0) {
       th(sx.num_model()) = ul / a0;
       if (sx.estimate_output_level) {
         th(sx.output_level_index()) = best.fit.theta(bs.output_level_index()) - b0 / a0 * ul;

@@ -33,6 +33,10 @@ std::optional<std::string> FitOptions::validate() const {
   if (!delay_samples && max_delay_samples < 0) {
     return "max_delay_samples must be >= 0, got " + std::to_string(max_delay_samples);
   }
+  if (integrators < 0 || integrators > kMaxIntegrators || integrators >= poles) {
+    return "integrators must be 0.." + std::to_string(std::min(kMaxIntegrators, poles - 1)) +
+           " (fewer than the poles, which count them), got " + std::to_string(integrators);
+  }
   if (max_iterations < 1) {
     return "max_iterations must be >= 1, got " + std::to_string(max_iterations);
   }
@@ -47,11 +51,13 @@ Result<FitResult> fit_transfer_function(const Dataset& data, const FitOptions& o
   if (!data.u.allFinite() || !data.y.allFinite()) {
     return fail(ErrorCode::kBadData, "fit: the data hold a non-finite value");
   }
-  const OeStructure base{.poles = options.poles,
-                         .zeros = options.zeros,
-                         .estimate_initial_state = options.estimate_initial_state,
-                         .estimate_output_level = options.estimate_output_level,
-                         .estimate_input_level = options.estimate_input_level && !options.estimate_initial_state};
+  const OeStructure base =
+      normalized(OeStructure{.poles = options.poles,
+                             .zeros = options.zeros,
+                             .estimate_initial_state = options.estimate_initial_state,
+                             .estimate_output_level = options.estimate_output_level,
+                             .estimate_input_level = options.estimate_input_level && !options.estimate_initial_state,
+                             .integrators = options.integrators});
   OeStructure widest = base;
   widest.estimate_initial_state = base.estimate_initial_state || options.auto_initial_state;
   const int p = widest.num_parameters();

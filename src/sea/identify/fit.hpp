@@ -25,7 +25,9 @@
 // From 5 poles on the search runs over the den as a product of second-order sections (sections.hpp).
 // For n >= 3 a poor first fit gets more starts (SRIVC with other filters, sections spread over the
 // excited band, for n >= 4 the structure two poles lower times one screened section; the lowest
-// cost kept) before the global stage. theta = [b_m ... b_0, a_{n-1} ... a_0]
+// cost kept) before the global stage. With FitOptions::integrators = K the den is s^K A_rest(s) (only A_rest
+// fitted, its start by SRIVC on the K times integrated input, the global search over A_rest's poles) and theta's
+// den block is a_{n-1} ... a_K. theta = [b_m ... b_0, a_{n-1} ... a_0]
 // followed by the initial state x0 (n values, controllable canonical coordinates of
 // lti::controllable_canonical) when it is estimated. The result is always stable. What it does not
 // do: data checks, offsets, metrics beyond the cost, residual tests (see preprocess.hpp, metrics.hpp,
@@ -76,7 +78,10 @@ struct FitOptions {
   bool estimate_output_level = false;  // y_level: the output's level is a parameter
   bool estimate_input_level = false;   // u_level: the rest input before the record (dropped with x0)
   bool allow_global = true;            // false: never run the NLopt global stage
-  int max_iterations = 100;            // Ceres iterations per refinement, >= 1
+  // K poles fixed at s = 0 (0..kMaxIntegrators, < poles; poles counts them): den = s^K A_rest(s), only A_rest
+  // fitted (and required stable). theta then holds a_{n-1} .. a_K (oe_model.hpp).
+  int integrators = 0;
+  int max_iterations = 100;  // Ceres iterations per refinement, >= 1
 
   // nullopt when usable, else a one-line message naming the bad option.
   std::optional<std::string> validate() const;
@@ -90,7 +95,7 @@ struct DelayCost {
 };
 
 struct FitResult {
-  lti::TransferFunction tf;  // den monic, num of length zeros+1
+  lti::TransferFunction tf;  // den monic (with integrators its K lowest coefficients exactly 0), num of length zeros+1
   int delay_samples = 0;
   double input_delay_s = 0.0;          // delay_samples * sample_time_s
   std::vector<std::string> names;      // one per theta entry: "b1", "b0", "a1", "a0", "x0_1", ...

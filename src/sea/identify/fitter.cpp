@@ -98,7 +98,7 @@ Result<Candidate> Fitter::full(const OeStructure& st, bool global_allowed) const
   std::string local_error;
   // A biproper structure starts from its strictly proper part (feedthrough 0): the output-error
   // fit moves b_n, on which the output depends linearly, in its first step.
-  auto start = srivc(data_, st.poles, std::min(st.zeros, st.poles - 1), delay);
+  auto start = srivc_with_integrators(data_, st.poles, std::min(st.zeros, st.poles - 1), st.integrators, delay);
   if (start) {
     if (start->stabilized) {
       warnings.push_back(
@@ -215,9 +215,10 @@ std::string Fitter::global_reason(const std::optional<OeFitResult>& local, const
     reason = "the local fit did not converge";
   } else {
     const double fp = fit_percent(data_.y, local->y_sim);
-    const lti::TransferFunction g_local = theta_to_tf(st, local->theta);
-    const double zeta = min_damping(g_local.den);
-    const double w_max = lti::poly_roots(g_local.den).cwiseAbs().maxCoeff();
+    // The fitted poles only (A_rest): the integrators' poles at the origin are fixed.
+    const Eigen::VectorXd den_rest = rest_den(st, local->theta);
+    const double zeta = min_damping(den_rest);
+    const double w_max = lti::poly_roots(den_rest).cwiseAbs().maxCoeff();
     // A good converged fit with its extra pole pinned at the bound and a cost above the caller's
     // bar (cost_to_beat: it gains nothing on the best simpler structure) is an over-parametrized
     // structure, not a poor basin: no global stage for it.
@@ -244,11 +245,9 @@ std::string Fitter::global_reason(const std::optional<OeFitResult>& local, const
 // with room for the first steps).
 Eigen::VectorXd Fitter::start_theta(const OeStructure& st, const lti::TransferFunction& g) const {
   Eigen::VectorXd theta0 = tf_to_theta(st, g);
-  Eigen::VectorXd den(st.poles + 1);
-  den(0) = 1.0;
-  den.tail(st.poles) = theta0.segment(st.num_b(), st.poles);
+  Eigen::VectorXd den = rest_den(st, theta0);
   den = limit_poles(den, 0.9 * std::numbers::pi / data_.sample_time_s);
-  theta0.segment(st.num_b(), st.poles) = den.tail(st.poles);
+  theta0.segment(st.num_b(), st.num_a()) = den.tail(st.num_a());
   return theta0;
 }
 
@@ -263,9 +262,7 @@ bool Fitter::local_is_poor(const std::optional<OeFitResult>& local, const OeStru
   if (options_.cost_to_beat && local->cost > *options_.cost_to_beat) return false;
   if (!local->converged) return true;
   if (fit_percent(data_.y, local->y_sim) < kGlobalFitPercent) return true;
-  Eigen::VectorXd den(st.poles + 1);
-  den(0) = 1.0;
-  den.tail(st.poles) = local->theta.segment(st.num_b(), st.poles);
+  const Eigen::VectorXd den = rest_den(st, local->theta);
   return lti::poly_roots(den).cwiseAbs().maxCoeff() > 0.99 * std::numbers::pi / data_.sample_time_s;
 }
 
@@ -285,7 +282,7 @@ std::optional<std::pair<Eigen::VectorXd, double>> Fitter::linear_start(const OeS
   const int nb = st.num_b();
   Eigen::VectorXd theta0 = Eigen::VectorXd::Zero(st.num_parameters());
   for (int j = 0; j < nb; ++j) theta0(j) = sol(nb - 1 - j);
-  theta0.segment(nb, st.poles) = den.tail(st.poles);
+  theta0.segment(nb, st.num_a()) = den.segment(1, st.num_a());
   if (st.estimate_output_level) theta0(st.output_level_index()) = sol(nb);
   return std::pair{theta0, 0.5 * std::max(0.0, data_.y.squaredNorm() - sol.dot(xty))};
 }
@@ -310,13 +307,14 @@ std::optional<OeFitResult> Fitter::more_starts(const OeSimulator& sim, const OeS
   for (const double f : {0.1, 10.0}) {
     SrivcOptions so;
     so.filter_cutoff_rad_s = f * w_rms;
-    auto start = srivc(data_, st.poles, std::min(st.zeros, st.poles - 1), st.delay_samples, so);
+    auto start =
+        srivc_with_integrators(data_, st.poles, std::min(st.zeros, st.poles - 1), st.integrators, st.delay_samples, so);
     if (start) consider(start_theta(st, start->tf));
   }
   const double nyquist = std::numbers::pi / data_.sample_time_s;
   const double w_hi = std::min(3.0 * w_rms, 0.5 * nyquist);
   const double w_lo = std::min(w_rms / 5.0, 0.5 * w_hi);
-  const int pairs = st.poles / 2;
+  const int pairs = st.num_a() / 2;
   Eigen::VectorXd den = Eigen::VectorXd::Ones(1);
   for (int k = 0; k < pairs; ++k) {
     const double x = pairs > 1 ? static_cast<double>(k) / (pairs - 1) : 0.5;
@@ -325,11 +323,12 @@ std::optional<OeFitResult> Fitter::more_starts(const OeSimulator& sim, const OeS
     sec << 1.0, 2.0 * 0.2 * w, w * w;
     den = lti::poly_mul(den, sec);
   }
-  if (st.poles % 2 == 1) {
+  if (st.num_a() % 2 == 1) {
     Eigen::VectorXd sec(2);
     sec << 1.0, w_rms;
     den = lti::poly_mul(den, sec);
   }
+  den = with_integrators(den, st.integrators);
   if (auto theta0 = linear_start(sim, st, den)) consider(theta0->first);
   // The structure two poles lower (fitted at this delay without starts of its own beyond its
   // first) times one more section: the modes the lower order found stay where they are and the
@@ -337,7 +336,7 @@ std::optional<OeFitResult> Fitter::more_starts(const OeSimulator& sim, const OeS
   // frequencies and dampings, the best four refined). The reference fits of data/real start
   // their higher orders so; here it turned the cantilever's 4-pole, 4-zero fit from 74.5 % to
   // the reference's optimum. Only when `nested` (the first fit is poor in itself).
-  if (nested && st.poles >= 4) {
+  if (nested && st.poles >= 4 && st.num_a() >= 3) {
     OeStructure low = st;
     low.poles = st.poles - 2;
     low.zeros = std::max(0, st.zeros - 2);  // the same relative degree (4/3 -> 2/1, not a biproper 2/2)

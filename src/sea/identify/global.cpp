@@ -45,13 +45,14 @@ double objective(const std::vector<double>& v, std::vector<double>& /*grad*/, vo
   auto* s = static_cast<Search*>(data);
   ++s->evaluations;
   const OeStructure& st = s->sim->structure();
-  const int n = st.poles;
+  const int n = st.num_a();  // the fitted poles; the integrators' are fixed at the origin
   const int nb = st.num_b();
   const Eigen::VectorXd den = den_from(v, n);
   if (!den.allFinite() || !is_stable(den)) return std::numeric_limits<double>::max();
   Eigen::MatrixXd g;
   Eigen::VectorXd c;
-  if (!s->sim->basis_normal_equations(den, *s->y, &g, &c)) return std::numeric_limits<double>::max();
+  if (!s->sim->basis_normal_equations(with_integrators(den, st.integrators), *s->y, &g, &c))
+    return std::numeric_limits<double>::max();
   Eigen::VectorXd scale = g.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
   const Eigen::MatrixXd gs = scale.asDiagonal() * g * scale.asDiagonal();
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(gs);
@@ -76,7 +77,7 @@ double objective(const std::vector<double>& v, std::vector<double>& /*grad*/, vo
 
 Result<GlobalResult> global_pole_search(const OeSimulator& sim, const Eigen::VectorXd& y,
                                         const GlobalOptions& options) {
-  const int n = sim.structure().poles;
+  const int n = sim.structure().num_a();
   const double t = sim.sample_time_s();
   const double record_s = static_cast<double>(sim.num_samples()) * t;
   const double w_lo = 0.5 * 2.0 * std::numbers::pi / record_s;

@@ -39,6 +39,7 @@ std::string pole_text(std::complex<double> p) {
 }
 
 std::optional<PhysicalForm> physical_form(const FitResult& f) {
+  if (f.structure.integrators > 0) return std::nullopt;  // theta holds no a0
   if (f.tf.order() != 2 || f.tf.num.size() != 1 || f.theta.size() < 3) return std::nullopt;
   const double b0 = f.theta(0), a1 = f.theta(1), a0 = f.theta(2);
   if (b0 == 0.0) return std::nullopt;
@@ -76,8 +77,9 @@ void judge(IdentifyResult* r, const IdentifyOptions& o) {
                   fixed(0, 100.0 * s / std::max(std::abs(v), 1e-300)) + " %); more excitation or fewer parameters");
     }
   }
-  if (r->metrics.fit_percent < kMinFitPercent) {
-    w.push_back("fit is only " + fixed(1, r->metrics.fit_percent) +
+  const double fit_shown = r->noise_model == NoiseModel::kDrift ? r->level_fit_percent : r->metrics.fit_percent;
+  if (fit_shown < kMinFitPercent) {
+    w.push_back("fit is only " + fixed(1, fit_shown) +
                 " %: the structure may be wrong, or the output is mostly noise or nonlinear");
   }
   if (r->validation_metrics && r->validation_metrics->fit_percent < r->metrics.fit_percent - 10.0) {
@@ -95,6 +97,7 @@ void judge(IdentifyResult* r, const IdentifyOptions& o) {
     const double nyquist = std::numbers::pi / r->estimation.data.sample_time_s;
     for (Eigen::Index i = 0; i < p.size(); ++i) {
       if (p(i).imag() < -1e-12) continue;
+      if (r->fit.structure.integrators > 0 && p(i) == 0.0) continue;  // the structure's own integrators
       if (!(p(i).real() < 0.0)) {
         w.push_back("UNSTABLE MODEL: pole " + pole_text(p(i)) + " rad/s has a non-negative real part");
       } else if (std::abs(p(i)) > nyquist) {
@@ -113,6 +116,7 @@ void judge(IdentifyResult* r, const IdentifyOptions& o) {
     const double record_hz = 1.0 / (static_cast<double>(d.size()) * d.sample_time_s);
     for (Eigen::Index i = 0; i < p.size(); ++i) {
       if (p(i).imag() < -1e-12) continue;  // one line per conjugate pair
+      if (p(i) == 0.0) continue;           // an integrator: no band to excite
       const double fc = std::abs(p(i)) / (2.0 * std::numbers::pi);
       double sum = 0.0;
       int count = 0;
@@ -192,6 +196,7 @@ std::string delay_table(const FitResult& fit, const Dataset& d) {
 std::optional<std::string> IdentifyOptions::validate() const {
   if (auto e = preprocess.validate()) return e;
   if (auto e = fit.validate()) return e;
+  if (orders && fit.integrators > 0) return "integrators: not supported with an order range (give --poles)";
   if (orders && (orders->min_poles < 1 || orders->max_poles > kMaxPoles || orders->min_poles > orders->max_poles)) {
     return "orders: expected a range within 1:" + std::to_string(kMaxPoles);
   }
@@ -200,6 +205,12 @@ std::optional<std::string> IdentifyOptions::validate() const {
     return "min fit: must be a percentage <= 100";
   }
   return std::nullopt;
+}
+
+double low_frequency_gain(const lti::TransferFunction& g, int integrators) {
+  const Eigen::Index nd = g.den.size() - integrators;
+  if (nd < 1 || g.num.size() < 1) return 0.0;
+  return g.num(g.num.size() - 1) / g.den(nd - 1);
 }
 
 std::string polynomial_text(const Eigen::VectorXd& p, const char* var) {
@@ -258,17 +269,55 @@ Result<IdentifyResult> identify(const Signals& estimation, const Signals* valida
     r.fit = std::move(*fit);
   }
   for (const auto& w : r.fit.warnings) r.warnings.push_back(w);
+  // The noise model (drift.hpp): the drift model fitted beside the white one and the lower BIC kept (auto).
+  Eigen::VectorXd drift_y_sim, drift_level_y_sim;
+  Dataset increments_data;
+  if (options.noise_model != NoiseModel::kWhite && !options.orders) {
+    auto cmp = compare_noise_models(data, r.fit, fo, options.noise_model, options.drift);
+    if (!cmp && options.noise_model == NoiseModel::kDrift) return std::unexpected(cmp.error());
+    if (cmp) {
+      const double g_white = low_frequency_gain(r.fit.tf, r.fit.structure.integrators);
+      const double g_drift = low_frequency_gain(cmp->drift_fit.tf, cmp->drift_fit.structure.integrators);
+      r.dc_gain_sign_differs = g_white * g_drift < 0.0;
+      r.noise_model_note = std::string(noise_model_name(cmp->chosen)) +
+                           (options.noise_model == NoiseModel::kAuto ? " by BIC" : " (--noise-model drift)") +
+                           ": BIC white " + fixed(1, cmp->bic_white) + ", drift " + fixed(1, cmp->bic_drift) +
+                           " (increments filtered by 1/(1 - " + fixed(3, cmp->c) + " q^-1)); " +
+                           (cmp->chosen == NoiseModel::kDrift ? "white" : "drift") + " model's " +
+                           (r.fit.structure.integrators > 0 ? "velocity" : "DC") + " gain " +
+                           g(cmp->chosen == NoiseModel::kDrift ? g_white : g_drift);
+      r.drift = cmp->finding;
+      r.noise_model = cmp->chosen;
+      if (cmp->chosen == NoiseModel::kDrift) {
+        r.other_fit = std::move(r.fit);
+        r.fit = std::move(cmp->drift_fit);
+        for (const auto& w : r.fit.warnings) r.warnings.push_back("drift model: " + w);
+        drift_y_sim = std::move(cmp->drift_y_sim);
+        drift_level_y_sim = std::move(cmp->drift_level_y_sim);
+        increments_data = std::move(cmp->increments);
+      } else {
+        r.other_fit = std::move(cmp->drift_fit);
+      }
+      if (r.dc_gain_sign_differs) {
+        r.warnings.insert(r.warnings.begin(),
+                          "DC GAIN SIGN DEPENDS ON THE NOISE MODEL: white " + g(g_white) + ", drift " + g(g_drift) +
+                              "; the drift of the sensor decides the sign: do not use this model without checking");
+      }
+    }
+  }
+  const bool drift_chosen = r.noise_model == NoiseModel::kDrift;
+  const Dataset& fdata = drift_chosen ? increments_data : data;  // what the fit's residuals are of
   const int p = static_cast<int>(r.fit.theta.size());
-  r.metrics = compute_metrics(data.y, r.fit.y_sim, p);
-  r.residuals = test_residuals(data.y - r.fit.y_sim, data.u, options.residuals);
+  r.metrics = compute_metrics(fdata.y, r.fit.y_sim, p);
+  r.residuals = test_residuals(fdata.y - r.fit.y_sim, fdata.u, options.residuals);
   r.covariance_method = "white-noise formula sigma^2 (J^T J)^-1 (the residuals are white)";
   if (!r.residuals.autocorrelation_pass && r.fit.structure.poles > 0) {
     // Coloured residuals: sigma^2 (J^T J)^-1 is optimistic; use the sandwich form.
-    const OeSimulator sim(r.fit.structure, data.u, data.sample_time_s);
-    Eigen::VectorXd ys(data.size());
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jr(data.size(), p);
+    const OeSimulator sim(r.fit.structure, fdata.u, fdata.sample_time_s);
+    Eigen::VectorXd ys(fdata.size());
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jr(fdata.size(), p);
     if (sim.simulate(r.fit.theta.data(), ys.data(), jr.data())) {
-      const Eigen::VectorXd e = data.y - ys;
+      const Eigen::VectorXd e = fdata.y - ys;
       const int lags = sandwich_lags(e, r.residuals.bound, options.residuals.max_lag);
       // In the search coordinates (sections.hpp), mapped back by the delta method.
       const Eigen::MatrixXd t = search_jacobian(r.fit.structure, r.fit.theta);
@@ -287,6 +336,11 @@ Result<IdentifyResult> identify(const Signals& estimation, const Signals* valida
                               sw.error().message + ")";
       }
     }
+  }
+  if (drift_chosen) {  // from here on the model on the log's levels (plots, validation, model.json)
+    r.fit.y_sim = drift_y_sim;
+    r.fit.fit_percent = fit_percent(data.y, drift_y_sim);
+    r.level_fit_percent = fit_percent(data.y, drift_level_y_sim);
   }
   r.y_level = r.estimation.y_offset;
   r.u_level = r.estimation.u_offset;
@@ -314,10 +368,11 @@ Result<IdentifyResult> identify(const Signals& estimation, const Signals* valida
                     std::to_string(options.fit.max_iterations) + " iterations (fit " + fixed(1, r.metrics.fit_percent) +
                     " %); raise --max-iterations or change the structure");
   }
-  if (options.min_fit_percent && r.metrics.fit_percent < *options.min_fit_percent) {
-    return fail(ErrorCode::kNoAcceptableModel, r.source + ": no acceptable model: fit " +
-                                                   fixed(1, r.metrics.fit_percent) + " % is below --min-fit " +
-                                                   fixed(1, *options.min_fit_percent) + " %");
+  const double fit_judged = drift_chosen ? r.level_fit_percent : r.metrics.fit_percent;
+  if (options.min_fit_percent && fit_judged < *options.min_fit_percent) {
+    return fail(ErrorCode::kNoAcceptableModel, r.source + ": no acceptable model: fit " + fixed(1, fit_judged) +
+                                                   " % is below --min-fit " + fixed(1, *options.min_fit_percent) +
+                                                   " %");
   }
   auto frf = estimate_frf(data.u, data.y, data.sample_time_s, options.frf);
   if (frf) r.frf = std::move(*frf);
@@ -379,7 +434,7 @@ std::string IdentifyResult::report() const {
   s += "poles:       ";
   for (Eigen::Index i = 0; i < p.size(); ++i) s += (i ? ", " : "") + pole_text(p(i));
   s += " rad/s\n";
-  if (fit.tf.order() == 2) {
+  if (fit.tf.order() == 2 && fit.structure.integrators == 0) {
     const double a1 = fit.tf.den(1) / fit.tf.den(0), a0 = fit.tf.den(2) / fit.tf.den(0);
     const double wn = std::sqrt(std::max(a0, 0.0));
     s += "natural frequency: " + g(wn) + " rad/s (" + g(wn / (2.0 * std::numbers::pi)) +
@@ -392,11 +447,25 @@ std::string IdentifyResult::report() const {
            g(wn / (2.0 * std::numbers::pi)) + " Hz), damping ratio " + g(wn > 0 ? -p(i).real() / wn : 1.0) + "\n";
     }
   }
-  s += "DC gain:     " + g(fit.tf.dc_gain()) + "\n";
+  if (const int k = fit.structure.integrators; k > 0) {
+    s += "integrators: " + std::to_string(k) + (k == 1 ? " pole" : " poles") +
+         " fixed at s = 0 (--integrators), the other " + std::to_string(fit.tf.order() - k) + " fitted\n";
+    s += "DC gain:     infinite; " + std::string(k == 1 ? "velocity gain lim s->0 s G(s)" : "lim s->0 s^2 G(s)") +
+         " = " + g(low_frequency_gain(fit.tf, k)) + "\n";
+  } else {
+    s += "DC gain:     " + g(fit.tf.dc_gain()) + "\n";
+  }
+  if (!noise_model_note.empty()) s += "noise model: " + noise_model_note + "\n";
+  if (drift) s += "drift:       " + drift->text(d.t0_s) + "\n";
   if (physical) {
     s += "physical:    G(s) = 1 / (m s^2 + b s + k), m = " + g(physical->m) + " +- " + sig(2, physical->m_std) +
          ", b = " + g(physical->b) + " +- " + sig(2, physical->b_std) + ", k = " + g(physical->k) + " +- " +
          sig(2, physical->k_std) + "\n             (input and sensor gains folded in: m, b, k per unit u)\n";
+  }
+  if (noise_model == NoiseModel::kDrift) {
+    s += "fit:         " + fixed(2, level_fit_percent) + " % (estimation, the model plus the level found), " +
+         fixed(2, fit.fit_percent) + " % (the model alone on the drifting levels), " + fixed(2, metrics.fit_percent) +
+         " % (the filtered increments the drift model fits; metrics and residual tests below are of them)\n";
   }
   s += "fit:         " + fixed(2, metrics.fit_percent) + " % (estimation)";
   if (validation_metrics) {
@@ -435,6 +504,12 @@ std::string IdentifyResult::brief_report() const {
        std::to_string(fit.iterations) + " iterations, " + (fit.converged ? "converged" : "not converged") + "); fit " +
        fixed(1, metrics.fit_percent) + " %";
   if (validation_metrics) s += " (" + fixed(1, validation_metrics->fit_percent) + " % on validation)";
+  if (fit.structure.integrators > 0) {
+    s += ", " + std::to_string(fit.structure.integrators) + " integrator(s) at s = 0 (infinite DC gain)";
+  }
+  if (!noise_model_note.empty()) s += ", noise model " + std::string(noise_model_name(noise_model));
+  if (drift && drift->found()) s += "; " + drift->text(estimation.data.t0_s);
+  if (dc_gain_sign_differs) s += "; WARNING: THE DC GAIN CHANGES SIGN BETWEEN THE WHITE AND THE DRIFT NOISE MODELS";
   s += ", residual tests " + std::string(residuals.pass() ? "passed" : "failed") + ", " +
        std::to_string(warnings.size()) + (warnings.size() == 1 ? " warning." : " warnings.");
   return s;

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "sea/identify/drift.hpp"
 #include "sea/identify/error.hpp"
 #include "sea/identify/fit.hpp"
 #include "sea/identify/frf.hpp"
@@ -38,6 +39,10 @@ struct IdentifyOptions {
   std::optional<double> min_fit_percent;
   // Decide the initial state from the data when fit.estimate_initial_state is false (fit.hpp).
   bool auto_initial_state = true;
+  // The output's noise model (drift.hpp): auto fits both and keeps the lower BIC; the detector of level steps
+  // and drift runs on the residuals in every case but white.
+  NoiseModel noise_model = NoiseModel::kAuto;
+  DriftOptions drift;
 
   std::optional<std::string> validate() const;
 };
@@ -76,6 +81,16 @@ struct IdentifyResult {
   std::vector<std::string> validation_nuisance_names;
   std::vector<std::string> warnings;  // preprocessing, fit and judgement warnings, one line each
 
+  // The noise model (drift.hpp). With drift chosen, `fit` is the fit on the increments (its y_sim the model on the
+  // log's levels, with the level mean added) and metrics/residuals are of the increments; other_fit is the white
+  // model's. With white chosen after a comparison, other_fit is the drift model's.
+  NoiseModel noise_model = NoiseModel::kWhite;
+  std::string noise_model_note;        // what was compared and chosen (empty: white, not compared)
+  std::optional<FitResult> other_fit;  // the model of the noise model not chosen (when fitted)
+  std::optional<DriftFinding> drift;   // level steps and drift found in the residuals (when looked for)
+  double level_fit_percent = 0.0;      // drift: the fit % on the log with the found level added to the model
+  bool dc_gain_sign_differs = false;   // the two noise models' DC (or velocity) gains differ in sign
+
   // The stdout block: G(s) with each coefficient +- sigma, poles, natural frequency and damping, DC gain,
   // physical form, fit %, metrics, residual verdict, warnings.
   std::string report() const;
@@ -87,6 +102,9 @@ struct IdentifyResult {
 // of fit_transfer_function() / select_order(), kInvalidOptions, and kNoAcceptableModel (the fit did
 // not converge, or its fit % is below min_fit_percent; the message gives the reason on one line).
 Result<IdentifyResult> identify(const Signals& estimation, const Signals* validation, const IdentifyOptions& options);
+
+// The low-frequency gain of a model with `integrators` poles at the origin: lim s->0 s^K G(s) (K = 0: the DC gain).
+double low_frequency_gain(const lti::TransferFunction& g, int integrators);
 
 // "0.6945 s + 1.2" style text of a polynomial in descending powers of s.
 std::string polynomial_text(const Eigen::VectorXd& p, const char* var = "s");

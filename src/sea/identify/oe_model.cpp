@@ -323,7 +323,7 @@ Eigen::VectorXd limit_poles(const Eigen::VectorXd& den_monic, double max_rad_s) 
 std::vector<std::string> parameter_names(const OeStructure& s) {
   std::vector<std::string> names;
   for (int j = s.zeros; j >= 0; --j) names.push_back("b" + std::to_string(j));
-  for (int j = s.poles - 1; j >= 0; --j) names.push_back("a" + std::to_string(j));
+  for (int j = s.poles - 1; j >= s.integrators; --j) names.push_back("a" + std::to_string(j));
   for (int j = 1; j <= s.num_x0(); ++j) names.push_back("x0_" + std::to_string(j));
   if (s.estimate_output_level) names.push_back("y_level");
   if (s.estimate_input_level) names.push_back("u_level");
@@ -334,10 +334,27 @@ lti::TransferFunction theta_to_tf(const OeStructure& s, const Eigen::VectorXd& t
   assert(theta.size() >= s.num_b() + s.num_a());
   lti::TransferFunction g;
   g.num = theta.head(s.num_b());
-  g.den.resize(s.poles + 1);
-  g.den(0) = 1.0;
-  g.den.tail(s.poles) = theta.segment(s.num_b(), s.num_a());
+  g.den = with_integrators(rest_den(s, theta), s.integrators);
   return g;
+}
+
+OeStructure normalized(OeStructure s) {
+  if (s.integrators > 0 && s.estimate_initial_state) s.estimate_output_level = false;
+  return s;
+}
+
+Eigen::VectorXd rest_den(const OeStructure& s, const Eigen::VectorXd& theta) {
+  assert(theta.size() >= s.num_b() + s.num_a());
+  Eigen::VectorXd d(s.num_a() + 1);
+  d(0) = 1.0;
+  d.tail(s.num_a()) = theta.segment(s.num_b(), s.num_a());
+  return d;
+}
+
+Eigen::VectorXd with_integrators(const Eigen::VectorXd& rest, int integrators) {
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(rest.size() + integrators);
+  d.head(rest.size()) = rest;
+  return d;
 }
 
 Eigen::VectorXd tf_to_theta(const OeStructure& s, const lti::TransferFunction& g, const Eigen::VectorXd& x0) {
@@ -349,7 +366,7 @@ Eigen::VectorXd tf_to_theta(const OeStructure& s, const lti::TransferFunction& g
   for (Eigen::Index j = 0; j < nb && j < g.num.size(); ++j) {
     theta(nb - 1 - j) = g.num(g.num.size() - 1 - j) / lead;
   }
-  theta.segment(nb, s.poles) = g.den.tail(s.poles) / lead;
+  theta.segment(nb, s.num_a()) = g.den.segment(1, s.num_a()) / lead;
   if (s.estimate_initial_state && x0.size() == s.poles) theta.segment(s.num_model(), s.poles) = x0;
   return theta;
 }
@@ -378,6 +395,7 @@ OeSimulator::OeSimulator(const OeStructure& structure, const Eigen::VectorXd& u,
     : structure_(structure), u_(&u), sample_time_s_(sample_time_s) {
   assert(structure_.poles >= 1 && structure_.poles <= kMaxOrder);
   assert(structure_.zeros >= 0 && structure_.zeros <= structure_.poles);
+  assert(structure_.integrators >= 0 && structure_.integrators < structure_.poles);
   assert(sample_time_s_ > 0.0);
 }
 
@@ -390,7 +408,8 @@ struct OeSimulator::Prepared {
 };
 
 bool OeSimulator::prepare(const double* theta, bool with_jac, Prepared* prep) const {
-  const int n = structure_.poles;
+  // The checks on A_rest (degree n - K); the poles at the origin are the structure's own.
+  const int n = structure_.num_a();
   const int nb = structure_.num_b();
   std::array<double, kMaxOrder + 1> den{};
   den[0] = 1.0;
@@ -406,12 +425,13 @@ bool OeSimulator::prepare(const double* theta, bool with_jac, Prepared* prep) co
       if (!(r(i).real() < 0.0) || !(std::abs(r(i)) <= std::numbers::pi / sample_time_s_)) return false;
     }
   }
-  std::array<double, kMaxOrder>& a_asc = prep->a_asc;
-  for (int i = 0; i < n; ++i) a_asc[static_cast<size_t>(i)] = den[static_cast<size_t>(n - i)];
+  std::array<double, kMaxOrder>& a_asc = prep->a_asc;  // a_0 .. a_{K-1} stay 0
+  for (int i = 0; i < n; ++i) a_asc[static_cast<size_t>(i + structure_.integrators)] = den[static_cast<size_t>(n - i)];
   for (int j = 0; j < nb; ++j) prep->b_asc[static_cast<size_t>(j)] = theta[nb - 1 - j];
   Nuisance& nu = prep->nuisance;
   nu.a_asc = prep->a_asc.data();
   nu.x0 = structure_.estimate_initial_state ? theta + nb + n : nullptr;
+  const int n_all = structure_.poles;
   if (structure_.estimate_output_level) {
     nu.has_y_level = true;
     nu.y_level = theta[structure_.output_level_index()];
@@ -420,7 +440,7 @@ bool OeSimulator::prepare(const double* theta, bool with_jac, Prepared* prep) co
     nu.has_u_level = true;
     nu.u_level = theta[structure_.input_level_index()];
   }
-  prep->disc = discretize(a_asc.data(), n, sample_time_s_, with_jac);
+  prep->disc = discretize(a_asc.data(), n_all, sample_time_s_, with_jac);
   return prep->disc.ad.allFinite() && prep->disc.bd.allFinite();
 }
 
@@ -428,11 +448,13 @@ bool OeSimulator::simulate(const double* theta, double* y_sim, double* jacobian)
   Prepared prep;
   if (!prepare(theta, jacobian != nullptr, &prep)) return false;
   const int p = structure_.num_parameters();
+  const int gap = structure_.num_model();  // run()'s row holds dy/da_{K-1..0} here (fixed: dropped)
+  const int skip = structure_.integrators;
   auto sink = [&](Eigen::Index k, double yk, const double* row) {
     y_sim[k] = yk;
     if (row != nullptr) {
       double* dst = jacobian + k * p;
-      for (int j = 0; j < p; ++j) dst[j] = row[j];
+      for (int j = 0; j < p; ++j) dst[j] = row[j < gap ? j : j + skip];
     }
   };
   return run_any(structure_.poles, prep.disc, prep.b_asc.data(), structure_.num_b(), prep.nuisance, *u_,
@@ -456,9 +478,17 @@ bool OeSimulator::accumulate(const double* theta, const Eigen::VectorXd& y, doub
   std::fill_n(h.begin(), p * p, 0.0);
   std::fill_n(gr.begin(), p, 0.0);
   const double* yy = y.data();
-  auto sink = [&](Eigen::Index k, double yk, const double* row) {
+  const int gap = structure_.num_model();  // see simulate()
+  const int skip = structure_.integrators;
+  std::array<double, kMaxP> compact{};
+  auto sink = [&](Eigen::Index k, double yk, const double* full_row) {
     const double r = yk - yy[k];
     sum += r * r;
+    const double* row = full_row;
+    if (row != nullptr && skip > 0) {
+      for (int j = 0; j < p; ++j) compact[static_cast<size_t>(j)] = full_row[j < gap ? j : j + skip];
+      row = compact.data();
+    }
     if (row != nullptr) {
       for (int i = 0; i < p; ++i) {
         const double ri = row[i];

@@ -14,7 +14,12 @@
 // u_level before the record (u_level, not u[0], is its equilibrium: a log that starts with the
 // excitation has no rest period to read it from), so the model is driven by u - u_level. Both enter
 // theta after x0: [b, a, (x0), (y_level), (u_level)]. m = n is a direct feedthrough (an
-// accelerometer's output, or a force sensor's). What it is not: no noise model, no MIMO.
+// accelerometer's output, or a force sensor's). Integrators: with integrators = K (0..2) the den is s^K A_rest(s):
+// its K lowest coefficients a_{K-1} ... a_0 are fixed at zero and left out of theta, so theta = [b_m ... b_0,
+// a_{n-1} ... a_K, (x0: n values), (levels)]; the simulator discretizes the whole companion matrix (singular, which
+// the matrix exponential of the augmented system handles exactly) and only A_rest must be stable and within
+// Nyquist. With K > 0 an initial state also holds the output's level (the integrator's state is a constant
+// output), so a structure with both drops y_level (normalized()). What it is not: no noise model, no MIMO.
 #pragma once
 
 #include <Eigen/Dense>
@@ -35,9 +40,10 @@ struct OeStructure {
   bool estimate_initial_state = false;
   bool estimate_output_level = false;
   bool estimate_input_level = false;
+  int integrators = 0;  // K poles fixed at s = 0 (0..kMaxIntegrators, < poles)
 
   int num_b() const { return zeros + 1; }
-  int num_a() const { return poles; }
+  int num_a() const { return poles - integrators; }  // the fitted den coefficients (A_rest's)
   int num_x0() const { return estimate_initial_state ? poles : 0; }
   int num_levels() const { return (estimate_output_level ? 1 : 0) + (estimate_input_level ? 1 : 0); }
   // The dynamics' parameters (b and a): the ones a transfer function keeps.
@@ -50,6 +56,17 @@ struct OeStructure {
   }
 };
 
+// The most poles at the origin a structure may fix.
+inline constexpr int kMaxIntegrators = 2;
+
+// The structure with y_level dropped when an initial state and an integrator are both estimated (the integrator's
+// initial state is the output's constant level: the two would be one direction of J).
+OeStructure normalized(OeStructure s);
+
+// Monic A_rest(s) = [1 a_{n-1} ... a_K] of theta, and the whole den s^K A_rest(s) of a rest polynomial.
+Eigen::VectorXd rest_den(const OeStructure& s, const Eigen::VectorXd& theta);
+Eigen::VectorXd with_integrators(const Eigen::VectorXd& rest, int integrators);
+
 // "b1", "b0", "a1", "a0", "x0_1", "x0_2", "y_level", "u_level" in theta order.
 std::vector<std::string> parameter_names(const OeStructure& s);
 
@@ -57,7 +74,8 @@ std::vector<std::string> parameter_names(const OeStructure& s);
 lti::TransferFunction theta_to_tf(const OeStructure& s, const Eigen::VectorXd& theta);
 
 // theta from a transfer function (normalized to a monic den first; num padded/trimmed to m+1
-// coefficients) and an initial state (zeros when x0 is empty and the structure estimates it).
+// coefficients; with integrators the den's K lowest coefficients, zero for a den s^K A_rest, are dropped) and an
+// initial state (zeros when x0 is empty and the structure estimates it).
 Eigen::VectorXd tf_to_theta(const OeStructure& s, const lti::TransferFunction& g, const Eigen::VectorXd& x0 = {});
 
 // Monic den [1 a_{n-1} ... a_0]: true when every root has a negative real part.

@@ -100,13 +100,11 @@ std::optional<Eigen::VectorXd> den_to_sections(const Eigen::VectorXd& den) {
 
 std::optional<Eigen::VectorXd> theta_to_search(const OeStructure& s, const Eigen::VectorXd& theta) {
   if (!uses_sections(s)) return theta;
-  Eigen::VectorXd den(s.poles + 1);
-  den(0) = 1.0;
-  den.tail(s.poles) = theta.segment(s.num_b(), s.poles);
+  const Eigen::VectorXd den = rest_den(s, theta);  // the fitted poles (integrators are fixed)
   auto c = den_to_sections(den);
   if (!c) return std::nullopt;
   Eigen::VectorXd phi = theta;
-  phi.segment(s.num_b(), s.poles) = *c;
+  phi.segment(s.num_b(), s.num_a()) = *c;
   return phi;
 }
 
@@ -117,12 +115,12 @@ Eigen::VectorXd search_to_theta(const OeStructure& s, const Eigen::VectorXd& phi
     return phi;
   }
   Eigen::MatrixXd jac;
-  const Eigen::VectorXd den = sections_to_den(phi.segment(s.num_b(), s.poles), t != nullptr ? &jac : nullptr);
+  const Eigen::VectorXd den = sections_to_den(phi.segment(s.num_b(), s.num_a()), t != nullptr ? &jac : nullptr);
   Eigen::VectorXd theta = phi;
-  theta.segment(s.num_b(), s.poles) = den.tail(s.poles);
+  theta.segment(s.num_b(), s.num_a()) = den.tail(s.num_a());
   if (t != nullptr) {
     t->setIdentity(p, p);
-    t->block(s.num_b(), s.num_b(), s.poles, s.poles) = jac;
+    t->block(s.num_b(), s.num_b(), s.num_a(), s.num_a()) = jac;
   }
   return theta;
 }

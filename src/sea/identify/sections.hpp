@@ -22,7 +22,7 @@
 namespace sea::identify {
 
 inline constexpr int kSectionsFromPoles = 5;
-inline bool uses_sections(const OeStructure& s) { return s.poles >= kSectionsFromPoles; }
+inline bool uses_sections(const OeStructure& s) { return s.num_a() >= kSectionsFromPoles; }
 
 // Monic den [1 a_{n-1} .. a_0] from the section coefficients c (n values, the layout above); with
 // jacobian != nullptr also d [a_{n-1} .. a_0] / d c (n x n).

@@ -299,6 +299,29 @@ Result<SrivcResult> srivc(const Dataset& data, int poles, int zeros, int delay_s
   return result;
 }
 
+Dataset integrated_input(const Dataset& data, int integrators) {
+  Dataset out = data;
+  for (int k = 0; k < integrators; ++k) {
+    Eigen::VectorXd ui(out.u.size());
+    double acc = 0.0;
+    for (Eigen::Index i = 0; i < out.u.size(); ++i) {
+      ui(i) = acc;
+      acc += out.u(i) * out.sample_time_s;
+    }
+    out.u = std::move(ui);
+  }
+  return out;
+}
+
+Result<SrivcResult> srivc_with_integrators(const Dataset& data, int poles, int zeros, int integrators,
+                                           int delay_samples, const SrivcOptions& options) {
+  if (integrators <= 0) return srivc(data, poles, zeros, delay_samples, options);
+  const int rest = poles - integrators;
+  auto r = srivc(integrated_input(data, integrators), rest, std::min(zeros, rest - 1), delay_samples, options);
+  if (r) r->tf.den = with_integrators(r->tf.den, integrators);
+  return r;
+}
+
 Result<int> estimate_delay_svf(const Dataset& data, int poles, int zeros, int max_delay_samples,
                                double filter_cutoff_rad_s) {
   if (auto err = check_sizes(data, poles, zeros, max_delay_samples)) return std::unexpected(*err);

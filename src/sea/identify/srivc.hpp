@@ -43,6 +43,16 @@ struct SrivcResult {
 Result<SrivcResult> srivc(const Dataset& data, int poles, int zeros, int delay_samples,
                           const SrivcOptions& options = {});
 
+// The data with the input integrated `integrators` times (exactly at the samples for a held input: ui[k] = ui[k-1] +
+// T u[k-1], ui[0] = 0): B(s) / (s^K A_rest(s)) driven by u is B / A_rest driven by ui, up to the hold of ui.
+Dataset integrated_input(const Dataset& data, int integrators);
+
+// srivc() for a den s^K A_rest(s) (K = integrators < poles): A_rest and B fitted on the K times integrated input
+// (integrated_input(); the error of holding the integrated input, O(w T), is what the output-error fit then
+// removes), the result's den multiplied by s^K. zeros < poles - K there (clamped). K = 0: srivc() itself.
+Result<SrivcResult> srivc_with_integrators(const Dataset& data, int poles, int zeros, int integrators,
+                                           int delay_samples, const SrivcOptions& options = {});
+
 // Errors as srivc().
 Result<int> estimate_delay_svf(const Dataset& data, int poles, int zeros, int max_delay_samples,
                                double filter_cutoff_rad_s = 0.0);
