@@ -19,30 +19,28 @@ double median(std::vector<double> v) {
   return *mid;
 }
 
-// The walk's variance per sample q and the white variance s2 from increments d (see drift.hpp), with the
-// standard error of q.
+// The walk's variance per sample q and the white variance s2 of a residual r from its variogram V(L) = mean (r_{k+L}
+// - r_k)^2 = 2 s2 + L q at lag 1 and at a long lag L = N / 20, with the standard error of q under no walk.
 struct WalkEstimate {
   double q = 0.0, q_se = 0.0, s2 = 0.0;
 };
 
-WalkEstimate estimate_walk(const Eigen::VectorXd& d) {
+WalkEstimate estimate_walk(const Eigen::VectorXd& r) {
   WalkEstimate w;
-  const Eigen::Index n = d.size();
-  if (n < 8) return w;
-  const double mean = d.mean();
-  Eigen::VectorXd e = d.array() - mean;
-  // z_k = e_k^2 + 2 e_k e_{k-1}: mean q under the model; its lags 0..2 for the standard error.
-  Eigen::VectorXd z(n - 1);
-  for (Eigen::Index k = 1; k < n; ++k) z(k - 1) = e(k) * e(k) + 2.0 * e(k) * e(k - 1);
-  w.q = z.mean();
-  const Eigen::VectorXd zc = z.array() - w.q;
-  const auto m = zc.size();
-  auto gamma = [&](Eigen::Index lag) { return zc.head(m - lag).dot(zc.tail(m - lag)) / static_cast<double>(m); };
-  const double var = std::max(gamma(0) + 2.0 * gamma(1) + 2.0 * gamma(2), gamma(0) * 1e-3);
-  w.q_se = std::sqrt(var / static_cast<double>(m));
-  const double cov1 = e.head(n - 1).dot(e.tail(n - 1)) / static_cast<double>(n - 1);
-  w.s2 = std::max(0.0, -cov1);
-  if (w.q < 0.0) w.s2 = e.squaredNorm() / static_cast<double>(n) / 2.0;
+  const Eigen::Index n = r.size();
+  const Eigen::Index lag = std::max<Eigen::Index>(10, n / 20);
+  if (n < 4 * lag) return w;
+  auto vario = [&](Eigen::Index l) {
+    return (r.tail(n - l) - r.head(n - l)).squaredNorm() / static_cast<double>(n - l);
+  };
+  const double v1 = vario(1), vl = vario(lag);
+  const double l = static_cast<double>(lag);
+  w.q = (vl - v1) / (l - 1.0);
+  w.s2 = std::max(0.0, (v1 - std::max(w.q, 0.0)) / 2.0);
+  // Under no walk (white r of variance s2) V(L) and V(1) each have variance 12 s2^2 / N (the squared differences
+  // of neighbouring overlapping pairs correlate), nearly independent: the test of q > 0 uses that.
+  const double s2_white = v1 / 2.0;
+  w.q_se = std::sqrt(24.0 / static_cast<double>(n)) * s2_white / (l - 1.0);
   return w;
 }
 
@@ -105,6 +103,8 @@ std::string DriftFinding::text(double time_offset_s) const {
   }
   if (walk_found) {
     s += (s.empty() ? "" : "; ") + strf("drift (random-walk level) %.3g /sqrt(s)", walk_std_per_sqrt_s);
+  } else {
+    s += strf("; no significant drift (random-walk estimate %.3g /sqrt(s))", walk_std_per_sqrt_s);
   }
   return s;
 }
@@ -124,51 +124,41 @@ DriftFinding detect_drift(const Eigen::VectorXd& residual, double sample_time_s,
   const boost::math::normal normal;
   const double z_star = boost::math::quantile(normal, 1.0 - options.false_alarm / (2.0 * tests));
   Eigen::VectorXd r = residual;  // steps subtracted as they are found
-  // Prefix sums for window means.
   std::vector<LevelStep> steps;
-  for (int iter = 0; iter <= options.max_steps; ++iter) {
-    const Eigen::VectorXd d = diff(r);
-    // Robust increments: spikes beyond 5 MAD-sigmas (an unfound step) left out of the walk estimate.
-    std::vector<double> absd(static_cast<size_t>(d.size()));
-    for (Eigen::Index k = 0; k < d.size(); ++k) absd[static_cast<size_t>(k)] = std::abs(d(k) - 0.0);
-    const double sd_robust = 1.4826 * median(absd);
-    Eigen::VectorXd dt = d;
-    for (Eigen::Index k = 0; k < dt.size(); ++k) {
-      if (std::abs(dt(k)) > 5.0 * sd_robust && sd_robust > 0.0) dt(k) = 0.0;
-    }
-    const WalkEstimate we = estimate_walk(dt);
-    const double q = std::max(0.0, we.q);
-    // Var of the difference of two W-sample means: white 2 s2 / W, walk q (2 W^2 + 1) / (3 W).
-    const double s2 = we.s2 > 0.0 ? we.s2 : sd_robust * sd_robust / 2.0;
-    const double var_d = 2.0 * s2 / w + q * (2.0 * w * w + 1.0) / (3.0 * w);
-    f.white_std = std::sqrt(s2);
-    f.walk_std_per_sqrt_s = std::sqrt(q / sample_time_s);
-    f.walk_found = we.q > 3.0 * we.q_se && we.q > 0.0;
-    if (iter == options.max_steps || !(var_d > 0.0)) break;
+  std::vector<char> taken(static_cast<size_t>(n), 0);  // within W of a found step: not scanned again
+  for (int iter = 0; iter < options.max_steps; ++iter) {
     std::vector<double> prefix(static_cast<size_t>(n) + 1, 0.0);
     for (Eigen::Index k = 0; k < n; ++k) prefix[static_cast<size_t>(k) + 1] = prefix[static_cast<size_t>(k)] + r(k);
     auto mean_of = [&](Eigen::Index a, Eigen::Index b) {
       return (prefix[static_cast<size_t>(b)] - prefix[static_cast<size_t>(a)]) / static_cast<double>(b - a);
     };
+    // The scan statistic D_k (difference of the W-sample means after and before k), standardized by its own robust
+    // spread (1.4826 MAD over the record: a step moves only 2 W of the N values), which holds what the residual's
+    // colour, a walk or a model error make of it.
+    std::vector<double> dk(static_cast<size_t>(n), 0.0), absd;
+    for (Eigen::Index k = w; k + w <= n; ++k) {
+      dk[static_cast<size_t>(k)] = mean_of(k, k + w) - mean_of(k - w, k);
+      absd.push_back(std::abs(dk[static_cast<size_t>(k)]));
+    }
+    const double sd = 1.4826 * median(absd);
     double best = 0.0;
     Eigen::Index at = -1;
     for (Eigen::Index k = w; k + w <= n; ++k) {
-      const double dk = mean_of(k, k + w) - mean_of(k - w, k);
-      if (std::abs(dk) > std::abs(best)) best = dk, at = k;
+      if (taken[static_cast<size_t>(k)]) continue;
+      if (std::abs(dk[static_cast<size_t>(k)]) > std::abs(best)) best = dk[static_cast<size_t>(k)], at = k;
     }
-    if (at < 0 || std::abs(best) / std::sqrt(var_d) < z_star) break;
-    // The step's height from the means up to its neighbours (or the ends), at most 5 W each side.
-    Eigen::Index lo = std::max<Eigen::Index>(0, at - 5 * w), hi = std::min<Eigen::Index>(n, at + 5 * w);
-    for (const auto& st : steps) {
-      if (st.sample < at) lo = std::max(lo, st.sample);
-      if (st.sample > at) hi = std::min(hi, st.sample);
+    if (at < 0 || !(sd > 0.0) || std::abs(best) / sd < z_star) break;
+    steps.push_back(LevelStep{.sample = at, .time_s = static_cast<double>(at) * sample_time_s, .height = best});
+    r.tail(n - at).array() -= best;
+    for (Eigen::Index k = std::max<Eigen::Index>(0, at - w); k < std::min(n, at + w); ++k) {
+      taken[static_cast<size_t>(k)] = 1;
     }
-    // With a walk, near windows only (the walk moves the far ones).
-    if (f.walk_found) lo = std::max(lo, at - w), hi = std::min(hi, at + w);
-    const double height = mean_of(at, hi) - mean_of(lo, at);
-    steps.push_back(LevelStep{.sample = at, .time_s = static_cast<double>(at) * sample_time_s, .height = height});
-    r.tail(n - at).array() -= height;
   }
+  // The walk on the step-free residual.
+  const WalkEstimate we = estimate_walk(r);
+  f.walk_found = we.q > 3.0 * we.q_se && we.q > 0.0;
+  f.walk_std_per_sqrt_s = std::sqrt(std::max(0.0, we.q) / sample_time_s);
+  f.white_std = std::sqrt(we.s2 > 0.0 ? we.s2 : (r.array() - r.mean()).square().mean());
   std::sort(steps.begin(), steps.end(), [](const LevelStep& a, const LevelStep& b) { return a.sample < b.sample; });
   f.steps = std::move(steps);
   const double q = f.walk_found ? f.walk_std_per_sqrt_s * f.walk_std_per_sqrt_s * sample_time_s : 0.0;

@@ -1,0 +1,70 @@
+// Sensor drift and the noise-model choice (issue 21): over 30 seeds,
+//  - white-noise chirp logs of the paper plant: how often --noise-model auto picks drift (it should not) and how
+//    often the step detector reports a step or a drift (its false alarms);
+//  - drifting-sensor logs (a random walk 0.03 /sqrt(s), steps +0.3 at 6.3 s and -0.25 at 11.8 s): the DC gain of
+//    the chosen (auto) model and of the white model beside it against the truth, and the steps found.
+// Run: build/ci/tests/bench/drift_bench [seeds]
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "../identify/drift_data.hpp"
+#include "sea/identify/identify.hpp"
+
+using namespace sea::identify;
+using namespace sea::identify::testing;
+
+int main(int argc, char** argv) {
+  const int seeds = argc > 1 ? std::atoi(argv[1]) : 30;
+  const double truth = paper::kB0 / paper::kA0;
+  IdentifyOptions o;
+  int white_drift = 0, white_found = 0, white_ok = 0;
+  for (int s = 0; s < seeds; ++s) {
+    ChirpLog c;
+    c.duration_s = 20.0;
+    c.seed = 100u + static_cast<unsigned>(s);
+    auto r = identify(make_chirp_log(paper_plant(), c), nullptr, o);
+    if (!r) continue;
+    ++white_ok;
+    if (r->noise_model == NoiseModel::kDrift) ++white_drift;
+    if (r->drift && r->drift->found()) ++white_found;
+  }
+  std::printf("white-noise logs: %d fitted, drift chosen %d, steps/drift reported %d\n", white_ok, white_drift,
+              white_found);
+  int ok = 0, drift_chosen = 0, within5 = 0, white_within5 = 0, both_steps = 0;
+  double se_auto = 0.0, se_white = 0.0;
+  for (int s = 0; s < seeds; ++s) {
+    auto r = identify(drifting_paper_log(200u + static_cast<unsigned>(s)), nullptr, o);
+    if (!r) {
+      std::printf("seed %d: %s\n", s, r.error().message.c_str());
+      continue;
+    }
+    ++ok;
+    const double g = r->fit.tf.dc_gain();
+    const double gw = r->noise_model == NoiseModel::kDrift && r->other_fit ? r->other_fit->tf.dc_gain() : g;
+    if (r->noise_model == NoiseModel::kDrift) ++drift_chosen;
+    if (std::abs(g / truth - 1.0) < 0.05) ++within5;
+    if (std::abs(gw / truth - 1.0) < 0.05) ++white_within5;
+    se_auto += (g / truth - 1.0) * (g / truth - 1.0);
+    se_white += (gw / truth - 1.0) * (gw / truth - 1.0);
+    int hits = 0;
+    if (r->drift) {
+      for (const auto& st : r->drift->steps) {
+        if (std::abs(st.time_s + r->estimation.data.t0_s - 6.3) < 0.1 && std::abs(st.height - 0.3) < 0.1) ++hits;
+        if (std::abs(st.time_s + r->estimation.data.t0_s - 11.8) < 0.1 && std::abs(st.height + 0.25) < 0.1) ++hits;
+      }
+    }
+    if (hits == 2) ++both_steps;
+    if (s < 3) {
+      std::printf("seed %d: auto %s DC %.5g (%+.2f %%), white DC %.5g (%+.2f %%); %s\n", s,
+                  noise_model_name(r->noise_model), g, 100 * (g / truth - 1), gw, 100 * (gw / truth - 1),
+                  r->drift ? r->drift->text(r->estimation.data.t0_s).c_str() : "-");
+    }
+  }
+  std::printf(
+      "drifting logs: %d fitted, drift chosen %d; DC gain within 5 %%: auto %d, white %d; RMS rel. error auto %.2f %%, "
+      "white %.2f %%; both steps found %d (truth DC %.5g)\n",
+      ok, drift_chosen, within5, white_within5, 100 * std::sqrt(se_auto / std::max(ok, 1)),
+      100 * std::sqrt(se_white / std::max(ok, 1)), both_steps, truth);
+  return 0;
+}
