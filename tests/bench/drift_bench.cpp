@@ -27,7 +27,10 @@ int main(int argc, char** argv) {
     if (!r) continue;
     ++white_ok;
     if (r->noise_model == NoiseModel::kDrift) ++white_drift;
-    if (r->drift && r->drift->found()) ++white_found;
+    if (r->drift && r->drift->found()) {
+      ++white_found;
+      std::printf("white seed %d: %s\n", s, r->drift->text().c_str());
+    }
   }
   std::printf("white-noise logs: %d fitted, drift chosen %d, steps/drift reported %d\n", white_ok, white_drift,
               white_found);
@@ -55,9 +58,10 @@ int main(int argc, char** argv) {
       }
     }
     if (hits == 2) ++both_steps;
-    if (s < 3) {
-      std::printf("seed %d: auto %s DC %.5g (%+.2f %%), white DC %.5g (%+.2f %%); %s\n", s,
+    if (s < 3 || std::abs(g / truth - 1.0) >= 0.05) {
+      std::printf("seed %d: auto %s DC %.5g (%+.2f %%), white DC %.5g (%+.2f %%), delay %d, c %s; %s\n", s,
                   noise_model_name(r->noise_model), g, 100 * (g / truth - 1), gw, 100 * (gw / truth - 1),
+                  r->fit.delay_samples, r->noise_model_note.c_str(),
                   r->drift ? r->drift->text(r->estimation.data.t0_s).c_str() : "-");
     }
   }

@@ -119,10 +119,20 @@ DriftFinding detect_drift(const Eigen::VectorXd& residual, double sample_time_s,
     f.white_std = n > 1 ? std::sqrt((residual.array() - residual.mean()).square().mean()) : 0.0;
     return f;
   }
-  // Threshold: two-sided, Bonferroni over 2 N / W scan positions.
-  const double tests = 2.0 * static_cast<double>(n) / w;
+  // Threshold: the scan statistic is a Gaussian process whose correlation falls as 1 - 3 |tau| / (2 W) near 0, so
+  // P(max |D| / sd > z) ~ 2 N (3 / (2 W)) z phi(z) / 2 (Rice-Pickands for a non-differentiable process, one side
+  // each way): z solves N (3 / (2 W)) z phi(z) = false_alarm (bisection), at least the Bonferroni bound for the
+  // N / W disjoint windows.
   const boost::math::normal normal;
-  const double z_star = boost::math::quantile(normal, 1.0 - options.false_alarm / (2.0 * tests));
+  const double rate = static_cast<double>(n) * 1.5 / w;
+  auto excess = [&](double z) { return rate * z * boost::math::pdf(normal, z) - options.false_alarm; };
+  double z_lo = 1.0, z_hi = 12.0;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (z_lo + z_hi);
+    (excess(mid) > 0.0 ? z_lo : z_hi) = mid;
+  }
+  const double z_star =
+      std::max(z_hi, boost::math::quantile(normal, 1.0 - options.false_alarm / (2.0 * static_cast<double>(n) / w)));
   Eigen::VectorXd r = residual;  // steps subtracted as they are found
   std::vector<LevelStep> steps;
   std::vector<char> taken(static_cast<size_t>(n), 0);  // within W of a found step: not scanned again
@@ -168,8 +178,7 @@ DriftFinding detect_drift(const Eigen::VectorXd& residual, double sample_time_s,
 
 Dataset increments(const Dataset& data, double c, const std::vector<LevelStep>& steps) {
   const Eigen::VectorXd y = data.y - step_signal(data.y.size(), steps);
-  Dataset out;
-  out.sample_time_s = data.sample_time_s;
+  Dataset out{.u = {}, .y = {}, .sample_time_s = data.sample_time_s, .t0_s = data.t0_s + data.sample_time_s};
   out.u = diff(data.u);
   out.y = diff(y);
   for (Eigen::Index k = 1; k < out.u.size(); ++k) {
@@ -197,20 +206,23 @@ Result<NoiseModelComparison> compare_noise_models(const Dataset& data, const Fit
   od.start_delay_samples = white.delay_samples;
   od.nested_start.reset();
   od.cost_to_beat.reset();
-  DriftFinding finding = detect_drift(data.y - white.y_sim, t, options);
   // The increments' lag-1 autocorrelation of d = w + v_k - v_{k-1}: -s2 / (q + 2 s2).
   auto c_of = [&](const DriftFinding& f) {
     const double s2 = f.white_std * f.white_std;
     const double q = f.walk_found ? f.walk_std_per_sqrt_s * f.walk_std_per_sqrt_s * t : 0.0;
     return ma1_from_lag1(q + 2.0 * s2 > 0.0 ? -s2 / (q + 2.0 * s2) : 0.0);
   };
-  double c = c_of(finding);
+  // Pass 0 on the plain increments (c = 0, no steps: a step is one outlying increment there), then the steps and c
+  // from the drift model's own residual on the levels (not the white model's: where the drift biases it, its misfit
+  // looks like steps), until they settle (at most three fits).
+  DriftFinding finding;
+  double c = 0.0, c_fit = 0.0;
   std::optional<FitResult> best;
-  Dataset inc;
+  Dataset inc{.u = {}, .y = {}, .sample_time_s = t};
   Eigen::VectorXd y_lev;
-  for (int pass = 0; pass < 2; ++pass) {
-    inc = increments(data, c, finding.steps);
-    auto fit = fit_transfer_function(inc, od);
+  for (int pass = 0; pass < 3; ++pass) {
+    Dataset next = increments(data, c, finding.steps);
+    auto fit = fit_transfer_function(next, od);
     if (!fit) {
       if (best) break;
       return std::unexpected(fit.error());
@@ -222,22 +234,24 @@ Result<NoiseModelComparison> compare_noise_models(const Dataset& data, const Fit
     const OeSimulator sim(dyn, u0, t);
     Eigen::VectorXd ys = sim.simulate(Eigen::VectorXd(fit->theta.head(dyn.num_model())));
     if (ys.size() != n) ys = Eigen::VectorXd::Zero(n);
-    const Eigen::VectorXd steps = step_signal(n, finding.steps);
-    ys.array() += (data.y - ys - steps).mean();
-    ys += steps;
+    ys.array() += (data.y - ys).mean();
     best = std::move(*fit);
-    y_lev = ys;
-    const DriftFinding again = detect_drift(data.y - ys + steps, t, options);
-    const double c2 = c_of(again);
-    const bool same_steps = again.steps.size() == finding.steps.size();
-    finding = again;
-    if (std::abs(c2 - c) < 0.05 && same_steps) break;
-    c = c2;
+    inc = std::move(next);
+    const double c_used = c;
+    c_fit = c;
+    const std::size_t steps_used = finding.steps.size();
+    finding = detect_drift(data.y - ys, t, options);  // the steps left in the residual
+    const Eigen::VectorXd steps = step_signal(n, finding.steps);
+    y_lev = ys + steps;
+    y_lev.array() -= steps.mean();
+    c = c_of(finding);
+    if (pass > 0 && std::abs(c - c_used) < 0.05 && finding.steps.size() == steps_used) break;
   }
   out.drift_fit = std::move(*best);
   out.increments = std::move(inc);
-  out.c = c;
+  out.c = c_fit;
   out.drift_level_y_sim = y_lev - step_signal(n, finding.steps) + finding.level;
+  out.drift_level_y_sim.array() -= (out.drift_level_y_sim - data.y).mean();
   out.drift_y_sim = std::move(y_lev);
   // Both likelihoods of y[1..N-1] given y[0].
   const double ssr_w = (data.y - white.y_sim).tail(n - 1).squaredNorm();
