@@ -30,6 +30,12 @@ Result<lti::TransferFunction> check_model(const lti::TransferFunction& g_in) {
   }
   const Eigen::VectorXcd p = lti::poles(g);
   for (Eigen::Index i = 0; i < p.size(); ++i) {
+    if (p(i) == 0.0 || g.den(g.den.size() - 1) == 0.0) {  // an exact zero constant term: sea-identify --integrators
+      return fail(ErrorCode::kInvalidModel,
+                  "model: pole 0 (an integrator at s = 0, as sea-identify --integrators fits for a motor's force "
+                  "-> position): the ISMC + DOB design needs a stable plant with a finite DC gain; it cannot "
+                  "design for an integrating one");
+    }
     if (!(p(i).real() < 0.0)) {
       return fail(ErrorCode::kInvalidModel,
                   strf("model: pole %.6g%+.6gi is not in the open left half plane (an unstable or "

@@ -432,7 +432,9 @@ std::string IdentifyResult::report() const {
   s += "\n";
   const Eigen::VectorXcd p = lti::poles(fit.tf);
   s += "poles:       ";
-  for (Eigen::Index i = 0; i < p.size(); ++i) s += (i ? ", " : "") + pole_text(p(i));
+  for (Eigen::Index i = 0; i < p.size(); ++i) {
+    s += (i ? ", " : "") + (p(i) == 0.0 ? std::string("0 (integrator)") : pole_text(p(i)));
+  }
   s += " rad/s\n";
   if (fit.tf.order() == 2 && fit.structure.integrators == 0) {
     const double a1 = fit.tf.den(1) / fit.tf.den(0), a0 = fit.tf.den(2) / fit.tf.den(0);
@@ -441,7 +443,7 @@ std::string IdentifyResult::report() const {
          " Hz), damping ratio: " + g(a1 / (2.0 * wn)) + (a1 / (2.0 * wn) > 1.0 ? " (overdamped)" : "") + "\n";
   } else {
     for (Eigen::Index i = 0; i < p.size(); ++i) {
-      if (p(i).imag() < -1e-12) continue;
+      if (p(i).imag() < -1e-12 || p(i) == 0.0) continue;  // an integrator has neither
       const double wn = std::abs(p(i));
       s += "  pole " + pole_text(p(i)) + ": natural frequency " + g(wn) + " rad/s (" +
            g(wn / (2.0 * std::numbers::pi)) + " Hz), damping ratio " + g(wn > 0 ? -p(i).real() / wn : 1.0) + "\n";
