@@ -135,7 +135,8 @@ TEST(IdentifyDrift, AWhiteNoiseLogKeepsTheWhiteModel) {
   EXPECT_EQ(r->noise_model, NoiseModel::kWhite);
   ASSERT_TRUE(r->drift.has_value());
   EXPECT_FALSE(r->drift->found()) << r->drift->text();
-  EXPECT_NE(r->report().find("noise model: white by BIC"), std::string::npos);
+  EXPECT_NE(r->report().find("noise model: white: no level steps or drift"), std::string::npos) << r->report();
+  EXPECT_FALSE(r->other_fit.has_value());  // the screen kept the drift model from being fitted
 }
 
 TEST(IdentifyDrift, NoiseModelWhiteComparesNothing) {

@@ -272,7 +272,17 @@ Result<IdentifyResult> identify(const Signals& estimation, const Signals* valida
   // The noise model (drift.hpp): the drift model fitted beside the white one and the lower BIC kept (auto).
   Eigen::VectorXd drift_y_sim, drift_level_y_sim;
   Dataset increments_data;
-  if (options.noise_model != NoiseModel::kWhite && !options.orders) {
+  // auto first screens the white model's residuals: without a step or a drift in them the drift model cannot win
+  // (on white-noise logs it loses by ~N ln 2 in -2 ln L) and is not fitted (an 8-pole fit on increments costs 10 s).
+  std::optional<DriftFinding> screen;
+  if (options.noise_model == NoiseModel::kAuto && !options.orders) {
+    screen = detect_drift(data.y - r.fit.y_sim, data.sample_time_s, options.drift);
+    if (!screen->found()) {
+      r.noise_model_note = "white: no level steps or drift in the white model's residuals (the drift model not fitted)";
+      r.drift = std::move(screen);
+    }
+  }
+  if (options.noise_model != NoiseModel::kWhite && !options.orders && !(screen && !screen->found())) {
     auto cmp = compare_noise_models(data, r.fit, fo, options.noise_model, options.drift);
     if (!cmp && options.noise_model == NoiseModel::kDrift) return std::unexpected(cmp.error());
     if (cmp) {
