@@ -68,10 +68,12 @@ void add_identify_flags(CLI::App& app, IdentifyFlags& f) {
                  "K poles fixed at s = 0, the rest fitted (0-2, default 0; --poles counts them: --poles 2 "
                  "--integrators 1 is b0/(s (s + a1)), a motor's force -> position)")
       ->check(CLI::Range(0, 2));
-  app.add_option("--noise-model", f.noise_model,
-                 "output noise: white, drift (a random-walk sensor level: the fit on increments, MATLAB's "
-                 "IntegrateNoise) or auto (both fitted, the lower BIC kept and reported; default auto). The "
-                 "residuals are searched for level steps and drift unless white")
+  app.add_option(
+         "--noise-model", f.noise_model,
+         "output noise: white, drift (a random-walk sensor level: the fit on increments, MATLAB's "
+         "IntegrateNoise) or auto (both fitted when the white model's residuals show a step or a drift, the lower "
+         "BIC kept and reported; default white). The residuals are searched for level steps and drift "
+         "unless white")
       ->check(CLI::IsMember({"auto", "white", "drift"}));
   app.add_option("--max-iterations", f.max_iterations, "solver iterations per refinement (default 100)")
       ->check(CLI::PositiveNumber);

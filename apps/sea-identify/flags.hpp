@@ -24,8 +24,8 @@ struct IdentifyFlags {
   bool estimate_x0 = false, no_global = false;
   bool accept_incomplete = false;  // identify from a log whose `# end:` says the recording ended early
   io::LogColumns cols;
-  int integrators = 0;               // --integrators K: poles fixed at s = 0
-  std::string noise_model = "auto";  // --noise-model auto|white|drift
+  int integrators = 0;                // --integrators K: poles fixed at s = 0
+  std::string noise_model = "white";  // --noise-model auto|white|drift
 };
 
 // Adds every flag to `app`, storing into `f` (which must outlive the parse).

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   const int seeds = argc > 1 ? std::atoi(argv[1]) : 30;
   const double truth = paper::kB0 / paper::kA0;
   IdentifyOptions o;
+  o.noise_model = NoiseModel::kAuto;
   int white_drift = 0, white_found = 0, white_ok = 0;
   for (int s = 0; s < seeds; ++s) {
     ChirpLog c;

@@ -17,6 +17,12 @@ namespace {
 
 using namespace testing;
 
+IdentifyOptions auto_options() {
+  IdentifyOptions o;
+  o.noise_model = NoiseModel::kAuto;
+  return o;
+}
+
 Eigen::VectorXd white(Eigen::Index n, double sd, unsigned seed) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> e(0.0, sd);
@@ -91,7 +97,7 @@ TEST(DriftNoiseModel, IncrementsCommuteWithTheModelAndDropTheLevel) {
 // The target: the paper plant's chirp on a sensor that wanders and steps. The drift model keeps the DC gain
 // within 5 % where the white model is biased; the steps are found and reported.
 TEST(IdentifyDrift, OnADriftingSensorLogKeepsTheDcGainWithinFivePercentAndReportsTheSteps) {
-  const auto r = identify(drifting_paper_log(201), nullptr, IdentifyOptions{});
+  const auto r = identify(drifting_paper_log(201), nullptr, auto_options());
   ASSERT_TRUE(r.has_value()) << r.error().message;
   EXPECT_EQ(r->noise_model, NoiseModel::kDrift);
   const double truth = paper::kB0 / paper::kA0;
@@ -115,7 +121,7 @@ TEST(IdentifyDrift, OnADriftingSensorLogKeepsTheDcGainWithinFivePercentAndReport
 // A seed of the same experiment where the white model's DC gain comes out negative (the real SEA log did
 // that): the drift model's is kept, and the report and the brief report say loudly that the sign depends on it.
 TEST(IdentifyDrift, WarnsLoudlyWhenTheDcGainChangesSignWithTheNoiseModel) {
-  const auto r = identify(drifting_paper_log(213), nullptr, IdentifyOptions{});
+  const auto r = identify(drifting_paper_log(213), nullptr, auto_options());
   ASSERT_TRUE(r.has_value()) << r.error().message;
   ASSERT_TRUE(r->other_fit.has_value());
   ASSERT_LT(r->other_fit->tf.dc_gain(), 0.0);  // the white model on this log
@@ -130,12 +136,12 @@ TEST(IdentifyDrift, AWhiteNoiseLogKeepsTheWhiteModel) {
   ChirpLog c;
   c.duration_s = 20.0;
   c.seed = 77;
-  const auto r = identify(make_chirp_log(paper_plant(), c), nullptr, IdentifyOptions{});
+  const auto r = identify(make_chirp_log(paper_plant(), c), nullptr, auto_options());
   ASSERT_TRUE(r.has_value()) << r.error().message;
   EXPECT_EQ(r->noise_model, NoiseModel::kWhite);
   ASSERT_TRUE(r->drift.has_value());
   EXPECT_FALSE(r->drift->found()) << r->drift->text();
-  EXPECT_NE(r->report().find("noise model: white: no level steps or drift"), std::string::npos) << r->report();
+  EXPECT_NE(r->report().find("noise model: white: no level steps"), std::string::npos) << r->report();
   EXPECT_FALSE(r->other_fit.has_value());  // the screen kept the drift model from being fitted
 }
 

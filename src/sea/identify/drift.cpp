@@ -254,9 +254,14 @@ Result<NoiseModelComparison> compare_noise_models(const Dataset& data, const Fit
   out.drift_level_y_sim.array() -= (out.drift_level_y_sim - data.y).mean();
   out.drift_y_sim = std::move(y_lev);
   // Both likelihoods of y[1..N-1] given y[0].
-  const double ssr_w = (data.y - white.y_sim).tail(n - 1).squaredNorm();
+  // The white model's residuals with an AR(1) colour (e_k = phi e_{k-1} + innovation): a slow disturbance of a
+  // stationary kind is not mistaken for drift (the real logs of data/real have such residuals).
+  const Eigen::VectorXd e = data.y - white.y_sim;
+  const double phi =
+      std::clamp(e.head(n - 1).dot(e.tail(n - 1)) / std::max(e.head(n - 1).squaredNorm(), 1e-300), 0.0, 0.999);
+  const double ssr_w = (e.tail(n - 1) - phi * e.head(n - 1)).squaredNorm();
   const double ssr_d = 2.0 * out.drift_fit.cost;
-  const double p_w = static_cast<double>(white.theta.size());
+  const double p_w = static_cast<double>(white.theta.size()) + 1.0;
   const double p_d =
       static_cast<double>(out.drift_fit.theta.size()) + 1.0 + 2.0 * static_cast<double>(finding.steps.size());
   const double two_pi = 2.0 * std::numbers::pi;

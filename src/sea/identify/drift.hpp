@@ -9,7 +9,8 @@
 // filtered increments of G's output): the fit code is the same, levels drop out (an output level has no
 // increments; the system rests at u[0] before the record), and c, the share of the white part, comes from the
 // lag-1 autocorrelation of the increments' residuals (ma1_from_lag1()). Both likelihoods are of the same y (the
-// increments' transform has a unit Jacobian), so they compare, with BIC's price per parameter.
+// increments' transform has a unit Jacobian), so they compare, with BIC's price per parameter; the white model's
+// residuals get an AR(1) colour (one parameter) so that a stationary slow disturbance does not pass for drift.
 //
 // detect_drift(): on a residual r = y - y_sim (a level that may step and wander, plus white noise) a
 // likelihood-ratio scan for a step in the mean between two windows of W samples each side of every sample, the

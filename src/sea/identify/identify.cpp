@@ -277,12 +277,12 @@ Result<IdentifyResult> identify(const Signals& estimation, const Signals* valida
   std::optional<DriftFinding> screen;
   if (options.noise_model == NoiseModel::kAuto && !options.orders) {
     screen = detect_drift(data.y - r.fit.y_sim, data.sample_time_s, options.drift);
-    if (!screen->found()) {
-      r.noise_model_note = "white: no level steps or drift in the white model's residuals (the drift model not fitted)";
+    if (screen->steps.empty()) {  // a walk alone is what coloured residuals of a real log also show
+      r.noise_model_note = "white: no level steps in the white model's residuals (the drift model not fitted)";
       r.drift = std::move(screen);
     }
   }
-  if (options.noise_model != NoiseModel::kWhite && !options.orders && !(screen && !screen->found())) {
+  if (options.noise_model != NoiseModel::kWhite && !options.orders && !(screen && screen->steps.empty())) {
     auto cmp = compare_noise_models(data, r.fit, fo, options.noise_model, options.drift);
     if (!cmp && options.noise_model == NoiseModel::kDrift) return std::unexpected(cmp.error());
     if (cmp) {

@@ -41,7 +41,9 @@ struct IdentifyOptions {
   bool auto_initial_state = true;
   // The output's noise model (drift.hpp): auto fits both and keeps the lower BIC; the detector of level steps
   // and drift runs on the residuals in every case but white.
-  NoiseModel noise_model = NoiseModel::kAuto;
+  // Default white: on the real logs of data/real (coloured residuals of a slightly wrong structure) BIC prefers the
+  // drift model, which then validates far worse (thermal 26 % vs 93 %); auto is for logs that are known to drift.
+  NoiseModel noise_model = NoiseModel::kWhite;
   DriftOptions drift;
 
   std::optional<std::string> validate() const;
