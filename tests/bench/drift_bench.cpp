@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
   }
   std::printf("white-noise logs: %d fitted, drift chosen %d, steps/drift reported %d\n", white_ok, white_drift,
               white_found);
-  int ok = 0, drift_chosen = 0, within5 = 0, white_within5 = 0, both_steps = 0;
+  int ok = 0, drift_chosen = 0, within5 = 0, white_within5 = 0, both_steps = 0, white_negative = 0, sign_warned = 0;
   double se_auto = 0.0, se_white = 0.0;
   for (int s = 0; s < seeds; ++s) {
     auto r = identify(drifting_paper_log(200u + static_cast<unsigned>(s)), nullptr, o);
@@ -47,6 +47,8 @@ int main(int argc, char** argv) {
     const double g = r->fit.tf.dc_gain();
     const double gw = r->noise_model == NoiseModel::kDrift && r->other_fit ? r->other_fit->tf.dc_gain() : g;
     if (r->noise_model == NoiseModel::kDrift) ++drift_chosen;
+    if (gw < 0.0) ++white_negative;
+    if (r->dc_gain_sign_differs) ++sign_warned;
     if (std::abs(g / truth - 1.0) < 0.05) ++within5;
     if (std::abs(gw / truth - 1.0) < 0.05) ++white_within5;
     se_auto += (g / truth - 1.0) * (g / truth - 1.0);
@@ -68,8 +70,8 @@ int main(int argc, char** argv) {
   }
   std::printf(
       "drifting logs: %d fitted, drift chosen %d; DC gain within 5 %%: auto %d, white %d; RMS rel. error auto %.2f %%, "
-      "white %.2f %%; both steps found %d (truth DC %.5g)\n",
+      "white %.2f %%; white DC gain negative %d (sign warning given %d); both steps found %d (truth DC %.5g)\n",
       ok, drift_chosen, within5, white_within5, 100 * std::sqrt(se_auto / std::max(ok, 1)),
-      100 * std::sqrt(se_white / std::max(ok, 1)), both_steps, truth);
+      100 * std::sqrt(se_white / std::max(ok, 1)), white_negative, sign_warned, both_steps, truth);
   return 0;
 }
