@@ -34,6 +34,8 @@ bool ChirpRecorder::add(const device::TelemetryChirpMsg& m) {
   }
   if ((m.flags & device::kFlagLast) != 0) stats_.done = true;
   if ((m.flags & device::kFlagFault) != 0) stats_.fault_flag = true;
+  if (log_ == nullptr) return true;
+  if (sweep_ >= 0) return log_->row({static_cast<double>(m.seq), t_s, u, y, static_cast<double>(sweep_)});
   return log_->row({static_cast<double>(m.seq), t_s, u, y});
 }
 

@@ -30,7 +30,10 @@ struct RecorderStats {
 
 class ChirpRecorder {
  public:
-  ChirpRecorder(apps::DeviceLog* log, const device::ChirpParams& params) : log_(log), params_(params) {}
+  // `log` nullptr: the statistics only (the probes of --amplitude auto). `sweep` >= 0: each row ends with this
+  // sweep index (the log of --amplitudes, whose header has the sweep column).
+  ChirpRecorder(apps::DeviceLog* log, const device::ChirpParams& params, int sweep = -1)
+      : log_(log), params_(params), sweep_(sweep) {}
 
   // Writes one row; false once the log cannot be written (the error is the log's write_error()).
   bool add(const device::TelemetryChirpMsg& m);
@@ -43,6 +46,7 @@ class ChirpRecorder {
  private:
   apps::DeviceLog* log_;
   device::ChirpParams params_;
+  int sweep_ = -1;
   RecorderStats stats_;
   uint64_t wraps_ = 0;  // t_us wraps every 2^32 us (~71.6 min)
   uint32_t last_t_us_ = 0;

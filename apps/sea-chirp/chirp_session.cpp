@@ -1,5 +1,6 @@
 #include "chirp_session.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -28,13 +29,19 @@ std::string fmt_f(float v) {
 
 }  // namespace
 
+std::string amplitude_list(const std::vector<float>& amplitudes) {
+  std::string s;
+  for (std::size_t i = 0; i < amplitudes.size(); ++i) s += (i ? "," : "") + fmt_f(amplitudes[i]);
+  return s;
+}
+
 void write_chirp_meta(const std::function<void(const std::string&, const std::string&)>& meta,
-                      const io::ChirpConfig& cfg) {
+                      const io::ChirpConfig& cfg, const std::vector<float>& amplitudes) {
   const auto& p = cfg.chirp;
   meta("chirp_f0_hz", fmt_f(p.f0_hz));
   meta("chirp_f1_hz", fmt_f(p.f1_hz));
   meta("chirp_duration_s", fmt_f(p.duration_s));
-  meta("chirp_amplitude", fmt_f(p.amplitude));
+  meta("chirp_amplitude", amplitudes.empty() ? fmt_f(p.amplitude) : amplitude_list(amplitudes));
   meta("chirp_offset", fmt_f(p.offset));
   meta("chirp_fade_s", fmt_f(p.fade_s));
   meta("chirp_settle_s", fmt_f(p.settle_s));
@@ -85,28 +92,40 @@ io::Result<void> open_log(apps::DeviceLog& log, const std::string& tool, const C
     log.meta("sim_config", apps::sim_config_label(f.device));
     log.meta("sim_seed", std::to_string(f.device.sim_seed));
   }
-  write_chirp_meta([&log](const std::string& k, const std::string& v) { log.meta(k, v); }, plan.cfg);
+  write_chirp_meta([&log](const std::string& k, const std::string& v) { log.meta(k, v); }, plan.cfg, plan.amplitudes);
   if (!plan.decimate_auto.empty()) log.meta("decimate_auto", plan.decimate_auto);
-  log.meta("columns",
-           "seq: sample index; t: device time (s); u: applied input after "
-           "saturation; y: measured output");
-  return log.open({{"seq", io::CsvColumn::kInteger},
-                   {"t", io::CsvColumn::kFloat64},
-                   {"u", io::CsvColumn::kFloat32},
-                   {"y", io::CsvColumn::kFloat32}});
+  if (!plan.amplitude_auto_note.empty()) log.meta("amplitude_auto", plan.amplitude_auto_note);
+  std::vector<io::CsvColumn> columns = {{"seq", io::CsvColumn::kInteger},
+                                        {"t", io::CsvColumn::kFloat64},
+                                        {"u", io::CsvColumn::kFloat32},
+                                        {"y", io::CsvColumn::kFloat32}};
+  if (plan.amplitudes.empty()) {
+    log.meta("columns",
+             "seq: sample index; t: device time (s); u: applied input after "
+             "saturation; y: measured output");
+  } else {
+    // One device chirp per amplitude: the device's seq and t restart at 0 in each (its own clock from the
+    // activity's start); the sweep column tells the sweeps apart and the device rested pause_s between them.
+    log.meta("sweeps", std::to_string(plan.amplitudes.size()));
+    log.meta("sweep_pause_s", strf("%g", f.pause_s));
+    log.meta("columns",
+             "seq: sample index; t: device time (s); u: applied input after "
+             "saturation; y: measured output; sweep: index of the amplitude in chirp_amplitude (0-based); seq and "
+             "t restart at 0 in each sweep (one device chirp each, the device idle sweep_pause_s between them)");
+    columns.push_back({"sweep", io::CsvColumn::kInteger});
+  }
+  return log.open(std::move(columns));
 }
 
-std::expected<ChirpRecording, Failure> record_chirp(link::Session& session, apps::DeviceLog& log,
-                                                    ChirpRecorder& recorder, const Plan& plan,
-                                                    const ChirpHooks& hooks) {
-  const auto& p = plan.cfg.chirp;
-  const uint64_t planned = plan.planned;
+std::expected<ChirpActivity, Failure> run_chirp(link::Session& session, apps::DeviceLog* log, ChirpRecorder& recorder,
+                                                const device::ChirpParams& p, const ChirpHooks& hooks) {
+  const uint64_t planned = device::chirp_sample_count(p);
   apps::ActivityMonitor::Options mo;
   mo.planned_samples = planned;
   mo.tail_tolerance_samples = sea::apps::ActivityMonitor::tail_tolerance(p.decimate);
   apps::ActivityMonitor monitor(session, mo);
   session.on_chirp([&](const device::TelemetryChirpMsg& m) {
-    if (log.write_error()) return;
+    if (log != nullptr && log->write_error()) return;
     (void)recorder.add(m);
     monitor.sample(m.seq, (m.flags & device::kFlagLast) != 0);
     if (hooks.on_sample) hooks.on_sample(m);
@@ -121,7 +140,6 @@ std::expected<ChirpRecording, Failure> record_chirp(link::Session& session, apps
   if (auto r = session.command(device::ChirpStartCmd{.chirp = p}); !r) {
     const bool refused = r.error().code == link::ErrorCode::kNack;
     session.end_activity();
-    (void)log.close("not started: " + r.error().message);
     return std::unexpected(apps::failure(r.error(), "", refused ? " (nothing moved)" : ""));
   }
   monitor.started();
@@ -133,8 +151,8 @@ std::expected<ChirpRecording, Failure> record_chirp(link::Session& session, apps
       break;
     }
     auto r = session.poll(0.05);
-    if (log.write_error()) {
-      end = {EndKind::kLogFailed, log.write_error()->message, device::Fault::kNone};
+    if (log != nullptr && log->write_error()) {
+      end = {EndKind::kLogFailed, log->write_error()->message, device::Fault::kNone};
       break;
     }
     if (!r) {
@@ -158,10 +176,45 @@ std::expected<ChirpRecording, Failure> record_chirp(link::Session& session, apps
     }
   }
   if (hooks.on_end) hooks.on_end(end, monitor.last_seq());
+  ChirpActivity out;
+  out.end = end;
+  out.wall_elapsed_s = wall_s() - start_wall;
+  out.last_seq = monitor.last_seq();
+  return out;
+}
+
+std::optional<ActivityEnd> rest(link::Session& session, double pause_s, const ChirpHooks& hooks) {
+  link::Transport& transport = session.transport();
+  const double until = transport.now_s() + pause_s;
+  for (double now = transport.now_s(); now < until; now = transport.now_s()) {
+    if (const char* why = hooks.stop_requested ? hooks.stop_requested() : nullptr) {
+      return ActivityEnd{EndKind::kInterrupted, std::string(why) + ": the device idle between activities",
+                         device::Fault::kNone};
+    }
+    if (auto r = session.poll(std::min(0.05, until - now)); !r) return apps::end_from_poll_error(r.error(), session);
+  }
+  return std::nullopt;
+}
+
+std::expected<ChirpRecording, Failure> record_chirp(link::Session& session, apps::DeviceLog& log,
+                                                    ChirpRecorder& recorder, const Plan& plan,
+                                                    const ChirpHooks& hooks) {
+  if (plan.amplitude_auto || !plan.amplitudes.empty()) {
+    (void)log.close("not started: --amplitude auto and --amplitudes are sea-chirp's");
+    return std::unexpected(
+        Failure{"--amplitude auto and --amplitudes need sea-chirp (this recording runs one chirp)", apps::kExitUsage});
+  }
+  const auto& p = plan.cfg.chirp;
+  auto act = run_chirp(session, &log, recorder, p, hooks);
+  if (!act) {
+    (void)log.close("not started: " + act.error().message);
+    return std::unexpected(act.error());
+  }
+  ActivityEnd end = act->end;
   ChirpRecording rec;
-  rec.wall_elapsed_s = wall_s() - start_wall;
+  rec.wall_elapsed_s = act->wall_elapsed_s;
   rec.rows = recorder.stats().samples;
-  const uint64_t planned_rows = apps::planned_rows(planned, p.decimate);
+  const uint64_t planned_rows = apps::planned_rows(plan.planned, p.decimate);
   rec.closing = {apps::samples_line(rec.rows, planned_rows, session.stats().missing_samples),
                  apps::link_summary(session.stats())};
   if (auto c = log.close(apps::end_text(end), rec.closing); !c && end.kind != EndKind::kLogFailed) {

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <expected>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,8 +28,11 @@
 namespace sea::chirp_app {
 
 // The chirp's metadata through `meta(key, value)` (a CsvWriter for the dry run, the DeviceLog for a recording).
+// `amplitudes` (--amplitudes): chirp_amplitude lists them, comma-separated, in sweep order.
 void write_chirp_meta(const std::function<void(const std::string&, const std::string&)>& meta,
-                      const io::ChirpConfig& cfg);
+                      const io::ChirpConfig& cfg, const std::vector<float>& amplitudes = {});
+// "50,200": the shortest text of each float, comma-separated.
+std::string amplitude_list(const std::vector<float>& amplitudes);
 
 // The chirp against the limits the device gave in its INFO: a rate above its maximum refused before anything
 // moves (exit 3); |offset| + amplitude above its u_max warned on stderr (the peaks will saturate).
@@ -41,7 +45,8 @@ std::expected<device::InfoMsg, apps::Failure> prepare_device(link::Session& sess
                                                              const device::ChirpParams& p,
                                                              const link::BringupPolicy& policy);
 
-// The log's metadata (`tool`, device, chirp), then the file itself: the device has answered.
+// The log's metadata (`tool`, device, chirp), then the file itself: the device has answered. With --amplitudes
+// (plan.amplitudes) the header ends with the `sweep` column and the metadata say how many sweeps there are.
 io::Result<void> open_log(apps::DeviceLog& log, const std::string& tool, const ChirpFlags& f, const Plan& plan,
                           const link::Session& session, const device::InfoMsg& info);
 
@@ -62,9 +67,27 @@ struct ChirpHooks {
   std::function<void(const apps::ActivityEnd&, uint32_t last_seq)> on_end;
 };
 
+// One chirp activity: CHIRP_START with `p` and the loop until it ends, each sample through `recorder` (whose log,
+// when `log` is given, is checked for write errors); whatever the end, the actuator is sent to zero while the link
+// works. The log is not closed (record_chirp and the sweeps do it). Errors: CHIRP_START failed or was refused.
+struct ChirpActivity {
+  apps::ActivityEnd end;
+  double wall_elapsed_s = 0.0;
+  uint32_t last_seq = 0;
+};
+std::expected<ChirpActivity, apps::Failure> run_chirp(link::Session& session, apps::DeviceLog* log,
+                                                      ChirpRecorder& recorder, const device::ChirpParams& p,
+                                                      const ChirpHooks& hooks);
+
+// The device idle for `pause_s` on the transport's clock (simulated for --port sim), the link read meanwhile, so the
+// actuator comes to rest before the next activity. nullopt when it rested; else why not (a FAULT frame, a lost link:
+// end_from_poll_error; hooks.stop_requested: interrupted).
+std::optional<apps::ActivityEnd> rest(link::Session& session, double pause_s, const ChirpHooks& hooks);
+
 // CHIRP_START and the loop until the chirp ends, into `log` (open) through `recorder`; whatever the end, the
 // actuator is sent to zero while the link works and the log is closed with `# end: ...` and the closing lines.
-// Errors: CHIRP_START failed or was refused (the log closed "not started: ...").
+// Errors: CHIRP_START failed or was refused (the log closed "not started: ..."); a plan with --amplitudes or
+// --amplitude auto (sweeps.hpp, auto_amplitude.hpp run those; exit 2).
 std::expected<ChirpRecording, apps::Failure> record_chirp(link::Session& session, apps::DeviceLog& log,
                                                           ChirpRecorder& recorder, const Plan& plan,
                                                           const ChirpHooks& hooks);

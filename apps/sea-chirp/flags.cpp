@@ -1,5 +1,6 @@
 #include "flags.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -39,6 +40,37 @@ std::string chirp_problem(const device::ChirpParams& p, device::ChirpError e) {
   return device::to_string(e);
 }
 
+// A number >= 0 (u units), finite.
+std::expected<float, std::string> parse_amplitude(const std::string& text) {
+  double v = 0.0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (ec != std::errc() || ptr != end || !std::isfinite(v) || v < 0.0 || v > 1e30) {
+    return std::unexpected("expected a number >= 0 or 'auto', got '" + text + "'");
+  }
+  return static_cast<float>(v);
+}
+
+// "50,200[,...]": 1 to kMaxSweeps amplitudes, each > 0.
+constexpr std::size_t kMaxSweeps = 16;
+std::expected<std::vector<float>, std::string> parse_amplitudes(const std::string& text) {
+  std::vector<float> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    auto a = parse_amplitude(item);
+    if (!a || *a <= 0.0f) return std::unexpected("expected amplitudes > 0 separated by commas, got '" + text + "'");
+    out.push_back(*a);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (out.size() > kMaxSweeps) {
+    return std::unexpected("at most " + std::to_string(kMaxSweeps) + " amplitudes, got " + std::to_string(out.size()));
+  }
+  return out;
+}
+
 }  // namespace
 
 // A chirp frame is at most 23 bytes, 230 bits with start and stop bits, plus 5 % for replies and heartbeats.
@@ -59,7 +91,26 @@ void add_chirp_flags(CLI::App& app, ChirpFlags& f) {
   app.add_option("--f0-hz", f.f0, "start frequency (Hz)");
   app.add_option("--f1-hz", f.f1, "end frequency (Hz, below rate/2)");
   app.add_option("--duration-s", f.duration, "length of one sweep (s)");
-  app.add_option("--amplitude", f.amplitude, "chirp amplitude (u units)");
+  auto* amplitude = app.add_option("--amplitude", f.amplitude,
+                                   "chirp amplitude (u units), or 'auto': probe with short bursts from a small "
+                                   "amplitude up until |y| reaches --auto-target of the device's y_max");
+  app.add_option("--amplitudes", f.amplitudes,
+                 "A1,A2[,...]: record the same sweep at each amplitude into one log (a 'sweep' column, 0-based), "
+                 "for sea-identify's linearity check")
+      ->excludes(amplitude)
+      ->type_name("A1,A2");
+  app.add_option("--pause-s", f.pause_s,
+                 "device idle between sweeps and probe bursts, so each starts at rest (s, "
+                 "default 1)");
+  app.add_option("--auto-target", f.auto_target,
+                 "--amplitude auto: aim the largest |y| at this share of the device's y_max (default 0.5)");
+  app.add_option("--auto-snr", f.auto_snr,
+                 "--amplitude auto: also stop once y's response is this many times its noise std (default 0: off)");
+  app.add_option("--auto-start", f.auto_start, "--amplitude auto: first probe amplitude (default u_max / 1000)");
+  app.add_option(
+      "--auto-burst-s", f.auto_burst_s,
+      "--amplitude auto: length of each probe burst: a step held this long, then a chirp over the "
+      "sweep's band (s, default 2: the paper's plant settles to 99.8 % of its static gain in 2 s, to 93 % in 1 s)");
   app.add_option("--offset", f.offset, "constant added to u (u units)");
   app.add_option("--rate-hz", f.rate, "device sample rate (Hz)");
   app.add_option("--fade-s", f.fade, "raised-cosine fade at both ends of each sweep (s)");
@@ -87,7 +138,38 @@ std::expected<Plan, Failure> plan_from(ChirpFlags& f) {
   if (f.f0) p.f0_hz = static_cast<float>(*f.f0);
   if (f.f1) p.f1_hz = static_cast<float>(*f.f1);
   if (f.duration) p.duration_s = static_cast<float>(*f.duration);
-  if (f.amplitude) p.amplitude = static_cast<float>(*f.amplitude);
+  if (f.amplitude) {
+    if (*f.amplitude == "auto") {
+      plan.amplitude_auto = true;
+    } else {
+      auto a = parse_amplitude(*f.amplitude);
+      if (!a) return fail("--amplitude: " + a.error(), kExitUsage);
+      p.amplitude = *a;
+    }
+  }
+  if (!f.amplitudes.empty()) {
+    auto list = parse_amplitudes(f.amplitudes);
+    if (!list) return fail("--amplitudes: " + list.error(), kExitUsage);
+    if (list->size() > 1) plan.amplitudes = *list;
+    p.amplitude = list->front();  // one amplitude: today's log, as --amplitude A
+  }
+  if (!(f.pause_s >= 0.0 && f.pause_s <= 600.0)) {
+    return fail("--pause-s: expected 0..600 s, got " + fmt(f.pause_s), kExitUsage);
+  }
+  if (plan.amplitude_auto) {
+    if (!(f.auto_target > 0.0 && f.auto_target < 1.0)) {
+      return fail("--auto-target: expected a share of y_max in (0, 1), got " + fmt(f.auto_target), kExitUsage);
+    }
+    if (!(f.auto_snr >= 0.0 && std::isfinite(f.auto_snr))) {
+      return fail("--auto-snr: expected a ratio >= 0 (0: off), got " + fmt(f.auto_snr), kExitUsage);
+    }
+    if (f.auto_start && !(*f.auto_start > 0.0 && std::isfinite(*f.auto_start))) {
+      return fail("--auto-start: expected an amplitude > 0, got " + fmt(*f.auto_start), kExitUsage);
+    }
+    if (!(f.auto_burst_s >= 0.05 && f.auto_burst_s <= 60.0)) {
+      return fail("--auto-burst-s: expected 0.05..60 s, got " + fmt(f.auto_burst_s), kExitUsage);
+    }
+  }
   if (f.offset) p.offset = static_cast<float>(*f.offset);
   if (f.fade) p.fade_s = static_cast<float>(*f.fade);
   if (f.settle) p.settle_s = static_cast<float>(*f.settle);

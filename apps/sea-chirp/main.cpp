@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -29,7 +30,9 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <vector>
 
+#include "auto_amplitude.hpp"
 #include "chirp_recorder.hpp"
 #include "chirp_session.hpp"
 #include "chirp_view.hpp"
@@ -50,6 +53,7 @@
 #include "sea/link/port_list.hpp"
 #include "sea/link/session.hpp"
 #include "sea/version.hpp"
+#include "sweeps.hpp"
 
 namespace {
 
@@ -74,7 +78,9 @@ double wall_s() { return std::chrono::duration<double>(std::chrono::steady_clock
 
 // Draws u and y over t with gnuplot, from a script PNG.gp deleted once the plot is drawn. If gnuplot fails, the
 // script stays for a look (the message names it). Returns an error message, empty on success.
-std::string plot(const std::string& csv, const std::string& png, const sea::io::ChirpConfig& cfg, bool dry_run) {
+// `sweep_span_s` > 0 (--amplitudes): the sweeps side by side, sweep k shifted by k sweep_span_s (t restarts in each).
+std::string plot(const std::string& csv, const std::string& png, const sea::io::ChirpConfig& cfg, bool dry_run,
+                 double sweep_span_s = 0.0) {
   using sea::apps::gnuplot_quote;
   const std::string script_path = png + ".gp";
   auto label = [](const std::string& name, const std::string& unit) {
@@ -91,9 +97,11 @@ std::string plot(const std::string& csv, const std::string& png, const sea::io::
   if (dry_run) {
     s += "set xlabel 't [s]'\nplot " + data + " using 1:2 with lines lw 1 title 'u planned'\n";
   } else {
-    s += "plot " + data + " using 2:3 with lines lw 1 title 'u'\n";
-    s += "set xlabel 't [s]'\nset ylabel " + label(cfg.y_name, cfg.y_unit) + "\n";
-    s += "plot " + data + " using 2:4 with lines lw 1 lc rgb '#c03030' title 'y'\n";
+    const std::string t = sweep_span_s > 0.0 ? strf("($2 + $5 * %.17g)", sweep_span_s) : "2";
+    s += "plot " + data + " using " + t + ":3 with lines lw 1 title 'u'\n";
+    s += std::string("set xlabel '") + (sweep_span_s > 0.0 ? "t, sweeps side by side" : "t") + " [s]'\nset ylabel " +
+         label(cfg.y_name, cfg.y_unit) + "\n";
+    s += "plot " + data + " using " + t + ":4 with lines lw 1 lc rgb '#c03030' title 'y'\n";
   }
   s += "unset multiplot\n";
   std::FILE* f = std::fopen(script_path.c_str(), "w");
@@ -157,25 +165,39 @@ int list_serial_ports() {
 
 // The planned excitation t,u into the output; no device.
 int write_dry_run(const ChirpFlags& f, const Plan& plan) {
+  if (plan.amplitude_auto) {
+    return kTool.fail("--dry-run cannot plan --amplitude auto: the amplitude is chosen on the device", kExitUsage);
+  }
   const auto& p = plan.cfg.chirp;
   const uint64_t planned = plan.planned;
   auto w = sea::io::CsvWriter::create(f.output, {.overwrite = f.force, .flush_each_row = false});
   if (!w) return kTool.fail(sea::apps::failure(w.error()));
   (void)w->meta("tool", std::string("sea-chirp ") + sea::kVersion + " --dry-run");
   (void)w->meta("start_time_utc", sea::apps::utc_timestamp());
-  sea::chirp_app::write_chirp_meta([&w](const std::string& k, const std::string& v) { (void)w->meta(k, v); }, plan.cfg);
-  (void)w->header({{"t", sea::io::CsvColumn::kFloat64}, {"u", sea::io::CsvColumn::kFloat32}});
-  for (uint64_t k = 0; k < planned; ++k) {
-    const double t = static_cast<double>(k) / p.sample_rate_hz;
-    if (auto r = w->row({t, static_cast<double>(sea::device::chirp_value(p, t))}); !r) {
-      return kTool.fail(sea::apps::failure(r.error()));
+  sea::chirp_app::write_chirp_meta([&w](const std::string& k, const std::string& v) { (void)w->meta(k, v); }, plan.cfg,
+                                   plan.amplitudes);
+  const bool sweeps = !plan.amplitudes.empty();
+  std::vector<sea::io::CsvColumn> columns = {{"t", sea::io::CsvColumn::kFloat64}, {"u", sea::io::CsvColumn::kFloat32}};
+  if (sweeps) columns.push_back({"sweep", sea::io::CsvColumn::kInteger});
+  (void)w->header(std::move(columns));
+  const std::vector<float> amplitudes = sweeps ? plan.amplitudes : std::vector<float>{p.amplitude};
+  for (std::size_t j = 0; j < amplitudes.size(); ++j) {
+    sea::device::ChirpParams q = p;
+    q.amplitude = amplitudes[j];
+    for (uint64_t k = 0; k < planned; ++k) {
+      const double t = static_cast<double>(k) / p.sample_rate_hz;
+      const double u = sea::device::chirp_value(q, t);
+      auto r = sweeps ? w->row({t, u, static_cast<double>(j)}) : w->row({t, u});
+      if (!r) return kTool.fail(sea::apps::failure(r.error()));
     }
   }
   if (auto r = w->close(); !r) return kTool.fail(sea::apps::failure(r.error()));
   if (!f.quiet) {
     std::cerr << "sea-chirp: planned " << planned << " samples ("
               << fmt(static_cast<double>(planned) / p.sample_rate_hz) << " s at " << p.sample_rate_hz
-              << " Hz, |u| <= " << fmt(std::abs(p.offset) + p.amplitude) << ") written to " << f.output << "\n";
+              << " Hz, |u| <= " << fmt(std::abs(p.offset) + *std::max_element(amplitudes.begin(), amplitudes.end()))
+              << ")" << (sweeps ? " per sweep, " + std::to_string(amplitudes.size()) + " sweeps," : "")
+              << " written to " << f.output << "\n";
   }
   if (!f.plot_path.empty()) {
     if (auto e = plot(f.output, f.plot_path, plan.cfg, true); !e.empty()) {
@@ -188,19 +210,29 @@ int write_dry_run(const ChirpFlags& f, const Plan& plan) {
 // What the recording ended with, for the summary.
 struct Recorded {
   double wall_elapsed_s = 0.0;
+  sea::chirp_app::RecorderStats stats;  // of all sweeps
+  double achieved_rate_hz = 0.0;
+  uint64_t planned = 0;                             // samples of all sweeps
+  std::vector<sea::chirp_app::SweepRecord> sweeps;  // --amplitudes: each one
 };
 
 int summarize(const ChirpFlags& f, const Plan& plan, sea::link::Session& session, const sea::device::InfoMsg& info,
-              const sea::chirp_app::ChirpRecorder& recorder, const Recorded& rec);
+              const Recorded& rec);
 
 // Link, device, log, CHIRP_START and the telemetry loop until the chirp ends (chirp_session.hpp; common/activity.hpp:
 // the last sample, Ctrl-C or the view's stop button, a fault, a device that stopped early or went silent, a lost
 // link, a log write that failed); with --view, on the page too.
-int record(ChirpFlags& f, const Plan& plan, const sea::apps::view::ViewFlags& view_flags) {
+int record(ChirpFlags& f, const Plan& planned_plan, const sea::apps::view::ViewFlags& view_flags) {
   using sea::apps::EndKind;
+  Plan plan = planned_plan;  // --amplitude auto chooses its amplitude on the device
   const auto& cfg = plan.cfg;
-  const auto& p = cfg.chirp;
+  auto& p = plan.cfg.chirp;
   const uint64_t planned = plan.planned;
+  const bool sweeps = !plan.amplitudes.empty();
+  if (view_flags.enabled && (sweeps || plan.amplitude_auto)) {
+    return kTool.fail("--view shows one chirp: it cannot be combined with --amplitudes or --amplitude auto",
+                      kExitUsage);
+  }
   std::unique_ptr<sea::apps::view::LiveView> view;
   if (view_flags.enabled) {
     auto v = sea::chirp_app::start_chirp_view(kTool, view_flags, cfg);
@@ -218,21 +250,47 @@ int record(ChirpFlags& f, const Plan& plan, const sea::apps::view::ViewFlags& vi
   if (!dev) return kTool.fail(dev.error());
   sea::link::Session& session = *dev->session;
   const sea::device::InfoMsg& info = dev->prepared.info;
-  if (auto c = sea::chirp_app::check_chirp_limits(info, p); !c) return kTool.fail(c.error());
-  sea::apps::DeviceLog log(f.output, f.force);
-  if (auto r = sea::chirp_app::open_log(log, std::string("sea-chirp ") + sea::kVersion, f, plan, session, info); !r) {
-    (void)log.close("not started: the log cannot be written");
-    return kTool.fail(sea::apps::failure(r.error(), "", " (nothing was sent)"));
-  }
+  sea::device::ChirpParams limits_check = p;
+  if (plan.amplitude_auto) limits_check.amplitude = 0.0f;  // the probe keeps below u_max; the rate is checked now
+  for (float a : plan.amplitudes) limits_check.amplitude = std::max(limits_check.amplitude, a);
+  if (auto c = sea::chirp_app::check_chirp_limits(info, limits_check); !c) return kTool.fail(c.error());
 
-  sea::chirp_app::ChirpRecorder recorder(&log, p);
-  Progress progress(!f.quiet && ::isatty(STDERR_FILENO), planned, p.sample_rate_hz);
   sea::chirp_app::ChirpHooks hooks;
   hooks.stop_requested = [&view]() -> const char* {
     if (g_interrupted.load()) return "Ctrl-C";
     if (view && view->stop_requested()) return "stopped from the view";
     return nullptr;
   };
+  if (plan.amplitude_auto) {
+    sea::chirp_app::AutoOptions ao;
+    ao.target_share = f.auto_target;
+    ao.snr_goal = f.auto_snr;
+    ao.start = f.auto_start.value_or(0.0);
+    ao.burst_s = f.auto_burst_s;
+    ao.pause_s = f.pause_s;
+    auto choice = sea::chirp_app::choose_amplitude(session, info, cfg, ao, hooks);
+    if (!choice) {
+      const Failure e{choice.error().message + "; " + f.output + " was not touched", choice.error().code};
+      if (e.code == sea::apps::kExitInterrupted) {
+        std::cerr << "sea-chirp: " << e.message << "\n";
+        return e.code;
+      }
+      return kTool.fail(e);
+    }
+    p.amplitude = choice->amplitude;
+    plan.amplitude_auto = false;  // chosen: from here on the chirp of a fixed amplitude
+    plan.amplitude_auto_note = choice->line(info, ao);
+    if (!f.quiet) std::cerr << "sea-chirp: " << plan.amplitude_auto_note << "\n";
+  }
+
+  sea::apps::DeviceLog log(f.output, f.force);
+  if (auto r = sea::chirp_app::open_log(log, std::string("sea-chirp ") + sea::kVersion, f, plan, session, info); !r) {
+    (void)log.close("not started: the log cannot be written");
+    return kTool.fail(sea::apps::failure(r.error(), "", " (nothing was sent)"));
+  }
+
+  const uint64_t planned_all = planned * std::max<std::size_t>(1, plan.amplitudes.size());
+  Progress progress(!f.quiet && ::isatty(STDERR_FILENO), planned, p.sample_rate_hz);
   hooks.on_sample = [&view](const sea::device::TelemetryChirpMsg& m) {
     if (view) view->publish(sea::chirp_app::view_sample(m));
   };
@@ -250,21 +308,36 @@ int record(ChirpFlags& f, const Plan& plan, const sea::apps::view::ViewFlags& vi
                                                 end.kind == EndKind::kFault ? end.reason : ""));
     }
   };
-  auto rec = sea::chirp_app::record_chirp(session, log, recorder, plan, hooks);
-  progress.finish();
-  if (!rec) return kTool.fail(rec.error());
-  if (!rec->end.completed()) {
-    const Failure failure = sea::chirp_app::chirp_failure(*rec, f.output);
-    if (rec->end.kind == EndKind::kInterrupted) {
+  Recorded rec_summary;
+  sea::chirp_app::ChirpRecording rec;
+  if (sweeps) {
+    auto r = sea::chirp_app::record_sweeps(session, log, plan, f.pause_s, hooks);
+    progress.finish();
+    if (!r) return kTool.fail(r.error());
+    rec = r->all;
+    rec_summary.stats = sea::chirp_app::combined(r->sweeps);
+    rec_summary.achieved_rate_hz = r->sweeps.empty() ? 0.0 : r->sweeps.front().achieved_rate_hz;
+    rec_summary.sweeps = r->sweeps;
+  } else {
+    sea::chirp_app::ChirpRecorder recorder(&log, p);
+    auto r = sea::chirp_app::record_chirp(session, log, recorder, plan, hooks);
+    progress.finish();
+    if (!r) return kTool.fail(r.error());
+    rec = *r;
+    rec_summary.stats = recorder.stats();
+    rec_summary.achieved_rate_hz = recorder.achieved_rate_hz();
+  }
+  if (!rec.end.completed()) {
+    const Failure failure = sea::chirp_app::chirp_failure(rec, f.output);
+    if (rec.end.kind == EndKind::kInterrupted) {
       std::cerr << "sea-chirp: " << failure.message << "\n";
       return failure.code;
     }
     return kTool.fail(failure);
   }
-
-  Recorded rec_summary;
-  rec_summary.wall_elapsed_s = rec->wall_elapsed_s;
-  return summarize(f, plan, session, info, recorder, rec_summary);
+  rec_summary.wall_elapsed_s = rec.wall_elapsed_s;
+  rec_summary.planned = planned_all;
+  return summarize(f, plan, session, info, rec_summary);
 }
 
 // ---- report ---------------------------------------------------------------------------------------------
@@ -272,13 +345,13 @@ int record(ChirpFlags& f, const Plan& plan, const sea::apps::view::ViewFlags& vi
 // The summary of a completed chirp on stderr, the warnings (samples lost on the link, saturation; exit codes
 // with --strict) and the plot.
 int summarize(const ChirpFlags& f, const Plan& plan, sea::link::Session& session, const sea::device::InfoMsg& info,
-              const sea::chirp_app::ChirpRecorder& recorder, const Recorded& rec) {
+              const Recorded& rec) {
   const auto& cfg = plan.cfg;
   const auto& p = cfg.chirp;
-  const uint64_t planned = plan.planned;
+  const uint64_t planned = rec.planned;
   const double wall_elapsed = rec.wall_elapsed_s;
   int exit_code = kExitOk;
-  const auto& s = recorder.stats();
+  const auto& s = rec.stats;
   // The chirp completed: every planned row not in the log was lost on the link.
   const uint64_t missing =
       sea::apps::missing_rows(s.samples, sea::apps::planned_rows(planned, p.decimate), session.stats().missing_samples);
@@ -286,7 +359,13 @@ int summarize(const ChirpFlags& f, const Plan& plan, sea::link::Session& session
   out << "sea-chirp: logged " << s.samples << " samples to " << f.output << " in " << fmt(wall_elapsed, 3) << " s ("
       << missing << " missing";
   if (p.decimate > 1) out << ", every " << p.decimate << "th of " << planned;
-  out << "), achieved rate " << fmt(recorder.achieved_rate_hz(), 6) << " Hz\n";
+  out << "), achieved rate " << fmt(rec.achieved_rate_hz, 6) << " Hz\n";
+  for (std::size_t k = 0; k < rec.sweeps.size(); ++k) {
+    const auto& w = rec.sweeps[k].stats;
+    out << "sea-chirp: sweep " << k << " (amplitude " << fmt(rec.sweeps[k].amplitude) << "): " << w.samples
+        << " samples, u in [" << fmt(w.u_min) << ", " << fmt(w.u_max) << "], y in [" << fmt(w.y_min) << ", "
+        << fmt(w.y_max) << "], " << w.saturated << " saturated\n";
+  }
   out << "sea-chirp: u in [" << fmt(s.u_min) << ", " << fmt(s.u_max) << "], y in [" << fmt(s.y_min) << ", "
       << fmt(s.y_max) << "], " << s.saturated << " samples in saturation\n";
   out << "sea-chirp: largest deviation of u from the planned chirp: " << fmt(s.max_u_deviation, 3);
@@ -317,7 +396,8 @@ int summarize(const ChirpFlags& f, const Plan& plan, sea::link::Session& session
     if (f.strict && exit_code == kExitOk) exit_code = kExitBadInput;
   }
   if (!f.plot_path.empty()) {
-    if (auto e = plot(f.output, f.plot_path, cfg, false); !e.empty()) {
+    const double span = rec.sweeps.empty() ? 0.0 : static_cast<double>(plan.planned) / p.sample_rate_hz + f.pause_s;
+    if (auto e = plot(f.output, f.plot_path, cfg, false, span); !e.empty()) {
       kTool.warn(e);
     } else if (!f.quiet) {
       std::cerr << "sea-chirp: plot written to " << f.plot_path << "\n";
