@@ -37,6 +37,9 @@ void add_identify_flags(CLI::App& app, IdentifyFlags& f) {
                  "sample time for a log without a time column (t = k T; the time column is not read)")
       ->check(CLI::PositiveNumber);
   app.add_option("--seq-col", f.cols.seq, "sequence column checked for gaps when present, default seq");
+  app.add_option("--sweep-col", f.cols.sweep,
+                 "sweep column when present (sea-chirp --amplitudes): the main fit is the largest-amplitude sweep, "
+                 "then a per-amplitude linearity check; default sweep");
   app.add_option("--offset", f.offset,
                  "levels: estimate (output level, and the rest input when the log has no rest period, are "
                  "parameters of the fit with their sigma), mean, initial (subtract the rest level before the "

@@ -11,6 +11,7 @@
 #include <iostream>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "common/exit_codes.hpp"
 #include "common/failure.hpp"
@@ -20,6 +21,7 @@
 #include "model_output.hpp"
 #include "plots.hpp"
 #include "sea/identify/identify.hpp"
+#include "sea/identify/linearity.hpp"
 #include "sea/io/atomic_file.hpp"
 #include "sea/io/csv_reader.hpp"
 #include "sea/io/model_json.hpp"
@@ -40,13 +42,29 @@ std::expected<void, Failure> check_complete(const sea::io::LogSignals& log, bool
   return {};
 }
 
-// The fit: reads the logs and identifies; the library's error codes mapped onto the exit codes.
-std::expected<sea::identify::IdentifyResult, Failure> fit(const sea::identify_app::IdentifyFlags& f,
-                                                          const sea::identify::IdentifyOptions& options) {
+struct Fitted {
+  sea::identify::IdentifyResult result;
+  std::optional<sea::identify::LinearityResult> linearity;  // a log of several sweeps (sea-chirp --amplitudes)
+};
+
+// The fit: reads the logs and identifies; the library's error codes mapped onto the exit codes. A log with a
+// sweep column of several sweeps: the main fit is the largest-amplitude sweep, then the linearity check.
+std::expected<Fitted, Failure> fit(const sea::identify_app::IdentifyFlags& f,
+                                   const sea::identify::IdentifyOptions& options) {
   auto log = sea::io::read_log(f.log_path, f.cols);
   if (!log) return std::unexpected(sea::apps::failure(log.error()));
   if (auto ok = check_complete(*log, f.accept_incomplete); !ok) return std::unexpected(ok.error());
+  std::vector<double> sweep_column = std::move(log->sweep);
   sea::identify::Signals est = sea::identify_app::to_signals(std::move(*log));
+  std::vector<sea::identify::Signals> sweeps;
+  if (!sweep_column.empty()) {
+    auto split = sea::identify::split_sweeps(est, sweep_column);
+    if (!split) return std::unexpected(sea::apps::failure(split.error()));
+    if (split->size() > 1) {
+      sweeps = std::move(*split);
+      est = sweeps[static_cast<std::size_t>(sea::identify::largest_sweep(sweeps))];
+    }
+  }
   std::optional<sea::identify::Signals> val;
   if (!f.validate_path.empty()) {
     auto vlog = sea::io::read_log(f.validate_path, f.cols);
@@ -54,12 +72,32 @@ std::expected<sea::identify::IdentifyResult, Failure> fit(const sea::identify_ap
     if (auto ok = check_complete(*vlog, f.accept_incomplete); !ok) return std::unexpected(ok.error());
     val = sea::identify_app::to_signals(std::move(*vlog));
   }
-  return sea::identify_app::identify_signals(est, val ? &*val : nullptr, options);
+  auto result = sea::identify_app::identify_signals(est, val ? &*val : nullptr, options);
+  if (!result) return std::unexpected(result.error());
+  Fitted out{std::move(*result), std::nullopt};
+  if (!sweeps.empty()) {
+    // Every sweep with the main fit's structure and delay, so their parameters compare.
+    sea::identify::IdentifyOptions per_sweep = options;
+    per_sweep.orders.reset();
+    per_sweep.fit.poles = out.result.fit.structure.poles;
+    per_sweep.fit.zeros = out.result.fit.structure.zeros;
+    per_sweep.fit.delay_samples = out.result.fit.delay_samples;
+    per_sweep.min_fit_percent.reset();
+    auto lin = sea::identify::check_linearity(sweeps, per_sweep, {}, val ? nullptr : &out.result);
+    if (lin) {
+      out.linearity = std::move(*lin);
+    } else {
+      kTool.warn("no linearity check: " + lin.error().message);
+    }
+  }
+  return out;
 }
 
 // The report on stdout, then model.json, the exported code and the plots.
-int report(const sea::identify_app::IdentifyFlags& f, const sea::identify::IdentifyResult& result) {
+int report(const sea::identify_app::IdentifyFlags& f, const Fitted& fitted) {
+  const sea::identify::IdentifyResult& result = fitted.result;
   std::cout << result.report() << std::flush;
+  if (fitted.linearity) std::cout << fitted.linearity->report() << std::flush;
   const sea::io::ModelDocument model = sea::apps::to_model_document(result, f.log_path, f.offset, f.trim_s);
   if (!f.output_path.empty()) {
     if (auto w = sea::io::write_model(model, f.output_path); !w) return kTool.fail(sea::apps::failure(w.error()));

@@ -61,6 +61,9 @@ struct LogColumns {
   std::string input = "u";
   std::string output = "y";
   std::string seq = "seq";  // optional: used when the header has it
+  // Optional, used when the header has it: the sweep index of each row in a log of several sweeps (sea-chirp
+  // --amplitudes), each sweep a record of its own (its time restarts). "": never read.
+  std::string sweep = "sweep";
   // > 0: the log has no time column; t = k * sample_time_s and `time` is not read.
   double sample_time_s = 0.0;
 };
@@ -70,8 +73,9 @@ struct LogSignals {
   std::string path;
   std::map<std::string, std::string> metadata;
   std::vector<double> t, u, y;
-  std::vector<double> seq;  // empty when the log has no seq column
-  std::vector<int> lines;   // 1-based file line of each sample
+  std::vector<double> seq;    // empty when the log has no seq column
+  std::vector<double> sweep;  // empty when the log has no sweep column
+  std::vector<int> lines;     // 1-based file line of each sample
 };
 
 // Reads `path` and picks the columns. Errors: those of read_csv, and kInvalid for a missing column or
