@@ -8,7 +8,9 @@
 // it alive (heartbeat), logs the telemetry (flushed row by row) and checks the logged u against the same
 // chirp formula (sea::device::chirp_value). The log is created only once the device has answered (a device that
 // never answers leaves an old file as it was) and closes with `# end: ...`: "completed", or why the chirp ended
-// early (common/activity.hpp). Exit codes (common/failure.hpp): 0 ok, 2 bad usage (also: output exists without
+// early (common/activity.hpp). --amplitudes A1,A2 records the same sweep once per amplitude into one log with a
+// sweep column (sweeps.hpp); --amplitude auto probes for the amplitude first (auto_amplitude.hpp). Exit codes
+// (common/failure.hpp): 0 ok, 2 bad usage (also: output exists without
 // --force), 3 bad config or chirp parameters (refused before anything moves; with --strict: saturation), or a
 // log that cannot be written, 4 link or device failure: no answer, a lost link, a device that went silent or
 // stopped before the chirp's end (with --strict: missing samples), 5 the device stopped on a fault (the watchdog
