@@ -264,5 +264,20 @@ TEST(CsvReaderAsTheyCome, ReadsAFileWithoutHeaderWhenEveryColumnIsPickedByNumber
   std::filesystem::remove(path);
 }
 
+TEST(CsvReader, ReadLogTakesTheSweepColumnOfAMultiSweepLogWhenPresent) {
+  const std::string text = "seq,t,u,y,sweep\n0,0,1,2,0\n1,0.001,1,2,0\n0,0,3,4,1\n";
+  auto table = parse_csv(text, "two.csv");
+  ASSERT_TRUE(table) << table.error().message;
+  auto log = select_log(*table);
+  ASSERT_TRUE(log) << log.error().message;
+  EXPECT_EQ(log->sweep, (std::vector<double>{0, 0, 1}));
+  LogColumns none;
+  none.sweep = "";
+  EXPECT_TRUE(select_log(*table, none)->sweep.empty());
+  auto plain = parse_csv("seq,t,u,y\n0,0,1,2\n", "one.csv");
+  ASSERT_TRUE(plain);
+  EXPECT_TRUE(select_log(*plain)->sweep.empty());
+}
+
 }  // namespace
 }  // namespace sea::io
