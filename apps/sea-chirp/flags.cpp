@@ -109,8 +109,8 @@ void add_chirp_flags(CLI::App& app, ChirpFlags& f) {
   app.add_option("--auto-start", f.auto_start, "--amplitude auto: first probe amplitude (default u_max / 1000)");
   app.add_option(
       "--auto-burst-s", f.auto_burst_s,
-      "--amplitude auto: length of each probe burst: a step held this long, then a chirp over the "
-      "sweep's band (s, default 2: the paper's plant settles to 99.8 % of its static gain in 2 s, to 93 % in 1 s)");
+      "--amplitude auto: length of each probe burst: a chirp over the sweep's band, then a step held "
+      "as long (s, default 2: the paper's plant settles to 99.8 % of its static gain in 2 s, to 93 % in 1 s)");
   app.add_option("--offset", f.offset, "constant added to u (u units)");
   app.add_option("--rate-hz", f.rate, "device sample rate (Hz)");
   app.add_option("--fade-s", f.fade, "raised-cosine fade at both ends of each sweep (s)");

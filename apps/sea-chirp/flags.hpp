@@ -32,7 +32,7 @@ struct ChirpFlags {
   double auto_target = 0.5;          // share of the device's y_max the largest |y| is aimed at
   double auto_snr = 0.0;             // y response / noise std that is enough (0: no SNR rule)
   std::optional<double> auto_start;  // first probe amplitude (default u_max / 1000)
-  double auto_burst_s = 2.0;         // length of each burst (a step hold, then a chirp over the band)
+  double auto_burst_s = 2.0;         // length of each burst (a chirp over the band, then a step hold)
   std::optional<uint32_t> rate;
   std::optional<uint16_t> repeat, decimate;
 };
