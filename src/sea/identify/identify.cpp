@@ -87,9 +87,8 @@ void judge(IdentifyResult* r, const IdentifyOptions& o) {
   if (!r->residuals.autocorrelation_pass) {
     w.push_back("residuals are not white: coloured noise, or dynamics the model misses");
   }
-  if (!r->residuals.cross_correlation_pass) {
-    w.push_back("residuals correlate with the input: the model misses input-output dynamics (order, delay)");
-  }
+  if (!r->residuals.cross_correlation_pass) w.push_back(input_correlation_warning(r->friction));
+  for (auto& fw : friction_warnings(r->friction, o.max_relative_std)) w.push_back(std::move(fw));
   {
     const Eigen::VectorXcd p = lti::poles(r->fit.tf);
     const double nyquist = std::numbers::pi / r->estimation.data.sample_time_s;
@@ -199,6 +198,14 @@ std::optional<std::string> IdentifyOptions::validate() const {
   if (min_fit_percent && !(*min_fit_percent <= 100.0)) {
     return "min fit: must be a percentage <= 100";
   }
+  if (friction == FrictionChoice::kCoulomb || friction == FrictionChoice::kStribeck) {
+    const std::string f = std::string("--friction ") + name_or(kFrictionChoiceNames, friction, "?");
+    if (orders) return f + ": the friction model is fitted for 2 poles and 0 zeros only, not with --orders";
+    if (fit.poles != 2 || fit.zeros != 0) {
+      return f + ": the friction model is fitted for 2 poles and 0 zeros only, got --poles " +
+             std::to_string(fit.poles) + " --zeros " + std::to_string(fit.zeros) + " (use --friction none or auto)";
+    }
+  }
   return std::nullopt;
 }
 
@@ -258,11 +265,25 @@ Result<IdentifyResult> identify(const Signals& estimation, const Signals* valida
     r.fit = std::move(*fit);
   }
   for (const auto& w : r.fit.warnings) r.warnings.push_back(w);
-  const int p = static_cast<int>(r.fit.theta.size());
+  // Friction (friction_fit.hpp): decided, and when kept its fit replaces the linear one.
+  const FrictionFitOptions friction_options{.choice = options.friction, .residuals = options.residuals};
+  auto friction = decide_friction(data, r.fit, friction_options);
+  if (!friction) return std::unexpected(friction.error());
+  r.friction = std::move(*friction);
+  if (r.friction.fit) adopt_friction_fit(*r.friction.fit, &r.fit);
+  const int p = static_cast<int>(r.friction.fit ? r.friction.fit->theta.size() : r.fit.theta.size());
   r.metrics = compute_metrics(data.y, r.fit.y_sim, p);
   r.residuals = test_residuals(data.y - r.fit.y_sim, data.u, options.residuals);
+  if (!r.residuals.cross_correlation_pass && options.friction == FrictionChoice::kNone) {
+    // Would friction explain it? Fitted to say so, not kept (--friction none).
+    if (auto probe = decide_friction(data, r.fit, friction_options, true)) {
+      r.friction.bic_gain = probe->bic_gain;
+      r.friction.decision = probe->decision;
+    }
+  }
   r.covariance_method = "white-noise formula sigma^2 (J^T J)^-1 (the residuals are white)";
-  if (!r.residuals.autocorrelation_pass && r.fit.structure.poles > 0) {
+  if (r.friction.fit) r.covariance_method = r.friction.fit->covariance_method;
+  if (!r.residuals.autocorrelation_pass && r.fit.structure.poles > 0 && !r.friction.fit) {
     // Coloured residuals: sigma^2 (J^T J)^-1 is optimistic; use the sandwich form.
     const OeSimulator sim(r.fit.structure, data.u, data.sample_time_s);
     Eigen::VectorXd ys(data.size());
@@ -300,7 +321,12 @@ Result<IdentifyResult> identify(const Signals& estimation, const Signals* valida
     r.u_level_std = r.fit.std(i);
     r.u_level_estimated = true;
   }
-  if (val_data) {
+  if (val_data && r.friction.fit) {
+    r.validation_y_sim = replay_friction(*r.friction.fit, *val_data);
+    if (r.validation_y_sim.size() != val_data->size()) r.validation_y_sim = Eigen::VectorXd::Zero(val_data->size());
+    r.validation_note = "the friction model from rest, with its own output level";
+    r.validation_metrics = compute_metrics(val_data->y, r.validation_y_sim, p);
+  } else if (val_data) {
     Replay rep = replay_fit(r.fit, *val_data, fo.auto_initial_state);
     r.validation_y_sim = std::move(rep.y_sim);
     r.validation_note = rep.note;
@@ -409,6 +435,7 @@ std::string IdentifyResult::report() const {
        std::to_string(metrics.samples) + ", p " + std::to_string(metrics.parameters) + ")\n";
   s += "noise std:   " + g(fit.noise_std) + "\n";
   s += "sigma:       " + covariance_method + "\n";
+  s += friction_report(friction);
   s += residuals.verdict() + "\n";
   if (!fit.delay_costs.empty()) s += delay_table(fit, d);
   if (order_selection) {
@@ -435,6 +462,16 @@ std::string IdentifyResult::brief_report() const {
        std::to_string(fit.iterations) + " iterations, " + (fit.converged ? "converged" : "not converged") + "); fit " +
        fixed(1, metrics.fit_percent) + " %";
   if (validation_metrics) s += " (" + fixed(1, validation_metrics->fit_percent) + " % on validation)";
+  if (friction.fit) {
+    const plant::FrictionLaw l = friction.fit->law(), e = friction.fit->law_std();
+    s += ", with " + std::string(friction.model()) + " friction F_c " + g(l.coulomb_positive) + " +- " +
+         sig(2, e.coulomb_positive);
+    if (!l.symmetric()) s += " / " + g(l.coulomb_negative) + " +- " + sig(2, e.coulomb_negative);
+    if (friction.fit->structure.stribeck) {
+      s += ", F_st " + g(l.stiction) + " +- " + sig(2, e.stiction) + ", v_s " + g(l.stribeck_velocity) + " +- " +
+           sig(2, e.stribeck_velocity);
+    }
+  }
   s += ", residual tests " + std::string(residuals.pass() ? "passed" : "failed") + ", " +
        std::to_string(warnings.size()) + (warnings.size() == 1 ? " warning." : " warnings.");
   return s;

@@ -18,6 +18,7 @@
 #include "sea/identify/error.hpp"
 #include "sea/identify/fit.hpp"
 #include "sea/identify/frf.hpp"
+#include "sea/identify/friction_fit.hpp"
 #include "sea/identify/metrics.hpp"
 #include "sea/identify/order_selection.hpp"
 #include "sea/identify/preprocess.hpp"
@@ -38,6 +39,9 @@ struct IdentifyOptions {
   std::optional<double> min_fit_percent;
   // Decide the initial state from the data when fit.estimate_initial_state is false (fit.hpp).
   bool auto_initial_state = true;
+  // --friction: a friction model at the plant input fitted with G (2 poles, 0 zeros), by default when BIC with a
+  // margin asks for it (friction_fit.hpp). coulomb / stribeck for another structure are refused by validate().
+  FrictionChoice friction = FrictionChoice::kAuto;
 
   std::optional<std::string> validate() const;
 };
@@ -75,6 +79,9 @@ struct IdentifyResult {
   Eigen::VectorXd validation_nuisance;  // its values, named validation_nuisance_names
   std::vector<std::string> validation_nuisance_names;
   std::vector<std::string> warnings;  // preprocessing, fit and judgement warnings, one line each
+  // The friction decision and, when kept, its model (then fit, metrics and residuals are the friction model's:
+  // fit.theta holds its linear parameters, friction.fit the whole theta with the levels and their covariance).
+  FrictionOutcome friction;
 
   // The stdout block: G(s) with each coefficient +- sigma, poles, natural frequency and damping, DC gain,
   // physical form, fit %, metrics, residual verdict, warnings.
