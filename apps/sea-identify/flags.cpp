@@ -3,6 +3,7 @@
 #include <charconv>
 
 #include "common/exit_codes.hpp"
+#include "sea/base/enum_table.hpp"
 #include "sea/io/atomic_file.hpp"
 
 namespace sea::identify_app {
@@ -46,6 +47,11 @@ void add_identify_flags(CLI::App& app, IdentifyFlags& f) {
                  "auto (estimated when the log does not start at rest, decided by BIC and reported), zero or "
                  "estimate (default auto)")
       ->check(CLI::IsMember({"auto", "zero", "estimate"}));
+  app.add_option("--friction", f.friction,
+                 "friction at the plant input, fitted with G (2 poles, 0 zeros): auto (when BIC with a margin asks "
+                 "for it, decided and reported), none, coulomb (one level F_c) or stribeck (F_c, stiction, Stribeck "
+                 "velocity); F_c+ != F_c- when the data resolve it (default auto)")
+      ->check(CLI::IsMember({"auto", "none", "coulomb", "stribeck"}));
   app.add_option("--min-fit", f.min_fit, "exit 6 when the estimation fit is below PCT % (default: no threshold)")
       ->check(CLI::Range(-1e9, 100.0));
   app.add_option("--trim-s", f.trim_s, "drop this many seconds from the start (default 0)")
@@ -92,6 +98,7 @@ std::expected<identify::IdentifyOptions, Failure> options_from(IdentifyFlags& f)
   options.fit.estimate_initial_state = f.estimate_x0 || f.initial_state == "estimate";
   options.auto_initial_state = f.initial_state == "auto" && !f.estimate_x0;
   options.min_fit_percent = f.min_fit;
+  (void)base::parse_name(identify::kFrictionChoiceNames, f.friction, &options.friction);  // checked by IsMember
   f.cols.sample_time_s = f.sample_time_s;
   options.fit.allow_global = !f.no_global;
   options.fit.max_iterations = f.max_iterations;

@@ -87,6 +87,14 @@ io::ModelDocument to_model_document(const identify::IdentifyResult& r, const std
     for (int i = 0; i < r.fit.structure.poles; ++i) is.x0.push_back(r.fit.theta(first + i));
   }
   m.data.preprocessing.trim_s = trim_s;
+  if (r.friction.fit) {
+    io::ModelFriction fr;
+    fr.model = r.friction.model();
+    fr.law = r.friction.fit->law();
+    fr.law_std = r.friction.fit->law_std();
+    fr.decision = r.friction.decision;
+    m.friction = fr;
+  }
   m.method.name = r.fit.method;
   m.method.iterations = r.fit.iterations;
   m.method.converged = r.fit.converged;

@@ -100,7 +100,7 @@ TEST(ModelJson, RejectsWrongFormatVersionAndBrokenJson) {
   auto f = parse_model(with(good, "\"sea-model\"", "\"sea-controller\""), "m.json");
   ASSERT_FALSE(f);
   EXPECT_TRUE(contains(f.error().message, "m.json: field 'format'"));
-  auto v = parse_model(with(good, "\"version\": 1", "\"version\": 2"), "m.json");
+  auto v = parse_model(with(good, "\"version\": 2", "\"version\": 3"), "m.json");
   ASSERT_FALSE(v);
   EXPECT_TRUE(contains(v.error().message, "field 'version'"));
   auto broken = parse_model(good.substr(0, good.size() / 2), "m.json");
@@ -219,6 +219,72 @@ TEST(ModelJsonInitialState, RejectsAnInitialStateOfTheWrongSize) {
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("data.initial_state.x0"), std::string::npos) << r.error().message;
   EXPECT_NE(r.error().message.find("expected 2"), std::string::npos) << r.error().message;
+}
+
+ModelDocument friction_model() {
+  ModelDocument m = paper_model();
+  ModelFriction f;
+  f.model = "stribeck";
+  f.law = {15.0, 12.5, 4.0, 0.05};
+  f.law_std = {0.1, 0.2, 0.3, 0.004};
+  f.decision = "stribeck: a Coulomb friction model lowers BIC by 917";
+  m.friction = f;
+  return m;
+}
+
+TEST(ModelJson, RoundTripsTheFrictionModelWithItsSigmas) {
+  const ModelDocument m = friction_model();
+  const std::string text = to_json_text(m);
+  EXPECT_TRUE(contains(text, "\"version\": 2"));
+  EXPECT_TRUE(contains(text, "\"coulomb_negative_std\": 0.2"));
+  auto back = parse_model(text, "model.json");
+  ASSERT_TRUE(back) << back.error().message;
+  ASSERT_TRUE(back->friction);
+  EXPECT_EQ(back->friction->model, "stribeck");
+  EXPECT_EQ(back->friction->law.coulomb_positive, 15.0);
+  EXPECT_EQ(back->friction->law.coulomb_negative, 12.5);
+  EXPECT_EQ(back->friction->law.stiction, 4.0);
+  EXPECT_EQ(back->friction->law.stribeck_velocity, 0.05);
+  EXPECT_EQ(back->friction->law_std.stribeck_velocity, 0.004);
+  EXPECT_EQ(back->friction->decision, m.friction->decision);
+  // A linear model writes no friction object and reads back without one.
+  const std::string linear = to_json_text(paper_model());
+  EXPECT_FALSE(contains(linear, "\"friction\""));
+  auto lin = parse_model(linear, "model.json");
+  ASSERT_TRUE(lin);
+  EXPECT_FALSE(lin->friction);
+}
+
+TEST(ModelJson, ReadsAVersionOneFileAsALinearModel) {
+  auto m = parse_model(R"({"format": "sea-model", "version": 1, )" + paper::kNumDenJson +
+                           R"(, "friction": {"model": "coulomb", "coulomb_positive": 3}})",
+                       "old.json");
+  ASSERT_TRUE(m) << m.error().message;
+  EXPECT_FALSE(m->friction);
+}
+
+TEST(ModelJson, RejectsABadFrictionObjectNamingTheField) {
+  const std::string good = to_json_text(friction_model());
+  auto model = parse_model(with(good, "\"stribeck\"", "\"lugre\""), "m.json");
+  ASSERT_FALSE(model);
+  EXPECT_TRUE(contains(model.error().message, "m.json: field 'friction.model'")) << model.error().message;
+  auto negative = parse_model(with(good, "\"stiction\": 4.0", "\"stiction\": -4.0"), "m.json");
+  ASSERT_FALSE(negative);
+  EXPECT_TRUE(contains(negative.error().message, "field 'friction.stiction'")) << negative.error().message;
+  auto text = parse_model(with(good, "\"coulomb_positive\": 15.0", "\"coulomb_positive\": \"15\""), "m.json");
+  ASSERT_FALSE(text);
+  EXPECT_TRUE(contains(text.error().message, "field 'friction.coulomb_positive'")) << text.error().message;
+  EXPECT_EQ(text.error().message.find('\n'), std::string::npos);
+  auto missing = parse_model(
+      R"({"format": "sea-model", "version": 2, )" + paper::kNumDenJson + R"(, "friction": {"coulomb_positive": 3}})",
+      "m.json");
+  ASSERT_FALSE(missing);
+  EXPECT_TRUE(contains(missing.error().message, "field 'friction.model'")) << missing.error().message;
+  auto coulomb = parse_model(R"({"format": "sea-model", "version": 2, )" + paper::kNumDenJson +
+                                 R"(, "friction": {"model": "coulomb", "coulomb_positive": 3, "stiction": 1}})",
+                             "m.json");
+  ASSERT_FALSE(coulomb);
+  EXPECT_TRUE(contains(coulomb.error().message, "field 'friction.stiction'")) << coulomb.error().message;
 }
 
 }  // namespace

@@ -35,6 +35,31 @@ std::string num_text(double v) {
     if (auto r_ = (expr); !r_) return std::unexpected(r_.error()); \
   } while (false)
 
+// The friction object's numbers, each with its name in the document (value, then its sigma as name + "_std").
+template <class F>
+void for_each_friction_field(const ModelFriction& f, F&& visit) {
+  visit("coulomb_positive", f.law.coulomb_positive);
+  visit("coulomb_positive_std", f.law_std.coulomb_positive);
+  visit("coulomb_negative", f.law.coulomb_negative);
+  visit("coulomb_negative_std", f.law_std.coulomb_negative);
+  visit("stiction", f.law.stiction);
+  visit("stiction_std", f.law_std.stiction);
+  visit("stribeck_velocity", f.law.stribeck_velocity);
+  visit("stribeck_velocity_std", f.law_std.stribeck_velocity);
+}
+
+template <class F>
+void for_each_friction_field(ModelFriction* f, F&& visit) {
+  visit("coulomb_positive", &f->law.coulomb_positive);
+  visit("coulomb_positive_std", &f->law_std.coulomb_positive);
+  visit("coulomb_negative", &f->law.coulomb_negative);
+  visit("coulomb_negative_std", &f->law_std.coulomb_negative);
+  visit("stiction", &f->law.stiction);
+  visit("stiction_std", &f->law_std.stiction);
+  visit("stribeck_velocity", &f->law.stribeck_velocity);
+  visit("stribeck_velocity_std", &f->law_std.stribeck_velocity);
+}
+
 Result<void> validate(const ModelDocument& m, const std::string& path) {
   if (m.den.empty()) return bad(path, "den", "empty (expected [1, a_{n-1}, ..., a_0])");
   if (m.num.empty()) return bad(path, "num", "empty (expected [b_m, ..., b_0])");
@@ -119,6 +144,28 @@ Result<void> validate(const ModelDocument& m, const std::string& path) {
   });
   if (not_finite) return std::unexpected(*not_finite);
   if (m.data.samples < 0) return bad(path, "data.samples", "must be >= 0");
+  if (m.friction) {
+    const ModelFriction& f = *m.friction;
+    if (f.model != "coulomb" && f.model != "stribeck") {
+      return bad(path, "friction.model", "expected \"coulomb\" or \"stribeck\", got \"" + f.model + "\"");
+    }
+    std::optional<Error> wrong;
+    for_each_friction_field(f, [&](const std::string& name, double v) {
+      if (!wrong && (!std::isfinite(v) || v < 0.0)) {
+        wrong = bad(path, "friction." + name, "must be a finite number >= 0, got " + num_text(v)).error();
+      }
+    });
+    if (wrong) return std::unexpected(*wrong);
+    if (f.model == "coulomb" && f.law.stiction != 0.0) {
+      return bad(path, "friction.stiction", "must be 0 for a \"coulomb\" model (use \"stribeck\")");
+    }
+    if (f.model == "coulomb" && f.law.stribeck_velocity != 0.0) {
+      return bad(path, "friction.stribeck_velocity", "must be 0 for a \"coulomb\" model (use \"stribeck\")");
+    }
+    if (f.law.stribeck_velocity > 0.0 && f.law.stiction == 0.0) {
+      return bad(path, "friction.stribeck_velocity", "given without stiction (a Stribeck curve falls from it)");
+    }
+  }
   return {};
 }
 
@@ -136,6 +183,13 @@ json to_json(const ModelDocument& m) {
     if (m.metrics.validation_fit_percent) v["fit_percent"] = *m.metrics.validation_fit_percent;
     if (m.metrics.validation_mse) v["mse"] = *m.metrics.validation_mse;
     j["metrics"]["validation"] = v;
+  }
+  if (m.friction) {
+    json f = json::object();
+    f["model"] = m.friction->model;
+    for_each_friction_field(*m.friction, [&](const std::string& name, double v) { f[name] = v; });
+    f["decision"] = m.friction->decision;
+    j["friction"] = f;
   }
   return j;
 }
@@ -158,7 +212,8 @@ Result<ModelDocument> parse_model(const std::string& text, const std::string& pa
   JsonReader r(text, path, "field");
   JsonNode j = r.root();
   j["format"].required().expect(kModelFormat);
-  j["version"].required().expect_version(kModelVersion);
+  int version = kModelVersion;
+  j["version"].required().expect_version(kOldestModelVersion, kModelVersion, &version);
   ModelDocument m;
   read_fields(j, &m, {{.name = "num", .required = true}, {.name = "den", .required = true}});
   JsonNode ps = j["parameters"];
@@ -171,6 +226,13 @@ Result<ModelDocument> parse_model(const std::string& text, const std::string& pa
     p["std"].read(&q.std);
   }
   read_validation(j["metrics"]["validation"], &m.metrics);
+  if (JsonNode f = j["friction"]; version >= 2 && f.present() && r.ok()) {  // version 1: no friction
+    ModelFriction fr;
+    f["model"].required().read(&fr.model);
+    for_each_friction_field(&fr, [&](const std::string& name, double* v) { f[name].read(v); });
+    f["decision"].read(&fr.decision);
+    m.friction = fr;
+  }
   if (!r.ok()) return std::unexpected(r.status().error());
   SEA_TRY(validate(m, path));
   return m;

@@ -7,13 +7,14 @@
 // (write_file_atomic); read_model() checks everything a later step relies on and names the file and the
 // field when something is off. Example:
 //
-//   {"format": "sea-model", "version": 1, "tool_version": "0.1.0",
+//   {"format": "sea-model", "version": 2, "tool_version": "0.1.0",
 //    "num": [0.6945], "den": [1, 21.57, 49.95], "input_delay_s": 0, "sample_time_s": 0.001,
 //    "parameters": [{"name": "b0", "value": 0.6945, "std": 0.001}, ...], "covariance": [[...], ...],
 //    "noise_std": 0.0004, "metrics": {"fit_percent": 97.1, "mse": ..., "fpe": ..., "aic": ..., "aicc": ...,
 //    "bic": ..., "residuals": {...}}, "data": {"file": "log.csv", "samples": 60000, "preprocessing": {...},
 //    "initial_state": {"estimated": false, "x0": [], "file": "log.csv"}},
-//    "method": {"name": "srivc+oe", "iterations": 7, "converged": true}}
+//    "method": {"name": "srivc+oe", "iterations": 7, "converged": true},
+//    "friction": {"model": "coulomb", "coulomb_positive": 15.0, ...}}   (only with a friction model, see below)
 //
 // Required on read: format, version, num, den. Everything else has the defaults below when absent, so a
 // model written by hand (e.g. copied from MATLAB's tf) is accepted; present fields are always validated.
@@ -32,7 +33,9 @@
 namespace sea::io {
 
 inline constexpr const char* kModelFormat = "sea-model";
-inline constexpr int kModelVersion = 1;
+// Version 2 added the optional "friction" object; version-1 files still read (a linear model).
+inline constexpr int kModelVersion = 2;
+inline constexpr int kOldestModelVersion = 1;
 
 struct ModelParameter {
   std::string name;  // "b0", "a1", ... (coefficients of num: b_m..b_0, of den: a_{n-1}..a_0)
@@ -103,7 +106,14 @@ struct ModelMethod {
 
 // The friction model the fit found at the plant input (sea/plant/friction.hpp: forces in u units, velocities in y
 // units per second times sign(b0)), with the 1-sigma of each fitted field (0 for a field not fitted). Absent from
-// a document (nullopt): a linear model.
+// a document (nullopt): a linear model. In model.json (version 2) an object of flat keys, each value with its
+// sigma beside it under the same name + "_std":
+//   "friction": {"model": "coulomb", "coulomb_positive": 15.0, "coulomb_positive_std": 0.03,
+//                "coulomb_negative": 15.0, "coulomb_negative_std": 0.03, "stiction": 0, "stiction_std": 0,
+//                "stribeck_velocity": 0, "stribeck_velocity_std": 0, "decision": "coulomb: ..."}
+// On read: model is required ("coulomb" or "stribeck"), every number is optional (0) but finite and >= 0, a
+// "coulomb" model has no stiction or Stribeck velocity, a Stribeck velocity needs stiction; a bad field is a one-line
+// error naming it (friction.stiction).
 struct ModelFriction {
   std::string model = "coulomb";  // the structure fitted: "coulomb" or "stribeck" (what --friction chose)
   plant::FrictionLaw law;
