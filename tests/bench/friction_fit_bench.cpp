@@ -51,6 +51,14 @@ void print_row(const char* name, double truth, double est, double sd) {
               sd > 0 ? std::abs(est - truth) / sd : 0.0);
 }
 
+double cpu_s() {
+  rusage self{}, kids{};
+  getrusage(RUSAGE_SELF, &self);
+  getrusage(RUSAGE_CHILDREN, &kids);
+  auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return s(self.ru_utime) + s(self.ru_stime) + s(kids.ru_utime) + s(kids.ru_stime);
+}
+
 void targets() {
   std::printf("targets: virtual SEA (paper plant, 5 %% noise), sea-chirp sweep 60 s, defaults (--friction auto)\n");
   struct Case {
@@ -67,11 +75,13 @@ void targets() {
     FrictionLog log;
     log.friction = c.law;
     log.amplitude = c.amplitude;
-    const auto t0 = std::chrono::steady_clock::now();
-    const IdentifyResult r = run(sea::identify::testing::make_friction_log(log), FrictionChoice::kAuto);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("  %s: model %s, fit %.2f %%, %.0f ms\n    decision: %s\n", c.name, r.friction.model(),
-                r.metrics.fit_percent, ms, r.friction.decision.c_str());
+    const auto s = sea::identify::testing::make_friction_log(log);
+    const double c0 = cpu_s();
+    const IdentifyResult r = run(s, FrictionChoice::kAuto);
+    const double ms = 1e3 * (cpu_s() - c0);
+    std::printf("  %s: model %s, fit %.2f %%, identify() %.0f ms CPU, %d LM iterations\n    decision: %s\n", c.name,
+                r.friction.model(), r.metrics.fit_percent, ms, r.friction.fit ? r.friction.fit->iterations : 0,
+                r.friction.decision.c_str());
     print_row("b0", kB0, r.fit.theta(0), r.fit.std(0));
     print_row("a1", kA1, r.fit.theta(1), r.fit.std(1));
     print_row("a0", kA0, r.fit.theta(2), r.fit.std(2));
@@ -137,14 +147,6 @@ void linear(int seeds) {
       picked_plant, seeds, worst_plant);
   std::printf("  exact-ZOH chirp log:          friction chosen in %d of %d (largest %.3g)\n", picked_chirp, seeds,
               worst_chirp);
-}
-
-double cpu_s() {
-  rusage self{}, kids{};
-  getrusage(RUSAGE_SELF, &self);
-  getrusage(RUSAGE_CHILDREN, &kids);
-  auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
-  return s(self.ru_utime) + s(self.ru_stime) + s(kids.ru_utime) + s(kids.ru_stime);
 }
 
 void speed() {

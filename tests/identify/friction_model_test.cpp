@@ -105,7 +105,7 @@ TEST(FrictionModel, AsymmetricCoulombMatchesTheVirtualSea) {
 TEST(FrictionModel, StribeckSimulationConvergesUnderSubStepRefinement) {
   const Eigen::VectorXd u = chirp_input(4.0);
   const plant::FrictionLaw f{10.0, 10.0, 8.0, 0.1};
-  const Eigen::VectorXd y8 = model_output(paper_model(f), u, 8);
+  const Eigen::VectorXd y8 = model_output(paper_model(f), u, kFrictionSubsteps);
   const Eigen::VectorXd y16 = model_output(paper_model(f), u, 16);
   const Eigen::VectorXd y64 = model_output(paper_model(f), u, 64);
   EXPECT_LT(max_abs(y8 - y64), 1e-6 * max_abs(y64));

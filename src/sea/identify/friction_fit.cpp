@@ -17,6 +17,9 @@ namespace {
 // kinks of single stops, so the derivative is that of the cost's smooth trend).
 constexpr double kForwardStep = 1e-6;
 constexpr double kCentralStep = 1e-5;
+// Converged when an accepted step lowers the cost by less than this share: at N = 60 000 and 5 % noise a drop of
+// 1e-8 of the cost is 3e-4 of one sigma^2, far below what moves an estimate by a share of its sigma.
+constexpr double kCostTolerance = 1e-8;
 
 double rms(const Eigen::VectorXd& v) { return v.size() > 0 ? std::sqrt((v.array() - v.mean()).square().mean()) : 0.0; }
 
@@ -184,7 +187,7 @@ LmResult levenberg_marquardt(const Problem& p, const Dataset& data, Eigen::Vecto
     }
     const double drop = (cost - new_cost) / std::max(cost, 1e-300);
     cost = new_cost;
-    if (drop < 1e-10 || small_step) {
+    if (drop < kCostTolerance || small_step) {
       r.converged = true;
       break;
     }
@@ -340,10 +343,8 @@ Result<FrictionFit> fit_from(const Dataset& data, const FitResult& linear, const
         }
       };
       add(1.0, 0.0, 0.1 * vs0);
-      for (double scale : {1.0, 0.7}) {
-        for (double st : {0.5, 1.0}) {
-          for (double vs : {0.03, 0.1, 0.3, 1.0}) add(scale, st * l.coulomb_mean(), vs * vs0);
-        }
+      for (double st : {0.5, 1.0}) {
+        for (double vs : {0.03, 0.1, 0.3, 1.0}) add(1.0, st * l.coulomb_mean(), vs * vs0);
       }
     }
   }
@@ -433,6 +434,21 @@ Result<FrictionOutcome> decide_friction(const Dataset& data, const FitResult& li
   std::string decision = options.choice == FrictionChoice::kAuto
                              ? why1
                              : "--friction " + std::string(name_or(kFrictionChoiceNames, options.choice, "?"));
+  // Asymmetry: F_c+ and F_c- apart, kept by the same rule, decided on the Coulomb model (where it shows as the
+  // level's two sides; the Stribeck structure then inherits it, so its costlier fit runs once).
+  {
+    FrictionStructure sa = best.structure;
+    sa.asymmetric = true;
+    if (auto as = fit_from(data, linear, sa, options, &best)) {
+      const double g3v = bic_gain(options, data, best.y_sim, best.cost, as->y_sim, as->cost, 1).gain;
+      if (g3v > kFrictionBicMargin) {
+        decision += "; F_c+ != F_c- lowers it by " + g3(g3v) + " more";
+        best = std::move(*as);
+      } else {
+        decision += "; symmetric (F_c+ != F_c- would lower it by " + g3(g3v) + ")";
+      }
+    }
+  }
   // The Stribeck structure (stiction and its velocity) against the Coulomb model.
   if (options.choice != FrictionChoice::kCoulomb) {
     FrictionStructure ss = best.structure;
@@ -446,20 +462,6 @@ Result<FrictionOutcome> decide_friction(const Dataset& data, const FitResult& li
         best = std::move(*st);
       } else {
         decision += "; a Stribeck curve would lower it by only " + g3(g2) + " (kept Coulomb)";
-      }
-    }
-  }
-  // Asymmetry: F_c+ and F_c- apart, kept by the same rule.
-  {
-    FrictionStructure sa = best.structure;
-    sa.asymmetric = true;
-    if (auto as = fit_from(data, linear, sa, options, &best)) {
-      const double g3v = bic_gain(options, data, best.y_sim, best.cost, as->y_sim, as->cost, 1).gain;
-      if (g3v > kFrictionBicMargin) {
-        decision += "; F_c+ != F_c- lowers it by " + g3(g3v) + " more";
-        best = std::move(*as);
-      } else {
-        decision += "; symmetric (F_c+ != F_c- would lower it by " + g3(g3v) + ")";
       }
     }
   }

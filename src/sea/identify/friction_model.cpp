@@ -14,6 +14,8 @@ constexpr double kEventTolerance = 1e-13;
 // Pieces a sample can be cut into (a stop, a reversal, ...): two events per sample at most (the poles are below
 // Nyquist, so the velocity cannot return to zero within a sample after a reversal); the rest is a guard.
 constexpr int kMaxPiecesPerSample = 8;
+// Speeds above this many Stribeck velocities see a Coulomb level (see Stepper::fast_enough).
+constexpr double kStribeckNegligible = 6.0;
 
 // e^{A tau} for the companion A = [[0, 1], [-a0, -a1]] in closed form: e^{s tau} (c I + q' (A - s I)) with
 // s = -a1/2, disc = a1^2/4 - a0 and c = cosh / cos (sqrt|disc| tau), q' = sinh / sin (sqrt|disc| tau) / sqrt|disc|
@@ -71,7 +73,11 @@ class Stepper {
       } else {
         dir = x2_ > 0.0 ? 1.0 : -1.0;
       }
-      left -= stribeck_ ? slide_stribeck(w, dir, left) : slide_coulomb(w, dir, left);
+      if (stribeck_ && !fast_enough(dir, w, left)) {
+        left -= slide_stribeck(w, dir, left);
+      } else {
+        left -= slide_coulomb(w, dir, left);
+      }
     }
   }
 
@@ -80,6 +86,19 @@ class Stepper {
   double kinetic(double dir, double x2) const {
     const double v = std::max(std::abs(x2) * vscale_, 1e-300);
     return p_.friction.kinetic_magnitude(std::copysign(v, dir));
+  }
+
+  // Far above the Stribeck velocity the curve's term is below 2e-16 of the peak (e^-36 at 6 v_s): the piece is a
+  // Coulomb one, exact in closed form, when the speed is above that at both ends of it (within a sample the speed
+  // is monotonic but for a turn that would itself bring it near zero). True: the closed form applies.
+  bool fast_enough(double dir, double w, double left) const {
+    const double vmin = kStribeckNegligible * p_.friction.stribeck_velocity;
+    if (std::abs(x2_) * vscale_ <= vmin || x2_ * dir <= 0.0) return false;
+    const double wf = w - dir * p_.friction.coulomb_for(dir);
+    const double xe = wf / p_.a0;
+    const Expm2 e = left == t_ ? full_ : expm2(p_.a1, p_.a0, left);
+    const double n2 = e.e21 * (x1_ - xe) + e.e22 * x2_;
+    return n2 * dir * vscale_ > vmin;
   }
 
   // Constant kinetic friction: the linear motion under w - dir F_c(dir) in closed form until the velocity reaches

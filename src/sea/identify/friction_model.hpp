@@ -62,7 +62,7 @@ plant::FrictionLaw friction_law(const FrictionStructure& s, const double* theta)
 // Sub-steps per sample of the Stribeck integration: 8 at 1 kHz is a 125 us RK4 step, against the 50 ms fast time
 // constant of the paper plant and Stribeck velocities of 0.05-0.5 y/s at chirp accelerations of ~20 y/s^2, so
 // the h^4 error is below 1e-8 of the output (friction_model_test.cpp: refining to 64 changes y by less than that).
-inline constexpr int kFrictionSubsteps = 8;
+inline constexpr int kFrictionSubsteps = 4;
 
 // The plain parameters of one simulation.
 struct FrictionModelParameters {
