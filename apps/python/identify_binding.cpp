@@ -108,6 +108,26 @@ void bind_identify(py::module_& m) {
           },
           "covariance of the coefficients, in the order of params (n x n; empty when not computed)")
       .def_property_readonly(
+          "friction",
+          [](const Model& x) -> py::object {
+            if (!x.doc.friction) return py::none();
+            const io::ModelFriction& f = *x.doc.friction;
+            py::dict d;
+            d["model"] = f.model;
+            d["coulomb_positive"] = f.law.coulomb_positive;
+            d["coulomb_negative"] = f.law.coulomb_negative;
+            d["stiction"] = f.law.stiction;
+            d["stribeck_velocity"] = f.law.stribeck_velocity;
+            d["coulomb_positive_std"] = f.law_std.coulomb_positive;
+            d["coulomb_negative_std"] = f.law_std.coulomb_negative;
+            d["stiction_std"] = f.law_std.stiction;
+            d["stribeck_velocity_std"] = f.law_std.stribeck_velocity;
+            d["decision"] = f.decision;
+            return d;
+          },
+          "the friction model at the plant input (model.json's friction object as a dict: model, coulomb_positive, "
+          "..., each with its _std, and decision), or None for a linear model")
+      .def_property_readonly(
           "noise_std", [](const Model& x) { return x.doc.noise_std; }, "std of the output error (y units)")
       .def_property_readonly(
           "fit_percent", [](const Model& x) { return x.doc.metrics.fit_percent; }, "estimation fit (NRMSE, %)")

@@ -191,7 +191,8 @@ def identify(t: Union[Log, str, os.PathLike, Sequence[float], np.ndarray], u: An
     ``identify("log.csv", ...)``. The keywords are sea-identify's flags with ``_`` for ``-``: poles, zeros,
     delay ("auto" or samples), max_delay, offset ("estimate", "mean", "initial", "none"), initial_state
     ("auto", "zero", "estimate"), min_fit, trim_s, time_tol, orders ((1, 4) or "1:4"), no_global,
-    max_iterations, estimate_initial_state, accept_incomplete. ``validate`` is a second log to validate on.
+    max_iterations, estimate_initial_state, friction ("auto", "none", "coulomb", "stribeck"; the result's
+    ``friction`` is a dict or None), accept_incomplete. ``validate`` is a second log to validate on.
     A log (or Log) whose ``# end:`` line says the recording ended early is refused with DataError unless
     ``accept_incomplete=True`` (then an IncompleteLogWarning), as sea-identify does.
 
