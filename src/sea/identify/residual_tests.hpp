@@ -16,7 +16,8 @@
 //     chance. The pseudo-inverse drops the directions a smooth input does not excite (eigenvalues below
 //     1e-6 of the largest) and the degrees of freedom follow.
 // A failed whiteness test says the noise is coloured or the model misses dynamics; a failed independence
-// test says the model misses input-to-output dynamics (wrong order, wrong delay).
+// test says the model misses input-to-output dynamics (wrong order, wrong delay, or friction: identify's report
+// names friction when a friction model explains it, friction_fit.hpp's input_correlation_warning).
 // r_ee(0) = 1 is not tested.
 #pragma once
 
