@@ -544,18 +544,15 @@ std::vector<std::string> friction_warnings(const FrictionOutcome& o, double max_
 }
 
 std::string input_correlation_warning(const FrictionOutcome& o) {
-  const std::string base = "residuals correlate with the input: the model misses input-output dynamics (order, delay)";
+  std::string base = "residuals correlate with the input: the model misses input-output dynamics (order, delay)";
   if (o.fit) {
     return "residuals correlate with the input even with the " + std::string(o.model()) +
            " friction model: it misses input-output dynamics (order, delay) or friction of another shape";
   }
   if (o.bic_gain && *o.bic_gain > 0.0) {
-    if (o.asked == FrictionChoice::kNone) {
-      return "residuals correlate with the input: FRICTION explains it (a Coulomb friction model lowers BIC by " +
-             g3(*o.bic_gain + kFrictionBicMargin) + " beyond its price): try --friction auto";
-    }
-    return "residuals correlate with the input: friction would explain part of it (BIC), but the test against the "
-           "linear model is not significant; the model may also miss order or delay";
+    // Only --friction none gets here with a gain (auto keeps a model that has one).
+    return "residuals correlate with the input: FRICTION explains it (a Coulomb friction model lowers BIC by " +
+           g3(*o.bic_gain + kFrictionBicMargin) + " beyond its price): try --friction auto";
   }
   if (o.bic_gain) return base + "; a friction model was tried and does not explain it";
   return base;
