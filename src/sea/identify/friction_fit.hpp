@@ -16,10 +16,14 @@
 // linear path does).
 //
 // Decision (decide_friction): a friction structure is kept only when it lowers BIC by more than kFrictionBicMargin
-// AND it is significantly better than the model without it by the batch-means loss-differential test of
-// residual_tests.hpp (which counts only as many independent samples as correlated residuals hold). Coulomb first
-// (against the linear fit), then the Stribeck structure (against the Coulomb fit), then F_c+ != F_c- (against the
-// symmetric structure kept), each by the same rule. It does not fit friction for any structure but 2 poles, 0 zeros.
+// beyond the p ln N price of its extra parameters, with N the effective number of independent samples (N divided by
+// the residuals' long-run variance ratio, the larger of the two models'), so that coloured residuals do not count as
+// more evidence than they hold. Coulomb first (against the linear fit), then F_c+ != F_c- (against the symmetric
+// Coulomb model), then stiction and a Stribeck velocity (against the Coulomb model kept), each by the same rule.
+// (A batch-means loss-differential test, the delay search's, was tried and rejected: on a chirp the friction's
+// effect differs by an order of magnitude between the slow and the fast part of the sweep, so its block means vary
+// too much for it to pass even friction 15 with a BIC drop of 10^5.) It does not fit friction for any structure but
+// 2 poles, 0 zeros.
 #pragma once
 
 #include <Eigen/Dense>
