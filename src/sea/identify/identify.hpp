@@ -19,6 +19,7 @@
 #include "sea/identify/error.hpp"
 #include "sea/identify/fit.hpp"
 #include "sea/identify/frf.hpp"
+#include "sea/identify/friction_fit.hpp"
 #include "sea/identify/metrics.hpp"
 #include "sea/identify/order_selection.hpp"
 #include "sea/identify/preprocess.hpp"
@@ -45,6 +46,9 @@ struct IdentifyOptions {
   // drift model, which then validates far worse (thermal 26 % vs 93 %); auto is for logs that are known to drift.
   NoiseModel noise_model = NoiseModel::kWhite;
   DriftOptions drift;
+  // --friction: a friction model at the plant input fitted with G (2 poles, 0 zeros), by default when BIC with a
+  // margin asks for it (friction_fit.hpp). coulomb / stribeck for another structure are refused by validate().
+  FrictionChoice friction = FrictionChoice::kAuto;
 
   std::optional<std::string> validate() const;
 };
@@ -82,6 +86,9 @@ struct IdentifyResult {
   Eigen::VectorXd validation_nuisance;  // its values, named validation_nuisance_names
   std::vector<std::string> validation_nuisance_names;
   std::vector<std::string> warnings;  // preprocessing, fit and judgement warnings, one line each
+  // The friction decision and, when kept, its model (then fit, metrics and residuals are the friction model's:
+  // fit.theta holds its linear parameters, friction.fit the whole theta with the levels and their covariance).
+  FrictionOutcome friction;
 
   // The noise model (drift.hpp). With drift chosen, `fit` is the fit on the increments (its y_sim the model on the
   // log's levels, with the level mean added) and metrics/residuals are of the increments; other_fit is the white
