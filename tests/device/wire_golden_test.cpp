@@ -82,22 +82,26 @@ ControllerParams golden_params() {
   p.q_u.n_sections = 2;
   p.q_u.sections[1] = {1.0f, 0.25f, -0.125f, 0.5f, 0.0625f};
   p.q_over_pn.sections[1] = {2.0f, -2.0f, 4.0f, -0.5f, 0.25f};
+  p.coulomb_positive = 15.5f;
+  p.coulomb_negative = 14.25f;
+  p.friction_band = 0.125f;
   return p;
 }
 
 TEST(WireGolden, ControllerParameterBlob) {
   const std::string golden =
-      "5343030003c4090000000060bf000040bf000020bf000000bf0000c0be000080be000000be000000000000003e000080"
+      "5343040003c4090000000060bf000040bf000020bf000000bf0000c0be000080be000000be000000000000003e000080"
       "3e0000c03e0000003f0000203f0000403f0000603f0000803f0000003f000080be0000403f0000c03fc1ca313f000000"
       "40000040c0000080409a99ef41b81e4941000080bf0000003fcdcc4c3d0000004000004040000080c000000000000080"
       "3f0000003f000000bf6666e641019a99993ecdcc4c3c01300900000a4282a8fb360000704201028fc2753d0100007a43"
       "9a99193e000048410102000000006f12033a000000009a99f9bff853733f0000803f0000803e000000be0000003f0000"
       "803d01cdcccc3d5c8f42be35efb83d9a99f9bff853733f00000040000000c000008040000000bf0000803e00007a4400"
-      "002041";
+      "0020410000784100006441"
+      "0000003e";
   uint8_t buf[kMaxParamBytes];
   const size_t n = encode(golden_params(), buf, sizeof buf);
-  ASSERT_EQ(n, 291u);
-  EXPECT_EQ(kParamBytes, 291u);
+  ASSERT_EQ(n, 303u);
+  EXPECT_EQ(kParamBytes, 303u);
   EXPECT_EQ(hex(buf, n), golden);
   const std::vector<uint8_t> g = unhex(golden);
   ControllerParams back;

@@ -246,6 +246,9 @@ std::map<std::string, std::vector<double>> expected_values(const ControllerParam
   }
   m["u_max"] = {p.u_max};
   m["y_max"] = {p.y_max};
+  m["coulomb_positive"] = {p.coulomb_positive};
+  m["coulomb_negative"] = {p.coulomb_negative};
+  m["friction_band"] = {p.friction_band};
   return m;
 }
 

@@ -48,6 +48,14 @@ Vec estimate(const ControllerParams& p, ControllerState* st, float y, int n, flo
   return x;
 }
 
+// The friction feed-forward u_f for the state estimate x (controller_params.hpp: coulomb_positive, friction_band).
+float friction_feedforward(const ControllerParams& p, const Vec& x, int n) {
+  if (n < 2 || !(p.coulomb_positive > 0.0f || p.coulomb_negative > 0.0f)) return 0.0f;
+  const float v = std::fabs(p.c[0]) * x[1];
+  const float ramp = clampf(std::fabs(v) / p.friction_band - 1.0f, 0.0f, 1.0f);
+  return v > 0.0f ? p.coulomb_positive * ramp : -p.coulomb_negative * ramp;
+}
+
 ControllerOutput step_with_state(const ControllerParams& p, ControllerState* st, float r, float y, const Vec& x, int n,
                                  float d_hat) {
   ControllerOutput out;
@@ -88,13 +96,16 @@ ControllerOutput step_with_state(const ControllerParams& p, ControllerState* st,
     }
   }
 
-  const float u = out.u0 + out.u_d - out.d_e;
+  out.u_f = friction_feedforward(p, x, n);
+  const float u = out.u0 + out.u_d - out.d_e + out.u_f;
   out.u = clampf(u, -p.u_max, p.u_max);
   out.saturated = out.u != u;
 
   st->x = x;
   st->u0 = out.u0;
-  st->u = out.u;
+  // What the linear model's input is: the friction the feed-forward cancels is not the estimator's or the DOB's.
+  st->u = out.u - out.u_f;
+  st->u_f = out.u_f;
   st->d_e = out.d_e;
   st->y = y;
   st->started = true;
@@ -165,6 +176,6 @@ ControllerOutput controller_step_full_state(const ControllerParams& p, Controlle
   return out;
 }
 
-void controller_set_applied(ControllerState* st, float u_applied) { st->u = u_applied; }
+void controller_set_applied(ControllerState* st, float u_applied) { st->u = u_applied - st->u_f; }
 
 }  // namespace sea::device

@@ -21,8 +21,10 @@
 //     Q_d = q_u filter times one sample delay (q_u is fed the applied u of the previous sample).
 //   - or (Estimator::kKalmanEso) d_e = dhat of the extended-state estimator (see eso_l_d), corrected at once
 //     by the jump detector when it sees a step in d in the innovations (see glr_enabled).
-//   - u = u0 + u_d - d_e, then clamped to |u| <= u_max; the APPLIED (clamped) u feeds the DOB, the observer
-//     and S at the next sample.
+//   - friction feed-forward u_f = F_c(sign v) sign(v) clamp(|v| / friction_band - 1, 0, 1), v = |c[0]| x2 the
+//     estimated velocity (0 when both Coulomb levels are 0; see coulomb_positive).
+//   - u = u0 + u_d - d_e + u_f, then clamped to |u| <= u_max; the APPLIED (clamped) u minus u_f feeds the DOB,
+//     the observer and S at the next sample (u_f cancels the model's friction: the estimators take the rest).
 //
 // It does not: check |y| <= y_max (the device state machine does, y_max travels with the params for it), talk
 // to hardware, or design anything (that is sea::design on the host).
@@ -49,7 +51,8 @@ ControllerOutput controller_step(const ControllerParams& p, ControllerState* st,
 ControllerOutput controller_step_full_state(const ControllerParams& p, ControllerState* st, float r, float y,
                                             const float* x);
 // If something downstream limited the command further (the device's own u_max), tell the controller what was
-// really applied, so the DOB, the observer and S see the truth at the next sample.
+// really applied, so the DOB, the observer and S see the truth at the next sample (less the friction
+// feed-forward, as after the step).
 void controller_set_applied(ControllerState* st, float u_applied);
 
 }  // namespace sea::device

@@ -16,7 +16,7 @@ namespace sea::device {
 // Always exactly kParamBytes long.
 inline constexpr size_t kParamHeaderBytes = 4;
 inline constexpr size_t kParamBytes = kParamHeaderBytes + wire_fixed_size<ControllerParams>();
-static_assert(kParamBytes == 291, "the blob layout changed: bump kParamSchemaVersion and the spec");
+static_assert(kParamBytes == 303, "the blob layout changed: bump kParamSchemaVersion and the spec");
 inline constexpr size_t kMaxParamBytes = 512;
 static_assert(kParamBytes <= kMaxParamBytes);
 

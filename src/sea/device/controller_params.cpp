@@ -150,6 +150,11 @@ ParamError validate(const ControllerParams& p) {
     }
   }
   if (p.dob_enabled && (!filter_ok(p.q_u) || !filter_ok(p.q_over_pn))) return ParamError::kBadFilter;
+  if (p.coulomb_positive < 0.0f || p.coulomb_negative < 0.0f) return ParamError::kBadGain;
+  if (p.coulomb_positive > 0.0f || p.coulomb_negative > 0.0f) {
+    if (n < 2) return ParamError::kNotMeasurable;
+    if (!(p.friction_band > 0.0f)) return ParamError::kBadGain;
+  }
   return ParamError::kOk;
 }
 

@@ -16,7 +16,7 @@ inline constexpr int kMaxOrder = 4;
 // A filter of up to 4th order: two second-order sections.
 inline constexpr int kMaxSections = 2;
 // Version of the parameter blob layout; decode() refuses any other.
-inline constexpr uint16_t kParamSchemaVersion = 3;
+inline constexpr uint16_t kParamSchemaVersion = 4;
 // The jump detector's largest window M (its tables live in ControllerState, sized by this).
 inline constexpr int kMaxGlrWindow = 64;
 // The lowest detector threshold validate() accepts (a chi-square(1) level: 3 sigma in one look). Below it the
@@ -106,6 +106,17 @@ struct ControllerParams {
   // Limits: |u| <= u_max in the step; |y| <= y_max is the device's fault check.
   float u_max = 0.0f;
   float y_max = 0.0f;
+  // Friction compensation (blob version 4): the model's Coulomb friction (plant::FrictionLaw's coulomb_positive /
+  // coulomb_negative, in u units, >= 0; both 0: off) added to u as a feed-forward against the estimated velocity
+  // v = |c[0]| x[1] (the friction law's v: y' sign(b0), y units per second; order >= 2):
+  //   u_f = F_c(sign v) sign(v) clamp(|v| / friction_band - 1, 0, 1),
+  // zero while |v| <= friction_band (sea-design: 3 sigma of the estimate's noise at rest, so noise alone does not
+  // switch it), full from 2 friction_band on, a linear ramp between (no step anywhere, so a noisy v near the band
+  // does not chatter u by F_c). The estimator, the DOB and S see the applied u minus u_f: the friction the
+  // feed-forward cancels is not a disturbance to them, they take the rest.
+  float coulomb_positive = 0.0f;  // u units, >= 0
+  float coulomb_negative = 0.0f;  // u units, >= 0
+  float friction_band = 0.0f;     // y units per second, > 0 when either level is
 
   // The field list, in blob order: the blob encoder/decoder, kParamBytes, validate()'s finiteness check and
   // controller.json's writer and reader all walk it (wire_fields.hpp). The names are controller.json's keys;
@@ -140,7 +151,10 @@ struct ControllerParams {
                  field("q_u", &ControllerParams::q_u),
                  field("q_over_pn", &ControllerParams::q_over_pn),
                  field("u_max", &ControllerParams::u_max),
-                 field("y_max", &ControllerParams::y_max)};
+                 field("y_max", &ControllerParams::y_max),
+                 field("coulomb_positive", &ControllerParams::coulomb_positive),
+                 field("coulomb_negative", &ControllerParams::coulomb_negative),
+                 field("friction_band", &ControllerParams::friction_band)};
 };
 
 enum class ParamError : uint8_t {
@@ -155,9 +169,11 @@ enum class ParamError : uint8_t {
   kUnstableLoop,       // eigenvalues of a_d + b_d k not strictly inside the unit circle
   kUnstableObserver,   // (I - l c) a_d not strictly inside the unit circle
   kBadFilter,          // a DOB section unstable or n_sections > kMaxSections, or DOB on without filters
-  kBadGain,            // negative or zero where a positive value is needed (d_max, ratio, boundary layer...)
+  kBadGain,            // negative or zero where a positive value is needed (d_max, ratio, boundary layer, a
+                       // friction level < 0 or its band not > 0...)
   kBadLimits,          // u_max or y_max not positive
-  kNotMeasurable,      // Estimator::kFullState (host simulation only) or a derivative for n != 2
+  kNotMeasurable,      // Estimator::kFullState (host simulation only), a derivative for n != 2, or friction
+                       // compensation for n < 2 (no velocity state)
   kEstimatorConflict,  // the DOB on with the ESO (both would estimate d), or the jump detector without the ESO
   kBadDetector,        // jump detector: window outside 2..kMaxGlrWindow, min onset outside 1..window-1,
                        // threshold below kMinGlrThreshold, variance not > 0 or min size < 0

@@ -21,7 +21,8 @@ struct ControllerRunState {
   std::array<float, kMaxOrder> x{};  // state estimate X_k (after the step)
   std::array<float, kMaxOrder> s{};  // sliding variable S_k
   float u0 = 0.0f;                   // nominal input of the last step
-  float u = 0.0f;                    // applied input of the last step (after saturation)
+  float u = 0.0f;                    // applied input of the last step (after saturation) minus u_f
+  float u_f = 0.0f;                  // friction feed-forward of the last step
   float d_e = 0.0f;                  // last disturbance estimate (DOB, or the ESO's dhat)
   float y = 0.0f;                    // last measured y (filtered derivative)
   float deriv = 0.0f;                // filtered derivative memory
@@ -64,6 +65,7 @@ struct ControllerOutput {
   float u = 0.0f;    // command after saturation (what the actuator should get)
   float u0 = 0.0f;   // nominal (state feedback + feedforward)
   float u_d = 0.0f;  // switching part
+  float u_f = 0.0f;  // friction compensation feed-forward (added: u = u0 + u_d - d_e + u_f)
   float d_e = 0.0f;  // DOB or ESO estimate of the input disturbance (subtracted: u = u0 + u_d - d_e)
   float s2 = 0.0f;   // s_weight . S
   bool saturated = false;

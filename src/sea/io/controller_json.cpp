@@ -115,16 +115,27 @@ struct FieldNames {
 template <class T>
 void read_field(JsonNode node, T* f, device::Range range = {});
 
-// Reads the fields of a record from an object (by name, each required) or from an array (in order).
+// The oldest device_params schema_version read: version 3 lacks the friction compensation fields (version 4),
+// which then stay 0 (no compensation, the controller version 3 ran).
+constexpr int kOldestParamVersion = 3;
+constexpr int kFrictionParamVersion = 4;
+int param_version_of(std::string_view name) {
+  return name == "coulomb_positive" || name == "coulomb_negative" || name == "friction_band" ? kFrictionParamVersion
+                                                                                             : kOldestParamVersion;
+}
+
+// Reads the fields of a record from an object (by name, each required) or from an array (in order). `version`:
+// the device_params schema_version read (fields newer than it are absent and keep their default).
 struct JsonFieldReader {
   JsonNode* in;
   bool as_array = false;
   std::size_t index = 0;
+  int version = device::kParamSchemaVersion;
   template <class T>
   void operator()(std::string_view name, T& f, device::Range range = {}) {
     if (as_array) {
       read_field((*in)[index++], &f, range);
-    } else {
+    } else if (param_version_of(name) <= version) {
       read_field((*in)[name].required(), &f, range);
     }
   }
@@ -169,8 +180,12 @@ void read_field(JsonNode node, T* f, device::Range range) {
 }
 
 void read_params(JsonNode node, device::ControllerParams* p) {
-  node["schema_version"].required().expect_version(device::kParamSchemaVersion);
-  read_field(node, p);
+  int version = device::kParamSchemaVersion;
+  node["schema_version"].required().expect_version(kOldestParamVersion, device::kParamSchemaVersion, &version);
+  JsonFieldReader fields{&node};
+  fields.version = version;
+  device::visit_fields(fields, *p);
+  node.done();
 }
 
 }  // namespace

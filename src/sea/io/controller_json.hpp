@@ -13,7 +13,8 @@
 //               "q": {"order": 2, "cutoff_hz": 5, "num": [...], "den": [...], "peak_delta_q": 0.01,
 //                     "peak_frequency_hz": 9.8, "robust_margin": 0.99, "noise_gain": 1444, "noise_d_e": 0.6}},
 //    "limits": {"u_max": 1000, "y_max": 10, "watchdog_ms": 100},
-//    "device_params": {"schema_version": 1, "order": 2, ... every ControllerParams field ...},
+//    "device_params": {"schema_version": 4, "order": 2, ... every ControllerParams field ...} (version 3, without
+//                     the friction compensation fields, is read too: they are then 0),
 //    "predicted": {"scenario": {...}, "plant": "nominal", "measurement": "y", "input_delay_s": 0,
 //                  "e_from": "measured y", "metrics": {"max_abs_e": ..., ...} (the median over the seeds),
 //                  "band": {"seeds": 10, "first_seed": 1, "statistic": "min..max",
