@@ -73,6 +73,10 @@ void store_prediction(const design::Design& d, const io::DesignConfig& cfg,
 
 }  // namespace
 
+plant::FrictionLaw model_friction(const io::ModelDocument& doc) {
+  return doc.friction ? doc.friction->law : plant::FrictionLaw{};
+}
+
 std::expected<ModelInput, Failure> model_input(io::ModelDocument doc, std::string bytes, std::string label) {
   ModelInput m;
   m.doc = std::move(doc);
@@ -139,6 +143,7 @@ std::expected<DesignSetup, Failure> prepare_design(ModelInput model, const Desig
   }
 
   o.input_delay_s = s.model.doc.input_delay_s;
+  o.friction = model_friction(s.model.doc);
 
   auto d = design::design_controller(s.model.g, o);
   if (!d) return std::unexpected(apps::failure(d.error(), s.model.label + ": "));

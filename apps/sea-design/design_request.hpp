@@ -36,6 +36,10 @@ std::expected<ModelInput, apps::Failure> load_model(const DesignFlags& flags);
 // A model document already in memory, `bytes` being its file's text, `label` its name in messages.
 std::expected<ModelInput, apps::Failure> model_input(io::ModelDocument doc, std::string bytes, std::string label);
 
+// The model's friction as the design takes it (DesignOptions::friction): model.json's friction law (u units, v =
+// y' sign(b0)), all zero for a linear model (no friction object).
+plant::FrictionLaw model_friction(const io::ModelDocument& doc);
+
 // Everything the report, the plots and controller.json are made of.
 struct DesignSetup {
   ModelInput model;

@@ -88,6 +88,12 @@ void add_design_flags(CLI::App& app, DesignFlags& f) {
          "state estimate on the device (config: estimator.kind): " + base::joined_names(design::kChoosableEstimators) +
              " (kalman-eso with the jump detector; needs --no-dob)")
       ->check(CLI::IsMember(base::names(design::kChoosableEstimators)));
+  app.add_option("--friction-compensation", f.friction_compensation,
+                 "friction feed-forward on the device against the model's Coulomb friction (config: "
+                 "friction_compensation): " +
+                     base::joined_names(design::kFrictionCompensationNames) +
+                     " (auto: on when model.json has friction)")
+      ->check(CLI::IsMember(base::names(design::kFrictionCompensationNames)));
   add_poles(app, "--observer-poles", f.observer_poles, "observer poles in rad/s (default 10x the controller's)",
             "-40,-50");
   app.add_flag("--no-dob", f.no_dob, "design without the DOB");
@@ -138,6 +144,10 @@ std::expected<void, apps::Failure> apply_flags(const DesignFlags& f, design::Des
   }
   if (!f.observer.empty()) {
     (void)base::parse_name(design::kChoosableEstimators, f.observer, &o.estimator);  // checked by IsMember
+  }
+  if (!f.friction_compensation.empty()) {
+    (void)base::parse_name(design::kFrictionCompensationNames, f.friction_compensation,
+                           &o.friction_compensation);  // checked by IsMember
   }
   if (f.no_dob) {
     o.dob = false;

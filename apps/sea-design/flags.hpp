@@ -21,6 +21,7 @@ struct DesignFlags {
   std::vector<std::complex<double>> poles, observer_poles;  // empty: the config's
   std::string q_cutoff;                                     // "auto", a number of Hz, or empty
   std::string switching, observer;
+  std::string friction_compensation;  // auto|on|off, or empty: the config's
   std::optional<double> rate_hz, dmax, dob_ratio, dmax_floor;
   bool tune = false, front = false, accept_high_cutoff = false, force = false, no_dob = false, no_ismc = false;
 };

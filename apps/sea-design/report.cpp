@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "sea/base/enum_table.hpp"
 #include "sea/base/format.hpp"
 
 namespace sea::design_app {
@@ -47,6 +48,31 @@ std::string sections_text(const device::SosFilter& f) {
              static_cast<double>(x.b2), static_cast<double>(x.a1), static_cast<double>(x.a2));
   }
   return s;
+}
+
+// What friction the model has and what compensation the design put on the device (friction_comp.hpp).
+std::string friction_text(const design::Design& d) {
+  const design::DesignOptions& o = d.options;
+  const plant::FrictionLaw& f = o.friction;
+  const std::string mode = base::name_or(design::kFrictionCompensationNames, o.friction_compensation, "?");
+  if (!f.active()) {
+    return "Friction:   none in the model; compensation " + mode + (d.friction_compensated ? "" : " (off)") + "\n";
+  }
+  std::string r = "Friction:   model F_c " + strf("%.4g", f.coulomb_positive) + " (+v) / " +
+                  strf("%.4g", f.coulomb_negative) + " (-v) u";
+  if (f.stiction > 0.0) r += ", stiction +" + strf("%.4g", f.stiction);
+  if (f.stribeck_velocity > 0.0) r += ", Stribeck velocity " + strf("%.4g", f.stribeck_velocity);
+  r += "; the prediction plants have it\n";
+  if (!d.friction_compensated) {
+    return r + "            compensation " + mode + ": off (the ESO / DOB and ISMC take the friction)\n";
+  }
+  r += "            compensation " + mode + ": u_f = F_c sign(v), v = |c0| x2, zero for |v| <= band " +
+       strf("%.4g", d.friction_band) + " y/s (" + strf("%g", design::kFrictionBandSigmas) +
+       " sigma of v's noise at rest, " + strf("%.3g", d.friction_velocity_std) +
+       "), full from 2x the band; the Coulomb levels only";
+  if (f.stiction > 0.0) r += " (the stiction peak is left to the estimator and ISMC)";
+  r += "\n";
+  return r;
 }
 
 }  // namespace
@@ -156,6 +182,7 @@ std::string design_report(const design::Design& d) {
        strf("%g", o.noise_budget) + ")\n";
   r += "            Q_d/P_d sections " + sections_text(d.params.q_over_pn) + "\n";
   r += "            z Q_d sections   " + sections_text(d.params.q_u) + "\n";
+  r += friction_text(d);
   r += "Limits:     u_max " + strf("%g", o.u_max) + ", y_max " + strf("%g", o.y_max) + "\n";
   return r;
 }

@@ -206,20 +206,39 @@ TEST(ControllerJson, DeviceParamsHaveTheirGoldenText) {
   ASSERT_EQ(device::validate(doc.params), device::ParamError::kOk);
   const std::string text = to_json_text(doc);
   EXPECT_EQ(nlohmann::json::parse(text)["device_params"].dump(),
-            R"({"a_d":[[1.0,0.0010000000474974513,0.0,0.0],[-0.05000000074505806,0.9779999852180481,0.0,0.0],[0.0,0)"
-            R"(.0,0.0,0.0],[0.0,0.0,0.0,0.0]],"b_d":[0.0,0.0010000000474974513,0.0,0.0],"boundary_layer":0.5,"c":[0)"
-            R"(.6945000290870667,0.0,0.0,0.0],"d_floor":12.5,"d_max":250.0,"deriv_pole":0.25,"dmax_policy":"dob-rat)"
-            R"(io","dob_enabled":true,"dob_ratio":0.15000000596046448,"eso_l_d":0.0,"estimator":"observer","feedfor)"
-            R"(ward":28.799999237060547,"glr_enabled":false,"glr_innovation_var":0.0,"glr_min_onset":0,"glr_min_siz)"
-            R"(e":0.0,"glr_threshold":0.0,"glr_window":0,"ismc_enabled":true,"k":[29.950000762939453,12.56999969482)"
-            R"(4219,0.0,0.0],"observer_l":[0.05000000074505806,2.0,0.0,0.0],"order":2,"q_over_pn":{"n_sections":2,")"
-            R"(sections_b0_b1_b2_a1_a2":[[0.10000000149011612,-0.1899999976158142,0.09030000120401382,-1.9500000476)"
-            R"(837158,0.9505000114440918],[1.0,0.25,-0.125,0.5,0.0625]]},"q_u":{"n_sections":1,"sections_b0_b1_b2_a)"
-            R"(1_a2":[[0.0,0.0005000000237487257,0.0,-1.9500000476837158,0.9505000114440918],[1.0,0.0,0.0,0.0,0.0]])"
-            R"(},"s_weight":[0.0,1.0,0.0,0.0],"sample_rate_hz":1000,"schema_version":3,"switching":"saturation","u_)"
-            R"(max":1000.0,"y_max":10.0})");
+            R"({"a_d":[[1.0,0.0010000000474974513,0.0,0.0],[-0.05000000074505806,0.9779999852180481,0.0,0.0],[0.0,0.0,)"
+            R"(0.0,0.0],[0.0,0.0,0.0,0.0]],"b_d":[0.0,0.0010000000474974513,0.0,0.0],"boundary_layer":0.5,"c":[0.69450)"
+            R"(00290870667,0.0,0.0,0.0],"coulomb_negative":0.0,"coulomb_positive":0.0,"d_floor":12.5,"d_max":250.0,"de)"
+            R"(riv_pole":0.25,"dmax_policy":"dob-ratio","dob_enabled":true,"dob_ratio":0.15000000596046448,"eso_l_d":0)"
+            R"(.0,"estimator":"observer","feedforward":28.799999237060547,"friction_band":0.0,"glr_enabled":false,"glr)"
+            R"(_innovation_var":0.0,"glr_min_onset":0,"glr_min_size":0.0,"glr_threshold":0.0,"glr_window":0,"ismc_enab)"
+            R"(led":true,"k":[29.950000762939453,12.569999694824219,0.0,0.0],"observer_l":[0.05000000074505806,2.0,0.0)"
+            R"(,0.0],"order":2,"q_over_pn":{"n_sections":2,"sections_b0_b1_b2_a1_a2":[[0.10000000149011612,-0.18999999)"
+            R"(76158142,0.09030000120401382,-1.9500000476837158,0.9505000114440918],[1.0,0.25,-0.125,0.5,0.0625]]},"q_)"
+            R"(u":{"n_sections":1,"sections_b0_b1_b2_a1_a2":[[0.0,0.0005000000237487257,0.0,-1.9500000476837158,0.9505)"
+            R"(000114440918],[1.0,0.0,0.0,0.0,0.0]]},"s_weight":[0.0,1.0,0.0,0.0],"sample_rate_hz":1000,"schema_versio)"
+            R"(n":4,"switching":"saturation","u_max":1000.0,"y_max":10.0})");
   auto back = parse_controller(text, "golden.json");
   ASSERT_TRUE(back) << back.error().message;
+  EXPECT_EQ(blob(back->params), blob(doc.params));
+}
+
+// A controller.json of device_params version 3 (before the friction compensation) still reads: the friction
+// fields are 0 (off), as the set that version ran; in version 4 they are required like every other field.
+TEST(ControllerJson, ReadsDeviceParamsVersion3WithoutTheFrictionFields) {
+  ControllerDocument doc;
+  doc.params = golden_params();
+  nlohmann::json j = nlohmann::json::parse(to_json_text(doc));
+  auto& p = j["device_params"];
+  for (const char* key : {"coulomb_positive", "coulomb_negative", "friction_band"}) p.erase(key);
+  auto missing = parse_controller(j.dump(), "g.json");
+  ASSERT_FALSE(missing);
+  EXPECT_EQ(missing.error().message, "g.json: field 'device_params.coulomb_positive': missing (expected a number)");
+  p["schema_version"] = 3;
+  auto back = parse_controller(j.dump(), "g.json");
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_EQ(back->params.coulomb_positive, 0.0f);
+  EXPECT_EQ(back->params.friction_band, 0.0f);
   EXPECT_EQ(blob(back->params), blob(doc.params));
 }
 
@@ -261,8 +280,8 @@ TEST(ControllerJson, DeviceParamErrorsNameTheFieldAndWhatWasExpected) {
         p["q_over_pn"]["sections_b0_b1_b2_a1_a2"][1] = {1, 2};
       }),
       "g.json: field 'device_params.q_over_pn.sections_b0_b1_b2_a1_a2[1]': expected [b0, b1, b2, a1, a2], got [1, 2]");
-  EXPECT_EQ(refusal([](nlohmann::json& p) { p["schema_version"] = 4; }),
-            "g.json: field 'device_params.schema_version': this tool reads version 3, got 4");
+  EXPECT_EQ(refusal([](nlohmann::json& p) { p["schema_version"] = 5; }),
+            "g.json: field 'device_params.schema_version': this tool reads versions 3 to 4, got 5");
   EXPECT_NE(refusal([](nlohmann::json& p) { p["a_d"][1][0] = "x"; }).find("'device_params.a_d[1]"), std::string::npos);
 }
 

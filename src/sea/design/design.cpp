@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <utility>
 
 #include "sea/base/format.hpp"
 #include "sea/design/names.hpp"
@@ -116,6 +117,19 @@ Result<void> DesignOptions::validate() const {
   }
   if (!(o.adc_step >= 0.0) || !std::isfinite(o.adc_step)) {
     return fail(ErrorCode::kInvalidOption, strf("estimator.adc_step_y: %g must be >= 0", o.adc_step));
+  }
+  const plant::FrictionLaw& fr = o.friction;
+  for (const auto& [name, v] :
+       {std::pair{"coulomb_positive", fr.coulomb_positive}, std::pair{"coulomb_negative", fr.coulomb_negative},
+        std::pair{"stiction", fr.stiction}, std::pair{"stribeck_velocity", fr.stribeck_velocity}}) {
+    if (!(v >= 0.0) || !std::isfinite(v)) {
+      return fail(ErrorCode::kInvalidOption, strf("model: friction.%s: %g must be a finite value >= 0", name, v));
+    }
+  }
+  if (o.friction_compensation == FrictionCompensation::kOn &&
+      !(fr.coulomb_positive > 0.0 || fr.coulomb_negative > 0.0)) {
+    return fail(ErrorCode::kInvalidOption,
+                "friction_compensation: on, but the model has no Coulomb friction (model.json's friction)");
   }
   const bool eso_selected = o.estimator == device::Estimator::kKalmanEso;
   if (eso_selected && o.dob) {
@@ -261,9 +275,26 @@ Result<Design> design_controller(const lti::TransferFunction& g, const DesignOpt
   d.dob = *dob;
 
   d.boundary_layer = o.boundary_layer > 0.0 ? o.boundary_layer : auto_boundary_layer(o, o.dmax_policy, t);
+  d.friction_compensated = compensates(o.friction_compensation, o.friction);
+  if (d.friction_compensated && n < 2) {
+    if (o.friction_compensation == FrictionCompensation::kOn) {
+      return fail(ErrorCode::kInvalidOption,
+                  "friction_compensation: on, but a first-order model has no velocity state to compensate with");
+    }
+    d.friction_compensated = false;
+    d.warnings.push_back("the model's friction is not compensated: a first-order model has no velocity state");
+  }
+  d.friction_measurement_var = std::max(o.noise_std * o.noise_std + o.adc_step * o.adc_step / 12.0, 1e-8);
 
   VariantSpec selected{"selected", o.ismc, o.dob, o.switching, o.dmax_policy, eso_selected, eso_selected && o.glr};
   d.params = variant_params(d, selected);
+  if (d.friction_compensated) {
+    d.friction_velocity_std = velocity_noise_std(d.params, d.friction_measurement_var);
+    d.friction_band = static_cast<double>(d.params.friction_band);
+    if (o.noise_std == 0.0 && o.adc_step == 0.0) {
+      d.warnings.push_back("no sensor noise given: the friction compensation's band assumes noise_std = 1e-4");
+    }
+  }
   const device::ParamError pe = device::validate(d.params);
   if (pe != device::ParamError::kOk) {
     return fail(ErrorCode::kUnstableDesign,
@@ -352,6 +383,7 @@ device::ControllerParams variant_params(const Design& d, const VariantSpec& v) {
   p.q_over_pn = d.dob.q_over_pn;
   p.u_max = static_cast<float>(o.u_max);
   p.y_max = static_cast<float>(o.y_max);
+  if (d.friction_compensated) p = with_friction_compensation(p, o.friction, d.friction_measurement_var);
   return p;
 }
 

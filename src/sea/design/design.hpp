@@ -17,6 +17,7 @@
 
 #include "sea/design/dob_filter.hpp"
 #include "sea/design/error.hpp"
+#include "sea/design/friction_comp.hpp"
 #include "sea/design/kalman.hpp"
 #include "sea/design/nominal_design.hpp"
 #include "sea/design/robust_q.hpp"
@@ -95,6 +96,11 @@ struct DesignOptions {
   double noise_std = 0.0;  // y units (model.json's noise_std)
   double noise_budget = 10.0;
   double auto_q_min_hz = 0.2;
+  // The model's friction (model.json's friction: plant::FrictionLaw in u units, v = y' sign(b0) in y units per
+  // second; all zero = none): the prediction plants have it (prediction_plants), and with the compensation on the
+  // device's feed-forward cancels its Coulomb levels (friction_comp.hpp) in every controller of the table.
+  plant::FrictionLaw friction;
+  FrictionCompensation friction_compensation = FrictionCompensation::kAuto;  // auto: on when the model has friction
   // Limits that travel with the parameters.
   double u_max = 1000.0;
   double y_max = 100.0;
@@ -133,6 +139,13 @@ struct Design {
   Uncertainty uncertainty;
   DiscreteDob dob;
   double boundary_layer = 0.0;
+  // Friction compensation: on (DesignOptions::friction_compensation and the model's friction), the measurement
+  // variance its band is sized from (noise_std^2 + adc_step^2 / 12, or the ESO rows' assumed 1e-8), and the
+  // selected controller's velocity noise std and band (y units per second).
+  bool friction_compensated = false;
+  double friction_measurement_var = 0.0;
+  double friction_velocity_std = 0.0;
+  double friction_band = 0.0;
   device::ControllerParams params;  // the selected controller
   std::vector<std::string> warnings;
 };

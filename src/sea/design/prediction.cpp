@@ -123,13 +123,16 @@ std::vector<PlantCase> prediction_plants(const Design& d) {
   std::vector<PlantCase> out;
   auto nominal = plant_from_model(d.nominal.plant);
   if (!nominal) return out;
-  // Every plant has the model's input delay: the device does not compensate it.
+  // Every plant has the model's input delay (the device does not compensate it) and the model's friction (the
+  // device's feed-forward may compensate its Coulomb levels, but the plant has it either way).
   nominal->input_delay_s = d.options.input_delay_s;
+  nominal->friction = d.options.friction;
   out.push_back({"nominal", *nominal});
   for (const auto& [name, g] : corner_plants(d.nominal.plant, d.options.sigmas, d.options.k_sigma)) {
     auto cfg = plant_from_model(g);
     if (!cfg) continue;
     cfg->input_delay_s = d.options.input_delay_s;
+    cfg->friction = d.options.friction;
     out.push_back({name, *cfg});
   }
   for (double sign : {1.0, -1.0}) {
@@ -137,9 +140,13 @@ std::vector<PlantCase> prediction_plants(const Design& d) {
     p.stiffness_n_per_m *= 1.0 + sign * kStiffnessChange;
     out.push_back({strf("k %+.0f %%", sign * kStiffnessChange * 100.0), p});
   }
+  // Friction the model does not have: kCoulombFriction more in each direction than the model's (none or some).
   plant::PlantConfig friction = *nominal;
-  friction.friction = plant::FrictionLaw::coulomb(kCoulombFriction);
-  out.push_back({strf("friction %g", kCoulombFriction), friction});
+  friction.friction.coulomb_positive += kCoulombFriction;
+  friction.friction.coulomb_negative += kCoulombFriction;
+  out.push_back(
+      {d.options.friction.active() ? strf("friction +%g", kCoulombFriction) : strf("friction %g", kCoulombFriction),
+       friction});
   plant::PlantConfig mode = *nominal;
   mode.fast_mode_hz = kFastModeHz;
   mode.fast_mode_damping = kFastModeDamping;

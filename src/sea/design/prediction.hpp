@@ -78,7 +78,8 @@ inline constexpr double kCoulombFriction = 10.0;
 inline constexpr double kFastModeHz = 35.0;
 inline constexpr double kFastModeDamping = 0.2;
 
-// Every one has the model's input delay (DesignOptions::input_delay_s: the device does not compensate it).
+// Every one has the model's input delay (DesignOptions::input_delay_s: the device does not compensate it) and the
+// model's friction (DesignOptions::friction; the friction plant has kCoulombFriction more, "friction +10").
 // Nominal plant, the +-k sigma corners of the design's uncertainty, then the plants that are not the model
 // above: stiffness +30 % and -30 %, Coulomb friction, the fast mode, one extra sample of delay; empty for a model
 // the Plant cannot represent.

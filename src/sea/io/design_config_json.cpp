@@ -176,6 +176,7 @@ Result<DesignConfig> parse_design_config(const std::string& text, const std::str
   read_dob(top["dob"], &cfg.options);
   read_robustness(top["robustness"], &cfg);
   read_limits(top["limits"], &cfg);
+  top["friction_compensation"].read(&cfg.options.friction_compensation, design::kFrictionCompensationNames);
   JsonNode scenarios = top["scenarios"];
   if (scenarios.present()) {
     const std::size_t n = scenarios.size("scenarios");

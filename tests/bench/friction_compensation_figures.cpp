@@ -1,0 +1,171 @@
+// Issue 20's figures for friction in the design: the recommended design (configs/design-recommended.json) on the
+// virtual SEA of configs/sim.json (its sensor noise and ADC) with Coulomb friction 0 / 5 / 15 / 30 on the screw,
+// designed from the true linear model (no compensation) and from the true model with its friction (compensation on,
+// and for 15 also F_c 15 % low and high), each run as `sea-run --port sim` runs it: the link's verified upload to
+// the in-process virtual SEA (Session over SimTransport), the d = 200 step at 1 s, 6 s, e from the measured y as
+// sea-run computes it, and judged against the prediction sea-design stores in controller.json (median and band of
+// design::kPredictionSeeds seeds on the nominal plant, which has the model's friction) by sea-run's rule for
+// max|e1| (apps/sea-run/run_summary.hpp: the band widened by its width plus 0.005 on each side).
+// max|e1| is in true units: (y - y_nominal) / b0_true (the models here have the true b0, so it is sea-run's e); it
+// moves in steps of the ADC's (20 / 4096 / b0 = 0.007), so the table also gives the true state's max|e1| of the same
+// loop in-process (design::simulate_loop, the same device code and plant) and, where friction compensation is
+// meant to help, the tracking error of a reference step r = 1 at 0.5 s without a load.
+//   build/ci/tests/bench/friction_compensation_figures [RUN_SEEDS]   (default 5 noise seeds per run)
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sea/base/format.hpp"
+#include "sea/design/design.hpp"
+#include "sea/design/prediction.hpp"
+#include "sea/io/design_config_json.hpp"
+#include "sea/io/plant_config_json.hpp"
+#include "sea/link/controller_upload.hpp"
+#include "sea/link/session.hpp"
+#include "sea/link/sim_transport.hpp"
+#include "sea/plant/plant.hpp"
+#include "sea/sim/virtual_sea.hpp"
+
+namespace {
+
+using namespace sea;
+
+[[noreturn]] void die(const std::string& what) {
+  std::fprintf(stderr, "friction_compensation_figures: %s\n", what.c_str());
+  std::exit(1);
+}
+
+// max|e| of one run through the link (as sea-run --port sim), in true x1 units.
+double run_max_e(const device::ControllerParams& p, const plant::PlantConfig& plant, uint64_t seed, double b0_true) {
+  link::Session session(std::make_unique<link::SimTransport>(plant, sim::default_device_config(plant), seed));
+  if (!session.handshake()) die("handshake failed");
+  auto set = link::upload_controller(session, p);
+  if (!set) die(set.error().message);
+  std::vector<double> r;
+  std::vector<double> y;
+  bool done = false;
+  session.on_run([&](const device::TelemetryRunMsg& m) {
+    r.push_back(static_cast<double>(m.r));
+    y.push_back(static_cast<double>(m.y));
+    done = (m.flags & device::kFlagLast) != 0;
+  });
+  link::RunRequest req;
+  req.reference.duration_s = 6.0f;
+  if (!link::start_run(session, *set, req)) die("run refused");
+  while (!done) {
+    if (!session.poll(0.05)) die("link error");
+  }
+  const std::vector<double> e = design::measured_error(p, r, y);
+  double worst = 0.0;
+  for (const double v : e) worst = std::max(worst, std::fabs(v));
+  return worst * std::fabs(static_cast<double>(p.c[0])) / std::fabs(b0_true);
+}
+
+struct Row {
+  double run_median = 0.0, run_worst = 0.0, pred_median = 0.0, pred_low = 0.0, pred_high = 0.0;
+  int outside = 0;            // runs outside sea-run's allowed band for max|e1|
+  double true_median = 0.0;   // the same loop in-process (simulate_loop), max|x1 - x1_nominal| of the true state
+  double track_median = 0.0;  // ... tracking r = 1 (y units) from 0.5 s, no load
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+Row evaluate(const design::Design& d, const design::Scenario& stored, const plant::PlantConfig& plant, int seeds,
+             double b0_true) {
+  const auto plants = design::prediction_plants(d);
+  const design::PredictionSpread spread = design::predict_spread(d.params, plants.at(0).config, stored);
+  Row row;
+  row.pred_median = spread.median.max_abs_e;
+  row.pred_low = spread.low.max_abs_e;
+  row.pred_high = spread.high.max_abs_e;
+  const double m = (row.pred_high - row.pred_low) + 0.005;  // run_summary.hpp: kBandMargin 1 x width + floor
+  std::vector<double> runs;
+  for (int k = 0; k < seeds; ++k) {
+    const double e = run_max_e(d.params, plant, 1000 + static_cast<uint64_t>(k), b0_true);
+    runs.push_back(e);
+    if (e < row.pred_low - m || e > row.pred_high + m) ++row.outside;
+  }
+  row.run_median = median(runs);
+  row.run_worst = *std::max_element(runs.begin(), runs.end());
+  // The true state's error (no sensor noise or ADC in it), the same seeds: what friction does to the mass.
+  std::vector<double> true_e;
+  std::vector<double> track_e;
+  design::Scenario track = stored;
+  track.disturbance = {};
+  track.reference_amplitude = 1.0;
+  track.reference_start_s = 0.5;
+  track.duration_s = 3.0;
+  for (int k = 0; k < seeds; ++k) {
+    design::Scenario sc = stored;
+    sc.seed = 1000 + static_cast<uint64_t>(k);
+    true_e.push_back(design::trace_metrics(design::simulate_loop(d.params, plant, sc)).max_abs_e);
+    track.seed = sc.seed;
+    track_e.push_back(design::trace_metrics(design::simulate_loop(d.params, plant, track)).max_abs_e);
+  }
+  row.true_median = median(true_e);
+  row.track_median = median(track_e);
+  return row;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int seeds = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
+  auto sim = io::read_plant_config(std::string(SEA_SOURCE_DIR) + "/configs/sim.json");
+  if (!sim) die(sim.error().message);
+  auto cfg = io::read_design_config(std::string(SEA_SOURCE_DIR) + "/configs/design-recommended.json");
+  if (!cfg) die(cfg.error().message);
+  const lti::TransferFunction g = plant::Plant(*sim).ideal_transfer_function();
+  const double b0 = sim->b0();
+  // The model's noise as sea-design takes it with --sim-config: the sensor's noise and ADC step.
+  design::DesignOptions base = cfg->options;
+  base.noise_std = sim->noise_std;
+  if (sim->adc_bits > 0) base.adc_step = sim->adc_range / std::ldexp(1.0, sim->adc_bits);
+  design::Scenario stored = cfg->scenarios.front();
+  stored.full_state = false;
+  stored.noise_std = sim->noise_std;
+  stored.adc_bits = sim->adc_bits;
+  stored.adc_range = sim->adc_range;
+
+  std::printf(
+      "recommended design on configs/sim.json's virtual SEA with Coulomb friction F on the screw; d = 200 step at 1 s, "
+      "6 s,\ny measured, run through the link as sea-run --port sim (%d noise seeds); max|e1| in true units\n",
+      seeds);
+  std::printf("  %-4s %-34s %8s %8s %8s %25s %7s %7s %8s %8s\n", "F", "design", "band y/s", "run med", "run max",
+              "predicted med (band)", "outside", "x0.056", "true e1", "track e1");
+  for (const double f : {0.0, 5.0, 15.0, 30.0}) {
+    plant::PlantConfig plant = *sim;
+    plant.friction = plant::FrictionLaw::coulomb(f);
+    std::vector<std::pair<std::string, design::DesignOptions>> designs;
+    designs.emplace_back("linear model (no compensation)", base);
+    if (f > 0.0) {
+      const std::vector<double> scales = f == 15.0 ? std::vector<double>{1.0, 0.85, 1.15} : std::vector<double>{1.0};
+      for (const double s : scales) {
+        design::DesignOptions o = base;
+        o.friction = plant::FrictionLaw::coulomb(f * s);
+        designs.emplace_back(sea::strf("model F_c %g, compensated", f * s), o);
+        if (s == 1.0) {
+          design::DesignOptions off = o;
+          off.friction_compensation = design::FrictionCompensation::kOff;
+          designs.emplace_back(sea::strf("model F_c %g, compensation off", f), off);
+        }
+      }
+    }
+    for (const auto& [name, o] : designs) {
+      auto d = design::design_controller(g, o);
+      if (!d) die(name + ": " + d.error().message);
+      const Row row = evaluate(*d, stored, plant, seeds, b0);
+      std::printf("  %-4g %-34s %8.4f %8.4f %8.4f %8.4f (%.4f..%.4f) %5d/%d %7.2f %8.4f %8.4f\n", f, name.c_str(),
+                  d->friction_band, row.run_median, row.run_worst, row.pred_median, row.pred_low, row.pred_high,
+                  row.outside, seeds, row.run_median / 0.056, row.true_median, row.track_median);
+    }
+  }
+  return 0;
+}
