@@ -186,6 +186,15 @@ TEST(DesignConfigJson, ABadEsoBoundIsAnErrorNamingItsKey) {
       0u);
 }
 
+TEST(DesignConfigJson, ReadsTheFrictionCompensationSwitchByName) {
+  EXPECT_EQ(default_design_config().options.friction_compensation, design::FrictionCompensation::kAuto);
+  auto c = parse_design_config(R"({"friction_compensation": "off"})", "d.json");
+  ASSERT_TRUE(c) << c.error().message;
+  EXPECT_EQ(c->options.friction_compensation, design::FrictionCompensation::kOff);
+  EXPECT_EQ(error_of(R"({"friction_compensation": "yes"})"),
+            "d.json: key 'friction_compensation': expected \"auto\", \"on\" or \"off\", got \"yes\"");
+}
+
 TEST(DesignConfigJson, BadTextAndMissingFilesAreTheirOwnErrors) {
   const auto huge = parse_design_config(R"({"dob": {"q_cutoff_hz": 1e99999}})", "d.json");
   ASSERT_FALSE(huge);
