@@ -31,7 +31,7 @@ std::expected<std::unique_ptr<apps::view::LiveView>, apps::Failure> start_run_vi
   std::vector<RunSample> ref(static_cast<size_t>(span_s * fs) + 1);
   for (size_t k = 0; k < ref.size(); ++k) {
     ref[k].t_s = static_cast<double>(k) / fs;
-    ref[k].r = device::reference_value(reference, table, ref[k].t_s);
+    ref[k].r = device::reference_value(reference, table, p.sample_rate_hz, ref[k].t_s);
   }
   std::vector<double> r(ref.size());
   for (size_t k = 0; k < ref.size(); ++k) r[k] = static_cast<double>(ref[k].r);

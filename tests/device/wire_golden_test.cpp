@@ -107,8 +107,8 @@ TEST(WireGolden, ControllerParameterBlob) {
 }
 
 TEST(WireGolden, SchemaHashAndSizes) {
-  EXPECT_EQ(kSchemaHash, 0x8C89475Au);  // the value src/sea/device/README.md quotes
-  EXPECT_EQ(kSchema.size(), 1118u);
+  EXPECT_EQ(kSchemaHash, 0x6BDF11ADu);  // the value src/sea/device/README.md quotes
+  EXPECT_EQ(kSchema.size(), 1151u);
   EXPECT_EQ(MessageTraits<SetLimitsCmd>::kSize, 10u);
   EXPECT_EQ(MessageTraits<ChirpStartCmd>::kSize, 36u);
   EXPECT_EQ(MessageTraits<ParamWriteCmd>::kMinSize, 3u);
@@ -116,7 +116,7 @@ TEST(WireGolden, SchemaHashAndSizes) {
   EXPECT_EQ(MessageTraits<ParamCommitCmd>::kSize, 6u);
   EXPECT_EQ(MessageTraits<ParamReadCmd>::kSize, 3u);
   EXPECT_EQ(MessageTraits<RefPointCmd>::kSize, 10u);
-  EXPECT_EQ(MessageTraits<RunStartCmd>::kSize, 27u);
+  EXPECT_EQ(MessageTraits<RunStartCmd>::kSize, 35u);
   EXPECT_EQ(MessageTraits<InfoMsg>::kSize, 45u);
   EXPECT_EQ(MessageTraits<AckMsg>::kSize, 5u);
   EXPECT_EQ(MessageTraits<NackMsg>::kSize, 3u);
@@ -150,7 +150,10 @@ TEST(WireGolden, Commands) {
   expect_golden(ParamReadCmd{0x0203, 48}, "030230");
   expect_golden(RefPointCmd{3, 10, 1.25f, -2.5f}, "030a0000a03f000020c0");
   expect_golden(RunStartCmd{0xCBF43926u, ReferenceParams{ReferenceKind::kSquare, 1.5f, 0.5f, 0.25f, -1.0f, 12.0f}, 7},
-                "2639f4cb030000c03f0000003f0000803e000080bf000040410700");
+                "2639f4cb030000c03f0000003f0000803e000080bf0000404100000000000000000700");
+  expect_golden(
+      RunStartCmd{0xCBF43926u, ReferenceParams{ReferenceKind::kChirp, 0.5f, 0.5f, 1.0f, 0.0f, 6.0f, 5.0f, 4.0f}, 1},
+      "2639f4cb050000003f0000003f0000803f000000000000c0400000a040000080400100");
 }
 
 TEST(WireGolden, DeviceMessages) {

@@ -1,4 +1,5 @@
-// The linear chirp excitation used for system identification.
+// The linear chirp excitation used for system identification, and the fixed-point sweep phase that the
+// chirp and the run's references (reference.hpp) share.
 //
 // u(t) = offset                                        during the settle time, 0 <= t < settle_s,
 //        offset + w(tau) A sin(2 pi (f0 tau + (f1 - f0) tau^2 / (2 T)))
@@ -9,13 +10,13 @@
 // = 0). Sweeps follow each other back to back. The device writes u = 0 once the excitation is over
 // (the activity has chirp_sample_count() samples, sample k at t = k / sample_rate_hz).
 //
-// chirp_value() is THE formula: the device's per-sample generator calls it with t = k / fs computed
-// in double from the sample index, and the host uses the same function to check a log. Computing
-// the phase from the index (never accumulating phase += 2 pi f dt in float) means no drift over a
-// long sweep; the phase is carried in double, reduced to [0, 1) cycles and only then converted to
-// float for sinf. On a Cortex-M4F double arithmetic is done in software (the FPU is single
-// precision), so only the dozen operations of the phase use double; the sine itself runs on the FPU
-// with a small argument, which also keeps sinf's range reduction cheap and exact.
+// ChirpGenerator::value(k) is THE formula: the device calls it per sample, and chirp_value() (the host's
+// check of a log, the planned u of a plot) calls it for the sample nearest to t. The sample tick uses
+// integer and float arithmetic only (the Cortex-M4F's FPU is single precision, double would be
+// software): time is the sample index, positions are Q32.32 samples (uint64_t, 2^-32 of a sample), and
+// the phase is Q0.64 cycles modulo one, computed exactly from the index with 64-bit modular products
+// (SweepPhase), so nothing accumulates and a sweep of 2^31 samples ends as precisely as it starts. Only
+// the constructors (at CHIRP_START / RUN_START, outside the tick) use double.
 #pragma once
 
 #include <cstdint>
@@ -24,6 +25,40 @@
 #include "sea/device/wire_fields.hpp"
 
 namespace sea::device {
+
+// A position or a length in samples as Q32.32 fixed point: value * 2^32.
+using SamplesQ32 = uint64_t;
+
+// seconds * fs in Q32.32, rounded; negative -> 0, beyond 2^62 samples saturates there. Uses double (setup).
+SamplesQ32 to_samples_q32(double seconds, uint32_t sample_rate_hz);
+
+// w / fs in seconds, float (for the fade and the reference table).
+float to_seconds(SamplesQ32 w, uint32_t sample_rate_hz);
+
+// The phase of a linear sweep, phi(tau) = f0 tau + (f1 - f0) tau^2 / (2 T) cycles (a sine when f1 = f0),
+// at a position w = m + e samples into the sweep (m the integer part, e the fraction): in samples phi =
+// a w + b w^2 with a = f0 / fs, b = (f1 - f0) / (2 T fs^2). a is held as Q0.64 (a * 2^64), b as Q0.96
+// (two's complement), and every product is taken modulo 2^64 of a cycle, which keeps exactly the
+// fractional cycles: a m + b m^2 mod 1 is exact for the coefficients held, and the terms of e are 64 x
+// 32-bit products. The error is that of a and b in double (relative 2^-53 of the phase) plus ~2^-32 of
+// a cycle: below 1e-6 cycles over the longest sweep the device allows (2^31 samples at 10 kHz,
+// 5e8 cycles) and below 1e-9 after 600 s at 1 kHz (tests/device/chirp_test.cpp, against long double).
+class SweepPhase {
+ public:
+  SweepPhase() = default;
+  // |f1 - f0| / (2 T fs^2) must be below 1/2 (any valid chirp or reference: T is at least two samples).
+  SweepPhase(float f0_hz, float f1_hz, float sweep_s, uint32_t sample_rate_hz);
+
+  // The fractional cycles at w, in units of 2^-64 cycle. w < 2^63.
+  uint64_t cycles_q64(SamplesQ32 w) const;
+  // sin(2 pi phi(w)), the phase reduced to [0, 1) cycles before the float sine.
+  float sine(SamplesQ32 w) const;
+
+ private:
+  uint64_t a_q64_ = 0;  // f0 / fs cycles per sample, * 2^64
+  int64_t b_q64_ = 0;   // (f1 - f0) / (2 T fs^2) cycles per sample^2: floor(b * 2^64) (negative: falling)
+  uint32_t b_low_ = 0;  // and the next 32 bits of b * 2^64
+};
 
 struct ChirpParams {
   float f0_hz = 0.1f;        // start frequency
@@ -65,15 +100,19 @@ const char* to_string(ChirpError e);
 
 ChirpError validate(const ChirpParams& p);
 
-// Planned u at time t_s (seconds since the start of the activity). p must be valid.
-float chirp_value(const ChirpParams& p, double t_s);
-
 // Samples in the whole activity: round((settle_s + repeat * duration_s) * sample_rate_hz). p must
 // be valid.
 uint32_t chirp_sample_count(const ChirpParams& p);
 
-// Per-sample generator on the device clock: value(k) is u at sample k (t = k / fs from the index,
-// in double).
+// Planned u at time t_s (seconds since the start of the activity): the generator's sample nearest to
+// t_s * fs (the device only makes samples; every log time is k / fs). p must be valid.
+float chirp_value(const ChirpParams& p, double t_s);
+
+// Per-sample generator on the device clock: value(k) is u at sample k, t = k / fs. The constructor
+// (CHIRP_START) uses double; value() integer and float only. Sample k is in the settle time while
+// k < settle_s fs, then in sweep j = floor((k - settle_s fs) / (T fs)) at w = k - settle_s fs - j T fs
+// samples (all in Q32.32, so a settle or sweep that is not a whole number of samples still starts at
+// the first sample at or after its exact time, and the sweep's phase counts from that exact time).
 class ChirpGenerator {
  public:
   ChirpGenerator() = default;
@@ -86,6 +125,9 @@ class ChirpGenerator {
  private:
   ChirpParams p_{};
   uint32_t count_ = 0;
+  SamplesQ32 settle_q32_ = 0;
+  SamplesQ32 sweep_q32_ = 1;
+  SweepPhase phase_{};
 };
 
 }  // namespace sea::device

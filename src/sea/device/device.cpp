@@ -204,6 +204,7 @@ Device::Answer Device::on(const Frame&, const RunStartCmd& m) {
   if (e != ReferenceError::kOk) return invalid(e);
   sample_rate_hz_ = rate_hz;
   reference_ = m.reference;
+  reference_gen_ = ReferenceGenerator(m.reference, rate_hz);
   decimate_ = m.decimate;
   sample_count_ = reference_sample_count(m.reference, rate_hz);
   // The jump detector's tables now, while idle: the run's first tick (controller_reset) stays short.
@@ -344,8 +345,7 @@ void Device::tick_running(uint32_t now_us, float y) {
   ControllerOutput out;
   if (f == Fault::kNone) {
     if (sample_index_ == 0) controller_reset(params_, &controller_, y, 0.0f);  // idle held u = 0
-    m.r =
-        reference_value(reference_, table_, static_cast<double>(sample_index_) / static_cast<double>(sample_rate_hz_));
+    m.r = reference_gen_.value(sample_index_, table_);
     out = controller_step(params_, &controller_, m.r, y);
     if (!std::isfinite(out.u)) f = Fault::kInternal;
   }

@@ -176,6 +176,7 @@ class Device {
 
   // Run reference.
   ReferenceParams reference_{};
+  ReferenceGenerator reference_gen_{};  // made at RUN_START: the tick's r, in integer and float only
   ReferenceTable table_{};
   uint64_t table_received_ = 0;  // bit i: point i received since the table's count last changed
 };

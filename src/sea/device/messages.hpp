@@ -28,8 +28,9 @@
 
 namespace sea::device {
 
-// 2: STATS_READ / STATS (link and timing counters).
-inline constexpr uint16_t kProtocolVersion = 2;
+// 2: STATS_READ / STATS (link and timing counters). 3: the chirp reference (RUN_START gains frequency_end_hz and
+// sweep_s).
+inline constexpr uint16_t kProtocolVersion = 3;
 
 enum class MsgId : uint8_t {
   // host -> device

@@ -52,7 +52,7 @@ constexpr base::EnumTable<ChirpError, 11> kChirpErrorNames{
      {ChirpError::kBadRepeat, "repeat must be >= 1"},
      {ChirpError::kTooLong, "the excitation exceeds 2^31 samples"}}};
 
-constexpr base::EnumTable<ReferenceError, 9> kReferenceErrorNames{
+constexpr base::EnumTable<ReferenceError, 10> kReferenceErrorNames{
     {{ReferenceError::kOk, "ok"},
      {ReferenceError::kBadKind, "unknown reference kind"},
      {ReferenceError::kNonFinite, "a reference parameter is not a finite number"},
@@ -61,7 +61,8 @@ constexpr base::EnumTable<ReferenceError, 9> kReferenceErrorNames{
      {ReferenceError::kBadDuration, "duration must be >= 0 and below 2^31 samples"},
      {ReferenceError::kBadTable, "reference table incomplete or times not increasing"},
      {ReferenceError::kBadSampleRate, "sample rate is zero"},
-     {ReferenceError::kBadDecimate, "decimate must be >= 1"}}};
+     {ReferenceError::kBadDecimate, "decimate must be >= 1"},
+     {ReferenceError::kBadSweep, "chirp sweep must last at least two samples and below 2^31 samples"}}};
 
 constexpr base::EnumTable<ParamError, 16> kParamErrorNames{
     {{ParamError::kOk, "ok"},
