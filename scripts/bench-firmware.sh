@@ -8,7 +8,8 @@
 # routines (__aeabi_d*) the tick path still calls.
 #   scripts/bench-firmware.sh [host build dir with the tools, default build/ci]
 # SEA_BENCH_DESIGN=configs/design-recommended.json runs the recommended design (the Kalman ESO and its jump
-# detector) instead of the paper's.
+# detector) instead of the paper's; SEA_BENCH_REFERENCE=chirp:0.5,0.5,5,4 gives the run that --reference (default:
+# the controller's scenario).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build/ci}
@@ -43,7 +44,9 @@ tool "$work/chirp.txt" "$bin"/sea-chirp/sea-chirp --port "$pty" --config configs
 tool "$work/identify.txt" "$bin"/sea-identify/sea-identify "$work/chirp.csv" -o "$work/model.json"
 tool "$work/design.txt" "$bin"/sea-design/sea-design "$work/model.json" --config "${SEA_BENCH_DESIGN:-configs/design.json}" \
   -o "$work/controller.json"
-"$bin"/sea-run/sea-run --port "$pty" "$work/controller.json" -o "$work/run.csv" --force --quiet \
+ref=()
+[[ -z ${SEA_BENCH_REFERENCE:-} ]] || ref=(--reference "$SEA_BENCH_REFERENCE")
+"$bin"/sea-run/sea-run --port "$pty" "$work/controller.json" "${ref[@]}" -o "$work/run.csv" --force --quiet \
   >"$work/run.txt" 2>&1 || true
 sleep 0.2
 cat "$work/bench.out" "$work/qemu.err" | grep '^bench:' > "$work/bench.txt" || true
@@ -58,6 +61,6 @@ arm-none-eabi-objdump -d --no-show-raw-insn -C build/firmware/sea-fw-plant.elf |
        /bl.*<__aeabi_d|bl.*<__aeabi_[lu]*[id]2d|bl.*<__aeabi_d2/ { c = $0; sub(/.*</, "", c); sub(/>.*/, "", c); calls[fn] = calls[fn] " " c }
        END { for (f in calls) {
                if (f ~ /^__aeabi|^(ceil|floor|ldexp|scalbn|llround)$/) continue
-               tick = f ~ /chirp_value|ChirpGenerator::value|tick_running|reference_value|FloatPlant::(advance|measure|apply)/
+               tick = f ~ /chirp_value|ChirpGenerator::value|SweepPhase::|to_seconds|tick_running|tick_exciting|reference_value|ReferenceGenerator::value|Device::tick|FloatPlant::(advance|measure|apply)/
                print "bench-firmware: double helpers " (tick ? "ON THE TICK PATH" : "at a command or boot") " in " f ":" calls[f] } }' |
   sort

@@ -89,8 +89,10 @@ void add_run_flags(CLI::App& app, RunFlags& f) {
   sea::apps::add_device_flags(app, f.device);
   app.add_option("controller", f.spec.controller_path, "controller.json from sea-design");
   app.add_option("--reference", f.spec.reference_text,
-                 "step:A[@t0] | sine:A,f[@t0] | square:A,f[@t0] | zero | file:REF.csv (columns t, r; at "
-                 "most 64 points are sent: a longer file is reduced to the 64 that follow it best)");
+                 "step:A[@t0] | sine:A,f[@t0] | square:A,f[@t0] | chirp:A,f0,f1,T[@t0] | zero | file:REF.csv "
+                 "(columns t, r; at most 64 points are sent: a longer file is reduced to the 64 that follow it "
+                 "best). chirp: a linear sweep from f0 to f1 Hz in T s made by the device, repeated until the "
+                 "run ends (a closed-loop excitation for re-identification)");
   app.add_option("--duration-s", f.spec.duration_s,
                  "run length in seconds; 0 runs until Ctrl-C (default: the prediction's scenario, else 6)");
   sea::apps::add_output_flags(app, f.output, f.force, "run log CSV (seq,t,r,y,u,u0,u_d,d_e,s2,flags)");

@@ -1,7 +1,5 @@
 #include "bench.hpp"
 
-#include <cmath>
-
 #include "regs.hpp"
 #include "sea/device/chirp.hpp"
 #include "sea/device/reference.hpp"
@@ -81,51 +79,18 @@ void report(const char* name, const Activity& a) {
   semihost_write0(line);
 }
 
-// The chirp's phase without double: cycles = c1 k + c2 k^2 (c1 = f0 / fs, c2 = rate / (2 fs^2)) with the
-// integer k^2 split at a multiple of 4096 and each product reduced to [0, 1) before the sum. Only here, to
-// price the double-precision phase of sea::device::chirp_value() against it (see README.md: 5e-5 cycles of
-// phase error over a 60 s sweep against the double's exact phase).
-__attribute__((noinline)) float chirp_split_float(const sea::device::ChirpParams& p, uint32_t k) {
-  const float fs = static_cast<float>(p.sample_rate_hz);
-  const float c1 = p.f0_hz / fs;
-  const float c2 = (p.f1_hz - p.f0_hz) / p.duration_s / (2.0f * fs * fs);
-  const uint64_t kk = static_cast<uint64_t>(k) * k;
-  const uint64_t hi = kk >> 12 << 12;
-  float t1 = c1 * static_cast<float>(k);
-  t1 -= std::floor(t1);
-  float t2 = c2 * static_cast<float>(hi);
-  t2 -= std::floor(t2);
-  float cycles = t1 + t2 + c2 * static_cast<float>(kk - hi);
-  cycles -= std::floor(cycles);
-  return p.amplitude * std::sin(6.28318530718f * cycles);
-}
-
-void price_chirp_phase() {
+// The device core's per-sample generators alone, at positions across a long activity: the chirp of a 60 s
+// sweep (sea-chirp's CHIRP state) and the run references (a step, a sine, a chirp: what tick_running calls).
+// All in integer and float (chirp.hpp's SweepPhase); the figures are the worst over the samples priced.
+void price_generators() {
   sea::device::ChirpParams p;
   p.f0_hz = 0.1f;
   p.f1_hz = 20.0f;
   p.duration_s = 60.0f;
   p.amplitude = 200.0f;
+  p.fade_s = 1.0f;
+  p.settle_s = 1.0f;
   const sea::device::ChirpGenerator gen(p);
-  uint32_t worst_d = 0, worst_f = 0;
-  for (uint32_t k = 0; k < 60000; k += 997) {
-    // The empty asm statements pin the computation between the two timer reads (it has no side
-    // effect the compiler would otherwise keep in place).
-    uint32_t k1 = k;
-    const uint32_t a = bench_now();
-    __asm volatile("" : "+r"(k1));
-    const float ud = gen.value(k1);
-    __asm volatile("" ::"t"(ud));
-    const uint32_t b = bench_now();
-    __asm volatile("" : "+r"(k1));
-    const float uf = chirp_split_float(p, k1);
-    __asm volatile("" ::"t"(uf));
-    const uint32_t c = bench_now();
-    if (b - a > worst_d) worst_d = b - a;
-    if (c - b > worst_f) worst_f = c - b;
-  }
-  // The run's per-tick double: t = k / fs (as Device::tick_running computes it) and reference_value() of
-  // a step and of a sine (its phase in double too).
   sea::device::ReferenceParams step;
   step.kind = sea::device::ReferenceKind::kStep;
   step.amplitude = 1.0f;
@@ -133,34 +98,46 @@ void price_chirp_phase() {
   sea::device::ReferenceParams sine = step;
   sine.kind = sea::device::ReferenceKind::kSine;
   sine.frequency_hz = 2.0f;
+  sea::device::ReferenceParams chirp = step;
+  chirp.kind = sea::device::ReferenceKind::kChirp;
+  chirp.frequency_hz = 0.5f;
+  chirp.frequency_end_hz = 5.0f;
+  chirp.sweep_s = 4.0f;
+  const sea::device::ReferenceGenerator gens[] = {{step, 1000}, {sine, 1000}, {chirp, 1000}};
   const sea::device::ReferenceTable table{};
-  uint32_t worst_step = 0, worst_sine = 0;
-  for (uint32_t k = 0; k < 60000; k += 997) {
+  uint32_t worst_chirp = 0;
+  uint32_t worst_ref[3] = {0, 0, 0};
+  for (uint32_t k = 0; k < 61000; k += 997) {
+    // The empty asm statements pin the computation between the two timer reads (it has no side
+    // effect the compiler would otherwise keep in place).
     uint32_t k1 = k;
     const uint32_t a = bench_now();
     __asm volatile("" : "+r"(k1));
-    const float r1 = sea::device::reference_value(step, table, static_cast<double>(k1) / 1000.0);
-    __asm volatile("" ::"t"(r1));
+    const float u = gen.value(k1);
+    __asm volatile("" ::"t"(u));
     const uint32_t b = bench_now();
-    __asm volatile("" : "+r"(k1));
-    const float r2 = sea::device::reference_value(sine, table, static_cast<double>(k1) / 1000.0);
-    __asm volatile("" ::"t"(r2));
-    const uint32_t c = bench_now();
-    if (b - a > worst_step) worst_step = b - a;
-    if (c - b > worst_sine) worst_sine = c - b;
+    if (b - a > worst_chirp) worst_chirp = b - a;
+    for (int i = 0; i < 3; ++i) {
+      const uint32_t c = bench_now();
+      __asm volatile("" : "+r"(k1));
+      const float r = gens[i].value(k1, table);
+      __asm volatile("" ::"t"(r));
+      const uint32_t d = bench_now();
+      if (d - c > worst_ref[i]) worst_ref[i] = d - c;
+    }
   }
   char line[200];
-  char* q = put_str(line, "bench: run reference with t = k / fs in double, worst: step ");
-  q = put_u32(q, to_instructions(worst_step));
+  char* q = put_str(line, "bench: run reference (fixed-point phase), worst: step ");
+  q = put_u32(q, to_instructions(worst_ref[0]));
   q = put_str(q, ", sine ");
-  q = put_u32(q, to_instructions(worst_sine));
+  q = put_u32(q, to_instructions(worst_ref[1]));
+  q = put_str(q, ", chirp ");
+  q = put_u32(q, to_instructions(worst_ref[2]));
   q = put_str(q, " (instructions)\n");
   *q = 0;
   semihost_write0(line);
-  q = put_str(line, "bench: chirp sample (60 s sweep) worst: double phase (device core) ");
-  q = put_u32(q, to_instructions(worst_d));
-  q = put_str(q, ", split int/float phase ");
-  q = put_u32(q, to_instructions(worst_f));
+  q = put_str(line, "bench: chirp sample (60 s sweep, fixed-point phase) worst ");
+  q = put_u32(q, to_instructions(worst_chirp));
   q = put_str(q, " (instructions)\n");
   *q = 0;
   semihost_write0(line);
@@ -192,7 +169,7 @@ void bench_init() {
   p = put_str(p, " counts\n");
   *p = 0;
   semihost_write0(line);
-  price_chirp_phase();
+  price_generators();
 }
 
 void bench_mark_read(bool entry) {

@@ -31,6 +31,50 @@ TEST(ReferenceSpec, ParsesSineAndSquareAmplitudeAndFrequency) {
   EXPECT_FLOAT_EQ(q->params.start_s, 1.0f);
 }
 
+TEST(ReferenceSpec, ParsesAChirpsAmplitudeFrequenciesSweepAndStart) {
+  auto c = parse_reference_spec("chirp:0.5,0.5,5,4@1.5");
+  ASSERT_TRUE(c.has_value()) << c.error().message;
+  EXPECT_EQ(c->params.kind, device::ReferenceKind::kChirp);
+  EXPECT_FLOAT_EQ(c->params.amplitude, 0.5f);
+  EXPECT_FLOAT_EQ(c->params.frequency_hz, 0.5f);
+  EXPECT_FLOAT_EQ(c->params.frequency_end_hz, 5.0f);
+  EXPECT_FLOAT_EQ(c->params.sweep_s, 4.0f);
+  EXPECT_FLOAT_EQ(c->params.start_s, 1.5f);
+  EXPECT_EQ(describe(c->params, {}), "chirp 0.5 from 0.5 to 5 Hz in 4 s, repeated from 1.5 s");
+  auto down = parse_reference_spec("chirp:1,20,0.1,60");  // a falling sweep is a sweep too
+  ASSERT_TRUE(down.has_value());
+  EXPECT_FLOAT_EQ(down->params.frequency_end_hz, 0.1f);
+  EXPECT_FLOAT_EQ(down->params.start_s, 0.0f);
+}
+
+TEST(ReferenceSpec, NamesTheBadPartOfAChirpInOneLine) {
+  const struct {
+    const char* spec;
+    const char* says;
+  } cases[] = {
+      {"chirp:0.5,0.5,5", "chirp takes 4 values (A,f0,f1,T), got 3"},
+      {"chirp:0.5,0.5,5,4,1", "chirp takes 4 values (A,f0,f1,T), got 5"},
+      {"chirp:x,0.5,5,4", "A is not a number"},
+      {"chirp:0.5,,5,4", "f0 is not a number"},
+      {"chirp:0.5,0.5,five,4", "f1 is not a number"},
+      {"chirp:0.5,0.5,5,inf", "T is not finite"},
+      {"chirp:0.5,0,5,4", "the start frequency f0 must be > 0 Hz"},
+      {"chirp:0.5,0.5,-5,4", "the end frequency f1 must be > 0 Hz"},
+      {"chirp:0.5,0.5,5,0", "the sweep time T must be > 0 s"},
+      {"chirp:0.5,0.5,5,4@-1", "the start time must be finite and >= 0"},
+      {"chirp:0.5,0.5,5,4@", "the start time after '@' is not a number"},
+  };
+  for (const auto& c : cases) {
+    auto s = parse_reference_spec(c.spec);
+    ASSERT_FALSE(s.has_value()) << c.spec;
+    EXPECT_EQ(s.error().code, ErrorCode::kInvalid);
+    EXPECT_EQ(s.error().message.find('\n'), std::string::npos) << s.error().message;
+    EXPECT_NE(s.error().message.find(std::string("--reference '") + c.spec + "': " + c.says), std::string::npos)
+        << s.error().message;
+    EXPECT_NE(s.error().message.find("chirp:A,f0,f1,T[@t0]"), std::string::npos) << s.error().message;
+  }
+}
+
 TEST(ReferenceSpec, ParsesZeroAndAFilePath) {
   auto z = parse_reference_spec("zero");
   ASSERT_TRUE(z.has_value());

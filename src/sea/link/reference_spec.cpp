@@ -24,8 +24,10 @@ std::optional<double> parse_number(std::string_view s) {
 }
 
 std::unexpected<Error> bad(const std::string& text, const std::string& why) {
-  return fail(ErrorCode::kInvalid, "--reference '" + text + "': " + why +
-                                       " (expected step:A[@t0], sine:A,f[@t0], square:A,f[@t0], zero or file:REF.csv)");
+  return fail(ErrorCode::kInvalid,
+              "--reference '" + text + "': " + why +
+                  " (expected step:A[@t0], sine:A,f[@t0], square:A,f[@t0], chirp:A,f0,f1,T[@t0], zero or "
+                  "file:REF.csv)");
 }
 
 }  // namespace
@@ -49,17 +51,21 @@ Result<ReferenceSpec> parse_reference_spec(const std::string& text) {
     spec.params.amplitude = 0.0f;
     return spec;
   }
+  // Each kind's values by name, for the messages ("f1 is not a number").
   device::ReferenceKind k{};
-  size_t want_values = 0;
+  std::vector<const char*> names;
   if (kind == "step") {
     k = device::ReferenceKind::kStep;
-    want_values = 1;
+    names = {"A"};
   } else if (kind == "sine") {
     k = device::ReferenceKind::kSine;
-    want_values = 2;
+    names = {"A", "f"};
   } else if (kind == "square") {
     k = device::ReferenceKind::kSquare;
-    want_values = 2;
+    names = {"A", "f"};
+  } else if (kind == "chirp") {
+    k = device::ReferenceKind::kChirp;
+    names = {"A", "f0", "f1", "T"};
   } else {
     return bad(text, "unknown kind '" + std::string(kind) + "'");
   }
@@ -74,21 +80,33 @@ Result<ReferenceSpec> parse_reference_spec(const std::string& text) {
   std::vector<double> values;
   while (true) {
     const size_t comma = rest.find(',');
+    const std::string name =
+        values.size() < names.size() ? std::string(names[values.size()]) : "value " + std::to_string(values.size() + 1);
     const auto v = parse_number(rest.substr(0, comma));
-    if (!v) return bad(text, "value " + std::to_string(values.size() + 1) + " is not a number");
-    if (!std::isfinite(*v)) return bad(text, "value " + std::to_string(values.size() + 1) + " is not finite");
+    if (!v) return bad(text, name + " is not a number");
+    if (!std::isfinite(*v)) return bad(text, name + " is not finite");
     values.push_back(*v);
     if (comma == std::string_view::npos) break;
     rest = rest.substr(comma + 1);
   }
-  if (values.size() != want_values) {
-    return bad(text, std::string(kind) + " takes " + std::to_string(want_values) + " value" +
-                         (want_values == 1 ? "" : "s") + ", got " + std::to_string(values.size()));
+  if (values.size() != names.size()) {
+    std::string list;
+    for (const char* n : names) list += (list.empty() ? "" : ",") + std::string(n);
+    return bad(text, std::string(kind) + " takes " + std::to_string(names.size()) + " value" +
+                         (names.size() == 1 ? "" : "s") + " (" + list + "), got " + std::to_string(values.size()));
   }
   spec.params.kind = k;
   spec.params.amplitude = static_cast<float>(values[0]);
   spec.params.start_s = static_cast<float>(start_s);
-  if (want_values == 2) {
+  if (k == device::ReferenceKind::kChirp) {
+    // Nyquist is the controller's business (its sample rate): the app checks it with device::validate().
+    if (!(values[1] > 0.0)) return bad(text, "the start frequency f0 must be > 0 Hz");
+    if (!(values[2] > 0.0)) return bad(text, "the end frequency f1 must be > 0 Hz");
+    if (!(values[3] > 0.0)) return bad(text, "the sweep time T must be > 0 s");
+    spec.params.frequency_hz = static_cast<float>(values[1]);
+    spec.params.frequency_end_hz = static_cast<float>(values[2]);
+    spec.params.sweep_s = static_cast<float>(values[3]);
+  } else if (names.size() == 2) {
     if (!(values[1] > 0.0)) return bad(text, "the frequency must be > 0 Hz");
     spec.params.frequency_hz = static_cast<float>(values[1]);
   }
@@ -168,6 +186,11 @@ std::string describe(const device::ReferenceParams& p, const device::ReferenceTa
       return "square " + strf("%g", static_cast<double>(p.amplitude)) + " at " +
              strf("%g", static_cast<double>(p.frequency_hz)) + " Hz" + from;
     case device::ReferenceKind::kTable: return "table of " + std::to_string(table.count) + " points" + from;
+    case device::ReferenceKind::kChirp:
+      return "chirp " + strf("%g", static_cast<double>(p.amplitude)) + " from " +
+             strf("%g", static_cast<double>(p.frequency_hz)) + " to " +
+             strf("%g", static_cast<double>(p.frequency_end_hz)) + " Hz in " +
+             strf("%g", static_cast<double>(p.sweep_s)) + " s, repeated" + from;
   }
   return "unknown";
 }

@@ -3,10 +3,12 @@
 //   step:A[@t0]       r = A from t0 seconds (default 0) into the run          (step:1@0.5)
 //   sine:A,f[@t0]     r = A sin(2 pi f (t - t0)) from t0                        (sine:0.5,2)
 //   square:A,f[@t0]   r = +A for the first half of each period 1/f, -A for the second half, from t0
+//   chirp:A,f0,f1,T[@t0]  r = A sin(2 pi (f0 s + (f1 - f0) s^2 / (2 T))) from t0, s = (t - t0) modulo T: a
+//                     linear sweep from f0 to f1 Hz in T seconds, repeated until the run ends  (chirp:0.5,0.5,5,4)
 //   zero              r = 0 (the paper's disturbance test; the default)
 //   file:PATH         a piecewise-linear reference read from a CSV (columns t, r) by the app
 //
-// parse_reference_spec() turns the text into device::ReferenceParams (kind, amplitude, frequency, start);
+// parse_reference_spec() turns the text into device::ReferenceParams (kind, amplitude, frequencies, sweep, start);
 // for `file:` it only records the path: reading CSV is the io layer's job, so the app reads the file and
 // hands the samples to fit_reference_table(), which makes the device's table of at most
 // device::kMaxReferencePoints points. A longer file is not truncated: the table keeps the first and last
@@ -31,8 +33,9 @@ struct ReferenceSpec {
   std::string text;                  // the spec as given, for the log's metadata
 };
 
-// Errors: kInvalid naming the spec and what was expected (unknown kind, a missing or non-numeric value,
-// a non-finite number, frequency <= 0, start < 0, an empty file path).
+// Errors: kInvalid naming the spec, the bad part (by name: A, f, f0, f1, T, the start time) and what was
+// expected (unknown kind, a missing or non-numeric value, a non-finite number, a frequency or sweep time <= 0,
+// start < 0, an empty file path). Frequencies against Nyquist need the sample rate: device::validate().
 Result<ReferenceSpec> parse_reference_spec(const std::string& text);
 
 struct ReferenceTableFit {
@@ -48,7 +51,8 @@ struct ReferenceTableFit {
 Result<ReferenceTableFit> fit_reference_table(std::span<const double> t_s, std::span<const double> r,
                                               std::size_t max_points = device::kMaxReferencePoints);
 
-// One line for people: "step 1 at 0.5 s", "sine 0.5 at 2 Hz from 0 s", "table of 64 points".
+// One line for people: "step 1 at 0.5 s", "sine 0.5 at 2 Hz from 0 s", "table of 64 points",
+// "chirp 0.5 from 0.5 to 5 Hz in 4 s, repeated".
 std::string describe(const device::ReferenceParams& p, const device::ReferenceTable& table);
 
 }  // namespace sea::link
