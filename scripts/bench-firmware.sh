@@ -61,6 +61,6 @@ arm-none-eabi-objdump -d --no-show-raw-insn -C build/firmware/sea-fw-plant.elf |
        /bl.*<__aeabi_d|bl.*<__aeabi_[lu]*[id]2d|bl.*<__aeabi_d2/ { c = $0; sub(/.*</, "", c); sub(/>.*/, "", c); calls[fn] = calls[fn] " " c }
        END { for (f in calls) {
                if (f ~ /^__aeabi|^(ceil|floor|ldexp|scalbn|llround)$/) continue
-               tick = f ~ /chirp_value|ChirpGenerator::value|SweepPhase::|to_seconds|tick_running|tick_exciting|reference_value|ReferenceGenerator::value|Device::tick|FloatPlant::(advance|measure|apply)/
+               tick = f ~ /chirp_value|ChirpGenerator::value|SweepPhase::(cycles_q64|sine)|to_seconds|tick_running|tick_exciting|reference_value|ReferenceGenerator::value|Device::tick|FloatPlant::(advance|measure|apply)/
                print "bench-firmware: double helpers " (tick ? "ON THE TICK PATH" : "at a command or boot") " in " f ":" calls[f] } }' |
   sort

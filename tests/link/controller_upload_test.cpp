@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
 #include <memory>
 
@@ -214,6 +215,55 @@ TEST(ControllerUpload, SendsAReferenceTableTheRunFollows) {
   ASSERT_EQ(frames.size(), 100u);
   EXPECT_NEAR(frames[25].r, 0.25f, 1e-4f);
   EXPECT_NEAR(frames[75].r, 0.5f, 1e-6f);
+}
+
+TEST(ControllerUpload, RunsAChirpReferenceTheDeviceMakesOnItsOwnClock) {
+  Rig rig = make_rig();
+  auto set = upload_controller(*rig.session, paper_state_feedback());
+  ASSERT_TRUE(set.has_value());
+  std::vector<device::TelemetryRunMsg> frames;
+  rig.session->on_run([&](const device::TelemetryRunMsg& m) { frames.push_back(m); });
+  RunRequest req;
+  req.reference.kind = device::ReferenceKind::kChirp;
+  req.reference.amplitude = 0.5f;
+  req.reference.frequency_hz = 2.0f;
+  req.reference.frequency_end_hz = 40.0f;
+  req.reference.sweep_s = 0.2f;  // 200 samples: the sweep repeats once in the 0.3 s run
+  req.reference.duration_s = 0.3f;
+  ASSERT_TRUE(start_run(*rig.session, *set, req).has_value());
+  while (frames.empty() || (frames.back().flags & device::kFlagLast) == 0) {
+    ASSERT_TRUE(rig.session->poll(0.05).has_value());
+  }
+  ASSERT_EQ(frames.size(), 300u);
+  for (const auto& f : frames) {
+    const double s = std::fmod(f.seq / 1000.0, static_cast<double>(0.2f));
+    const double want = 0.5 * std::sin(2.0 * 3.14159265358979323846 * (2.0 * s + 38.0 * s * s / (2.0 * 0.2)));
+    ASSERT_NEAR(f.r, want, 1e-5) << f.seq;
+  }
+}
+
+TEST(ControllerUpload, TheDeviceRefusesAChirpAboveNyquistAndSaysWhy) {
+  Rig rig = make_rig();
+  auto set = upload_controller(*rig.session, paper_state_feedback());  // 1 kHz: Nyquist 500 Hz
+  ASSERT_TRUE(set.has_value());
+  RunRequest req;
+  req.reference.kind = device::ReferenceKind::kChirp;
+  req.reference.amplitude = 0.5f;
+  req.reference.frequency_hz = 0.5f;
+  req.reference.frequency_end_hz = 600.0f;
+  req.reference.sweep_s = 4.0f;
+  auto r = start_run(*rig.session, *set, req);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_NE(r.error().message.find(device::to_string(device::ReferenceError::kBadFrequency)), std::string::npos)
+      << r.error().message;
+  EXPECT_EQ(r.error().message.find('\n'), std::string::npos) << r.error().message;
+  EXPECT_EQ(rig.link->sea().device().state(), device::State::kIdle);
+  req.reference.frequency_end_hz = 5.0f;
+  req.reference.sweep_s = 0.001f;  // one sample
+  r = start_run(*rig.session, *set, req);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_NE(r.error().message.find(device::to_string(device::ReferenceError::kBadSweep)), std::string::npos)
+      << r.error().message;
 }
 
 }  // namespace

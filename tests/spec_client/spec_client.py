@@ -46,6 +46,36 @@ def blob_version(text):
     return int(m.group(1))
 
 
+def message_layout(text, name):
+    """A message's payload from the spec's message tables: [(offset, field, type)] and its size."""
+    for line in text.splitlines():
+        cells = [x.strip() for x in line.split("|")]
+        if len(cells) >= 6 and cells[2] == name:
+            fields = []
+            for part in cells[3].split(","):
+                m = re.match(r"(\d+): (\w+) (\w+)$", part.strip())
+                if not m:
+                    raise SystemExit("spec_client: cannot read %s's field '%s'" % (name, part))
+                fields.append((int(m.group(1)), m.group(2), m.group(3)))
+            return fields, int(cells[4])
+    raise SystemExit("spec_client: no %s row in the spec's message tables" % name)
+
+
+STRUCT_CODES = {"u8": "B", "u16": "H", "u32": "I", "f32": "f"}
+RUN_START_LAYOUT = None  # message_layout(spec, "RUN_START"), set by main()
+
+
+def run_start(**values):
+    """RUN_START's payload by field name, from the spec's layout (fields not given are 0)."""
+    fields, size = RUN_START_LAYOUT
+    out = bytearray(size)
+    for off, name, typ in fields:
+        struct.pack_into("<" + STRUCT_CODES[typ], out, off, values.pop(name, 0))
+    if values:
+        raise SystemExit("spec_client: RUN_START has no field(s) %s in the spec" % ", ".join(values))
+    return bytes(out)
+
+
 def blob_table(text):
     """The controller parameter blob table: [(offset, field, type)]."""
     part = text[text.index("### The controller parameter blob"):]
@@ -439,11 +469,11 @@ def run_checks(link, c, version, schema, blob_size, table, param_version):
         if f is not None and f.id == PARAM_DATA and f.payload[2] == n:
             back += f.payload[3:3 + n]
     c.check(bytes(back) == blob, "PARAM_READ gives back the committed blob byte for byte")
-    expect_nack(c, link.command(RUN_START, struct.pack("<IBfffffH", crc ^ 1, 1, 0.5, 0, 0.1, 0, 0.3, 1)),
+    expect_nack(c, link.command(RUN_START, run_start(param_hash=crc ^ 1, kind=1, amplitude=0.5, start_s=0.1, duration_s=0.3, decimate=1)),
                 RUN_START, NACK_HASH, 0, "RUN_START with another hash")
 
     # ---- a run: step at start_s = 0.1 (float32: sample 101), 0.3 s -------------------------------------
-    seq = link.send(RUN_START, struct.pack("<IBfffffH", crc, 1, 0.5, 0.0, 0.1, 0.0, 0.3, 1))
+    seq = link.send(RUN_START, run_start(param_hash=crc, kind=1, amplitude=0.5, start_s=0.1, duration_s=0.3, decimate=1))
     expect_ack(c, link.reply(seq), RUN_START, "RUN_START", value=crc)
     run = []
     deadline = time.monotonic() + 5.0
@@ -465,8 +495,40 @@ def run_checks(link, c, version, schema, blob_size, table, param_version):
     c.check(run and run[-1][9] & FLAG_LAST and not any(m[9] & FLAG_LAST for m in run[:-1]),
             "run: only the last sample has the 'last' flag")
 
+    # ---- a chirp reference (kind 5): sweeps of T = 0.2 s from 2 to 40 Hz, repeated, 0.3 s ---------------
+    expect_nack(c, link.command(RUN_START, run_start(param_hash=crc, kind=5, amplitude=0.5, frequency_hz=0.5,
+                                                     frequency_end_hz=600.0, sweep_s=4.0, decimate=1)),
+                RUN_START, NACK_INVALID, 3, "RUN_START chirp f1 above Nyquist: invalid parameter, detail frequency")
+    expect_nack(c, link.command(RUN_START, run_start(param_hash=crc, kind=5, amplitude=0.5, frequency_hz=0.5,
+                                                     frequency_end_hz=5.0, sweep_s=0.001, decimate=1)),
+                RUN_START, NACK_INVALID, 9, "RUN_START chirp of one sample: invalid parameter, detail sweep")
+    seq = link.send(RUN_START, run_start(param_hash=crc, kind=5, amplitude=0.5, frequency_hz=2.0,
+                                         frequency_end_hz=40.0, sweep_s=0.2, duration_s=0.3, decimate=1))
+    expect_ack(c, link.reply(seq), RUN_START, "RUN_START chirp", value=crc)
+    run = []
+    deadline = time.monotonic() + 5.0
+    while time.monotonic() < deadline:
+        if time.monotonic() - last_ping > 0.02:
+            link.send(PING)
+            last_ping = time.monotonic()
+        link.pump(0.005)
+        for fr in link.take(lambda fr: fr.id == TEL_RUN):
+            run.append(struct.unpack("<IIfffffffBI", fr.payload))
+        if run and run[-1][9] & FLAG_LAST:
+            break
+    link.take(lambda fr: fr.id == ACK)
+    c.check(len(run) == 300, "chirp run: 300 samples (got %d)" % len(run))
+    sweep = struct.unpack("<f", struct.pack("<f", 0.2))[0]  # T as the float32 the device holds
+
+    def chirp_r(k):
+        s = math.fmod(k / 1000.0, sweep)
+        return 0.5 * math.sin(2 * math.pi * (2.0 * s + (40.0 - 2.0) * s * s / (2 * sweep)))
+
+    worst = max((abs(m[2] - chirp_r(m[0])) for m in run), default=1.0)
+    c.check(worst < 1e-5, "chirp run: r = A sin(2 pi (f0 s + (f1 - f0) s^2 / (2 T))), s = t mod T (worst %.2g)" % worst)
+
     # ---- STOP: no telemetry after its ACK, no 'last' flag ----------------------------------------------
-    seq = link.send(RUN_START, struct.pack("<IBfffffH", crc, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 1))
+    seq = link.send(RUN_START, run_start(param_hash=crc, kind=0, decimate=1))
     expect_ack(c, link.reply(seq), RUN_START, "RUN_START until STOP", value=crc)
     t_end = time.monotonic() + 0.15
     while time.monotonic() < t_end:
@@ -489,7 +551,7 @@ def run_checks(link, c, version, schema, blob_size, table, param_version):
     expect_ack(c, link.command(PING), PING, "PING after STOP: idle", value=STATE_IDLE)
 
     # ---- watchdog: a silent host faults an activity, NACK precedence in fault --------------------------
-    seq = link.send(RUN_START, struct.pack("<IBfffffH", crc, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 1))
+    seq = link.send(RUN_START, run_start(param_hash=crc, kind=0, decimate=1))
     expect_ack(c, link.reply(seq), RUN_START, "RUN_START, then silence")
     t0 = time.monotonic()
     fault = link.wait_for(lambda fr: fr.id == FAULT, 2.0)
@@ -498,7 +560,7 @@ def run_checks(link, c, version, schema, blob_size, table, param_version):
         c.check(fault.t - t0 < 0.5, "the watchdog fired %.0f ms after the last frame" % ((fault.t - t0) * 1000))
     flagged = [fr for fr in link.take(lambda fr: fr.id == TEL_RUN) if fr.payload[36] & FLAG_FAULT]
     c.check(len(flagged) == 1, "the faulting sample's telemetry has the fault flag")
-    expect_nack(c, link.command(RUN_START, struct.pack("<IBfffffH", crc, 1, 0, 0, 0, 0, 0, 1)), RUN_START,
+    expect_nack(c, link.command(RUN_START, run_start(param_hash=crc, kind=1, decimate=1)), RUN_START,
                 NACK_FAULT_LATCHED, FAULT_WATCHDOG, "RUN_START in fault: fault latched, detail watchdog")
     expect_ack(c, link.command(PING), PING, "PING in fault", value=STATE_FAULT | FAULT_WATCHDOG << 8)
     expect_ack(c, link.command(CLEAR_FAULT), CLEAR_FAULT, "CLEAR_FAULT", value=0)
@@ -522,6 +584,8 @@ def main():
     version, schema, blob_size = spec_constants(text)
     table = blob_table(text)
     param_version = blob_version(text)
+    global RUN_START_LAYOUT
+    RUN_START_LAYOUT = message_layout(text, "RUN_START")
 
     cmd = [args.sim, "--seed", "3"] + (["--config", args.config] if args.config else [])
     sim = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
