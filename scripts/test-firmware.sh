@@ -2,7 +2,8 @@
 # The firmware stage of scripts/test.sh: cross-builds the STM32F405 images (scripts/firmware-build.sh) and runs
 # the end-to-end tests against the plant-in-the-loop image on an emulated board (tests/firmware/, QEMU
 # netduinoplus2 through scripts/sea-qemu.sh): boot and INFO, a chirp with sea-chirp, an upload with readback,
-# the watchdog stop (exact, and with sea-run killed), a y-limit fault, a chirp too slow for the IWDG refused,
+# the watchdog stop (exact, and with sea-run killed), a y-limit fault, a chirp too slow for the IWDG refused, a
+# chirp reference (followed sample by sample, and refused above Nyquist),
 # QEMU stopped with a killed sea-qemu.sh. One test at a time: QEMU takes ~40 % of a
 # core at 1 kHz, and the emulated device runs in real time, so tests in parallel would only compete for CPU.
 #   scripts/test-firmware.sh [build dir of the host build, default build/ci]

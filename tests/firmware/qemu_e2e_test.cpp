@@ -2,7 +2,7 @@
 // (scripts/sea-qemu.sh: QEMU netduinoplus2, USART1 on a PTY), driven by the host tools and the host link
 // exactly as a user drives a real actuator: a chirp with sea-chirp, an upload with readback, a run whose
 // host dies (the firmware's watchdog stops it within 100 ms + 1 sample of the host's last frame), a y-limit
-// fault. Run by scripts/test-firmware.sh (not by ctest: it needs the cross-built image and QEMU), with
+// fault, a chirp reference the firmware makes (and one it refuses above Nyquist). Run by scripts/test-firmware.sh (not by ctest: it needs the cross-built image and QEMU), with
 // SEA_FW_ELF naming the image.
 //
 // Emulation runs in real time (SysTick at its programmed rate), so every timing here is the device's own
@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -287,6 +288,46 @@ TEST(Firmware, AnOutputBeyondYMaxStopsTheRunWithExitFive) {
   EXPECT_GT(std::fabs(run_log->y.back()), 9.0);
   EXPECT_EQ(run_log->u.back(), 0.0);
   EXPECT_LT(run_log->y.size(), 3000u);
+}
+
+TEST(Firmware, RunsAChirpReferenceItMakesOnItsOwnClockAndRefusesOneAboveNyquist) {
+  const std::string dir = scratch_dir("fw_chirp_reference");
+  Board board(dir);
+  ASSERT_FALSE(board.pty().empty());
+  const std::string controller = dir + "/controller.json";
+  const auto d = paper_design();
+  ASSERT_TRUE(write_controller(d, d.params, controller));
+  const std::string log = dir + "/run.csv";
+  const Exec e = run_command(tool("sea-run") + " --port " + board.pty() + " " + controller +
+                                 " --reference chirp:0.5,0.5,5,4 --duration-s 3 -o " + log,
+                             dir);
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  const auto run_log = read_run_log(log);
+  ASSERT_TRUE(run_log.has_value());
+  ASSERT_GE(run_log->r.size(), 300u);
+  // The board's r, sample by sample (its fixed-point phase), is the formula: 0.5 sin(2 pi (0.5 t + 4.5 t^2 / 8)).
+  double worst = 0.0;
+  for (size_t k = 0; k < run_log->r.size(); ++k) {
+    const double t = run_log->seq[k] / 1000.0;
+    const double want = 0.5 * std::sin(2.0 * 3.14159265358979323846 * (0.5 * t + 4.5 * t * t / 8.0));
+    worst = std::max(worst, std::fabs(run_log->r[k] - want));
+  }
+  EXPECT_LT(worst, 2e-6);
+  // The firmware refuses a sweep past its Nyquist by name (sent through the link, past sea-run's own check).
+  auto s = connect(board.pty());
+  ASSERT_TRUE(s);
+  auto set = link::upload_controller(*s, d.params);
+  ASSERT_TRUE(set.has_value()) << set.error().message;
+  link::RunRequest req;
+  req.reference.kind = device::ReferenceKind::kChirp;
+  req.reference.amplitude = 0.5f;
+  req.reference.frequency_hz = 0.5f;
+  req.reference.frequency_end_hz = 600.0f;
+  req.reference.sweep_s = 4.0f;
+  auto r = link::start_run(*s, *set, req);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_NE(r.error().message.find(device::to_string(device::ReferenceError::kBadFrequency)), std::string::npos)
+      << r.error().message;
 }
 
 }  // namespace
