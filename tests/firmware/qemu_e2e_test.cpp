@@ -2,8 +2,9 @@
 // (scripts/sea-qemu.sh: QEMU netduinoplus2, USART1 on a PTY), driven by the host tools and the host link
 // exactly as a user drives a real actuator: a chirp with sea-chirp, an upload with readback, a run whose
 // host dies (the firmware's watchdog stops it within 100 ms + 1 sample of the host's last frame), a y-limit
-// fault, a chirp reference the firmware makes (and one it refuses above Nyquist). Run by scripts/test-firmware.sh (not by ctest: it needs the cross-built image and QEMU), with
-// SEA_FW_ELF naming the image.
+// fault, a chirp reference the firmware makes (and one it refuses above Nyquist). Run by
+// scripts/test-firmware.sh (not by ctest: it needs the cross-built image and QEMU), with SEA_FW_ELF naming
+// the image.
 //
 // Emulation runs in real time (SysTick at its programmed rate), so every timing here is the device's own
 // clock from telemetry, never the host's wall clock; wall-clock waits only bound how long a test may take

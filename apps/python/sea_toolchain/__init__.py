@@ -312,7 +312,8 @@ class Device:
         """Uploads a controller, verifies it by read-back, runs the loop and logs it: sea-run, in-process.
 
         ``design`` is a Design or a controller.json path; ``reference`` sea-run's --reference (step:A[@t0],
-        sine:A,f[@t0], square:A,f[@t0], zero, file:REF.csv); ``duration_s`` (at most 24 h; 0: until Ctrl-C) defaults
+        sine:A,f[@t0], square:A,f[@t0], chirp:A,f0,f1,T[@t0] (a sweep the device makes, repeated until the run ends),
+        zero, file:REF.csv); ``duration_s`` (at most 24 h; 0: until Ctrl-C) defaults
         to the prediction's scenario, else 6.
         Returns a RunLog with sea-run's metrics and summary. Raises FaultError (the device stopped on a
         fault), DeviceError (link lost, a device that stopped early or went silent), DataError (a controller the
