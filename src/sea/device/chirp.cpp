@@ -42,7 +42,7 @@ SamplesQ32 to_samples_q32(double seconds, uint32_t sample_rate_hz) {
   const double x = seconds * static_cast<double>(sample_rate_hz) * 0x1p32;
   if (!(x > 0.0)) return 0;
   if (x >= 0x1p64) return ~SamplesQ32{0};
-  return static_cast<SamplesQ32>(x + 0.5);
+  return static_cast<SamplesQ32>(std::nearbyint(x));
 }
 
 float to_seconds(SamplesQ32 w, uint32_t sample_rate_hz) {
