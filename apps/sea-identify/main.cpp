@@ -83,7 +83,15 @@ std::expected<Fitted, Failure> fit(const sea::identify_app::IdentifyFlags& f,
     per_sweep.fit.zeros = out.result.fit.structure.zeros;
     per_sweep.fit.delay_samples = out.result.fit.delay_samples;
     per_sweep.min_fit_percent.reset();
-    auto lin = sea::identify::check_linearity(sweeps, per_sweep, {}, val ? nullptr : &out.result);
+    // The sweeps compare as linear models; then, when the gain changes, with friction (--friction).
+    per_sweep.friction = sea::identify::FrictionChoice::kNone;
+    sea::identify::LinearityOptions lo;
+    const sea::identify::FrictionChoice choice = options.friction;
+    lo.friction_check = [choice](const std::vector<sea::identify::SweepFit>& fits) {
+      return sea::identify::friction_accounts_for(fits, choice);
+    };
+    const bool main_is_linear = !out.result.friction.fit;
+    auto lin = sea::identify::check_linearity(sweeps, per_sweep, lo, val || !main_is_linear ? nullptr : &out.result);
     if (lin) {
       out.linearity = std::move(*lin);
     } else {

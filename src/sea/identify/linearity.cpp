@@ -185,6 +185,61 @@ Result<LinearityResult> check_linearity(const std::vector<Signals>& sweeps, cons
   return r;
 }
 
+std::optional<std::string> friction_accounts_for(const std::vector<SweepFit>& fits, FrictionChoice choice,
+                                                 double max_sigma) {
+  if (choice == FrictionChoice::kNone || fits.size() < 2) return std::nullopt;
+  std::size_t ref = 0;
+  for (std::size_t k = 1; k < fits.size(); ++k) {
+    if (fits[k].amplitude > fits[ref].amplitude) ref = k;
+  }
+  // Each sweep's model with friction: the linear parameters (theta's first num_model) and their sigma.
+  struct WithFriction {
+    Eigen::VectorXd theta, std;
+    std::string levels;
+  };
+  std::vector<WithFriction> with;
+  for (const SweepFit& f : fits) {
+    FrictionFitOptions fo;
+    fo.choice = choice;
+    auto d = decide_friction(f.result.estimation.data, f.result.fit, fo);
+    if (!d || !d->fit) {
+      return "friction: no friction model fits sweep " + std::to_string(f.sweep) + " (amplitude " +
+             strf("%.4g", f.amplitude) + ")" + (d ? ": " + d->decision : ": " + d.error().message) +
+             "; the change with amplitude is not friction alone";
+    }
+    WithFriction w;
+    const Eigen::Index nm = f.result.fit.structure.num_model();
+    w.theta = d->fit->theta.head(nm);
+    w.std = d->fit->std.head(nm);
+    const plant::FrictionLaw l = d->fit->law();
+    w.levels = strf("%.4g", f.amplitude) + ": F_c " + strf("%.3g", l.coulomb_mean());
+    with.push_back(std::move(w));
+  }
+  double worst = 0.0;
+  std::string worst_name;
+  const auto& names = fits[ref].result.fit.names;
+  for (std::size_t k = 0; k < with.size(); ++k) {
+    if (k == ref || with[k].theta.size() != with[ref].theta.size()) continue;
+    for (Eigen::Index i = 0; i < with[k].theta.size(); ++i) {
+      const double s = std::hypot(with[k].std(i), with[ref].std(i));
+      const double z = s > 0.0 ? std::abs(with[k].theta(i) - with[ref].theta(i)) / s : 0.0;
+      if (z > worst) {
+        worst = z;
+        worst_name = i < static_cast<Eigen::Index>(names.size()) ? names[static_cast<std::size_t>(i)] : "";
+      }
+    }
+  }
+  std::string levels;
+  for (const auto& w : with) levels += (levels.empty() ? "" : ", ") + w.levels;
+  const std::string tail = " (largest " + strf("%.2g", worst) + " sigma" +
+                           (worst_name.empty() ? "" : ", " + worst_name) + "; per amplitude " + levels + ")";
+  if (worst <= max_sigma) {
+    return "friction accounts for it: with a friction model each sweep's linear parameters agree within " +
+           strf("%.3g", max_sigma) + " sigma" + tail;
+  }
+  return "friction does not account for all of it: with a friction model the sweeps still differ" + tail;
+}
+
 std::string LinearityResult::report() const {
   std::string s = "linearity:   " + std::to_string(fits.size()) + " sweeps; the main fit is sweep " +
                   std::to_string(reference) + " (amplitude " +

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "sea/identify/friction_fit.hpp"
 #include "sea/identify/identify.hpp"
 
 namespace sea::identify {
@@ -88,6 +89,13 @@ struct LinearityResult {
 // and those of identify() for a sweep (the message names the sweep).
 Result<LinearityResult> check_linearity(const std::vector<Signals>& sweeps, const IdentifyOptions& options,
                                         const LinearityOptions& lo = {}, const IdentifyResult* reference_fit = nullptr);
+
+// The friction_check of sea-identify's --friction (auto, coulomb or stribeck; kNone: nullopt): each sweep's
+// linear fit refitted with a friction model (decide_friction on that sweep's data; auto may keep none), then the
+// sweeps' linear parameters compared again against the largest-amplitude sweep. One line: whether the friction
+// model accounts for the change (every parameter within max_sigma), with the levels found per sweep.
+std::optional<std::string> friction_accounts_for(const std::vector<SweepFit>& fits, FrictionChoice choice,
+                                                 double max_sigma = 3.0);
 
 // Index of the largest-amplitude sweep (the first of equals).
 int largest_sweep(const std::vector<Signals>& sweeps);
