@@ -3,6 +3,7 @@
 #include <charconv>
 
 #include "common/exit_codes.hpp"
+#include "sea/base/enum_names.hpp"
 #include "sea/io/atomic_file.hpp"
 
 namespace sea::identify_app {
@@ -64,6 +65,19 @@ void add_identify_flags(CLI::App& app, IdentifyFlags& f) {
   app.add_flag("--no-global", f.no_global, "never run the global search over pole locations");
   app.add_flag("--accept-incomplete", f.accept_incomplete,
                "identify from a log whose '# end:' line says the recording ended early (with a warning)");
+  app.add_option("--reference-col", f.cols.reference,
+                 "the closed loop's reference column: a name or a 1-based column number (default r, used when "
+                 "present)")
+      ->each([&f](const std::string&) { f.cols.reference_required = true; });
+  app.add_option("--closed-loop", f.closed_loop,
+                 "auto (closed loop when the log has a reference column that varies; reported), yes or no "
+                 "(default auto). Closed loop: the plant is fitted by the two-stage method (u's part explained by "
+                 "r, then its output-error fit), consistent when the loop feeds the noise and the load back into u")
+      ->check(CLI::IsMember(base::names(identify::kClosedLoopNames)));
+  app.add_option("--closed-loop-model", f.closed_loop_model,
+                 "with a closed loop: plant (u -> y, r as the instrument) or reference (the loop r -> y), default "
+                 "plant")
+      ->check(CLI::IsMember(base::names(identify::kClosedLoopModelNames)));
   app.add_option("--max-iterations", f.max_iterations, "solver iterations per refinement (default 100)")
       ->check(CLI::PositiveNumber);
 }
@@ -95,6 +109,9 @@ std::expected<identify::IdentifyOptions, Failure> options_from(IdentifyFlags& f)
   f.cols.sample_time_s = f.sample_time_s;
   options.fit.allow_global = !f.no_global;
   options.fit.max_iterations = f.max_iterations;
+  (void)base::parse_name(identify::kClosedLoopNames, f.closed_loop, &options.closed_loop.mode);  // IsMember checked
+  (void)base::parse_name(identify::kClosedLoopModelNames, f.closed_loop_model, &options.closed_loop.model);
+  options.closed_loop.reference_name = f.cols.reference;
   if (f.delay != "auto") {
     int d = 0;
     if (!parse_int(f.delay, &d) || d < 0) {

@@ -23,6 +23,7 @@ struct IdentifyFlags {
   std::string initial_state = "auto";
   bool estimate_x0 = false, no_global = false;
   bool accept_incomplete = false;  // identify from a log whose `# end:` says the recording ended early
+  std::string closed_loop = "auto", closed_loop_model = "plant";  // --closed-loop, --closed-loop-model
   io::LogColumns cols;
 };
 

@@ -12,6 +12,7 @@ identify::Signals to_signals(io::LogSignals&& log) {
           .u = std::move(log.u),
           .y = std::move(log.y),
           .seq = std::move(log.seq),
+          .r = std::move(log.r),
           .lines = std::move(log.lines),
           .source = std::move(log.path)};
 }

@@ -233,11 +233,19 @@ Result<IdentifyResult> identify(const Signals& estimation, const Signals* valida
   if (!est) return std::unexpected(est.error());
   r.estimation = std::move(*est);
   for (const auto& w : r.estimation.warnings) r.warnings.push_back(w);
+  auto loop = apply_closed_loop(&r.estimation, estimation.source, options.closed_loop);
+  if (!loop) return std::unexpected(loop.error());
+  r.closed_loop = std::move(*loop);
   if (validation) {
     auto val = preprocess(*validation, options.preprocess);
     if (!val) return std::unexpected(val.error());
     r.validation = std::move(*val);
     r.validation_source = validation->source;
+    if (r.closed_loop.used && r.closed_loop.model == ClosedLoopModel::kReference) {  // r -> y on both logs
+      ClosedLoopOptions v = options.closed_loop;
+      v.mode = ClosedLoop::kYes;
+      if (auto vl = apply_closed_loop(&*r.validation, validation->source, v); !vl) return std::unexpected(vl.error());
+    }
   }
   const Dataset& data = r.estimation.data;
   const Dataset* val_data = r.validation ? &r.validation->data : nullptr;
@@ -258,6 +266,7 @@ Result<IdentifyResult> identify(const Signals& estimation, const Signals* valida
     r.fit = std::move(*fit);
   }
   for (const auto& w : r.fit.warnings) r.warnings.push_back(w);
+  r.fit.method = r.closed_loop.method + r.fit.method;  // "two-stage(u on r)+srivc+oe(ceres)" under feedback
   const int p = static_cast<int>(r.fit.theta.size());
   r.metrics = compute_metrics(data.y, r.fit.y_sim, p);
   r.residuals = test_residuals(data.y - r.fit.y_sim, data.u, options.residuals);
@@ -346,6 +355,7 @@ std::string IdentifyResult::report() const {
   } else {
     s += "; offsets removed: u " + g(estimation.u_offset) + ", y " + g(estimation.y_offset) + "\n";
   }
+  if (estimation.r.size() > 0 || closed_loop.used) s += closed_loop.report();
   if (fit.initial_state_estimated || !fit.initial_state_note.empty()) {
     s += "initial state: " +
          (fit.initial_state_note.empty() ? std::string("estimated (--estimate-initial-state)")

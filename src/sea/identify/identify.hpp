@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "sea/identify/closed_loop.hpp"
 #include "sea/identify/error.hpp"
 #include "sea/identify/fit.hpp"
 #include "sea/identify/frf.hpp"
@@ -38,6 +39,9 @@ struct IdentifyOptions {
   std::optional<double> min_fit_percent;
   // Decide the initial state from the data when fit.estimate_initial_state is false (fit.hpp).
   bool auto_initial_state = true;
+  // A log with a reference column (Signals::r): the plant by the two-stage method, or the loop r -> y
+  // (closed_loop.hpp). The validation log of a plant is replayed from its measured u.
+  ClosedLoopOptions closed_loop;
 
   std::optional<std::string> validate() const;
 };
@@ -51,8 +55,9 @@ struct PhysicalForm {
 };
 
 struct IdentifyResult {
-  std::string source;  // estimation file
-  PreprocessResult estimation;
+  std::string source;           // estimation file
+  PreprocessResult estimation;  // with closed loop, data.u is the input fitted (u's part explained by r, or r)
+  ClosedLoopSummary closed_loop;
   std::optional<PreprocessResult> validation;
   std::string validation_source;
   FitResult fit;

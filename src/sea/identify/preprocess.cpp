@@ -16,6 +16,13 @@ namespace {
 // A single sine leaves ~all of its power in the main lobe of the Hann window. A chirp or noise spreads it:
 // a 60 s 0.1-20 Hz chirp puts well under 5 % in any main lobe, a 1 s chirp over 1-15 Hz under 40 %.
 constexpr double kSingleFrequencyFraction = 0.9;
+// A second spectral line counts when its main lobe holds this share of the power and its mean bin stands this far
+// above the median bin (the broadband floor). 1e-3: the quantization harmonics of a 12-bit ADC reading a sine are
+// near 1e-7 and a Hann sidelobe 6 bins out below 1e-5, while the 3rd harmonic of a square wave holds 9 % and the
+// harmonics of a trajectory of bang-bang strokes a few 1e-3 (tests/identify/preprocess_test.cpp). 100 (20 dB): the
+// largest 5-bin lobe of white noise over 32768 bins is below 5 times the median.
+constexpr double kLineFraction = 1e-3;
+constexpr double kLineAboveFloor = 100.0;
 
 // The largest magnitude a sample may have. The fit squares samples and sums the squares over the record
 // (1e150^2 = 1e300 leaves room for 1e8 samples below DBL_MAX = 1.8e308); a value beyond it is no measurement
@@ -118,6 +125,37 @@ Excitation excitation(const Eigen::VectorXd& u, double sample_time_s) {
   const Eigen::Index hi = std::min<Eigen::Index>(ac.size() - 1, peak + lobe);
   e.peak_fraction = ac.segment(lo, hi - lo + 1).sum() / total;
   e.peak_hz = static_cast<double>(peak + 1) * df;
+  e.lines = 1;
+  {
+    // The other lines: the strongest bin outside the lines found so far (and their sidelobes, +-6 bins of fs / N),
+    // while its main lobe holds kLineFraction and stands kLineAboveFloor above the median bin.
+    std::vector<double> sorted(ac.data(), ac.data() + ac.size());
+    const auto mid = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
+    std::nth_element(sorted.begin(), mid, sorted.end());
+    const double floor = *mid;
+    const Eigen::Index guard = static_cast<Eigen::Index>(std::ceil(6.0 * static_cast<double>(len) / n)) + lobe;
+    Eigen::VectorXd masked = ac;
+    auto mask = [&](Eigen::Index c) {
+      const Eigen::Index a = std::max<Eigen::Index>(0, c - guard);
+      const Eigen::Index b = std::min<Eigen::Index>(masked.size() - 1, c + guard);
+      masked.segment(a, b - a + 1).setConstant(-1.0);
+    };
+    mask(peak);
+    while (e.lines < kMaxExcitationLines) {
+      Eigen::Index c = 0;
+      if (!(masked.maxCoeff(&c) > 0.0)) break;
+      const Eigen::Index a = std::max<Eigen::Index>(0, c - lobe);
+      const Eigen::Index b = std::min<Eigen::Index>(ac.size() - 1, c + lobe);
+      const double power = ac.segment(a, b - a + 1).sum();
+      if (power < kLineFraction * total || power / static_cast<double>(b - a + 1) < kLineAboveFloor * floor) break;
+      if (e.lines == 1) {
+        e.second_line_hz = static_cast<double>(c + 1) * df;
+        e.second_fraction = power / total;
+      }
+      ++e.lines;
+      mask(c);
+    }
+  }
   double cum = 0.0;
   bool have_lo = false;
   for (Eigen::Index k = 0; k < ac.size(); ++k) {
@@ -134,13 +172,27 @@ Excitation excitation(const Eigen::VectorXd& u, double sample_time_s) {
   return e;
 }
 
+bool Excitation::single_frequency() const { return peak_fraction > kSingleFrequencyFraction && lines <= 1; }
+
+std::optional<std::string> single_frequency_refusal(const Eigen::VectorXd& x, double sample_time_s,
+                                                    const std::string& where, const char* what, Excitation* e) {
+  *e = excitation(x, sample_time_s);
+  if (!e->single_frequency()) return std::nullopt;
+  return where + ": " + what + " has " + strf("%.9g", std::round(100.0 * e->peak_fraction)) + " % of its power near " +
+         strf("%.9g", e->peak_hz) +
+         " Hz and no other spectral line; a single frequency cannot identify a transfer function (use a chirp, "
+         "noise, or a periodic signal with harmonics such as a square wave)";
+}
+
 Result<PreprocessResult> preprocess(const Signals& s, const PreprocessOptions& options) {
   if (auto bad = options.validate()) return fail(ErrorCode::kInvalidOptions, *bad);
   const std::string src = s.source.empty() ? std::string("data") : s.source;
   const std::size_t n = s.t.size();
-  if (s.u.size() != n || s.y.size() != n || (!s.seq.empty() && s.seq.size() != n)) {
-    return fail(ErrorCode::kBadData, src + ": t, u, y (and seq) must have the same length; got " + std::to_string(n) +
-                                         ", " + std::to_string(s.u.size()) + ", " + std::to_string(s.y.size()));
+  if (s.u.size() != n || s.y.size() != n || (!s.seq.empty() && s.seq.size() != n) ||
+      (!s.r.empty() && s.r.size() != n)) {
+    return fail(ErrorCode::kBadData, src + ": t, u, y (and seq, r) must have the same length; got " +
+                                         std::to_string(n) + ", " + std::to_string(s.u.size()) + ", " +
+                                         std::to_string(s.y.size()));
   }
   if (n < 2) {
     return fail(ErrorCode::kTooFewSamples, (n == 1 ? at(s, 0) : src) + ": the log ends after " + std::to_string(n) +
@@ -148,9 +200,9 @@ Result<PreprocessResult> preprocess(const Signals& s, const PreprocessOptions& o
                                                " are needed");
   }
   for (std::size_t i = 0; i < n; ++i) {
-    const double vals[] = {s.t[i], s.u[i], s.y[i]};
-    const char* names[] = {"t", "u", "y"};
-    for (int c = 0; c < 3; ++c) {
+    const double vals[] = {s.t[i], s.u[i], s.y[i], s.r.empty() ? 0.0 : s.r[i]};
+    const char* names[] = {"t", "u", "y", "r"};
+    for (int c = 0; c < 4; ++c) {
       if (!std::isfinite(vals[c])) {
         return fail(ErrorCode::kBadData, at(s, i) + ": " + names[c] + " is not a finite number");
       }
@@ -245,12 +297,11 @@ Result<PreprocessResult> preprocess(const Signals& s, const PreprocessOptions& o
                                            "value? fix or trim the log");
     }
   }
-  out.excitation = excitation(d.u, dt);
-  if (out.excitation.peak_fraction > kSingleFrequencyFraction) {
-    return fail(ErrorCode::kNotExcited,
-                at(s, first) + ": input u has " + strf("%.9g", std::round(100.0 * out.excitation.peak_fraction)) +
-                    " % of its power near " + strf("%.9g", out.excitation.peak_hz) +
-                    " Hz; a single frequency cannot identify a transfer function (use a chirp or noise)");
+  if (auto refused = single_frequency_refusal(d.u, dt, at(s, first), "input u", &out.excitation)) {
+    return fail(ErrorCode::kNotExcited, *refused);
+  }
+  if (!s.r.empty()) {
+    out.r = Eigen::Map<const Eigen::VectorXd>(s.r.data() + first, static_cast<Eigen::Index>(kept));
   }
   // Offsets.
   out.rest_samples = static_cast<int>(rest_samples(d.u));

@@ -10,7 +10,8 @@
 //      means lost samples;
 //   4. after trimming the first `trim_s` seconds, at least `min_samples` samples remain;
 //   5. the input excites: it is not constant, and its power is not all at one frequency (a single sine
-//      determines only two parameters of a transfer function); the output is not constant (any model
+//      determines only two parameters of a transfer function: judged by the whole spectrum, so a periodic
+//      trajectory whose harmonics stand out of the noise passes, see Excitation); the output is not constant (any model
 //      fits a constant output at "100 %"); no sample of u or y stands alone, a million times farther from
 //      the median than any other (a corrupt value, named by its line);
 // then removes the offsets (estimate | mean | initial | none) from u and y. It does not filter, resample, or fill gaps:
@@ -30,6 +31,7 @@ namespace sea::identify {
 struct Signals {
   std::vector<double> t, u, y;
   std::vector<double> seq;  // empty: no sequence column
+  std::vector<double> r;    // the closed loop's reference (empty: none); checked and trimmed, not offset
   std::vector<int> lines;   // file line of each sample (empty: messages give the sample index instead)
   std::string source;       // file name for messages
 };
@@ -60,13 +62,26 @@ struct PreprocessOptions {
   std::optional<std::string> validate() const;
 };
 
-// Power spread of a signal (see excitation()).
+// Power spread of a signal (see excitation()). A signal is a single frequency when one line holds more than 90 %
+// of its power and no other spectral line stands out: a line is a window main lobe that holds at least 0.1 % of
+// the power and whose mean bin is 100 times (20 dB) the median bin (the broadband floor of the noise). A pure
+// sine with noise or ADC steps has one such line; a square wave (its 3rd harmonic holds 9 % of the power) or a
+// trajectory of smooth strokes (the harmonics of its bang-bang shape, ~0.5 %) has several, and each line is two
+// equations (gain and phase) for the fit.
 struct Excitation {
   double band_lo_hz = 0.0;     // 5 % of the input power (DC excluded) lies below this frequency
   double band_hi_hz = 0.0;     // 95 % lies below this one
   double peak_fraction = 0.0;  // share of the power in the window's main lobe at the strongest frequency
   double peak_hz = 0.0;
+  int lines = 0;                 // spectral lines found (at most kMaxExcitationLines), the strongest first
+  double second_line_hz = 0.0;   // the strongest line after the peak's (0 when none)
+  double second_fraction = 0.0;  // its share of the power
+
+  // True when the power is at one frequency alone (the refusal of preprocess()).
+  bool single_frequency() const;
 };
+
+inline constexpr int kMaxExcitationLines = 8;
 
 struct PreprocessResult {
   Dataset data;
@@ -76,6 +91,7 @@ struct PreprocessResult {
   int first_sample = 0;     // index into the raw signals of data sample 0
   int rest_samples = 0;     // samples before u first changes (1: the input moves at once)
   Excitation excitation;
+  Eigen::VectorXd r;  // the reference over the kept samples, as logged (empty: the log has none)
   std::vector<std::string> warnings;
 };
 
@@ -85,6 +101,11 @@ Result<PreprocessResult> preprocess(const Signals& signals, const PreprocessOpti
 
 // Where the power of u (mean removed) lies, from a Hann periodogram of the whole record.
 Excitation excitation(const Eigen::VectorXd& u, double sample_time_s);
+
+// The single-frequency refusal for a signal `what` ("input u", "reference r"): nullopt when x excites,
+// else the one-line message (prefixed by `where`, e.g. "log.csv line 3"); *e gets the spectrum's summary.
+std::optional<std::string> single_frequency_refusal(const Eigen::VectorXd& x, double sample_time_s,
+                                                    const std::string& where, const char* what, Excitation* e);
 
 // How many samples u stays at u[0] (1 when it changes at the second sample; size() if constant).
 Eigen::Index rest_samples(const Eigen::VectorXd& u);

@@ -241,7 +241,7 @@ int resolve(const CsvTable& table, const std::string& name, std::string* error) 
 }
 
 struct Picked {
-  int t = -1, u = -1, y = -1, seq = -1;
+  int t = -1, u = -1, y = -1, seq = -1, r = -1;
 };
 
 Result<Picked> pick(const CsvTable& table, const LogColumns& names) {
@@ -258,6 +258,12 @@ Result<Picked> pick(const CsvTable& table, const LogColumns& names) {
   p.y = resolve(table, names.output, &error);
   if (p.y < 0) return fail(ErrorCode::kInvalid, error);
   if (!names.seq.empty()) p.seq = table.find(names.seq);
+  if (names.reference_required) {
+    p.r = resolve(table, names.reference, &error);
+    if (p.r < 0) return fail(ErrorCode::kInvalid, error + " (the reference column)");
+  } else if (!names.reference.empty()) {
+    p.r = table.find(names.reference);
+  }
   return p;
 }
 
@@ -280,6 +286,7 @@ Result<LogSignals> select_log(const CsvTable& table, const LogColumns& names) {
   out.u = table.columns[static_cast<std::size_t>(p->u)];
   out.y = table.columns[static_cast<std::size_t>(p->y)];
   if (p->seq >= 0) out.seq = table.columns[static_cast<std::size_t>(p->seq)];
+  if (p->r >= 0) out.r = table.columns[static_cast<std::size_t>(p->r)];
   return out;
 }
 
@@ -319,6 +326,7 @@ Result<LogSignals> read_log(const std::string& path, const LogColumns& names) {
   take(p->u, &out.u);
   take(p->y, &out.y);
   if (p->seq >= 0) take(p->seq, &out.seq);
+  if (p->r >= 0) take(p->r, &out.r);
   return out;
 }
 

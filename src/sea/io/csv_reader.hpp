@@ -61,6 +61,10 @@ struct LogColumns {
   std::string input = "u";
   std::string output = "y";
   std::string seq = "seq";  // optional: used when the header has it
+  // The closed loop's reference (sea-run's `r`): optional, used when the header has it; with
+  // reference_required the column must exist (a name or a 1-based number, as for the others). "" = never read.
+  std::string reference = "r";
+  bool reference_required = false;
   // > 0: the log has no time column; t = k * sample_time_s and `time` is not read.
   double sample_time_s = 0.0;
 };
@@ -71,6 +75,7 @@ struct LogSignals {
   std::map<std::string, std::string> metadata;
   std::vector<double> t, u, y;
   std::vector<double> seq;  // empty when the log has no seq column
+  std::vector<double> r;    // the reference column; empty when the log has none (LogColumns::reference)
   std::vector<int> lines;   // 1-based file line of each sample
 };
 

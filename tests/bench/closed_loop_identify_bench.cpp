@@ -1,0 +1,200 @@
+// Monte Carlo check of identification under feedback (issue 21): logs of the recommended design
+// (configs/design-recommended.json, designed for the paper plant with the noise_std 0.0025 that
+// data/chirp_paper.csv gives) running on the virtual SEA in-process, exactly as `sea-run --port sim` does
+// (Session over SimTransport, verified upload, every telemetry frame), with sensor noise 0.02 on y (12-bit ADC
+// of span 20) and a random load of std 20 held 10 ms at the plant input. Each log is fitted by identify() with
+// the default options, as sea-identify does: closed loop auto (the log's r varies, so the two-stage method),
+// and again with closed_loop.mode = kNo (the open-loop method on the same log). Two references:
+//   square  square 0.5 at 0.5 Hz (the issue's case),
+//   steps   a table reference of 32 random levels (uniform in +-0.5) held for random times (0.5..3.2 s), the
+//           64 points the device holds (not periodic: the method must not depend on the reference's kind).
+// For b0, a1, a0 it prints the mean relative error (bias), the RMSE relative to the truth, the mean reported
+// relative 1-sigma, and the share of runs whose truth lies within theta_hat +- the reported sigma (aim 60-76 %).
+// Run: build/<dir>/tests/bench/closed_loop_identify_bench [runs=30] [square|steps|all] [duration_s=60]
+// (run r uses seed r + 1).
+#include <Eigen/Dense>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "sea/design/design.hpp"
+#include "sea/identify/identify.hpp"
+#include "sea/io/design_config_json.hpp"
+#include "sea/link/controller_upload.hpp"
+#include "sea/link/session.hpp"
+#include "sea/link/sim_transport.hpp"
+#include "sea/plant/plant_config.hpp"
+#include "sea/sim/virtual_sea.hpp"
+#include "support/paper.hpp"
+
+namespace paper = sea::test::paper;
+
+namespace {
+
+struct Log {
+  sea::identify::Signals signals;
+  bool ok = false;
+};
+
+// The random staircase of the `steps` case: 32 levels, each a pair of points 1 ms apart.
+sea::device::ReferenceTable random_steps(unsigned seed, double duration_s) {
+  std::mt19937 rng(seed * 7919u + 17u);
+  std::uniform_real_distribution<double> level(-0.5, 0.5);
+  std::uniform_real_distribution<double> hold(0.5, 3.2);
+  sea::device::ReferenceTable table{};
+  double t = 0.0, r = level(rng);
+  table.points[0] = {0.0f, static_cast<float>(r)};
+  std::size_t k = 1;
+  while (k + 1 < sea::device::kMaxReferencePoints) {
+    t += hold(rng);
+    if (t >= duration_s) break;
+    table.points[k++] = {static_cast<float>(t), static_cast<float>(r)};
+    r = level(rng);
+    table.points[k++] = {static_cast<float>(t + 1e-3), static_cast<float>(r)};
+  }
+  table.count = static_cast<uint8_t>(k);
+  return table;
+}
+
+Log record(const sea::device::ControllerParams& params, bool steps, unsigned seed, double duration_s) {
+  sea::plant::PlantConfig plant = sea::plant::PlantConfig::paper();
+  plant.noise_std = 0.02;
+  plant.adc_bits = 12;
+  plant.adc_range = 20.0;
+  plant.disturbance.kind = sea::plant::DisturbanceKind::kRandom;
+  plant.disturbance.amplitude = 20.0;
+  plant.disturbance.hold_s = 0.01;
+  Log log;
+  sea::link::Session session(
+      std::make_unique<sea::link::SimTransport>(plant, sea::sim::default_device_config(plant), seed));
+  if (!session.handshake()) return log;
+  auto set = sea::link::upload_controller(session, params);
+  if (!set) return log;
+  sea::link::RunRequest req;
+  req.reference.duration_s = static_cast<float>(duration_s);
+  if (steps) {
+    const sea::device::ReferenceTable table = random_steps(seed, duration_s);
+    if (!sea::link::upload_reference_table(session, table)) return log;
+    req.reference.kind = sea::device::ReferenceKind::kTable;
+  } else {
+    req.reference.kind = sea::device::ReferenceKind::kSquare;
+    req.reference.amplitude = 0.5f;
+    req.reference.frequency_hz = 0.5f;
+  }
+  bool done = false;
+  auto& s = log.signals;
+  session.on_run([&](const sea::device::TelemetryRunMsg& m) {
+    s.t.push_back(1e-6 * m.t_us);
+    s.r.push_back(m.r);
+    s.u.push_back(m.u);
+    s.y.push_back(m.y);
+    done = (m.flags & sea::device::kFlagLast) != 0;
+  });
+  if (!sea::link::start_run(session, *set, req)) return log;
+  while (!done) {
+    if (!session.poll(0.05)) return log;
+  }
+  log.ok = true;
+  return log;
+}
+
+struct Stats {
+  std::vector<Eigen::Vector3d> rel_err, rel_std;
+  int failed = 0;
+};
+
+void add(Stats* st, const sea::identify::IdentifyResult& r, const Eigen::Vector3d& truth) {
+  Eigen::Vector3d e, sd;
+  for (int i = 0; i < 3; ++i) {
+    e(i) = (r.fit.theta(i) - truth(i)) / truth(i);
+    sd(i) = r.fit.std(i) / truth(i);
+  }
+  st->rel_err.push_back(e);
+  st->rel_std.push_back(sd);
+}
+
+void print(const char* what, const Stats& st) {
+  const char* names[] = {"b0", "a1", "a0"};
+  const double n = static_cast<double>(st.rel_err.size());
+  std::printf("  %-26s %-4s %9s %9s %10s %10s   (%zu fits, %d failed)\n", what, "", "bias %", "RMSE %", "mean 1s %",
+              "in 1 sigma", st.rel_err.size(), st.failed);
+  for (int i = 0; i < 3; ++i) {
+    double bias = 0, ms = 0, sd = 0, in = 0;
+    for (std::size_t k = 0; k < st.rel_err.size(); ++k) {
+      bias += st.rel_err[k](i);
+      ms += st.rel_err[k](i) * st.rel_err[k](i);
+      sd += st.rel_std[k](i);
+      in += std::abs(st.rel_err[k](i)) <= st.rel_std[k](i) ? 1.0 : 0.0;
+    }
+    std::printf("  %-26s %-4s %9.2f %9.2f %10.2f %9.0f%%\n", "", names[i], 100 * bias / n, 100 * std::sqrt(ms / n),
+                100 * sd / n, 100 * in / n);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int runs = argc > 1 ? std::atoi(argv[1]) : 30;
+  const std::string which = argc > 2 ? argv[2] : "all";
+  const double duration_s = argc > 3 ? std::atof(argv[3]) : 60.0;
+  auto cfg = sea::io::read_design_config(std::string(SEA_SOURCE_DIR) + "/configs/design-recommended.json");
+  if (!cfg) {
+    std::fprintf(stderr, "%s\n", cfg.error().message.c_str());
+    return 1;
+  }
+  cfg->options.noise_std = 0.0025;  // what sea-identify gives for data/chirp_paper.csv
+  sea::lti::TransferFunction g;
+  g.num = Eigen::VectorXd::Constant(1, paper::kB0);
+  g.den = Eigen::Vector3d(1.0, paper::kA1, paper::kA0);
+  auto design = sea::design::design_controller(g, cfg->options);
+  if (!design) {
+    std::fprintf(stderr, "design: %s\n", design.error().message.c_str());
+    return 1;
+  }
+  const Eigen::Vector3d truth(paper::kB0, paper::kA1, paper::kA0);
+  std::printf(
+      "closed-loop identification, %d runs of %.0f s, recommended design on the virtual SEA (noise 0.02, "
+      "random load std 20 held 10 ms)\n",
+      runs, duration_s);
+  for (const bool steps : {false, true}) {
+    if (which != "all" && which != (steps ? "steps" : "square")) continue;
+    Stats closed, open;
+    double wall = 0.0;
+    for (int k = 0; k < runs; ++k) {
+      const unsigned seed = static_cast<unsigned>(k + 1);
+      Log log = record(design->params, steps, seed, duration_s);
+      if (!log.ok) {
+        ++closed.failed;
+        ++open.failed;
+        continue;
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      sea::identify::IdentifyOptions o;
+      auto c = sea::identify::identify(log.signals, nullptr, o);
+      wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (c) {
+        add(&closed, *c, truth);
+      } else {
+        ++closed.failed;
+      }
+      o.closed_loop.mode = sea::identify::ClosedLoop::kNo;
+      auto op = sea::identify::identify(log.signals, nullptr, o);
+      if (op) {
+        add(&open, *op, truth);
+      } else {
+        ++open.failed;
+      }
+    }
+    std::printf("\n%s reference (%.2f s per closed-loop fit)\n",
+                steps ? "steps (random table)" : "square 0.5 at 0.5 Hz", wall / std::max(1, runs));
+    print("closed loop (default)", closed);
+    print("open-loop method, same logs", open);
+  }
+  return 0;
+}
