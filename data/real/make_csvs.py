@@ -149,11 +149,32 @@ def beam(est_src, val_src, out):
               [[r[0], r[2], r[3]] for r in rows])
 
 
+def closed_loop(name, src, upath, experiment, out):
+    """A closed-loop position log (t,r,y,u), rows copied unchanged, whole record (too short to split)."""
+    header, rows = read_rows(src)
+    if header != ["t", "r", "y", "u"]:
+        sys.exit(f"make_csvs: {src}: expected the columns t,r,y,u, got {header}")
+    meta = [("dataset", f"{name} (whole record)"),
+            ("source", f"{UNDCMOTOR} @ {UNDCMOTOR_COMMIT}, {upath}"),
+            ("source_sha256", sha256(src)),
+            ("segment", f"upstream data rows 0..{len(rows) - 1} (all), copied unchanged"),
+            ("licence", "MIT, Copyright (c) 2024 Leonardo Bermeo (full text: data/real/LICENSE-UNDCMotor.txt)"),
+            ("sample_time_s", "0.02"),
+            ("r_name", "reference angle"), ("r_unit", "deg"),
+            ("u_name", "motor voltage (the controller's output, saturates at 5 V)"), ("u_unit", "V"),
+            ("y_name", "shaft angle (encoder)"), ("y_unit", "deg"),
+            ("starts_at_rest", "yes (angle 0 and voltage 0 at the first sample)"),
+            ("experiment", experiment)]
+    write(os.path.join(out, f"{name}.csv"), meta, header, rows)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--thermal")
     ap.add_argument("--dcmotor")
     ap.add_argument("--tanks")
+    ap.add_argument("--dcmotor-stairs", help="UNDCMotor DCmotor_stairs_closed_exp.csv")
+    ap.add_argument("--dcmotor-profile", help="UNDCMotor DCmotor_profile_closed_exp.csv")
     ap.add_argument("--beam-est", help="Dataset-4 test_1/data_set_1_downsampled_by_64.lvm")
     ap.add_argument("--beam-val", help="Dataset-4 test_2/data_set_2_downsampled_by_64.lvm")
     ap.add_argument("--out", default=os.path.dirname(os.path.abspath(__file__)))
@@ -178,6 +199,16 @@ def main():
                     "4 samples (0.08 s) per bit")], a.out)
     if a.tanks:
         tanks(a.tanks, a.out)
+    pid = ("closed loop: the angle under a 2-DOF PID (unmotor/controlsys.py set_pid(kp, ki, kd, N, beta, "
+           "output='angle', deadzone)); the gains used for this record are not stored with it")
+    if a.dcmotor_stairs:
+        closed_loop("dc_motor_stairs_closed", a.dcmotor_stairs,
+                    "code/python_code/unmotor/datafiles/DCmotor_stairs_closed_exp.csv",
+                    pid + "; the reference steps 90, 180, 270 deg", a.out)
+    if a.dcmotor_profile:
+        closed_loop("dc_motor_profile_closed", a.dcmotor_profile,
+                    "code/python_code/unmotor/datafiles/DCmotor_profile_closed_exp.csv",
+                    pid + "; the reference ramps 0 -> 540 deg, holds, and ramps back to 0", a.out)
     if a.beam_est:
         beam(a.beam_est, a.beam_val, a.out)
 
