@@ -46,6 +46,7 @@ struct ClosedLoopOptions {
   ClosedLoop mode = ClosedLoop::kAuto;
   ClosedLoopModel model = ClosedLoopModel::kPlant;
   std::string reference_name = "r";  // the column, for messages
+  bool check_excitation = true;      // the single-frequency refusal on r (off for a validation log: it fits nothing)
 };
 
 // Stage 1: u's part explained by r.

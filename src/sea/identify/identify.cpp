@@ -244,6 +244,7 @@ Result<IdentifyResult> identify(const Signals& estimation, const Signals* valida
     if (r.closed_loop.used && r.closed_loop.model == ClosedLoopModel::kReference) {  // r -> y on both logs
       ClosedLoopOptions v = options.closed_loop;
       v.mode = ClosedLoop::kYes;
+      v.check_excitation = false;
       if (auto vl = apply_closed_loop(&*r.validation, validation->source, v); !vl) return std::unexpected(vl.error());
     }
   }

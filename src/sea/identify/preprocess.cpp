@@ -125,6 +125,7 @@ Excitation excitation(const Eigen::VectorXd& u, double sample_time_s) {
   const Eigen::Index hi = std::min<Eigen::Index>(ac.size() - 1, peak + lobe);
   e.peak_fraction = ac.segment(lo, hi - lo + 1).sum() / total;
   e.peak_hz = static_cast<double>(peak + 1) * df;
+  e.peak_cycles = e.peak_hz * n * sample_time_s;
   e.lines = 1;
   {
     // The other lines: the strongest bin outside the lines found so far (and their sidelobes, +-6 bins of fs / N),
@@ -172,7 +173,9 @@ Excitation excitation(const Eigen::VectorXd& u, double sample_time_s) {
   return e;
 }
 
-bool Excitation::single_frequency() const { return peak_fraction > kSingleFrequencyFraction && lines <= 1; }
+bool Excitation::single_frequency() const {
+  return peak_fraction > kSingleFrequencyFraction && lines <= 1 && peak_cycles >= 2.5;
+}
 
 std::optional<std::string> single_frequency_refusal(const Eigen::VectorXd& x, double sample_time_s,
                                                     const std::string& where, const char* what, Excitation* e) {

@@ -73,11 +73,14 @@ struct Excitation {
   double band_hi_hz = 0.0;     // 95 % lies below this one
   double peak_fraction = 0.0;  // share of the power in the window's main lobe at the strongest frequency
   double peak_hz = 0.0;
+  double peak_cycles = 0.0;      // periods of peak_hz in the record
   int lines = 0;                 // spectral lines found (at most kMaxExcitationLines), the strongest first
   double second_line_hz = 0.0;   // the strongest line after the peak's (0 when none)
   double second_fraction = 0.0;  // its share of the power
 
-  // True when the power is at one frequency alone (the refusal of preprocess()).
+  // True when the power is at one frequency alone (the refusal of preprocess()). A peak of fewer than 2.5 periods
+  // in the record is no line the record resolves (one pulse, a ramp out and back): that is left to the fit's own
+  // information (its sigma), not refused here.
   bool single_frequency() const;
 };
 

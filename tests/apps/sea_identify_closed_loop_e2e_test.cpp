@@ -1,0 +1,110 @@
+// Identification under feedback with the built tools, as a user runs it (issue 21): sea-design's recommended
+// design for the paper plant, `sea-run --port sim` on a virtual SEA with sensor noise 0.02 and a random load of
+// std 20 held 10 ms, and sea-identify on the run's log as it is: it sees the log's r, says so, fits the plant by
+// the two-stage method and records it in model.json; `--closed-loop no` gives the open-loop method's bias beside
+// it. 15 s of log (the bench, tests/bench/closed_loop_identify_bench.cpp, runs the issue's 60 s over 30 seeds).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <string>
+
+#include "sea_run_support.hpp"
+#include "support/paper.hpp"
+
+namespace paper = sea::test::paper;
+
+namespace sea::run_test {
+namespace {
+
+// b0, a1, a0 of "G(s) = (b0) / (s^2 + a1 s + a0)" in sea-identify's report.
+bool parse_g(const std::string& out, double* b0, double* a1, double* a0) {
+  std::smatch m;
+  static const std::regex g(R"(G\(s\) = \(([-0-9.e+]+)\) / \(s\^2 \+ ([-0-9.e+]+) s \+ ([-0-9.e+]+)\))");
+  if (!std::regex_search(out, m, g)) return false;
+  *b0 = std::stod(m[1]), *a1 = std::stod(m[2]), *a0 = std::stod(m[3]);
+  return true;
+}
+
+TEST(SeaIdentifyClosedLoop, FitsThePlantFromASeaRunLogWhereTheOpenLoopFitIsBiased) {
+  const std::string dir = scratch_dir("identify_closed_loop");
+  write_text(dir + "/model.json", R"({"format": "sea-model", "version": 1, )" + paper::kNumDenJson + R"(,
+    "input_delay_s": 0, "sample_time_s": 0.001, "noise_std": 0.0025})");
+  write_text(dir + "/sim.json", paper::sim_json(R"("sensor": {"noise_std_y": 0.02, "adc_bits": 12, "adc_range_y": 20},
+                 "disturbance": {"kind": "random", "amplitude": 20, "hold_s": 0.01})"));
+  const Exec d = run_command(
+      tool("sea-design") + " model.json --config " + SEA_SOURCE_DIR + "/configs/design-recommended.json -o ctrl.json",
+      dir);
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  const Exec r = run_command(tool("sea-run") +
+                                 " --port sim ctrl.json --sim-config sim.json --seed 3 --reference square:0.5,0.5 "
+                                 "--duration-s 15 -o run.csv --quiet",
+                             dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Exec closed = run_command(tool("sea-identify") + " run.csv -o cl.json", dir);
+  ASSERT_EQ(closed.exit_code, 0) << closed.err;
+  EXPECT_NE(closed.out.find("closed loop: yes (auto: the reference 'r' varies)"), std::string::npos) << closed.out;
+  double b0 = 0, a1 = 0, a0 = 0;
+  ASSERT_TRUE(parse_g(closed.out, &b0, &a1, &a0)) << closed.out;
+  EXPECT_NEAR(b0, paper::kB0, 0.06 * paper::kB0) << closed.out;
+  EXPECT_NEAR(a1, paper::kA1, 0.06 * paper::kA1) << closed.out;
+  EXPECT_NEAR(a0, paper::kA0, 0.06 * paper::kA0) << closed.out;
+  const auto model = nlohmann::json::parse(test::slurp(dir + "/cl.json"));
+  EXPECT_TRUE(model["method"]["name"].get<std::string>().starts_with("two-stage(u on r)+")) << model.dump();
+  const Exec open = run_command(tool("sea-identify") + " run.csv --closed-loop no", dir);
+  ASSERT_EQ(open.exit_code, 0) << open.err;
+  EXPECT_NE(open.out.find("closed loop: no (--closed-loop no)"), std::string::npos) << open.out;
+  ASSERT_TRUE(parse_g(open.out, &b0, &a1, &a0)) << open.out;
+  EXPECT_LT(b0, 0.8 * paper::kB0) << "the open-loop method's bias under feedback\n" << open.out;
+  const Exec loop = run_command(tool("sea-identify") + " run.csv --closed-loop-model reference --poles 3", dir);
+  ASSERT_EQ(loop.exit_code, 0) << loop.err;
+  EXPECT_NE(loop.out.find("the closed loop r -> y is fitted"), std::string::npos) << loop.out;
+  const Exec missing = run_command(tool("sea-identify") + " run.csv --reference-col ref", dir);
+  EXPECT_EQ(missing.exit_code, 3) << missing.out;
+  EXPECT_NE(missing.err.find("ref"), std::string::npos) << missing.err;
+}
+
+// A real closed-loop log with its reference (data/real/README.md: UNDCMotor's angle under its PID, MIT). There
+// is no published closed-loop model; the loop r -> y holds the PID's integrator (unit DC gain), fitted on the
+// stairs log at 96.8 % and replayed on the profile log at 96.7 % (2 poles).
+TEST(SeaIdentifyClosedLoop, FitsTheRealMotorsLoopFromReferenceToAngle) {
+  const std::string dir = scratch_dir("identify_closed_loop_real");
+  const std::string data = std::string(SEA_SOURCE_DIR) + "/data/real/";
+  const Exec loop = run_command(tool("sea-identify") + " " + data + "dc_motor_stairs_closed.csv --closed-loop-model " +
+                                    "reference --validate " + data + "dc_motor_profile_closed.csv",
+                                dir);
+  ASSERT_EQ(loop.exit_code, 0) << loop.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(loop.out, m, std::regex(R"(fit: +([0-9.]+) % \(estimation\), ([0-9.]+) %)")))
+      << loop.out;
+  EXPECT_GT(std::stod(m[1]), 96.0) << loop.out;
+  EXPECT_GT(std::stod(m[2]), 96.0) << loop.out;
+  ASSERT_TRUE(std::regex_search(loop.out, m, std::regex(R"(DC gain: +([-0-9.e+]+))"))) << loop.out;
+  EXPECT_NEAR(std::stod(m[1]), 1.0, 0.01) << loop.out;
+  // The plant u -> y by the two-stage method, 2 poles: one lands near the origin, the integrator of angle =
+  // speed / s (-0.057 rad/s measured), the other at -29 rad/s. Its gain is not the published speed model's: the
+  // motor rests at -0.45 V (its dead zone), which a linear model cannot hold.
+  const Exec plant = run_command(tool("sea-identify") + " " + data + "dc_motor_stairs_closed.csv", dir);
+  ASSERT_EQ(plant.exit_code, 0) << plant.err;
+  ASSERT_TRUE(std::regex_search(plant.out, m, std::regex(R"(poles: +([-0-9.e+]+), ([-0-9.e+]+) rad/s)"))) << plant.out;
+  EXPECT_LT(std::min(std::abs(std::stod(m[1])), std::abs(std::stod(m[2]))), 0.2) << plant.out;
+}
+
+// The plant with its integrator fixed at the origin, against the published speed model times 1/s (alpha 1707.7
+// deg/s/V, tau1 0.443 s, tau2 0.0214 s). DISABLED_: it needs `--integrators K`, which another branch adds, and the
+// record's dead zone (the motor rests at -0.45 V) may keep the gain outside the published parameters' uncertainty
+// even then; enable it when --integrators lands and record what it gives.
+TEST(SeaIdentifyClosedLoop, DISABLED_FitsTheRealMotorsPlantWithItsIntegrator) {
+  const std::string dir = scratch_dir("identify_closed_loop_integrator");
+  const Exec plant = run_command(
+      tool("sea-identify") + " " + SEA_SOURCE_DIR + "/data/real/dc_motor_stairs_closed.csv --integrators 1 --poles 3",
+      dir);
+  ASSERT_EQ(plant.exit_code, 0) << plant.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(plant.out, m, std::regex(R"(DC gain: +([-0-9.e+]+))"))) << plant.out;
+}
+
+}  // namespace
+}  // namespace sea::run_test

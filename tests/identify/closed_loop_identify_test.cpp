@@ -1,0 +1,154 @@
+// Identification under feedback (issue 21): the paper's plant under a saturating PI loop (a controller the
+// method does not know, and not linear), a random load at the plant input and sensor noise that the loop feeds
+// back into u. The virtual SEA's own case (the recommended ISMC design) is the e2e test's and the bench's
+// (tests/apps/sea_identify_closed_loop_e2e_test.cpp, tests/bench/closed_loop_identify_bench.cpp).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <string>
+
+#include "sea/identify/closed_loop.hpp"
+#include "sea/identify/identify.hpp"
+#include "support/paper.hpp"
+
+namespace paper = sea::test::paper;
+
+namespace sea::identify {
+namespace {
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+enum class Reference { kSquare, kSteps, kSine };
+
+// 20 s at 500 Hz: r, then u = sat(kp e + ki int e) with e = r - y_measured (its integral cancels the load's slow
+// part, as the ESO does on the virtual SEA), the plant x'' = -a1 x' - a0 x + b0 (u + d) by 20 Euler sub-steps per
+// sample, d a Gaussian load of std 60 held 50 ms, y = x + noise 0.02.
+Signals closed_loop_log(Reference kind, unsigned seed) {
+  const double dt = 0.002;
+  const int n = 10000;
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::uniform_real_distribution<double> level(-0.5, 0.5), hold(0.3, 1.5);
+  Signals s;
+  s.source = "loop.csv";
+  double x = 0.0, v = 0.0, integral = 0.0, d = 0.0, r = 0.0, next_step = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double t = k * dt;
+    switch (kind) {
+      case Reference::kSquare: r = std::fmod(t, 2.0) < 1.0 ? 0.5 : -0.5; break;
+      case Reference::kSine: r = 0.5 * std::sin(2.0 * std::numbers::pi * 0.5 * t); break;
+      case Reference::kSteps:
+        if (t >= next_step) r = level(rng), next_step = t + hold(rng);
+        break;
+    }
+    if (k % 25 == 0) d = 60.0 * gauss(rng);
+    const double y = x + 0.02 * gauss(rng);
+    const double e = r - y;
+    integral += e * dt;
+    const double u = std::clamp(300.0 * e + 3000.0 * integral, -400.0, 400.0);
+    s.t.push_back(t);
+    s.r.push_back(r);
+    s.u.push_back(u);
+    s.y.push_back(y);
+    const double h = dt / 20.0;
+    for (int j = 0; j < 20; ++j) {
+      const double acc = -paper::kA1 * v - paper::kA0 * x + paper::kB0 * (u + d);
+      x += h * v;
+      v += h * acc;
+    }
+  }
+  return s;
+}
+
+double rel(double v, double truth) { return (v - truth) / truth; }
+
+// The largest relative error of b0, a1, a0.
+double worst(const Eigen::VectorXd& th) {
+  return std::max(
+      {std::abs(rel(th(0), paper::kB0)), std::abs(rel(th(1), paper::kA1)), std::abs(rel(th(2), paper::kA0))});
+}
+
+// Measured on these logs (seed 3): square, two-stage b0 a1 a0 -0.1 %, -0.3 %, -4.6 %, the open-loop method b0 -23 %;
+// random steps, two-stage -8 %, -8 %, +9 %, open loop +39 %, +108 %, +167 %. 20 s logs: the bench has the 60 s
+// case and its spread.
+TEST(ClosedLoopIdentify, FitsThePlantUnderFeedbackWhereTheOpenLoopMethodIsBiased) {
+  for (const Reference kind : {Reference::kSquare, Reference::kSteps}) {
+    const Signals s = closed_loop_log(kind, 3);
+    auto closed = identify(s, nullptr, {});
+    ASSERT_TRUE(closed) << closed.error().message;
+    EXPECT_TRUE(closed->closed_loop.used);
+    EXPECT_TRUE(closed->fit.method.starts_with("two-stage(u on r)+")) << closed->fit.method;
+    EXPECT_TRUE(contains(closed->report(), "closed loop: yes (auto: the reference 'r' varies)"));
+    EXPECT_LT(worst(closed->fit.theta), kind == Reference::kSquare ? 0.06 : 0.12) << closed->fit.theta.transpose();
+    IdentifyOptions open_loop;
+    open_loop.closed_loop.mode = ClosedLoop::kNo;
+    auto open = identify(s, nullptr, open_loop);
+    ASSERT_TRUE(open) << open.error().message;
+    EXPECT_FALSE(open->closed_loop.used);
+    EXPECT_GT(std::abs(rel(open->fit.theta(0), paper::kB0)), 0.15) << open->fit.theta.transpose();
+    EXPECT_GT(worst(open->fit.theta), 3.0 * worst(closed->fit.theta));
+  }
+}
+
+TEST(ClosedLoopIdentify, FitsTheLoopFromReferenceToOutputWhenAsked) {
+  const Signals s = closed_loop_log(Reference::kSquare, 4);
+  IdentifyOptions o;
+  o.closed_loop.model = ClosedLoopModel::kReference;
+  o.fit.poles = 3;
+  auto r = identify(s, nullptr, o);
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_TRUE(r->fit.method.starts_with("closed-loop(r->y)+")) << r->fit.method;
+  EXPECT_GT(r->metrics.fit_percent, 90.0);
+  // The loop's DC gain is 1 (the PI's integrator), whatever the plant.
+  EXPECT_NEAR(r->fit.tf.dc_gain(), 1.0, 0.02);
+}
+
+TEST(ClosedLoopIdentify, StaysOpenLoopWithAConstantReferenceAndSaysWhy) {
+  Signals s = closed_loop_log(Reference::kSquare, 5);
+  for (double& r : s.r) r = 0.25;
+  auto r = identify(s, nullptr, {});
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_FALSE(r->closed_loop.used);
+  EXPECT_TRUE(contains(r->report(), "closed loop: no (auto: the reference 'r' is constant")) << r->report();
+  IdentifyOptions yes;
+  yes.closed_loop.mode = ClosedLoop::kYes;
+  auto refused = identify(s, nullptr, yes);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().code, ErrorCode::kBadData);
+  EXPECT_TRUE(contains(refused.error().message, "loop.csv: --closed-loop yes needs a reference column that varies"))
+      << refused.error().message;
+  s.r.clear();
+  auto none = identify(s, nullptr, yes);
+  ASSERT_FALSE(none);
+  EXPECT_TRUE(contains(none.error().message, "the log has no column 'r'")) << none.error().message;
+}
+
+TEST(ClosedLoopIdentify, RefusesASingleSineReferenceNamingIt) {
+  const Signals s = closed_loop_log(Reference::kSine, 6);
+  auto r = identify(s, nullptr, {});
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kNotExcited);
+  EXPECT_TRUE(contains(r.error().message, "reference r has")) << r.error().message;
+  EXPECT_TRUE(contains(r.error().message, "near 0.5")) << r.error().message;
+}
+
+TEST(ReferenceProjection, KeepsThePartOfUThatTheReferenceExplains) {
+  const Signals s = closed_loop_log(Reference::kSteps, 7);
+  const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(s.u.data(), static_cast<Eigen::Index>(s.u.size()));
+  const Eigen::VectorXd r = Eigen::Map<const Eigen::VectorXd>(s.r.data(), static_cast<Eigen::Index>(s.r.size()));
+  auto p = project_on_reference(u, r, 0.002);
+  ASSERT_TRUE(p) << p.error().message;
+  EXPECT_EQ(p->fir_taps, 10000 / 30 + 10000 / 30 / 8 + 1);
+  EXPECT_EQ(p->fit_from, 10000 / 30);
+  EXPECT_GT(p->explained_percent, 10.0);
+  EXPECT_LT(p->explained_percent, 99.0);  // the load's share stays out
+  auto few = project_on_reference(u.head(100), r.head(100), 0.002);
+  ASSERT_FALSE(few);
+  EXPECT_EQ(few.error().code, ErrorCode::kTooFewSamples);
+}
+
+}  // namespace
+}  // namespace sea::identify
