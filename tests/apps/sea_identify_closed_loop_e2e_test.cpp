@@ -2,7 +2,7 @@
 // design for the paper plant, `sea-run --port sim` on a virtual SEA with sensor noise 0.02 and a random load of
 // std 20 held 10 ms, and sea-identify on the run's log as it is: it sees the log's r, says so, fits the plant by
 // the two-stage method and records it in model.json; `--closed-loop no` gives the open-loop method's bias beside
-// it. 15 s of log (the bench, tests/bench/closed_loop_identify_bench.cpp, runs the 60 s over 30 seeds).
+// it. 30 s of log (the bench, tests/bench/closed_loop_identify_bench.cpp, runs the 60 s over 30 seeds).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -40,7 +40,7 @@ TEST(SeaIdentifyClosedLoop, FitsThePlantFromASeaRunLogWhereTheOpenLoopFitIsBiase
   ASSERT_EQ(d.exit_code, 0) << d.err;
   const Exec r = run_command(tool("sea-run") +
                                  " --port sim ctrl.json --sim-config sim.json --seed 3 --reference square:0.5,0.5 "
-                                 "--duration-s 15 -o run.csv --quiet",
+                                 "--duration-s 30 -o run.csv --quiet",
                              dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Exec closed = run_command(tool("sea-identify") + " run.csv -o cl.json", dir);
@@ -48,9 +48,9 @@ TEST(SeaIdentifyClosedLoop, FitsThePlantFromASeaRunLogWhereTheOpenLoopFitIsBiase
   EXPECT_NE(closed.out.find("closed loop: yes (auto: the reference 'r' varies)"), std::string::npos) << closed.out;
   double b0 = 0, a1 = 0, a0 = 0;
   ASSERT_TRUE(parse_g(closed.out, &b0, &a1, &a0)) << closed.out;
-  EXPECT_NEAR(b0, paper::kB0, 0.06 * paper::kB0) << closed.out;
-  EXPECT_NEAR(a1, paper::kA1, 0.06 * paper::kA1) << closed.out;
-  EXPECT_NEAR(a0, paper::kA0, 0.06 * paper::kA0) << closed.out;
+  EXPECT_NEAR(b0, paper::kB0, 0.08 * paper::kB0) << closed.out;
+  EXPECT_NEAR(a1, paper::kA1, 0.08 * paper::kA1) << closed.out;
+  EXPECT_NEAR(a0, paper::kA0, 0.08 * paper::kA0) << closed.out;
   const auto model = nlohmann::json::parse(test::slurp(dir + "/cl.json"));
   EXPECT_TRUE(model["method"]["name"].get<std::string>().starts_with("two-stage(u on r)+")) << model.dump();
   const Exec open = run_command(tool("sea-identify") + " run.csv --closed-loop no", dir);

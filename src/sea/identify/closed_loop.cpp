@@ -15,10 +15,12 @@ namespace {
 // At least this many samples per regressor: fewer and u_r starts to fit u's noise (the projection would hand
 // the feedback's noise back to stage 2).
 constexpr int kSamplesPerRegressor = 8;
-// The FIR covers a 30th of the record: each tap takes a share of u's noise into u_r (L / N of it, 3 %), and
-// that share comes back correlated with the output's noise; a 30th keeps the open-loop bias it re-admits near
-// 1/30 of that bias (tests/bench/closed_loop_identify_bench.cpp).
-constexpr Eigen::Index kRecordPerFirTap = 30;
+// The FIR covers a 100th of the record: each tap takes a share of u's noise into u_r, and that share comes back
+// correlated with the output's noise. Measured on the 60 s square-wave logs, 15 seeds
+// (tests/bench/closed_loop_identify_bench.cpp): a 30th (2 s of taps) gave b0 bias +1.7 %, RMSE 7.8 %; a 100th
+// (0.6 s) bias +0.1 %, RMSE 4.2 %; a 250th (0.24 s, shorter than the loop's response) bias -3.0 %, RMSE 4.6 %. A
+// ridge of 1e-3 instead of 1e-8 did not help (RMSE 7.8 % at a 30th).
+constexpr Eigen::Index kRecordPerFirTap = 100;
 constexpr double kRidge = 1e-8;  // on the unit-diagonal normal equations
 constexpr int kMaxCgIterations = 150;
 
@@ -80,9 +82,12 @@ Result<ReferenceProjection> project_on_reference(const Eigen::VectorXd& u, const
                                                  double sample_time_s) {
   const Eigen::Index n = u.size();
   const double t = sample_time_s;
-  // The long FIR: lag taps over a 30th of the record (at least 64 samples or an 8th of a short record), lead
-  // taps an eighth of that (the projection may look ahead: the loop's response to r is not all linear).
-  const Eigen::Index lag = std::max(n / kRecordPerFirTap, std::min<Eigen::Index>(n / kSamplesPerRegressor, 64));
+  // The long FIR: lag taps over a 100th of the record but at least 1 s (the loop's response to r must fit in
+  // it: a saturating PI loop on a 20 s log was off by 1400 % with 0.2 s of taps, tests/identify), at most a 10th of
+  // a short record; lead taps an eighth of that (the projection may look ahead: the loop's response to r is not
+  // all linear).
+  const auto one_second = static_cast<Eigen::Index>(std::lround(1.0 / t));
+  const Eigen::Index lag = std::max(n / kRecordPerFirTap, std::min(n / 10, one_second));
   const Eigen::Index lead = lag / 8;
   if (n < 16 * kSamplesPerRegressor || (lag + lead + 2) * kSamplesPerRegressor > n) {
     return fail(ErrorCode::kTooFewSamples, "closed loop: " + std::to_string(n) +
@@ -189,9 +194,8 @@ Result<ClosedLoopSummary> apply_closed_loop(PreprocessResult* est, const std::st
   }
   const std::string where = src + " sample " + std::to_string(est->first_sample);
   const std::string what = "reference " + name;
-  if (auto refused = single_frequency_refusal(est->r, d.sample_time_s, where, what.c_str(), &s.reference_excitation)) {
-    return fail(ErrorCode::kNotExcited, *refused);
-  }
+  auto refused = single_frequency_refusal(est->r, d.sample_time_s, where, what.c_str(), &s.reference_excitation);
+  if (refused && options.check_excitation) return fail(ErrorCode::kNotExcited, *refused);
   s.used = true;
   s.decision = std::string(options.mode == ClosedLoop::kYes ? "yes (--closed-loop yes)"
                                                             : "yes (auto: the reference '" + name + "' varies)");

@@ -4,7 +4,7 @@
 // independent of that noise, and the method uses it without knowing the controller (the ISMC is nonlinear):
 //
 //   two-stage / projection (Van den Hof and Schrama 1993; Forssell and Ljung 1999): stage 1 fits the part of u
-//   that r explains, u_r = F(q) r, by linear least squares: a long non-causal FIR of r (its taps over a 30th of
+//   that r explains, u_r = F(q) r, by linear least squares: a long non-causal FIR of r (its taps over a 100th of
 //   the record, an eighth of that ahead; on a periodic r it spans every response to r with r's harmonics, the
 //   ISMC's nonlinear switching around a step included) and a constant, fitted where every tap sees the log.
 //   No slow smooth filters: their decaying start spans the low frequencies where the load's noise in u lives
