@@ -4,17 +4,17 @@
 // independent of that noise, and the method uses it without knowing the controller (the ISMC is nonlinear):
 //
 //   two-stage / projection (Van den Hof and Schrama 1993; Forssell and Ljung 1999): stage 1 fits the part of u
-//   that r explains, u_r = F(q) r, by linear least squares: a long non-causal FIR of r (its taps over a 100th of
-//   the record, an eighth of that ahead; on a periodic r it spans every response to r with r's harmonics, the
-//   ISMC's nonlinear switching around a step included) and a constant, fitted where every tap sees the log.
-//   No slow smooth filters: their decaying start spans the low frequencies where the load's noise in u lives
-//   and handed the open-loop bias back (b0 -16 % on the log, +5 % without). Stage 2 is the
-//   usual output-error fit (fit.hpp) of u_r -> y on those samples (the initial state there estimated). The noise part u
+//   that r explains, u_r = F(q) r, by linear least squares: a long non-causal FIR of r (its taps over a 100th of (at
+//   least 1 s of) the record, an eighth of that ahead; on a periodic r it spans every response to r with r's harmonics,
+//   the ISMC's nonlinear switching around a step included) and a constant, fitted where every tap sees the log. No slow
+//   smooth filters: their decaying start spans the low frequencies where the load's noise in u lives and handed the
+//   open-loop bias back (b0 -16 % on the log, +5 % without). Stage 2 is the usual output-error fit (fit.hpp) of
+//   u_r -> y on those samples (the initial state there estimated). The noise part u
 //   - u_r is orthogonal to r, so it moves to the output's disturbance, y = G u_r + G (u - u_r) + v, and the fit stays
 //   consistent. Its residuals are coloured (G (u - u_r) is low-pass), so sigma comes from the sandwich covariance
-//   (covariance.hpp) of those residuals: they hold stage 1's error too (y - G u_r = G (1 - P) (u - F r) + G d + v, P
-//   the projection on the basis), so the one sandwich covers both stages; tests/bench/closed_loop_identify_bench.cpp
-//   checks it against the Monte Carlo spread.
+//   (covariance.hpp) of those residuals. It is optimistic under feedback: it does not see the share of the loop's noise
+//   that the FIR hands to u_r (tests/bench/closed_loop_identify_bench.cpp: 27-37 % of 60 s square-wave runs within 1
+//   sigma, not 68 %).
 //
 // The closed loop r -> y itself is the other model a user may ask for (ClosedLoopModel::kReference): the fit of
 // r -> y, with r as the input. Whether a log is closed loop: ClosedLoop::kAuto says yes when the log has a
