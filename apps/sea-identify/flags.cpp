@@ -3,6 +3,7 @@
 #include <charconv>
 
 #include "common/exit_codes.hpp"
+#include "sea/base/enum_names.hpp"
 #include "sea/base/enum_table.hpp"
 #include "sea/io/atomic_file.hpp"
 
@@ -84,6 +85,19 @@ void add_identify_flags(CLI::App& app, IdentifyFlags& f) {
          "BIC kept and reported; default white). The residuals are searched for level steps and drift "
          "unless white")
       ->check(CLI::IsMember({"auto", "white", "drift"}));
+  app.add_option("--reference-col", f.cols.reference,
+                 "the closed loop's reference column: a name or a 1-based column number (default r, used when "
+                 "present)")
+      ->each([&f](const std::string&) { f.cols.reference_required = true; });
+  app.add_option("--closed-loop", f.closed_loop,
+                 "auto (closed loop when the log has a reference column that varies; reported), yes or no "
+                 "(default auto). Closed loop: the plant is fitted by the two-stage method (u's part explained by "
+                 "r, then its output-error fit), consistent when the loop feeds the noise and the load back into u")
+      ->check(CLI::IsMember(base::names(identify::kClosedLoopNames)));
+  app.add_option("--closed-loop-model", f.closed_loop_model,
+                 "with a closed loop: plant (u -> y, r as the instrument) or reference (the loop r -> y), default "
+                 "plant")
+      ->check(CLI::IsMember(base::names(identify::kClosedLoopModelNames)));
   app.add_option("--max-iterations", f.max_iterations, "solver iterations per refinement (default 100)")
       ->check(CLI::PositiveNumber);
 }
@@ -120,6 +134,9 @@ std::expected<identify::IdentifyOptions, Failure> options_from(IdentifyFlags& f)
   options.noise_model = f.noise_model == "white"   ? identify::NoiseModel::kWhite
                         : f.noise_model == "drift" ? identify::NoiseModel::kDrift
                                                    : identify::NoiseModel::kAuto;
+  (void)base::parse_name(identify::kClosedLoopNames, f.closed_loop, &options.closed_loop.mode);  // IsMember checked
+  (void)base::parse_name(identify::kClosedLoopModelNames, f.closed_loop_model, &options.closed_loop.model);
+  options.closed_loop.reference_name = f.cols.reference;
   if (f.delay != "auto") {
     int d = 0;
     if (!parse_int(f.delay, &d) || d < 0) {

@@ -24,6 +24,7 @@ struct IdentifyFlags {
   std::string friction = "auto";  // --friction auto|none|coulomb|stribeck
   bool estimate_x0 = false, no_global = false;
   bool accept_incomplete = false;  // identify from a log whose `# end:` says the recording ended early
+  std::string closed_loop = "auto", closed_loop_model = "plant";  // --closed-loop, --closed-loop-model
   io::LogColumns cols;
   int integrators = 0;                // --integrators K: poles fixed at s = 0
   std::string noise_model = "white";  // --noise-model auto|white|drift

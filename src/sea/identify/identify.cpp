@@ -251,11 +251,20 @@ Result<IdentifyResult> identify(const Signals& estimation, const Signals* valida
   if (!est) return std::unexpected(est.error());
   r.estimation = std::move(*est);
   for (const auto& w : r.estimation.warnings) r.warnings.push_back(w);
+  auto loop = apply_closed_loop(&r.estimation, estimation.source, options.closed_loop);
+  if (!loop) return std::unexpected(loop.error());
+  r.closed_loop = std::move(*loop);
   if (validation) {
     auto val = preprocess(*validation, options.preprocess);
     if (!val) return std::unexpected(val.error());
     r.validation = std::move(*val);
     r.validation_source = validation->source;
+    if (r.closed_loop.used && r.closed_loop.model == ClosedLoopModel::kReference) {  // r -> y on both logs
+      ClosedLoopOptions v = options.closed_loop;
+      v.mode = ClosedLoop::kYes;
+      v.check_excitation = false;
+      if (auto vl = apply_closed_loop(&*r.validation, validation->source, v); !vl) return std::unexpected(vl.error());
+    }
   }
   const Dataset& data = r.estimation.data;
   const Dataset* val_data = r.validation ? &r.validation->data : nullptr;
@@ -326,17 +335,26 @@ Result<IdentifyResult> identify(const Signals& estimation, const Signals* valida
   const Dataset& fdata = drift_chosen ? increments_data : data;  // what the fit's residuals are of
   // Friction (friction_fit.hpp): decided, and when kept its fit replaces the linear one. Not with the drift noise
   // model (the friction fit is an output-error fit of the levels).
+  // Nor in closed loop: the two-stage input is u's part explained by r, not the force that moved the screw.
   const FrictionFitOptions friction_options{.choice = options.friction, .residuals = options.residuals};
-  if (!drift_chosen) {
+  const bool friction_possible = !drift_chosen && !r.closed_loop.used;
+  if (!friction_possible && options.friction != FrictionChoice::kAuto && options.friction != FrictionChoice::kNone) {
+    return fail(ErrorCode::kInvalidOptions,
+                std::string("--friction ") + base::name_of(kFrictionChoiceNames, options.friction) + ": not fitted " +
+                    (drift_chosen ? "with the drift noise model" : "on a closed-loop log") +
+                    " (use --closed-loop no or --noise-model white)");
+  }
+  if (friction_possible) {
     auto friction = decide_friction(data, r.fit, friction_options);
     if (!friction) return std::unexpected(friction.error());
     r.friction = std::move(*friction);
     if (r.friction.fit) adopt_friction_fit(*r.friction.fit, &r.fit);
   }
+  r.fit.method = r.closed_loop.method + r.fit.method;  // "two-stage(u on r)+srivc+oe(ceres)" under feedback
   const int p = static_cast<int>(r.friction.fit ? r.friction.fit->theta.size() : r.fit.theta.size());
   r.metrics = compute_metrics(fdata.y, r.fit.y_sim, p);
   r.residuals = test_residuals(fdata.y - r.fit.y_sim, fdata.u, options.residuals);
-  if (!drift_chosen && !r.residuals.cross_correlation_pass && options.friction == FrictionChoice::kNone) {
+  if (friction_possible && !r.residuals.cross_correlation_pass && options.friction == FrictionChoice::kNone) {
     // Would friction explain it? Fitted to say so, not kept (--friction none).
     if (auto probe = decide_friction(data, r.fit, friction_options, true)) {
       r.friction.bic_gain = probe->bic_gain;
@@ -440,6 +458,7 @@ std::string IdentifyResult::report() const {
   } else {
     s += "; offsets removed: u " + g(estimation.u_offset) + ", y " + g(estimation.y_offset) + "\n";
   }
+  if (estimation.r.size() > 0 || closed_loop.used) s += closed_loop.report();
   if (fit.initial_state_estimated || !fit.initial_state_note.empty()) {
     s += "initial state: " +
          (fit.initial_state_note.empty() ? std::string("estimated (--estimate-initial-state)")

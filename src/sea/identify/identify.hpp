@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "sea/identify/closed_loop.hpp"
 #include "sea/identify/drift.hpp"
 #include "sea/identify/error.hpp"
 #include "sea/identify/fit.hpp"
@@ -49,6 +50,9 @@ struct IdentifyOptions {
   // --friction: a friction model at the plant input fitted with G (2 poles, 0 zeros), by default when BIC with a
   // margin asks for it (friction_fit.hpp). coulomb / stribeck for another structure are refused by validate().
   FrictionChoice friction = FrictionChoice::kAuto;
+  // A log with a reference column (Signals::r): the plant by the two-stage method, or the loop r -> y
+  // (closed_loop.hpp). The validation log of a plant is replayed from its measured u.
+  ClosedLoopOptions closed_loop;
 
   std::optional<std::string> validate() const;
 };
@@ -62,8 +66,9 @@ struct PhysicalForm {
 };
 
 struct IdentifyResult {
-  std::string source;  // estimation file
-  PreprocessResult estimation;
+  std::string source;           // estimation file
+  PreprocessResult estimation;  // with closed loop, data.u is the input fitted (u's part explained by r, or r)
+  ClosedLoopSummary closed_loop;
   std::optional<PreprocessResult> validation;
   std::string validation_source;
   FitResult fit;
