@@ -83,8 +83,7 @@ std::expected<Fitted, Failure> fit(const sea::identify_app::IdentifyFlags& f,
     per_sweep.fit.zeros = out.result.fit.structure.zeros;
     per_sweep.fit.delay_samples = out.result.fit.delay_samples;
     per_sweep.min_fit_percent.reset();
-    // The sweeps compare as linear models; then, when the gain changes, with friction (--friction).
-    per_sweep.friction = sea::identify::FrictionChoice::kNone;
+    // The sweeps compare as linear models (check_linearity); then, when the gain changes, with friction.
     sea::identify::LinearityOptions lo;
     const sea::identify::FrictionChoice choice = options.friction;
     lo.friction_check = [choice](const std::vector<sea::identify::SweepFit>& fits) {

@@ -61,7 +61,7 @@ Timing median_ms(int repeats, const std::function<void()>& f) {
 void row(const char* what, Timing t) { std::printf("  %-44s %9.2f %9.2f\n", what, t.cpu_ms, t.wall_ms); }
 
 sea::identify::Signals to_signals(const sea::io::LogSignals& log) {
-  return {.t = log.t, .u = log.u, .y = log.y, .seq = log.seq, .lines = log.lines, .source = log.path};
+  return {.t = log.t, .u = log.u, .y = log.y, .seq = log.seq, .r = log.r, .lines = log.lines, .source = log.path};
 }
 
 }  // namespace

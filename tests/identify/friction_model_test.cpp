@@ -69,8 +69,8 @@ TEST(FrictionModel, WithoutFrictionIsTheLinearOutputErrorModel) {
 }
 
 TEST(FrictionModel, CoulombMatchesTheVirtualSeaIntegratedFinely) {
-  // The Plant sub-steps with exact ZOH steps and a first-order stop (Karnopp): its error falls with its step, and
-  // at 1 us it is within 2e-4 of the output's range of the event-located closed form.
+  // Two independent exact implementations: the Plant integrates event by event (stops located by bisection within
+  // each sub-step), the model by the closed form with its stops located to 1e-13 of a sample.
   const Eigen::VectorXd u = chirp_input(3.0);
   const plant::FrictionLaw f = plant::FrictionLaw::coulomb(15.0);
   const Eigen::VectorXd y = model_output(paper_model(f), u, kFrictionSubsteps);
@@ -78,8 +78,8 @@ TEST(FrictionModel, CoulombMatchesTheVirtualSeaIntegratedFinely) {
   const Eigen::VectorXd fine = plant_output(f, u, 1e-6);
   const double range = max_abs(y);
   EXPECT_GT(range, 0.05);
-  EXPECT_LT(max_abs(y - fine), 2e-4 * range);
-  EXPECT_LT(max_abs(y - fine), 0.2 * max_abs(y - coarse));  // the Plant converges towards the model
+  EXPECT_LT(max_abs(y - fine), 1e-8 * range);
+  EXPECT_LT(max_abs(y - coarse), 1e-8 * range);  // the Plant's sub-step does not matter: both are exact
   // It sticks: some samples in a row with the output unchanged while the input moves.
   int held = 0;
   for (Eigen::Index k = 1200; k < y.size(); ++k) held += y(k) == y(k - 1) && u(k) != u(k - 1);

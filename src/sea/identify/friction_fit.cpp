@@ -483,8 +483,10 @@ void adopt_friction_fit(const FrictionFit& f, FitResult* fit) {
   fit->y_sim = f.y_sim;
   fit->cost = f.cost;
   fit->noise_std = f.noise_std;
-  fit->method += "+friction(lm)";
-  if (!f.converged) fit->converged = false;
+  // A friction fit stopped at its iteration limit still costs less than the converged linear fit it started from
+  // (it is kept only then): the result stands, with the warning friction_warnings() gives, rather than failing the
+  // whole identification as "did not converge".
+  fit->method += f.converged ? "+friction(lm)" : "+friction(lm, iteration limit)";
 }
 
 Eigen::VectorXd replay_friction(const FrictionFit& f, const Dataset& data) {

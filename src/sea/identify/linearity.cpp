@@ -100,6 +100,9 @@ Result<LinearityResult> check_linearity(const std::vector<Signals>& sweeps, cons
   r.reference = largest_sweep(sweeps);
   IdentifyOptions o = options;
   o.orders.reset();
+  // The sweeps compare as linear models (a friction model would absorb the very change this looks for); the
+  // friction_check then says whether friction accounts for it.
+  o.friction = FrictionChoice::kNone;
   if (o.frf.segment_length == 0) {
     // One segment length for all, so the FRF bins of the sweeps are the same frequencies.
     Eigen::Index shortest = static_cast<Eigen::Index>(sweeps.front().u.size());
