@@ -95,9 +95,11 @@ TEST(SeaIdentifyClosedLoop, FitsTheRealMotorsLoopFromReferenceToAngle) {
 }
 
 // The plant with its integrator fixed at the origin, against the published speed model times 1/s (alpha 1707.7
-// deg/s/V, tau1 0.443 s, tau2 0.0214 s). DISABLED_: it needs `--integrators K`, which another branch adds, and the
-// record's dead zone (the motor rests at -0.45 V) may keep the gain outside the published parameters' uncertainty
-// even then; enable it when --integrators lands and record what it gives.
+// deg/s/V, tau1 0.443 s, tau2 0.0214 s: velocity gain 1707.7, poles -2.26 and -46.7 rad/s). DISABLED_: with
+// `--integrators 1` (2026-12-24) the 4.5 s record does not give it: --poles 2 fits -799.6 / (s (s + 0.744)) with a
+// 400 ms delay (velocity gain -1075, 86.8 %), --poles 3 a velocity gain of 221 with poles -157 and -41.9. The motor
+// rests at -0.45 V inside its dead zone and the stairs are three steps: too little of the plant's own motion. Kept
+// as the record of what it gives; enable it with a longer closed-loop record.
 TEST(SeaIdentifyClosedLoop, DISABLED_FitsTheRealMotorsPlantWithItsIntegrator) {
   const std::string dir = scratch_dir("identify_closed_loop_integrator");
   const Exec plant = run_command(
