@@ -9,7 +9,8 @@
 #   scripts/bench-firmware.sh [host build dir with the tools, default build/ci]
 # SEA_BENCH_DESIGN=configs/design-recommended.json runs the recommended design (the Kalman ESO and its jump
 # detector) instead of the paper's; SEA_BENCH_REFERENCE=chirp:0.5,0.5,5,4 gives the run that --reference (default:
-# the controller's scenario).
+# the controller's scenario); SEA_BENCH_FRICTION=15 adds a Coulomb friction of 15 (u units) to the identified
+# model, so the design switches the device's friction feed-forward on and the run measures its path.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build/ci}
@@ -42,6 +43,18 @@ tool() {
 tool "$work/chirp.txt" "$bin"/sea-chirp/sea-chirp --port "$pty" --config configs/chirp.json --duration-s 20 \
   -o "$work/chirp.csv" --force --quiet
 tool "$work/identify.txt" "$bin"/sea-identify/sea-identify "$work/chirp.csv" -o "$work/model.json"
+if [[ -n ${SEA_BENCH_FRICTION:-} ]]; then
+  # The emulated float plant has no friction, so its model has none: give the model a Coulomb level (u units) so
+  # that the design switches the device's friction feed-forward on and its path is on the measured tick.
+  /usr/bin/python3 - "$work/model.json" "$SEA_BENCH_FRICTION" <<'PY'
+import json, sys
+path, fc = sys.argv[1], float(sys.argv[2])
+m = json.load(open(path))
+m["friction"] = {"model": "coulomb", "coulomb_positive": fc, "coulomb_negative": fc, "stiction": 0,
+                 "stribeck_velocity": 0, "decision": "bench-firmware: SEA_BENCH_FRICTION"}
+json.dump(m, open(path, "w"), indent=2)
+PY
+fi
 tool "$work/design.txt" "$bin"/sea-design/sea-design "$work/model.json" --config "${SEA_BENCH_DESIGN:-configs/design.json}" \
   -o "$work/controller.json"
 ref=()

@@ -82,6 +82,14 @@ std::expected<ModelInput, Failure> model_input(io::ModelDocument doc, std::strin
   m.doc = std::move(doc);
   m.bytes = std::move(bytes);
   m.label = std::move(label);
+  if (m.doc.method.name.starts_with("closed-loop(")) {
+    // sea-identify --closed-loop-model reference: the loop r -> y, which already holds a controller.
+    return std::unexpected(Failure{m.label + ": method.name '" + m.doc.method.name +
+                                       "': this model is a closed loop (reference -> output), not the plant; a "
+                                       "controller designed for it would close the loop twice (identify the plant: "
+                                       "sea-identify --closed-loop-model plant)",
+                                   apps::kExitBadInput});
+  }
   auto g = lti::make_transfer_function(m.doc.num, m.doc.den);
   if (!g) return std::unexpected(apps::failure(g.error(), m.label + ": "));
   m.g = *g;

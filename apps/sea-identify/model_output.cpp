@@ -51,7 +51,9 @@ io::ModelDocument to_model_document(const identify::IdentifyResult& r, const std
     }
   }
   m.noise_std = std::isfinite(r.fit.noise_std) ? r.fit.noise_std : 0.0;
-  m.metrics.fit_percent = r.metrics.fit_percent;
+  // With the drift noise model the metrics are of the filtered increments; the fit % a reader compares is the
+  // one on the log's levels (the report's headline figure).
+  m.metrics.fit_percent = r.noise_model == identify::NoiseModel::kDrift ? r.level_fit_percent : r.metrics.fit_percent;
   m.metrics.mse = r.metrics.mse;
   m.metrics.fpe = r.metrics.fpe;
   m.metrics.aic = r.metrics.aic;

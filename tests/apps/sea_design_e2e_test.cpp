@@ -198,6 +198,17 @@ TEST_F(SeaDesign, BadInputsExitWithThreeAndOneLine) {
   EXPECT_EQ(nl.exit_code, 3) << nl.err;
   EXPECT_EQ(std::count(nl.err.begin(), nl.err.end(), '\n'), 1) << nl.err;
   EXPECT_NE(nl.err.find("'nom\\nal'"), std::string::npos) << nl.err;
+  // The closed loop r -> y (sea-identify --closed-loop-model reference) is not a plant: designing for it would
+  // close the loop twice.
+  std::ofstream(dir_ / "loop.json")
+      << "{\"format\": \"sea-model\", \"version\": 2, \"num\": [49.95], "
+         "\"den\": [1, 14, 49.95], \"method\": {\"name\": \"closed-loop(r->y)+srivc+oe\"}}";
+  const ToolRun loop = run((dir_ / "loop.json").string() + " -o " + out.string());
+  EXPECT_EQ(loop.exit_code, 3) << loop.err;
+  EXPECT_NE(loop.err.find("this model is a closed loop (reference -> output), not the plant"), std::string::npos)
+      << loop.err;
+  EXPECT_EQ(std::count(loop.err.begin(), loop.err.end(), '\n'), 1) << loop.err;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST_F(SeaDesign, APlantWhoseEsoDoesNotDesignDesignsWithTheDobAndIsAnErrorWithTheEsoSelected) {

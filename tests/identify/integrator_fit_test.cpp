@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sea/identify/fit.hpp"
+#include "sea/identify/identify.hpp"
 #include "sea/identify/oe_model.hpp"
 #include "sea/lti/simulate.hpp"
 #include "zoh_test_data.hpp"
@@ -112,6 +113,41 @@ TEST(IntegratorFit, IsAtLeastAsGoodAsTheFreeTwoPoleFitOfTheSameData) {
     EXPECT_GT(free_fit->cost, integ->cost - 5.0 * s2);
     EXPECT_GT(free_fit->tf.den(2), 0.0);  // the free fit's "a0": stable, so not at the origin
   }
+}
+
+TEST(IntegratorFit, IdentifyKeepsTheLinearModelOfAnIntegratorUnderFrictionAuto) {
+  // The friction model is b0 / (s^2 + a1 s + a0) with friction at the input: a model without a0 (an integrator)
+  // is not one it can fit, so auto keeps none and an explicit choice is refused.
+  const Dataset d = motor_log(3);
+  Signals s;
+  for (Eigen::Index k = 0; k < d.size(); ++k) {
+    s.t.push_back(static_cast<double>(k) * d.sample_time_s);
+    s.u.push_back(d.u(k));
+    s.y.push_back(d.y(k));
+  }
+  s.source = "motor.csv";
+  IdentifyOptions o;
+  o.fit.poles = 2;
+  o.fit.integrators = 1;
+  auto r = identify(s, nullptr, o);
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_FALSE(r->friction.fit);
+  ASSERT_EQ(r->fit.tf.den.size(), 3);
+  EXPECT_EQ(r->fit.tf.den(2), 0.0);
+  EXPECT_NEAR(r->fit.tf.num(0), kB0, 5.0 * r->fit.std(0));
+  o.friction = FrictionChoice::kCoulomb;
+  ASSERT_TRUE(o.validate().has_value());
+  EXPECT_NE(o.validate()->find("not an integrator"), std::string::npos) << *o.validate();
+}
+
+TEST(IntegratorFit, IdentifyOptionsRefuseANoiseModelWithAnOrderRange) {
+  IdentifyOptions o;
+  o.orders = OrderRange{1, 4};
+  o.noise_model = NoiseModel::kDrift;
+  ASSERT_TRUE(o.validate().has_value());
+  EXPECT_NE(o.validate()->find("noise model"), std::string::npos) << *o.validate();
+  o.noise_model = NoiseModel::kWhite;
+  EXPECT_FALSE(o.validate().has_value());
 }
 
 TEST(IntegratorFit, OptionsRefuseAsManyIntegratorsAsPoles) {

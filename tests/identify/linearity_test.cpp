@@ -74,6 +74,16 @@ TEST(SplitSweeps, GivesEachSweepAsARecordOfItsOwnInIndexOrder) {
   EXPECT_EQ(largest_sweep(*parts), 1);
 }
 
+TEST(SplitSweeps, KeepsTheReferenceColumnOfAClosedLoopLog) {
+  std::vector<double> sweep;
+  Signals all = joined({sweep_at(50, 1), sweep_at(200, 2)}, &sweep);
+  all.r = all.u;  // a run log's reference beside u
+  auto parts = split_sweeps(all, sweep);
+  ASSERT_TRUE(parts) << parts.error().message;
+  ASSERT_EQ(parts->size(), 2u);
+  for (const Signals& s : *parts) EXPECT_EQ(s.r, s.u);
+}
+
 TEST(SplitSweeps, RefusesASweepThatBeginsAgainAfterAnother) {
   std::vector<double> sweep;
   const Signals all = joined({sweep_at(50, 1), sweep_at(200, 2)}, &sweep);

@@ -89,10 +89,12 @@ Result<ReferenceProjection> project_on_reference(const Eigen::VectorXd& u, const
   const auto one_second = static_cast<Eigen::Index>(std::lround(1.0 / t));
   const Eigen::Index lag = std::max(n / kRecordPerFirTap, std::min(n / 10, one_second));
   const Eigen::Index lead = lag / 8;
-  if (n < 16 * kSamplesPerRegressor || (lag + lead + 2) * kSamplesPerRegressor > n) {
+  const Eigen::Index needed =
+      std::max<Eigen::Index>(Eigen::Index{16} * kSamplesPerRegressor, (lag + lead + 2) * kSamplesPerRegressor);
+  if (n < needed) {
     return fail(ErrorCode::kTooFewSamples, "closed loop: " + std::to_string(n) +
                                                " samples are too few to fit u's part explained by r (need " +
-                                               std::to_string(16 * kSamplesPerRegressor) + ")");
+                                               std::to_string(needed) + ")");
   }
   FirOperator fir(r, static_cast<int>(lead), static_cast<int>(lag));
   // The constant: u's level (the FIR of r alone would put it at zero where r is).

@@ -367,7 +367,8 @@ Result<FrictionFit> fit_from(const Dataset& data, const FitResult& linear, const
 }
 
 bool is_second_order(const FitResult& linear) {
-  return linear.structure.poles == 2 && linear.structure.zeros == 0 && linear.theta.size() >= 3;
+  return linear.structure.poles == 2 && linear.structure.zeros == 0 && linear.structure.integrators == 0 &&
+         linear.theta.size() >= 3;
 }
 
 }  // namespace

@@ -82,7 +82,7 @@ void judge(IdentifyResult* r, const IdentifyOptions& o) {
     w.push_back("fit is only " + fixed(1, fit_shown) +
                 " %: the structure may be wrong, or the output is mostly noise or nonlinear");
   }
-  if (r->validation_metrics && r->validation_metrics->fit_percent < r->metrics.fit_percent - 10.0) {
+  if (r->validation_metrics && r->validation_metrics->fit_percent < fit_shown - 10.0) {
     w.push_back("fit on the validation data (" + fixed(1, r->validation_metrics->fit_percent) +
                 " %) is much worse than on the estimation data: overfitting or a changed plant");
   }
@@ -196,6 +196,9 @@ std::optional<std::string> IdentifyOptions::validate() const {
   if (auto e = preprocess.validate()) return e;
   if (auto e = fit.validate()) return e;
   if (orders && fit.integrators > 0) return "integrators: not supported with an order range (give --poles)";
+  if (orders && noise_model != NoiseModel::kWhite) {
+    return "noise model: only white with an order range (give --poles for --noise-model drift or auto)";
+  }
   if (orders && (orders->min_poles < 1 || orders->max_poles > kMaxPoles || orders->min_poles > orders->max_poles)) {
     return "orders: expected a range within 1:" + std::to_string(kMaxPoles);
   }
@@ -210,6 +213,11 @@ std::optional<std::string> IdentifyOptions::validate() const {
       return f + ": the friction model is fitted for 2 poles and 0 zeros only, got --poles " +
              std::to_string(fit.poles) + " --zeros " + std::to_string(fit.zeros) + " (use --friction none or auto)";
     }
+    if (fit.integrators > 0) {
+      return f + ": the friction model has a spring (b0 / (s^2 + a1 s + a0)), not an integrator (use --friction none)";
+    }
+    if (noise_model == NoiseModel::kDrift) return f + ": not fitted with --noise-model drift (use white or auto)";
+    if (closed_loop.mode == ClosedLoop::kYes) return f + ": not fitted on a closed-loop log (use --closed-loop no)";
   }
   return std::nullopt;
 }
@@ -290,15 +298,16 @@ Result<IdentifyResult> identify(const Signals& estimation, const Signals* valida
   Dataset increments_data;
   // auto first screens the white model's residuals: without a step or a drift in them the drift model cannot win
   // (on white-noise logs it loses by ~N ln 2 in -2 ln L) and is not fitted (an 8-pole fit on increments costs 10 s).
-  std::optional<DriftFinding> screen;
+  bool screened_without_steps = false;
   if (options.noise_model == NoiseModel::kAuto && !options.orders) {
-    screen = detect_drift(data.y - r.fit.y_sim, data.sample_time_s, options.drift);
-    if (screen->steps.empty()) {  // a walk alone is what coloured residuals of a real log also show
+    DriftFinding screen = detect_drift(data.y - r.fit.y_sim, data.sample_time_s, options.drift);
+    if (screen.steps.empty()) {  // a walk alone is what coloured residuals of a real log also show
       r.noise_model_note = "white: no level steps in the white model's residuals (the drift model not fitted)";
       r.drift = std::move(screen);
+      screened_without_steps = true;
     }
   }
-  if (options.noise_model != NoiseModel::kWhite && !options.orders && !(screen && screen->steps.empty())) {
+  if (options.noise_model != NoiseModel::kWhite && !options.orders && !screened_without_steps) {
     auto cmp = compare_noise_models(data, r.fit, fo, options.noise_model, options.drift);
     if (!cmp && options.noise_model == NoiseModel::kDrift) return std::unexpected(cmp.error());
     if (cmp) {
@@ -344,7 +353,12 @@ Result<IdentifyResult> identify(const Signals& estimation, const Signals* valida
                     (drift_chosen ? "with the drift noise model" : "on a closed-loop log") +
                     " (use --closed-loop no or --noise-model white)");
   }
-  if (friction_possible) {
+  if (!friction_possible) {
+    r.friction.asked = options.friction;
+    r.friction.decision = std::string("not fitted: ") +
+                          (drift_chosen ? "the drift noise model was chosen (the friction fit is of the levels)"
+                                        : "a closed-loop log (the two-stage input is not the force on the screw)");
+  } else {
     auto friction = decide_friction(data, r.fit, friction_options);
     if (!friction) return std::unexpected(friction.error());
     r.friction = std::move(*friction);

@@ -9,10 +9,9 @@
 namespace sea::identify {
 namespace {
 
-double dc_gain(const lti::TransferFunction& tf) {
-  const double den = tf.den(tf.den.size() - 1);
-  return den != 0.0 ? tf.num(tf.num.size() - 1) / den : std::numeric_limits<double>::infinity();
-}
+// The static gain, or for a model with integrators its velocity gain (identify's low_frequency_gain): finite
+// either way, so the sweeps' gains compare.
+double dc_gain(const FitResult& fit) { return low_frequency_gain(fit.tf, fit.structure.integrators); }
 
 std::string where(const Signals& all, std::size_t k) {
   return all.source + (k < all.lines.size() ? ":" + std::to_string(all.lines[k]) : " sample " + std::to_string(k)) +
@@ -50,8 +49,8 @@ Result<std::vector<Signals>> split_sweeps(const Signals& all, const std::vector<
   for (std::size_t k = 0; k < sweep.size(); ++k) {
     const double v = sweep[k];
     if (!(v >= 0.0 && v <= 1e6 && v == std::floor(v))) {
-      return fail(ErrorCode::kBadData,
-                  where(all, k) + "the sweep column holds " + strf("%g", v) + ", expected a sweep index 0, 1, ...");
+      return fail(ErrorCode::kBadData, where(all, k) + "the sweep column holds " + strf("%g", v) +
+                                           ", expected a sweep index 0, 1, ... (--sweep-col '' ignores the column)");
     }
     const int index = static_cast<int>(v);
     if (index != current) {
@@ -69,6 +68,7 @@ Result<std::vector<Signals>> split_sweeps(const Signals& all, const std::vector<
     s.u.push_back(all.u[k]);
     s.y.push_back(all.y[k]);
     if (k < all.seq.size()) s.seq.push_back(all.seq[k]);
+    if (k < all.r.size()) s.r.push_back(all.r[k]);
     if (k < all.lines.size()) s.lines.push_back(all.lines[k]);
   }
   std::vector<Signals> out;
@@ -126,7 +126,7 @@ Result<LinearityResult> check_linearity(const std::vector<Signals>& sweeps, cons
   const FitResult& rf = ref.result.fit;
   const Eigen::Index nm = rf.structure.num_model();
   for (Eigen::Index i = 0; i < nm; ++i) r.names.push_back(rf.names[static_cast<std::size_t>(i)]);
-  const double ref_dc = dc_gain(rf.tf);
+  const double ref_dc = dc_gain(rf);
   const Excitation& band = ref.result.estimation.excitation;
   double worst_z = 0.0;
   std::string worst_name;
@@ -148,7 +148,7 @@ Result<LinearityResult> check_linearity(const std::vector<Signals>& sweeps, cons
         c.max_z_name = r.names[static_cast<std::size_t>(i)];
       }
     }
-    c.dc_gain = dc_gain(ff.tf);
+    c.dc_gain = dc_gain(ff);
     c.dc_gain_change = c.dc_gain / ref_dc - 1.0;
     if (f.result.frf && ref.result.frf && f.sweep != r.reference) {
       std::tie(c.frf_gain_db, c.frf_bins) =
@@ -202,6 +202,11 @@ std::optional<std::string> friction_accounts_for(const std::vector<SweepFit>& fi
   };
   std::vector<WithFriction> with;
   for (const SweepFit& f : fits) {
+    if (f.result.noise_model == NoiseModel::kDrift || f.result.closed_loop.used) {
+      return std::string("friction: not checked: sweep ") + std::to_string(f.sweep) + " was fitted " +
+             (f.result.closed_loop.used ? "in closed loop" : "with the drift noise model") +
+             ", where the friction model is not fitted";
+    }
     FrictionFitOptions fo;
     fo.choice = choice;
     auto d = decide_friction(f.result.estimation.data, f.result.fit, fo);
