@@ -254,5 +254,18 @@ TEST(Chirp, EveryErrorHasAName) {
   }
 }
 
+TEST(SweepPhase, ATinyFallingSweepIsItsStartFrequencyWithoutUndefinedBehaviour) {
+  // f1 one float step below f0 over a very long sweep: b * 2^64 is a tiny negative number whose fraction rounds
+  // up to a whole step (found by tests/fuzz/device_receive; the conversion was undefined behaviour, which the
+  // sanitizer build of this test catches). The phase is then f0 k / fs to within the resolution.
+  const float f0 = 1.0f;
+  const SweepPhase p(f0, std::nextafter(f0, 0.0f), 1e30f, 1000);
+  for (uint64_t k : {uint64_t{1}, uint64_t{250}, uint64_t{999}, uint64_t{123457}}) {
+    const double want = std::fmod(static_cast<double>(k) / 1000.0, 1.0);
+    const double got = static_cast<double>(p.cycles_q64(k << 32)) * 0x1p-64;
+    EXPECT_NEAR(got, want, 1e-9) << k;
+  }
+}
+
 }  // namespace
 }  // namespace sea::device

@@ -61,9 +61,16 @@ SweepPhase::SweepPhase(float f0_hz, float f1_hz, float sweep_s, uint32_t sample_
   // b in Q0.96: b_q64_ = floor(b 2^64) and b_low_ its next 32 bits (b m^2 has up to 2^64 m^2, so 2^-64
   // alone would cost 2^-64 m^2 cycles: 0.25 at 2^31 samples; both parts are exact from b's double).
   const double b_scaled = std::fabs(b) < 0.5 ? b * 0x1p64 : 0.0;
-  const double b_floor = std::floor(b_scaled);
+  double b_floor = std::floor(b_scaled);
+  double low = (b_scaled - b_floor) * 0x1p32;
+  if (low >= 0x1p32) {
+    // A tiny negative b (within an ulp below a whole Q0.64 step) rounds its fraction up to a whole step: carry it
+    // (found by tests/fuzz/device_receive: the conversion of 2^32 to uint32_t was undefined behaviour).
+    b_floor += 1.0;
+    low = 0.0;
+  }
   b_q64_ = static_cast<int64_t>(b_floor);
-  b_low_ = static_cast<uint32_t>((b_scaled - b_floor) * 0x1p32);
+  b_low_ = static_cast<uint32_t>(low);
 }
 
 uint64_t SweepPhase::cycles_q64(SamplesQ32 w) const {
