@@ -59,6 +59,18 @@ TEST(Polynomial, RootsOfThePapersDenominatorAreTheQuadraticFormula) {
   EXPECT_NEAR(r(0).imag(), 0.0, 1e-12);
 }
 
+TEST(Polynomial, RootsAtTheOriginOfAnIntegratingDenominatorAreExactlyZero) {
+  // s (s + 2) (s + 3) = s^3 + 5 s^2 + 6 s: a fixed integrator is reported as the pole 0, not as 1e-16.
+  const Eigen::VectorXcd r = poly_roots(vec({1.0, 5.0, 6.0, 0.0}));
+  ASSERT_EQ(r.size(), 3);
+  EXPECT_EQ(r(2), std::complex<double>(0.0, 0.0));
+  EXPECT_NEAR(std::min(r(0).real(), r(1).real()), -3.0, 1e-12);
+  EXPECT_NEAR(std::max(r(0).real(), r(1).real()), -2.0, 1e-12);
+  const Eigen::VectorXcd double_integrator = poly_roots(vec({2.0, 0.0, 0.0}));
+  ASSERT_EQ(double_integrator.size(), 2);
+  EXPECT_EQ(double_integrator.norm(), 0.0);
+}
+
 TEST(Polynomial, FromRootsGivesRealCoefficientsForConjugatePairs) {
   Eigen::VectorXcd roots(3);
   roots << std::complex<double>(-1.0, 2.0), std::complex<double>(-1.0, -2.0), -3.0;

@@ -49,11 +49,17 @@ Eigen::VectorXd poly_trim(const Eigen::VectorXd& p, double tol) {
 }
 
 Eigen::VectorXcd poly_roots(const Eigen::VectorXd& p) {
-  const Eigen::VectorXd q = poly_trim(p);
-  const Eigen::Index n = q.size() - 1;
-  if (n <= 0 || q(0) == 0.0) {
+  const Eigen::VectorXd full = poly_trim(p);
+  if (full.size() <= 1 || full(0) == 0.0) {
     return Eigen::VectorXcd();
   }
+  // Exact zero trailing coefficients are roots exactly at the origin (a model's fixed integrators): deflated, so
+  // they come out as 0 rather than as the eigen solver's 1e-16, and appended last.
+  Eigen::Index at_origin = 0;
+  while (at_origin < full.size() - 1 && full(full.size() - 1 - at_origin) == 0.0) ++at_origin;
+  const Eigen::VectorXd q = full.head(full.size() - at_origin);
+  const Eigen::Index n = q.size() - 1;
+  if (n == 0) return Eigen::VectorXcd::Zero(at_origin);
   // Companion matrix with the normalized coefficients in the first row; its characteristic
   // polynomial is q / q(0).
   Eigen::MatrixXd c = Eigen::MatrixXd::Zero(n, n);
@@ -62,7 +68,9 @@ Eigen::VectorXcd poly_roots(const Eigen::VectorXd& p) {
     c.bottomLeftCorner(n - 1, n - 1).setIdentity();
   }
   Eigen::EigenSolver<Eigen::MatrixXd> solver(c, /*computeEigenvectors=*/false);
-  return solver.eigenvalues();
+  Eigen::VectorXcd roots = Eigen::VectorXcd::Zero(n + at_origin);
+  roots.head(n) = solver.eigenvalues();
+  return roots;
 }
 
 Eigen::VectorXd poly_from_roots(const Eigen::VectorXcd& roots) {

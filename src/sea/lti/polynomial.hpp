@@ -28,7 +28,7 @@ Eigen::VectorXd poly_scale(const Eigen::VectorXd& p, double c);
 Eigen::VectorXd poly_trim(const Eigen::VectorXd& p, double tol = 0.0);
 
 // The roots of p (leading zeros trimmed first): eigenvalues of its companion matrix. A constant has
-// none.
+// none. Exact zero trailing coefficients give roots exactly 0 (listed last).
 Eigen::VectorXcd poly_roots(const Eigen::VectorXd& p);
 
 // The monic polynomial prod (s - r_i) with REAL coefficients: complex roots are expected in
