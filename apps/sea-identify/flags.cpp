@@ -56,6 +56,10 @@ void add_identify_flags(CLI::App& app, IdentifyFlags& f) {
                  "BIC with a margin asks for it, decided and reported), none, coulomb (one level F_c) or stribeck "
                  "(F_c, stiction, Stribeck velocity); F_c+ != F_c- when the data resolve it (default auto)")
       ->check(CLI::IsMember({"auto", "none", "coulomb", "stribeck"}));
+  app.add_option("--friction-symmetry", f.friction_symmetry,
+                 "F_c+ != F_c-: auto (when BIC with the margin asks for it), symmetric (one level both ways: a "
+                 "drive whose static curve is symmetric) or asymmetric (default auto)")
+      ->check(CLI::IsMember(base::names(identify::kFrictionSymmetryNames)));
   app.add_option("--min-fit", f.min_fit, "exit 6 when the estimation fit is below PCT % (default: no threshold)")
       ->check(CLI::Range(-1e9, 100.0));
   app.add_option("--trim-s", f.trim_s, "drop this many seconds from the start (default 0)")
@@ -132,6 +136,7 @@ std::expected<identify::IdentifyOptions, Failure> options_from(IdentifyFlags& f)
   options.auto_initial_state = f.initial_state == "auto" && !f.estimate_x0;
   options.min_fit_percent = f.min_fit;
   (void)base::parse_name(identify::kFrictionChoiceNames, f.friction, &options.friction);  // checked by IsMember
+  (void)base::parse_name(identify::kFrictionSymmetryNames, f.friction_symmetry, &options.friction_symmetry);
   f.cols.sample_time_s = f.sample_time_s;
   options.fit.allow_global = !f.no_global;
   options.fit.max_iterations = f.max_iterations;

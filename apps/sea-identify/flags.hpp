@@ -22,6 +22,7 @@ struct IdentifyFlags {
   std::optional<double> min_fit;
   std::string initial_state = "auto";
   std::string friction = "auto";  // --friction auto|none|coulomb|stribeck
+  std::string friction_symmetry = "auto";  // --friction-symmetry auto|symmetric|asymmetric
   bool estimate_x0 = false, no_global = false;
   bool accept_incomplete = false;  // identify from a log whose `# end:` says the recording ended early
   std::string closed_loop = "auto", closed_loop_model = "plant";  // --closed-loop, --closed-loop-model

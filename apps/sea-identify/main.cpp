@@ -86,8 +86,9 @@ std::expected<Fitted, Failure> fit(const sea::identify_app::IdentifyFlags& f,
     // The sweeps compare as linear models (check_linearity); then, when the gain changes, with friction.
     sea::identify::LinearityOptions lo;
     const sea::identify::FrictionChoice choice = options.friction;
-    lo.friction_check = [choice](const std::vector<sea::identify::SweepFit>& fits) {
-      return sea::identify::friction_accounts_for(fits, choice);
+    const sea::identify::FrictionSymmetry symmetry = options.friction_symmetry;
+    lo.friction_check = [choice, symmetry](const std::vector<sea::identify::SweepFit>& fits) {
+      return sea::identify::friction_accounts_for(fits, choice, symmetry);
     };
     const bool main_is_linear = !out.result.friction.fit;
     auto lin = sea::identify::check_linearity(sweeps, per_sweep, lo, val || !main_is_linear ? nullptr : &out.result);

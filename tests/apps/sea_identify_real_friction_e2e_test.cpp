@@ -120,6 +120,36 @@ TEST_F(SeaIdentifyRealFriction, WithItsIntegratorTheProfileRecordsFrictionStaysB
   EXPECT_GT(m->metrics.fit_percent, 97.0) << r.out;  // 94.65 % with the spring model's a0 free
 }
 
+TEST_F(SeaIdentifyRealFriction, TheSymmetricFrictionFlagGivesTheStaticCurvesLevelAndSpeedGainWithItsIntegrator) {
+  // The static curve is symmetric (its line per sign: F_c 0.155 / 0.160 V, K 690.4 / 690.3), so a user who has it
+  // says so: `--friction-symmetry symmetric` with the friction left to `auto`. The tool then chooses a Coulomb model
+  // itself (BIC), keeps Coulomb over Stribeck, and finds F_c 0.135 +- 0.012 V and speed gain 716 deg/s/V.
+  const auto r = run("'" + (kData / "dc_motor_profile_closed.csv").string() + "'" + kIntegratorArgs +
+                     " --friction-symmetry symmetric -o '" + path("model.json") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "friction:    coulomb: a Coulomb friction model lowers BIC")) << r.out;
+  EXPECT_TRUE(contains(r.out, "symmetric (--friction-symmetry symmetric)")) << r.out;
+  auto m = sea::io::read_model(path("model.json"));
+  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_TRUE(m->friction) << r.out;
+  ASSERT_EQ(m->den.size(), 3U) << r.out;
+  EXPECT_EQ(m->den[2], 0.0);
+  const auto& law = m->friction->law;
+  EXPECT_EQ(law.coulomb_positive, law.coulomb_negative);
+  const double fc_std = m->friction->law_std.coulomb_positive;
+  ASSERT_GT(fc_std, 0.0) << r.out;
+  EXPECT_LT(std::abs(law.coulomb_positive - kRefCoulombV), std::hypot(fc_std, kRefCoulombStdV)) << r.out;
+  EXPECT_NEAR(m->num[0] / m->den[1], kRefSpeedGainDegPerSPerV, 0.10 * kRefSpeedGainDegPerSPerV) << r.out;
+}
+
+TEST_F(SeaIdentifyRealFriction, ASymmetryWithoutFrictionIsAUsageError) {
+  const auto r = run("'" + (kData / "dc_motor_profile_closed.csv").string() + "'" + kIntegratorArgs +
+                     " --friction none --friction-symmetry symmetric");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "--friction-symmetry symmetric: there is no friction to shape with --friction none"))
+      << r.err;
+}
+
 // The DFKI torque-limited simple pendulum (BSD 3-Clause): a geared joint (T-Motor AK80-6, 6:1) swung up under PD
 // control, with the source's own identification of that record (J, m_cx, F_v, F_c, offset; no uncertainty
 // stated). The shipped u is the torque less the published gravity term, so the plant u -> q is J q'' + F_v q' +

@@ -478,12 +478,19 @@ Result<FrictionOutcome> decide_friction(const Dataset& data, const FitResult& li
                              : "--friction " + std::string(name_or(kFrictionChoiceNames, options.choice, "?"));
   // Asymmetry: F_c+ and F_c- apart, kept by the same rule, decided on the Coulomb model (where it shows as the
   // level's two sides; the Stribeck structure then inherits it, so its costlier fit runs once).
-  {
+  if (options.symmetry == FrictionSymmetry::kSymmetric) {
+    decision += "; symmetric (--friction-symmetry symmetric)";
+  } else {
     FrictionStructure sa = best.structure;
     sa.asymmetric = true;
-    if (auto as = fit_from(data, linear, sa, options, &best)) {
+    auto as = fit_from(data, linear, sa, options, &best);
+    if (!as && options.symmetry == FrictionSymmetry::kAsymmetric) return std::unexpected(as.error());
+    if (as) {
       const double g3v = bic_gain(options, data, best.y_sim, best.cost, as->y_sim, as->cost, 1).gain;
-      if (g3v > kFrictionBicMargin) {
+      if (options.symmetry == FrictionSymmetry::kAsymmetric) {
+        decision += "; F_c+ != F_c- (--friction-symmetry asymmetric; BIC " + g3(g3v) + ")";
+        best = std::move(*as);
+      } else if (g3v > kFrictionBicMargin) {
         decision += "; F_c+ != F_c- lowers it by " + g3(g3v) + " more";
         best = std::move(*as);
       } else {

@@ -46,6 +46,14 @@ inline constexpr base::EnumTable<FrictionChoice, 4> kFrictionChoiceNames{{{Frict
                                                                           {FrictionChoice::kCoulomb, "coulomb"},
                                                                           {FrictionChoice::kStribeck, "stribeck"}}};
 
+// What --friction-symmetry asks for. kAuto: F_c+ != F_c- when BIC with the margin asks for it; kSymmetric: one
+// Coulomb level for both directions (a drive whose static curve is known to be symmetric); kAsymmetric: two levels.
+enum class FrictionSymmetry : uint8_t { kAuto, kSymmetric, kAsymmetric };
+inline constexpr base::EnumTable<FrictionSymmetry, 3> kFrictionSymmetryNames{
+    {{FrictionSymmetry::kAuto, "auto"},
+     {FrictionSymmetry::kSymmetric, "symmetric"},
+     {FrictionSymmetry::kAsymmetric, "asymmetric"}}};
+
 // The fitted structure: which friction parameters follow the linear ones in theta.
 struct FrictionStructure {
   OeStructure linear;       // poles 2, zeros 0, integrators 0 or 1 (asserted by the simulator); delay, x0, levels

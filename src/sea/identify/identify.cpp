@@ -220,6 +220,10 @@ std::optional<std::string> IdentifyOptions::validate() const {
   if (min_fit_percent && !(*min_fit_percent <= 100.0)) {
     return "min fit: must be a percentage <= 100";
   }
+  if (friction == FrictionChoice::kNone && friction_symmetry != FrictionSymmetry::kAuto) {
+    return std::string("--friction-symmetry ") + name_or(kFrictionSymmetryNames, friction_symmetry, "?") +
+           ": there is no friction to shape with --friction none";
+  }
   if (friction == FrictionChoice::kCoulomb || friction == FrictionChoice::kStribeck) {
     const std::string f = std::string("--friction ") + name_or(kFrictionChoiceNames, friction, "?");
     if (orders) return f + ": the friction model is fitted for 2 poles and 0 zeros only, not with --orders";
@@ -363,7 +367,8 @@ Result<IdentifyResult> identify(const Signals& estimation, const Signals* valida
   // Friction (friction_fit.hpp): decided, and when kept its fit replaces the linear one. Not with the drift noise
   // model (the friction fit is an output-error fit of the levels).
   // Nor in closed loop: the two-stage input is u's part explained by r, not the force that moved the screw.
-  const FrictionFitOptions friction_options{.choice = options.friction, .residuals = options.residuals};
+  const FrictionFitOptions friction_options{
+      .choice = options.friction, .symmetry = options.friction_symmetry, .residuals = options.residuals};
   const bool friction_possible = !drift_chosen && !r.closed_loop.used;
   if (!friction_possible && options.friction != FrictionChoice::kAuto && options.friction != FrictionChoice::kNone) {
     return fail(ErrorCode::kInvalidOptions,

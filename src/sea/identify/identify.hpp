@@ -50,6 +50,8 @@ struct IdentifyOptions {
   // --friction: a friction model at the plant input fitted with G (2 poles, 0 zeros), by default when BIC with a
   // margin asks for it (friction_fit.hpp). coulomb / stribeck for another structure are refused by validate().
   FrictionChoice friction = FrictionChoice::kAuto;
+  // --friction-symmetry: F_c+ != F_c- decided by BIC (auto), or forced one way; not with --friction none.
+  FrictionSymmetry friction_symmetry = FrictionSymmetry::kAuto;
   // A log with a reference column (Signals::r): the plant by the two-stage method, or the loop r -> y
   // (closed_loop.hpp). The validation log of a plant is replayed from its measured u.
   ClosedLoopOptions closed_loop;

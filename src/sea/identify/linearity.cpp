@@ -189,7 +189,7 @@ Result<LinearityResult> check_linearity(const std::vector<Signals>& sweeps, cons
 }
 
 std::optional<std::string> friction_accounts_for(const std::vector<SweepFit>& fits, FrictionChoice choice,
-                                                 double max_sigma) {
+                                                 FrictionSymmetry symmetry, double max_sigma) {
   if (choice == FrictionChoice::kNone || fits.size() < 2) return std::nullopt;
   std::size_t ref = 0;
   for (std::size_t k = 1; k < fits.size(); ++k) {
@@ -209,6 +209,7 @@ std::optional<std::string> friction_accounts_for(const std::vector<SweepFit>& fi
     }
     FrictionFitOptions fo;
     fo.choice = choice;
+    fo.symmetry = symmetry;
     auto d = decide_friction(f.result.estimation.data, f.result.fit, fo);
     if (!d || !d->fit) {
       return "friction: no friction model fits sweep " + std::to_string(f.sweep) + " (amplitude " +

@@ -95,7 +95,7 @@ Result<LinearityResult> check_linearity(const std::vector<Signals>& sweeps, cons
 // sweeps' linear parameters compared again against the largest-amplitude sweep. One line: whether the friction
 // model accounts for the change (every parameter within max_sigma), with the levels found per sweep.
 std::optional<std::string> friction_accounts_for(const std::vector<SweepFit>& fits, FrictionChoice choice,
-                                                 double max_sigma = 3.0);
+                                                 FrictionSymmetry symmetry, double max_sigma = 3.0);
 
 // Index of the largest-amplitude sweep (the first of equals).
 int largest_sweep(const std::vector<Signals>& sweeps);
