@@ -233,11 +233,19 @@ ReidentifyOutcome reidentify_run(const ReidentifyRequest& req) {
   out.model = apps::to_model_document(*result, req.log_path, f.offset, trim_s);
 
   const std::size_t samples = static_cast<std::size_t>(result->estimation.data.y.size());
+  // The fit figure the identification itself judges (the one-step-ahead prediction fit when the two-stage fit was
+  // refined under feedback: G simulated on u alone leaves the loop's load out), with the simulation fit beside it.
+  const bool refined = result->closed_loop.refined;
+  const identify::JudgedFit judged = identify::judged_fit(*result);
+  const std::string fit_text =
+      judged.label + strf(" %.1f %%", judged.percent) +
+      (refined ? strf(" (G simulated on the measured u: %.1f %%)", result->metrics.fit_percent) : std::string());
   out.lines.push_back(strf(
-      "re-identified (%s): the plant from %zu samples of %s%s, closed loop by two stages, %d "
-      "poles %d zeros as designed for, fit %.1f %%",
+      "re-identified (%s): the plant from %zu samples of %s%s, closed loop by %s, %d poles %d "
+      "zeros as designed for, %s",
       req.why.c_str(), samples, req.log_path.c_str(),
-      trim_s > 0.0 ? strf(" (its last %g s)", kMaxFitSeconds).c_str() : "", poles, zeros, result->metrics.fit_percent));
+      trim_s > 0.0 ? strf(" (its last %g s)", kMaxFitSeconds).c_str() : "",
+      refined ? "two stages refined by the prediction-error method" : "two stages", poles, zeros, fit_text.c_str()));
   out.lines.push_back("  G(s) = " + tf_text(found) +
                       (fit.input_delay_s > 0.0 ? strf(", input delay %g s", fit.input_delay_s) : std::string()));
   if (designed) {
@@ -271,9 +279,10 @@ ReidentifyOutcome reidentify_run(const ReidentifyRequest& req) {
           strf("  %-6s %12.6g %14.6g %12.3g %10s %10s", name.c_str(), *d, value, sigma, pct.c_str(), in_sigma.c_str()));
     }
   }
-  out.lines.push_back(
-      "  (the sigma are the two-stage fit's: under feedback they are optimistic, about a third of 60 s runs land "
-      "within 1 sigma)");
+  out.lines.push_back(refined ? "  (the sigma are the prediction-error fit's, valid under feedback: in the closed-loop "
+                                "benchmark 70-90 % of 60 s runs land within 1 sigma)"
+                              : "  (the sigma are the two-stage fit's: under feedback they are optimistic, about a "
+                                "third of 60 s runs land within 1 sigma)");
 
   // A parameter the log does not determine (identify's own threshold, IdentifyOptions::max_relative_std): the
   // figures are shown, the test is not applied to them (0.3 s of a step gives a1 7e-9 +- 6.5, peak |Delta Q| 48).

@@ -82,6 +82,11 @@ TEST(SeaRunReidentify, OnThePlantItWasDesignedForSaysNoRedesign) {
   const Exec e = run(c, kChirp);
   ASSERT_EQ(e.exit_code, 0) << e.err;
   EXPECT_NE(e.out.find("re-identified (the reference is a chirp): the plant from "), std::string::npos) << e.out;
+  // The fit it prints is the one the identification judged (the refined fit's prediction fit), and its sigma are
+  // said to be the refined fit's.
+  EXPECT_NE(e.out.find("closed loop by two stages refined by the prediction-error method"), std::string::npos) << e.out;
+  EXPECT_GT(after(e.out, "zeros as designed for, one-step-ahead prediction fit "), 50.0) << e.out;
+  EXPECT_NE(e.out.find("(the sigma are the prediction-error fit's, valid under feedback"), std::string::npos) << e.out;
   EXPECT_NEAR(reidentified(e.out, "b0"), paper::kB0, 0.05 * paper::kB0);
   EXPECT_NEAR(reidentified(e.out, "a1"), paper::kA1, 0.08 * paper::kA1);
   EXPECT_NEAR(reidentified(e.out, "a0"), paper::kA0, 0.05 * paper::kA0);

@@ -59,18 +59,14 @@ std::optional<PhysicalForm> physical_form(const FitResult& f) {
   return p;
 }
 
-// The fit % the low-fit warning and --min-fit judge, and its name in their messages: the simulation fit, but for a
-// fit refined under feedback the one-step-ahead prediction fit of its innovations predictor (what the method
-// minimises; G simulated on the measured u alone misses the load, which may dominate y) and with the drift noise
-// model the fit of the model plus the level found.
-struct JudgedFit {
-  double percent = 0.0;
-  std::string label;
-};
+}  // namespace
+
 JudgedFit judged_fit(const IdentifyResult& r) {
   if (r.closed_loop.refined) return {r.closed_loop.prediction_fit_percent, "one-step-ahead prediction fit"};
   return {r.noise_model == NoiseModel::kDrift ? r.level_fit_percent : r.metrics.fit_percent, "fit"};
 }
+
+namespace {
 
 void judge(IdentifyResult* r, const IdentifyOptions& o) {
   auto& w = r->warnings;

@@ -114,6 +114,16 @@ struct IdentifyResult {
   std::string brief_report() const;
 };
 
+// The fit % the low-fit warning and --min-fit judge, and its name in their messages: the simulation fit, but for a
+// fit refined under feedback the one-step-ahead prediction fit of its innovations predictor (what the method
+// minimises; G simulated on the measured u alone misses the load, which may dominate y) and with the drift noise
+// model the fit of the model plus the level found.
+struct JudgedFit {
+  double percent = 0.0;
+  std::string label;
+};
+JudgedFit judged_fit(const IdentifyResult& r);
+
 // Errors: those of preprocess() (kBadData, kTooFewSamples, kNotExcited; messages name the file and line),
 // of fit_transfer_function() / select_order(), kInvalidOptions, and kNoAcceptableModel (the fit did
 // not converge, or its fit % is below min_fit_percent; the message gives the reason on one line).
