@@ -136,21 +136,5 @@ TEST(SeaIdentifyClosedLoop, FitsTheRealMotorsLoopFromReferenceToAngle) {
   EXPECT_LT(std::min(std::abs(std::stod(m[1])), std::abs(std::stod(m[2]))), 0.2) << plant.out;
 }
 
-// The plant with its integrator fixed at the origin, against the published speed model times 1/s (alpha 1707.7
-// deg/s/V, tau1 0.443 s, tau2 0.0214 s: velocity gain 1707.7, poles -2.26 and -46.7 rad/s). DISABLED_: with
-// `--integrators 1` (2026-12-24) the 4.5 s record does not give it: --poles 2 fits -799.6 / (s (s + 0.744)) with a
-// 400 ms delay (velocity gain -1075, 86.8 %), --poles 3 a velocity gain of 221 with poles -157 and -41.9. The motor
-// rests at -0.45 V inside its dead zone and the stairs are three steps: too little of the plant's own motion. Kept
-// as the record of what it gives; enable it with a longer closed-loop record.
-TEST(SeaIdentifyClosedLoop, DISABLED_FitsTheRealMotorsPlantWithItsIntegrator) {
-  const std::string dir = scratch_dir("identify_closed_loop_integrator");
-  const Exec plant = run_command(
-      tool("sea-identify") + " " + SEA_SOURCE_DIR + "/data/real/dc_motor_stairs_closed.csv --integrators 1 --poles 3",
-      dir);
-  ASSERT_EQ(plant.exit_code, 0) << plant.err;
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(plant.out, m, std::regex(R"(DC gain: +([-0-9.e+]+))"))) << plant.out;
-}
-
 }  // namespace
 }  // namespace sea::run_test
