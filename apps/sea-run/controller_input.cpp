@@ -29,6 +29,9 @@ std::expected<LoadedController, std::string> load_controller(const std::string& 
     f.den = doc->model_den;
     f.model_file = doc->model_file;
     f.input_delay_s = doc->design.input_delay_s;
+    f.computation_delay_s = doc->design.computation_delay_s;
+    f.extra_delay_s = doc->design.extra_delay_s;
+    f.delays_recorded = doc->design.delays_recorded;
     f.sample_rate_hz =
         doc->design.sample_rate_hz > 0.0 ? doc->design.sample_rate_hz : static_cast<double>(doc->params.sample_rate_hz);
     f.dob = doc->design.dob && doc->design.q_order > 0 && doc->design.q_cutoff_hz > 0.0;

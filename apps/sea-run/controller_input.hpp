@@ -29,6 +29,9 @@ struct DesignedFor {
   std::vector<double> num, den;  // descending powers of s, as model.json's
   std::string model_file;        // model.file ("" when not named)
   double input_delay_s = 0.0;
+  double computation_delay_s = 0.0;  // design.computation_delay_s / extra_delay_s: what the DOB test added to T/2
+  double extra_delay_s = 0.0;
+  bool delays_recorded = false;  // the file had them (a controller.json from before 2026-12-24 does not: 0 taken)
   double sample_rate_hz = 0.0;
   bool dob = false;  // design.dob: the Butterworth DOB (q_order, q_cutoff_hz) is the loop's disturbance estimate
   int q_order = 0;

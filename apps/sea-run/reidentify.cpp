@@ -75,7 +75,16 @@ Judgement judge_dob(const DesignedFor& des, const lti::TransferFunction& designe
                     double found_delay_s) {
   Judgement j;
   const double t = 1.0 / des.sample_rate_hz;
-  const double tau = 0.5 * t + found_delay_s;
+  // The delay the design's own test used, but with the re-identified input delay for the model's.
+  const double tau = 0.5 * t + des.computation_delay_s + des.extra_delay_s + found_delay_s;
+  std::string delay_text = "delay T/2";
+  if (!des.delays_recorded) {
+    delay_text += " (controller.json keeps no computation or extra delay: 0 taken)";
+  } else {
+    if (des.computation_delay_s > 0.0) delay_text += strf(" + computation %g s", des.computation_delay_s);
+    if (des.extra_delay_s > 0.0) delay_text += strf(" + extra %g s", des.extra_delay_s);
+  }
+  if (found_delay_s > 0.0) delay_text += strf(" + input delay %g s", found_delay_s);
   const design::DeltaQPeak p = design::peak_delta_q_between(designed, found, des.q_order, des.q_cutoff_hz, tau, t);
   j.tested = true;
   j.peak = p.peak;
@@ -83,10 +92,8 @@ Judgement judge_dob(const DesignedFor& des, const lti::TransferFunction& designe
   j.lines.push_back(
       strf("robustness (the DOB's test, Q of order %d at %g Hz): peak |Delta Q| = %.3f at %.3g Hz with "
            "Delta the re-identified plant over the design model, margin %.3f (the design's own: %.3f "
-           "over its sigma plants; delay T/2%s, controller.json keeps no computation or extra delay: 0 "
-           "taken)",
-           des.q_order, des.q_cutoff_hz, p.peak, p.frequency_hz, margin, des.peak_delta_q,
-           found_delay_s > 0.0 ? strf(" + input delay %g s", found_delay_s).c_str() : ""));
+           "over its sigma plants; %s)",
+           des.q_order, des.q_cutoff_hz, p.peak, p.frequency_hz, margin, des.peak_delta_q, delay_text.c_str()));
   j.advised = !(p.peak < 1.0);
   if (j.advised) {
     j.verdict = strf(

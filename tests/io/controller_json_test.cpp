@@ -133,6 +133,34 @@ TEST(ControllerJson, RoundTripKeepsThePredictionsBandAndDelay) {
   EXPECT_DOUBLE_EQ(back->design.input_delay_s, 0.03);
 }
 
+TEST(ControllerJson, KeepsTheDelaysTheDobTestWasMadeWithAndSaysWhenAnOlderFileHasNone) {
+  // sea-run's re-identification repeats the DOB's robust-stability test with the delays the design used.
+  design::DesignOptions o;
+  o.computation_delay_s = 0.002;
+  o.extra_delay_s = 0.004;
+  auto d = design::design_controller(sea::test::paper_plant(), o);
+  ASSERT_TRUE(d);
+  const std::string text = to_json_text(make_controller_document(*d));
+  auto back = parse_controller(text, "mem.json");
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_TRUE(back->design.delays_recorded);
+  EXPECT_DOUBLE_EQ(back->design.computation_delay_s, 0.002);
+  EXPECT_DOUBLE_EQ(back->design.extra_delay_s, 0.004);
+
+  nlohmann::json j = nlohmann::json::parse(text);
+  j["design"].erase("computation_delay_s");
+  j["design"].erase("extra_delay_s");
+  auto old = parse_controller(j.dump(), "old.json");
+  ASSERT_TRUE(old) << old.error().message;
+  EXPECT_FALSE(old->design.delays_recorded);
+  EXPECT_EQ(old->design.computation_delay_s, 0.0);
+
+  j["design"]["extra_delay_s"] = -0.001;
+  auto bad = parse_controller(j.dump(), "bad.json");
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("extra_delay_s"), std::string::npos) << bad.error().message;
+}
+
 TEST(ControllerJson, StillReadsAVersion1FileAsOneRealizationWithoutABand) {
   nlohmann::json j = nlohmann::json::parse(to_json_text(paper_document()));
   j["version"] = 1;

@@ -205,6 +205,9 @@ ControllerDocument make_controller_document(const design::Design& d, int watchdo
   ControllerDesignSummary& s = doc.design;
   s.sample_rate_hz = d.options.sample_rate_hz;
   s.input_delay_s = d.options.input_delay_s;
+  s.computation_delay_s = d.options.computation_delay_s;
+  s.extra_delay_s = d.options.extra_delay_s;
+  s.delays_recorded = true;
   s.delayed_loop_radius = d.delayed_loop_radius;
   s.poles_rad_s = to_pairs(std::vector<std::complex<double>>(n.poles.data(), n.poles.data() + n.poles.size()));
   s.k = std::vector<double>(n.k.data(), n.k.data() + n.k.size());
@@ -281,7 +284,10 @@ Result<ControllerDocument> parse_controller(const std::string& text, const std::
   read_fields(root, &doc);
   read_fields(root["design"], &doc.design,
               {{.name = "input_delay_s", .range = Range::at_least(0.0)},
+               {.name = "computation_delay_s", .range = Range::at_least(0.0)},
+               {.name = "extra_delay_s", .range = Range::at_least(0.0)},
                {.name = "delayed_loop_radius", .range = Range::at_least(0.0)}});
+  doc.design.delays_recorded = root["design"]["computation_delay_s"].present();
 
   read_params(root["device_params"].required(), &doc.params);
   doc.limits.u_max = static_cast<double>(doc.params.u_max);  // what an absent limits.u_max / y_max means

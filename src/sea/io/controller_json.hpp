@@ -5,8 +5,8 @@
 //
 //   {"format": "sea-controller", "version": 1, "tool_version": "0.1.0",
 //    "model": {"file": "model.json", "fnv1a64": "9c1e...", "num": [0.6945], "den": [1, 21.57, 49.95]},
-//    "design": {"sample_rate_hz": 1000, "input_delay_s": 0, "delayed_loop_radius": 0, "poles_rad_s": [[-4, 0], [-5,
-//    0]], "k": [29.95, 12.57],
+//    "design": {"sample_rate_hz": 1000, "input_delay_s": 0, "computation_delay_s": 0, "extra_delay_s": 0,
+//               "delayed_loop_radius": 0, "poles_rad_s": [[-4, 0], [-5, 0]], "k": [29.95, 12.57],
 //               "feedforward": 28.80, "discrete_loop_eigenvalues": [[0.996, 0], ...], "estimator": "observer",
 //               "observer_poles_rad_s": [...], "ismc": true, "switching": "sign", "dmax_policy": "dob-ratio",
 //               "d_max": 250, "dob_ratio": 0.15, "d_floor": 0, "boundary_layer": 0.06, "dob": true,
@@ -51,7 +51,12 @@ using ComplexPair = std::array<double, 2>;  // [re, im]
 
 struct ControllerDesignSummary {
   double sample_rate_hz = 0.0;
-  double input_delay_s = 0.0;        // the model's input delay designed for (v2; 0 in a v1 file)
+  double input_delay_s = 0.0;  // the model's input delay designed for (v2; 0 in a v1 file)
+  // The delays the DOB's robust-stability test added to T/2 and the input delay (sea-design's computation_delay_s
+  // and extra_delay_s). Written since 2026-12-24; delays_recorded says whether the file had them (older: 0).
+  double computation_delay_s = 0.0;
+  double extra_delay_s = 0.0;
+  bool delays_recorded = false;      // not a field: set by the reader (always true for a document made by to_document)
   double delayed_loop_radius = 0.0;  // Design::delayed_loop_radius (0 without a delay)
   std::vector<ComplexPair> poles_rad_s;
   std::vector<double> k;
@@ -137,6 +142,8 @@ struct sea::base::FieldList<sea::io::ControllerDesignSummary> {
   using S = sea::io::ControllerDesignSummary;
   static constexpr auto fields = std::tuple{field("sample_rate_hz", &S::sample_rate_hz),
                                             field("input_delay_s", &S::input_delay_s),
+                                            field("computation_delay_s", &S::computation_delay_s),
+                                            field("extra_delay_s", &S::extra_delay_s),
                                             field("delayed_loop_radius", &S::delayed_loop_radius),
                                             field("poles_rad_s", &S::poles_rad_s),
                                             field("k", &S::k),
