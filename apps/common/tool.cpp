@@ -2,9 +2,12 @@
 
 #include <signal.h>
 
+#include <algorithm>
+#include <cctype>
 #include <csignal>
 #include <ctime>
 #include <iostream>
+#include <string_view>
 
 #include "common/exit_codes.hpp"
 #include "sea/version.hpp"
@@ -54,6 +57,17 @@ std::string utc_timestamp() {
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buf;
+}
+
+std::string shell_word(const std::string& word) {
+  const bool plain = !word.empty() && std::all_of(word.begin(), word.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) != 0 ||
+           std::string_view("_./:=,+-@%").find(c) != std::string_view::npos;
+  });
+  if (plain) return word;
+  std::string out = "'";
+  for (const char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
 }
 
 }  // namespace sea::apps

@@ -86,4 +86,9 @@ void install_stop_handlers(void (*handler)(int));
 // The current time in UTC as ISO 8601, "2026-01-31T12:00:00Z".
 std::string utc_timestamp();
 
+// One word of a POSIX shell command the tools print for the user to run (advice such as sea-run's redesign
+// command): as it is when it holds only characters no shell treats specially, else in single quotes (a ' inside
+// as '\''). "" gives ''.
+std::string shell_word(const std::string& word);
+
 }  // namespace sea::apps

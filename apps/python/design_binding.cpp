@@ -39,6 +39,7 @@ Design make_design(const std::optional<Model>& model, const std::string& model_p
   CLI::App app;
   design_app::add_design_flags(app, flags);
   parse_flags(app, args);
+  flags.design_args = design_app::design_arguments(app);
   if (model && (!flags.num.empty() || !flags.den.empty())) {
     raise("give MODEL.json or --num/--den, not both", apps::kExitUsage);  // load_model()'s rule for a Model too
   }
@@ -67,7 +68,10 @@ Design make_design(const std::optional<Model>& model, const std::string& model_p
     if (!setup) {
       failure = setup.error();
     } else if (!failure) {
-      d.doc = design_app::controller_document(*setup, flags.model_path);
+      // A config given as a dict has no file the recorded arguments could name: not recorded.
+      d.doc = design_app::controller_document(
+          *setup, flags.model_path,
+          config_text ? std::nullopt : std::optional<std::vector<std::string>>(flags.design_args));
       d.report = design_app::design_report(setup->design);
       d.warnings = setup->design.warnings;
       if (setup->plants.empty()) {

@@ -188,10 +188,12 @@ std::expected<design::TuneResult, Failure> tune(DesignSetup& s) {
   return std::move(*tuned);
 }
 
-io::ControllerDocument controller_document(const DesignSetup& s, const std::string& model_file) {
+io::ControllerDocument controller_document(const DesignSetup& s, const std::string& model_file,
+                                           std::optional<std::vector<std::string>> design_args) {
   io::ControllerDocument doc = io::make_controller_document(s.design, s.cfg.watchdog_ms);
   doc.tool_version = sea::kVersion;
   doc.model_file = model_file;
+  doc.design_args = std::move(design_args);
   doc.model_fnv1a64 = s.model.bytes.empty() ? "" : io::fnv1a64_hex(s.model.bytes);
   if (!s.plants.empty()) store_prediction(s.design, s.cfg, s.plants, s.stored, doc);
   return doc;

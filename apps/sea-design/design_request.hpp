@@ -66,7 +66,9 @@ std::expected<void, apps::Failure> check_delay(const DesignSetup& setup);
 std::expected<design::TuneResult, apps::Failure> tune(DesignSetup& setup);
 
 // controller.json's document: the design, the tool version, the model file and its hash, the stored prediction
-// (version 2: the median and band over design::kPredictionSeeds noise seeds, the model's input delay).
-io::ControllerDocument controller_document(const DesignSetup& setup, const std::string& model_file);
+// (version 2: the median and band over design::kPredictionSeeds noise seeds, the model's input delay) and the
+// design's own arguments (design_arguments; nullopt when they cannot name the design, e.g. a config not in a file).
+io::ControllerDocument controller_document(const DesignSetup& setup, const std::string& model_file,
+                                           std::optional<std::vector<std::string>> design_args);
 
 }  // namespace sea::design_app

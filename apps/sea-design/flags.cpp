@@ -1,9 +1,14 @@
 #include "flags.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <string>
+#include <vector>
 
 #include "common/exit_codes.hpp"
 #include "sea/base/enum_names.hpp"
+#include "sea/base/format.hpp"
 #include "sea/design/names.hpp"
 
 namespace sea::design_app {
@@ -48,7 +53,48 @@ CLI::Option* add_poles(CLI::App& app, const std::string& name, std::vector<std::
           ""));
 }
 
+// The shortest %g text that reads back as v (an integer below 1e15 in full: 250, not 2.5e+02).
+std::string shortest(double v) {
+  if (v == std::trunc(v) && std::abs(v) < 1e15) return strf("%.0f", v);
+  for (int digits = 1; digits <= 17; ++digits) {
+    const std::string s = strf("%.*g", digits, v);
+    if (std::strtod(s.c_str(), nullptr) == v) return s;
+  }
+  return strf("%.17g", v);
+}
+
+// A value as design_arguments records it: a number or a pole in one canonical spelling (so "4", "4.0" and
+// Python's 4.0 record alike, and "-3+2i" as "-3+2i"), anything else as given.
+std::string canonical_value(const std::string& item) {
+  double v = 0.0;
+  if (CLI::detail::lexical_cast(item, v) && std::isfinite(v)) return shortest(v);
+  if (const auto c = to_pole(item)) {
+    if (c->imag() == 0.0) return shortest(c->real());
+    return shortest(c->real()) + (c->imag() < 0.0 ? "-" : "+") + shortest(std::abs(c->imag())) + "i";
+  }
+  return item;
+}
+
 }  // namespace
+
+std::vector<std::string> design_arguments(const CLI::App& app) {
+  static const std::vector<std::string> kNotDesign = {"num", "den", "output", "plot-dir", "help", "version"};
+  std::vector<std::string> args;
+  for (const CLI::Option* o : app.get_options()) {
+    if (o->count() == 0 || o->get_positional() || o->get_lnames().empty()) continue;
+    const std::string& given = o->get_lnames().front();
+    if (std::find(kNotDesign.begin(), kNotDesign.end(), given) != kNotDesign.end()) continue;
+    // The deprecated spelling is recorded as what it means (once, if both were given).
+    const std::string name = "--" + (given == "force" ? std::string("accept-high-cutoff") : given);
+    if (std::find(args.begin(), args.end(), name) != args.end()) continue;
+    args.push_back(name);
+    if (o->get_expected_max() == 0) continue;  // a flag
+    std::string value;
+    for (const std::string& item : o->results()) value += (value.empty() ? "" : ",") + canonical_value(item);
+    args.push_back(value);
+  }
+  return args;
+}
 
 void add_design_flags(CLI::App& app, DesignFlags& f) {
   app.add_option("MODEL.json", f.model_path, "the identified model (sea-identify's model.json)");

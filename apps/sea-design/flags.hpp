@@ -24,10 +24,18 @@ struct DesignFlags {
   std::string friction_compensation;  // auto|on|off, or empty: the config's
   std::optional<double> rate_hz, dmax, dob_ratio, dmax_floor;
   bool tune = false, front = false, accept_high_cutoff = false, force = false, no_dob = false, no_ismc = false;
+  // After the parse (design_arguments): the arguments as given but the model and the outputs, for controller.json.
+  std::vector<std::string> design_args;
 };
 
 // Adds every flag to `app`, storing into `flags` (which must outlive the parse).
 void add_design_flags(CLI::App& app, DesignFlags& flags);
+
+// The options the user gave in a parsed `app`, as arguments (--name, then its value; a list joined by ','), but
+// the model (MODEL.json, --num, --den) and the outputs (-o, --plot-dir): how to make the same design for another
+// model. Options given twice keep their last value, as the parse does; --force is recorded as --accept-high-cutoff;
+// numbers and poles in one spelling (250, -3+2i), so the CLI and the Python module record the same words.
+std::vector<std::string> design_arguments(const CLI::App& app);
 
 // The flags over `o` (the config's options). Fails (usage, exit 2) on flags that exclude each other.
 std::expected<void, apps::Failure> apply_flags(const DesignFlags& flags, design::DesignOptions& o);

@@ -215,7 +215,7 @@ int run(const design_app::DesignFlags& flags) {
 
   if (!flags.output_path.empty()) {
     const auto t0 = std::chrono::steady_clock::now();
-    const io::ControllerDocument doc = design_app::controller_document(s, flags.model_path);
+    const io::ControllerDocument doc = design_app::controller_document(s, flags.model_path, flags.design_args);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (doc.has_prediction) print_stored_prediction(doc.predicted, stored, secs);
     if (auto w = io::write_controller(doc, flags.output_path); !w) return kTool.fail(apps::failure(w.error()));
@@ -236,6 +236,7 @@ int main(int argc, char** argv) {
     sea::design_app::add_design_flags(app, flags);
     kTool.add_version_flag(app);
     if (const auto code = kTool.parse(app, argc, argv)) return *code;
+    flags.design_args = sea::design_app::design_arguments(app);
     if (flags.force) kTool.warn("--force is deprecated here: use --accept-high-cutoff (it accepts the same Q cutoff)");
     return run(flags);
   });

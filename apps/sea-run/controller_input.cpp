@@ -23,6 +23,7 @@ std::expected<LoadedController, std::string> load_controller(const std::string& 
   LoadedController c;
   c.params = doc->params;
   c.watchdog_ms = doc->limits.watchdog_ms;
+  c.design_args = doc->design_args;
   if (!doc->model_num.empty() && doc->model_den.size() >= 2) {
     DesignedFor f;
     f.num = doc->model_num;

@@ -46,6 +46,8 @@ struct LoadedController {
   std::optional<Prediction> prediction;  // for `scenario`
   PredictedScenario scenario;
   std::optional<DesignedFor> designed_for;  // nullopt: a hand-written file without "model"
+  // sea-design's arguments but model and outputs ([]: the default design; nullopt: not recorded)
+  std::optional<std::vector<std::string>> design_args;
 };
 
 // Errors: one line naming the file and the problem (the io reader's message).

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <utility>
 
+#include "common/tool.hpp"
 #include "sea-identify/flags.hpp"
 #include "sea-identify/identify_request.hpp"
 #include "sea-identify/model_output.hpp"
@@ -32,15 +33,23 @@ std::string tf_text(const lti::TransferFunction& g) {
   return "(" + identify::polynomial_text(g.num) + ") / (" + identify::polynomial_text(g.den) + ")";
 }
 
-// The command that gives the re-identified model.json and a controller designed for it.
+// The command that gives the re-identified model.json and a controller designed for it: the same design (the
+// arguments sea-design recorded in controller.json) for the new model.
 std::string redesign_command(const ReidentifyRequest& req, int poles, int zeros, double trim_s) {
-  std::string identify = "sea-identify " + req.log_path + " --closed-loop yes";
+  std::string identify = "sea-identify " + apps::shell_word(req.log_path) + " --closed-loop yes";
   if (poles != 2) identify += " --poles " + std::to_string(poles);
   if (zeros != 0) identify += " --zeros " + std::to_string(zeros);
   if (trim_s > 0.0) identify += strf(" --trim-s %g", trim_s);
   if (req.interrupted) identify += " --accept-incomplete";
-  const std::string design = " -o controller.json (with the design config or flags this controller was made with)";
-  if (!req.model_output.empty()) return "sea-design " + req.model_output + design;
+  std::string design;
+  for (const std::string& a : req.ctrl->design_args.value_or(std::vector<std::string>{})) {
+    design += " " + apps::shell_word(a);
+  }
+  design += " -o controller.json";
+  if (!req.ctrl->design_args) {
+    design += " (with the design config or flags this controller was made with: its controller.json does not say)";
+  }
+  if (!req.model_output.empty()) return "sea-design " + apps::shell_word(req.model_output) + design;
   return identify + " -o model.json && sea-design model.json" + design;
 }
 

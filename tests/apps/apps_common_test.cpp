@@ -117,6 +117,15 @@ TEST(Strf, FormatsLikePrintfWithoutALengthLimit) {
   EXPECT_EQ(sea::strf("%s", ""), "");
 }
 
+TEST(ShellWord, QuotesOnlyWhatAShellWouldMisread) {
+  EXPECT_EQ(sea::apps::shell_word("configs/design-recommended.json"), "configs/design-recommended.json");
+  EXPECT_EQ(sea::apps::shell_word("-4,-5"), "-4,-5");
+  EXPECT_EQ(sea::apps::shell_word("my run.csv"), "'my run.csv'");
+  EXPECT_EQ(sea::apps::shell_word("it's"), "'it'\\''s'");
+  EXPECT_EQ(sea::apps::shell_word("$HOME;rm"), "'$HOME;rm'");
+  EXPECT_EQ(sea::apps::shell_word(""), "''");
+}
+
 TEST(UtcTimestamp, IsIso8601InUtc) {
   EXPECT_TRUE(std::regex_match(sea::apps::utc_timestamp(), std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)")));
 }

@@ -166,6 +166,17 @@ TEST_F(SeaDesign, FlagsSelectTheImplicitLawAndAFixedDmax) {
   EXPECT_FLOAT_EQ(doc->params.d_max, 250.0f);
   EXPECT_GT(doc->design.q_cutoff_hz, 5.0);
   EXPECT_GE(doc->design.robust_margin, 0.3);
+  // The design's own arguments, for a redesign from another model (sea-run's advice); the plant (--num, --den)
+  // and the output are not part of them.
+  const std::vector<std::string> args = {"--q-cutoff-hz", "auto", "--switching", "implicit", "--dmax", "250"};
+  auto sorted = [](std::vector<std::string> v) {  // option order is CLI11's, not the command line's
+    std::vector<std::string> pairs;
+    for (std::size_t i = 0; i + 1 < v.size(); i += 2) pairs.push_back(v[i] + " " + v[i + 1]);
+    std::sort(pairs.begin(), pairs.end());
+    return pairs;
+  };
+  ASSERT_TRUE(doc->design_args);
+  EXPECT_EQ(sorted(*doc->design_args), sorted(args));
 }
 
 TEST_F(SeaDesign, BadInputsExitWithThreeAndOneLine) {

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include "sea/io/controller_json.hpp"
 #include "sea/io/model_json.hpp"
 #include "sea_run_support.hpp"
 #include "support/design_fixtures.hpp"
@@ -96,12 +97,20 @@ TEST(SeaRunReidentify, OnThePlantItWasDesignedForSaysNoRedesign) {
 
 TEST(SeaRunReidentify, AnInputGainTwoAndAHalfTimesTheModelsBreaksTheDobTestAndWritesTheModel) {
   const Case c = setup("reid_b0x2.5", 2.5);
+  // As sea-design records them: the arguments the design was made with, which the advice repeats (quoted).
+  auto ctrl = io::read_controller(c.controller);
+  ASSERT_TRUE(ctrl) << ctrl.error().message;
+  ctrl->design_args = {"--config", "my designs/paper.json"};
+  ASSERT_TRUE(io::write_controller(*ctrl, c.controller));
   const std::string model = c.dir + "/model.json";
   const Exec e = run(c, kChirp + " --reidentify-model " + model);
   ASSERT_EQ(e.exit_code, 0) << e.err;  // the advice never changes the exit code
   EXPECT_NEAR(reidentified(e.out, "b0"), 2.5 * paper::kB0, 0.05 * 2.5 * paper::kB0);
   EXPECT_GT(after(e.out, "redesign advised: peak |Delta Q| = "), 1.2) << e.out;
-  EXPECT_NE(e.out.find("to redesign: sea-design " + model + " -o controller.json"), std::string::npos) << e.out;
+  EXPECT_NE(e.out.find("to redesign: sea-design " + model + " --config 'my designs/paper.json' -o controller.json"),
+            std::string::npos)
+      << e.out;
+  EXPECT_EQ(e.out.find("its controller.json does not say"), std::string::npos) << e.out;
   auto doc = io::read_model(model);
   ASSERT_TRUE(doc.has_value()) << doc.error().message;
   ASSERT_EQ(doc->num.size(), 1u);

@@ -42,7 +42,12 @@ def test_a_config_given_as_a_dict_designs_as_the_file(model_file):
         config = json.load(f)
     from_dict = sea.design(sea.Model.load(model_file), config=config)
     from_file = sea.design(sea.Model.load(model_file), config="configs/design-recommended.json")
-    assert from_dict.to_json() == from_file.to_json()
+    # The same design; only the file's own arguments (controller.json's design_args, which sea-run's redesign
+    # advice repeats) can name the config's file, which a dict has not.
+    d, f = json.loads(from_dict.to_json()), json.loads(from_file.to_json())
+    assert f.pop("design_args") == ["--config", "configs/design-recommended.json"]
+    assert "design_args" not in d  # not recorded: sea-run's redesign advice then says it does not know the config
+    assert d == f
 
 
 def test_num_and_den_design_as_the_tools_flags(tmp_path):

@@ -256,6 +256,7 @@ std::string to_json_text(const ControllerDocument& doc) {
   j["format"] = kControllerFormat;
   j["version"] = kControllerVersion;
   write_fields(&j, doc);
+  if (doc.design_args) j["design_args"] = *doc.design_args;
   write_fields(&j["design"], doc.design);
   write_fields(&j["limits"], doc.limits);
   j["device_params"] = params_json(doc.params);
@@ -282,6 +283,10 @@ Result<ControllerDocument> parse_controller(const std::string& text, const std::
   root["format"].required().expect(kControllerFormat);
   root["version"].required().expect_version(kControllerOldestVersion, kControllerVersion, &doc.version);
   read_fields(root, &doc);
+  if (JsonNode args = root["design_args"]; args.present()) {
+    doc.design_args.emplace();
+    args.read(&*doc.design_args);
+  }
   read_fields(root["design"], &doc.design,
               {{.name = "input_delay_s", .range = Range::at_least(0.0)},
                {.name = "computation_delay_s", .range = Range::at_least(0.0)},

@@ -5,6 +5,7 @@
 //
 //   {"format": "sea-controller", "version": 1, "tool_version": "0.1.0",
 //    "model": {"file": "model.json", "fnv1a64": "9c1e...", "num": [0.6945], "den": [1, 21.57, 49.95]},
+//    "design_args": ["--config", "configs/design-recommended.json"],
 //    "design": {"sample_rate_hz": 1000, "input_delay_s": 0, "computation_delay_s": 0, "extra_delay_s": 0,
 //               "delayed_loop_radius": 0, "poles_rad_s": [[-4, 0], [-5, 0]], "k": [29.95, 12.57],
 //               "feedforward": 28.80, "discrete_loop_eigenvalues": [[0.996, 0], ...], "estimator": "observer",
@@ -29,6 +30,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -124,6 +126,10 @@ struct ControllerDocument {
   std::string model_fnv1a64;  // hex of the FNV-1a 64 hash of the model file's bytes ("" if none)
   std::vector<double> model_num;
   std::vector<double> model_den;
+  // sea-design's arguments as given but the model (MODEL.json, --num, --den) and its outputs (-o, --plot-dir): how
+  // to make the same design for another model (sea-run's redesign advice); [] for the default design. nullopt: not
+  // recorded (a file from before 2026-12-24, a design from a config the tools cannot name, such as Python's dict).
+  std::optional<std::vector<std::string>> design_args;
   ControllerDesignSummary design;
   ControllerLimits limits;
   device::ControllerParams params;
@@ -135,8 +141,8 @@ struct ControllerDocument {
 
 // The fields of controller.json that are plain values, each listed once for its writer and its reader
 // (io/json_fields.hpp; a dotted name is a key of a nested object). Beside them, the document's code writes the
-// format and version, device_params (through device::visit_fields), the limits' defaults and the prediction's
-// band (written only for seeds > 0).
+// format and version, device_params (through device::visit_fields), the limits' defaults, the prediction's
+// band (written only for seeds > 0) and design_args (only when recorded).
 template <>
 struct sea::base::FieldList<sea::io::ControllerDesignSummary> {
   using S = sea::io::ControllerDesignSummary;
