@@ -80,10 +80,11 @@ void add_identify_flags(CLI::App& app, IdentifyFlags& f) {
       ->check(CLI::Range(0, 2));
   app.add_option(
          "--noise-model", f.noise_model,
-         "output noise: white, drift (a random-walk sensor level: the fit on increments, MATLAB's "
-         "IntegrateNoise) or auto (both fitted when the white model's residuals show a step or a drift, the lower "
-         "BIC kept and reported; default white). The residuals are searched for level steps and drift "
-         "unless white")
+         "output noise: auto, white or drift (a random-walk sensor level: the fit on increments, MATLAB's "
+         "IntegrateNoise). auto (default): the drift model is fitted too when the white model's residuals show a "
+         "level step that persists (not an excursion that returns), and kept when its BIC is lower by more than "
+         "10; decided and reported. The residuals are searched for level steps and drift unless white; with "
+         "--orders only white")
       ->check(CLI::IsMember({"auto", "white", "drift"}));
   app.add_option("--reference-col", f.cols.reference,
                  "the closed loop's reference column: a name or a 1-based column number (default r, used when "

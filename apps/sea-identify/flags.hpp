@@ -27,8 +27,8 @@ struct IdentifyFlags {
   std::string closed_loop = "auto", closed_loop_model = "plant";  // --closed-loop, --closed-loop-model
   std::string closed_loop_refine = "yes";                         // --closed-loop-refine
   io::LogColumns cols;
-  int integrators = 0;                // --integrators K: poles fixed at s = 0
-  std::string noise_model = "white";  // --noise-model auto|white|drift
+  int integrators = 0;               // --integrators K: poles fixed at s = 0
+  std::string noise_model = "auto";  // --noise-model auto|white|drift
 };
 
 // Adds every flag to `app`, storing into `f` (which must outlive the parse).

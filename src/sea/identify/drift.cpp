@@ -23,6 +23,7 @@ double median(std::vector<double> v) {
 // - r_k)^2 = 2 s2 + L q at lag 1 and at a long lag L = N / 20, with the standard error of q under no walk.
 struct WalkEstimate {
   double q = 0.0, q_se = 0.0, s2 = 0.0;
+  bool persists = false;  // V keeps growing from N/20 to N/5 by at least half of q's prediction
 };
 
 WalkEstimate estimate_walk(const Eigen::VectorXd& r) {
@@ -41,6 +42,10 @@ WalkEstimate estimate_walk(const Eigen::VectorXd& r) {
   // of neighbouring overlapping pairs correlate), nearly independent: the test of q > 0 uses that.
   const double s2_white = v1 / 2.0;
   w.q_se = std::sqrt(24.0 / static_cast<double>(n)) * s2_white / (l - 1.0);
+  // A walk's variogram grows on as L q; a stationary misfit's levels off at twice its variance once past its
+  // correlation time, and a short-lag q then measures that rise, not a walk.
+  const Eigen::Index lag2 = std::min<Eigen::Index>(4 * lag, n / 2);
+  w.persists = w.q > 0.0 && vario(lag2) - vl >= 0.5 * w.q * static_cast<double>(lag2 - lag);
   return w;
 }
 
@@ -77,6 +82,44 @@ Eigen::VectorXd step_signal(Eigen::Index n, const std::vector<LevelStep>& steps)
   return s;
 }
 
+// The scan statistic D_k = mean(r[k, k+w)) - mean(r[k-w, k)) for k in [w, n-w] (0 elsewhere).
+std::vector<double> scan_statistic(const Eigen::VectorXd& r, Eigen::Index w) {
+  const Eigen::Index n = r.size();
+  std::vector<double> prefix(static_cast<size_t>(n) + 1, 0.0);
+  for (Eigen::Index k = 0; k < n; ++k) prefix[static_cast<size_t>(k) + 1] = prefix[static_cast<size_t>(k)] + r(k);
+  auto mean_of = [&](Eigen::Index a, Eigen::Index b) {
+    return (prefix[static_cast<size_t>(b)] - prefix[static_cast<size_t>(a)]) / static_cast<double>(b - a);
+  };
+  std::vector<double> dk(static_cast<size_t>(n), 0.0);
+  for (Eigen::Index k = w; k + w <= n; ++k) dk[static_cast<size_t>(k)] = mean_of(k, k + w) - mean_of(k - w, k);
+  return dk;
+}
+
+// Its robust spread: 1.4826 MAD over [w, n-w] (a step moves only 2 w of the N values).
+double scan_spread(const std::vector<double>& dk, Eigen::Index w) {
+  std::vector<double> absd;
+  const auto n = static_cast<Eigen::Index>(dk.size());
+  for (Eigen::Index k = w; k + w <= n; ++k) absd.push_back(std::abs(dk[static_cast<size_t>(k)]));
+  return 1.4826 * median(std::move(absd));
+}
+
+// Threshold: the scan statistic is a Gaussian process whose correlation falls as 1 - 3 |tau| / (2 W) near 0, so
+// P(max |D| / sd > z) ~ 2 N (3 / (2 W)) z phi(z) / 2 (Rice-Pickands for a non-differentiable process, one side
+// each way): z solves N (3 / (2 W)) z phi(z) = false_alarm (bisection), at least the Bonferroni bound for the
+// N / W disjoint windows.
+double scan_threshold(Eigen::Index n, Eigen::Index w, double false_alarm) {
+  const boost::math::normal normal;
+  const double rate = static_cast<double>(n) * 1.5 / static_cast<double>(w);
+  auto excess = [&](double z) { return rate * z * boost::math::pdf(normal, z) - false_alarm; };
+  double z_lo = 1.0, z_hi = 12.0;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (z_lo + z_hi);
+    (excess(mid) > 0.0 ? z_lo : z_hi) = mid;
+  }
+  const double disjoint = std::max(1.0, static_cast<double>(n) / static_cast<double>(w));
+  return std::max(z_hi, boost::math::quantile(normal, 1.0 - false_alarm / (2.0 * disjoint)));
+}
+
 Eigen::VectorXd diff(const Eigen::VectorXd& x) {
   return x.size() < 2 ? Eigen::VectorXd() : Eigen::VectorXd(x.tail(x.size() - 1) - x.head(x.size() - 1));
 }
@@ -92,7 +135,19 @@ const char* noise_model_name(NoiseModel m) {
 }
 
 std::string DriftFinding::text(double time_offset_s) const {
-  if (!found()) return "no level steps or drift found in the residuals";
+  if (!found()) {
+    std::string why;
+    if (transient_steps > 0) {
+      why = std::to_string(transient_steps) + (transient_steps == 1 ? " excursion" : " excursions") +
+            " of the residual that did not hold its level";
+    }
+    if (walk_found) {
+      why += (why.empty() ? "" : ", ") +
+             strf("a variogram that levels off, short-lag walk estimate %.3g /sqrt(s)", walk_std_per_sqrt_s);
+    }
+    return "no level steps or drift found in the residuals" +
+           (why.empty() ? std::string() : " (" + why + ": the model's misfit, not a drifting sensor)");
+  }
   std::string s;
   if (!steps.empty()) {
     s = "the output steps by ";
@@ -101,7 +156,7 @@ std::string DriftFinding::text(double time_offset_s) const {
       s += strf("%+.3g at t = %.4g s", steps[i].height, steps[i].time_s + time_offset_s);
     }
   }
-  if (walk_found) {
+  if (walk_reported()) {
     s += (s.empty() ? "" : "; ") + strf("drift (random-walk level) %.3g /sqrt(s)", walk_std_per_sqrt_s);
   } else {
     s += strf("; no significant drift (random-walk estimate %.3g /sqrt(s))", walk_std_per_sqrt_s);
@@ -119,38 +174,15 @@ DriftFinding detect_drift(const Eigen::VectorXd& residual, double sample_time_s,
     f.white_std = n > 1 ? std::sqrt((residual.array() - residual.mean()).square().mean()) : 0.0;
     return f;
   }
-  // Threshold: the scan statistic is a Gaussian process whose correlation falls as 1 - 3 |tau| / (2 W) near 0, so
-  // P(max |D| / sd > z) ~ 2 N (3 / (2 W)) z phi(z) / 2 (Rice-Pickands for a non-differentiable process, one side
-  // each way): z solves N (3 / (2 W)) z phi(z) = false_alarm (bisection), at least the Bonferroni bound for the
-  // N / W disjoint windows.
-  const boost::math::normal normal;
-  const double rate = static_cast<double>(n) * 1.5 / w;
-  auto excess = [&](double z) { return rate * z * boost::math::pdf(normal, z) - options.false_alarm; };
-  double z_lo = 1.0, z_hi = 12.0;
-  for (int i = 0; i < 60; ++i) {
-    const double mid = 0.5 * (z_lo + z_hi);
-    (excess(mid) > 0.0 ? z_lo : z_hi) = mid;
-  }
-  const double z_star =
-      std::max(z_hi, boost::math::quantile(normal, 1.0 - options.false_alarm / (2.0 * static_cast<double>(n) / w)));
+  const double z_star = scan_threshold(n, w, options.false_alarm);
   Eigen::VectorXd r = residual;  // steps subtracted as they are found
   std::vector<LevelStep> steps;
   std::vector<char> taken(static_cast<size_t>(n), 0);  // within W of a found step: not scanned again
   for (int iter = 0; iter < options.max_steps; ++iter) {
-    std::vector<double> prefix(static_cast<size_t>(n) + 1, 0.0);
-    for (Eigen::Index k = 0; k < n; ++k) prefix[static_cast<size_t>(k) + 1] = prefix[static_cast<size_t>(k)] + r(k);
-    auto mean_of = [&](Eigen::Index a, Eigen::Index b) {
-      return (prefix[static_cast<size_t>(b)] - prefix[static_cast<size_t>(a)]) / static_cast<double>(b - a);
-    };
     // The scan statistic D_k (difference of the W-sample means after and before k), standardized by its own robust
-    // spread (1.4826 MAD over the record: a step moves only 2 W of the N values), which holds what the residual's
-    // colour, a walk or a model error make of it.
-    std::vector<double> dk(static_cast<size_t>(n), 0.0), absd;
-    for (Eigen::Index k = w; k + w <= n; ++k) {
-      dk[static_cast<size_t>(k)] = mean_of(k, k + w) - mean_of(k - w, k);
-      absd.push_back(std::abs(dk[static_cast<size_t>(k)]));
-    }
-    const double sd = 1.4826 * median(absd);
+    // spread, which holds what the residual's colour, a walk or a model error make of it.
+    const std::vector<double> dk = scan_statistic(r, w);
+    const double sd = scan_spread(dk, w);
     double best = 0.0;
     Eigen::Index at = -1;
     for (Eigen::Index k = w; k + w <= n; ++k) {
@@ -164,9 +196,43 @@ DriftFinding detect_drift(const Eigen::VectorXd& residual, double sample_time_s,
       taken[static_cast<size_t>(k)] = 1;
     }
   }
+  // Persistence (see drift.hpp): over M = persistence_windows W each side, with no other step within M and the
+  // others taken out, a level step keeps at least half its height, significantly against the M-window difference's
+  // spread on the step-free residual; an excursion of the misfit that returns does not. The failing steps are
+  // dropped together and the rest tested again (the spread grows with what was dropped) until all hold.
+  const Eigen::Index m = std::min<Eigen::Index>(static_cast<Eigen::Index>(options.persistence_windows) * w, n / 4);
+  if (options.persistence_windows > 0 && m > w) {
+    const double z_m = scan_threshold(n, m, options.false_alarm);
+    while (!steps.empty()) {
+      const Eigen::VectorXd free = residual - step_signal(n, steps);
+      const std::vector<double> dm = scan_statistic(free, m);
+      const double sd_m = scan_spread(dm, m);
+      std::vector<LevelStep> kept;
+      for (std::size_t j = 0; j < steps.size(); ++j) {
+        const LevelStep& st = steps[j];
+        // Another step within M: the level did not hold for M samples (the scan's steps cluster where a model
+        // misses, e.g. friction's stick phases at the slow start of a chirp, and sum to about nothing).
+        bool crowded = false;
+        for (std::size_t i = 0; i < steps.size(); ++i) {
+          crowded = crowded || (i != j && std::abs(steps[i].sample - st.sample) < m);
+        }
+        const bool inside = !crowded && st.sample >= m && st.sample + m <= n;
+        const double h_long = inside ? dm[static_cast<size_t>(st.sample)] + st.height : 0.0;
+        if (inside && h_long * st.height > 0.0 && std::abs(h_long) >= 0.5 * std::abs(st.height) &&
+            std::abs(h_long) >= z_m * sd_m) {
+          kept.push_back(st);
+        }
+      }
+      if (kept.size() == steps.size()) break;
+      f.transient_steps += static_cast<int>(steps.size() - kept.size());
+      steps = std::move(kept);
+    }
+    r = residual - step_signal(n, steps);
+  }
   // The walk on the step-free residual.
   const WalkEstimate we = estimate_walk(r);
   f.walk_found = we.q > 3.0 * we.q_se && we.q > 0.0;
+  f.walk_persists = we.persists;
   f.walk_std_per_sqrt_s = std::sqrt(std::max(0.0, we.q) / sample_time_s);
   f.white_std = std::sqrt(we.s2 > 0.0 ? we.s2 : (r.array() - r.mean()).square().mean());
   std::sort(steps.begin(), steps.end(), [](const LevelStep& a, const LevelStep& b) { return a.sample < b.sample; });
@@ -267,8 +333,14 @@ Result<NoiseModelComparison> compare_noise_models(const Dataset& data, const Fit
   const double two_pi = 2.0 * std::numbers::pi;
   out.bic_white = n1 * std::log(two_pi * std::max(ssr_w, 1e-300) / n1) + n1 + p_w * std::log(n1);
   out.bic_drift = n1 * std::log(two_pi * std::max(ssr_d, 1e-300) / n1) + n1 + p_d * std::log(n1);
-  out.chosen =
-      requested == NoiseModel::kDrift || out.bic_drift < out.bic_white ? NoiseModel::kDrift : NoiseModel::kWhite;
+  // auto: drift by BIC with the margin, and only when the drift model's own residual on the levels shows what the
+  // drift is (a level step that persists, or a walk whose variogram keeps growing): the increments model follows
+  // any slow residual as a level, so on a log whose slow residual is the white model's misfit (friction's stick
+  // phases, a real log's short structure) it may win BIC too, but leaves no persistent step or walk behind.
+  out.confirmed = finding.found();
+  out.chosen = requested == NoiseModel::kDrift || (out.bic_drift < out.bic_white - options.bic_margin && out.confirmed)
+                   ? NoiseModel::kDrift
+                   : NoiseModel::kWhite;
   out.finding = out.chosen == NoiseModel::kDrift ? finding : detect_drift(data.y - white.y_sim, t, options);
   return out;
 }

@@ -22,6 +22,18 @@
 // sample, s^2 the white noise's), so q = var(d) + 2 cov1(d); the walk is reported when q is significantly
 // positive (beyond 3 of its standard errors). level: the steps plus the walk's smoothed path (a local-level
 // Kalman filter and Rauch-Tung-Striebel smoother with q and s^2) for the plots and the drift-corrected fit %.
+//
+// What a model's misfit also makes (the real logs of data/real): a wrong or slightly short structure leaves slow,
+// stationary structure in the residual (a dip of the UNDCMotor's speed for 0.6 s, an initial transient that x0
+// does not hold), which a W-sample scan sees as a step and a short-lag variogram as a walk. Neither persists: a
+// step of the sensor holds its new level, a misfit returns to zero. So a step found by the scan is kept only when
+// it persists (persistence_windows W on each side, no other step within them, the others taken out; a cluster of
+// scan steps is a misfit's excursion, as where friction sticks at a chirp's slow start): that longer-window difference
+// keeps at least half the step's height and is significant at the same false-alarm rate against the same difference's
+// robust spread over the step-free residual (which holds the misfit's low-frequency content); a step closer than
+// that to either end of the record cannot be told from a start-up transient and is not kept. A walk is reported
+// only when the variogram still grows beyond N/20 (to N/5) by at least half of what the walk's q predicts: a
+// stationary misfit's variogram levels off at twice its variance once past its correlation time.
 #pragma once
 
 #include <Eigen/Dense>
@@ -49,16 +61,23 @@ struct DriftOptions {
   double false_alarm = 0.01;  // probability of one false step in a white record
   int window_samples = 0;     // W; 0: 1 % of the record, within 10..200 samples
   int max_steps = 20;
+  int persistence_windows = 5;  // a step must hold for this many W each side (see above); 0: no check
+  // auto chooses drift when its BIC is lower than white's by more than this (as friction's auto): BIC's ln N per
+  // parameter prices the parameters, the margin a model near a tie (exp(-5): 150 to 1 in Bayes-factor terms).
+  double bic_margin = 10.0;
 };
 
 struct DriftFinding {
   std::vector<LevelStep> steps;
   double walk_std_per_sqrt_s = 0.0;  // random-walk level: its std grows as this * sqrt(t)
-  bool walk_found = false;           // walk_std significantly above zero
+  bool walk_found = false;           // walk_std significantly above zero at short lags (used for the drift fit's c)
+  bool walk_persists = false;        // and the variogram keeps growing past N/20 (a walk, not a stationary misfit)
   double white_std = 0.0;            // the white part of the residual
   Eigen::VectorXd level;             // the steps plus the smoothed walk (same length as the residual)
+  int transient_steps = 0;           // scan steps dropped as not persistent (a misfit's excursion, not a level step)
 
-  bool found() const { return walk_found || !steps.empty(); }
+  bool walk_reported() const { return walk_found && walk_persists; }
+  bool found() const { return walk_reported() || !steps.empty(); }
   // "the output steps by +0.52 at t = 6.3 s and by -0.48 at t = 11.8 s; drift 0.03 /sqrt(s)" or "no level steps
   // or drift found". `time_offset_s` is added to the times (the log's own clock: trimmed samples).
   std::string text(double time_offset_s = 0.0) const;
@@ -85,12 +104,15 @@ struct NoiseModelComparison {
   Dataset increments;   // the data of the drift fit
   double c = 0.0;       // the increments' filter
   double bic_white = 0.0, bic_drift = 0.0;
+  bool confirmed = false;             // the drift model's own residual shows a persistent step or a walk
   DriftFinding finding;               // on the chosen model's residuals on the levels (steps and walk)
   Eigen::VectorXd drift_y_sim;        // the drift model simulated on the levels: G u + mean level + steps
   Eigen::VectorXd drift_level_y_sim;  // G u + the found level (steps and the smoothed walk)
 };
 
-// `requested`: kAuto (the lower BIC), kDrift (drift whatever BIC says). `white` is fit_transfer_function(data, fo).
+// `requested`: kAuto (drift when its BIC is lower by more than options.bic_margin and `confirmed`), kDrift (drift
+// whatever BIC says).
+// `white` is fit_transfer_function(data, fo).
 Result<NoiseModelComparison> compare_noise_models(const Dataset& data, const FitResult& white, const FitOptions& fo,
                                                   NoiseModel requested, const DriftOptions& options = {});
 

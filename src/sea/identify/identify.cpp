@@ -210,8 +210,8 @@ std::optional<std::string> IdentifyOptions::validate() const {
   if (auto e = preprocess.validate()) return e;
   if (auto e = fit.validate()) return e;
   if (orders && fit.integrators > 0) return "integrators: not supported with an order range (give --poles)";
-  if (orders && noise_model != NoiseModel::kWhite) {
-    return "noise model: only white with an order range (give --poles for --noise-model drift or auto)";
+  if (orders && noise_model == NoiseModel::kDrift) {  // auto with an order range: white (only white is ranked)
+    return "noise model: only white with an order range (give --poles for --noise-model drift)";
   }
   if (orders && (orders->min_poles < 1 || orders->max_poles > kMaxPoles || orders->min_poles > orders->max_poles)) {
     return "orders: expected a range within 1:" + std::to_string(kMaxPoles);
@@ -316,10 +316,17 @@ Result<IdentifyResult> identify(const Signals& estimation, const Signals* valida
   Dataset increments_data;
   // auto first screens the white model's residuals: without a step or a drift in them the drift model cannot win
   // (on white-noise logs it loses by ~N ln 2 in -2 ln L) and is not fitted (an 8-pole fit on increments costs 10 s).
+  // The slow excursions a misfit leaves in the residual of a real log (data/real/dc_motor_prbs: a 0.6 s dip of the
+  // speed, the start-up transient) are steps to a W-sample scan, and the increments model, which follows any slow
+  // residual as a level, then wins BIC there by 600 and validates at -60 % against the white model's 80 %: so the
+  // drift model is kept only when its own residual shows a step that persists or a walk (detect_drift's tests).
   bool screened_without_steps = false;
   if (options.noise_model == NoiseModel::kAuto && !options.orders) {
     DriftFinding screen = detect_drift(data.y - r.fit.y_sim, data.sample_time_s, options.drift);
-    if (screen.steps.empty()) {  // a walk alone is what coloured residuals of a real log also show
+    // The scan's steps, persistent or not, call for the comparison (a white fit that the drift biased badly leaves a
+    // misfit so large that its steps do not persist in its residual; the drift model's own residual then shows
+    // them); compare_noise_models() keeps the drift model only when its residual confirms a persistent step or walk.
+    if (screen.steps.empty() && screen.transient_steps == 0) {  // a walk alone: coloured residuals of a real log
       r.noise_model_note = "white: no level steps in the white model's residuals (the drift model not fitted)";
       r.drift = std::move(screen);
       screened_without_steps = true;
@@ -332,13 +339,22 @@ Result<IdentifyResult> identify(const Signals& estimation, const Signals* valida
       const double g_white = low_frequency_gain(r.fit.tf, r.fit.structure.integrators);
       const double g_drift = low_frequency_gain(cmp->drift_fit.tf, cmp->drift_fit.structure.integrators);
       r.dc_gain_sign_differs = g_white * g_drift < 0.0;
-      r.noise_model_note = std::string(noise_model_name(cmp->chosen)) +
-                           (options.noise_model == NoiseModel::kAuto ? " by BIC" : " (--noise-model drift)") +
-                           ": BIC white " + fixed(1, cmp->bic_white) + ", drift " + fixed(1, cmp->bic_drift) +
-                           " (increments filtered by 1/(1 - " + fixed(3, cmp->c) + " q^-1)); " +
-                           (cmp->chosen == NoiseModel::kDrift ? "white" : "drift") + " model's " +
-                           (r.fit.structure.integrators > 0 ? "velocity" : "DC") + " gain " +
-                           g(cmp->chosen == NoiseModel::kDrift ? g_white : g_drift);
+      // auto: "by BIC" unless BIC alone would have taken the drift model that its residual does not confirm.
+      const bool unconfirmed = options.noise_model == NoiseModel::kAuto && !cmp->confirmed &&
+                               cmp->bic_drift < cmp->bic_white - options.drift.bic_margin;
+      r.noise_model_note =
+          std::string(noise_model_name(cmp->chosen)) +
+          (options.noise_model != NoiseModel::kAuto ? " (--noise-model drift)"
+           : unconfirmed ? " (drift not confirmed: its own residual shows no persistent level step or drift)"
+                         : " by BIC") +
+          ": BIC white " + fixed(1, cmp->bic_white) + ", drift " + fixed(1, cmp->bic_drift) + " (" +
+          (options.noise_model == NoiseModel::kAuto
+               ? "drift kept when lower by more than " + g(options.drift.bic_margin) + " and confirmed; "
+               : std::string()) +
+          "increments filtered by 1/(1 - " + fixed(3, cmp->c) + " q^-1)); " +
+          (cmp->chosen == NoiseModel::kDrift ? "white" : "drift") + " model's " +
+          (r.fit.structure.integrators > 0 ? "velocity" : "DC") + " gain " +
+          g(cmp->chosen == NoiseModel::kDrift ? g_white : g_drift);
       r.drift = cmp->finding;
       r.noise_model = cmp->chosen;
       if (cmp->chosen == NoiseModel::kDrift) {

@@ -41,11 +41,12 @@ struct IdentifyOptions {
   std::optional<double> min_fit_percent;
   // Decide the initial state from the data when fit.estimate_initial_state is false (fit.hpp).
   bool auto_initial_state = true;
-  // The output's noise model (drift.hpp): auto fits both and keeps the lower BIC; the detector of level steps
-  // and drift runs on the residuals in every case but white.
-  // Default white: on the real logs of data/real (coloured residuals of a slightly wrong structure) BIC prefers the
-  // drift model, which then validates far worse (thermal 26 % vs 93 %); auto is for logs that are known to drift.
-  NoiseModel noise_model = NoiseModel::kWhite;
+  // The output's noise model (drift.hpp): auto screens the white model's residuals for level steps that persist
+  // and, when it finds one, fits the drift model too and keeps it when its BIC is lower by drift.bic_margin; the
+  // detector of level steps and drift runs on the residuals in every case but white. With an order range: white.
+  // Default auto: the screen's persistence test keeps the real logs of data/real (slow, stationary residuals of a
+  // slightly wrong structure, which once passed for steps and drift there) on the white model.
+  NoiseModel noise_model = NoiseModel::kAuto;
   DriftOptions drift;
   // --friction: a friction model at the plant input fitted with G (2 poles, 0 zeros), by default when BIC with a
   // margin asks for it (friction_fit.hpp). coulomb / stribeck for another structure are refused by validate().
