@@ -3,6 +3,10 @@
 //    often the step detector reports a step or a drift (its false alarms);
 //  - drifting-sensor logs (a random walk 0.03 /sqrt(s), steps +0.3 at 6.3 s and -0.25 at 11.8 s): the DC gain of
 //    the chosen (auto) model and of the white model beside it against the truth, and the steps found.
+//  - with sea-identify's defaults (no --noise-model given: auto), the linear logs of identify_monte_carlo (60 s
+//    chirps, white noise, its three cases and seeds 1000...): how often drift is chosen and how often friction is
+//    (aim: at most 1 of 30 each), and how often the drift model was fitted at all (the screen let it through);
+//  - the drifting logs with the defaults (the same, no --noise-model given).
 // Run: build/ci/tests/bench/drift_bench [seeds]
 #include <cmath>
 #include <cstdio>
@@ -14,11 +18,45 @@
 using namespace sea::identify;
 using namespace sea::identify::testing;
 
+namespace {
+
+// identify_monte_carlo's three cases with the defaults: drift and friction choices over `seeds` runs.
+void linear_choices(int seeds) {
+  struct Case {
+    const char* name;
+    double y_offset, cut_s;
+  };
+  for (const Case cs : {Case{"first-sample", 0.0, 0.0}, Case{"level", 3.7, 0.0}, Case{"mid-motion", 3.7, 2.0}}) {
+    ChirpLog c;
+    c.settle_s = 0.0;
+    c.duration_s = 60.0 + cs.cut_s;
+    c.y_offset = cs.y_offset;
+    const auto n_cut = static_cast<std::size_t>(std::lround(cs.cut_s * c.sample_rate_hz));
+    int ok = 0, drift = 0, friction = 0, compared = 0;
+    for (int r = 0; r < seeds; ++r) {
+      c.seed = 1000u + static_cast<unsigned>(r);
+      const auto res = identify(drop_first(make_chirp_log(paper_plant(), c), n_cut, true), nullptr, IdentifyOptions{});
+      if (!res) continue;
+      ++ok;
+      if (res->noise_model == NoiseModel::kDrift) ++drift;
+      if (res->friction.fit) ++friction;
+      if (res->other_fit) ++compared;
+      if (res->noise_model == NoiseModel::kDrift || res->other_fit) {
+        std::printf("  %s seed %d: %s\n", cs.name, r, res->noise_model_note.c_str());
+      }
+    }
+    std::printf("linear %s (defaults): %d fitted, drift chosen %d, friction chosen %d, drift model fitted %d\n",
+                cs.name, ok, drift, friction, compared);
+  }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   const int seeds = argc > 1 ? std::atoi(argv[1]) : 30;
+  linear_choices(seeds);
   const double truth = paper::kB0 / paper::kA0;
-  IdentifyOptions o;
-  o.noise_model = NoiseModel::kAuto;
+  const IdentifyOptions o;  // the defaults: --noise-model auto
   int white_drift = 0, white_found = 0, white_ok = 0;
   for (int s = 0; s < seeds; ++s) {
     ChirpLog c;

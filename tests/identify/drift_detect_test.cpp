@@ -57,6 +57,41 @@ TEST(DriftDetector, FindsWhenAndHowFarTheLevelSteps) {
   EXPECT_NEAR(f.level(17000) - f.level(1000), 1.02, 0.03);
 }
 
+// What a model's misfit leaves in a real log's residual (data/real/dc_motor_prbs: the speed dips for 0.6 s and
+// comes back): a W-sample scan sees a step down and one up, but the level does not hold, so no step is reported.
+TEST(DriftDetector, DropsAnExcursionThatReturnsToItsLevel) {
+  Eigen::VectorXd r = white(20000, 0.05, 5);  // W = 200, a step must hold for 1000 samples each side
+  r.segment(9000, 500).array() -= 0.5;        // 10 noise sigma for 0.5 s
+  const DriftFinding f = detect_drift(r, 1e-3);
+  EXPECT_TRUE(f.steps.empty()) << f.text();
+  EXPECT_GE(f.transient_steps, 1);
+  EXPECT_NE(f.text().find("did not hold its level"), std::string::npos) << f.text();
+  // The same record with the level held after it: a step, found where it is.
+  r.tail(20000 - 9500).array() -= 0.5;
+  const DriftFinding g = detect_drift(r, 1e-3);
+  ASSERT_EQ(g.steps.size(), 1U) << g.text();
+  EXPECT_NEAR(g.steps[0].time_s, 9.0, 0.005);
+  EXPECT_NEAR(g.steps[0].height, -0.5, 0.02);
+}
+
+// A stationary slow residual (AR(1) with a 0.2 s time constant, as a short structure's misfit leaves) has a
+// short-lag variogram that rises like a walk's, then levels off: no drift is reported.
+TEST(DriftDetector, DoesNotReportAWalkWhereTheVariogramLevelsOff) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> e(0.0, 1.0);
+  Eigen::VectorXd r = white(20000, 0.01, 6);
+  double x = 0.0;
+  const double phi = std::exp(-1e-3 / 0.2);
+  for (Eigen::Index k = 0; k < r.size(); ++k) {
+    x = phi * x + 0.05 * std::sqrt(1.0 - phi * phi) * e(rng);
+    r(k) += x;
+  }
+  const DriftFinding f = detect_drift(r, 1e-3);
+  EXPECT_TRUE(f.walk_found) << f.text();  // the short-lag test alone would call it a walk
+  EXPECT_FALSE(f.walk_reported()) << f.text();
+  EXPECT_FALSE(f.found()) << f.text();
+}
+
 TEST(DriftDetector, EstimatesARandomWalkLevel) {
   std::mt19937 rng(9);
   std::normal_distribution<double> e(0.0, 1.0);
@@ -69,6 +104,7 @@ TEST(DriftDetector, EstimatesARandomWalkLevel) {
   }
   const DriftFinding f = detect_drift(r, t);
   EXPECT_TRUE(f.walk_found) << f.text();
+  EXPECT_TRUE(f.walk_reported()) << f.text();
   EXPECT_NEAR(f.walk_std_per_sqrt_s, walk, 0.3 * walk);
   EXPECT_NE(f.text().find("drift (random-walk level)"), std::string::npos) << f.text();
 }
@@ -130,6 +166,34 @@ TEST(IdentifyDrift, WarnsLoudlyWhenTheDcGainChangesSignWithTheNoiseModel) {
   EXPECT_TRUE(r->dc_gain_sign_differs);
   EXPECT_NE(r->report().find("DC GAIN SIGN DEPENDS ON THE NOISE MODEL"), std::string::npos);
   EXPECT_NE(r->brief_report().find("WARNING: THE DC GAIN CHANGES SIGN"), std::string::npos);
+}
+
+// The defaults (sea-identify without --noise-model): auto, which takes the drift model on the drifting log.
+TEST(IdentifyDrift, TheDefaultIsAutoAndTakesTheDriftModelOnADriftingSensorLog) {
+  const IdentifyOptions o;
+  EXPECT_EQ(o.noise_model, NoiseModel::kAuto);
+  const auto r = identify(drifting_paper_log(201), nullptr, o);
+  ASSERT_TRUE(r.has_value()) << r.error().message;
+  EXPECT_EQ(r->noise_model, NoiseModel::kDrift) << r->noise_model_note;
+  EXPECT_LT(std::abs(r->fit.tf.dc_gain() / (paper::kB0 / paper::kA0) - 1.0), 0.05);
+  ASSERT_TRUE(r->drift.has_value());
+  EXPECT_EQ(r->drift->steps.size(), 2U) << r->drift->text();
+}
+
+// With an order range only the white model is ranked: auto (the default) is accepted and compares nothing, drift
+// is refused.
+TEST(IdentifyDrift, AnOrderRangeWithTheDefaultNoiseModelRanksTheWhiteModel) {
+  IdentifyOptions o;
+  o.orders = OrderRange{1, 2};
+  EXPECT_FALSE(o.validate().has_value()) << *o.validate();
+  ChirpLog c;
+  c.duration_s = 10.0;
+  const auto r = identify(make_chirp_log(paper_plant(), c), nullptr, o);
+  ASSERT_TRUE(r.has_value()) << r.error().message;
+  EXPECT_EQ(r->noise_model, NoiseModel::kWhite);
+  EXPECT_FALSE(r->other_fit.has_value());
+  o.noise_model = NoiseModel::kDrift;
+  EXPECT_TRUE(o.validate().has_value());
 }
 
 TEST(IdentifyDrift, AWhiteNoiseLogKeepsTheWhiteModel) {
