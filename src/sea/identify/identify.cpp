@@ -330,6 +330,15 @@ Result<IdentifyResult> identify(const Signals& estimation, const Signals* valida
       r.noise_model_note = "white: no level steps in the white model's residuals (the drift model not fitted)";
       r.drift = std::move(screen);
       screened_without_steps = true;
+    } else if (r.closed_loop.refined) {
+      // Under feedback the refined fit is a prediction-error fit with its own noise model (closed_loop_pem.hpp), and
+      // its innovations judge it; the drift model, an output-error fit of the increments, would replace it with a
+      // fit that those innovations do not describe. auto keeps it and reports what the scan found.
+      r.noise_model_note =
+          "white: a closed-loop fit refined with its own noise model is not compared with the drift model "
+          "(--noise-model drift fits it)";
+      r.drift = std::move(screen);
+      screened_without_steps = true;
     }
   }
   if (options.noise_model != NoiseModel::kWhite && !options.orders && !screened_without_steps) {
