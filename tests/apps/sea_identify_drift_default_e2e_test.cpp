@@ -1,7 +1,7 @@
 // sea-identify's default noise model (--noise-model auto, issue 21 "Sensor drift") as a user meets it, no flag
 // given: a real log that does not drift keeps the white model (data/real/dc_motor_prbs, the UNDCMotor's PRBS,
 // voltage -> speed: its white model's residual has slow excursions that a short scan takes for steps and that the
-// increments model absorbs, winning BIC by 680 while validating at -60 %), and the virtual SEA's drifting-sensor log
+// increments model absorbs, winning BIC by 680 while validating at -58 %), and the virtual SEA's drifting-sensor log
 // gets the drift model, its DC gain within 5 % and its steps reported.
 #include <gtest/gtest.h>
 

@@ -318,7 +318,7 @@ Result<IdentifyResult> identify(const Signals& estimation, const Signals* valida
   // (on white-noise logs it loses by ~N ln 2 in -2 ln L) and is not fitted (an 8-pole fit on increments costs 10 s).
   // The slow excursions a misfit leaves in the residual of a real log (data/real/dc_motor_prbs: a 0.6 s dip of the
   // speed, the start-up transient) are steps to a W-sample scan, and the increments model, which follows any slow
-  // residual as a level, then wins BIC there by 600 and validates at -60 % against the white model's 80 %: so the
+  // residual as a level, then wins BIC there by 680 and validates at -58 % against the white model's 80 %: so the
   // drift model is kept only when its own residual shows a step that persists or a walk (detect_drift's tests).
   bool screened_without_steps = false;
   if (options.noise_model == NoiseModel::kAuto && !options.orders) {
