@@ -169,6 +169,9 @@ std::expected<DesignSetup, Failure> prepare_design(ModelInput model, const Desig
     s.stored.adc_bits = s.sim->plant.adc_bits;
     s.stored.adc_range = s.sim->plant.adc_range;
   }
+  // How much of the model's friction the device's feed-forward cancels: by the prediction's nominal plant (it has
+  // the model's friction) under the stored scenario and a reference step (friction_comp.hpp).
+  if (!s.plants.empty()) design::choose_friction_share(&s.design, s.plants.front().config, s.stored);
   return s;
 }
 
@@ -185,6 +188,7 @@ std::expected<design::TuneResult, Failure> tune(DesignSetup& s) {
   if (!tuned) return std::unexpected(apps::failure(tuned.error()));
   s.cfg.options = tuned->design.options;
   s.design = tuned->design;
+  design::choose_friction_share(&s.design, s.plants.front().config, s.stored);  // as setup() does
   return std::move(*tuned);
 }
 

@@ -66,12 +66,24 @@ std::string friction_text(const design::Design& d) {
   if (!d.friction_compensated) {
     return r + "            compensation " + mode + ": off (the ESO / DOB and ISMC take the friction)\n";
   }
-  r += "            compensation " + mode + ": u_f = F_c sign(v), v = |c0| x2, zero for |v| <= band " +
-       strf("%.4g", d.friction_band) + " y/s (" + strf("%g", design::kFrictionBandSigmas) +
-       " sigma of v's noise at rest, " + strf("%.3g", d.friction_velocity_std) +
-       "), full from 2x the band; the Coulomb levels only";
+  r += "            compensation " + mode + ": u_f = " + strf("%.2g", d.friction_share) +
+       " F_c sign(v), v = |c0| x2, zero for |v| <= band " + strf("%.4g", d.friction_band) + " y/s (" +
+       strf("%g", design::kFrictionBandSigmas) + " sigma of v's noise at rest, " +
+       strf("%.3g", d.friction_velocity_std) + "), full from 2x the band; the Coulomb levels only";
   if (f.stiction > 0.0) r += " (the stiction peak is left to the estimator and ISMC)";
   r += "\n";
+  if (!d.friction_trials.empty()) {
+    // The share choose_friction_share kept, and what it weighed: the load step's and a reference step's max|e1|.
+    const design::FrictionShareTrial* full = &d.friction_trials.back();
+    const design::FrictionShareTrial* kept = full;
+    for (const auto& t : d.friction_trials) {
+      if (t.share == d.friction_share) kept = &t;
+    }
+    r += "            share " + strf("%.2g", kept->share) + " of F_c (of 0.1..1, least load + tracking max|e1| on " +
+         "the model's friction plant): load step " + strf("%.4f", kept->load_max_e1) + ", reference step " +
+         strf("%.4f", kept->track_max_e1) + " (full F_c: " + strf("%.4f", full->load_max_e1) + ", " +
+         strf("%.4f", full->track_max_e1) + ")\n";
+  }
   return r;
 }
 

@@ -1,9 +1,10 @@
 // Issue 20's figures for friction in the design: the recommended design (configs/design-recommended.json) on the
 // virtual SEA of configs/sim.json (its sensor noise and ADC) with Coulomb friction 0 / 5 / 15 / 30 on the screw,
-// designed from the true linear model (no compensation) and from the true model with its friction (compensation on,
-// and for 15 also F_c 15 % low and high), each run as `sea-run --port sim` runs it: the link's verified upload to
-// the in-process virtual SEA (Session over SimTransport), the d = 200 step at 1 s, 6 s, e from the measured y as
-// sea-run computes it, and judged against the prediction sea-design stores in controller.json (median and band of
+// designed from the true linear model (no compensation) and from the true model with its friction (compensation on
+// with the share of F_c sea-design chooses, design::choose_friction_share; the whole F_c as design_controller alone
+// puts it; off; and for 15 also F_c 15 % low and high), each run as `sea-run --port sim` runs it: the link's verified
+// upload to the in-process virtual SEA (Session over SimTransport), the d = 200 step at 1 s, 6 s, e from the measured y
+// as sea-run computes it, and judged against the prediction sea-design stores in controller.json (median and band of
 // design::kPredictionSeeds seeds on the nominal plant, which has the model's friction) by sea-run's rule for
 // max|e1| (apps/sea-run/run_summary.hpp: the band widened by its width plus 0.005 on each side).
 // max|e1| is in true units: (y - y_nominal) / b0_true (the models here have the true b0, so it is sea-run's e); it
@@ -138,33 +139,42 @@ int main(int argc, char** argv) {
       "recommended design on configs/sim.json's virtual SEA with Coulomb friction F on the screw; d = 200 step at 1 s, "
       "6 s,\ny measured, run through the link as sea-run --port sim (%d noise seeds); max|e1| in true units\n",
       seeds);
-  std::printf("  %-4s %-34s %8s %8s %8s %25s %7s %7s %8s %8s\n", "F", "design", "band y/s", "run med", "run max",
-              "predicted med (band)", "outside", "x0.056", "true e1", "track e1");
+  std::printf("  %-4s %-34s %5s %8s %8s %8s %25s %7s %7s %8s %8s\n", "F", "design", "share", "band y/s", "run med",
+              "run max", "predicted med (band)", "outside", "x0.056", "true e1", "track e1");
   for (const double f : {0.0, 5.0, 15.0, 30.0}) {
     plant::PlantConfig plant = *sim;
     plant.friction = plant::FrictionLaw::coulomb(f);
-    std::vector<std::pair<std::string, design::DesignOptions>> designs;
-    designs.emplace_back("linear model (no compensation)", base);
+    struct Case {
+      std::string name;
+      design::DesignOptions options;
+      bool choose_share;  // as sea-design does (choose_friction_share); false: the whole F_c
+    };
+    std::vector<Case> designs;
+    designs.push_back({"linear model (no compensation)", base, false});
     if (f > 0.0) {
       const std::vector<double> scales = f == 15.0 ? std::vector<double>{1.0, 0.85, 1.15} : std::vector<double>{1.0};
       for (const double s : scales) {
         design::DesignOptions o = base;
         o.friction = plant::FrictionLaw::coulomb(f * s);
-        designs.emplace_back(sea::strf("model F_c %g, compensated", f * s), o);
+        designs.push_back({sea::strf("model F_c %g, compensated", f * s), o, true});
         if (s == 1.0) {
+          designs.push_back({sea::strf("model F_c %g, whole F_c compensated", f), o, false});
           design::DesignOptions off = o;
           off.friction_compensation = design::FrictionCompensation::kOff;
-          designs.emplace_back(sea::strf("model F_c %g, compensation off", f), off);
+          designs.push_back({sea::strf("model F_c %g, compensation off", f), off, false});
         }
       }
     }
-    for (const auto& [name, o] : designs) {
-      auto d = design::design_controller(g, o);
-      if (!d) die(name + ": " + d.error().message);
+    for (const auto& c : designs) {
+      auto d = design::design_controller(g, c.options);
+      if (!d) die(c.name + ": " + d.error().message);
+      // sea-design's choice on its own nominal prediction plant (the model's friction) under the stored scenario.
+      if (c.choose_share) design::choose_friction_share(&*d, design::prediction_plants(*d).at(0).config, stored);
       const Row row = evaluate(*d, stored, plant, seeds, b0);
-      std::printf("  %-4g %-34s %8.4f %8.4f %8.4f %8.4f (%.4f..%.4f) %5d/%d %7.2f %8.4f %8.4f\n", f, name.c_str(),
-                  d->friction_band, row.run_median, row.run_worst, row.pred_median, row.pred_low, row.pred_high,
-                  row.outside, seeds, row.run_median / 0.056, row.true_median, row.track_median);
+      const double share = d->friction_compensated ? d->friction_share : 0.0;
+      std::printf("  %-4g %-34s %5.2f %8.4f %8.4f %8.4f %8.4f (%.4f..%.4f) %5d/%d %7.2f %8.4f %8.4f\n", f,
+                  c.name.c_str(), share, d->friction_band, row.run_median, row.run_worst, row.pred_median, row.pred_low,
+                  row.pred_high, row.outside, seeds, row.run_median / 0.056, row.true_median, row.track_median);
     }
   }
   return 0;

@@ -383,7 +383,9 @@ device::ControllerParams variant_params(const Design& d, const VariantSpec& v) {
   p.q_over_pn = d.dob.q_over_pn;
   p.u_max = static_cast<float>(o.u_max);
   p.y_max = static_cast<float>(o.y_max);
-  if (d.friction_compensated) p = with_friction_compensation(p, o.friction, d.friction_measurement_var);
+  if (d.friction_compensated) {
+    p = with_friction_compensation(p, o.friction, d.friction_measurement_var, d.friction_share);
+  }
   return p;
 }
 

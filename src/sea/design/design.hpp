@@ -146,6 +146,10 @@ struct Design {
   double friction_measurement_var = 0.0;
   double friction_velocity_std = 0.0;
   double friction_band = 0.0;
+  // The share of the model's Coulomb levels the feed-forward applies (1 from design_controller; choose_friction_share
+  // sets it by simulation, friction_trials its figures per share tried).
+  double friction_share = 1.0;
+  std::vector<FrictionShareTrial> friction_trials;
   device::ControllerParams params;  // the selected controller
   std::vector<std::string> warnings;
 };

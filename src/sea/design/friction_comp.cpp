@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sea/design/design.hpp"
+#include "sea/design/prediction.hpp"
+
 namespace sea::design {
 namespace {
 
@@ -66,11 +69,47 @@ double velocity_noise_std(const device::ControllerParams& p, double measurement_
 }
 
 device::ControllerParams with_friction_compensation(device::ControllerParams p, const plant::FrictionLaw& friction,
-                                                    double measurement_var) {
-  p.coulomb_positive = static_cast<float>(friction.coulomb_positive);
-  p.coulomb_negative = static_cast<float>(friction.coulomb_negative);
+                                                    double measurement_var, double share) {
+  p.coulomb_positive = static_cast<float>(share * friction.coulomb_positive);
+  p.coulomb_negative = static_cast<float>(share * friction.coulomb_negative);
   p.friction_band = static_cast<float>(kFrictionBandSigmas * velocity_noise_std(p, measurement_var));
   return p;
+}
+
+Scenario friction_tracking_scenario(const Scenario& stored, double y_max) {
+  Scenario track = stored;
+  track.name = "reference step (friction compensation)";
+  track.disturbance = {};
+  if (track.reference_amplitude == 0.0) track.reference_amplitude = 0.1 * y_max;
+  track.reference_start_s = 0.5;
+  track.duration_s = 3.0;
+  return track;
+}
+
+void choose_friction_share(Design* d, const plant::PlantConfig& plant, const Scenario& stored) {
+  d->friction_trials.clear();
+  if (!d->friction_compensated) return;
+  const Scenario track = friction_tracking_scenario(stored, d->options.y_max);
+  const auto mean_max_e1 = [&](const device::ControllerParams& p, const Scenario& scenario) {
+    double sum = 0.0;
+    for (int i = 0; i < kFrictionShareSeeds; ++i) {
+      Scenario sc = scenario;
+      sc.seed = scenario.seed + static_cast<uint64_t>(i);
+      sum += trace_metrics(simulate_loop(p, plant, sc)).max_abs_e;
+    }
+    return sum / kFrictionShareSeeds;
+  };
+  size_t best = 0;
+  for (int i = 1; i <= kFrictionShareSteps; ++i) {
+    const double share = static_cast<double>(i) / kFrictionShareSteps;
+    const device::ControllerParams p =
+        with_friction_compensation(d->params, d->options.friction, d->friction_measurement_var, share);
+    d->friction_trials.push_back({share, mean_max_e1(p, stored), mean_max_e1(p, track)});
+    if (d->friction_trials.back().cost() <= d->friction_trials[best].cost()) best = d->friction_trials.size() - 1;
+  }
+  d->friction_share = d->friction_trials[best].share;
+  d->params =
+      with_friction_compensation(d->params, d->options.friction, d->friction_measurement_var, d->friction_share);
 }
 
 }  // namespace sea::design
