@@ -148,5 +148,66 @@ TEST(FrictionDesign, CompensationHelpsTrackingAndCostsTheLoadStepLittle) {
   EXPECT_LT(max_e(d_on, plants[0].config, step), 1.15 * max_e(d_linear, linear_plants[0].config, step));
 }
 
+// choose_friction_share on the same plant and sensor: the feed-forward acts on an estimated velocity that lags the
+// mass, so the whole F_c over-pushes at every stop and reversal and cancels the friction that damped the load step's
+// excursion. The share kept (of 0.1..1) does better than the whole F_c on both the load step and a reference step,
+// every controller of the table carries it, and the load step stays within 1.1x of the linear design on the plant
+// without friction (the issue asks 1.15x).
+TEST(FrictionDesign, TheChosenShareOfFcBeatsTheWholeFcOnTheLoadStepAndOnTracking) {
+  Design d = designed(recommended(plant::FrictionLaw{15.0, 12.0, 0.0, 0.0}));
+  const Design whole = d;
+  const auto plants = prediction_plants(d);
+  ASSERT_FALSE(plants.empty());
+  Scenario step;
+  step.full_state = false;
+  step.noise_std = 0.002;
+  step.adc_bits = 12;
+  step.adc_range = 20.0;
+  choose_friction_share(&d, plants[0].config, step);
+  ASSERT_EQ(d.friction_trials.size(), static_cast<size_t>(kFrictionShareSteps));
+  EXPECT_DOUBLE_EQ(d.friction_trials.front().share, 0.1);
+  EXPECT_DOUBLE_EQ(d.friction_trials.back().share, 1.0);
+  EXPECT_GT(d.friction_share, 0.0);
+  EXPECT_LT(d.friction_share, 1.0);
+  EXPECT_FLOAT_EQ(d.params.coulomb_positive, static_cast<float>(d.friction_share * 15.0));
+  EXPECT_FLOAT_EQ(d.params.coulomb_negative, static_cast<float>(d.friction_share * 12.0));
+  EXPECT_EQ(d.params.friction_band, whole.params.friction_band);
+  EXPECT_EQ(device::validate(d.params), device::ParamError::kOk);
+  for (const auto& v : comparison_variants(d)) {
+    EXPECT_FLOAT_EQ(variant_params(d, v).coulomb_positive, d.params.coulomb_positive) << v.name;
+  }
+  // The kept trial is the least of load + tracking, and it beats the whole F_c on each.
+  const FrictionShareTrial* kept = nullptr;
+  for (const auto& t : d.friction_trials) {
+    if (t.share == d.friction_share) kept = &t;
+  }
+  ASSERT_NE(kept, nullptr);
+  for (const auto& t : d.friction_trials) EXPECT_LE(kept->cost(), t.cost()) << t.share;
+  const FrictionShareTrial& full = d.friction_trials.back();
+  EXPECT_LT(kept->load_max_e1, full.load_max_e1);
+  EXPECT_LT(kept->track_max_e1, 0.9 * full.track_max_e1);
+  // Against the linear design on the plant without friction, the same scenario and seeds.
+  const Design linear = designed(recommended());
+  double linear_e = 0.0;
+  for (int i = 0; i < kFrictionShareSeeds; ++i) {
+    Scenario sc = step;
+    sc.seed = step.seed + static_cast<uint64_t>(i);
+    linear_e += trace_metrics(simulate_loop(linear.params, prediction_plants(linear).at(0).config, sc)).max_abs_e;
+  }
+  EXPECT_LT(kept->load_max_e1, 1.1 * linear_e / kFrictionShareSeeds);
+}
+
+TEST(FrictionDesign, ChoosingAShareLeavesADesignWithoutCompensationAlone) {
+  DesignOptions o = recommended(plant::FrictionLaw::coulomb(15.0));
+  o.friction_compensation = FrictionCompensation::kOff;
+  Design d = designed(o);
+  Scenario step;
+  step.full_state = false;
+  choose_friction_share(&d, prediction_plants(d).at(0).config, step);
+  EXPECT_TRUE(d.friction_trials.empty());
+  EXPECT_EQ(d.friction_share, 1.0);
+  EXPECT_EQ(d.params.coulomb_positive, 0.0f);
+}
+
 }  // namespace
 }  // namespace sea::design
