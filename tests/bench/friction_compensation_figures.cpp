@@ -11,8 +11,11 @@
 // moves in steps of the ADC's (20 / 4096 / b0 = 0.007), so the table also gives the true state's max|e1| of the same
 // loop in-process (design::simulate_loop, the same device code and plant) and, where friction compensation is
 // meant to help, the tracking error of a reference step r = 1 at 0.5 s without a load.
+// Last, a feed-forward the device does not have: from the nominal loop's velocity instead of the estimate's,
+// emulated outside the device (nominal_velocity_ff_max_e), the next step the figures point to.
 //   build/ci/tests/bench/friction_compensation_figures [RUN_SEEDS]   (default 5 noise seeds per run)
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -115,6 +118,46 @@ Row evaluate(const design::Design& d, const design::Scenario& stored, const plan
   return row;
 }
 
+// Not a device law (yet): the feed-forward from the nominal loop's velocity instead of the estimate's, emulated
+// outside the device. The controller is the linear design (no compensation of its own); the plant gets its u plus
+// u_f = F_c sign(v_nom) ramp(|v_nom| / band - 1), v_nom = |c0| x2 of the nominal loop x+ = (A_d + B_d K) x + B_d N r
+// (NominalLoop, started at the plant's state), and the estimator sees u without u_f as on the device. Under the
+// load step (r = 0) v_nom is 0, so it leaves the friction that damps the excursion alone; tracking r, it cancels
+// the friction the reference asks the mass to cross, without the estimate's lag. True-state max|e1|.
+double nominal_velocity_ff_max_e(const device::ControllerParams& p, const plant::PlantConfig& plant_in,
+                                 const design::Scenario& sc, double f_c, double band) {
+  plant::PlantConfig cfg = plant_in;
+  cfg.disturbance = sc.disturbance;
+  cfg.noise_std = sc.noise_std;
+  cfg.adc_bits = sc.adc_bits;
+  cfg.adc_range = sc.adc_range;
+  plant::Plant plant(cfg, sc.seed);
+  const double t_s = 1.0 / static_cast<double>(p.sample_rate_hz);
+  const auto steps = static_cast<size_t>(std::llround(sc.duration_s / t_s));
+  design::NominalLoop nominal(p);
+  device::ControllerState st;
+  double worst = 0.0;
+  for (size_t k = 0; k < steps; ++k) {
+    const double r = static_cast<double>(k) * t_s >= sc.reference_start_s - 1e-12 ? sc.reference_amplitude : 0.0;
+    const double y = plant.measure();
+    const Eigen::Vector2d x = plant.canonical_state();
+    if (k == 0) {
+      device::controller_reset(p, &st, static_cast<float>(y), 0.0f);
+      const std::array<double, 2> x0{x(0), x(1)};
+      nominal.start(x0);
+    }
+    const device::ControllerOutput out = device::controller_step(p, &st, static_cast<float>(r), static_cast<float>(y));
+    const auto& xn = nominal.state();
+    worst = std::max(worst, std::fabs(x(0) - xn[0]));
+    const double v = std::fabs(static_cast<double>(p.c[0])) * xn[1];
+    const double u_f = f_c * std::clamp(std::fabs(v) / band - 1.0, 0.0, 1.0) * (v > 0.0 ? 1.0 : -1.0);
+    plant.apply(static_cast<double>(out.u) + u_f);
+    plant.advance(t_s);
+    nominal.advance(r);
+  }
+  return worst;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -175,6 +218,34 @@ int main(int argc, char** argv) {
       std::printf("  %-4g %-34s %5.2f %8.4f %8.4f %8.4f %8.4f (%.4f..%.4f) %5d/%d %7.2f %8.4f %8.4f\n", f,
                   c.name.c_str(), share, d->friction_band, row.run_median, row.run_worst, row.pred_median, row.pred_low,
                   row.pred_high, row.outside, seeds, row.run_median / 0.056, row.true_median, row.track_median);
+    }
+  }
+  // The nominal-velocity feed-forward (emulated, above), the linear design, band 0.001 y/s, F_c of the model 1x
+  // and +-15 %.
+  std::printf(
+      "\nfeed-forward from the NOMINAL loop's velocity (host emulation, not on the device): true-state max|e1|\n");
+  std::printf("  %-4s %-10s %8s %8s\n", "F", "model F_c", "true e1", "track e1");
+  auto linear = design::design_controller(g, base);
+  if (!linear) die(linear.error().message);
+  design::Scenario track = stored;
+  track.disturbance = {};
+  track.reference_amplitude = 1.0;
+  track.reference_start_s = 0.5;
+  track.duration_s = 3.0;
+  for (const double f : {15.0, 30.0}) {
+    plant::PlantConfig plant = *sim;
+    plant.friction = plant::FrictionLaw::coulomb(f);
+    for (const double s : {0.85, 1.0, 1.15}) {
+      std::vector<double> load_e;
+      std::vector<double> track_e;
+      for (int k = 0; k < seeds; ++k) {
+        design::Scenario sc = stored;
+        sc.seed = 1000 + static_cast<uint64_t>(k);
+        track.seed = sc.seed;
+        load_e.push_back(nominal_velocity_ff_max_e(linear->params, plant, sc, s * f, 0.001));
+        track_e.push_back(nominal_velocity_ff_max_e(linear->params, plant, track, s * f, 0.001));
+      }
+      std::printf("  %-4g %-10g %8.4f %8.4f\n", f, s * f, median(load_e), median(track_e));
     }
   }
   return 0;
