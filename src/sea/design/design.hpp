@@ -98,7 +98,8 @@ struct DesignOptions {
   double auto_q_min_hz = 0.2;
   // The model's friction (model.json's friction: plant::FrictionLaw in u units, v = y' sign(b0) in y units per
   // second; all zero = none): the prediction plants have it (prediction_plants), and with the compensation on the
-  // device's feed-forward cancels its Coulomb levels (friction_comp.hpp) in every controller of the table.
+  // device's feed-forward cancels its Coulomb levels, or the share of them choose_friction_share keeps
+  // (friction_comp.hpp), in every controller of the table.
   plant::FrictionLaw friction;
   FrictionCompensation friction_compensation = FrictionCompensation::kAuto;  // auto: on when the model has friction
   // Limits that travel with the parameters.
