@@ -1,17 +1,21 @@
 // Issue 20's figures for friction in the design: the recommended design (configs/design-recommended.json) on the
 // virtual SEA of configs/sim.json (its sensor noise and ADC) with Coulomb friction 0 / 5 / 15 / 30 on the screw,
-// designed from the true linear model (no compensation) and from the true model with its friction (compensation on,
-// and for 15 also F_c 15 % low and high), each run as `sea-run --port sim` runs it: the link's verified upload to
-// the in-process virtual SEA (Session over SimTransport), the d = 200 step at 1 s, 6 s, e from the measured y as
-// sea-run computes it, and judged against the prediction sea-design stores in controller.json (median and band of
+// designed from the true linear model (no compensation) and from the true model with its friction (compensation on
+// with the share of F_c sea-design chooses, design::choose_friction_share; the whole F_c as design_controller alone
+// puts it; off; and for 15 also F_c 15 % low and high), each run as `sea-run --port sim` runs it: the link's verified
+// upload to the in-process virtual SEA (Session over SimTransport), the d = 200 step at 1 s, 6 s, e from the measured y
+// as sea-run computes it, and judged against the prediction sea-design stores in controller.json (median and band of
 // design::kPredictionSeeds seeds on the nominal plant, which has the model's friction) by sea-run's rule for
 // max|e1| (apps/sea-run/run_summary.hpp: the band widened by its width plus 0.005 on each side).
 // max|e1| is in true units: (y - y_nominal) / b0_true (the models here have the true b0, so it is sea-run's e); it
 // moves in steps of the ADC's (20 / 4096 / b0 = 0.007), so the table also gives the true state's max|e1| of the same
 // loop in-process (design::simulate_loop, the same device code and plant) and, where friction compensation is
 // meant to help, the tracking error of a reference step r = 1 at 0.5 s without a load.
+// Last, a feed-forward the device does not have: from the nominal loop's velocity instead of the estimate's,
+// emulated outside the device (nominal_velocity_ff_max_e), the next step the figures point to.
 //   build/ci/tests/bench/friction_compensation_figures [RUN_SEEDS]   (default 5 noise seeds per run)
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -114,6 +118,46 @@ Row evaluate(const design::Design& d, const design::Scenario& stored, const plan
   return row;
 }
 
+// Not a device law (yet): the feed-forward from the nominal loop's velocity instead of the estimate's, emulated
+// outside the device. The controller is the linear design (no compensation of its own); the plant gets its u plus
+// u_f = F_c sign(v_nom) ramp(|v_nom| / band - 1), v_nom = |c0| x2 of the nominal loop x+ = (A_d + B_d K) x + B_d N r
+// (NominalLoop, started at the plant's state), and the estimator sees u without u_f as on the device. Under the
+// load step (r = 0) v_nom is 0, so it leaves the friction that damps the excursion alone; tracking r, it cancels
+// the friction the reference asks the mass to cross, without the estimate's lag. True-state max|e1|.
+double nominal_velocity_ff_max_e(const device::ControllerParams& p, const plant::PlantConfig& plant_in,
+                                 const design::Scenario& sc, double f_c, double band) {
+  plant::PlantConfig cfg = plant_in;
+  cfg.disturbance = sc.disturbance;
+  cfg.noise_std = sc.noise_std;
+  cfg.adc_bits = sc.adc_bits;
+  cfg.adc_range = sc.adc_range;
+  plant::Plant plant(cfg, sc.seed);
+  const double t_s = 1.0 / static_cast<double>(p.sample_rate_hz);
+  const auto steps = static_cast<size_t>(std::llround(sc.duration_s / t_s));
+  design::NominalLoop nominal(p);
+  device::ControllerState st;
+  double worst = 0.0;
+  for (size_t k = 0; k < steps; ++k) {
+    const double r = static_cast<double>(k) * t_s >= sc.reference_start_s - 1e-12 ? sc.reference_amplitude : 0.0;
+    const double y = plant.measure();
+    const Eigen::Vector2d x = plant.canonical_state();
+    if (k == 0) {
+      device::controller_reset(p, &st, static_cast<float>(y), 0.0f);
+      const std::array<double, 2> x0{x(0), x(1)};
+      nominal.start(x0);
+    }
+    const device::ControllerOutput out = device::controller_step(p, &st, static_cast<float>(r), static_cast<float>(y));
+    const auto& xn = nominal.state();
+    worst = std::max(worst, std::fabs(x(0) - xn[0]));
+    const double v = std::fabs(static_cast<double>(p.c[0])) * xn[1];
+    const double u_f = f_c * std::clamp(std::fabs(v) / band - 1.0, 0.0, 1.0) * (v > 0.0 ? 1.0 : -1.0);
+    plant.apply(static_cast<double>(out.u) + u_f);
+    plant.advance(t_s);
+    nominal.advance(r);
+  }
+  return worst;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -138,33 +182,70 @@ int main(int argc, char** argv) {
       "recommended design on configs/sim.json's virtual SEA with Coulomb friction F on the screw; d = 200 step at 1 s, "
       "6 s,\ny measured, run through the link as sea-run --port sim (%d noise seeds); max|e1| in true units\n",
       seeds);
-  std::printf("  %-4s %-34s %8s %8s %8s %25s %7s %7s %8s %8s\n", "F", "design", "band y/s", "run med", "run max",
-              "predicted med (band)", "outside", "x0.056", "true e1", "track e1");
+  std::printf("  %-4s %-34s %5s %8s %8s %8s %25s %7s %7s %8s %8s\n", "F", "design", "share", "band y/s", "run med",
+              "run max", "predicted med (band)", "outside", "x0.056", "true e1", "track e1");
   for (const double f : {0.0, 5.0, 15.0, 30.0}) {
     plant::PlantConfig plant = *sim;
     plant.friction = plant::FrictionLaw::coulomb(f);
-    std::vector<std::pair<std::string, design::DesignOptions>> designs;
-    designs.emplace_back("linear model (no compensation)", base);
+    struct Case {
+      std::string name;
+      design::DesignOptions options;
+      bool choose_share;  // as sea-design does (choose_friction_share); false: the whole F_c
+    };
+    std::vector<Case> designs;
+    designs.push_back({"linear model (no compensation)", base, false});
     if (f > 0.0) {
       const std::vector<double> scales = f == 15.0 ? std::vector<double>{1.0, 0.85, 1.15} : std::vector<double>{1.0};
       for (const double s : scales) {
         design::DesignOptions o = base;
         o.friction = plant::FrictionLaw::coulomb(f * s);
-        designs.emplace_back(sea::strf("model F_c %g, compensated", f * s), o);
+        designs.push_back({sea::strf("model F_c %g, compensated", f * s), o, true});
         if (s == 1.0) {
+          designs.push_back({sea::strf("model F_c %g, whole F_c compensated", f), o, false});
           design::DesignOptions off = o;
           off.friction_compensation = design::FrictionCompensation::kOff;
-          designs.emplace_back(sea::strf("model F_c %g, compensation off", f), off);
+          designs.push_back({sea::strf("model F_c %g, compensation off", f), off, false});
         }
       }
     }
-    for (const auto& [name, o] : designs) {
-      auto d = design::design_controller(g, o);
-      if (!d) die(name + ": " + d.error().message);
+    for (const auto& c : designs) {
+      auto d = design::design_controller(g, c.options);
+      if (!d) die(c.name + ": " + d.error().message);
+      // sea-design's choice on its own nominal prediction plant (the model's friction) under the stored scenario.
+      if (c.choose_share) design::choose_friction_share(&*d, design::prediction_plants(*d).at(0).config, stored);
       const Row row = evaluate(*d, stored, plant, seeds, b0);
-      std::printf("  %-4g %-34s %8.4f %8.4f %8.4f %8.4f (%.4f..%.4f) %5d/%d %7.2f %8.4f %8.4f\n", f, name.c_str(),
-                  d->friction_band, row.run_median, row.run_worst, row.pred_median, row.pred_low, row.pred_high,
-                  row.outside, seeds, row.run_median / 0.056, row.true_median, row.track_median);
+      const double share = d->friction_compensated ? d->friction_share : 0.0;
+      std::printf("  %-4g %-34s %5.2f %8.4f %8.4f %8.4f %8.4f (%.4f..%.4f) %5d/%d %7.2f %8.4f %8.4f\n", f,
+                  c.name.c_str(), share, d->friction_band, row.run_median, row.run_worst, row.pred_median, row.pred_low,
+                  row.pred_high, row.outside, seeds, row.run_median / 0.056, row.true_median, row.track_median);
+    }
+  }
+  // The nominal-velocity feed-forward (emulated, above), the linear design, band 0.001 y/s, F_c of the model 1x
+  // and +-15 %.
+  std::printf(
+      "\nfeed-forward from the NOMINAL loop's velocity (host emulation, not on the device): true-state max|e1|\n");
+  std::printf("  %-4s %-10s %8s %8s\n", "F", "model F_c", "true e1", "track e1");
+  auto linear = design::design_controller(g, base);
+  if (!linear) die(linear.error().message);
+  design::Scenario track = stored;
+  track.disturbance = {};
+  track.reference_amplitude = 1.0;
+  track.reference_start_s = 0.5;
+  track.duration_s = 3.0;
+  for (const double f : {15.0, 30.0}) {
+    plant::PlantConfig plant = *sim;
+    plant.friction = plant::FrictionLaw::coulomb(f);
+    for (const double s : {0.85, 1.0, 1.15}) {
+      std::vector<double> load_e;
+      std::vector<double> track_e;
+      for (int k = 0; k < seeds; ++k) {
+        design::Scenario sc = stored;
+        sc.seed = 1000 + static_cast<uint64_t>(k);
+        track.seed = sc.seed;
+        load_e.push_back(nominal_velocity_ff_max_e(linear->params, plant, sc, s * f, 0.001));
+        track_e.push_back(nominal_velocity_ff_max_e(linear->params, plant, track, s * f, 0.001));
+      }
+      std::printf("  %-4g %-10g %8.4f %8.4f\n", f, s * f, median(load_e), median(track_e));
     }
   }
   return 0;

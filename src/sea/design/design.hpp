@@ -98,7 +98,8 @@ struct DesignOptions {
   double auto_q_min_hz = 0.2;
   // The model's friction (model.json's friction: plant::FrictionLaw in u units, v = y' sign(b0) in y units per
   // second; all zero = none): the prediction plants have it (prediction_plants), and with the compensation on the
-  // device's feed-forward cancels its Coulomb levels (friction_comp.hpp) in every controller of the table.
+  // device's feed-forward cancels its Coulomb levels, or the share of them choose_friction_share keeps
+  // (friction_comp.hpp), in every controller of the table.
   plant::FrictionLaw friction;
   FrictionCompensation friction_compensation = FrictionCompensation::kAuto;  // auto: on when the model has friction
   // Limits that travel with the parameters.
@@ -146,6 +147,10 @@ struct Design {
   double friction_measurement_var = 0.0;
   double friction_velocity_std = 0.0;
   double friction_band = 0.0;
+  // The share of the model's Coulomb levels the feed-forward applies (1 from design_controller; choose_friction_share
+  // sets it by simulation, friction_trials its figures per share tried).
+  double friction_share = 1.0;
+  std::vector<FrictionShareTrial> friction_trials;
   device::ControllerParams params;  // the selected controller
   std::vector<std::string> warnings;
 };
