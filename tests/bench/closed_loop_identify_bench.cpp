@@ -40,6 +40,8 @@ namespace paper = sea::test::paper;
 
 namespace {
 
+constexpr double kLoadHoldS = 0.01;  // the random load's hold
+
 struct Log {
   sea::identify::Signals signals;
   bool ok = false;
@@ -65,7 +67,19 @@ sea::device::ReferenceTable random_steps(unsigned seed, double duration_s) {
   return table;
 }
 
-enum class Kind { kSquare, kSteps, kChirp };
+enum class Kind { kSquare, kSteps, kChirp, kChirpLow };
+
+// The chirp-low case's sweep (EXPERIMENT: SEA_BENCH_CHIRP_LOW=f0,f1,T).
+struct Sweep {
+  float f0_hz = 0.1f, f1_hz = 5.0f, sweep_s = 20.0f;
+};
+Sweep chirp_low() {
+  Sweep s;
+  if (const char* env = std::getenv("SEA_BENCH_CHIRP_LOW")) {
+    if (std::sscanf(env, "%f,%f,%f", &s.f0_hz, &s.f1_hz, &s.sweep_s) != 3) s = Sweep{};
+  }
+  return s;
+}
 
 Log record(const sea::device::ControllerParams& params, Kind kind, unsigned seed, double duration_s) {
   const bool steps = kind == Kind::kSteps;
@@ -75,7 +89,7 @@ Log record(const sea::device::ControllerParams& params, Kind kind, unsigned seed
   plant.adc_range = 20.0;
   plant.disturbance.kind = sea::plant::DisturbanceKind::kRandom;
   plant.disturbance.amplitude = 20.0;
-  plant.disturbance.hold_s = 0.01;
+  plant.disturbance.hold_s = kLoadHoldS;
   Log log;
   sea::link::Session session(
       std::make_unique<sea::link::SimTransport>(plant, sea::sim::default_device_config(plant), seed));
@@ -88,6 +102,13 @@ Log record(const sea::device::ControllerParams& params, Kind kind, unsigned seed
     const sea::device::ReferenceTable table = random_steps(seed, duration_s);
     if (!sea::link::upload_reference_table(session, table)) return log;
     req.reference.kind = sea::device::ReferenceKind::kTable;
+  } else if (kind == Kind::kChirpLow) {
+    const Sweep sw = chirp_low();
+    req.reference.kind = sea::device::ReferenceKind::kChirp;
+    req.reference.amplitude = 0.5f;
+    req.reference.frequency_hz = sw.f0_hz;
+    req.reference.frequency_end_hz = sw.f1_hz;
+    req.reference.sweep_s = sw.sweep_s;
   } else if (kind == Kind::kChirp) {
     req.reference.kind = sea::device::ReferenceKind::kChirp;
     req.reference.amplitude = 0.5f;
@@ -134,8 +155,8 @@ void add(Stats* st, const sea::identify::IdentifyResult& r, const Eigen::Vector3
 void print(const char* what, const Stats& st) {
   const char* names[] = {"b0", "a1", "a0"};
   const double n = static_cast<double>(st.rel_err.size());
-  std::printf("  %-26s %-4s %9s %9s %10s %10s   (%zu fits, %d failed)\n", what, "", "bias %", "RMSE %", "mean 1s %",
-              "in 1 sigma", st.rel_err.size(), st.failed);
+  std::printf("  %-26s %-4s %9s %9s %10s %10s %10s   (%zu fits, %d failed)\n", what, "", "bias %", "RMSE %",
+              "mean 1s %", "RMSE/1s", "in 1 sigma", st.rel_err.size(), st.failed);
   for (int i = 0; i < 3; ++i) {
     double bias = 0, ms = 0, sd = 0, in = 0;
     for (std::size_t k = 0; k < st.rel_err.size(); ++k) {
@@ -144,8 +165,8 @@ void print(const char* what, const Stats& st) {
       sd += st.rel_std[k](i);
       in += std::abs(st.rel_err[k](i)) <= st.rel_std[k](i) ? 1.0 : 0.0;
     }
-    std::printf("  %-26s %-4s %9.2f %9.2f %10.2f %9.0f%%\n", "", names[i], 100 * bias / n, 100 * std::sqrt(ms / n),
-                100 * sd / n, 100 * in / n);
+    std::printf("  %-26s %-4s %9.2f %9.2f %10.2f %10.2f %9.0f%%\n", "", names[i], 100 * bias / n,
+                100 * std::sqrt(ms / n), 100 * sd / n, std::sqrt(ms / n) / (sd / n), 100 * in / n);
   }
 }
 
@@ -155,6 +176,7 @@ int main(int argc, char** argv) {
   const int runs = argc > 1 ? std::atoi(argv[1]) : 30;
   const std::string which = argc > 2 ? argv[2] : "all";
   const double duration_s = argc > 3 ? std::atof(argv[3]) : 60.0;
+  const int first_seed = argc > 4 ? std::atoi(argv[4]) : 1;
   auto cfg = sea::io::read_design_config(std::string(SEA_SOURCE_DIR) + "/configs/design-recommended.json");
   if (!cfg) {
     std::fprintf(stderr, "%s\n", cfg.error().message.c_str());
@@ -174,16 +196,20 @@ int main(int argc, char** argv) {
       "closed-loop identification, %d runs of %.0f s, recommended design on the virtual SEA (noise 0.02, "
       "random load std 20 held 10 ms)\n",
       runs, duration_s);
-  for (const Kind kind : {Kind::kSquare, Kind::kChirp, Kind::kSteps}) {
-    const char* kind_name = kind == Kind::kSquare ? "square" : kind == Kind::kChirp ? "chirp" : "steps";
+  for (const Kind kind : {Kind::kSquare, Kind::kChirp, Kind::kChirpLow, Kind::kSteps}) {
+    const char* kind_name = kind == Kind::kSquare     ? "square"
+                            : kind == Kind::kChirp    ? "chirp"
+                            : kind == Kind::kChirpLow ? "chirp-low"
+                                                      : "steps";
     if (which != "all" && which != kind_name) continue;
-    Stats closed, two_stage, open;
+    Stats closed, exact, two_stage, open;
     double wall = 0.0;
     for (int k = 0; k < runs; ++k) {
-      const unsigned seed = static_cast<unsigned>(k + 1);
+      const unsigned seed = static_cast<unsigned>(k + first_seed);
       Log log = record(design->params, kind, seed, duration_s);
       if (!log.ok) {
         ++closed.failed;
+        ++exact.failed;
         ++two_stage.failed;
         ++open.failed;
         continue;
@@ -203,6 +229,18 @@ int main(int argc, char** argv) {
       } else {
         ++closed.failed;
       }
+      // The same refinement with the load's true model (held over hold_s): the exact likelihood, so its mean
+      // sigma is the Cramer-Rao bound of this experiment (and its RMSE shows whether it is reached).
+      {
+        sea::identify::IdentifyOptions ox;
+        const double dt = log.signals.t.size() > 1 ? log.signals.t[1] - log.signals.t[0] : 1e-3;
+        ox.closed_loop.load_hold_samples = static_cast<int>(std::lround(kLoadHoldS / dt));
+        if (auto x = sea::identify::identify(log.signals, nullptr, ox)) {
+          add(&exact, *x, truth);
+        } else {
+          ++exact.failed;
+        }
+      }
       o.closed_loop.refine = false;
       if (auto ts = sea::identify::identify(log.signals, nullptr, o)) {
         add(&two_stage, *ts, truth);
@@ -218,11 +256,13 @@ int main(int argc, char** argv) {
       }
     }
     std::printf("\n%s reference (%.2f s per closed-loop fit)\n",
-                kind == Kind::kSteps   ? "steps (random table)"
-                : kind == Kind::kChirp ? "chirp 0.5 from 0.5 to 5 Hz in 4 s, repeated"
-                                       : "square 0.5 at 0.5 Hz",
+                kind == Kind::kSteps      ? "steps (random table)"
+                : kind == Kind::kChirp    ? "chirp 0.5 from 0.5 to 5 Hz in 4 s, repeated"
+                : kind == Kind::kChirpLow ? "chirp-low (see chirp_low())"
+                                          : "square 0.5 at 0.5 Hz",
                 wall / std::max(1, runs));
     print("closed loop (default)", closed);
+    print("exact load model (CRB)", exact);
     print("two-stage alone (no PEM)", two_stage);
     print("open-loop method, same logs", open);
   }

@@ -170,6 +170,32 @@ TEST(ClosedLoopIdentify, JudgesARefinedFitByItsPredictorAndTestsItsInnovationsOn
   EXPECT_FALSE(contains(two_stage->report(), "one-step-ahead"));
 }
 
+// A load updated at a lower rate than the samples (this log's: a new value every 25 samples, as the virtual SEA's
+// random load every 10) has an exact model, the load held over that many samples with its phase chosen by the
+// criterion (ClosedLoopOptions::load_hold_samples): the periodic Kalman predictor knows when the load may jump. The
+// refinement with it is used, names itself in the method and the report, and its G is no worse than the AR(1)'s.
+TEST(ClosedLoopPem, ModelsALoadHeldOverKnownSamplesAndNamesIt) {
+  const Signals s = closed_loop_log(Reference::kSquare, 3);
+  auto ar1 = identify(s, nullptr, {});
+  ASSERT_TRUE(ar1) << ar1.error().message;
+  IdentifyOptions o;
+  o.closed_loop.load_hold_samples = 25;
+  auto held = identify(s, nullptr, o);
+  ASSERT_TRUE(held) << held.error().message;
+  ASSERT_TRUE(held->closed_loop.refined) << held->closed_loop.refinement;
+  EXPECT_TRUE(held->fit.method.ends_with("+pem(kalman, input load held 25)")) << held->fit.method;
+  EXPECT_TRUE(contains(held->closed_loop.refinement, "load held 25 samples (phase ")) << held->closed_loop.refinement;
+  EXPECT_LT(worst(held->fit.theta), worst(ar1->fit.theta) + 0.01)
+      << held->fit.theta.transpose() << " vs " << ar1->fit.theta.transpose();
+  for (int i = 0; i < 3; ++i) {
+    const double truth = i == 0 ? paper::kB0 : i == 1 ? paper::kA1 : paper::kA0;
+    EXPECT_LT(std::abs(held->fit.theta(i) - truth), 3.0 * held->fit.std(i))
+        << i << ": " << held->fit.theta.transpose() << " +- " << held->fit.std.transpose();
+  }
+  EXPECT_TRUE(held->residuals.one_sided);
+  EXPECT_GT(held->closed_loop.prediction_fit_percent, held->metrics.fit_percent);
+}
+
 TEST(ClosedLoopPem, RefusesARecordTooShortForTheRefinement) {
   const Signals s = closed_loop_log(Reference::kSquare, 3);
   auto fit = identify(s, nullptr, {});

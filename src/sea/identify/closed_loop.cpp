@@ -256,14 +256,17 @@ void refine_closed_loop(const ClosedLoopOptions& options, ClosedLoopSummary* sum
     if (sw) start.covariance = sw->covariance;
   }
   auto pem = refine_under_feedback(summary->u_measured, summary->y_measured, p.fit_from, p.fit_to,
-                                   est->data.sample_time_s, start);
+                                   est->data.sample_time_s, start, options.load_hold_samples);
   if (!pem) {
     summary->refinement = "not run (" + pem.error().message + "): the two-stage fit stands";
     return;
   }
   const std::string rms =
-      "innovations' rms " + g(pem->start_rms) + " -> " + g(pem->refined_rms) + ", load pole " + g(pem->alpha) +
-      " per sample, " + std::to_string(pem->iterations) + " Levenberg-Marquardt steps, delay " +
+      "innovations' rms " + g(pem->start_rms) + " -> " + g(pem->refined_rms) +
+      (pem->hold_samples > 0 ? ", load held " + std::to_string(pem->hold_samples) + " samples (phase " +
+                                   std::to_string(pem->hold_phase) + ")"
+                             : ", load pole " + g(pem->alpha) + " per sample") +
+      ", " + std::to_string(pem->iterations) + " Levenberg-Marquardt steps, delay " +
       std::to_string(pem->delay_samples) + " samples (two-stage: " + std::to_string(fit->delay_samples) + ")" +
       (pem->gap_limit > 0.0
            ? ", G against the start chi^2 " + g(pem->gap_chi2) + " (99 % point " + g(pem->gap_limit) + ")"

@@ -51,6 +51,9 @@ struct ClosedLoopOptions {
   std::string reference_name = "r";  // the column, for messages
   bool check_excitation = true;      // the single-frequency refusal on r (off for a validation log: it fits nothing)
   bool refine = true;  // kPlant: refine the two-stage fit by the direct prediction-error method (closed_loop_pem.hpp)
+  // > 1: the refinement models the load as held over this many samples (a load updated at a lower rate, as the
+  // virtual SEA's random load is: its exact model, whose sigma is then the Cramer-Rao bound); else AR(1).
+  int load_hold_samples = 0;
 };
 
 // Stage 1: u's part explained by r.

@@ -59,16 +59,27 @@ double chi2_quantile_99(int k) {
   return k * c * c * c;
 }
 
+// The load's model: AR(1), d[k+1] = alpha d[k] + eta[k] (phi: logit alpha), or (hold > 0) a load held over `hold`
+// samples, a new independent value at the samples k with (k + phase) % hold == 0 (no parameter: a periodic,
+// time-varying predictor that knows when the load may jump).
+struct LoadModel {
+  int hold = 0, phase = 0;
+  int num_parameters() const { return hold > 0 ? 0 : 1; }
+};
+
 struct KalmanModel {
-  int ns = 0;                      // states: G's and d
-  std::vector<double> a, b, c, k;  // A (row-major ns x ns), B, C, K
+  int ns = 0;                      // states: G's and the load's
+  int period = 1;                  // the gains' period (1: steady state)
+  std::vector<double> a, b, c, k;  // A (row-major ns x ns, one per phase), B, C, K (one per phase)
+  std::vector<double> scale;       // per phase: exp((mean ln S - ln S_p) / 2), the innovations' factor (1 stationary)
   double feed = 0.0;               // G's direct feedthrough (of u + d)
 };
 
-std::optional<KalmanModel> kalman_model(const OeStructure& st, const Eigen::VectorXd& phi, double t) {
+std::optional<KalmanModel> kalman_model(const OeStructure& st, const LoadModel& lm, const Eigen::VectorXd& phi,
+                                        double t) {
   const int nm = st.num_model();
-  Eigen::VectorXd theta = Eigen::VectorXd::Zero(nm);
-  theta = phi.head(nm);
+  const int nl = lm.num_parameters();
+  Eigen::VectorXd theta = phi.head(nm);
   const lti::TransferFunction g = theta_to_tf(st, theta);
   if (!g.den.allFinite() || !g.num.allFinite()) return std::nullopt;
   // Stable but for the K integrators (the K poles nearest the origin), none beyond the Nyquist frequency.
@@ -81,10 +92,11 @@ std::optional<KalmanModel> kalman_model(const OeStructure& st, const Eigen::Vect
   }
   const lti::DiscreteStateSpace dss = lti::c2d_zoh(g, t);
   const int n = dss.order();
-  const double alpha = 1.0 / (1.0 + std::exp(-phi(nm)));
-  const double q = std::exp(phi(nm + 1));
+  const double q = std::exp(phi(nm + nl));
   if (!std::isfinite(q)) return std::nullopt;
   const int ns = n + 1;
+  const int period = lm.hold > 0 ? lm.hold : 1;
+  const double alpha = lm.hold > 0 ? 1.0 : 1.0 / (1.0 + std::exp(-phi(nm)));
   Eigen::MatrixXd aa = Eigen::MatrixXd::Zero(ns, ns);
   aa.topLeftCorner(n, n) = dss.A;
   aa.topRightCorner(n, 1) = dss.B;
@@ -92,55 +104,83 @@ std::optional<KalmanModel> kalman_model(const OeStructure& st, const Eigen::Vect
   Eigen::RowVectorXd ca(ns);
   ca.head(n) = dss.C;
   ca(n) = dss.D(0, 0);
-  // The steady-state Riccati recursion (the prediction form), from P = Q.
+  // Per phase p (the step from sample k with (k + phase) % period == p to k + 1): A_p and the load's Q_p.
+  std::vector<Eigen::MatrixXd> ap(static_cast<std::size_t>(period), aa);
+  std::vector<double> qp(static_cast<std::size_t>(period), q);
+  if (lm.hold > 0) {
+    for (int p = 0; p < period; ++p) {
+      const bool jump = (p + 1) % period == 0;  // the next sample starts a new hold
+      ap[static_cast<std::size_t>(p)](n, n) = jump ? 0.0 : 1.0;
+      qp[static_cast<std::size_t>(p)] = jump ? q : 0.0;
+    }
+  }
+  // The Riccati recursion (the prediction form), from P = Q, to its (periodic) steady state.
   Eigen::MatrixXd p = Eigen::MatrixXd::Zero(ns, ns);
   p(n, n) = q;
-  Eigen::VectorXd gain = Eigen::VectorXd::Zero(ns);
-  for (int it = 0; it < 20000; ++it) {
-    const Eigen::VectorXd pc = p * ca.transpose();
-    const double s = ca.dot(pc) + 1.0;
-    const Eigen::VectorXd kk = aa * pc / s;
-    Eigen::MatrixXd next = aa * p * aa.transpose() - kk * kk.transpose() * s;
-    next(n, n) += q;
-    next = 0.5 * (next + next.transpose());
-    const double change = (next - p).cwiseAbs().maxCoeff();
-    p = next;
-    gain = kk;
+  std::vector<Eigen::VectorXd> gain(static_cast<std::size_t>(period), Eigen::VectorXd::Zero(ns));
+  std::vector<double> s_of(static_cast<std::size_t>(period), 1.0);
+  const int max_cycles = std::max(50, 20000 / period);
+  for (int it = 0; it < max_cycles; ++it) {
+    const Eigen::MatrixXd p_cycle = p;
+    for (int ph = 0; ph < period; ++ph) {
+      const auto i = static_cast<std::size_t>(ph);
+      const Eigen::VectorXd pc = p * ca.transpose();
+      const double s = ca.dot(pc) + 1.0;
+      const Eigen::VectorXd kk = ap[i] * pc / s;
+      Eigen::MatrixXd next = ap[i] * p * ap[i].transpose() - kk * kk.transpose() * s;
+      next(n, n) += qp[i];
+      p = 0.5 * (next + next.transpose());
+      gain[i] = kk;
+      s_of[i] = s;
+    }
     if (!p.allFinite()) return std::nullopt;
+    const double change = (p - p_cycle).cwiseAbs().maxCoeff();
     if (change <= 1e-13 * std::max(1.0, p.cwiseAbs().maxCoeff()) && it > 10) break;
   }
   KalmanModel km;
   km.ns = ns;
-  km.a.assign(static_cast<std::size_t>(ns * ns), 0.0);
-  for (int i = 0; i < ns; ++i) {
-    for (int j = 0; j < ns; ++j) km.a[static_cast<std::size_t>(i * ns + j)] = aa(i, j);
+  km.period = period;
+  double mean_ln_s = 0.0;
+  for (double s : s_of) mean_ln_s += std::log(s) / period;
+  for (int ph = 0; ph < period; ++ph) {
+    const auto i = static_cast<std::size_t>(ph);
+    for (int r = 0; r < ns; ++r) {
+      for (int col = 0; col < ns; ++col) km.a.push_back(ap[i](r, col));
+    }
+    km.k.insert(km.k.end(), gain[i].data(), gain[i].data() + ns);
+    km.scale.push_back(std::exp(0.5 * (mean_ln_s - std::log(s_of[i]))));
   }
   km.b.assign(static_cast<std::size_t>(ns), 0.0);
   for (int i = 0; i < n; ++i) km.b[static_cast<std::size_t>(i)] = dss.B(i, 0);
   km.c.assign(ca.data(), ca.data() + ns);
-  km.k.assign(gain.data(), gain.data() + ns);
   km.feed = dss.D(0, 0);
   return km;
 }
 
-// The innovations on samples [burn, N) of the whole log (the predictor starts at rest at sample 0).
+// The innovations on samples [burn, N) of the whole log (the predictor starts at rest at sample 0), each scaled
+// by its phase's exp((mean ln S - ln S_p) / 2) (none for a stationary model): their sum of squares is then the
+// concentrated likelihood's criterion.
 bool kalman_innovations(const KalmanModel& km, const Eigen::VectorXd& u, const Eigen::VectorXd& y, int delay,
-                        double level, Eigen::Index burn, Eigen::VectorXd* e) {
+                        double level, int phase, Eigen::Index burn, bool scaled, Eigen::VectorXd* e) {
   const int ns = km.ns;
   const Eigen::Index n = y.size();
   std::vector<double> z(static_cast<std::size_t>(ns), 0.0), zn(static_cast<std::size_t>(ns), 0.0);
   e->resize(n - burn);
+  const auto nss = static_cast<std::size_t>(ns);
   for (Eigen::Index k = 0; k < n; ++k) {
+    const auto ph = km.period == 1 ? std::size_t{0} : static_cast<std::size_t>((k + phase) % km.period);
     const double uk = k >= delay ? u(k - delay) : 0.0;
     double yhat = level + km.feed * uk;
-    for (int i = 0; i < ns; ++i) yhat += km.c[static_cast<std::size_t>(i)] * z[static_cast<std::size_t>(i)];
+    for (std::size_t i = 0; i < nss; ++i) yhat += km.c[i] * z[i];
     const double ek = y(k) - yhat;
-    if (k >= burn) (*e)(k - burn) = ek;
-    for (int i = 0; i < ns; ++i) {
-      double acc = km.b[static_cast<std::size_t>(i)] * uk + km.k[static_cast<std::size_t>(i)] * ek;
-      const double* row = &km.a[static_cast<std::size_t>(i * ns)];
-      for (int j = 0; j < ns; ++j) acc += row[j] * z[static_cast<std::size_t>(j)];
-      zn[static_cast<std::size_t>(i)] = acc;
+    if (k >= burn) (*e)(k - burn) = scaled ? ek * km.scale[ph] : ek;
+    const double* kk = &km.k[ph * nss];
+    const double* aa = &km.a[ph * nss * nss];
+    for (std::size_t i = 0; i < nss; ++i) {
+      double acc = km.b[i] * uk + kk[i] * ek;
+      const double* row = aa + i * nss;
+      for (std::size_t j = 0; j < nss; ++j) acc += row[j] * z[j];
+      zn[i] = acc;
     }
     std::swap(z, zn);
   }
@@ -150,7 +190,8 @@ bool kalman_innovations(const KalmanModel& km, const Eigen::VectorXd& u, const E
 }  // namespace
 
 Result<PemRefinement> refine_under_feedback(const Eigen::VectorXd& u, const Eigen::VectorXd& y, Eigen::Index from,
-                                            Eigen::Index to, double sample_time_s, const FitResult& start) {
+                                            Eigen::Index to, double sample_time_s, const FitResult& start,
+                                            int load_hold_samples) {
   const double t = sample_time_s;
   const Eigen::Index m = to - from, n_all = y.size();
   // The structure of the start with the initial state free (the samples start in motion under the loop) for the
@@ -160,28 +201,33 @@ Result<PemRefinement> refine_under_feedback(const Eigen::VectorXd& u, const Eige
   st.estimate_input_level = false;  // the initial state holds the rest input (fit.cpp drops it with x0 too)
   st = normalized(st);
   const int nm = st.num_model();
-  const int nphi = nm + 3;
+  // The load model: AR(1), or held over load_hold_samples (its phase chosen by the criterion).
+  LoadModel lm;
+  if (load_hold_samples > 1) {
+    lm.hold = load_hold_samples;
+  }
+  const int nl = lm.num_parameters();
+  const int nphi = nm + nl + 2, iq = nm + nl, ilevel = nm + nl + 1;
   const Eigen::Index burn = std::min<Eigen::Index>(from, static_cast<Eigen::Index>(std::lround(kBurnInS / t)));
   if (n_all - burn < kSamplesPerPemParameter * nphi || m < kSamplesPerPemParameter * st.num_parameters()) {
     return fail(ErrorCode::kTooFewSamples,
                 "closed loop: " + std::to_string(n_all) + " samples are too few for the prediction-error refinement");
   }
-  Eigen::VectorXd phi0(nphi);
+  Eigen::VectorXd phi0 = Eigen::VectorXd::Zero(nphi);
   phi0.head(nm) = start.theta.head(nm);
-  phi0(nm) = std::log(kStartAlpha / (1.0 - kStartAlpha));
-  phi0(nm + 2) = 0.0;
+  if (lm.hold == 0) phi0(nm) = std::log(kStartAlpha / (1.0 - kStartAlpha));
   const auto ne = static_cast<double>(n_all - burn);
   struct Run {
     bool ok = false;
-    int delay = 0;
+    int delay = 0, phase = 0;
     Eigen::VectorXd phi, e;
     double v_start = 0.0, v = 0.0;
     bool converged = false;
     int iterations = 0;
   };
-  auto criterion = [&](const Eigen::VectorXd& x, int delay, Eigen::VectorXd* e) {
-    auto km = kalman_model(st, x, t);
-    return km && kalman_innovations(*km, u, y, delay, x(nm + 2), burn, e);
+  auto criterion = [&](const Eigen::VectorXd& x, int delay, Eigen::VectorXd* e, bool scaled = true) {
+    auto km = kalman_model(st, lm, x, t);
+    return km && kalman_innovations(*km, u, y, delay, x(ilevel), lm.phase, burn, scaled, e);
   };
   auto jacobian = [&](const Eigen::VectorXd& x, int delay, const Eigen::VectorXd& ex, Eigen::MatrixXd* j) {
     Eigen::VectorXd ep;
@@ -206,14 +252,21 @@ Result<PemRefinement> refine_under_feedback(const Eigen::VectorXd& u, const Eige
     r.delay = delay;
     Eigen::VectorXd e;
     double v = std::numeric_limits<double>::infinity(), best_lq = 0.0;
-    for (double lq = -4.0; lq <= 20.0; lq += 2.0) {
-      phi(nm + 1) = lq;
-      if (criterion(phi, delay, &e) && e.squaredNorm() < v) {
-        v = e.squaredNorm();
-        best_lq = lq;
+    int best_phase = 0;
+    for (int ph = 0; ph < std::max(1, lm.hold); ++ph) {
+      lm.phase = ph;
+      for (double lq = -4.0; lq <= 20.0; lq += 2.0) {
+        phi(iq) = lq;
+        if (criterion(phi, delay, &e) && e.squaredNorm() < v) {
+          v = e.squaredNorm();
+          best_lq = lq;
+          best_phase = ph;
+        }
       }
     }
-    phi(nm + 1) = best_lq;
+    lm.phase = best_phase;
+    r.phase = best_phase;
+    phi(iq) = best_lq;
     if (!std::isfinite(v) || !criterion(phi, delay, &e)) return r;
     r.v_start = v;
     double lambda = 1e-3;
@@ -265,6 +318,7 @@ Result<PemRefinement> refine_under_feedback(const Eigen::VectorXd& u, const Eige
     Run zero = run(0, phi0);
     if (zero.ok && zero.v < best.v) best = std::move(zero);
   }
+  lm.phase = best.phase;
   st.delay_samples = best.delay;
   Eigen::VectorXd phi = best.phi, e = best.e;
   const double v = best.v;
@@ -274,8 +328,8 @@ Result<PemRefinement> refine_under_feedback(const Eigen::VectorXd& u, const Eige
   out.start_rms = std::sqrt(v_start / ne);
   out.iterations = iterations;
   out.refined_rms = std::sqrt(v / ne);
-  out.alpha = 1.0 / (1.0 + std::exp(-phi(nm)));
-  out.disturbance_ratio = std::sqrt(std::exp(phi(nm + 1)));
+  out.alpha = lm.hold > 0 ? 1.0 : 1.0 / (1.0 + std::exp(-phi(nm)));
+  out.disturbance_ratio = std::sqrt(std::exp(phi(iq)));
   out.delay_samples = best.delay;
   out.used = v < v_start;
   if (!out.used) {
@@ -314,7 +368,10 @@ Result<PemRefinement> refine_under_feedback(const Eigen::VectorXd& u, const Eige
   f.converged = converged;
   f.initial_state_estimated = true;
   f.noise_std = std::sqrt(v / std::max(1.0, ne - nphi));
-  f.method = start.method + "+pem(kalman, input load)";
+  f.method = start.method + "+pem(kalman, input load" +
+             (lm.hold > 0 ? " held " + std::to_string(lm.hold) : std::string()) + ")";
+  out.hold_samples = lm.hold;
+  out.hold_phase = lm.phase;
   f.covariance = Eigen::MatrixXd::Zero(np, np);
   if (cov) {
     f.covariance.topLeftCorner(nm, nm) = cov->covariance.topLeftCorner(nm, nm);
@@ -357,8 +414,12 @@ Result<PemRefinement> refine_under_feedback(const Eigen::VectorXd& u, const Eige
   }
   out.innovations = e.tail(std::min<Eigen::Index>(e.size(), m));
   out.innovations_u = u.tail(out.innovations.size());
+  // The one-step prediction fit of the innovations themselves (a held load's are scaled per phase in e).
+  Eigen::VectorXd raw = e;
+  if (lm.hold > 0 && !criterion(phi, best.delay, &raw, false)) raw = e;
+  const Eigen::VectorXd e_tail = raw.tail(out.innovations.size());
   const Eigen::VectorXd y_tail = y.tail(out.innovations.size());
-  out.prediction_fit_percent = fit_percent(y_tail, y_tail - out.innovations);
+  out.prediction_fit_percent = fit_percent(y_tail, y_tail - e_tail);
   return out;
 }
 

@@ -39,6 +39,8 @@ struct PemRefinement {
   FitResult fit;                   // G with the measured u on the samples [from, to) (its y_sim, theta, sigma)
   double alpha = 0.0;              // the load's pole per sample
   double disturbance_ratio = 0.0;  // the load's innovation std over the sensor noise's
+  int hold_samples = 0;            // > 0: the load was modelled as held over this many samples (load_hold_samples)
+  int hold_phase = 0;              // its phase: a new value at the samples k with (k + phase) % hold == 0
   int iterations = 0;              // Levenberg-Marquardt steps of the kept delay
   int delay_samples = 0;           // the delay the criterion chose
   double start_rms = 0.0;          // sqrt(criterion / M) of the two-stage G (its innovations' rms)
@@ -58,6 +60,7 @@ struct PemRefinement {
 // `start` (a fit of some input -> y, its structure and delay kept) is refined with the measured u. Errors:
 // kTooFewSamples (fewer than 20 samples per parameter of the joint model), kNumerical (G's start not simulable on u).
 Result<PemRefinement> refine_under_feedback(const Eigen::VectorXd& u, const Eigen::VectorXd& y, Eigen::Index from,
-                                            Eigen::Index to, double sample_time_s, const FitResult& start);
+                                            Eigen::Index to, double sample_time_s, const FitResult& start,
+                                            int load_hold_samples = 0);
 
 }  // namespace sea::identify
