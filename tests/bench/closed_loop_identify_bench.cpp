@@ -4,17 +4,24 @@
 // (Session over SimTransport, verified upload, every telemetry frame), with sensor noise 0.02 on y (12-bit ADC
 // of span 20) and a random load of std 20 held 10 ms at the plant input. Each log is fitted by identify() with
 // the default options, as sea-identify does: closed loop auto (the log's r varies, so the two-stage method, its
-// start refined by the direct prediction-error method, closed_loop_pem.hpp), again with
+// start refined by the direct prediction-error method with an AR(1) load, closed_loop_pem.hpp), again with the
+// load's exact model (closed_loop.load_hold_samples = 10: the load held 10 ms; the exact likelihood, so that row's
+// mean sigma is the Cramer-Rao bound of the experiment and its RMSE/sigma near 1 says the bound is reached), with
 // closed_loop.refine = false (the two-stage fit alone) and with closed_loop.mode = kNo (the open-loop method on the
 // same log). SEA_BENCH_VERBOSE=1 prints each run's errors, method and refinement line. References:
-//   square  square 0.5 at 0.5 Hz (the case),
-//   chirp   chirp 0.5 from 0.5 to 5 Hz in 4 s, repeated (sea-run --reference chirp:0.5,0.5,5,4),
-//   steps   a table reference of 32 random levels (uniform in +-0.5) held for random times (0.5..3.2 s), the
-//           64 points the device holds (not periodic: the method must not depend on the reference's kind).
+//   square     square 0.5 at 0.5 Hz (the case),
+//   chirp      chirp 0.5 from 0.5 to 5 Hz in 4 s, repeated (sea-run --reference chirp:0.5,0.5,5,4),
+//   chirp-low  a re-identification chirp that starts lower (chirp_low(); SEA_BENCH_CHIRP_LOW=f0,f1,T to try
+//              another): a0 (the DC gain's denominator) is set by the frequencies below G's slow pole (0.42 Hz),
+//              which the 0.5 Hz start never visits,
+//   steps      a table reference of 32 random levels (uniform in +-0.5) held for random times (0.5..3.2 s), the
+//              64 points the device holds (not periodic: the method must not depend on the reference's kind).
 // For b0, a1, a0 it prints the mean relative error (bias), the RMSE relative to the truth, the mean reported
-// relative 1-sigma, and the share of runs whose truth lies within theta_hat +- the reported sigma (aim 60-76 %).
-// Run: build/<dir>/tests/bench/closed_loop_identify_bench [runs=30] [square|chirp|steps|all] [duration_s=60]
-// (run r uses seed r + 1).
+// relative 1-sigma, RMSE over that mean sigma (near 1: the sigma is honest; below: conservative), and the share of
+// runs whose truth lies within theta_hat +- the reported sigma (aim 60-76 %).
+// Run: build/<dir>/tests/bench/closed_loop_identify_bench [runs=30] [square|chirp|chirp-low|steps|all]
+// [duration_s=60] [first_seed=1] (run r uses seed r + first_seed). 30 seeds scatter: the default rows' RMSE is
+// 3.5 % on seeds 1-30 and 5.8 % on seeds 31-90 (square, 60 s), about their mean sigma over all 90.
 #include <Eigen/Dense>
 #include <chrono>
 #include <cmath>
@@ -69,9 +76,13 @@ sea::device::ReferenceTable random_steps(unsigned seed, double duration_s) {
 
 enum class Kind { kSquare, kSteps, kChirp, kChirpLow };
 
-// The chirp-low case's sweep (EXPERIMENT: SEA_BENCH_CHIRP_LOW=f0,f1,T).
+// The chirp-low case's sweep, sea-run --reference chirp:0.5,0.05,3,20 (SEA_BENCH_CHIRP_LOW=f0,f1,T overrides it): a0
+// is the information below G's slow pole (2.64 rad/s, 0.42 Hz), where the 0.5 Hz start never goes; from 0.05 Hz a
+// 20 s sweep spends 2.5 s of each sweep below it, and up to 3 Hz it still passes the fast pole (18.9 rad/s) for b0
+// and a1. Tried on 10 seeds (mean sigma of a0, AR(1)): 0.1-5 Hz in 20 s 4.0 %, 0.2-5 Hz in 10 s 4.2 %, 0.05-5 Hz in
+// 30 s 4.0 % (one of the 10 fits 30 % off), 0.05-3 Hz in 20 s 3.5 %.
 struct Sweep {
-  float f0_hz = 0.1f, f1_hz = 5.0f, sweep_s = 20.0f;
+  float f0_hz = 0.05f, f1_hz = 3.0f, sweep_s = 20.0f;
 };
 Sweep chirp_low() {
   Sweep s;
@@ -255,10 +266,14 @@ int main(int argc, char** argv) {
         ++open.failed;
       }
     }
+    const Sweep low = chirp_low();
+    char low_name[96];
+    std::snprintf(low_name, sizeof low_name, "chirp-low: chirp 0.5 from %.2f to %.1f Hz in %.0f s, repeated",
+                  static_cast<double>(low.f0_hz), static_cast<double>(low.f1_hz), static_cast<double>(low.sweep_s));
     std::printf("\n%s reference (%.2f s per closed-loop fit)\n",
                 kind == Kind::kSteps      ? "steps (random table)"
                 : kind == Kind::kChirp    ? "chirp 0.5 from 0.5 to 5 Hz in 4 s, repeated"
-                : kind == Kind::kChirpLow ? "chirp-low (see chirp_low())"
+                : kind == Kind::kChirpLow ? low_name
                                           : "square 0.5 at 0.5 Hz",
                 wall / std::max(1, runs));
     print("closed loop (default)", closed);
