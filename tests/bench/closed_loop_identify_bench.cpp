@@ -80,7 +80,7 @@ enum class Kind { kSquare, kSteps, kChirp, kChirpLow };
 // is the information below G's slow pole (2.64 rad/s, 0.42 Hz), where the 0.5 Hz start never goes; from 0.05 Hz a
 // 20 s sweep spends 2.5 s of each sweep below it, and up to 3 Hz it still passes the fast pole (18.9 rad/s) for b0
 // and a1. Tried on 10 seeds (mean sigma of a0, AR(1)): 0.1-5 Hz in 20 s 4.0 %, 0.2-5 Hz in 10 s 4.2 %, 0.05-5 Hz in
-// 30 s 4.0 % (one of the 10 fits 30 % off), 0.05-3 Hz in 20 s 3.5 %.
+// 30 s 4.0 % (but RMSE 9-10 % for all three), 0.05-2 Hz in 20 s 4.0 % (b0, a1 4.6, 4.8 %), 0.05-3 Hz in 20 s 3.5 %.
 struct Sweep {
   float f0_hz = 0.05f, f1_hz = 3.0f, sweep_s = 20.0f;
 };
