@@ -21,7 +21,7 @@ struct IdentifyFlags {
   double trim_s = 0.0, time_tolerance = 0.01, sample_time_s = 0.0;
   std::optional<double> min_fit;
   std::string initial_state = "auto";
-  std::string friction = "auto";  // --friction auto|none|coulomb|stribeck
+  std::string friction = "auto";           // --friction auto|none|coulomb|stribeck
   std::string friction_symmetry = "auto";  // --friction-symmetry auto|symmetric|asymmetric
   bool estimate_x0 = false, no_global = false;
   bool accept_incomplete = false;  // identify from a log whose `# end:` says the recording ended early

@@ -52,7 +52,7 @@ inline constexpr double kFrictionBicMargin = 10.0;
 struct FrictionFitOptions {
   FrictionChoice choice = FrictionChoice::kAuto;
   FrictionSymmetry symmetry = FrictionSymmetry::kAuto;  // F_c+ != F_c-: decided by BIC, never, or always
-  int max_iterations = 40;  // Levenberg-Marquardt iterations per structure, >= 1
+  int max_iterations = 40;                              // Levenberg-Marquardt iterations per structure, >= 1
   ResidualTestOptions residuals;
 };
 
