@@ -184,11 +184,15 @@ std::expected<void, Failure> check_delay(const DesignSetup& s) {
 }
 
 std::expected<design::TuneResult, Failure> tune(DesignSetup& s) {
+  // The tuner's candidates keep the share of F_c chosen for the untuned design (so its before/after costs are of
+  // controllers with that feed-forward); the tuned design then chooses its own share.
+  s.cfg.options.friction_share = s.design.friction_share;
   auto tuned = design::tune_design(s.model.g, s.cfg.options, s.plants, s.stored, s.cfg.tune);
   if (!tuned) return std::unexpected(apps::failure(tuned.error()));
   s.cfg.options = tuned->design.options;
   s.design = tuned->design;
-  design::choose_friction_share(&s.design, s.plants.front().config, s.stored);  // as setup() does
+  design::choose_friction_share(&s.design, s.plants.front().config, s.stored);  // as prepare_design() does
+  s.cfg.options = s.design.options;
   return std::move(*tuned);
 }
 

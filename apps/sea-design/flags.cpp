@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -90,7 +91,12 @@ std::vector<std::string> design_arguments(const CLI::App& app) {
     args.push_back(name);
     if (o->get_expected_max() == 0) continue;  // a flag
     std::string value;
-    for (const std::string& item : o->results()) value += (value.empty() ? "" : ",") + canonical_value(item);
+    if (name == "--config" || name == "--sim-config") {
+      // A file: absolute, so the advice names it from wherever it is run (sea-run runs elsewhere).
+      value = std::filesystem::absolute(o->results().back()).lexically_normal().string();
+    } else {
+      for (const std::string& item : o->results()) value += (value.empty() ? "" : ",") + canonical_value(item);
+    }
     args.push_back(value);
   }
   return args;

@@ -33,8 +33,8 @@ void add_design_flags(CLI::App& app, DesignFlags& flags);
 
 // The options the user gave in a parsed `app`, as arguments (--name, then its value; a list joined by ','), but
 // the model (MODEL.json, --num, --den) and the outputs (-o, --plot-dir): how to make the same design for another
-// model. Options given twice keep their last value, as the parse does; --force is recorded as --accept-high-cutoff;
-// numbers and poles in one spelling (250, -3+2i), so the CLI and the Python module record the same words.
+// model. --force is recorded as --accept-high-cutoff, the files (--config, --sim-config) as absolute paths, numbers and
+// poles in one spelling (250, -3+2i), so the CLI and the Python module record the same words.
 std::vector<std::string> design_arguments(const CLI::App& app);
 
 // The flags over `o` (the config's options). Fails (usage, exit 2) on flags that exclude each other.

@@ -86,9 +86,10 @@ void add_identify_flags(CLI::App& app, IdentifyFlags& f) {
          "--noise-model", f.noise_model,
          "output noise: auto, white or drift (a random-walk sensor level: the fit on increments, MATLAB's "
          "IntegrateNoise). auto (default): the drift model is fitted too when the white model's residuals show a "
-         "level step that persists (not an excursion that returns), and kept when its BIC is lower by more than "
-         "10; decided and reported. The residuals are searched for level steps and drift unless white; with "
-         "--orders only white")
+         "level step, and kept when its BIC is lower by more than 10 and its own residual confirms the drift (a "
+         "step that persists, or a walk whose variogram keeps growing); decided and reported. The residuals are "
+         "searched for level steps and drift unless white; with --orders, or --friction coulomb|stribeck, auto "
+         "is white")
       ->check(CLI::IsMember({"auto", "white", "drift"}));
   app.add_option("--reference-col", f.cols.reference,
                  "the closed loop's reference column: a name or a 1-based column number (default r, used when "

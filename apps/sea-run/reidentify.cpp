@@ -296,7 +296,7 @@ ReidentifyOutcome reidentify_run(const ReidentifyRequest& req) {
     }
   }
   out.lines.push_back(refined ? "  (the sigma are the prediction-error fit's, valid under feedback: in the closed-loop "
-                                "benchmark 70-90 % of 60 s runs land within 1 sigma)"
+                                "benchmark 67-90 % of 60 s runs land within 1 sigma)"
                               : "  (the sigma are the two-stage fit's: under feedback they are optimistic, about a "
                                 "third of 60 s runs land within 1 sigma)");
 

@@ -67,4 +67,17 @@ TEST_F(SeaIdentifyDriftDefault, AVirtualSeaDriftingSensorLogGetsTheDriftModelWit
   EXPECT_LT(std::abs(m->num.back() / m->den.back() / truth - 1.0), 0.05) << r.out;
 }
 
+TEST_F(SeaIdentifyDriftDefault, AnExplicitFrictionModelOnADriftingLogIsFittedAsWithTheOldWhiteDefault) {
+  // --friction coulomb is fitted on the levels, which the drift model does not have: auto yields to it instead of
+  // choosing drift and then refusing the friction (exit 2), as it did once auto became the default.
+  const std::string log = path("drift.csv");
+  sea::identify::testing::write_log_csv(sea::identify::testing::drifting_paper_log(201), log);
+  const auto r = run("'" + log + "' --friction coulomb -o '" + path("model.json") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "noise model: white: --friction coulomb asks for a friction model")) << r.out;
+  auto m = sea::io::read_model(path("model.json"));
+  ASSERT_TRUE(m) << m.error().message;
+  EXPECT_TRUE(m->friction) << r.out;
+}
+
 }  // namespace

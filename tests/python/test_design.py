@@ -1,6 +1,7 @@
 """design: the same computation as sea-design, controller.json byte for byte, errors with its messages."""
 
 import json
+import os
 
 import numpy as np
 import pytest
@@ -45,7 +46,7 @@ def test_a_config_given_as_a_dict_designs_as_the_file(model_file):
     # The same design; only the file's own arguments (controller.json's design_args, which sea-run's redesign
     # advice repeats) can name the config's file, which a dict has not.
     d, f = json.loads(from_dict.to_json()), json.loads(from_file.to_json())
-    assert f.pop("design_args") == ["--config", "configs/design-recommended.json"]
+    assert f.pop("design_args") == ["--config", os.path.abspath("configs/design-recommended.json")]
     assert "design_args" not in d  # not recorded: sea-run's redesign advice then says it does not know the config
     assert d == f
 

@@ -85,6 +85,9 @@ Result<void> DesignOptions::validate() const {
   if (o.boundary_layer < 0.0 || !std::isfinite(o.boundary_layer)) {
     return fail(ErrorCode::kInvalidOption, strf("boundary_layer: %g must be >= 0", o.boundary_layer));
   }
+  if (!(o.friction_share > 0.0 && o.friction_share <= 1.0)) {
+    return fail(ErrorCode::kInvalidOption, strf("friction_share: %g must be in (0, 1]", o.friction_share));
+  }
   if (!(o.u_max > 0.0) || !(o.y_max > 0.0)) {
     return fail(ErrorCode::kInvalidOption, "limits: u_max and y_max must be > 0");
   }
@@ -276,6 +279,7 @@ Result<Design> design_controller(const lti::TransferFunction& g, const DesignOpt
 
   d.boundary_layer = o.boundary_layer > 0.0 ? o.boundary_layer : auto_boundary_layer(o, o.dmax_policy, t);
   d.friction_compensated = compensates(o.friction_compensation, o.friction);
+  d.friction_share = o.friction_share;
   if (d.friction_compensated && n < 2) {
     if (o.friction_compensation == FrictionCompensation::kOn) {
       return fail(ErrorCode::kInvalidOption,

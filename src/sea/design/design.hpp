@@ -102,6 +102,9 @@ struct DesignOptions {
   // (friction_comp.hpp), in every controller of the table.
   plant::FrictionLaw friction;
   FrictionCompensation friction_compensation = FrictionCompensation::kAuto;  // auto: on when the model has friction
+  // The share of the Coulomb levels the feed-forward applies, in (0, 1]: 1 (the whole F_c) unless sea-design's
+  // choose_friction_share set it (which --tune then keeps while it tunes the rest, and chooses again after).
+  double friction_share = 1.0;
   // Limits that travel with the parameters.
   double u_max = 1000.0;
   double y_max = 100.0;
@@ -147,8 +150,8 @@ struct Design {
   double friction_measurement_var = 0.0;
   double friction_velocity_std = 0.0;
   double friction_band = 0.0;
-  // The share of the model's Coulomb levels the feed-forward applies (1 from design_controller; choose_friction_share
-  // sets it by simulation, friction_trials its figures per share tried).
+  // The share of the model's Coulomb levels the feed-forward applies (options.friction_share from design_controller;
+  // choose_friction_share sets both by simulation, friction_trials its figures per share tried).
   double friction_share = 1.0;
   std::vector<FrictionShareTrial> friction_trials;
   device::ControllerParams params;  // the selected controller

@@ -108,6 +108,7 @@ void choose_friction_share(Design* d, const plant::PlantConfig& plant, const Sce
     if (d->friction_trials.back().cost() <= d->friction_trials[best].cost()) best = d->friction_trials.size() - 1;
   }
   d->friction_share = d->friction_trials[best].share;
+  d->options.friction_share = d->friction_share;
   d->params =
       with_friction_compensation(d->params, d->options.friction, d->friction_measurement_var, d->friction_share);
 }

@@ -22,7 +22,7 @@
 // Cramer-Rao bound of the experiment, and it reaches it (tests/bench/closed_loop_identify_bench.cpp, 60 s square
 // wave, 90 seeds: RMSE b0 3.8 %, a1 3.9 %, a0 3.1 % against a mean sigma 3.9, 4.0, 3.3 %; the AR(1) default 5.1, 5.0,
 // 4.4 % against 5.1, 5.1, 4.2 %). No stationary load model closes that gap: the AR(1) misses only the load's
-// cyclostationarity (in the band where the load dominates y, below ~10 Hz, a 10 ms hold is white to 3 %), , on seeds
+// cyclostationarity (in the band where the load dominates y, below ~10 Hz, a 10 ms hold is white to 3 %); on seeds
 // 1-30 ARMA(1,1) gave the AR(1)'s RMSE within 1 % with sigma not determined (the MA zero) on half the runs, and AR(2)
 // failed 3 of 30 fits (its 27 others 3.2, 3.3, 2.8 %, sigma 4.6 %), so the AR(1) stays the default.
 //

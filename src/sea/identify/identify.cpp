@@ -311,10 +311,11 @@ Result<IdentifyResult> identify(const Signals& estimation, const Signals* valida
   if (!options.orders)
     refine_closed_loop(options.closed_loop, &r.closed_loop, &r.estimation, &r.fit, &innovations, &innovations_u);
   for (const auto& w : r.fit.warnings) r.warnings.push_back(w);
-  // The noise model (drift.hpp): the drift model fitted beside the white one and the lower BIC kept (auto).
+  // The noise model (drift.hpp): the drift model fitted beside the white one (auto: when the white model's residuals
+  // show a level step) and kept when it lowers BIC by its margin and its own residual confirms the drift.
   Eigen::VectorXd drift_y_sim, drift_level_y_sim;
   Dataset increments_data;
-  // auto first screens the white model's residuals: without a step or a drift in them the drift model cannot win
+  // auto first screens the white model's residuals: without a level step in them the drift model cannot win
   // (on white-noise logs it loses by ~N ln 2 in -2 ln L) and is not fitted (an 8-pole fit on increments costs 10 s).
   // The slow excursions a misfit leaves in the residual of a real log (data/real/dc_motor_prbs: a 0.6 s dip of the
   // speed, the start-up transient) are steps to a W-sample scan, and the increments model, which follows any slow
@@ -328,6 +329,14 @@ Result<IdentifyResult> identify(const Signals& estimation, const Signals* valida
     // them); compare_noise_models() keeps the drift model only when its residual confirms a persistent step or walk.
     if (screen.steps.empty() && screen.transient_steps == 0) {  // a walk alone: coloured residuals of a real log
       r.noise_model_note = "white: no level steps in the white model's residuals (the drift model not fitted)";
+      r.drift = std::move(screen);
+      screened_without_steps = true;
+    } else if (options.friction == FrictionChoice::kCoulomb || options.friction == FrictionChoice::kStribeck) {
+      // An explicit friction model is fitted on the levels, which the drift model does not have: auto yields to it
+      // (with the old white default `--friction coulomb` always fitted; --noise-model drift is refused with it).
+      r.noise_model_note = std::string("white: --friction ") + name_or(kFrictionChoiceNames, options.friction, "?") +
+                           " asks for a friction model, which is not fitted with the drift noise model (the drift "
+                           "model not fitted)";
       r.drift = std::move(screen);
       screened_without_steps = true;
     } else if (r.closed_loop.refined) {

@@ -41,9 +41,11 @@ struct IdentifyOptions {
   std::optional<double> min_fit_percent;
   // Decide the initial state from the data when fit.estimate_initial_state is false (fit.hpp).
   bool auto_initial_state = true;
-  // The output's noise model (drift.hpp): auto screens the white model's residuals for level steps that persist
-  // and, when it finds one, fits the drift model too and keeps it when its BIC is lower by drift.bic_margin; the
-  // detector of level steps and drift runs on the residuals in every case but white. With an order range: white.
+  // The output's noise model (drift.hpp): auto screens the white model's residuals for level steps and, when it
+  // finds one (persistent or not), fits the drift model too and keeps it when its BIC is lower by drift.bic_margin
+  // and its own residual confirms the drift (a persistent step, or a walk whose variogram keeps growing); the
+  // detector of level steps and drift runs on the residuals in every case but white. With an order range, an
+  // explicit friction model (--friction coulomb | stribeck) or a refined closed-loop fit, auto is white.
   // Default auto: the screen's persistence test keeps the real logs of data/real (slow, stationary residuals of a
   // slightly wrong structure, which once passed for steps and drift there) on the white model.
   NoiseModel noise_model = NoiseModel::kAuto;

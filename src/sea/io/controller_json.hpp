@@ -58,7 +58,8 @@ struct ControllerDesignSummary {
   // and extra_delay_s). Written since 2026-12-24; delays_recorded says whether the file had them (older: 0).
   double computation_delay_s = 0.0;
   double extra_delay_s = 0.0;
-  bool delays_recorded = false;      // not a field: set by the reader (always true for a document made by to_document)
+  bool delays_recorded =
+      false;  // not a field: set by the reader (always true for a document made by make_controller_document)
   double delayed_loop_radius = 0.0;  // Design::delayed_loop_radius (0 without a delay)
   std::vector<ComplexPair> poles_rad_s;
   std::vector<double> k;
