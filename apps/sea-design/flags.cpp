@@ -1,10 +1,12 @@
 #include "flags.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/exit_codes.hpp"
@@ -58,7 +60,7 @@ CLI::Option* add_poles(CLI::App& app, const std::string& name, std::vector<std::
 std::string shortest(double v) {
   if (v == std::trunc(v) && std::abs(v) < 1e15) return strf("%.0f", v);
   for (int digits = 1; digits <= 17; ++digits) {
-    const std::string s = strf("%.*g", digits, v);
+    std::string s = strf("%.*g", digits, v);
     if (std::strtod(s.c_str(), nullptr) == v) return s;
   }
   return strf("%.17g", v);
@@ -79,7 +81,7 @@ std::string canonical_value(const std::string& item) {
 }  // namespace
 
 std::vector<std::string> design_arguments(const CLI::App& app) {
-  static const std::vector<std::string> kNotDesign = {"num", "den", "output", "plot-dir", "help", "version"};
+  constexpr std::array<std::string_view, 6> kNotDesign = {"num", "den", "output", "plot-dir", "help", "version"};
   std::vector<std::string> args;
   for (const CLI::Option* o : app.get_options()) {
     if (o->count() == 0 || o->get_positional() || o->get_lnames().empty()) continue;
